@@ -1,0 +1,1804 @@
+/* vibrobed.h - v0.1.0 - steady state of a vibrofluidized granular bed - MIT licence (see end)
+
+   WHAT IT DOES
+   ------------
+   A cylinder of radius R holds N spheres of diameter d on a base vibrating vertically. vibrobed solves the
+   one-dimensional hydrodynamic model of the paper in shared/paper ("Hydrodynamic model for a vibrofluidized
+   granular bed"): Carnahan-Starling force balance (2.4), energy balance (2.25) with the Brey (2.9), Jenkins
+   (2.18) or Fourier (2.8) heat flux, grain-grain (2.21) and grain-wall (2.22) dissipation, Warr-Huntley,
+   Richman or Kumaran energy input at the base (3.1), and shooting on (eta0, T0*) to meet J(z_top) = 0 and
+   6 R*^2 integral(eta) = N (3.6). Inputs are measurable: N, R* = R/d, V* = V/sqrt(g d), restitutions e
+   (grain-grain), e_w (grain-wall), e_b (grain-base). Outputs: eta0, T0*, the profiles eta(z*) and T*(z*),
+   the centre-of-mass height z_m* and the eta-weighted mean temperature T_m*.
+
+   HOW TO INCLUDE
+   --------------
+   In exactly one C or C++ file:        #define VIBROBED_IMPLEMENTATION
+                                        #include "vibrobed.h"
+   everywhere else just #include "vibrobed.h". Link with -lm. C99 or C++98 and later.
+
+   EXAMPLE
+   -------
+       vb_params p = vb_params_default();          // the paper's experiment, V* = 1.142
+       vb_result r;
+       p.V = 1.544;
+       int st = vb_solve(&p, &r, NULL);            // NULL: bulk numbers only, no profile storage
+       if (st != VB_OK) { fprintf(stderr, "%s\n", vb_status_string(st)); return 1; }
+       printf("z_m* = %.4f  T_m* = %.4f\n", r.zm, r.Tm);
+       // profiles: vb_profile_node buf[4096]; vb_profile prof; vb_profile_init(&prof, buf, 4096);
+       // vb_solve(&p, &r, &prof); vb_profile_eval(&prof, 3.0, &eta, &T);
+
+   MEMORY AND THREADS
+   ------------------
+   The library never allocates: every solve runs on the stack (a few KiB) plus, if asked for profiles, a
+   caller-owned array of vb_profile_node. There is no global or static mutable state, so concurrent solves on
+   different result/profile objects are safe.
+
+   CONFIGURATION MACROS (define before the implementation include)
+   --------------------
+       VIBROBED_STATIC        make every function static (private copy per translation unit)
+       VB_ASSERT(x)           internal consistency checks (default: assert from <assert.h>)
+       VB_MAX_STEPS           integrator step cap per shot (default 20000)
+
+   DIMENSIONLESS UNITS
+   -------------------
+   z* = z/d, T* = k_B T/(m g d) (k_B T = m <v_z^2>), V* = V/sqrt(g d), R* = R/d, velocities in sqrt(g d),
+   energy fluxes J* in m (g d)^(3/2) / d^3, I_e* = I_e/(g d)^2.
+
+   VERSION HISTORY
+   ---------------
+   0.1.0 (2026-12-12)  first release: closures, exact Warr-Huntley, DOPRI5 shooting, CLI.
+*/
+#ifndef VIBROBED_H_INCLUDED
+#define VIBROBED_H_INCLUDED
+
+#define VB_VERSION_MAJOR 0
+#define VB_VERSION_MINOR 1
+#define VB_VERSION_PATCH 0
+#define VB_VERSION_STRING "0.1.0"
+
+#ifdef VIBROBED_STATIC
+#define VB_API static
+#else
+#define VB_API extern
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ================================================================================================
+   STATUS CODES
+   One list yields the enum, the short name (used as "status" in the CLI's JSON) and the message.
+   Numbers are frozen: new codes are appended.
+   ================================================================================================ */
+#define VB_STATUS_LIST(X)                                                                                   \
+    X(VB_OK, 0, "ok", "success")                                                                            \
+    X(VB_ERR_INVALID_ARGUMENT, -1, "invalid_argument",                                                      \
+      "an input is out of range or not finite (need N > 0, R* > 0.5, V* > 0, restitutions in (0, 1], "     \
+      "z_top > 0, 0 < rtol < 0.1)")                                                                         \
+    X(VB_ERR_NOT_FLUIDIZED, -2, "not_fluidized",                                                            \
+      "the base cannot fluidize this bed: its energy input is not positive at any base temperature that "   \
+      "sustains the bed")                                                                                   \
+    X(VB_ERR_TOO_DENSE, -3, "too_dense",                                                                    \
+      "no solution with eta0 < 1/4: the cell holds fewer grains than N in this model")                     \
+    X(VB_ERR_NO_CONVERGENCE, -4, "no_convergence", "the shooting iteration did not converge")             \
+    X(VB_ERR_PROFILE_CAPACITY, -5, "profile_capacity",                                                      \
+      "the caller's profile buffer has too few nodes for the final shot")                                   \
+    X(VB_ERR_STEP_TOO_SMALL, -6, "step_too_small", "the integrator's step size fell below round-off")       \
+    X(VB_ERR_TOO_MANY_STEPS, -7, "too_many_steps", "the integrator exceeded its step limit")               \
+    X(VB_ERR_NONFINITE, -8, "nonfinite", "a non-finite value (NaN or infinity) appeared")                  \
+    X(VB_ERR_NO_SIGN_CHANGE, -9, "no_sign_change", "the root bracket has no sign change")                  \
+    X(VB_ERR_MAX_ITERATIONS, -10, "max_iterations", "the root finder hit its iteration limit")             \
+    X(VB_ERR_ILL_POSED, -11, "ill_posed",                                                                   \
+      "the chosen heat-flux law is ill-posed here (Brey: kappa* - mu* <= 0, which happens for e < ~0.2)")   \
+    X(VB_ERR_OUT_OF_DOMAIN, -12, "out_of_domain", "a point outside the profile's range [0, z_top]")
+
+typedef enum vb_status {
+#define VB__STATUS_ENUM(name, value, shortname, message) name = value,
+    VB_STATUS_LIST(VB__STATUS_ENUM)
+#undef VB__STATUS_ENUM
+    VB_STATUS_END_ = -13
+} vb_status;
+
+VB_API const char *vb_status_string(int status); /* readable message; never NULL */
+VB_API const char *vb_status_name(int status);   /* short name such as "too_dense"; never NULL */
+VB_API const char *vb_version(void);             /* VB_VERSION_STRING of the implementation */
+
+/* ================================================================================================
+   MODEL CHOICES
+   ================================================================================================ */
+typedef enum vb_flux_law {
+    VB_FLUX_BREY = 0,     /* (2.9)-(2.17): J = -kappa dT/dz - mu d eta/dz (the paper's choice) */
+    VB_FLUX_JENKINS = 1,  /* (2.18): Fourier with excluded-volume conductivity */
+    VB_FLUX_FOURIER = 2,  /* (2.8) Kay-Nedderman with the Enskog collision rate including g0 */
+    VB_FLUX_FOURIER_NOG0 = 3 /* (2.8) with the dilute collision rate (g0 = 1) */
+} vb_flux_law;
+
+typedef enum vb_energy_input {
+    VB_INPUT_WARR_HUNTLEY = 0, /* triangular base velocity +-V, exact (the paper's choice) */
+    VB_INPUT_RICHMAN = 1,      /* flat frictionless Gaussian-velocity boundary */
+    VB_INPUT_KUMARAN = 2       /* 16 T* V*^2: no base restitution, never extracts energy */
+} vb_energy_input;
+
+typedef enum vb_eos {
+    VB_EOS_CARNAHAN_STARLING = 0, /* (2.3) */
+    VB_EOS_IDEAL = 1              /* (2.2) */
+} vb_eos;
+
+/* ================================================================================================
+   CLOSURES (section 2 of the paper). All in the dimensionless units above. Pure functions, no checks:
+   callers keep 0 <= eta < 1/4, T* > 0.
+   ================================================================================================ */
+/* The force balance (2.4) written as eta' = -(eta/T*) [psi(eta) + phi(eta) T*']. dpsi, dphi: d/d eta. */
+typedef struct vb_eos_terms {
+    double psi, phi, dpsi, dphi;
+} vb_eos_terms;
+VB_API vb_eos_terms vb_eos_force_balance(vb_eos eos, double eta);
+VB_API double vb_deta_dz(vb_eos eos, double eta, double T, double dTdz); /* (2.4) */
+
+VB_API double vb_g0(double eta);  /* pair distribution at contact (2.20), Jenkins & Savage */
+VB_API double vb_chi(double eta); /* wall-collision enhancement (2.23), Pasquarell & Ackermann */
+
+/* Brey's coefficients (2.13)-(2.17) as functions of the grain-grain restitution e. */
+VB_API double vb_brey_c(double e);          /* (2.15) */
+VB_API double vb_brey_zeta(double e);       /* (2.16) */
+VB_API double vb_brey_nu(double e);         /* (2.17) */
+VB_API double vb_brey_kappa_star(double e); /* (2.13), -> 1 as e -> 1 */
+VB_API double vb_brey_mu_star(double e);    /* (2.14), -> 0 as e -> 1 */
+
+/* Jenkins' conductivity bracket [5/(24 G) + 1 + (6/5)(1 + 32/(9 pi)) G], G = eta g0(eta) (2.18)-(2.19). */
+VB_API double vb_jenkins_bracket(double eta);
+
+/* Enskog single-particle collision rate zeta* = 24 eta g0 sqrt(T* /pi), in sqrt(g/d); with_g0 = 0 drops g0. */
+VB_API double vb_enskog_collision_rate(double eta, double T, int with_g0);
+
+/* Conductivities: -J* = kappa* T*' (+ mu-term for Brey), in units m (g d)^(3/2)/d^3 per unit T*' . */
+VB_API double vb_fourier_conductivity(double eta, double T, int with_g0); /* (2.8) with zeta above */
+VB_API double vb_brey_conductivity0(double T);                          /* kappa0 of (2.12) */
+
+/* Dissipation rates per unit volume (2.21) and per unit wall area (2.22), units m (g d)^(3/2)/d^4. */
+VB_API double vb_gamma_gg(double eta, double T, double e);
+VB_API double vb_gamma_gw(double eta, double T, double e_w);
+
+/* Dimensionless upward energy flux J* for a law and EOS at (eta, T*, T*'); e enters through Brey only. */
+VB_API double vb_energy_flux(vb_flux_law law, vb_eos eos, double e, double eta, double T, double dTdz);
+
+/* ================================================================================================
+   ENERGY INPUT AT THE BASE (section 3)
+   I_e* = 2 integral_0^inf c exp(-c^2/(2 T*)) <Delta v^2>(c) dc (model-notes normalisation), so that the
+   base flux is J0* = 3 eta0 chi(eta0) I_e* / ((2 pi)^(3/2) sqrt(T0*))  (3.1).
+   ================================================================================================ */
+/* Mean change of v^2 for a grain arriving at speed c on the triangular (+-V) base, restitution e_b. */
+VB_API double vb_wh_delta_v2(double c, double V, double e_b);
+VB_API double vb_ie_warr_huntley(double T, double V, double e_b); /* exact: erf/exp closed form + Gauss */
+VB_API double vb_ie_richman(double T, double V, double e_b);
+VB_API double vb_ie_kumaran(double T, double V);
+/* Checked dispatcher: T > 0, V >= 0, e_b in (0, 1], all finite, else VB_ERR_INVALID_ARGUMENT. */
+VB_API int vb_energy_input_eval(vb_energy_input input, double T, double V, double e_b, double *ie);
+VB_API double vb_base_flux(double eta0, double T0, double ie); /* J0* of (3.1) */
+
+/* ================================================================================================
+   DORMAND-PRINCE 5(4) INTEGRATOR (Hairer's DOPRI5 scheme, own code). Fixed-size state, no allocation.
+   ================================================================================================ */
+#define VB_ODE_MAX_DIM 8
+#define VB_ODE_MAX_EVENTS 4
+
+/* Right-hand side: return 0, or non-zero to reject the step (e.g. a stage left the domain). */
+typedef int (*vb_ode_rhs_fn)(void *user, double t, const double *y, double *dydt);
+/* Event functions: fill g[0..n_events-1]. An event fires when g[i] crosses zero in direction dir[i]
+   (+1 upward, -1 downward, 0 either). Values exactly zero at the initial time do not fire. */
+typedef void (*vb_ode_event_fn)(void *user, double t, const double *y, double *g);
+
+/* One accepted step's dense output: y(t + theta h) = c0 + theta (c1 + (1-theta)(c2 + theta (c3 + (1-theta) c4))). */
+typedef struct vb_dense_step {
+    double t, h;
+    double c[5][VB_ODE_MAX_DIM];
+} vb_dense_step;
+/* Called after each accepted step; return 0 to go on, a vb_status to stop with it. */
+typedef int (*vb_ode_step_fn)(void *user, const vb_dense_step *step, int dim);
+
+typedef struct vb_ode_problem {
+    int dim;
+    vb_ode_rhs_fn rhs;
+    void *user;
+    int n_events;                       /* 0..VB_ODE_MAX_EVENTS; all events are terminal */
+    vb_ode_event_fn events;
+    int event_dir[VB_ODE_MAX_EVENTS];
+    vb_ode_step_fn on_step;             /* may be NULL */
+} vb_ode_problem;
+
+typedef struct vb_ode_options {
+    double rtol;                    /* relative tolerance (> 0) */
+    double atol[VB_ODE_MAX_DIM];    /* absolute tolerance per component (>= 0) */
+    double h0;                      /* initial step, 0 = automatic (HINIT-style estimate) */
+    double hmax;                    /* 0 = t1 - t0 */
+    long max_steps;                 /* 0 = VB_MAX_STEPS */
+} vb_ode_options;
+
+typedef struct vb_ode_report {
+    int status;        /* VB_OK, or VB_ERR_STEP_TOO_SMALL / TOO_MANY_STEPS / NONFINITE / a callback status */
+    int event;         /* index of the event that stopped integration, -1 if none */
+    double t;          /* where integration stopped (t1, the event, or the failure point) */
+    double h;          /* last step size tried */
+    double err;        /* last error estimate (scaled RMS) */
+    long n_rhs, n_steps, n_rejected;
+} vb_ode_report;
+
+/* Integrate y' = f(t, y) from t0 to t1 (> t0); y holds y(t0) on entry and y(t) on exit. */
+VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y, const vb_ode_options *opt,
+                     vb_ode_report *rep);
+/* Evaluate a dense-output step at t (any t, meaningful within [step->t, step->t + step->h]). */
+VB_API double vb_dense_eval(const vb_dense_step *step, int component, double t);
+
+/* ================================================================================================
+   BRENT'S METHOD (own implementation of Brent's zeroin idea)
+   ================================================================================================ */
+/* Scalar function: return its value; set *fail to a vb_status (non-zero) if it cannot be evaluated. */
+typedef double (*vb_scalar_fn)(void *user, double x, int *fail);
+typedef struct vb_root {
+    int status;         /* VB_OK, VB_ERR_NO_SIGN_CHANGE, VB_ERR_NONFINITE, VB_ERR_MAX_ITERATIONS, or f's */
+    double x, fx;       /* best estimate and its value */
+    double a, fa, b, fb; /* final bracket (for no-sign-change: the endpoints given) */
+    int iterations;     /* function evaluations made by the root finder */
+} vb_root;
+/* Find x in [a, b] with f(x) = 0. fa, fb: known end values, or NULL to evaluate them. Stops when the
+   bracket is below 4 eps |x| + xtol, when |f| <= ftol, or after max_iter evaluations. */
+VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double *fa, const double *fb,
+                    double xtol, double ftol, int max_iter, vb_root *out);
+
+/* ================================================================================================
+   THE BED MODEL
+   ================================================================================================ */
+typedef struct vb_params {
+    double N;      /* number of grains (> 0) */
+    double R;      /* cell radius R* = R/d (> 0.5) */
+    double V;      /* base velocity V* = V/sqrt(g d) (> 0); sinusoidal bases: A0 omega/(sqrt(2) sqrt(g d)) */
+    double e;      /* grain-grain restitution (0, 1] */
+    double e_w;    /* grain-wall restitution (0, 1] */
+    double e_b;    /* grain-base restitution (0, 1] */
+    vb_flux_law flux;
+    vb_energy_input input;
+    vb_eos eos;
+    double z_top;  /* height where J = 0 is imposed; 0 = default 50 */
+    double rtol;   /* relative tolerance of the whole solve; 0 = default 1e-8 */
+} vb_params;
+
+/* The paper's experiment: N = 700, R* = 14, V* = 1.142, e = e_b = 0.91, e_w = 0.68, Brey, Warr-Huntley, CS. */
+VB_API vb_params vb_params_default(void);
+
+/* Physical inputs (SI or any consistent units): sinusoidal base A0 sin(2 pi f t), mapped to the triangle
+   by equal mean-square velocity V^2 = A0^2 omega^2 / 2 as in the paper. g = 0 means 9.81. */
+typedef struct vb_physical {
+    double d, N, R, freq, amp, g;
+    double e, e_w, e_b;
+} vb_physical;
+/* Fill p->N, R, V, e, e_w, e_b from ph (other fields of p untouched). VB_ERR_NOT_FLUIDIZED when the peak
+   base acceleration A0 omega^2 does not exceed g: a resting grain then never leaves the base. */
+VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p);
+
+/* Everything a right-hand side needs, resolved once from vb_params. */
+typedef struct vb_model {
+    vb_params p;            /* resolved copy (defaults filled in) */
+    double kappa_star;      /* Brey kappa*, else 0 */
+    double mu_star;         /* Brey mu*, else 0 */
+    double flux_coeff;      /* c in J* = -c T*^(1/2) [k(eta) T*' - mu* psi(eta)] */
+    double gg_coeff;        /* 24 (1 - e^2) */
+    double gw_coeff;        /* (1 - e_w^2)/(sqrt(2) R*) */
+} vb_model;
+VB_API int vb_model_init(vb_model *m, const vb_params *p); /* validates p */
+
+/* The state: eta, T*, dT* /dz*, and the running moments integral eta, integral z eta, integral T eta. */
+enum { VB_ETA = 0, VB_T = 1, VB_DT = 2, VB_M0 = 3, VB_M1 = 4, VB_M2 = 5, VB_NSTATE = 6 };
+/* dy/dz* at (z, y): (2.4) for eta, the conservative energy balance (2.25) solved for T*''. Returns 0, or
+   VB_ERR_NONFINITE when y is outside the domain (T* <= 0, eta outside [0, 1/4)). */
+VB_API int vb_rhs(const vb_model *m, double z, const double *y, double *dydz);
+/* The energy flux J* of a state (any law), and the dimensionless dissipation -dJ* /dz*. */
+VB_API double vb_model_flux(const vb_model *m, const double *y);
+VB_API double vb_model_dissipation(const vb_model *m, const double *y);
+/* T*'(0) from the base condition (3.3)/(3.4) for J0* (corrected sign, see model-notes). */
+VB_API double vb_base_gradient(const vb_model *m, double eta0, double T0, double J0);
+
+/* ================================================================================================
+   PROFILES: the final shot's dense output, in caller-owned memory.
+   ================================================================================================ */
+typedef struct vb_profile_node {
+    double z, h;
+    double c[5][3]; /* dense-output coefficients of eta, T*, T*' */
+} vb_profile_node;
+typedef struct vb_profile {
+    vb_profile_node *nodes;
+    int capacity;   /* nodes available */
+    int count;      /* nodes used by the last solve */
+    double z_top;
+    int needed;     /* after VB_ERR_PROFILE_CAPACITY: nodes the final shot needed */
+} vb_profile;
+VB_API void vb_profile_init(vb_profile *prof, vb_profile_node *nodes, int capacity);
+/* eta and T* at z in [0, z_top] (either pointer may be NULL). VB_ERR_OUT_OF_DOMAIN outside. */
+VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double *T);
+
+/* ================================================================================================
+   SHOOTING AND SOLVING
+   ================================================================================================ */
+typedef enum vb_shot_outcome {
+    VB_SHOT_REACHED_TOP = 0,   /* integrated to z_top */
+    VB_SHOT_COLLAPSED_T = 1,   /* T* fell towards 0 before z_top (base temperature too low) */
+    VB_SHOT_COLLAPSED_ETA = 2, /* eta rose to 1/4 before z_top */
+    VB_SHOT_FAILED = 3         /* integrator failure (see status) */
+} vb_shot_outcome;
+
+typedef struct vb_shot {
+    int status, outcome;
+    double eta0, T0, dT0, ie, J0;
+    double z_end;               /* z_top, or where the shot stopped */
+    double y_end[VB_NSTATE];
+    double J_end;               /* J* at z_end */
+    double residual;            /* J*(z_top)/J0* if it reached z_top; 1 + (z_top - z_end)/z_top if it collapsed */
+    long n_rhs, n_steps, n_rejected;
+} vb_shot;
+/* One integration from the base with eta(0) = eta0, T*(0) = T0 and T*'(0) from the base condition, to
+   z_top (or an event). prof may be NULL. Too low a T0 collapses (T* -> 0 or eta -> 1/4); above that the top
+   flux J*(z_top) falls through zero as T0 rises, towards -infinity where I_e* vanishes. */
+VB_API int vb_shoot(const vb_model *m, double eta0, double T0, vb_shot *out, vb_profile *prof);
+
+typedef struct vb_result {
+    double eta0, T0, dT0;     /* base packing fraction, temperature, temperature gradient */
+    double zm, Tm;            /* centre-of-mass height z_m* and eta-weighted mean temperature T_m* */
+    double N;                 /* 6 R*^2 integral eta, recomputed from the final shot */
+    double J0;                /* base energy flux J0* */
+    double ie;                /* I_e* at T0 */
+    double flux_residual;     /* J*(z_top)/J0* of the final shot */
+    double number_residual;   /* N_model/N - 1 */
+    long n_rhs, n_rhs_last;   /* RHS evaluations: all shots, the final shot */
+    long n_shots, n_steps, n_steps_last, n_rejected;
+    int n_outer;              /* outer (eta0) iterations */
+    int second_solution;      /* 1 if N(eta0) peaks below 1/4 and a second, denser solution exists */
+    int status;
+    double fail_z;            /* on integrator failure: where the failing shot stopped */
+} vb_result;
+
+/* Solve the bed. prof may be NULL (bulk numbers only). On error *r holds the counters and status only; the
+   physical fields are zero, and prof->count is 0. */
+VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* VIBROBED_H_INCLUDED */
+
+/* ================================================================================================
+   ================================================================================================
+   IMPLEMENTATION
+   ================================================================================================
+   ================================================================================================ */
+#if defined(VIBROBED_IMPLEMENTATION) && !defined(VIBROBED_IMPLEMENTATION_INCLUDED)
+#define VIBROBED_IMPLEMENTATION_INCLUDED
+
+#include <math.h>
+#include <string.h>
+#include <float.h>
+
+#ifndef VB_ASSERT
+#include <assert.h>
+#define VB_ASSERT(x) assert(x)
+#endif
+#ifndef VB_MAX_STEPS
+#define VB_MAX_STEPS 20000L
+#endif
+#if VB_MAX_STEPS <= 0
+#error "VB_MAX_STEPS must be positive"
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define VB__PI 3.14159265358979323846
+#define VB__SQRT2 1.41421356237309504880
+#define VB__SQRTPI 1.77245385090551602730
+
+/* ------------------------------------------------------------------------------------------------
+   Utilities
+   ------------------------------------------------------------------------------------------------ */
+VB_API const char *vb_status_string(int status)
+{
+    switch (status) {
+#define VB__STATUS_MSG(name, value, shortname, message) \
+    case value:                                          \
+        return message;
+        VB_STATUS_LIST(VB__STATUS_MSG)
+#undef VB__STATUS_MSG
+    default:
+        return "unknown status code";
+    }
+}
+
+VB_API const char *vb_status_name(int status)
+{
+    switch (status) {
+#define VB__STATUS_NAME(name, value, shortname, message) \
+    case value:                                           \
+        return shortname;
+        VB_STATUS_LIST(VB__STATUS_NAME)
+#undef VB__STATUS_NAME
+    default:
+        return "unknown";
+    }
+}
+
+VB_API const char *vb_version(void) { return VB_VERSION_STRING; }
+
+static double vb__max(double a, double b) { return a > b ? a : b; }
+static double vb__min(double a, double b) { return a < b ? a : b; }
+static int vb__finite(double x) { return x - x == 0.0; } /* false for NaN and +-inf, no <math.h> macro needed */
+
+/* ------------------------------------------------------------------------------------------------
+   Closures (section 2)
+   ------------------------------------------------------------------------------------------------ */
+VB_API vb_eos_terms vb_eos_force_balance(vb_eos eos, double eta)
+{
+    vb_eos_terms t;
+    if (eos == VB_EOS_IDEAL) {
+        /* d(eta T)/dz = -eta  =>  psi = phi = 1 */
+        t.psi = 1.0;
+        t.phi = 1.0;
+        t.dpsi = 0.0;
+        t.dphi = 0.0;
+    } else {
+        /* d(eta Z(eta) T)/dz = -eta with Z the CS compressibility; d(eta Z)/d eta = D/(1-eta)^4 */
+        double x = eta, om = 1.0 - x;
+        double D = 1.0 + x * (4.0 + x * (4.0 + x * (-4.0 + x)));
+        double dD = 4.0 + x * (8.0 + x * (-12.0 + 4.0 * x));
+        double om3 = om * om * om, om4 = om3 * om;
+        double q = 1.0 + x * (1.0 + x * (1.0 - x)); /* 1 + eta + eta^2 - eta^3 */
+        double dq = 1.0 + x * (2.0 - 3.0 * x);
+        t.psi = om4 / D;
+        t.phi = om * q / D;
+        t.dpsi = (-4.0 * om3 * D - om4 * dD) / (D * D);
+        t.dphi = ((-q + om * dq) * D - om * q * dD) / (D * D);
+    }
+    return t;
+}
+
+VB_API double vb_deta_dz(vb_eos eos, double eta, double T, double dTdz)
+{
+    vb_eos_terms t = vb_eos_force_balance(eos, eta);
+    return -eta / T * (t.psi + t.phi * dTdz);
+}
+
+VB_API double vb_g0(double eta)
+{
+    double om = 1.0 - eta;
+    return (2.0 - eta) / (2.0 * om * om * om);
+}
+
+VB_API double vb_chi(double eta) { return (1.0 - 2.0 * eta) / (1.0 - 4.0 * eta); }
+
+VB_API double vb_brey_c(double e)
+{
+    return 32.0 * (1.0 - e) * (1.0 - 2.0 * e * e) / (81.0 - 17.0 * e + 30.0 * e * e * (1.0 - e));
+}
+
+VB_API double vb_brey_zeta(double e) { return 5.0 / 12.0 * (1.0 - e * e) * (1.0 + 3.0 * vb_brey_c(e) / 32.0); }
+
+VB_API double vb_brey_nu(double e)
+{
+    return (1.0 + e) / 3.0 * (1.0 + 33.0 * (1.0 - e) / 16.0 + (19.0 - 3.0 * e) * vb_brey_c(e) / 1024.0);
+}
+
+VB_API double vb_brey_kappa_star(double e)
+{
+    return 2.0 / 3.0 * (1.0 + vb_brey_c(e)) / (vb_brey_nu(e) - 2.0 * vb_brey_zeta(e));
+}
+
+VB_API double vb_brey_mu_star(double e)
+{
+    /* (2.14) multiplied out: 2 zeta (kappa* + c/(3 zeta)) = 2 zeta kappa* + 2c/3, finite at e = 1 */
+    double c = vb_brey_c(e), z = vb_brey_zeta(e);
+    return (2.0 * z * vb_brey_kappa_star(e) + 2.0 * c / 3.0) / (2.0 * vb_brey_nu(e) - 3.0 * z);
+}
+
+#define VB__JENKINS_BETA (1.2 * (1.0 + 32.0 / (9.0 * VB__PI))) /* (6/5)(1 + 32/(9 pi)) of (2.18) */
+
+VB_API double vb_jenkins_bracket(double eta)
+{
+    double G = eta * vb_g0(eta);
+    return 5.0 / (24.0 * G) + 1.0 + VB__JENKINS_BETA * G;
+}
+
+/* eta * bracket, regular at eta = 0 because eta/G = 2(1-eta)^3/(2-eta); and its eta-derivative. */
+static void vb__jenkins_eta_bracket(double eta, double *L, double *dL)
+{
+    double om = 1.0 - eta, tm = 2.0 - eta;
+    double G = eta * (2.0 - eta) / (2.0 * om * om * om);
+    double dG = (2.0 + 2.0 * eta - eta * eta) / (2.0 * om * om * om * om);
+    *L = 5.0 / 12.0 * om * om * om / tm + eta + VB__JENKINS_BETA * eta * G;
+    *dL = 5.0 / 12.0 * om * om * (2.0 * eta - 5.0) / (tm * tm) + 1.0 + VB__JENKINS_BETA * (G + eta * dG);
+}
+
+VB_API double vb_enskog_collision_rate(double eta, double T, int with_g0)
+{
+    return 24.0 * eta * (with_g0 ? vb_g0(eta) : 1.0) * sqrt(T / VB__PI);
+}
+
+/* (2.8): kappa = 6 eta k^2 T/(pi d^3 m zeta) with the Enskog zeta gives 1/(4 sqrt(pi) g0) sqrt(T*). */
+VB_API double vb_fourier_conductivity(double eta, double T, int with_g0)
+{
+    return sqrt(T) / (4.0 * VB__SQRTPI * (with_g0 ? vb_g0(eta) : 1.0));
+}
+
+VB_API double vb_brey_conductivity0(double T) { return 75.0 / (64.0 * VB__SQRTPI) * sqrt(T); }
+
+VB_API double vb_gamma_gg(double eta, double T, double e)
+{
+    return 72.0 * eta * eta * vb_g0(eta) * (1.0 - e * e) * T * sqrt(T) / (VB__PI * VB__SQRTPI);
+}
+
+VB_API double vb_gamma_gw(double eta, double T, double e_w)
+{
+    return 3.0 * eta * vb_chi(eta) * (1.0 - e_w * e_w) * T * sqrt(T) / (2.0 * VB__SQRT2 * VB__PI * VB__SQRTPI);
+}
+
+/* Every law is written J* = -c sqrt(T*) [k(eta) T*' - mu psi(eta)]:
+     Brey     c = 75/(64 sqrt(pi)), k = kappa* - mu* phi(eta), mu = mu*   ((2.9)-(2.12) with (2.4) for eta')
+     Jenkins  c = 45/(8 sqrt(pi)),  k = eta [bracket of (2.18)],  mu = 0
+     Fourier  c = 1/(4 sqrt(pi)),   k = 1/g0 (or 1),              mu = 0      */
+static double vb__flux_coeff(vb_flux_law law)
+{
+    switch (law) {
+    case VB_FLUX_BREY: return 75.0 / (64.0 * VB__SQRTPI);
+    case VB_FLUX_JENKINS: return 45.0 / (8.0 * VB__SQRTPI);
+    default: return 1.0 / (4.0 * VB__SQRTPI);
+    }
+}
+
+/* k(eta) and dk/d eta of the unified flux form above. */
+static void vb__conductivity(vb_flux_law law, double kappa_star, double mu_star, const vb_eos_terms *et,
+                             double eta, double *k, double *dk)
+{
+    switch (law) {
+    case VB_FLUX_BREY:
+        *k = kappa_star - mu_star * et->phi;
+        *dk = -mu_star * et->dphi;
+        break;
+    case VB_FLUX_JENKINS:
+        vb__jenkins_eta_bracket(eta, k, dk);
+        break;
+    case VB_FLUX_FOURIER: {
+        double om = 1.0 - eta, tm = 2.0 - eta; /* 1/g0 = 2(1-eta)^3/(2-eta) */
+        *k = 2.0 * om * om * om / tm;
+        *dk = 2.0 * om * om * (2.0 * eta - 5.0) / (tm * tm);
+        break;
+    }
+    default:
+        *k = 1.0;
+        *dk = 0.0;
+        break;
+    }
+}
+
+VB_API double vb_energy_flux(vb_flux_law law, vb_eos eos, double e, double eta, double T, double dTdz)
+{
+    double ks = 0.0, ms = 0.0, k, dk;
+    vb_eos_terms et = vb_eos_force_balance(eos, eta);
+    if (law == VB_FLUX_BREY) {
+        ks = vb_brey_kappa_star(e);
+        ms = vb_brey_mu_star(e);
+    }
+    vb__conductivity(law, ks, ms, &et, eta, &k, &dk);
+    return -vb__flux_coeff(law) * sqrt(T) * (k * dTdz - ms * et.psi);
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Energy input (section 3)
+   ------------------------------------------------------------------------------------------------ */
+VB_API double vb_wh_delta_v2(double c, double V, double e_b)
+{
+    double e = e_b, a = (1.0 + e) * V;
+    double rise = (e * c + a) * (e * c + a) - c * c;
+    double v1, p2, v2;
+    if (c <= V) return rise; /* always meets a rising segment */
+    v1 = e * c - a;          /* after a falling segment */
+    if (v1 >= V) {
+        p2 = 0.0;
+    } else if (v1 <= 0.0) {
+        p2 = 1.0;
+    } else {
+        p2 = (V - v1) / (V + v1);
+    }
+    v2 = a - e * v1; /* after the double bounce on the next rising segment */
+    return (c + V) / (2.0 * c) * rise +
+           (c - V) / (2.0 * c) * (p2 * (v2 * v2 - c * c) + (1.0 - p2) * (v1 * v1 - c * c));
+}
+
+/* Gaussian moments m_k = integral_lo^hi c^k exp(-c^2/(2T)) dc, k = 0..3, 0 <= lo < hi (hi may be inf). */
+static void vb__gauss_moments(double lo, double hi, double T, double m[4])
+{
+    double s = sqrt(2.0 * T);
+    double xl = lo / s, xh = hi / s;
+    double el = exp(-xl * xl), eh = vb__finite(hi) ? exp(-xh * xh) : 0.0;
+    double hl = vb__finite(hi) ? hi : 0.0;
+    double d;
+    /* difference of erf or of erfc, whichever does not cancel */
+    if (xl > 0.5)
+        d = erfc(xl) - (vb__finite(hi) ? erfc(xh) : 0.0);
+    else
+        d = (vb__finite(hi) ? erf(xh) : 1.0) - erf(xl);
+    m[0] = s * (VB__SQRTPI / 2.0) * d;
+    m[1] = T * (el - eh);
+    m[2] = T * (lo * el - hl * eh) + T * m[0];
+    m[3] = T * (lo * lo * el - hl * hl * eh) + 2.0 * T * m[1];
+}
+
+static double vb__poly_moment(const double p[4], double lo, double hi, double T)
+{
+    double m[4];
+    if (!(hi > lo)) return 0.0;
+    vb__gauss_moments(lo, hi, T, m);
+    return p[0] * m[0] + p[1] * m[1] + p[2] * m[2] + p[3] * m[3];
+}
+
+/* 12-point Gauss-Legendre on [-1, 1]: positive nodes and weights (computed in extended precision). */
+static const double vb__gl12[6][2] = {
+    {0.981560634246719250712, 0.0471753363865118272121}, {0.904117256370474856682, 0.106939325995318430926},
+    {0.769902674194304687059, 0.160078328543346226244},  {0.587317954286617447312, 0.203167426723065921729},
+    {0.367831498998180193757, 0.233492536538354808758},  {0.125233408511468915478, 0.249147045813402784992}};
+
+/* The double-bounce part on [c1, c2]: (c - V)/2 * P2 * (v2^2 - v1^2) * exp(-c^2/(2T)), P2 = (V-v1)/(V+v1). */
+static double vb__wh_double_bounce(double c, double V, double e, double T)
+{
+    double a = (1.0 + e) * V, v1 = e * c - a, v2 = a - e * v1;
+    return 0.5 * (c - V) * (V - v1) / (V + v1) * (v2 * v2 - v1 * v1) * exp(-c * c / (2.0 * T));
+}
+
+/* Warr-Huntley I_e*: I = 2 integral_0^inf c <dv^2>(c) exp(-c^2/(2T)) dc. The integrand c <dv^2> is a cubic
+   between the kinks V, c1 = (1+e)V/e, c2 = (2+e)V/e, except the rational double-bounce term on [c1, c2],
+   which is smooth there (its pole sits at c = V) and is done by composite 12-point Gauss-Legendre. */
+VB_API double vb_ie_warr_huntley(double T, double V, double e_b)
+{
+    double e = e_b, a = (1.0 + e) * V, E2 = e * e - 1.0;
+    double c1 = a / e, c2 = (2.0 + e) * V / e;
+    double pr[4], pf[4], p[4], sum = 0.0;
+    int i;
+    if (V <= 0.0) return -4.0 * (1.0 - e * e) * T * T;
+    /* [0, V]: always the rising segment, c [(e c + a)^2 - c^2] */
+    p[0] = 0.0; p[1] = a * a; p[2] = 2.0 * e * a; p[3] = E2;
+    sum += vb__poly_moment(p, 0.0, V, T);
+    /* (c+V)/2 * rise = (c+V)/2 [E2 c^2 + 2 e a c + a^2] */
+    pr[0] = 0.5 * V * a * a;
+    pr[1] = 0.5 * (a * a + 2.0 * e * a * V);
+    pr[2] = 0.5 * (2.0 * e * a + E2 * V);
+    pr[3] = 0.5 * E2;
+    /* [V, c1]: the falling branch always bounces twice: (c-V)/2 [v2^2 - c^2], v2 = a(1+e) - e^2 c */
+    {
+        double A = a * (1.0 + e), B = e * e; /* v2 = A - B c; v2^2 - c^2 = A^2 - 2AB c + (B^2 - 1) c^2 */
+        double q0 = A * A, q1 = -2.0 * A * B, q2 = B * B - 1.0;
+        pf[0] = -0.5 * V * q0;
+        pf[1] = 0.5 * (q0 - V * q1);
+        pf[2] = 0.5 * (q1 - V * q2);
+        pf[3] = 0.5 * q2;
+        for (i = 0; i < 4; ++i) p[i] = pr[i] + pf[i];
+        sum += vb__poly_moment(p, V, c1, T);
+    }
+    /* [c1, inf): rise + single falling bounce combine to E2 c^3 + (a^2 + 2 e a V) c (no cancellation) */
+    p[0] = 0.0; p[1] = a * a + 2.0 * e * a * V; p[2] = 0.0; p[3] = E2;
+    sum += vb__poly_moment(p, c1, HUGE_VAL, T);
+    /* plus the double-bounce correction on [c1, c2], truncated where the Gaussian has decayed by e^-40 */
+    {
+        double hi = vb__min(c2, sqrt(c1 * c1 + 80.0 * T));
+        double efolds = (hi * hi - c1 * c1) / (2.0 * T);
+        int panels = (int)ceil(efolds / 2.0), k;
+        double w, q = 0.0;
+        if (panels < 2) panels = 2;
+        if (panels > 64) panels = 64;
+        w = (hi - c1) / panels;
+        for (k = 0; k < panels; ++k) {
+            double mid = c1 + (k + 0.5) * w, hw = 0.5 * w;
+            for (i = 0; i < 6; ++i) {
+                double dx = hw * vb__gl12[i][0];
+                q += vb__gl12[i][1] * (vb__wh_double_bounce(mid - dx, V, e, T) + vb__wh_double_bounce(mid + dx, V, e, T));
+            }
+        }
+        sum += q * 0.5 * w;
+    }
+    return 2.0 * sum;
+}
+
+VB_API double vb_ie_richman(double T, double V, double e_b)
+{
+    return 4.0 * sqrt(T) * sqrt(T + V * V) * (1.0 + e_b) * ((1.0 + e_b) * V * V - (1.0 - e_b) * T);
+}
+
+VB_API double vb_ie_kumaran(double T, double V) { return 16.0 * T * V * V; }
+
+static double vb__energy_input(vb_energy_input input, double T, double V, double e_b)
+{
+    switch (input) {
+    case VB_INPUT_RICHMAN: return vb_ie_richman(T, V, e_b);
+    case VB_INPUT_KUMARAN: return vb_ie_kumaran(T, V);
+    default: return vb_ie_warr_huntley(T, V, e_b);
+    }
+}
+
+VB_API int vb_energy_input_eval(vb_energy_input input, double T, double V, double e_b, double *ie)
+{
+    if (ie) *ie = 0.0;
+    if (!ie || !vb__finite(T) || !vb__finite(V) || !vb__finite(e_b) || !(T > 0.0) || !(V >= 0.0) ||
+        !(e_b > 0.0) || !(e_b <= 1.0) || (int)input < 0 || (int)input > 2)
+        return VB_ERR_INVALID_ARGUMENT;
+    *ie = vb__energy_input(input, T, V, e_b);
+    return vb__finite(*ie) ? VB_OK : VB_ERR_NONFINITE;
+}
+
+VB_API double vb_base_flux(double eta0, double T0, double ie)
+{
+    return 3.0 * eta0 * vb_chi(eta0) * ie / (2.0 * VB__PI * sqrt(2.0 * VB__PI) * sqrt(T0));
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Integrator: Dormand-Prince 5(4) with PI step control, FSAL, 4th-order dense output, terminal events
+   ------------------------------------------------------------------------------------------------ */
+/* Butcher tableau of Dormand & Prince (1980); b = last row of a (FSAL). */
+static const double vb__dp_c[7] = {0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0};
+static const double vb__dp_a[7][6] = {
+    {0, 0, 0, 0, 0, 0},
+    {0.2, 0, 0, 0, 0, 0},
+    {3.0 / 40.0, 9.0 / 40.0, 0, 0, 0, 0},
+    {44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0, 0, 0},
+    {19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0, 0},
+    {9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0},
+    {35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0}};
+/* difference between the 5th- and embedded 4th-order weights */
+static const double vb__dp_e[7] = {71.0 / 57600.0,      0.0, -71.0 / 16695.0, 71.0 / 1920.0,
+                                   -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0};
+/* Shampine's 4th-order continuous extension in Hairer's five-coefficient form */
+static const double vb__dp_d[7] = {-12715105075.0 / 11282082432.0, 0.0, 87487479700.0 / 32700410799.0,
+                                   -10690763975.0 / 1880347072.0,  701980252875.0 / 199316789632.0,
+                                   -1453857185.0 / 822651844.0,    69997945.0 / 29380423.0};
+
+VB_API double vb_dense_eval(const vb_dense_step *s, int i, double t)
+{
+    double th = (t - s->t) / s->h, th1 = 1.0 - th;
+    return s->c[0][i] + th * (s->c[1][i] + th1 * (s->c[2][i] + th * (s->c[3][i] + th1 * s->c[4][i])));
+}
+
+static double vb__rms_norm(int n, const double *v, const double *sk)
+{
+    double s = 0.0;
+    int i;
+    for (i = 0; i < n; ++i) {
+        double q = v[i] / sk[i];
+        s += q * q;
+    }
+    return sqrt(s / n);
+}
+
+/* Brent on an event function along the dense output of one step. */
+typedef struct vb__event_ctx {
+    const vb_ode_problem *prob;
+    const vb_dense_step *step;
+    int which;
+} vb__event_ctx;
+
+static double vb__event_on_dense(void *user, double t, int *fail)
+{
+    const vb__event_ctx *ctx = (const vb__event_ctx *)user;
+    double y[VB_ODE_MAX_DIM], g[VB_ODE_MAX_EVENTS];
+    int i;
+    (void)fail;
+    for (i = 0; i < ctx->prob->dim; ++i) y[i] = vb_dense_eval(ctx->step, i, t);
+    ctx->prob->events(ctx->prob->user, t, y, g);
+    return g[ctx->which];
+}
+
+static int vb__event_fires(int dir, double g0, double g1)
+{
+    if (!vb__finite(g0) || !vb__finite(g1)) return 0;
+    if (dir >= 0 && g0 < 0.0 && g1 >= 0.0) return 1;
+    if (dir <= 0 && g0 > 0.0 && g1 <= 0.0) return 1;
+    return 0;
+}
+
+/* Look for the earliest event inside an accepted step: sign checks at the end and at two interior
+   dense-output points (so a quick double crossing is not missed), then Brent on the dense output. */
+static int vb__locate_event(const vb_ode_problem *prob, const vb_dense_step *st, const double *g_start, double rtol,
+                            double *t_event)
+{
+    static const double probe[3] = {1.0 / 3.0, 2.0 / 3.0, 1.0};
+    double gprev[VB_ODE_MAX_EVENTS], gcur[VB_ODE_MAX_EVENTS], y[VB_ODE_MAX_DIM];
+    double tprev = st->t;
+    int j, i, k;
+    for (k = 0; k < prob->n_events; ++k) gprev[k] = g_start[k];
+    for (j = 0; j < 3; ++j) {
+        double t = st->t + probe[j] * st->h;
+        int best = -1;
+        double tbest = t;
+        for (i = 0; i < prob->dim; ++i) y[i] = vb_dense_eval(st, i, t);
+        prob->events(prob->user, t, y, gcur);
+        for (k = 0; k < prob->n_events; ++k) {
+            if (vb__event_fires(prob->event_dir[k], gprev[k], gcur[k])) {
+                vb__event_ctx ctx;
+                vb_root rt;
+                ctx.prob = prob;
+                ctx.step = st;
+                ctx.which = k;
+                vb_brent(vb__event_on_dense, &ctx, tprev, t, &gprev[k], &gcur[k], rtol * fabs(st->h) + 1e-300,
+                         0.0, 100, &rt);
+                {
+                    double tk = (rt.status == VB_OK) ? rt.x : t;
+                    if (best < 0 || tk < tbest) {
+                        best = k;
+                        tbest = tk;
+                    }
+                }
+            }
+        }
+        if (best >= 0) {
+            *t_event = tbest;
+            return best;
+        }
+        for (k = 0; k < prob->n_events; ++k) gprev[k] = gcur[k];
+        tprev = t;
+    }
+    return -1;
+}
+
+static int vb__eval_rhs(const vb_ode_problem *prob, double t, const double *y, double *f, long *n_rhs)
+{
+    int i, bad;
+    ++*n_rhs;
+    bad = prob->rhs(prob->user, t, y, f);
+    if (bad) return 1;
+    for (i = 0; i < prob->dim; ++i)
+        if (!vb__finite(f[i])) return 1;
+    return 0;
+}
+
+VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y, const vb_ode_options *opt,
+                     vb_ode_report *rep)
+{
+    const double safe = 0.9, beta = 0.04, expo1 = 0.2 - 0.04 * 0.75, facc1 = 5.0, facc2 = 0.1;
+    double k[7][VB_ODE_MAX_DIM], ys[VB_ODE_MAX_DIM], y1[VB_ODE_MAX_DIM], sk[VB_ODE_MAX_DIM];
+    double errv[VB_ODE_MAX_DIM], gstart[VB_ODE_MAX_EVENTS];
+    double t = t0, h, hmax, facold = 1e-4, rtol;
+    long max_steps;
+    int n, i, j, s, reject = 0, n_shrink = 0, last = 0;
+    vb_dense_step st;
+    vb_ode_report local;
+    if (!rep) rep = &local;
+    memset(rep, 0, sizeof *rep);
+    rep->event = -1;
+    rep->t = t0;
+    if (!prob || !opt || !y || prob->dim < 1 || prob->dim > VB_ODE_MAX_DIM || prob->n_events < 0 ||
+        prob->n_events > VB_ODE_MAX_EVENTS || (prob->n_events > 0 && !prob->events) || !prob->rhs ||
+        !(t1 > t0) || !vb__finite(t0) || !vb__finite(t1) || !(opt->rtol > 0.0)) {
+        rep->status = VB_ERR_INVALID_ARGUMENT;
+        return rep->status;
+    }
+    n = prob->dim;
+    rtol = opt->rtol;
+    hmax = opt->hmax > 0.0 ? opt->hmax : t1 - t0;
+    max_steps = opt->max_steps > 0 ? opt->max_steps : VB_MAX_STEPS;
+    for (i = 0; i < n; ++i) {
+        if (!vb__finite(y[i])) {
+            rep->status = VB_ERR_NONFINITE;
+            return rep->status;
+        }
+    }
+    if (vb__eval_rhs(prob, t, y, k[0], &rep->n_rhs)) {
+        rep->status = VB_ERR_NONFINITE;
+        return rep->status;
+    }
+    if (prob->n_events > 0) prob->events(prob->user, t, y, gstart);
+
+    /* initial step: an explicit Euler probe of the second derivative (the idea of Hairer's HINIT) */
+    h = opt->h0;
+    if (!(h > 0.0)) {
+        double dny, dnf, d2, h1;
+        for (i = 0; i < n; ++i) sk[i] = opt->atol[i] + rtol * fabs(y[i]);
+        dny = vb__rms_norm(n, y, sk);
+        dnf = vb__rms_norm(n, k[0], sk);
+        h = (dny <= 1e-5 || dnf <= 1e-5) ? 1e-6 : 0.01 * dny / dnf;
+        h = vb__min(h, hmax);
+        for (i = 0; i < n; ++i) ys[i] = y[i] + h * k[0][i];
+        if (vb__eval_rhs(prob, t + h, ys, k[1], &rep->n_rhs)) {
+            h *= 0.01;
+        } else {
+            for (i = 0; i < n; ++i) errv[i] = (k[1][i] - k[0][i]) / h;
+            d2 = vb__max(vb__rms_norm(n, errv, sk), dnf);
+            h1 = d2 <= 1e-15 ? vb__max(1e-6, h * 1e-3) : pow(0.01 / d2, 0.2);
+            h = vb__min(vb__min(100.0 * h, h1), hmax);
+        }
+    }
+
+    for (;;) {
+        int bad = 0;
+        double err;
+        if (rep->n_steps + rep->n_rejected >= max_steps) {
+            rep->status = VB_ERR_TOO_MANY_STEPS;
+            break;
+        }
+        if (0.1 * h <= fabs(t) * DBL_EPSILON || h < 1e-300 || n_shrink > 50) {
+            rep->status = VB_ERR_STEP_TOO_SMALL;
+            break;
+        }
+        if (t + 1.01 * h >= t1) {
+            h = t1 - t;
+            last = 1;
+        }
+        /* stages 2..7; stage 7 at (t + h, y1) is the next step's stage 1 (FSAL) */
+        for (s = 1; s < 7 && !bad; ++s) {
+            for (i = 0; i < n; ++i) {
+                double acc = 0.0;
+                for (j = 0; j < s; ++j) acc += vb__dp_a[s][j] * k[j][i];
+                ys[i] = y[i] + h * acc;
+            }
+            bad = vb__eval_rhs(prob, t + vb__dp_c[s] * h, ys, k[s], &rep->n_rhs);
+        }
+        if (!bad) {
+            for (i = 0; i < n; ++i) {
+                double acc = 0.0;
+                y1[i] = ys[i];
+                for (j = 0; j < 7; ++j) acc += vb__dp_e[j] * k[j][i];
+                errv[i] = h * acc;
+                sk[i] = opt->atol[i] + rtol * vb__max(fabs(y[i]), fabs(y1[i]));
+            }
+            err = vb__rms_norm(n, errv, sk);
+        } else {
+            err = HUGE_VAL;
+        }
+        rep->h = h;
+        rep->err = err;
+        if (!vb__finite(err)) {
+            /* NaN-safe: a stage left the domain; shrink hard, and give up after repeated shrinks */
+            ++rep->n_rejected;
+            ++n_shrink;
+            h *= 0.2;
+            reject = 1;
+            last = 0;
+            continue;
+        }
+        {
+            double fac11 = pow(err, expo1);
+            double fac = fac11 / pow(facold, beta);
+            double hnew;
+            fac = vb__max(facc2, vb__min(facc1, fac / safe));
+            hnew = h / fac;
+            if (err <= 1.0) {
+                int ev = -1;
+                double te = t + h;
+                facold = vb__max(err, 1e-4);
+                ++rep->n_steps;
+                n_shrink = 0;
+                st.t = t;
+                st.h = h;
+                for (i = 0; i < n; ++i) {
+                    double dy = y1[i] - y[i], bspl = h * k[0][i] - dy;
+                    double acc = 0.0;
+                    for (j = 0; j < 7; ++j) acc += vb__dp_d[j] * k[j][i];
+                    st.c[0][i] = y[i];
+                    st.c[1][i] = dy;
+                    st.c[2][i] = bspl;
+                    st.c[3][i] = dy - h * k[6][i] - bspl;
+                    st.c[4][i] = h * acc;
+                }
+                if (prob->n_events > 0) ev = vb__locate_event(prob, &st, gstart, rtol * 1e-2, &te);
+                if (prob->on_step) {
+                    int cb = prob->on_step(prob->user, &st, n);
+                    if (cb != 0) {
+                        rep->status = cb;
+                        rep->t = t + h;
+                        for (i = 0; i < n; ++i) y[i] = y1[i];
+                        return cb;
+                    }
+                }
+                if (ev >= 0) {
+                    for (i = 0; i < n; ++i) y[i] = vb_dense_eval(&st, i, te);
+                    rep->t = te;
+                    rep->event = ev;
+                    rep->status = VB_OK;
+                    return VB_OK;
+                }
+                for (i = 0; i < n; ++i) {
+                    y[i] = y1[i];
+                    k[0][i] = k[6][i];
+                }
+                t = last ? t1 : t + h;
+                rep->t = t;
+                if (prob->n_events > 0) prob->events(prob->user, t, y, gstart);
+                if (last) {
+                    rep->status = VB_OK;
+                    return VB_OK;
+                }
+                if (reject) hnew = vb__min(hnew, h); /* no growth right after a rejection */
+                reject = 0;
+                h = vb__min(hnew, hmax);
+            } else {
+                hnew = h / vb__min(facc1, fac11 / safe);
+                ++rep->n_rejected;
+                reject = 1;
+                last = 0;
+                h = hnew;
+            }
+        }
+    }
+    rep->t = t;
+    return rep->status;
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Root finding: Brent's method (inverse quadratic interpolation, secant, bisection safeguard)
+   ------------------------------------------------------------------------------------------------ */
+static int vb__same_sign(double x, double y) { return (signbit(x) != 0) == (signbit(y) != 0); }
+
+VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double *fa_in, const double *fb_in,
+                    double xtol, double ftol, int max_iter, vb_root *out)
+{
+    double fa, fb, fc, c, d, e;
+    int fail = 0, it = 0;
+    vb_root local;
+    if (!out) out = &local;
+    memset(out, 0, sizeof *out);
+    out->a = a;
+    out->b = b;
+    if (!f || !vb__finite(a) || !vb__finite(b) || max_iter < 1) {
+        out->status = VB_ERR_INVALID_ARGUMENT;
+        return out->status;
+    }
+    fa = fa_in ? *fa_in : f(user, a, &fail);
+    if (!fa_in) ++it;
+    if (!fail) {
+        fb = fb_in ? *fb_in : f(user, b, &fail);
+        if (!fb_in) ++it;
+    } else {
+        fb = 0.0;
+    }
+    out->fa = fa;
+    out->fb = fb;
+    out->iterations = it;
+    if (fail) {
+        out->status = fail;
+        return fail;
+    }
+    if (!vb__finite(fa) || !vb__finite(fb)) {
+        out->status = VB_ERR_NONFINITE;
+        return out->status;
+    }
+    if (fa == 0.0 || fb == 0.0) {
+        out->x = fa == 0.0 ? a : b;
+        out->fx = 0.0;
+        out->status = VB_OK;
+        return VB_OK;
+    }
+    if (vb__same_sign(fa, fb)) {
+        out->x = fabs(fa) < fabs(fb) ? a : b;
+        out->fx = fabs(fa) < fabs(fb) ? fa : fb;
+        out->status = VB_ERR_NO_SIGN_CHANGE;
+        return out->status;
+    }
+    c = a;
+    fc = fa;
+    d = e = b - a;
+    for (;;) {
+        double tol, m;
+        if (vb__same_sign(fb, fc)) { /* keep the root between b and c */
+            c = a;
+            fc = fa;
+            d = e = b - a;
+        }
+        if (fabs(fc) < fabs(fb)) { /* b is the best estimate so far */
+            a = b; b = c; c = a;
+            fa = fb; fb = fc; fc = fa;
+        }
+        tol = 2.0 * DBL_EPSILON * fabs(b) + 0.5 * xtol;
+        m = 0.5 * (c - b);
+        if (fabs(m) <= tol || fb == 0.0 || fabs(fb) <= ftol) {
+            out->status = VB_OK;
+            break;
+        }
+        if (it >= max_iter) {
+            out->status = VB_ERR_MAX_ITERATIONS;
+            break;
+        }
+        if (fabs(e) >= tol && fabs(fa) > fabs(fb)) {
+            double p, q, r, s = fb / fa;
+            if (a == c) { /* secant */
+                p = 2.0 * m * s;
+                q = 1.0 - s;
+            } else {      /* inverse quadratic interpolation */
+                q = fa / fc;
+                r = fb / fc;
+                p = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0));
+                q = (q - 1.0) * (r - 1.0) * (s - 1.0);
+            }
+            if (p > 0.0) q = -q; else p = -p;
+            if (2.0 * p < vb__min(3.0 * m * q - fabs(tol * q), fabs(e * q))) {
+                e = d;
+                d = p / q;
+            } else { /* interpolation would leave the bracket or converge too slowly */
+                d = m;
+                e = m;
+            }
+        } else {
+            d = m;
+            e = m;
+        }
+        a = b;
+        fa = fb;
+        b += fabs(d) > tol ? d : (m > 0.0 ? tol : -tol);
+        fb = f(user, b, &fail);
+        ++it;
+        if (fail) {
+            out->status = fail;
+            break;
+        }
+        if (!vb__finite(fb)) {
+            out->status = VB_ERR_NONFINITE;
+            break;
+        }
+    }
+    out->x = b;
+    out->fx = fb;
+    out->a = vb__min(b, c);
+    out->b = vb__max(b, c);
+    out->fa = b < c ? fb : fc;
+    out->fb = b < c ? fc : fb;
+    out->iterations = it;
+    return out->status;
+}
+
+/* ------------------------------------------------------------------------------------------------
+   The model: parameters, right-hand side, base condition
+   ------------------------------------------------------------------------------------------------ */
+#define VB__ETA_MAX 0.25      /* chi(eta) (2.23) is singular here: every solution keeps eta below it */
+#define VB__DEFAULT_ZTOP 50.0
+#define VB__DEFAULT_RTOL 1e-8
+
+VB_API vb_params vb_params_default(void)
+{
+    vb_params p;
+    memset(&p, 0, sizeof p);
+    p.N = 700.0;
+    p.R = 14.0;
+    p.V = 1.142;
+    p.e = 0.91;
+    p.e_w = 0.68;
+    p.e_b = 0.91;
+    p.flux = VB_FLUX_BREY;
+    p.input = VB_INPUT_WARR_HUNTLEY;
+    p.eos = VB_EOS_CARNAHAN_STARLING;
+    p.z_top = VB__DEFAULT_ZTOP;
+    p.rtol = VB__DEFAULT_RTOL;
+    return p;
+}
+
+VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p)
+{
+    double g, omega;
+    if (!ph || !p) return VB_ERR_INVALID_ARGUMENT;
+    g = ph->g == 0.0 ? 9.81 : ph->g;
+    if (!vb__finite(ph->d) || !vb__finite(ph->R) || !vb__finite(ph->freq) || !vb__finite(ph->amp) ||
+        !vb__finite(g) || !(ph->d > 0.0) || !(ph->R > 0.0) || !(ph->freq > 0.0) || !(ph->amp > 0.0) ||
+        !(g > 0.0))
+        return VB_ERR_INVALID_ARGUMENT;
+    omega = 2.0 * VB__PI * ph->freq;
+    if (!(ph->amp * omega * omega > g)) return VB_ERR_NOT_FLUIDIZED; /* peak acceleration <= g: grains never leave the base */
+    p->N = ph->N;
+    p->R = ph->R / ph->d;
+    p->V = ph->amp * omega / VB__SQRT2 / sqrt(g * ph->d); /* equal mean-square velocity (section 3) */
+    p->e = ph->e;
+    p->e_w = ph->e_w;
+    p->e_b = ph->e_b;
+    return VB_OK;
+}
+
+static int vb__restitution_ok(double e) { return vb__finite(e) && e > 0.0 && e <= 1.0; }
+
+VB_API int vb_model_init(vb_model *m, const vb_params *p)
+{
+    vb_params q;
+    if (!m || !p) return VB_ERR_INVALID_ARGUMENT;
+    memset(m, 0, sizeof *m);
+    q = *p;
+    if (q.z_top == 0.0) q.z_top = VB__DEFAULT_ZTOP;
+    if (q.rtol == 0.0) q.rtol = VB__DEFAULT_RTOL;
+    if (!vb__finite(q.N) || !(q.N > 0.0) || !vb__finite(q.R) || !(q.R > 0.5) || !vb__finite(q.V) ||
+        !(q.V > 0.0) || !vb__restitution_ok(q.e) || !vb__restitution_ok(q.e_w) || !vb__restitution_ok(q.e_b) ||
+        !vb__finite(q.z_top) || !(q.z_top > 0.0) || !vb__finite(q.rtol) || !(q.rtol >= 1e-13) ||
+        !(q.rtol < 0.1) || (int)q.flux < 0 || (int)q.flux > 3 || (int)q.input < 0 || (int)q.input > 2 ||
+        (int)q.eos < 0 || (int)q.eos > 1)
+        return VB_ERR_INVALID_ARGUMENT;
+    m->p = q;
+    if (q.flux == VB_FLUX_BREY) {
+        m->kappa_star = vb_brey_kappa_star(q.e);
+        m->mu_star = vb_brey_mu_star(q.e);
+        /* k = kappa* - mu* phi(eta) is smallest at eta = 0 (phi <= 1 for both EOS): must stay positive */
+        if (!(m->kappa_star - m->mu_star > 0.0)) return VB_ERR_ILL_POSED;
+    }
+    m->flux_coeff = vb__flux_coeff(q.flux);
+    m->gg_coeff = 24.0 * (1.0 - q.e * q.e);
+    m->gw_coeff = (1.0 - q.e_w * q.e_w) / (VB__SQRT2 * q.R);
+    return VB_OK;
+}
+
+/* -dJ* /dz* of (2.25): (3/pi^(3/2)) eta T*^(3/2) [24 eta g0 (1-e^2) + chi (1-e_w^2)/(sqrt(2) R*)],
+   the sum of (2.21) and 2/R* times (2.22) in units m (g d)^(3/2)/d^4. */
+static double vb__dissipation(const vb_model *m, double eta, double T)
+{
+    return 3.0 / (VB__PI * VB__SQRTPI) * eta * T * sqrt(T) * (m->gg_coeff * eta * vb_g0(eta) + m->gw_coeff * vb_chi(eta));
+}
+
+VB_API double vb_model_dissipation(const vb_model *m, const double *y) { return vb__dissipation(m, y[VB_ETA], y[VB_T]); }
+
+VB_API double vb_model_flux(const vb_model *m, const double *y)
+{
+    double k, dk;
+    vb_eos_terms et = vb_eos_force_balance(m->p.eos, y[VB_ETA]);
+    vb__conductivity(m->p.flux, m->kappa_star, m->mu_star, &et, y[VB_ETA], &k, &dk);
+    return -m->flux_coeff * sqrt(y[VB_T]) * (k * y[VB_DT] - m->mu_star * et.psi);
+}
+
+/* Derivation (every law): J* = -c B with B = sqrt(T) A, A = k(eta) T' - mu psi(eta), and dJ* /dz = -Gamma,
+   so dB/dz = Gamma/c. Differentiating B:
+       dB/dz = (T'/(2T)) B + sqrt(T) [k T'' + eta' (dk T' - mu dpsi)]
+   hence
+       T'' = [Gamma/(c sqrt(T)) - T' A/(2T) - eta' (dk T' - mu dpsi)] / k,
+   with eta' from (2.4). For Brey (dk = -mu* dphi) this is (2.28) with its sign erratum corrected; for
+   Jenkins (k = eta K) it is (2.30). Tests compare it with a finite difference of B. */
+VB_API int vb_rhs(const vb_model *m, double z, const double *y, double *dydz)
+{
+    double eta = y[VB_ETA], T = y[VB_T], p = y[VB_DT];
+    double k, dk, sT, A, deta, gam;
+    vb_eos_terms et;
+    if (!(T > 0.0) || !(eta >= 0.0) || !(eta < VB__ETA_MAX) || !vb__finite(p) || !vb__finite(T)) return VB_ERR_NONFINITE;
+    et = vb_eos_force_balance(m->p.eos, eta);
+    vb__conductivity(m->p.flux, m->kappa_star, m->mu_star, &et, eta, &k, &dk);
+    sT = sqrt(T);
+    A = k * p - m->mu_star * et.psi;
+    deta = -eta / T * (et.psi + et.phi * p);
+    gam = vb__dissipation(m, eta, T);
+    dydz[VB_ETA] = deta;
+    dydz[VB_T] = p;
+    dydz[VB_DT] = (gam / (m->flux_coeff * sT) - p * A / (2.0 * T) - deta * (dk * p - m->mu_star * et.dpsi)) / k;
+    dydz[VB_M0] = eta;
+    dydz[VB_M1] = z * eta;
+    dydz[VB_M2] = T * eta;
+    return 0;
+}
+
+/* (3.3)/(3.4): -c sqrt(T0) [k T0' - mu psi] = J0 (the printed (3.4) has lost this minus sign). */
+VB_API double vb_base_gradient(const vb_model *m, double eta0, double T0, double J0)
+{
+    double k, dk;
+    vb_eos_terms et = vb_eos_force_balance(m->p.eos, eta0);
+    vb__conductivity(m->p.flux, m->kappa_star, m->mu_star, &et, eta0, &k, &dk);
+    return (m->mu_star * et.psi - J0 / (m->flux_coeff * sqrt(T0))) / k;
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Profiles
+   ------------------------------------------------------------------------------------------------ */
+VB_API void vb_profile_init(vb_profile *prof, vb_profile_node *nodes, int capacity)
+{
+    if (!prof) return;
+    prof->nodes = nodes;
+    prof->capacity = nodes ? capacity : 0;
+    prof->count = 0;
+    prof->needed = 0;
+    prof->z_top = 0.0;
+}
+
+VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double *T)
+{
+    int lo, hi, i, comp;
+    const vb_profile_node *nd;
+    double out[2];
+    if (!prof || prof->count < 1 || !prof->nodes) return VB_ERR_INVALID_ARGUMENT;
+    if (!vb__finite(z) || z < 0.0 || z > prof->z_top) return VB_ERR_OUT_OF_DOMAIN;
+    lo = 0;
+    hi = prof->count - 1;
+    while (lo < hi) { /* last node with nd->z <= z */
+        int mid = (lo + hi + 1) / 2;
+        if (prof->nodes[mid].z <= z) lo = mid; else hi = mid - 1;
+    }
+    nd = &prof->nodes[lo];
+    for (comp = 0; comp < 2; ++comp) {
+        double th = (z - nd->z) / nd->h, th1 = 1.0 - th;
+        i = comp;
+        out[comp] = nd->c[0][i] + th * (nd->c[1][i] + th1 * (nd->c[2][i] + th * (nd->c[3][i] + th1 * nd->c[4][i])));
+    }
+    if (eta) *eta = out[0];
+    if (T) *T = out[1];
+    return VB_OK;
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Shooting: one integration from the base
+   ------------------------------------------------------------------------------------------------ */
+#define VB__T_COLLAPSE 1e-3  /* T* below this fraction of T0* counts as a collapsed shot */
+#define VB__ETA_COLLAPSE (VB__ETA_MAX * (1.0 - 1e-6))
+
+typedef struct vb__shot_ctx {
+    const vb_model *m;
+    double T_floor;
+    vb_profile *prof;
+} vb__shot_ctx;
+
+static int vb__shot_rhs(void *user, double z, const double *y, double *f)
+{
+    return vb_rhs(((const vb__shot_ctx *)user)->m, z, y, f);
+}
+
+static void vb__shot_events(void *user, double z, const double *y, double *g)
+{
+    const vb__shot_ctx *ctx = (const vb__shot_ctx *)user;
+    (void)z;
+    g[0] = y[VB_T] - ctx->T_floor;       /* temperature collapse */
+    g[1] = VB__ETA_COLLAPSE - y[VB_ETA]; /* packing fraction reaching 1/4 */
+}
+
+static int vb__shot_record(void *user, const vb_dense_step *s, int dim)
+{
+    vb_profile *prof = ((vb__shot_ctx *)user)->prof;
+    int j, i;
+    (void)dim;
+    if (prof->count < prof->capacity) {
+        vb_profile_node *nd = &prof->nodes[prof->count];
+        nd->z = s->t;
+        nd->h = s->h;
+        for (j = 0; j < 5; ++j)
+            for (i = 0; i < 3; ++i) nd->c[j][i] = s->c[j][i];
+        ++prof->count;
+    }
+    ++prof->needed; /* keep counting past capacity so the caller learns the size needed */
+    return 0;
+}
+
+VB_API int vb_shoot(const vb_model *m, double eta0, double T0, vb_shot *out, vb_profile *prof)
+{
+    vb_ode_problem prob;
+    vb_ode_options opt;
+    vb_ode_report rep;
+    vb__shot_ctx ctx;
+    double y[VB_NSTATE], ztop, rtol, ie, J0, p0;
+    int st;
+    if (!m || !out) return VB_ERR_INVALID_ARGUMENT;
+    memset(out, 0, sizeof *out);
+    out->eta0 = eta0;
+    out->T0 = T0;
+    out->outcome = VB_SHOT_FAILED;
+    if (!vb__finite(eta0) || !vb__finite(T0) || !(eta0 > 0.0) || !(eta0 < VB__ETA_MAX) || !(T0 > 0.0)) {
+        out->status = VB_ERR_INVALID_ARGUMENT;
+        return out->status;
+    }
+    ztop = m->p.z_top;
+    rtol = m->p.rtol;
+    ie = vb__energy_input(m->p.input, T0, m->p.V, m->p.e_b);
+    J0 = vb_base_flux(eta0, T0, ie);
+    p0 = vb_base_gradient(m, eta0, T0, J0);
+    out->ie = ie;
+    out->J0 = J0;
+    out->dT0 = p0;
+    if (!vb__finite(J0) || !vb__finite(p0)) {
+        out->status = VB_ERR_NONFINITE;
+        return out->status;
+    }
+    y[VB_ETA] = eta0;
+    y[VB_T] = T0;
+    y[VB_DT] = p0;
+    y[VB_M0] = y[VB_M1] = y[VB_M2] = 0.0;
+
+    ctx.m = m;
+    ctx.T_floor = VB__T_COLLAPSE * T0;
+    ctx.prof = prof;
+    if (prof) {
+        prof->count = 0;
+        prof->needed = 0;
+        prof->z_top = ztop;
+    }
+    memset(&prob, 0, sizeof prob);
+    prob.dim = VB_NSTATE;
+    prob.rhs = vb__shot_rhs;
+    prob.user = &ctx;
+    prob.n_events = 2;
+    prob.events = vb__shot_events;
+    prob.event_dir[0] = -1;
+    prob.event_dir[1] = -1;
+    prob.on_step = prof ? vb__shot_record : NULL;
+
+    /* eta falls by many decades: relative control only (tiny atol). The other scales come from the base. */
+    memset(&opt, 0, sizeof opt);
+    opt.rtol = rtol;
+    opt.atol[VB_ETA] = 1e-280;
+    opt.atol[VB_T] = 1e-3 * rtol * T0;
+    opt.atol[VB_DT] = 1e-3 * rtol * (fabs(p0) + m->mu_star + 1e-3);
+    opt.atol[VB_M0] = 1e-3 * rtol * eta0 * T0;
+    opt.atol[VB_M1] = 1e-3 * rtol * eta0 * T0 * T0;
+    opt.atol[VB_M2] = 1e-3 * rtol * eta0 * T0 * T0;
+
+    st = vb_dopri5(&prob, 0.0, ztop, y, &opt, &rep);
+    out->n_rhs = rep.n_rhs;
+    out->n_steps = rep.n_steps;
+    out->n_rejected = rep.n_rejected;
+    out->z_end = rep.t;
+    memcpy(out->y_end, y, sizeof y);
+    out->status = st;
+    if (st != VB_OK) {
+        out->outcome = VB_SHOT_FAILED;
+        out->residual = 1.0 + (ztop - out->z_end) / ztop;
+        return st;
+    }
+    out->J_end = vb_model_flux(m, y);
+    if (rep.event == 0 || rep.event == 1) {
+        /* collapsed: T0 was too low for the base flux. Such shots lie on the side where J(z_top) > 0, so
+           they get a positive residual, larger the earlier they collapsed (see vb__inner_residual). */
+        out->outcome = rep.event == 0 ? VB_SHOT_COLLAPSED_T : VB_SHOT_COLLAPSED_ETA;
+        out->residual = 1.0 + (ztop - out->z_end) / ztop;
+        return VB_OK;
+    }
+    out->outcome = VB_SHOT_REACHED_TOP;
+    out->residual = out->J_end / J0;
+    return VB_OK;
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Solver: nested shooting (section 3). Inner: T0* so that J*(z_top) = 0 at fixed eta0. Outer: eta0 so
+   that 6 R*^2 integral eta = N. Both by Brent after a monotone bracket search.
+   ------------------------------------------------------------------------------------------------ */
+typedef struct vb__solver {
+    const vb_model *m;
+    double T_crit;      /* I_e*(T) > 0 below this (HUGE_VAL if it never vanishes) */
+    double eta0;        /* current outer iterate */
+    double T_guess;     /* warm start for the inner bracket (previous inner root), 0 if none */
+    double eta_guess_T; /* eta0 at which T_guess was found */
+    vb_shot shot;       /* last shot */
+    vb_shot root_shot;  /* shot at the last accepted inner root */
+    long n_rhs, n_shots, n_steps, n_rejected;
+    int n_outer;
+    int inner_status;
+    double fail_z;
+} vb__solver;
+
+/* T* at which the energy input changes sign (WH and Richman with e_b < 1), else HUGE_VAL. */
+static double vb__critical_temperature(const vb_model *m)
+{
+    double V = m->p.V, e = m->p.e_b, lo, hi, flo, fhi;
+    int i;
+    if (m->p.input == VB_INPUT_KUMARAN || e >= 1.0) return HUGE_VAL;
+    if (m->p.input == VB_INPUT_RICHMAN) return (1.0 + e) * V * V / (1.0 - e);
+    lo = 1e-6 * V * V; /* I_e* > 0 for slow arrivals: they always meet the rising base */
+    hi = (1.0 + e) * V * V / (1.0 - e);
+    flo = vb_ie_warr_huntley(lo, V, e);
+    fhi = vb_ie_warr_huntley(hi, V, e);
+    for (i = 0; i < 200 && !(fhi < 0.0); ++i) {
+        lo = hi;
+        flo = fhi;
+        hi *= 2.0;
+        fhi = vb_ie_warr_huntley(hi, V, e);
+    }
+    if (!(fhi < 0.0) || !(flo > 0.0)) return HUGE_VAL;
+    {
+        /* Brent on I_e*(T) directly: no callback state needed beyond the model */
+        double a = lo, b = hi, fa = flo, fb = fhi;
+        for (i = 0; i < 200 && (b - a) > 1e-15 * b; ++i) { /* bisection-safe regula falsi (Illinois) */
+            double c = b - fb * (b - a) / (fb - fa), fc = vb_ie_warr_huntley(c, V, e);
+            if (!(c > a && c < b)) c = 0.5 * (a + b), fc = vb_ie_warr_huntley(c, V, e);
+            if (fc == 0.0) return c;
+            if (vb__same_sign(fc, fb)) {
+                b = c;
+                fb = fc;
+                fa *= 0.5;
+            } else {
+                a = c;
+                fa = fc;
+                fb *= 0.5;
+            }
+        }
+        return a; /* the side where I_e* is still positive */
+    }
+}
+
+static void vb__count_shot(vb__solver *S, const vb_shot *sh)
+{
+    S->n_rhs += sh->n_rhs;
+    S->n_steps += sh->n_steps;
+    S->n_rejected += sh->n_rejected;
+    ++S->n_shots;
+}
+
+/* Inner residual in x = ln T0. For a shot that reaches z_top, J_top = J0 - D with D > 0 the dissipation,
+   and r = J_top/(2 J0 - J_top) = (J0 - D)/(J0 + D) lies in (-1, 1) with the sign of J_top: bounded even
+   where J0 -> 0 at the critical temperature. Collapsed shots (T0 too low) return 1 + (distance not
+   reached)/z_top > 1: same sign as the small-T0 side, so the collapse boundary never looks like a root. */
+static double vb__inner_residual(void *user, double x, int *fail)
+{
+    vb__solver *S = (vb__solver *)user;
+    (void)fail;
+    vb_shoot(S->m, S->eta0, exp(x), &S->shot, NULL);
+    vb__count_shot(S, &S->shot);
+    if (S->shot.outcome == VB_SHOT_REACHED_TOP) return S->shot.J_end / (2.0 * S->shot.J0 - S->shot.J_end);
+    return S->shot.residual;
+}
+
+/* Expand [x, x + dx k] until f changes sign. f is decreasing if sign_above < 0 (root above x where f > 0).
+   Returns VB_OK with a bracket, VB_ERR_NO_SIGN_CHANGE if the bounds are reached, or f's failure. */
+static int vb__bracket(vb_scalar_fn f, void *user, double x0, double dx, double xmin, double xmax, int increasing,
+                       double *a, double *fa, double *b, double *fb)
+{
+    int fail = 0, i;
+    double x = x0, fx = f(user, x, &fail), xn, fn;
+    if (fail) return fail;
+    if (!vb__finite(fx)) return VB_ERR_NONFINITE;
+    for (i = 0; i < 60; ++i) {
+        int up = increasing ? (fx < 0.0) : (fx > 0.0); /* direction of the root */
+        if (fx == 0.0) {
+            *a = *b = x;
+            *fa = *fb = 0.0;
+            return VB_OK;
+        }
+        xn = up ? vb__min(x + dx, xmax) : vb__max(x - dx, xmin);
+        if (xn == x) return VB_ERR_NO_SIGN_CHANGE;
+        fn = f(user, xn, &fail);
+        if (fail) return fail;
+        if (!vb__finite(fn)) return VB_ERR_NONFINITE;
+        if (!vb__same_sign(fx, fn) || fn == 0.0) {
+            if (xn > x) { *a = x; *fa = fx; *b = xn; *fb = fn; }
+            else { *a = xn; *fa = fn; *b = x; *fb = fx; }
+            return VB_OK;
+        }
+        x = xn;
+        fx = fn;
+        dx *= 2.0;
+    }
+    return VB_ERR_NO_SIGN_CHANGE;
+}
+
+/* Base temperature estimate of a dilute isothermal bed: Kumaran-like input 16 T V^2 against grain-grain
+   and wall loss of eta = eta0 exp(-z/T). Only a starting point for the bracket search. */
+static double vb__isothermal_T0(const vb_model *m, double eta0)
+{
+    double loss = 12.0 * (1.0 - m->p.e * m->p.e) * eta0 + m->gw_coeff;
+    return 2.0 * m->p.V / (pow(2.0, 0.75) * sqrt(vb__max(loss, 1e-12)));
+}
+
+/* Solve the inner problem at S->eta0. On success S->root_shot reached z_top with |J_top/J0| small. */
+static int vb__solve_inner(vb__solver *S)
+{
+    const vb_model *m = S->m;
+    double rtol = m->p.rtol, xmax, xmin, x0, a, b, fa, fb;
+    vb_root rt;
+    int st;
+    /* ln T0 in [ln T_hi - ln 1e9, ln T_hi]: T_hi just below T_crit, where J0 > 0 still; far below it
+       every shot collapses. Without a T_crit the input grows without bound: T_hi = 1e6 max(V*^2, 1). */
+    xmax = vb__finite(S->T_crit) ? log(S->T_crit) + log1p(-1e-9) : log(1e6 * vb__max(m->p.V * m->p.V, 1.0));
+    xmin = xmax - log(1e9);
+    if (S->T_guess > 0.0) {
+        x0 = log(S->T_guess);
+    } else {
+        double T = vb__isothermal_T0(m, S->eta0);
+        if (vb__finite(S->T_crit)) T = vb__min(T, 0.5 * S->T_crit);
+        x0 = log(T);
+    }
+    x0 = vb__max(vb__min(x0, xmax), xmin);
+    st = vb__bracket(vb__inner_residual, S, x0, 0.05, xmin, xmax, 0, &a, &fa, &b, &fb);
+    if (st != VB_OK) return st;
+    st = vb_brent(vb__inner_residual, S, a, b, &fa, &fb, 1e-14, 1e-3 * rtol, 200, &rt);
+    if (st != VB_OK) return st;
+    if (S->shot.T0 != exp(rt.x)) {
+        vb_shoot(m, S->eta0, exp(rt.x), &S->shot, NULL);
+        vb__count_shot(S, &S->shot);
+    }
+    /* accept only a continuous root: the shot reached the top and its flux residual is small */
+    if (S->shot.outcome != VB_SHOT_REACHED_TOP || !(fabs(S->shot.J_end / S->shot.J0) <= vb__max(rtol, 1e-10))) {
+        S->fail_z = S->shot.z_end;
+        return VB_ERR_NO_CONVERGENCE;
+    }
+    S->root_shot = S->shot;
+    S->T_guess = S->shot.T0;
+    return VB_OK;
+}
+
+/* Outer residual in eta0: ln(N(eta0)/N). */
+static double vb__outer_residual(void *user, double eta0, int *fail)
+{
+    vb__solver *S = (vb__solver *)user;
+    const vb_model *m = S->m;
+    int st;
+    S->eta0 = eta0;
+    ++S->n_outer;
+    st = vb__solve_inner(S);
+    S->inner_status = st;
+    if (st != VB_OK) {
+        *fail = st;
+        return 0.0;
+    }
+    return log(6.0 * m->p.R * m->p.R * S->root_shot.y_end[VB_M0] / m->p.N);
+}
+
+/* Bracket the outer root, walking up or down in eta0 from a guess. Two ways a bed is too dense: the inner
+   problem loses its root above some eta* (the base layer collapses onto eta = 1/4; found by bisection) with
+   N(eta*) still short of the target, or N(eta0) peaks below 1/4 short of it (found by golden section). A
+   peak above the target means a second, denser solution exists: flagged, and the looser one returned. */
+static int vb__outer_bracket(vb__solver *S, double x, double xmax, double *a, double *fa, double *b, double *fb,
+                             int *second)
+{
+    double fx, dx = 0.25 * x, xprev = 0.0, fprev = -HUGE_VAL;
+    int fail = 0, i, k;
+    /* a guess without an inner root: come down until one exists */
+    for (k = 0;; ++k) {
+        fail = 0;
+        fx = vb__outer_residual(S, x, &fail);
+        if (!fail) break;
+        if (fail != VB_ERR_NO_CONVERGENCE && fail != VB_ERR_NO_SIGN_CHANGE) return fail;
+        if (k >= 40) return fail == VB_ERR_NO_SIGN_CHANGE ? VB_ERR_NOT_FLUIDIZED : fail;
+        x *= 0.5;
+        dx = 0.25 * x;
+    }
+    if (fx > 0.0) { /* too many grains at the guess: walk down geometrically */
+        for (i = 0; i < 60; ++i) {
+            double xn = 0.5 * x, fn;
+            fail = 0;
+            fn = vb__outer_residual(S, xn, &fail);
+            if (fail) return fail;
+            if (fn <= 0.0) {
+                *a = xn; *fa = fn; *b = x; *fb = fx;
+                return VB_OK;
+            }
+            x = xn;
+            fx = fn;
+        }
+        return VB_ERR_NO_CONVERGENCE;
+    }
+    for (i = 0; i < 60; ++i) { /* too few grains: walk up */
+        double xn = vb__min(x + dx, xmax), fn;
+        if (xn <= x) return VB_ERR_TOO_DENSE;
+        fail = 0;
+        fn = vb__outer_residual(S, xn, &fail);
+        if (fail == VB_ERR_NO_CONVERGENCE || fail == VB_ERR_NO_SIGN_CHANGE) {
+            /* no inner root at xn: bisect for the edge of the region that has one */
+            double good = x, fgood = fx, bad = xn;
+            for (k = 0; k < 60 && bad - good > 1e-9 * bad; ++k) {
+                double mid = 0.5 * (good + bad), fm;
+                fail = 0;
+                fm = vb__outer_residual(S, mid, &fail);
+                if (fail == VB_ERR_NO_CONVERGENCE || fail == VB_ERR_NO_SIGN_CHANGE) {
+                    bad = mid;
+                } else if (fail) {
+                    return fail;
+                } else if (fm >= 0.0) {
+                    *a = good; *fa = fgood; *b = mid; *fb = fm;
+                    return VB_OK;
+                } else {
+                    good = mid;
+                    fgood = fm;
+                }
+            }
+            return VB_ERR_TOO_DENSE;
+        }
+        if (fail) return fail;
+        if (fn >= 0.0) {
+            *a = x; *fa = fx; *b = xn; *fb = fn;
+            return VB_OK;
+        }
+        if (fn < fx && xprev > 0.0) {
+            /* N fell: its peak lies in [xprev, xn]. Golden section for the maximum. */
+            const double gr = 0.6180339887498949;
+            double lo = xprev, hi = xn, c1 = hi - gr * (hi - lo), c2 = lo + gr * (hi - lo), f1, f2;
+            fail = 0;
+            f1 = vb__outer_residual(S, c1, &fail);
+            if (!fail) f2 = vb__outer_residual(S, c2, &fail); else f2 = 0.0;
+            for (k = 0; k < 60 && !fail && hi - lo > 1e-7 * hi; ++k) {
+                if (f1 >= 0.0 || f2 >= 0.0) break;
+                if (f1 > f2) { hi = c2; c2 = c1; f2 = f1; c1 = hi - gr * (hi - lo); f1 = vb__outer_residual(S, c1, &fail); }
+                else { lo = c1; c1 = c2; f1 = f2; c2 = lo + gr * (hi - lo); f2 = vb__outer_residual(S, c2, &fail); }
+            }
+            if (fail) return fail;
+            if (f1 >= 0.0 || f2 >= 0.0) {
+                *second = 1;
+                *a = xprev; *fa = fprev;
+                if (f1 >= 0.0) { *b = c1; *fb = f1; } else { *b = c2; *fb = f2; }
+                return VB_OK;
+            }
+            return VB_ERR_TOO_DENSE;
+        }
+        xprev = x;
+        fprev = fx;
+        x = xn;
+        fx = fn;
+        dx *= 2.0;
+    }
+    return VB_ERR_TOO_DENSE;
+}
+
+VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
+{
+    vb_model m;
+    vb__solver S;
+    vb_result local;
+    vb_root rt;
+    double eta_hi = VB__ETA_MAX * (1.0 - 1e-6), eta_guess, a = 0, b = 0, fa = 0, fb = 0;
+    int st, i, second = 0;
+    if (!r) r = &local;
+    memset(r, 0, sizeof *r);
+    if (prof) prof->count = 0;
+    st = vb_model_init(&m, p);
+    if (st != VB_OK) {
+        r->status = st;
+        return st;
+    }
+    memset(&S, 0, sizeof S);
+    S.m = &m;
+    S.T_crit = vb__critical_temperature(&m);
+
+    /* first guess: isothermal dilute bed, N = 6 R*^2 eta0 T0(eta0), a few fixed-point passes */
+    eta_guess = 0.05;
+    for (i = 0; i < 20; ++i) {
+        double T = vb__isothermal_T0(&m, eta_guess);
+        if (vb__finite(S.T_crit)) T = vb__min(T, 0.5 * S.T_crit);
+        eta_guess = vb__min(0.1, m.p.N / (6.0 * m.p.R * m.p.R * T));
+    }
+    eta_guess = vb__max(eta_guess, 1e-9);
+
+    st = vb__outer_bracket(&S, eta_guess, eta_hi, &a, &fa, &b, &fb, &second);
+    if (st == VB_OK) st = vb_brent(vb__outer_residual, &S, a, b, &fa, &fb, 1e-15, 1e-2 * m.p.rtol, 200, &rt);
+    if (st == VB_OK && S.root_shot.eta0 != rt.x) {
+        S.eta0 = rt.x;
+        st = vb__solve_inner(&S);
+    }
+    if (st == VB_OK) {
+        /* the final shot, recorded: every reported number comes from it */
+        vb_shot fin;
+        vb_shoot(&m, S.root_shot.eta0, S.root_shot.T0, &fin, prof);
+        vb__count_shot(&S, &fin);
+        if (fin.outcome != VB_SHOT_REACHED_TOP) {
+            st = VB_ERR_NO_CONVERGENCE;
+        } else if (prof && prof->needed > prof->capacity) {
+            st = VB_ERR_PROFILE_CAPACITY;
+        } else {
+            double M0 = fin.y_end[VB_M0];
+            r->eta0 = fin.eta0;
+            r->T0 = fin.T0;
+            r->dT0 = fin.dT0;
+            r->zm = fin.y_end[VB_M1] / M0;
+            r->Tm = fin.y_end[VB_M2] / M0;
+            r->N = 6.0 * m.p.R * m.p.R * M0;
+            r->J0 = fin.J0;
+            r->ie = fin.ie;
+            r->flux_residual = fin.J_end / fin.J0;
+            r->number_residual = r->N / m.p.N - 1.0;
+            r->n_rhs_last = fin.n_rhs;
+            r->n_steps_last = fin.n_steps;
+            r->second_solution = second;
+        }
+    }
+    r->n_rhs = S.n_rhs;
+    r->n_shots = S.n_shots;
+    r->n_steps = S.n_steps;
+    r->n_rejected = S.n_rejected;
+    r->n_outer = S.n_outer;
+    r->fail_z = S.fail_z;
+    r->status = st;
+    if (st != VB_OK) {
+        /* never a half-written result: keep the counters and the status only */
+        vb_result keep = *r;
+        memset(r, 0, sizeof *r);
+        r->n_rhs = keep.n_rhs;
+        r->n_shots = keep.n_shots;
+        r->n_steps = keep.n_steps;
+        r->n_rejected = keep.n_rejected;
+        r->n_outer = keep.n_outer;
+        r->fail_z = keep.fail_z;
+        r->status = st;
+        if (prof) prof->count = 0;
+    }
+    return st;
+}
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* VIBROBED_IMPLEMENTATION */
+
+/* ------------------------------------------------------------------------------------------------
+   LICENSE: MIT (see the LICENSE file). Copyright (c) 2026 the vibrobed authors.
+   ------------------------------------------------------------------------------------------------ */
