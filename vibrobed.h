@@ -76,10 +76,10 @@ extern "C" {
     X(VB_OK, 0, "ok", "success")                                                                            \
     X(VB_ERR_INVALID_ARGUMENT, -1, "invalid_argument",                                                      \
       "an input is out of range or not finite (need N > 0, R* > 0.5, V* > 0, restitutions in (0, 1], "     \
-      "z_top > 0, 0 < rtol < 0.1)")                                                                         \
+      "z_top > 0, 1e-13 <= rtol < 0.1)")                                                                         \
     X(VB_ERR_NOT_FLUIDIZED, -2, "not_fluidized",                                                            \
-      "the base cannot fluidize this bed: its energy input is not positive at any base temperature that "   \
-      "sustains the bed")                                                                                   \
+      "the base cannot fluidize this bed: its energy input is not positive where the bed needs it (or its "  \
+      "peak acceleration does not exceed g)")                                                               \
     X(VB_ERR_TOO_DENSE, -3, "too_dense",                                                                    \
       "no solution with eta0 < 1/4: the cell holds fewer grains than N in this model")                     \
     X(VB_ERR_NO_CONVERGENCE, -4, "no_convergence", "the shooting iteration did not converge")             \
@@ -287,6 +287,8 @@ typedef struct vb_model {
     double gw_coeff;        /* (1 - e_w^2)/(sqrt(2) R*) */
 } vb_model;
 VB_API int vb_model_init(vb_model *m, const vb_params *p); /* validates p */
+/* NULL if p is valid, else a sentence naming the offending field (for error messages). */
+VB_API const char *vb_params_problem(const vb_params *p);
 
 /* The state: eta, T*, dT* /dz*, and the running moments integral eta, integral z eta, integral T eta. */
 enum { VB_ETA = 0, VB_T = 1, VB_DT = 2, VB_M0 = 3, VB_M1 = 4, VB_M2 = 5, VB_NSTATE = 6 };
@@ -1194,6 +1196,26 @@ VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p)
 
 static int vb__restitution_ok(double e) { return vb__finite(e) && e > 0.0 && e <= 1.0; }
 
+VB_API const char *vb_params_problem(const vb_params *p)
+{
+    double zt, rt;
+    if (!p) return "no parameters given";
+    zt = p->z_top == 0.0 ? VB__DEFAULT_ZTOP : p->z_top;
+    rt = p->rtol == 0.0 ? VB__DEFAULT_RTOL : p->rtol;
+    if (!vb__finite(p->N) || !(p->N > 0.0)) return "N must be a finite number > 0";
+    if (!vb__finite(p->R) || !(p->R > 0.5)) return "R* must be a finite number > 0.5 (the cell must be wider than a grain)";
+    if (!vb__finite(p->V) || !(p->V > 0.0)) return "V* must be a finite number > 0";
+    if (!vb__restitution_ok(p->e)) return "e (grain-grain restitution) must lie in (0, 1]";
+    if (!vb__restitution_ok(p->e_w)) return "e_w (grain-wall restitution) must lie in (0, 1]";
+    if (!vb__restitution_ok(p->e_b)) return "e_b (grain-base restitution) must lie in (0, 1]";
+    if (!vb__finite(zt) || !(zt > 0.0)) return "z_top must be a finite number > 0";
+    if (!vb__finite(rt) || !(rt >= 1e-13) || !(rt < 0.1)) return "rtol must lie in [1e-13, 0.1)";
+    if ((int)p->flux < 0 || (int)p->flux > 3) return "unknown heat-flux law";
+    if ((int)p->input < 0 || (int)p->input > 2) return "unknown energy input";
+    if ((int)p->eos < 0 || (int)p->eos > 1) return "unknown equation of state";
+    return NULL;
+}
+
 VB_API int vb_model_init(vb_model *m, const vb_params *p)
 {
     vb_params q;
@@ -1202,12 +1224,7 @@ VB_API int vb_model_init(vb_model *m, const vb_params *p)
     q = *p;
     if (q.z_top == 0.0) q.z_top = VB__DEFAULT_ZTOP;
     if (q.rtol == 0.0) q.rtol = VB__DEFAULT_RTOL;
-    if (!vb__finite(q.N) || !(q.N > 0.0) || !vb__finite(q.R) || !(q.R > 0.5) || !vb__finite(q.V) ||
-        !(q.V > 0.0) || !vb__restitution_ok(q.e) || !vb__restitution_ok(q.e_w) || !vb__restitution_ok(q.e_b) ||
-        !vb__finite(q.z_top) || !(q.z_top > 0.0) || !vb__finite(q.rtol) || !(q.rtol >= 1e-13) ||
-        !(q.rtol < 0.1) || (int)q.flux < 0 || (int)q.flux > 3 || (int)q.input < 0 || (int)q.input > 2 ||
-        (int)q.eos < 0 || (int)q.eos > 1)
-        return VB_ERR_INVALID_ARGUMENT;
+    if (vb_params_problem(&q)) return VB_ERR_INVALID_ARGUMENT;
     m->p = q;
     if (q.flux == VB_FLUX_BREY) {
         m->kappa_star = vb_brey_kappa_star(q.e);

@@ -1,0 +1,53 @@
+# vibrobed: header-only library; this Makefile builds the CLI, the demo, the tests and the benchmarks.
+CC      ?= cc
+CFLAGS  ?= -O2
+WARN    := -std=c99 -Wall -Wextra -pedantic -Werror
+BUILD   := build
+TEST_CFLAGS := $(WARN) -O1 -g -ffp-contract=off -I. -Itests
+SAN     := -fsanitize=address,undefined -fno-sanitize-recover=all
+
+TEST_SRCS := $(wildcard tests/test_*.c)
+TESTS     := $(patsubst tests/%.c,$(BUILD)/%,$(TEST_SRCS))
+
+.PHONY: all run test check sanitize clean
+all: $(BUILD)/vibrobed $(BUILD)/table1
+
+$(BUILD):
+	mkdir -p $(BUILD)
+
+$(BUILD)/vibrobed: examples/vibrobed_cli.c vibrobed.h | $(BUILD)
+	$(CC) $(WARN) $(CFLAGS) -I. -o $@ examples/vibrobed_cli.c -lm
+
+$(BUILD)/table1: examples/table1.c vibrobed.h | $(BUILD)
+	$(CC) $(WARN) $(CFLAGS) -I. -o $@ examples/table1.c -lm
+
+# The main job: the paper's Table 1 beside this library's numbers (needs only a C compiler).
+run: $(BUILD)/table1
+	./$(BUILD)/table1
+
+$(BUILD)/test_%: tests/test_%.c tests/vb_test.h vibrobed.h | $(BUILD)
+	$(CC) $(TEST_CFLAGS) -o $@ $< -lcmocka -lm
+
+# Packaging checks: header included twice, VIBROBED_STATIC in two linked units, C++ builds.
+$(BUILD)/packaging: tests/packaging/*.c tests/packaging/*.cpp vibrobed.h | $(BUILD)
+	$(CC) $(WARN) -I. -o $@ tests/packaging/main.c tests/packaging/unit_a.c tests/packaging/unit_b.c -lm
+	c++ -std=c++11 -Wall -Wextra -pedantic -Werror -I. -o $(BUILD)/packaging_cpp tests/packaging/cpp.cpp -lm
+	./$(BUILD)/packaging_cpp
+	./$@
+
+test check: $(BUILD)/vibrobed
+	@./tests/ensure-cmocka.sh
+	@$(MAKE) --no-print-directory $(TESTS) $(BUILD)/packaging
+	@set -e; for t in $(TESTS); do echo "== $$t"; VB_CLI=./$(BUILD)/vibrobed ./$$t; done
+	@echo "all test programs passed"
+
+# The same tests under AddressSanitizer and UBSan.
+sanitize: $(BUILD)/vibrobed
+	@./tests/ensure-cmocka.sh
+	@mkdir -p $(BUILD)/san
+	@set -e; for s in $(TEST_SRCS); do n=$$(basename $$s .c); \
+	  $(CC) $(TEST_CFLAGS) $(SAN) -o $(BUILD)/san/$$n $$s -lcmocka -lm; \
+	  echo "== san $$n"; VB_CLI=./$(BUILD)/vibrobed ./$(BUILD)/san/$$n; done
+
+clean:
+	rm -rf $(BUILD)

@@ -1,0 +1,72 @@
+/* The main demo: the paper's Table 1 (model columns) beside vibrobed's numbers, then the other heat-flux laws
+   and energy inputs for the same three beds. Needs only a C compiler: cc -O2 -I. examples/table1.c -lm */
+#define _POSIX_C_SOURCE 199309L
+#define VIBROBED_IMPLEMENTATION
+#include "vibrobed.h"
+
+#include <stdio.h>
+#include <time.h>
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+int main(void)
+{
+    static const double V[3] = {0.740, 1.142, 1.544};
+    static const double paper_zm[3] = {2.69, 4.76, 7.45}, paper_Tm[3] = {1.72, 3.71, 6.41};
+    static const char *const flux_names[4] = {"Brey", "Jenkins", "Fourier", "Fourier (no g0)"};
+    static const char *const input_names[3] = {"Warr-Huntley", "Richman", "Kumaran"};
+    int i, f, in, worst_fail = 0;
+
+    printf("vibrobed %s: the paper's Table 1, N = 700, R* = 14, e = e_b = 0.91, e_w = 0.68, z_top = 50\n", vb_version());
+    printf("Brey heat flux, Warr-Huntley input, Carnahan-Starling, rtol 1e-8\n\n");
+    printf("  V*     paper z_m*  vibrobed z_m*  diff    paper T_m*  vibrobed T_m*  diff    eta0     T0*     ms\n");
+    for (i = 0; i < 3; ++i) {
+        vb_params p = vb_params_default();
+        vb_result r;
+        double t0, ms;
+        int st;
+        p.V = V[i];
+        t0 = now_ms();
+        st = vb_solve(&p, &r, NULL);
+        ms = now_ms() - t0;
+        if (st != VB_OK) {
+            printf("  %.3f  %s\n", V[i], vb_status_string(st));
+            worst_fail = 1;
+            continue;
+        }
+        printf("  %.3f  %6.2f      %9.4f    %+5.2f%%   %6.2f      %9.4f    %+5.2f%%  %.5f  %.4f  %.1f\n", V[i],
+               paper_zm[i], r.zm, 100.0 * (r.zm / paper_zm[i] - 1.0), paper_Tm[i], r.Tm,
+               100.0 * (r.Tm / paper_Tm[i] - 1.0), r.eta0, r.T0, ms);
+    }
+
+    printf("\nOther closures for the same beds (z_m* / T_m*):\n");
+    printf("  %-32s %-17s %-17s %-17s\n", "heat flux + energy input", "V* = 0.740", "V* = 1.142", "V* = 1.544");
+    for (f = 0; f < 4; ++f) {
+        for (in = 0; in < 3; ++in) {
+            char label[64];
+            if (f == 0 && in == 0) continue; /* the table above */
+            if (f != 0 && in != 0) continue; /* flux laws with WH; inputs with Brey */
+            snprintf(label, sizeof label, "%s + %s", flux_names[f], input_names[in]);
+            printf("  %-32s", label);
+            for (i = 0; i < 3; ++i) {
+                vb_params p = vb_params_default();
+                vb_result r;
+                int st;
+                p.V = V[i];
+                p.flux = (vb_flux_law)f;
+                p.input = (vb_energy_input)in;
+                st = vb_solve(&p, &r, NULL);
+                if (st == VB_OK) printf(" %7.4f / %-7.4f", r.zm, r.Tm);
+                else printf(" %-17s", vb_status_name(st));
+            }
+            printf("\n");
+        }
+    }
+    printf("\n(too_dense: no solution with eta0 < 1/4 in that model; see README)\n");
+    return worst_fail;
+}

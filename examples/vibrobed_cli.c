@@ -1,0 +1,279 @@
+/* vibrobed command-line front end: solve, profile and ie, for scripts.
+
+     build/vibrobed solve   [--N 700] [--R 14] [--V 1.142] [--e 0.91] [--ew 0.68] [--eb 0.91]
+                            [--flux brey|jenkins|fourier|fourier-nog0] [--input wh|richman|kumaran]
+                            [--eos cs|ideal] [--ztop 50] [--rtol 1e-8] [--repeat K]
+                            [--d D --Rdim R --freq F --amp A0 [--g 9.81]]   (physical inputs instead of --R --V)
+     build/vibrobed profile [same options] [--dz 0.25]          CSV: z,eta,T
+     build/vibrobed ie --T 2 --V 1.1 [--eb 0.91] [--input wh|richman|kumaran]
+
+   Output is one JSON line (solve, ie) or CSV (profile). Any failure: a non-zero exit status and
+   {"status":"<code name>","error":"<message>"} on stdout. Option names and JSON keys are a stable contract. */
+#define _POSIX_C_SOURCE 199309L
+#define VIBROBED_IMPLEMENTATION
+#include "vibrobed.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+/* the profile buffer: a shot never takes more than VB_MAX_STEPS steps, so this always suffices */
+static vb_profile_node g_nodes[VB_MAX_STEPS];
+
+#define CLI_MAX_REPEAT 100000
+
+typedef struct cli_options {
+    vb_params p;
+    int have_R, have_V;
+    double d, Rdim, freq, amp, g;
+    int have_phys;
+    long repeat;
+    double dz;
+    double T;     /* ie */
+    int have_T;
+} cli_options;
+
+static void json_string(const char *s)
+{
+    putchar('"');
+    for (; *s; ++s) {
+        if (*s == '"' || *s == '\\') putchar('\\');
+        putchar(*s);
+    }
+    putchar('"');
+}
+
+static int fail(const char *status, const char *message, int code)
+{
+    printf("{\"status\":");
+    json_string(status);
+    printf(",\"error\":");
+    json_string(message);
+    printf("}\n");
+    return code;
+}
+
+static int fail_status(int st)
+{
+    return fail(vb_status_name(st), vb_status_string(st), 1);
+}
+
+static int parse_double(const char *opt, const char *text, double *out)
+{
+    char *end;
+    char msg[256];
+    double v;
+    if (!text) {
+        snprintf(msg, sizeof msg, "option %s needs a value", opt);
+        fail("invalid_argument", msg, 2);
+        return 0;
+    }
+    v = strtod(text, &end);
+    if (end == text || *end != '\0') {
+        snprintf(msg, sizeof msg, "option %s: '%s' is not a number", opt, text);
+        fail("invalid_argument", msg, 2);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+static int parse_choice(const char *opt, const char *text, const char *const *names, int n, int *out)
+{
+    char msg[256];
+    int i;
+    if (text)
+        for (i = 0; i < n; ++i)
+            if (strcmp(text, names[i]) == 0) {
+                *out = i;
+                return 1;
+            }
+    snprintf(msg, sizeof msg, "option %s: '%s' is not one of the accepted values", opt, text ? text : "(missing)");
+    fail("invalid_argument", msg, 2);
+    return 0;
+}
+
+static const char *const FLUX_NAMES[] = {"brey", "jenkins", "fourier", "fourier-nog0"};
+static const char *const INPUT_NAMES[] = {"wh", "richman", "kumaran"};
+static const char *const EOS_NAMES[] = {"cs", "ideal"};
+
+/* Parse argv[2..]; returns 0 on success, else the exit code (the error line is already printed). */
+static int parse(int argc, char **argv, int is_ie, cli_options *o)
+{
+    int i;
+    memset(o, 0, sizeof *o);
+    o->p = vb_params_default();
+    o->repeat = 1;
+    o->dz = 0.25;
+    for (i = 2; i < argc; ++i) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        double x = 0.0;
+        int c = 0;
+        char msg[256];
+#define NUM(name, field) \
+    if (strcmp(a, name) == 0) { if (!parse_double(a, v, &x)) return 2; field = x; ++i; continue; }
+        if (!is_ie) {
+            NUM("--N", o->p.N)
+            if (strcmp(a, "--R") == 0) { if (!parse_double(a, v, &x)) return 2; o->p.R = x; o->have_R = 1; ++i; continue; }
+            NUM("--e", o->p.e)
+            NUM("--ew", o->p.e_w)
+            NUM("--ztop", o->p.z_top)
+            NUM("--rtol", o->p.rtol)
+            NUM("--dz", o->dz)
+            NUM("--d", o->d)
+            NUM("--Rdim", o->Rdim)
+            NUM("--freq", o->freq)
+            NUM("--amp", o->amp)
+            NUM("--g", o->g)
+            if (strcmp(a, "--repeat") == 0) {
+                if (!parse_double(a, v, &x)) return 2;
+                if (!(x >= 1 && x <= CLI_MAX_REPEAT) || x != (double)(long)x)
+                    return fail("invalid_argument", "option --repeat needs an integer from 1 to 100000", 2);
+                o->repeat = (long)x;
+                ++i;
+                continue;
+            }
+            if (strcmp(a, "--flux") == 0) { if (!parse_choice(a, v, FLUX_NAMES, 4, &c)) return 2; o->p.flux = (vb_flux_law)c; ++i; continue; }
+            if (strcmp(a, "--eos") == 0) { if (!parse_choice(a, v, EOS_NAMES, 2, &c)) return 2; o->p.eos = (vb_eos)c; ++i; continue; }
+        } else {
+            if (strcmp(a, "--T") == 0) { if (!parse_double(a, v, &x)) return 2; o->T = x; o->have_T = 1; ++i; continue; }
+        }
+        if (strcmp(a, "--V") == 0) { if (!parse_double(a, v, &x)) return 2; o->p.V = x; o->have_V = 1; ++i; continue; }
+        NUM("--eb", o->p.e_b)
+        if (strcmp(a, "--input") == 0) { if (!parse_choice(a, v, INPUT_NAMES, 3, &c)) return 2; o->p.input = (vb_energy_input)c; ++i; continue; }
+#undef NUM
+        snprintf(msg, sizeof msg, "unknown option '%s' for %s", a, argv[1]);
+        return fail("unknown_option", msg, 2);
+    }
+    o->have_phys = o->d != 0.0 || o->Rdim != 0.0 || o->freq != 0.0 || o->amp != 0.0 || o->g != 0.0;
+    if (o->have_phys) {
+        vb_physical ph;
+        int st;
+        if (o->have_R || o->have_V)
+            return fail("invalid_argument", "give either --R/--V or the physical --d --Rdim --freq --amp [--g], not both", 2);
+        if (o->d == 0.0 || o->Rdim == 0.0 || o->freq == 0.0 || o->amp == 0.0)
+            return fail("invalid_argument", "physical inputs need all of --d --Rdim --freq --amp (and optionally --g)", 2);
+        if (o->g != 0.0 && !(o->g > 0.0)) return fail("invalid_argument", "--g must be positive", 2);
+        memset(&ph, 0, sizeof ph);
+        ph.d = o->d;
+        ph.N = o->p.N;
+        ph.R = o->Rdim;
+        ph.freq = o->freq;
+        ph.amp = o->amp;
+        ph.g = o->g;
+        ph.e = o->p.e;
+        ph.e_w = o->p.e_w;
+        ph.e_b = o->p.e_b;
+        st = vb_params_from_physical(&ph, &o->p);
+        if (st != VB_OK) return fail_status(st);
+    }
+    if (!(o->dz > 0.0) || o->dz != o->dz) return fail("invalid_argument", "--dz must be positive", 2);
+    return 0;
+}
+
+static double now_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Solve K times; the median wall time per solve goes to *time_us. Times live in a fixed array. */
+static int solve_repeated(const cli_options *o, vb_result *r, vb_profile *prof, double *time_us)
+{
+    static double times[CLI_MAX_REPEAT];
+    long k;
+    int st = VB_OK;
+    for (k = 0; k < o->repeat; ++k) {
+        double t0 = now_us();
+        st = vb_solve(&o->p, r, prof);
+        times[k] = now_us() - t0;
+        if (st != VB_OK) break;
+    }
+    if (st == VB_OK) {
+        qsort(times, (size_t)o->repeat, sizeof times[0], cmp_double);
+        *time_us = (o->repeat % 2) ? times[o->repeat / 2] : 0.5 * (times[o->repeat / 2 - 1] + times[o->repeat / 2]);
+    }
+    return st;
+}
+
+static int cmd_solve(int argc, char **argv)
+{
+    cli_options o;
+    vb_result r;
+    double t_us = 0.0;
+    int st = parse(argc, argv, 0, &o);
+    if (st) return st;
+    if (vb_params_problem(&o.p)) return fail("invalid_argument", vb_params_problem(&o.p), 1);
+    st = solve_repeated(&o, &r, NULL, &t_us);
+    if (st != VB_OK) return fail_status(st);
+    printf("{\"status\":\"ok\",\"eta0\":%.15g,\"T0\":%.15g,\"dT0\":%.15g,\"zm\":%.15g,\"Tm\":%.15g,\"N\":%.15g,"
+           "\"n_rhs\":%ld,\"n_rhs_last\":%ld,\"n_shots\":%ld,\"time_us\":%.1f,"
+           "\"flux_residual\":%.3e,\"number_residual\":%.3e,\"n_steps\":%ld,\"n_outer\":%d,\"second_solution\":%s}\n",
+           r.eta0, r.T0, r.dT0, r.zm, r.Tm, r.N, r.n_rhs, r.n_rhs_last, r.n_shots, t_us, r.flux_residual,
+           r.number_residual, r.n_steps, r.n_outer, r.second_solution ? "true" : "false");
+    return 0;
+}
+
+static int cmd_profile(int argc, char **argv)
+{
+    cli_options o;
+    vb_result r;
+    vb_profile prof;
+    double t_us = 0.0, z;
+    long i, n;
+    int st = parse(argc, argv, 0, &o);
+    if (st) return st;
+    if (vb_params_problem(&o.p)) return fail("invalid_argument", vb_params_problem(&o.p), 1);
+    vb_profile_init(&prof, g_nodes, (int)(sizeof g_nodes / sizeof g_nodes[0]));
+    st = solve_repeated(&o, &r, &prof, &t_us);
+    if (st != VB_OK) return fail_status(st);
+    n = (long)floor(prof.z_top / o.dz + 1e-9);
+    printf("z,eta,T\n");
+    for (i = 0; i <= n; ++i) {
+        double eta, T;
+        z = i * o.dz;
+        if (z > prof.z_top) z = prof.z_top;
+        if (vb_profile_eval(&prof, z, &eta, &T) != VB_OK) break;
+        printf("%.6g,%.10g,%.10g\n", z, eta, T);
+    }
+    return 0;
+}
+
+static int cmd_ie(int argc, char **argv)
+{
+    cli_options o;
+    double ie;
+    int st = parse(argc, argv, 1, &o);
+    if (st) return st;
+    if (!o.have_T || !o.have_V) return fail("invalid_argument", "ie needs --T and --V", 2);
+    st = vb_energy_input_eval(o.p.input, o.T, o.p.V, o.p.e_b, &ie);
+    if (st != VB_OK) return fail_status(st);
+    printf("{\"status\":\"ok\",\"input\":\"%s\",\"T\":%.15g,\"V\":%.15g,\"eb\":%.15g,\"ie\":%.17g}\n",
+           INPUT_NAMES[o.p.input], o.T, o.p.V, o.p.e_b, ie);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) return fail("usage", "usage: vibrobed solve|profile|ie [options] (see README.md)", 2);
+    if (strcmp(argv[1], "solve") == 0) return cmd_solve(argc, argv);
+    if (strcmp(argv[1], "profile") == 0) return cmd_profile(argc, argv);
+    if (strcmp(argv[1], "ie") == 0) return cmd_ie(argc, argv);
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("{\"status\":\"ok\",\"version\":\"%s\"}\n", vb_version());
+        return 0;
+    }
+    {
+        char msg[256];
+        snprintf(msg, sizeof msg, "unknown command '%s': use solve, profile or ie", argv[1]);
+        return fail("unknown_option", msg, 2);
+    }
+}

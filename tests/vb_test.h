@@ -1,0 +1,28 @@
+/* Shared test helpers. cmocka 1.1.5's assert_float_equal casts to float, so doubles are compared here. */
+#ifndef VB_TEST_H
+#define VB_TEST_H
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+
+/* |actual - expected| <= atol + rtol |expected|, actual finite; `why` states where the tolerance comes from. */
+#define VB_ASSERT_CLOSE(actual, expected, rtol, atol, why)                                                     \
+    do {                                                                                                        \
+        double vb_a_ = (double)(actual), vb_e_ = (double)(expected);                                            \
+        double vb_tol_ = (double)(atol) + (double)(rtol) * fabs(vb_e_);                                         \
+        if (!isfinite(vb_a_) || !(fabs(vb_a_ - vb_e_) <= vb_tol_))                                              \
+            fail_msg("%s = %.17g, expected %.17g, |diff| = %.3g > tol %.3g (%s)", #actual, vb_a_, vb_e_,         \
+                     fabs(vb_a_ - vb_e_), vb_tol_, why);                                                        \
+    } while (0)
+
+#define VB_ASSERT_FINITE(x)                                                                                     \
+    do {                                                                                                        \
+        double vb_x_ = (double)(x);                                                                             \
+        if (!isfinite(vb_x_)) fail_msg("%s = %.17g is not finite", #x, vb_x_);                                  \
+    } while (0)
+
+#endif
