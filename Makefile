@@ -31,8 +31,9 @@ $(BUILD)/test_%: tests/test_%.c tests/vb_test.h vibrobed.h | $(BUILD)
 # Packaging checks: header included twice, VIBROBED_STATIC in two linked units, C++ builds.
 $(BUILD)/packaging: tests/packaging/*.c tests/packaging/*.cpp vibrobed.h | $(BUILD)
 	$(CC) $(WARN) -I. -o $@ tests/packaging/main.c tests/packaging/unit_a.c tests/packaging/unit_b.c -lm
-	c++ -std=c++11 -Wall -Wextra -pedantic -Werror -I. -o $(BUILD)/packaging_cpp tests/packaging/cpp.cpp -lm
-	./$(BUILD)/packaging_cpp
+	@if command -v c++ >/dev/null 2>&1; then \
+	  c++ -std=c++11 -Wall -Wextra -pedantic -Werror -I. -o $(BUILD)/packaging_cpp tests/packaging/cpp.cpp -lm && \
+	  ./$(BUILD)/packaging_cpp; else echo "packaging (C++): skipped, no c++ compiler"; fi
 	./$@
 
 test check: $(BUILD)/vibrobed

@@ -58,7 +58,11 @@
 #define VB_VERSION_STRING "0.1.0"
 
 #ifdef VIBROBED_STATIC
+#if defined(__GNUC__) || defined(__clang__)
+#define VB_API static __attribute__((unused)) /* a private copy need not use every function */
+#else
 #define VB_API static
+#endif
 #else
 #define VB_API extern
 #endif

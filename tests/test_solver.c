@@ -1,0 +1,244 @@
+/* The solver: both shooting conditions met, N recovered, Table 1, convergence, and the error codes. */
+#define VIBROBED_IMPLEMENTATION
+#include "vibrobed.h"
+#include "vb_test.h"
+
+static const double TABLE1_V[3] = {0.740, 1.142, 1.544};
+static const double TABLE1_ZM[3] = {2.69, 4.76, 7.45}, TABLE1_TM[3] = {1.72, 3.71, 6.41};
+
+static vb_profile_node nodes[VB_MAX_STEPS];
+
+/* Brey + Warr-Huntley reproduce the paper's Table 1 model columns within 1 % (the issue's bound; the
+   printed values have 3 significant figures, so 0.2 % of the gap is rounding alone). */
+static void test_table1(void **state)
+{
+    int i;
+    (void)state;
+    for (i = 0; i < 3; ++i) {
+        vb_params p = vb_params_default();
+        vb_result r;
+        p.V = TABLE1_V[i];
+        assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+        VB_ASSERT_CLOSE(r.zm, TABLE1_ZM[i], 0.01, 0, "Table 1 z_m*, 1 %");
+        VB_ASSERT_CLOSE(r.Tm, TABLE1_TM[i], 0.01, 0, "Table 1 T_m*, 1 %");
+    }
+}
+
+/* Both conditions hold on the final shot, and an independent quadrature of its profile recovers N, z_m*
+   and T_m*: composite Simpson on the dense output with dz = 0.005 (error ~ dz^4 eta'''' ~ 1e-9 relative). */
+static void test_conditions_and_profile_quadrature(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    vb_profile prof;
+    double s0 = 0, s1 = 0, s2 = 0, dz = 0.005, eta, T;
+    int i, n;
+    (void)state;
+    vb_profile_init(&prof, nodes, VB_MAX_STEPS);
+    assert_int_equal(vb_solve(&p, &r, &prof), VB_OK);
+    assert_true(fabs(r.flux_residual) <= p.rtol);
+    assert_true(fabs(r.number_residual) <= p.rtol);
+    VB_ASSERT_CLOSE(r.N, 700.0, p.rtol, 0, "N recovered to the solver tolerance");
+    n = (int)(50.0 / dz + 0.5);
+    for (i = 0; i <= n; ++i) {
+        double z = i * dz, w = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+        assert_int_equal(vb_profile_eval(&prof, z, &eta, &T), VB_OK);
+        s0 += w * eta;
+        s1 += w * z * eta;
+        s2 += w * T * eta;
+    }
+    s0 *= dz / 3.0; s1 *= dz / 3.0; s2 *= dz / 3.0;
+    VB_ASSERT_CLOSE(6.0 * 14.0 * 14.0 * s0, 700.0, 1e-7, 0, "N from Simpson on the dense output");
+    VB_ASSERT_CLOSE(s1 / s0, r.zm, 1e-7, 0, "z_m* from Simpson on the dense output");
+    VB_ASSERT_CLOSE(s2 / s0, r.Tm, 1e-7, 0, "T_m* from Simpson on the dense output");
+    assert_int_equal(vb_profile_eval(&prof, 0.0, &eta, &T), VB_OK);
+    VB_ASSERT_CLOSE(eta, r.eta0, 1e-15, 0, "profile starts at eta0");
+    VB_ASSERT_CLOSE(T, r.T0, 1e-15, 0, "profile starts at T0");
+    assert_int_equal(vb_profile_eval(&prof, 50.0, &eta, &T), VB_OK);
+    assert_int_equal(vb_profile_eval(&prof, 50.01, &eta, &T), VB_ERR_OUT_OF_DOMAIN);
+    assert_int_equal(vb_profile_eval(&prof, -0.01, &eta, &T), VB_ERR_OUT_OF_DOMAIN);
+    assert_int_equal(vb_profile_eval(&prof, NAN, &eta, &T), VB_ERR_OUT_OF_DOMAIN);
+    assert_true(r.n_rhs_last > 0 && r.n_rhs > r.n_rhs_last && r.n_shots > 2);
+}
+
+/* rtol 1e-8 and 1e-10 agree to 1e-6 relative on z_m* and T_m*, for every law and input that solves. */
+static void test_converged(void **state)
+{
+    int law, in, i;
+    (void)state;
+    for (law = 0; law < 4; ++law)
+        for (in = 0; in < 3; ++in)
+            for (i = 0; i < 3; ++i) {
+                vb_params p = vb_params_default();
+                vb_result a, b;
+                int st;
+                if (law != 0 && in != 0) continue;
+                p.flux = (vb_flux_law)law;
+                p.input = (vb_energy_input)in;
+                p.V = TABLE1_V[i];
+                p.rtol = 1e-8;
+                st = vb_solve(&p, &a, NULL);
+                if (st == VB_ERR_TOO_DENSE) continue; /* Fourier at V* = 0.74: checked below */
+                assert_int_equal(st, VB_OK);
+                p.rtol = 1e-10;
+                assert_int_equal(vb_solve(&p, &b, NULL), VB_OK);
+                VB_ASSERT_CLOSE(a.zm, b.zm, 1e-6, 0, "z_m* at rtol 1e-8 vs 1e-10");
+                VB_ASSERT_CLOSE(a.Tm, b.Tm, 1e-6, 0, "T_m* at rtol 1e-8 vs 1e-10");
+                assert_true(fabs(b.flux_residual) <= 1e-10 && fabs(b.number_residual) <= 1e-10);
+            }
+}
+
+/* The answer does not depend on the tolerance's luck: loose tolerances stay near the tight answer
+   (the trap of model-notes: converging onto a collapse jump would be off by percents). */
+static void test_loose_tolerance_same_root(void **state)
+{
+    int law;
+    (void)state;
+    for (law = 0; law < 2; ++law) {
+        vb_params p = vb_params_default();
+        vb_result a, b;
+        p.flux = (vb_flux_law)law;
+        p.rtol = 1e-4;
+        assert_int_equal(vb_solve(&p, &a, NULL), VB_OK);
+        p.rtol = 1e-11;
+        assert_int_equal(vb_solve(&p, &b, NULL), VB_OK);
+        VB_ASSERT_CLOSE(a.zm, b.zm, 1e-3, 0, "rtol 1e-4 within 0.1 % of rtol 1e-11");
+        VB_ASSERT_CLOSE(a.Tm, b.Tm, 1e-3, 0, "rtol 1e-4 within 0.1 % of rtol 1e-11");
+    }
+}
+
+/* Physics the paper states: both z_m* and T_m* rise with V* and fall with N; no wall loss (e_w = 1) raises
+   both (figure 8); Kumaran's input never extracts energy, so it gives a hotter bed than Warr-Huntley. */
+static void test_trends(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result base, hotter, more, nowall, kum;
+    (void)state;
+    assert_int_equal(vb_solve(&p, &base, NULL), VB_OK);
+    p.V = 1.3;
+    assert_int_equal(vb_solve(&p, &hotter, NULL), VB_OK);
+    p = vb_params_default();
+    p.N = 1000;
+    assert_int_equal(vb_solve(&p, &more, NULL), VB_OK);
+    p = vb_params_default();
+    p.e_w = 1.0;
+    assert_int_equal(vb_solve(&p, &nowall, NULL), VB_OK);
+    p = vb_params_default();
+    p.input = VB_INPUT_KUMARAN;
+    assert_int_equal(vb_solve(&p, &kum, NULL), VB_OK);
+    assert_true(hotter.zm > base.zm && hotter.Tm > base.Tm);
+    assert_true(more.zm < base.zm && more.Tm < base.Tm);
+    assert_true(nowall.zm > base.zm && nowall.Tm > base.Tm);
+    assert_true(kum.Tm > base.Tm);
+}
+
+static void expect_invalid(vb_params p, int code)
+{
+    vb_result r;
+    memset(&r, 0x7f, sizeof r);
+    assert_int_equal(vb_solve(&p, &r, NULL), code);
+    assert_int_equal(r.status, code);
+    VB_ASSERT_CLOSE(r.zm, 0.0, 0, 0, "no half-written result");
+    VB_ASSERT_CLOSE(r.eta0, 0.0, 0, 0, "no half-written result");
+}
+
+static void test_invalid_inputs(void **state)
+{
+    vb_params d = vb_params_default(), p;
+    (void)state;
+    p = d; p.N = 0; expect_invalid(p, VB_ERR_INVALID_ARGUMENT);
+    p = d; p.N = -5; expect_invalid(p, VB_ERR_INVALID_ARGUMENT);
+    p = d; p.R = 0.5; expect_invalid(p, VB_ERR_INVALID_ARGUMENT);
+    p = d; p.V = 0; expect_invalid(p, VB_ERR_INVALID_ARGUMENT);
+    p = d; p.V = -1; expect_invalid(p, VB_ERR_INVALID_ARGUMENT);
+    p = d; p.e = 0; expect_invalid(p, VB_ERR_INVALID_ARGUMENT);
+    p = d; p.e = 1.01; expect_invalid(p, VB_ERR_INVALID_ARGUMENT);
+    p = d; p.e_w = -0.2; expect_invalid(p, VB_ERR_INVALID_ARGUMENT);
+    p = d; p.e_b = 1.5; expect_invalid(p, VB_ERR_INVALID_ARGUMENT);
+    p = d; p.N = NAN; expect_invalid(p, VB_ERR_INVALID_ARGUMENT);
+    p = d; p.V = INFINITY; expect_invalid(p, VB_ERR_INVALID_ARGUMENT);
+    p = d; p.e = NAN; expect_invalid(p, VB_ERR_INVALID_ARGUMENT);
+    p = d; p.z_top = -1; expect_invalid(p, VB_ERR_INVALID_ARGUMENT);
+    p = d; p.rtol = 0.5; expect_invalid(p, VB_ERR_INVALID_ARGUMENT);
+    p = d; p.e = 0.1; expect_invalid(p, VB_ERR_ILL_POSED);
+    assert_int_equal(vb_solve(NULL, NULL, NULL), VB_ERR_INVALID_ARGUMENT);
+}
+
+/* More grains than the model's cell holds: the base layer would need eta = 1/4. A distinct code. */
+static void test_too_dense(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    (void)state;
+    p.N = 5000;
+    expect_invalid(p, VB_ERR_TOO_DENSE);
+    p = vb_params_default();
+    p.flux = VB_FLUX_FOURIER;
+    p.V = 0.74; /* the Fourier law's dense layer reaches eta = 1/4 below N = 700 (README) */
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_ERR_TOO_DENSE);
+    p.N = 600;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+    VB_ASSERT_CLOSE(r.N, 600.0, 1e-8, 0, "the same law solves a lighter bed");
+}
+
+static void test_profile_capacity(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    vb_profile prof;
+    int needed;
+    (void)state;
+    vb_profile_init(&prof, nodes, 10);
+    assert_int_equal(vb_solve(&p, &r, &prof), VB_ERR_PROFILE_CAPACITY);
+    assert_int_equal(prof.count, 0);
+    assert_true(prof.needed > 10);
+    needed = prof.needed;
+    vb_profile_init(&prof, nodes, needed);
+    assert_int_equal(vb_solve(&p, &r, &prof), VB_OK);
+    assert_int_equal(prof.count, needed);
+}
+
+/* Bulk-only and profile solves report the same numbers (the profile is only a recording). */
+static void test_bulk_equals_profile_solve(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result a, b;
+    vb_profile prof;
+    (void)state;
+    vb_profile_init(&prof, nodes, VB_MAX_STEPS);
+    assert_int_equal(vb_solve(&p, &a, NULL), VB_OK);
+    assert_int_equal(vb_solve(&p, &b, &prof), VB_OK);
+    VB_ASSERT_CLOSE(a.zm, b.zm, 0, 0, "identical arithmetic with or without a profile");
+    VB_ASSERT_CLOSE(a.Tm, b.Tm, 0, 0, "identical arithmetic with or without a profile");
+}
+
+static void test_status_strings(void **state)
+{
+    int s;
+    (void)state;
+    for (s = 0; s > VB_STATUS_END_; --s) {
+        assert_non_null(vb_status_string(s));
+        assert_string_not_equal(vb_status_name(s), "unknown");
+    }
+    assert_string_equal(vb_status_name(VB_ERR_TOO_DENSE), "too_dense");
+    assert_string_equal(vb_status_name(VB_ERR_NOT_FLUIDIZED), "not_fluidized");
+    assert_string_equal(vb_status_string(12345), "unknown status code");
+    assert_string_equal(vb_version(), VB_VERSION_STRING);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_table1),
+        cmocka_unit_test(test_conditions_and_profile_quadrature),
+        cmocka_unit_test(test_converged),
+        cmocka_unit_test(test_loose_tolerance_same_root),
+        cmocka_unit_test(test_trends),
+        cmocka_unit_test(test_invalid_inputs),
+        cmocka_unit_test(test_too_dense),
+        cmocka_unit_test(test_profile_capacity),
+        cmocka_unit_test(test_bulk_equals_profile_solve),
+        cmocka_unit_test(test_status_strings),
+    };
+    return cmocka_run_group_tests_name("solver", tests, NULL, NULL);
+}
