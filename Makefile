@@ -40,6 +40,7 @@ test check: $(BUILD)/vibrobed
 	@./tests/ensure-cmocka.sh
 	@$(MAKE) --no-print-directory $(TESTS) $(BUILD)/packaging
 	@set -e; for t in $(TESTS); do echo "== $$t"; VB_CLI=./$(BUILD)/vibrobed ./$$t; done
+	@./tests/alloc-check.sh ./$(BUILD)/vibrobed
 	@echo "all test programs passed"
 
 # The same tests under AddressSanitizer and UBSan.
