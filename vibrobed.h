@@ -247,7 +247,8 @@ typedef struct vb_root {
     int iterations;     /* function evaluations made by the root finder */
 } vb_root;
 /* Find x in [a, b] with f(x) = 0. fa, fb: known end values, or NULL to evaluate them. Stops when the
-   bracket is below 4 eps |x| + xtol, when |f| <= ftol, or after max_iter evaluations. */
+   bracket is below 4 eps |x| + xtol, when |f| <= ftol, or once max_iter evaluations (counting those of the
+   end points) have been made. */
 VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double *fa, const double *fb,
                     double xtol, double ftol, int max_iter, vb_root *out);
 
@@ -773,7 +774,7 @@ static double vb__rms_norm(int n, const double *v, const double *sk)
     double s = 0.0;
     int i;
     for (i = 0; i < n; ++i) {
-        double q = v[i] / sk[i];
+        double q = v[i] / vb__max(sk[i], DBL_MIN); /* atol = 0 on a component that is exactly 0 */
         s += q * q;
     }
     return sqrt(s / n);
@@ -886,6 +887,10 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
     hmax = opt->hmax > 0.0 ? opt->hmax : t1 - t0;
     max_steps = opt->max_steps > 0 ? opt->max_steps : VB_MAX_STEPS;
     for (i = 0; i < n; ++i) {
+        if (!(opt->atol[i] >= 0.0) || !vb__finite(opt->atol[i])) {
+            rep->status = VB_ERR_INVALID_ARGUMENT;
+            return rep->status;
+        }
         if (!vb__finite(y[i])) {
             rep->status = VB_ERR_NONFINITE;
             return rep->status;
