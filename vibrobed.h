@@ -161,7 +161,8 @@ VB_API double vb_enskog_collision_rate(double eta, double T, int with_g0);
 VB_API double vb_fourier_conductivity(double eta, double T, int with_g0); /* (2.8) with zeta above */
 VB_API double vb_brey_conductivity0(double T);                          /* kappa0 of (2.12) */
 
-/* Dissipation rates per unit volume (2.21) and per unit wall area (2.22), units m (g d)^(3/2)/d^4. */
+/* Dissipation rates per unit volume (2.21), units m (g d)^(3/2)/d^4, and per unit wall area (2.22), units
+   m (g d)^(3/2)/d^3. */
 VB_API double vb_gamma_gg(double eta, double T, double e);
 VB_API double vb_gamma_gw(double eta, double T, double e_w);
 
@@ -175,7 +176,7 @@ VB_API double vb_energy_flux(vb_flux_law law, vb_eos eos, double e, double eta, 
    ================================================================================================ */
 /* Mean change of v^2 for a grain arriving at speed c on the triangular (+-V) base, restitution e_b. */
 VB_API double vb_wh_delta_v2(double c, double V, double e_b);
-VB_API double vb_ie_warr_huntley(double T, double V, double e_b); /* exact: erf/exp closed form + Gauss */
+VB_API double vb_ie_warr_huntley(double T, double V, double e_b); /* exact closed form (erf, exp) */
 VB_API double vb_ie_richman(double T, double V, double e_b);
 VB_API double vb_ie_kumaran(double T, double V);
 /* Checked dispatcher: T > 0, V >= 0, e_b in (0, 1], all finite, else VB_ERR_INVALID_ARGUMENT. */
@@ -645,22 +646,10 @@ static double vb__poly_moment(const double p[4], double lo, double hi, double T)
     return p[0] * m[0] + p[1] * m[1] + p[2] * m[2] + p[3] * m[3];
 }
 
-/* 12-point Gauss-Legendre on [-1, 1]: positive nodes and weights (computed in extended precision). */
-static const double vb__gl12[6][2] = {
-    {0.981560634246719250712, 0.0471753363865118272121}, {0.904117256370474856682, 0.106939325995318430926},
-    {0.769902674194304687059, 0.160078328543346226244},  {0.587317954286617447312, 0.203167426723065921729},
-    {0.367831498998180193757, 0.233492536538354808758},  {0.125233408511468915478, 0.249147045813402784992}};
-
-/* The double-bounce part on [c1, c2]: (c - V)/2 * P2 * (v2^2 - v1^2) * exp(-c^2/(2T)), P2 = (V-v1)/(V+v1). */
-static double vb__wh_double_bounce(double c, double V, double e, double T)
-{
-    double a = (1.0 + e) * V, v1 = e * c - a, v2 = a - e * v1;
-    return 0.5 * (c - V) * (V - v1) / (V + v1) * (v2 * v2 - v1 * v1) * exp(-c * c / (2.0 * T));
-}
-
-/* Warr-Huntley I_e*: I = 2 integral_0^inf c <dv^2>(c) exp(-c^2/(2T)) dc. The integrand c <dv^2> is a cubic
-   between the kinks V, c1 = (1+e)V/e, c2 = (2+e)V/e, except the rational double-bounce term on [c1, c2],
-   which is smooth there (its pole sits at c = V) and is done by composite 12-point Gauss-Legendre. */
+/* Warr-Huntley I_e*: I = 2 integral_0^inf c <dv^2>(c) exp(-c^2/(2T)) dc in closed form. Between the kinks
+   V, c1 = (1+e)V/e and c2 = (2+e)V/e the integrand c <dv^2> is a cubic in c; even the double-bounce term is,
+   because its probability (V - v1)/(V + v1) has V + v1 = e (c - V), which cancels the (c - V)/(2c) weight of
+   the falling segment. So I_e* is a sum of Gaussian moments (erf and exp): exact to round-off. */
 VB_API double vb_ie_warr_huntley(double T, double V, double e_b)
 {
     double e = e_b, a = (1.0 + e) * V, E2 = e * e - 1.0;
@@ -690,23 +679,16 @@ VB_API double vb_ie_warr_huntley(double T, double V, double e_b)
     /* [c1, inf): rise + single falling bounce combine to E2 c^3 + (a^2 + 2 e a V) c (no cancellation) */
     p[0] = 0.0; p[1] = a * a + 2.0 * e * a * V; p[2] = 0.0; p[3] = E2;
     sum += vb__poly_moment(p, c1, HUGE_VAL, T);
-    /* plus the double-bounce correction on [c1, c2], truncated where the Gaussian has decayed by e^-40 */
+    /* plus the double-bounce correction on [c1, c2]: (c-V)/2 P2 (v2^2 - v1^2) = (V - v1)(v2 - v1)(v2 + v1)/(2e),
+       with V - v1 = (V + a) - e c, v2 - v1 = a(2+e) - e(1+e) c, v2 + v1 = a e + e(1-e) c */
     {
-        double hi = vb__min(c2, sqrt(c1 * c1 + 80.0 * T));
-        double efolds = (hi * hi - c1 * c1) / (2.0 * T);
-        int panels = (int)ceil(efolds / 2.0), k;
-        double w, q = 0.0;
-        if (panels < 2) panels = 2;
-        if (panels > 64) panels = 64;
-        w = (hi - c1) / panels;
-        for (k = 0; k < panels; ++k) {
-            double mid = c1 + (k + 0.5) * w, hw = 0.5 * w;
-            for (i = 0; i < 6; ++i) {
-                double dx = hw * vb__gl12[i][0];
-                q += vb__gl12[i][1] * (vb__wh_double_bounce(mid - dx, V, e, T) + vb__wh_double_bounce(mid + dx, V, e, T));
-            }
-        }
-        sum += q * 0.5 * w;
+        double al0 = V + a, al1 = -e, be0 = a * (2.0 + e), be1 = -e * (1.0 + e), ga0 = a * e, ga1 = e * (1.0 - e);
+        double q0 = al0 * be0, q1 = al0 * be1 + al1 * be0, q2 = al1 * be1, s2e = 0.5 / e;
+        p[0] = s2e * q0 * ga0;
+        p[1] = s2e * (q0 * ga1 + q1 * ga0);
+        p[2] = s2e * (q1 * ga1 + q2 * ga0);
+        p[3] = s2e * q2 * ga1;
+        sum += vb__poly_moment(p, c1, c2, T);
     }
     return 2.0 * sum;
 }
