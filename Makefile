@@ -47,9 +47,10 @@ test check: $(BUILD)/vibrobed
 sanitize: $(BUILD)/vibrobed
 	@./tests/ensure-cmocka.sh
 	@mkdir -p $(BUILD)/san
+	@$(CC) $(TEST_CFLAGS) $(SAN) -o $(BUILD)/san/vibrobed examples/vibrobed_cli.c -lm
 	@set -e; for s in $(TEST_SRCS); do n=$$(basename $$s .c); \
 	  $(CC) $(TEST_CFLAGS) $(SAN) -o $(BUILD)/san/$$n $$s -lcmocka -lm; \
-	  echo "== san $$n"; VB_CLI=./$(BUILD)/vibrobed ./$(BUILD)/san/$$n; done
+	  echo "== san $$n"; VB_CLI=./$(BUILD)/san/vibrobed ./$(BUILD)/san/$$n; done
 
 clean:
 	rm -rf $(BUILD)
