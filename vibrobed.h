@@ -797,6 +797,7 @@ static int vb__locate_event(const vb_ode_problem *prob, const vb_dense_step *st,
     double gprev[VB_ODE_MAX_EVENTS], gcur[VB_ODE_MAX_EVENTS], y[VB_ODE_MAX_DIM];
     double tprev = st->t;
     int j, i, k;
+    VB_ASSERT(prob->n_events > 0 && prob->n_events <= VB_ODE_MAX_EVENTS);
     for (k = 0; k < prob->n_events; ++k) gprev[k] = g_start[k];
     for (j = 0; j < 3; ++j) {
         double t = st->t + probe[j] * st->h;
