@@ -1303,7 +1303,10 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
     const vb_profile_node *nd;
     double out[2];
     if (!prof || prof->count < 1 || !prof->nodes) return VB_ERR_INVALID_ARGUMENT;
-    if (!vb__finite(z) || z < 0.0 || z > prof->z_top) return VB_ERR_OUT_OF_DOMAIN;
+    if (prof->needed > prof->count) return VB_ERR_PROFILE_CAPACITY; /* a truncated recording is no profile */
+    if (!vb__finite(z) || z < 0.0 || z > prof->z_top ||
+        z > prof->nodes[prof->count - 1].z + prof->nodes[prof->count - 1].h)
+        return VB_ERR_OUT_OF_DOMAIN;
     lo = 0;
     hi = prof->count - 1;
     while (lo < hi) { /* last node with nd->z <= z */
@@ -1376,6 +1379,7 @@ VB_API int vb_shoot(const vb_model *m, double eta0, double T0, vb_shot *out, vb_
     out->eta0 = eta0;
     out->T0 = T0;
     out->outcome = VB_SHOT_FAILED;
+    out->residual = NAN; /* until a shot has been made: never mistaken for a root */
     if (!vb__finite(eta0) || !vb__finite(T0) || !(eta0 > 0.0) || !(eta0 < VB__ETA_MAX) || !(T0 > 0.0)) {
         out->status = VB_ERR_INVALID_ARGUMENT;
         return out->status;
@@ -1433,11 +1437,13 @@ VB_API int vb_shoot(const vb_model *m, double eta0, double T0, vb_shot *out, vb_
     memcpy(out->y_end, y, sizeof y);
     out->status = st;
     if (st != VB_OK) {
+        if (prof) prof->count = 0;
         out->outcome = VB_SHOT_FAILED;
         out->residual = 1.0 + (ztop - out->z_end) / ztop;
         return st;
     }
     out->J_end = vb_model_flux(m, y);
+    if (prof && rep.event >= 0) prof->z_top = out->z_end; /* a collapsed shot's profile ends where it stopped */
     if (rep.event == 0 || rep.event == 1) {
         /* collapsed: T0 was too low for the base flux. Such shots lie on the side where J(z_top) > 0, so
            they get a positive residual, larger the earlier they collapsed (see vb__inner_residual). */
@@ -1522,10 +1528,10 @@ static void vb__count_shot(vb__solver *S, const vb_shot *sh)
 static double vb__inner_residual(void *user, double x, int *fail)
 {
     vb__solver *S = (vb__solver *)user;
-    (void)fail;
     vb_shoot(S->m, S->eta0, exp(x), &S->shot, NULL);
     vb__count_shot(S, &S->shot);
     if (S->shot.outcome == VB_SHOT_REACHED_TOP) return S->shot.J_end / (2.0 * S->shot.J0 - S->shot.J_end);
+    if (!vb__finite(S->shot.residual)) *fail = S->shot.status != VB_OK ? S->shot.status : VB_ERR_NONFINITE;
     return S->shot.residual;
 }
 
@@ -1759,8 +1765,9 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         vb_shot fin;
         vb_shoot(&m, S.root_shot.eta0, S.root_shot.T0, &fin, prof);
         vb__count_shot(&S, &fin);
-        if (fin.outcome != VB_SHOT_REACHED_TOP) {
-            st = VB_ERR_NO_CONVERGENCE;
+        if (fin.outcome != VB_SHOT_REACHED_TOP ||
+            !(fabs(6.0 * m.p.R * m.p.R * fin.y_end[VB_M0] / m.p.N - 1.0) <= vb__max(m.p.rtol, 1e-10))) {
+            st = VB_ERR_NO_CONVERGENCE; /* the outer root must be a root, not a jump in N(eta0) */
         } else if (prof && prof->needed > prof->capacity) {
             st = VB_ERR_PROFILE_CAPACITY;
         } else {

@@ -206,6 +206,32 @@ static void test_shot_outcomes(void **state)
     assert_int_equal(vb_shoot(&m, 0.3, 1.0, &lo, NULL), VB_ERR_INVALID_ARGUMENT);
 }
 
+/* A shot's recorded profile is only evaluable where the shot went: a collapsed shot's profile ends at its
+   z_end, and a recording truncated by the capacity is refused rather than extrapolated. */
+static vb_profile_node shot_nodes[VB_MAX_STEPS];
+
+static void test_shot_profile_domain(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_model m;
+    vb_shot s;
+    vb_profile prof;
+    double eta, T;
+    (void)state;
+    assert_int_equal(vb_model_init(&m, &p), VB_OK);
+    vb_profile_init(&prof, shot_nodes, VB_MAX_STEPS);
+    assert_int_equal(vb_shoot(&m, 0.0909, 3.0, &s, &prof), VB_OK);
+    assert_true(s.outcome != VB_SHOT_REACHED_TOP && s.z_end < 50.0);
+    VB_ASSERT_CLOSE(prof.z_top, s.z_end, 0, 0, "the profile ends where the shot stopped");
+    assert_int_equal(vb_profile_eval(&prof, 0.5 * s.z_end, &eta, &T), VB_OK);
+    assert_true(eta > 0.0 && eta < 0.25 && T > 0.0);
+    assert_int_equal(vb_profile_eval(&prof, s.z_end + 1.0, &eta, &T), VB_ERR_OUT_OF_DOMAIN);
+    vb_profile_init(&prof, shot_nodes, 3);
+    assert_int_equal(vb_shoot(&m, 0.0909, 4.47, &s, &prof), VB_OK);
+    assert_true(prof.needed > 3);
+    assert_int_equal(vb_profile_eval(&prof, 0.1, &eta, &T), VB_ERR_PROFILE_CAPACITY);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -218,6 +244,7 @@ int main(void)
         cmocka_unit_test(test_model_init_checks),
         cmocka_unit_test(test_physical_front_end),
         cmocka_unit_test(test_shot_outcomes),
+        cmocka_unit_test(test_shot_profile_domain),
     };
     return cmocka_run_group_tests_name("model", tests, NULL, NULL);
 }
