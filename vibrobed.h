@@ -1493,11 +1493,12 @@ static double vb__critical_temperature(const vb_model *m)
     }
     if (!(fhi < 0.0) || !(flo > 0.0)) return HUGE_VAL;
     {
-        /* Brent on I_e*(T) directly: no callback state needed beyond the model */
+        /* Illinois regula falsi on I_e*(T): a smooth, single sign change, so no callback plumbing is needed */
         double a = lo, b = hi, fa = flo, fb = fhi;
-        for (i = 0; i < 200 && (b - a) > 1e-15 * b; ++i) { /* bisection-safe regula falsi (Illinois) */
-            double c = b - fb * (b - a) / (fb - fa), fc = vb_ie_warr_huntley(c, V, e);
-            if (!(c > a && c < b)) c = 0.5 * (a + b), fc = vb_ie_warr_huntley(c, V, e);
+        for (i = 0; i < 200 && (b - a) > 1e-15 * b; ++i) {
+            double c = b - fb * (b - a) / (fb - fa), fc;
+            if (!(c > a && c < b)) c = 0.5 * (a + b); /* keep inside the bracket */
+            fc = vb_ie_warr_huntley(c, V, e);
             if (fc == 0.0) return c;
             if (vb__same_sign(fc, fb)) {
                 b = c;
