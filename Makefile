@@ -10,6 +10,9 @@ TEST_SRCS := $(wildcard tests/test_*.c)
 TESTS     := $(patsubst tests/%.c,$(BUILD)/%,$(TEST_SRCS))
 
 .PHONY: all run test check sanitize clean
+
+# Further targets (bench, fuzz, install, ...) live in mk/*.mk, one file per topic.
+-include $(wildcard mk/*.mk)
 all: $(BUILD)/vibrobed $(BUILD)/table1
 
 $(BUILD):
