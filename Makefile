@@ -10,9 +10,6 @@ TEST_SRCS := $(wildcard tests/test_*.c)
 TESTS     := $(patsubst tests/%.c,$(BUILD)/%,$(TEST_SRCS))
 
 .PHONY: all run test check sanitize clean
-
-# Further targets (bench, fuzz, install, ...) live in mk/*.mk, one file per topic.
--include $(wildcard mk/*.mk)
 all: $(BUILD)/vibrobed $(BUILD)/table1
 
 $(BUILD):
@@ -57,3 +54,6 @@ sanitize: $(BUILD)/vibrobed
 
 clean:
 	rm -rf $(BUILD)
+
+# Further targets (bench, fuzz, install, ...) live in mk/*.mk, one file per topic.
+-include $(wildcard mk/*.mk)
