@@ -268,7 +268,17 @@ typedef struct vb_params {
     vb_eos eos;
     double z_top;  /* height where J = 0 is imposed; 0 = default 50 */
     double rtol;   /* relative tolerance of the whole solve; 0 = default 1e-8 */
+    double guess_eta0, guess_T0; /* warm start: a previous solution's eta0 and T0* (both > 0), or 0 = cold */
+    double guess_jac[2][2];      /* optional: that solution's jac (vb_result.jac); all 0 = unknown */
 } vb_params;
+
+/* Named accuracy presets (they set rtol; the work-precision table in README states their errors). */
+typedef enum vb_preset {
+    VB_PRESET_DEFAULT = 0, /* rtol 1e-8 */
+    VB_PRESET_FAST = 1,    /* rtol 1e-5 */
+    VB_PRESET_PRECISE = 2  /* rtol 1e-11 */
+} vb_preset;
+VB_API int vb_params_preset(vb_params *p, vb_preset preset);
 
 /* The paper's experiment: N = 700, R* = 14, V* = 1.142, e = e_b = 0.91, e_w = 0.68, Brey, Warr-Huntley, CS. */
 VB_API vb_params vb_params_default(void);
@@ -363,11 +373,16 @@ typedef struct vb_result {
     int second_solution;      /* 1 if N(eta0) peaks below 1/4 and a second, denser solution exists */
     int status;
     double fail_z;            /* on integrator failure: where the failing shot stopped */
+    double err_zm, err_Tm;    /* estimated absolute errors of zm and Tm */
+    double jac[2][2];         /* d(flux residual, ln N)/d(ln eta0, ln T0*) at the solution (0 if unknown) */
 } vb_result;
 
 /* Solve the bed. prof may be NULL (bulk numbers only). On error *r holds the counters and status only; the
    physical fields are zero, and prof->count is 0. */
 VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof);
+/* Warm-start p from a previous solution of a nearby bed: copies its eta0, T0* and Jacobian. A solve from
+   such a start costs about 2-3 shots (see README); guess_eta0/guess_T0 alone work too, a little dearer. */
+VB_API void vb_params_warm_start(vb_params *p, const vb_result *prev);
 
 #ifdef __cplusplus
 }
@@ -1166,6 +1181,25 @@ VB_API vb_params vb_params_default(void)
     return p;
 }
 
+VB_API void vb_params_warm_start(vb_params *p, const vb_result *prev)
+{
+    if (!p || !prev || prev->status != VB_OK) return;
+    p->guess_eta0 = prev->eta0;
+    p->guess_T0 = prev->T0;
+    memcpy(p->guess_jac, prev->jac, sizeof p->guess_jac);
+}
+
+VB_API int vb_params_preset(vb_params *p, vb_preset preset)
+{
+    if (!p) return VB_ERR_INVALID_ARGUMENT;
+    switch (preset) {
+    case VB_PRESET_DEFAULT: p->rtol = 1e-8; return VB_OK;
+    case VB_PRESET_FAST: p->rtol = 1e-5; return VB_OK;
+    case VB_PRESET_PRECISE: p->rtol = 1e-11; return VB_OK;
+    default: return VB_ERR_INVALID_ARGUMENT;
+    }
+}
+
 VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p)
 {
     double g, omega;
@@ -1327,7 +1361,8 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
 /* ------------------------------------------------------------------------------------------------
    Shooting: one integration from the base
    ------------------------------------------------------------------------------------------------ */
-#define VB__T_COLLAPSE 1e-3  /* T* below this fraction of T0* counts as a collapsed shot */
+#define VB__T_COLLAPSE 1e-2  /* T* below this fraction of T0* counts as a collapsed shot (solutions seen stay
+                                above 0.13 T0*, the Fourier law's dense layer being the lowest) */
 #define VB__ETA_COLLAPSE (VB__ETA_MAX * (1.0 - 1e-6))
 
 typedef struct vb__shot_ctx {
@@ -1366,13 +1401,14 @@ static int vb__shot_record(void *user, const vb_dense_step *s, int dim)
     return 0;
 }
 
-VB_API int vb_shoot(const vb_model *m, double eta0, double T0, vb_shot *out, vb_profile *prof)
+/* One shot at an explicit integration tolerance (the solver climbs a ladder of tolerances). */
+static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_shot *out, vb_profile *prof)
 {
     vb_ode_problem prob;
     vb_ode_options opt;
     vb_ode_report rep;
     vb__shot_ctx ctx;
-    double y[VB_NSTATE], ztop, rtol, ie, J0, p0;
+    double y[VB_NSTATE], ztop, ie, J0, p0;
     int st;
     if (!m || !out) return VB_ERR_INVALID_ARGUMENT;
     memset(out, 0, sizeof *out);
@@ -1385,7 +1421,6 @@ VB_API int vb_shoot(const vb_model *m, double eta0, double T0, vb_shot *out, vb_
         return out->status;
     }
     ztop = m->p.z_top;
-    rtol = m->p.rtol;
     ie = vb__energy_input(m->p.input, T0, m->p.V, m->p.e_b);
     J0 = vb_base_flux(eta0, T0, ie);
     p0 = vb_base_gradient(m, eta0, T0, J0);
@@ -1456,6 +1491,12 @@ VB_API int vb_shoot(const vb_model *m, double eta0, double T0, vb_shot *out, vb_
     return VB_OK;
 }
 
+VB_API int vb_shoot(const vb_model *m, double eta0, double T0, vb_shot *out, vb_profile *prof)
+{
+    if (!m || !out) return VB_ERR_INVALID_ARGUMENT;
+    return vb__shoot(m, m->p.rtol, eta0, T0, out, prof);
+}
+
 /* ------------------------------------------------------------------------------------------------
    Solver: nested shooting (section 3). Inner: T0* so that J*(z_top) = 0 at fixed eta0. Outer: eta0 so
    that 6 R*^2 integral eta = N. Both by Brent after a monotone bracket search.
@@ -1472,6 +1513,9 @@ typedef struct vb__solver {
     int n_outer;
     int inner_status;
     double fail_z;
+    double inner_ftol;  /* Brent's |residual| target, inner loop */
+    double outer_ftol;  /* Brent's |ln(N/N_target)| target, outer loop */
+    double accept_flux; /* an inner root needs |J_top/J0| below this (else it is a collapse jump) */
 } vb__solver;
 
 /* T* at which the energy input changes sign (WH and Richman with e_b < 1), else HUGE_VAL. */
@@ -1539,7 +1583,7 @@ static double vb__inner_residual(void *user, double x, int *fail)
 /* Expand [x, x + dx k] until f changes sign. f is decreasing if sign_above < 0 (root above x where f > 0).
    Returns VB_OK with a bracket, VB_ERR_NO_SIGN_CHANGE if the bounds are reached, or f's failure. */
 static int vb__bracket(vb_scalar_fn f, void *user, double x0, double dx, double xmin, double xmax, int increasing,
-                       double *a, double *fa, double *b, double *fb)
+                       double ftol, double *a, double *fa, double *b, double *fb)
 {
     int fail = 0, i;
     double x = x0, fx = f(user, x, &fail), xn, fn;
@@ -1547,9 +1591,9 @@ static int vb__bracket(vb_scalar_fn f, void *user, double x0, double dx, double 
     if (!vb__finite(fx)) return VB_ERR_NONFINITE;
     for (i = 0; i < 60; ++i) {
         int up = increasing ? (fx < 0.0) : (fx > 0.0); /* direction of the root */
-        if (fx == 0.0) {
+        if (fabs(fx) <= ftol) { /* already a root to the tolerance: a degenerate bracket [x, x] */
             *a = *b = x;
-            *fa = *fb = 0.0;
+            *fa = *fb = fx;
             return VB_OK;
         }
         xn = up ? vb__min(x + dx, xmax) : vb__max(x - dx, xmin);
@@ -1581,7 +1625,7 @@ static double vb__isothermal_T0(const vb_model *m, double eta0)
 static int vb__solve_inner(vb__solver *S)
 {
     const vb_model *m = S->m;
-    double rtol = m->p.rtol, xmax, xmin, x0, a, b, fa, fb;
+    double xmax, xmin, x0, a, b, fa, fb;
     vb_root rt;
     int st;
     /* ln T0 in [ln T_hi - ln 1e9, ln T_hi]: T_hi just below T_crit, where J0 > 0 still; far below it
@@ -1589,28 +1633,35 @@ static int vb__solve_inner(vb__solver *S)
     xmax = vb__finite(S->T_crit) ? log(S->T_crit) + log1p(-1e-9) : log(1e6 * vb__max(m->p.V * m->p.V, 1.0));
     xmin = xmax - log(1e9);
     if (S->T_guess > 0.0) {
-        x0 = log(S->T_guess);
+        /* the previous inner root, carried to this eta0 by the isothermal estimate's trend */
+        x0 = log(S->T_guess) + log(vb__isothermal_T0(m, S->eta0) / vb__isothermal_T0(m, S->eta_guess_T));
     } else {
         double T = vb__isothermal_T0(m, S->eta0);
         if (vb__finite(S->T_crit)) T = vb__min(T, 0.5 * S->T_crit);
         x0 = log(T);
     }
     x0 = vb__max(vb__min(x0, xmax), xmin);
-    st = vb__bracket(vb__inner_residual, S, x0, 0.05, xmin, xmax, 0, &a, &fa, &b, &fb);
+    st = vb__bracket(vb__inner_residual, S, x0, S->T_guess > 0.0 ? 0.05 : 0.2, xmin, xmax, 0, S->inner_ftol, &a, &fa,
+                     &b, &fb);
     if (st != VB_OK) return st;
-    st = vb_brent(vb__inner_residual, S, a, b, &fa, &fb, 1e-14, 1e-3 * rtol, 200, &rt);
-    if (st != VB_OK) return st;
+    if (a == b) {
+        rt.x = a;
+    } else {
+        st = vb_brent(vb__inner_residual, S, a, b, &fa, &fb, 1e-14, S->inner_ftol, 200, &rt);
+        if (st != VB_OK) return st;
+    }
     if (S->shot.T0 != exp(rt.x)) {
         vb_shoot(m, S->eta0, exp(rt.x), &S->shot, NULL);
         vb__count_shot(S, &S->shot);
     }
     /* accept only a continuous root: the shot reached the top and its flux residual is small */
-    if (S->shot.outcome != VB_SHOT_REACHED_TOP || !(fabs(S->shot.J_end / S->shot.J0) <= vb__max(rtol, 1e-10))) {
+    if (S->shot.outcome != VB_SHOT_REACHED_TOP || !(fabs(S->shot.J_end / S->shot.J0) <= S->accept_flux)) {
         S->fail_z = S->shot.z_end;
         return VB_ERR_NO_CONVERGENCE;
     }
     S->root_shot = S->shot;
     S->T_guess = S->shot.T0;
+    S->eta_guess_T = S->eta0;
     return VB_OK;
 }
 
@@ -1638,7 +1689,7 @@ static double vb__outer_residual(void *user, double eta0, int *fail)
 static int vb__outer_bracket(vb__solver *S, double x, double xmax, double *a, double *fa, double *b, double *fb,
                              int *second)
 {
-    double fx, dx = 0.25 * x, xprev = 0.0, fprev = -HUGE_VAL;
+    double fx, xprev = 0.0, fprev = -HUGE_VAL, slope = 1.0; /* d ln N / d ln eta0, about 1 for dilute beds */
     int fail = 0, i, k;
     /* a guess without an inner root: come down until one exists */
     for (k = 0;; ++k) {
@@ -1648,25 +1699,35 @@ static int vb__outer_bracket(vb__solver *S, double x, double xmax, double *a, do
         if (fail != VB_ERR_NO_CONVERGENCE && fail != VB_ERR_NO_SIGN_CHANGE) return fail;
         if (k >= 40) return fail == VB_ERR_NO_SIGN_CHANGE ? VB_ERR_NOT_FLUIDIZED : fail;
         x *= 0.5;
-        dx = 0.25 * x;
     }
-    if (fx > 0.0) { /* too many grains at the guess: walk down geometrically */
+    if (fabs(fx) <= S->outer_ftol) {
+        *a = *b = x;
+        *fa = *fb = fx;
+        return VB_OK;
+    }
+    if (fx > 0.0) { /* too many grains at the guess: walk down, secant steps in ln eta0 */
         for (i = 0; i < 60; ++i) {
-            double xn = 0.5 * x, fn;
+            double st_ln = vb__max(-3.0, vb__min(-0.05, -1.25 * fx / slope)), xn = x * exp(st_ln), fn;
             fail = 0;
             fn = vb__outer_residual(S, xn, &fail);
             if (fail) return fail;
+            if (fabs(fn) <= S->outer_ftol) {
+                *a = *b = xn;
+                *fa = *fb = fn;
+                return VB_OK;
+            }
             if (fn <= 0.0) {
                 *a = xn; *fa = fn; *b = x; *fb = fx;
                 return VB_OK;
             }
+            if ((fx - fn) / (-st_ln) > 0.1) slope = (fx - fn) / (-st_ln);
             x = xn;
             fx = fn;
         }
         return VB_ERR_NO_CONVERGENCE;
     }
-    for (i = 0; i < 60; ++i) { /* too few grains: walk up */
-        double xn = vb__min(x + dx, xmax), fn;
+    for (i = 0; i < 60; ++i) { /* too few grains: walk up, secant steps with a 25 % overshoot */
+        double st_ln = vb__max(0.05, vb__min(0.7, -1.25 * fx / slope)), xn = vb__min(x * exp(st_ln), xmax), fn;
         if (xn <= x) return VB_ERR_TOO_DENSE;
         fail = 0;
         fn = vb__outer_residual(S, xn, &fail);
@@ -1692,6 +1753,11 @@ static int vb__outer_bracket(vb__solver *S, double x, double xmax, double *a, do
             return VB_ERR_TOO_DENSE;
         }
         if (fail) return fail;
+        if (fabs(fn) <= S->outer_ftol) {
+            *a = *b = xn;
+            *fa = *fb = fn;
+            return VB_OK;
+        }
         if (fn >= 0.0) {
             *a = x; *fa = fx; *b = xn; *fb = fn;
             return VB_OK;
@@ -1717,23 +1783,193 @@ static int vb__outer_bracket(vb__solver *S, double x, double xmax, double *a, do
             }
             return VB_ERR_TOO_DENSE;
         }
+        if ((fn - fx) / log(xn / x) > 0.1) slope = (fn - fx) / log(xn / x);
         xprev = x;
         fprev = fx;
         x = xn;
         fx = fn;
-        dx *= 2.0;
     }
     return VB_ERR_TOO_DENSE;
 }
 
+/* The nested solve (the paper's scheme) with the solver's current model and tolerances: on success
+   S->root_shot is the inner root at the outer root. */
+static int vb__nested(vb__solver *S, int *second)
+{
+    const vb_model *m = S->m;
+    double eta_hi = VB__ETA_MAX * (1.0 - 1e-6), eta_guess = 0.05, a = 0, b = 0, fa = 0, fb = 0;
+    vb_root rt;
+    int st, i;
+    /* first guess: isothermal dilute bed, N = 6 R*^2 eta0 T0(eta0), a few fixed-point passes */
+    for (i = 0; i < 20; ++i) {
+        double T = vb__isothermal_T0(m, eta_guess);
+        if (vb__finite(S->T_crit)) T = vb__min(T, 0.5 * S->T_crit);
+        eta_guess = vb__min(0.1, m->p.N / (6.0 * m->p.R * m->p.R * T));
+    }
+    eta_guess = vb__max(eta_guess, 1e-9);
+    S->T_guess = 0.0;
+    st = vb__outer_bracket(S, eta_guess, eta_hi, &a, &fa, &b, &fb, second);
+    if (st == VB_OK && a == b) rt.x = a;
+    else if (st == VB_OK) st = vb_brent(vb__outer_residual, S, a, b, &fa, &fb, 1e-15, S->outer_ftol, 200, &rt);
+    if (st == VB_OK && S->root_shot.eta0 != rt.x) {
+        S->eta0 = rt.x;
+        st = vb__solve_inner(S);
+    }
+    return st;
+}
+
+/* Newton polish on both unknowns at once. x = (ln eta0, ln T0*); F = (J_top/(2 J0 - J_top), ln(N_model/N)),
+   one shot per evaluation. The Jacobian starts as a finite difference of cheap shots and is kept up to date
+   by Broyden's rank-one updates. Each shot's tolerance follows the residual it is expected to resolve
+   (about |F|^2 after a Newton step), so only the last one or two shots run at the full rtol; the last shot,
+   when converged, is the answer (and the recorded profile). prev_* receive the previous iterate's bulk
+   numbers, for the error estimate. Returns VB_ERR_NO_CONVERGENCE when Newton leaves the basin. */
+#ifndef VB__USE_NEIGHBOUR_JAC
+#define VB__USE_NEIGHBOUR_JAC 1
+#endif
+typedef struct vb__polish_out {
+    vb_shot fin;
+    double prev_zm, prev_Tm;
+    double jac[2][2];
+    int iterations;
+} vb__polish_out;
+
+static int vb__polish_eval(vb__solver *S, const double x[2], double tol, double F[2], vb_shot *sh, vb_profile *prof)
+{
+    const vb_model *m = S->m;
+    double eta0 = exp(x[0]), T0 = exp(x[1]);
+    if (!(eta0 < VB__ETA_MAX * (1.0 - 1e-6)) || !(T0 < S->T_crit) || !(eta0 > 0.0) || !(T0 > 0.0))
+        return VB_ERR_NO_CONVERGENCE;
+    vb__shoot(m, tol, eta0, T0, sh, prof);
+    vb__count_shot(S, sh);
+    if (sh->outcome != VB_SHOT_REACHED_TOP) return VB_ERR_NO_CONVERGENCE;
+    F[0] = sh->J_end / (2.0 * sh->J0 - sh->J_end);
+    F[1] = log(6.0 * m->p.R * m->p.R * sh->y_end[VB_M0] / m->p.N);
+    return vb__finite(F[0]) && vb__finite(F[1]) ? VB_OK : VB_ERR_NONFINITE;
+}
+
+static double vb__maxabs2(const double v[2]) { return vb__max(fabs(v[0]), fabs(v[1])); }
+
+static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)[2], vb_profile *prof,
+                      vb__polish_out *out)
+{
+    /* cheap shots at rtol 1e-3 cost a fifth of a 1e-8 shot, and their finite differences are accurate to a
+       few 1e-4 (their errors are correlated: same step sequence), which is all Newton needs */
+    const double rtol = S->m->p.rtol, tol0 = vb__max(rtol, 1e-3), h = 1e-3;
+    double tol_prev = tol0;
+    double x[2], F[2], Jm[2][2], xn[2], Fn[2];
+    vb_shot sh;
+    double lin = 1e-3; /* linear contraction per step: the Jacobian's relative error (finite differences) */
+    int k, j, st, have_jac = 0;
+    x[0] = log(eta0);
+    x[1] = log(T0);
+    st = vb__polish_eval(S, x, tol0, F, &sh, NULL);
+    if (st != VB_OK) return st;
+    out->prev_zm = sh.y_end[VB_M1] / sh.y_end[VB_M0];
+    out->prev_Tm = sh.y_end[VB_M2] / sh.y_end[VB_M0];
+    if (jac && VB__USE_NEIGHBOUR_JAC) {
+        double det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
+        if (vb__finite(det) && det != 0.0) {
+            memcpy(Jm, jac, sizeof Jm); /* a nearby solution's Jacobian: no finite differences needed */
+            have_jac = 1;
+            lin = 1e-2; /* a neighbour's Jacobian is off by about the change in the bed */
+        }
+    }
+    for (j = 0; j < 2 && !have_jac; ++j) { /* forward differences of cheap shots; backward if forward leaves the basin */
+        double xs[2], Fs[2], hj = h;
+        xs[0] = x[0];
+        xs[1] = x[1];
+        xs[j] += hj;
+        if (vb__polish_eval(S, xs, tol0, Fs, &sh, NULL) != VB_OK) {
+            hj = -h;
+            xs[j] = x[j] + hj;
+            st = vb__polish_eval(S, xs, tol0, Fs, &sh, NULL);
+            if (st != VB_OK) return st;
+        }
+        Jm[0][j] = (Fs[0] - F[0]) / hj;
+        Jm[1][j] = (Fs[1] - F[1]) / hj;
+    }
+    for (k = 0; k < 40; ++k) {
+        double det = Jm[0][0] * Jm[1][1] - Jm[0][1] * Jm[1][0], dx[2], step, f = vb__maxabs2(F), tol, dd;
+        int tries;
+        if (!(fabs(det) > 0.0) || !vb__finite(det)) return VB_ERR_NO_CONVERGENCE;
+        dx[0] = (-F[0] * Jm[1][1] + F[1] * Jm[0][1]) / det;
+        dx[1] = (-F[1] * Jm[0][0] + F[0] * Jm[1][0]) / det;
+        step = vb__max(fabs(dx[0]), fabs(dx[1]));
+        if (step > 0.2) { dx[0] *= 0.2 / step; dx[1] *= 0.2 / step; } /* stay near the basin */
+        /* the tolerance this shot needs. Its residual will be about pred = max(|F|^2, lin |F|) (Newton's
+           quadratic term, and the linear one of an approximate Jacobian); a shot resolves it if its noise
+           (about its tolerance) is ten times smaller; and if the step after it should land within rtol, it
+           must already be accurate to rtol, since that step can be no better than this shot's residual */
+        {
+            double pred = vb__max(vb__max(f * f, lin * f), 0.3 * tol_prev); /* F itself is only this good */
+            double pred2 = vb__max(pred * pred, lin * pred);
+            tol = pred2 <= rtol ? rtol : vb__min(tol0, vb__max(rtol, 0.1 * pred));
+            if (tol < 2.0 * rtol) tol = rtol;
+        }
+        for (tries = 0;; ++tries) {
+            xn[0] = x[0] + dx[0];
+            xn[1] = x[1] + dx[1];
+            st = vb__polish_eval(S, xn, tol, Fn, &sh, tol == rtol ? prof : NULL);
+            if (st == VB_OK) break;
+            if (tries >= 6) return st;
+            dx[0] *= 0.5; /* collapsed or out of range: a shorter step */
+            dx[1] *= 0.5;
+        }
+        out->iterations = k + 1;
+        if (tol == rtol && fabs(sh.J_end / sh.J0) <= rtol && fabs(Fn[1]) <= rtol) {
+            out->fin = sh;
+            memcpy(out->jac, Jm, sizeof Jm);
+            return VB_OK;
+        }
+        if (k > 3 && tol == rtol && tol_prev == rtol && vb__maxabs2(Fn) > 0.5 * f)
+            return VB_ERR_NO_CONVERGENCE; /* stalled at full tolerance */
+        /* Broyden: J += ((Fn - F) - J dx) dx^T / |dx|^2, only when the change in F stands well above the
+           shots' noise (about their tolerances): a small step between noisy shots would corrupt J */
+        dd = dx[0] * dx[0] + dx[1] * dx[1];
+        if (dd > 0.0 && vb__max(fabs(Fn[0] - F[0]), fabs(Fn[1] - F[1])) > 100.0 * vb__max(tol, tol_prev)) {
+            double r0 = Fn[0] - F[0] - (Jm[0][0] * dx[0] + Jm[0][1] * dx[1]);
+            double r1 = Fn[1] - F[1] - (Jm[1][0] * dx[0] + Jm[1][1] * dx[1]);
+            Jm[0][0] += r0 * dx[0] / dd; Jm[0][1] += r0 * dx[1] / dd;
+            Jm[1][0] += r1 * dx[0] / dd; Jm[1][1] += r1 * dx[1] / dd;
+        }
+        out->prev_zm = sh.y_end[VB_M1] / sh.y_end[VB_M0];
+        out->prev_Tm = sh.y_end[VB_M2] / sh.y_end[VB_M0];
+        x[0] = xn[0]; x[1] = xn[1];
+        F[0] = Fn[0]; F[1] = Fn[1];
+        tol_prev = tol;
+    }
+    return VB_ERR_NO_CONVERGENCE;
+}
+
+/* Fill r from a converged final shot. */
+static void vb__fill_result(const vb_model *m, const vb_shot *fin, vb_result *r)
+{
+    double M0 = fin->y_end[VB_M0];
+    r->eta0 = fin->eta0;
+    r->T0 = fin->T0;
+    r->dT0 = fin->dT0;
+    r->zm = fin->y_end[VB_M1] / M0;
+    r->Tm = fin->y_end[VB_M2] / M0;
+    r->N = 6.0 * m->p.R * m->p.R * M0;
+    r->J0 = fin->J0;
+    r->ie = fin->ie;
+    r->flux_residual = fin->J_end / fin->J0;
+    r->number_residual = r->N / m->p.N - 1.0;
+    r->n_rhs_last = fin->n_rhs;
+    r->n_steps_last = fin->n_steps;
+}
+
+/* Solve. Warm start: Newton polish from the caller's guess. Cold start: a coarse nested solve (shots at
+   rtol 1e-3, loose root tolerances) puts Newton in its basin, then the polish at full tolerance. Either
+   failing, the nested solve at full tolerance decides (it also classifies too_dense / not_fluidized). */
 VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
 {
-    vb_model m;
+    vb_model m, mc;
     vb__solver S;
     vb_result local;
-    vb_root rt;
-    double eta_hi = VB__ETA_MAX * (1.0 - 1e-6), eta_guess, a = 0, b = 0, fa = 0, fb = 0;
-    int st, i, second = 0;
+    vb__polish_out po;
+    int st, second = 0, polished = 0;
     if (!r) r = &local;
     memset(r, 0, sizeof *r);
     if (prof) prof->count = 0;
@@ -1743,49 +1979,56 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         return st;
     }
     memset(&S, 0, sizeof S);
+    memset(&po, 0, sizeof po);
     S.m = &m;
     S.T_crit = vb__critical_temperature(&m);
 
-    /* first guess: isothermal dilute bed, N = 6 R*^2 eta0 T0(eta0), a few fixed-point passes */
-    eta_guess = 0.05;
-    for (i = 0; i < 20; ++i) {
-        double T = vb__isothermal_T0(&m, eta_guess);
-        if (vb__finite(S.T_crit)) T = vb__min(T, 0.5 * S.T_crit);
-        eta_guess = vb__min(0.1, m.p.N / (6.0 * m.p.R * m.p.R * T));
-    }
-    eta_guess = vb__max(eta_guess, 1e-9);
-
-    st = vb__outer_bracket(&S, eta_guess, eta_hi, &a, &fa, &b, &fb, &second);
-    if (st == VB_OK) st = vb_brent(vb__outer_residual, &S, a, b, &fa, &fb, 1e-15, 1e-2 * m.p.rtol, 200, &rt);
-    if (st == VB_OK && S.root_shot.eta0 != rt.x) {
-        S.eta0 = rt.x;
-        st = vb__solve_inner(&S);
+    st = VB_ERR_NO_CONVERGENCE;
+    if (m.p.guess_eta0 > 0.0 && m.p.guess_T0 > 0.0 && vb__finite(m.p.guess_eta0) && vb__finite(m.p.guess_T0))
+        st = vb__polish(&S, m.p.guess_eta0, m.p.guess_T0, (const double(*)[2])m.p.guess_jac, prof, &po);
+    if (st != VB_OK && m.p.rtol < 1e-3) {
+        mc = m;
+        mc.p.rtol = 1e-3;
+        S.m = &mc;
+        S.inner_ftol = 1e-2;
+        S.outer_ftol = 3e-3;
+        S.accept_flux = 5e-2;
+        st = vb__nested(&S, &second);
+        S.m = &m;
+        if (st == VB_OK) st = vb__polish(&S, S.root_shot.eta0, S.root_shot.T0, NULL, prof, &po);
     }
     if (st == VB_OK) {
-        /* the final shot, recorded: every reported number comes from it */
-        vb_shot fin;
-        vb_shoot(&m, S.root_shot.eta0, S.root_shot.T0, &fin, prof);
-        vb__count_shot(&S, &fin);
-        if (fin.outcome != VB_SHOT_REACHED_TOP ||
-            !(fabs(6.0 * m.p.R * m.p.R * fin.y_end[VB_M0] / m.p.N - 1.0) <= vb__max(m.p.rtol, 1e-10))) {
+        polished = 1;
+    } else {
+        /* the safety net: the paper's nested scheme at full tolerance */
+        S.m = &m;
+        S.inner_ftol = 1e-3 * m.p.rtol;
+        S.outer_ftol = 1e-2 * m.p.rtol;
+        S.accept_flux = vb__max(m.p.rtol, 1e-10);
+        second = 0;
+        st = vb__nested(&S, &second);
+        if (st == VB_OK) {
+            vb__shoot(&m, m.p.rtol, S.root_shot.eta0, S.root_shot.T0, &po.fin, prof);
+            vb__count_shot(&S, &po.fin);
+            po.prev_zm = S.root_shot.y_end[VB_M1] / S.root_shot.y_end[VB_M0];
+            po.prev_Tm = S.root_shot.y_end[VB_M2] / S.root_shot.y_end[VB_M0];
+        }
+    }
+    if (st == VB_OK) {
+        const vb_shot *fin = &po.fin;
+        if (fin->outcome != VB_SHOT_REACHED_TOP ||
+            !(fabs(6.0 * m.p.R * m.p.R * fin->y_end[VB_M0] / m.p.N - 1.0) <= vb__max(m.p.rtol, 1e-10))) {
             st = VB_ERR_NO_CONVERGENCE; /* the outer root must be a root, not a jump in N(eta0) */
         } else if (prof && prof->needed > prof->capacity) {
             st = VB_ERR_PROFILE_CAPACITY;
         } else {
-            double M0 = fin.y_end[VB_M0];
-            r->eta0 = fin.eta0;
-            r->T0 = fin.T0;
-            r->dT0 = fin.dT0;
-            r->zm = fin.y_end[VB_M1] / M0;
-            r->Tm = fin.y_end[VB_M2] / M0;
-            r->N = 6.0 * m.p.R * m.p.R * M0;
-            r->J0 = fin.J0;
-            r->ie = fin.ie;
-            r->flux_residual = fin.J_end / fin.J0;
-            r->number_residual = r->N / m.p.N - 1.0;
-            r->n_rhs_last = fin.n_rhs;
-            r->n_steps_last = fin.n_steps;
+            vb__fill_result(&m, fin, r);
             r->second_solution = second;
+            if (polished) memcpy(r->jac, po.jac, sizeof r->jac);
+            /* error estimate: the change from the previous iterate (coarser shot, nearby root) plus the
+               integration error allowed at rtol and the residual mismatch of N (d ln zm / d ln N ~ -1/2) */
+            r->err_zm = fabs(r->zm - po.prev_zm) + m.p.rtol * fabs(r->zm) + fabs(r->number_residual) * fabs(r->zm);
+            r->err_Tm = fabs(r->Tm - po.prev_Tm) + m.p.rtol * fabs(r->Tm) + fabs(r->number_residual) * fabs(r->Tm);
         }
     }
     r->n_rhs = S.n_rhs;

@@ -3,6 +3,7 @@
      build/vibrobed solve   [--N 700] [--R 14] [--V 1.142] [--e 0.91] [--ew 0.68] [--eb 0.91]
                             [--flux brey|jenkins|fourier|fourier-nog0] [--input wh|richman|kumaran]
                             [--eos cs|ideal] [--ztop 50] [--rtol 1e-8] [--repeat K]
+                            [--preset fast|default|precise] [--guess ETA0,T0[,J00,J01,J10,J11]] [--bulk]
                             [--d D --Rdim R --freq F --amp A0 [--g 9.81]]   (physical inputs instead of --R --V)
      build/vibrobed profile [same options] [--dz 0.25]          CSV: z,eta,T
      build/vibrobed ie --T 2 --V 1.1 [--eb 0.91] [--input wh|richman|kumaran]
@@ -32,6 +33,8 @@ typedef struct cli_options {
     double dz;
     double T;     /* ie */
     int have_T;
+    int bulk;     /* solve: do not record the profile */
+    int have_rtol, preset;
 } cli_options;
 
 static void json_string(const char *s)
@@ -97,6 +100,35 @@ static int parse_choice(const char *opt, const char *text, const char *const *na
 static const char *const FLUX_NAMES[] = {"brey", "jenkins", "fourier", "fourier-nog0"};
 static const char *const INPUT_NAMES[] = {"wh", "richman", "kumaran"};
 static const char *const EOS_NAMES[] = {"cs", "ideal"};
+static const char *const PRESET_NAMES[] = {"default", "fast", "precise"};
+
+/* --guess ETA0,T0 or ETA0,T0,J00,J01,J10,J11 (the "jac" of a previous solve's JSON) */
+static int parse_guess(const char *text, vb_params *p)
+{
+    double v[6];
+    int n = 0;
+    const char *s = text;
+    char *end;
+    if (!text) return 0;
+    while (n < 6) {
+        v[n] = strtod(s, &end);
+        if (end == s) return 0;
+        ++n;
+        if (*end == '\0') break;
+        if (*end != ',') return 0;
+        s = end + 1;
+    }
+    if (*end != '\0' || (n != 2 && n != 6) || !(v[0] > 0.0 && v[0] < 0.25) || !(v[1] > 0.0) || v[1] != v[1]) return 0;
+    p->guess_eta0 = v[0];
+    p->guess_T0 = v[1];
+    if (n == 6) {
+        p->guess_jac[0][0] = v[2];
+        p->guess_jac[0][1] = v[3];
+        p->guess_jac[1][0] = v[4];
+        p->guess_jac[1][1] = v[5];
+    }
+    return 1;
+}
 
 /* Parse argv[2..]; returns 0 on success, else the exit code (the error line is already printed). */
 static int parse(int argc, char **argv, int is_ie, cli_options *o)
@@ -119,7 +151,15 @@ static int parse(int argc, char **argv, int is_ie, cli_options *o)
             NUM("--e", o->p.e)
             NUM("--ew", o->p.e_w)
             NUM("--ztop", o->p.z_top)
-            NUM("--rtol", o->p.rtol)
+            if (strcmp(a, "--rtol") == 0) { if (!parse_double(a, v, &x)) return 2; o->p.rtol = x; o->have_rtol = 1; ++i; continue; }
+            if (strcmp(a, "--preset") == 0) { if (!parse_choice(a, v, PRESET_NAMES, 3, &c)) return 2; o->preset = c; ++i; continue; }
+            if (strcmp(a, "--bulk") == 0) { o->bulk = 1; continue; }
+            if (strcmp(a, "--guess") == 0) {
+                if (!parse_guess(v, &o->p))
+                    return fail("invalid_argument", "option --guess needs ETA0,T0 (0 < ETA0 < 1/4, T0 > 0) or ETA0,T0,J00,J01,J10,J11", 2);
+                ++i;
+                continue;
+            }
             NUM("--dz", o->dz)
             NUM("--d", o->d)
             NUM("--Rdim", o->Rdim)
@@ -146,6 +186,7 @@ static int parse(int argc, char **argv, int is_ie, cli_options *o)
         snprintf(msg, sizeof msg, "unknown option '%s' for %s", a, argv[1]);
         return fail("unknown_option", msg, 2);
     }
+    if (!o->have_rtol) vb_params_preset(&o->p, (vb_preset)o->preset); /* an explicit --rtol wins */
     o->have_phys = o->d != 0.0 || o->Rdim != 0.0 || o->freq != 0.0 || o->amp != 0.0 || o->g != 0.0;
     if (o->have_phys) {
         vb_physical ph;
@@ -208,17 +249,21 @@ static int cmd_solve(int argc, char **argv)
 {
     cli_options o;
     vb_result r;
+    vb_profile prof;
     double t_us = 0.0;
     int st = parse(argc, argv, 0, &o);
     if (st) return st;
     if (vb_params_problem(&o.p)) return fail("invalid_argument", vb_params_problem(&o.p), 1);
-    st = solve_repeated(&o, &r, NULL, &t_us);
+    vb_profile_init(&prof, g_nodes, (int)(sizeof g_nodes / sizeof g_nodes[0]));
+    st = solve_repeated(&o, &r, o.bulk ? NULL : &prof, &t_us);
     if (st != VB_OK) return fail_status(st);
     printf("{\"status\":\"ok\",\"eta0\":%.15g,\"T0\":%.15g,\"dT0\":%.15g,\"zm\":%.15g,\"Tm\":%.15g,\"N\":%.15g,"
-           "\"n_rhs\":%ld,\"n_rhs_last\":%ld,\"n_shots\":%ld,\"time_us\":%.1f,"
-           "\"flux_residual\":%.3e,\"number_residual\":%.3e,\"n_steps\":%ld,\"n_outer\":%d,\"second_solution\":%s}\n",
-           r.eta0, r.T0, r.dT0, r.zm, r.Tm, r.N, r.n_rhs, r.n_rhs_last, r.n_shots, t_us, r.flux_residual,
-           r.number_residual, r.n_steps, r.n_outer, r.second_solution ? "true" : "false");
+           "\"n_rhs\":%ld,\"n_rhs_last\":%ld,\"n_shots\":%ld,\"time_us\":%.1f,\"err_zm\":%.3e,\"err_Tm\":%.3e,"
+           "\"flux_residual\":%.3e,\"number_residual\":%.3e,\"n_steps\":%ld,\"n_outer\":%d,\"second_solution\":%s,"
+           "\"rtol\":%.3g,\"profile_nodes\":%d,\"jac\":[%.10g,%.10g,%.10g,%.10g]}\n",
+           r.eta0, r.T0, r.dT0, r.zm, r.Tm, r.N, r.n_rhs, r.n_rhs_last, r.n_shots, t_us, r.err_zm, r.err_Tm,
+           r.flux_residual, r.number_residual, r.n_steps, r.n_outer, r.second_solution ? "true" : "false", o.p.rtol,
+           o.bulk ? 0 : prof.count, r.jac[0][0], r.jac[0][1], r.jac[1][0], r.jac[1][1]);
     return 0;
 }
 
