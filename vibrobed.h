@@ -1829,7 +1829,8 @@ static int vb__nested(vb__solver *S, int *second)
 #endif
 typedef struct vb__polish_out {
     vb_shot fin;
-    double prev_zm, prev_Tm;
+    double prev_zm, prev_Tm; /* bulk numbers of the shot before the final one */
+    double root_scale;       /* |remaining Newton step| / |last step|: how much of the last change is left */
     double jac[2][2];
     int iterations;
 } vb__polish_out;
@@ -1918,7 +1919,10 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
         }
         out->iterations = k + 1;
         if (tol == rtol && fabs(sh.J_end / sh.J0) <= rtol && fabs(Fn[1]) <= rtol) {
+            double rem0 = (-Fn[0] * Jm[1][1] + Fn[1] * Jm[0][1]) / det, rem1 = (-Fn[1] * Jm[0][0] + Fn[0] * Jm[1][0]) / det;
+            double last = vb__max(fabs(dx[0]), fabs(dx[1]));
             out->fin = sh;
+            out->root_scale = last > 0.0 ? vb__max(fabs(rem0), fabs(rem1)) / last : 0.0;
             memcpy(out->jac, Jm, sizeof Jm);
             return VB_OK;
         }
@@ -2025,10 +2029,10 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
             vb__fill_result(&m, fin, r);
             r->second_solution = second;
             if (polished) memcpy(r->jac, po.jac, sizeof r->jac);
-            /* error estimate: the change from the previous iterate (coarser shot, nearby root) plus the
-               integration error allowed at rtol and the residual mismatch of N (d ln zm / d ln N ~ -1/2) */
-            r->err_zm = fabs(r->zm - po.prev_zm) + m.p.rtol * fabs(r->zm) + fabs(r->number_residual) * fabs(r->zm);
-            r->err_Tm = fabs(r->Tm - po.prev_Tm) + m.p.rtol * fabs(r->Tm) + fabs(r->number_residual) * fabs(r->Tm);
+            /* error estimate: the integration error allowed at rtol (measured global errors of z_m*, T_m* are
+               0.05-0.5 rtol), plus the root's: the last Newton change scaled by the step still remaining */
+            r->err_zm = m.p.rtol * fabs(r->zm) + po.root_scale * fabs(r->zm - po.prev_zm);
+            r->err_Tm = m.p.rtol * fabs(r->Tm) + po.root_scale * fabs(r->Tm - po.prev_Tm);
         }
     }
     r->n_rhs = S.n_rhs;

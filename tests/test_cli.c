@@ -148,11 +148,46 @@ static void test_errors(void **state)
     expect_error("solve --e 0.1", "ill_posed");
 }
 
+/* --guess, --preset, --bulk and the new keys err_zm, err_Tm, jac. */
+static void test_warm_cli(void **state)
+{
+    char args[512];
+    double eta0, T0, zm_cold, j[4];
+    const char *p;
+    (void)state;
+    assert_int_equal(run("solve --V 1.13"), 0);
+    eta0 = json_number("eta0");
+    T0 = json_number("T0");
+    p = strstr(out, "\"jac\":[");
+    assert_non_null(p);
+    assert_int_equal(sscanf(p + 7, "%lf,%lf,%lf,%lf", &j[0], &j[1], &j[2], &j[3]), 4);
+    assert_int_equal(run("solve --V 1.142"), 0);
+    zm_cold = json_number("zm");
+    VB_ASSERT_FINITE(json_number("err_zm"));
+    VB_ASSERT_FINITE(json_number("err_Tm"));
+    snprintf(args, sizeof args, "solve --V 1.142 --bulk --guess %.17g,%.17g,%.17g,%.17g,%.17g,%.17g", eta0, T0, j[0], j[1],
+             j[2], j[3]);
+    assert_int_equal(run(args), 0);
+    VB_ASSERT_CLOSE(json_number("zm"), zm_cold, 2e-7, 0, "warm start from V* 1 % away: same bed");
+    VB_ASSERT_CLOSE(json_number("profile_nodes"), 0, 0, 0, "--bulk records no profile");
+    snprintf(args, sizeof args, "solve --V 1.142 --guess %.17g,%.17g", eta0, T0);
+    assert_int_equal(run(args), 0);
+    VB_ASSERT_CLOSE(json_number("zm"), zm_cold, 2e-7, 0, "warm start from eta0, T0 alone");
+    assert_int_equal(run("solve --preset fast"), 0);
+    VB_ASSERT_CLOSE(json_number("rtol"), 1e-5, 0, 0, "preset fast");
+    assert_int_equal(run("solve --preset precise --rtol 1e-6"), 0);
+    VB_ASSERT_CLOSE(json_number("rtol"), 1e-6, 0, 0, "an explicit --rtol wins over the preset");
+    expect_error("solve --guess 0.3,1", "invalid_argument");
+    expect_error("solve --guess 0.1", "invalid_argument");
+    expect_error("solve --preset turbo", "invalid_argument");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_solve_json),   cmocka_unit_test(test_solve_options), cmocka_unit_test(test_physical_inputs),
         cmocka_unit_test(test_profile_csv),  cmocka_unit_test(test_ie),            cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_warm_cli),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

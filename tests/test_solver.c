@@ -226,6 +226,73 @@ static void test_status_strings(void **state)
     assert_string_equal(vb_version(), VB_VERSION_STRING);
 }
 
+/* Warm starts land on the same bed as a cold solve (to the tolerance) for less work; a bad guess falls back
+   to the cold path and still finds the right bed. */
+static void test_warm_start(void **state)
+{
+    int i;
+    (void)state;
+    for (i = 0; i < 3; ++i) {
+        vb_params p = vb_params_default();
+        vb_result prev, cold, warm, warm2;
+        p.V = 0.99 * TABLE1_V[i];
+        assert_int_equal(vb_solve(&p, &prev, NULL), VB_OK);
+        p.V = TABLE1_V[i];
+        assert_int_equal(vb_solve(&p, &cold, NULL), VB_OK);
+        vb_params_warm_start(&p, &prev);
+        assert_int_equal(vb_solve(&p, &warm, NULL), VB_OK);
+        VB_ASSERT_CLOSE(warm.zm, cold.zm, 2e-7, 0, "warm and cold agree within the rtol-1e-8 solve error");
+        VB_ASSERT_CLOSE(warm.Tm, cold.Tm, 2e-7, 0, "warm and cold agree within the rtol-1e-8 solve error");
+        assert_true(fabs(warm.flux_residual) <= p.rtol && fabs(warm.number_residual) <= p.rtol);
+        assert_true(warm.n_rhs < cold.n_rhs);
+        p.guess_jac[0][0] = p.guess_jac[0][1] = p.guess_jac[1][0] = p.guess_jac[1][1] = 0.0; /* eta0, T0 only */
+        assert_int_equal(vb_solve(&p, &warm2, NULL), VB_OK);
+        VB_ASSERT_CLOSE(warm2.zm, cold.zm, 2e-7, 0, "guess without Jacobian: same bed");
+        p.guess_eta0 = 0.2449; /* far off: the polish fails and the cold path takes over */
+        p.guess_T0 = 40.0;
+        assert_int_equal(vb_solve(&p, &warm2, NULL), VB_OK);
+        VB_ASSERT_CLOSE(warm2.zm, cold.zm, 2e-7, 0, "a bad guess still converges to the right bed");
+    }
+}
+
+/* The error estimate bounds the true error against a solve at rtol 1e-12 (whose own error is ~1e-13). */
+static void test_error_estimate(void **state)
+{
+    static const double tols[] = {1e-4, 1e-6, 1e-8};
+    int i, k;
+    (void)state;
+    for (i = 0; i < 3; ++i) {
+        vb_params p = vb_params_default();
+        vb_result ref, r;
+        p.V = TABLE1_V[i];
+        p.rtol = 1e-12;
+        assert_int_equal(vb_solve(&p, &ref, NULL), VB_OK);
+        for (k = 0; k < 3; ++k) {
+            p.rtol = tols[k];
+            assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+            VB_ASSERT_FINITE(r.err_zm);
+            assert_true(r.err_zm > 0.0 && r.err_Tm > 0.0);
+            if (!(fabs(r.zm - ref.zm) <= r.err_zm) || !(fabs(r.Tm - ref.Tm) <= r.err_Tm))
+                fail_msg("V* %.3f rtol %g: |dzm| %.3g vs est %.3g, |dTm| %.3g vs est %.3g", p.V, tols[k],
+                         fabs(r.zm - ref.zm), r.err_zm, fabs(r.Tm - ref.Tm), r.err_Tm);
+            assert_true(r.err_zm < 100.0 * tols[k] * r.zm); /* and it is not uselessly loose */
+        }
+    }
+}
+
+static void test_presets(void **state)
+{
+    vb_params p = vb_params_default();
+    (void)state;
+    assert_int_equal(vb_params_preset(&p, VB_PRESET_FAST), VB_OK);
+    VB_ASSERT_CLOSE(p.rtol, 1e-5, 0, 0, "fast");
+    assert_int_equal(vb_params_preset(&p, VB_PRESET_PRECISE), VB_OK);
+    VB_ASSERT_CLOSE(p.rtol, 1e-11, 0, 0, "precise");
+    assert_int_equal(vb_params_preset(&p, VB_PRESET_DEFAULT), VB_OK);
+    VB_ASSERT_CLOSE(p.rtol, 1e-8, 0, 0, "default");
+    assert_int_equal(vb_params_preset(&p, (vb_preset)9), VB_ERR_INVALID_ARGUMENT);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -239,6 +306,9 @@ int main(void)
         cmocka_unit_test(test_profile_capacity),
         cmocka_unit_test(test_bulk_equals_profile_solve),
         cmocka_unit_test(test_status_strings),
+        cmocka_unit_test(test_warm_start),
+        cmocka_unit_test(test_error_estimate),
+        cmocka_unit_test(test_presets),
     };
     return cmocka_run_group_tests_name("solver", tests, NULL, NULL);
 }
