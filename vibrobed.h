@@ -125,6 +125,12 @@ typedef enum vb_energy_input {
     VB_INPUT_KUMARAN = 2       /* 16 T* V*^2: no base restitution, never extracts energy */
 } vb_energy_input;
 
+typedef enum vb_top {
+    VB_TOP_HYDRO = 0,     /* J = 0 imposed at z_top (the paper's basic model) */
+    VB_TOP_KNUDSEN_V = 1, /* section 5: Knudsen above eta < eta_v = sqrt(pi)/(24 T*) (5.1) */
+    VB_TOP_KNUDSEN_R = 2  /* section 5: Knudsen above eta < eta_r = sqrt(pi)/(24 R*) (5.2) */
+} vb_top;
+
 typedef enum vb_eos {
     VB_EOS_CARNAHAN_STARLING = 0, /* (2.3) */
     VB_EOS_IDEAL = 1              /* (2.2) */
@@ -270,6 +276,7 @@ typedef struct vb_params {
     double rtol;   /* relative tolerance of the whole solve; 0 = default 1e-8 */
     double guess_eta0, guess_T0; /* warm start: a previous solution's eta0 and T0* (both > 0), or 0 = cold */
     double guess_jac[2][2];      /* optional: that solution's jac (vb_result.jac); all 0 = unknown */
+    vb_top top;                  /* upper boundary: hydrodynamic (default) or a Knudsen cap (section 5) */
 } vb_params;
 
 /* Named accuracy presets (they set rtol; the work-precision table in README states their errors). */
@@ -330,9 +337,12 @@ typedef struct vb_profile {
     int count;      /* nodes used by the last solve */
     double z_top;
     int needed;     /* after VB_ERR_PROFILE_CAPACITY: nodes the final shot needed */
+    int has_tail;   /* Knudsen top: above z_c the bed is isothermal, eta = eta_c exp(-(z - z_c)/T_c) */
+    double z_c, eta_c, T_c;
 } vb_profile;
 VB_API void vb_profile_init(vb_profile *prof, vb_profile_node *nodes, int capacity);
-/* eta and T* at z in [0, z_top] (either pointer may be NULL). VB_ERR_OUT_OF_DOMAIN outside. */
+/* eta and T* at z in [0, z_top] (any z >= 0 with a Knudsen tail; either pointer may be NULL).
+   VB_ERR_OUT_OF_DOMAIN outside. */
 VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double *T);
 
 /* ================================================================================================
@@ -353,6 +363,8 @@ typedef struct vb_shot {
     double J_end;               /* J* at z_end */
     double residual;            /* J*(z_top)/J0* if it reached z_top; 1 + (z_top - z_end)/z_top if it collapsed */
     long n_rhs, n_steps, n_rejected;
+    int has_zc;                 /* Knudsen top: the transition was found (z_end = z_c; J_end = J(z_c) - tail loss) */
+    double zc, eta_c, T_c;      /* transition height and the isothermal tail's eta, T* there */
 } vb_shot;
 /* One integration from the base with eta(0) = eta0, T*(0) = T0 and T*'(0) from the base condition, to
    z_top (or an event). prof may be NULL. Too low a T0 collapses (T* -> 0 or eta -> 1/4); above that the top
@@ -371,6 +383,8 @@ typedef struct vb_result {
     long n_shots, n_steps, n_steps_last, n_rejected;
     int n_outer;              /* outer (eta0) iterations */
     int second_solution;      /* 1 if N(eta0) peaks below 1/4 and a second, denser solution exists */
+    int has_zc;               /* Knudsen top: 1 if the transition height zc was found */
+    double zc;                /* transition height z_c* (Knudsen tops), else 0 */
     int status;
     double fail_z;            /* on integrator failure: where the failing shot stopped */
     double err_zm, err_Tm;    /* estimated absolute errors of zm and Tm */
@@ -1239,6 +1253,7 @@ VB_API const char *vb_params_problem(const vb_params *p)
     if ((int)p->flux < 0 || (int)p->flux > 3) return "unknown heat-flux law";
     if ((int)p->input < 0 || (int)p->input > 2) return "unknown energy input";
     if ((int)p->eos < 0 || (int)p->eos > 1) return "unknown equation of state";
+    if ((int)p->top < 0 || (int)p->top > 2) return "unknown upper boundary (top)";
     return NULL;
 }
 
@@ -1329,6 +1344,8 @@ VB_API void vb_profile_init(vb_profile *prof, vb_profile_node *nodes, int capaci
     prof->count = 0;
     prof->needed = 0;
     prof->z_top = 0.0;
+    prof->has_tail = 0;
+    prof->z_c = prof->eta_c = prof->T_c = 0.0;
 }
 
 VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double *T)
@@ -1336,8 +1353,13 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
     int lo, hi, i, comp;
     const vb_profile_node *nd;
     double out[2];
-    if (!prof || prof->count < 1 || !prof->nodes) return VB_ERR_INVALID_ARGUMENT;
+    if (!prof || (prof->count < 1 && !prof->has_tail) || (prof->count > 0 && !prof->nodes)) return VB_ERR_INVALID_ARGUMENT;
     if (prof->needed > prof->count) return VB_ERR_PROFILE_CAPACITY; /* a truncated recording is no profile */
+    if (prof->has_tail && vb__finite(z) && z >= prof->z_c) { /* the isothermal Knudsen tail (section 5) */
+        if (eta) *eta = prof->eta_c * exp(-(z - prof->z_c) / prof->T_c);
+        if (T) *T = prof->T_c;
+        return VB_OK;
+    }
     if (!vb__finite(z) || z < 0.0 || z > prof->z_top ||
         z > prof->nodes[prof->count - 1].z + prof->nodes[prof->count - 1].h)
         return VB_ERR_OUT_OF_DOMAIN;
@@ -1371,6 +1393,21 @@ typedef struct vb__shot_ctx {
     vb_profile *prof;
 } vb__shot_ctx;
 
+/* The Knudsen criterion of section 5: eta_v = sqrt(pi)/(24 T*) (5.1) or eta_r = sqrt(pi)/(24 R*) (5.2). */
+static double vb__knudsen_eta(const vb_model *m, double T)
+{
+    return VB__SQRTPI / (24.0 * (m->p.top == VB_TOP_KNUDSEN_V ? T : m->p.R));
+}
+
+/* Wall loss of the isothermal tail above z_c: (2/R*) integral gamma_gw dz with eta = eta_c exp(-(z-z_c)/T_c),
+   and integral eta chi dz = T_c (eta_c/2 - ln(1 - 4 eta_c)/8) (model-notes). Grain-grain loss above z_c is
+   neglected: the tail is collisionless by definition. */
+static double vb__tail_wall_loss(const vb_model *m, double eta_c, double T_c)
+{
+    double chi_int = T_c * (0.5 * eta_c - 0.125 * log1p(-4.0 * eta_c));
+    return 2.0 / m->p.R * 3.0 * (1.0 - m->p.e_w * m->p.e_w) * T_c * sqrt(T_c) / (2.0 * VB__PI * sqrt(2.0 * VB__PI)) * chi_int;
+}
+
 static int vb__shot_rhs(void *user, double z, const double *y, double *f)
 {
     return vb_rhs(((const vb__shot_ctx *)user)->m, z, y, f);
@@ -1382,6 +1419,7 @@ static void vb__shot_events(void *user, double z, const double *y, double *g)
     (void)z;
     g[0] = y[VB_T] - ctx->T_floor;       /* temperature collapse */
     g[1] = VB__ETA_COLLAPSE - y[VB_ETA]; /* packing fraction reaching 1/4 */
+    if (ctx->m->p.top != VB_TOP_HYDRO) g[2] = vb__knudsen_eta(ctx->m, y[VB_T]) - y[VB_ETA]; /* eta falls below it */
 }
 
 static int vb__shot_record(void *user, const vb_dense_step *s, int dim)
@@ -1435,6 +1473,31 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
     y[VB_T] = T0;
     y[VB_DT] = p0;
     y[VB_M0] = y[VB_M1] = y[VB_M2] = 0.0;
+    if (m->p.top != VB_TOP_HYDRO && eta0 <= vb__knudsen_eta(m, T0)) {
+        /* the whole bed is in the Knudsen regime: an isothermal atmosphere fed by the base */
+        out->has_zc = 1;
+        out->zc = 0.0;
+        out->eta_c = eta0;
+        out->T_c = T0;
+        out->z_end = 0.0;
+        memcpy(out->y_end, y, sizeof y);
+        out->y_end[VB_M0] = eta0 * T0;
+        out->y_end[VB_M1] = eta0 * T0 * T0;
+        out->y_end[VB_M2] = eta0 * T0 * T0;
+        out->J_end = J0 - vb__tail_wall_loss(m, eta0, T0);
+        if (prof) {
+            prof->count = prof->needed = 0;
+            prof->z_top = 0.0;
+            prof->has_tail = 1;
+            prof->z_c = 0.0;
+            prof->eta_c = eta0;
+            prof->T_c = T0;
+        }
+        out->outcome = VB_SHOT_REACHED_TOP;
+        out->residual = out->J_end / J0;
+        out->status = VB_OK;
+        return VB_OK;
+    }
 
     ctx.m = m;
     ctx.T_floor = VB__T_COLLAPSE * T0;
@@ -1443,12 +1506,14 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
         prof->count = 0;
         prof->needed = 0;
         prof->z_top = ztop;
+        prof->has_tail = 0;
     }
     memset(&prob, 0, sizeof prob);
     prob.dim = VB_NSTATE;
     prob.rhs = vb__shot_rhs;
     prob.user = &ctx;
-    prob.n_events = 2;
+    prob.n_events = m->p.top != VB_TOP_HYDRO ? 3 : 2;
+    prob.event_dir[2] = +1;
     prob.events = vb__shot_events;
     prob.event_dir[0] = -1;
     prob.event_dir[1] = -1;
@@ -1485,6 +1550,25 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
         out->outcome = rep.event == 0 ? VB_SHOT_COLLAPSED_T : VB_SHOT_COLLAPSED_ETA;
         out->residual = 1.0 + (ztop - out->z_end) / ztop;
         return VB_OK;
+    }
+    if (rep.event == 2) {
+        /* Knudsen transition: add the isothermal tail analytically (model-notes) and impose that the flux at
+           z_c feeds exactly the tail's wall loss */
+        double eta_c = y[VB_ETA], T_c = y[VB_T], zc = out->z_end, tail = eta_c * T_c;
+        out->has_zc = 1;
+        out->zc = zc;
+        out->eta_c = eta_c;
+        out->T_c = T_c;
+        out->y_end[VB_M0] += tail;
+        out->y_end[VB_M1] += tail * (zc + T_c);
+        out->y_end[VB_M2] += tail * T_c;
+        out->J_end -= vb__tail_wall_loss(m, eta_c, T_c);
+        if (prof) {
+            prof->has_tail = 1;
+            prof->z_c = zc;
+            prof->eta_c = eta_c;
+            prof->T_c = T_c;
+        }
     }
     out->outcome = VB_SHOT_REACHED_TOP;
     out->residual = out->J_end / J0;
@@ -1962,6 +2046,8 @@ static void vb__fill_result(const vb_model *m, const vb_shot *fin, vb_result *r)
     r->number_residual = r->N / m->p.N - 1.0;
     r->n_rhs_last = fin->n_rhs;
     r->n_steps_last = fin->n_steps;
+    r->has_zc = fin->has_zc;
+    r->zc = fin->has_zc ? fin->zc : 0.0;
 }
 
 /* Solve. Warm start: Newton polish from the caller's guess. Cold start: a coarse nested solve (shots at

@@ -4,6 +4,7 @@
                             [--flux brey|jenkins|fourier|fourier-nog0] [--input wh|richman|kumaran]
                             [--eos cs|ideal] [--ztop 50] [--rtol 1e-8] [--repeat K]
                             [--preset fast|default|precise] [--guess ETA0,T0[,J00,J01,J10,J11]] [--bulk]
+                            [--top hydro|knudsen-v|knudsen-r]
                             [--d D --Rdim R --freq F --amp A0 [--g 9.81]]   (physical inputs instead of --R --V)
      build/vibrobed profile [same options] [--dz 0.25]          CSV: z,eta,T
      build/vibrobed ie --T 2 --V 1.1 [--eb 0.91] [--input wh|richman|kumaran]
@@ -101,6 +102,7 @@ static const char *const FLUX_NAMES[] = {"brey", "jenkins", "fourier", "fourier-
 static const char *const INPUT_NAMES[] = {"wh", "richman", "kumaran"};
 static const char *const EOS_NAMES[] = {"cs", "ideal"};
 static const char *const PRESET_NAMES[] = {"default", "fast", "precise"};
+static const char *const TOP_NAMES[] = {"hydro", "knudsen-v", "knudsen-r"};
 
 /* --guess ETA0,T0 or ETA0,T0,J00,J01,J10,J11 (the "jac" of a previous solve's JSON) */
 static int parse_guess(const char *text, vb_params *p)
@@ -154,6 +156,7 @@ static int parse(int argc, char **argv, int is_ie, cli_options *o)
             if (strcmp(a, "--rtol") == 0) { if (!parse_double(a, v, &x)) return 2; o->p.rtol = x; o->have_rtol = 1; ++i; continue; }
             if (strcmp(a, "--preset") == 0) { if (!parse_choice(a, v, PRESET_NAMES, 3, &c)) return 2; o->preset = c; ++i; continue; }
             if (strcmp(a, "--bulk") == 0) { o->bulk = 1; continue; }
+            if (strcmp(a, "--top") == 0) { if (!parse_choice(a, v, TOP_NAMES, 3, &c)) return 2; o->p.top = (vb_top)c; ++i; continue; }
             if (strcmp(a, "--guess") == 0) {
                 if (!parse_guess(v, &o->p))
                     return fail("invalid_argument", "option --guess needs ETA0,T0 (0 < ETA0 < 1/4, T0 > 0) or ETA0,T0,J00,J01,J10,J11", 2);
@@ -251,19 +254,22 @@ static int cmd_solve(int argc, char **argv)
     vb_result r;
     vb_profile prof;
     double t_us = 0.0;
+    char zc[40];
     int st = parse(argc, argv, 0, &o);
     if (st) return st;
     if (vb_params_problem(&o.p)) return fail("invalid_argument", vb_params_problem(&o.p), 1);
     vb_profile_init(&prof, g_nodes, (int)(sizeof g_nodes / sizeof g_nodes[0]));
     st = solve_repeated(&o, &r, o.bulk ? NULL : &prof, &t_us);
     if (st != VB_OK) return fail_status(st);
+    if (r.has_zc) snprintf(zc, sizeof zc, "%.15g", r.zc);
+    else strcpy(zc, "null");
     printf("{\"status\":\"ok\",\"eta0\":%.15g,\"T0\":%.15g,\"dT0\":%.15g,\"zm\":%.15g,\"Tm\":%.15g,\"N\":%.15g,"
            "\"n_rhs\":%ld,\"n_rhs_last\":%ld,\"n_shots\":%ld,\"time_us\":%.1f,\"err_zm\":%.3e,\"err_Tm\":%.3e,"
            "\"flux_residual\":%.3e,\"number_residual\":%.3e,\"n_steps\":%ld,\"n_outer\":%d,\"second_solution\":%s,"
-           "\"rtol\":%.3g,\"profile_nodes\":%d,\"jac\":[%.10g,%.10g,%.10g,%.10g]}\n",
+           "\"rtol\":%.3g,\"profile_nodes\":%d,\"jac\":[%.10g,%.10g,%.10g,%.10g],\"zc\":%s}\n",
            r.eta0, r.T0, r.dT0, r.zm, r.Tm, r.N, r.n_rhs, r.n_rhs_last, r.n_shots, t_us, r.err_zm, r.err_Tm,
            r.flux_residual, r.number_residual, r.n_steps, r.n_outer, r.second_solution ? "true" : "false", o.p.rtol,
-           o.bulk ? 0 : prof.count, r.jac[0][0], r.jac[0][1], r.jac[1][0], r.jac[1][1]);
+           o.bulk ? 0 : prof.count, r.jac[0][0], r.jac[0][1], r.jac[1][0], r.jac[1][1], zc);
     return 0;
 }
 
