@@ -394,6 +394,22 @@ typedef struct vb_result {
 /* Solve the bed. prof may be NULL (bulk numbers only). On error *r holds the counters and status only; the
    physical fields are zero, and prof->count is 0. */
 VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof);
+/* Sweep a grid of beds: out[i*nV + j] is the solve at N[i], V[j] (other fields from base), each warm-started
+   from its solved neighbour (left, else above). Returns VB_OK, or the first failing point's status (every
+   point's own status is in its result). */
+VB_API int vb_sweep(const vb_params *base, const double *N, int nN, const double *V, int nV, vb_result *out);
+
+/* Log-log least-squares fit of z_m* and T_m* against N and V* over a solved grid: ln y = a + b ln N + c ln V.
+   Exponents with their standard errors, and the range of local slopes between grid neighbours. */
+typedef struct vb_scaling {
+    double zm_N, zm_V, Tm_N, Tm_V;                 /* exponents */
+    double err_zm_N, err_zm_V, err_Tm_N, err_Tm_V; /* standard errors of the fit */
+    double zm_N_lo, zm_N_hi, zm_V_lo, zm_V_hi;     /* local slopes: smallest and largest */
+    double Tm_N_lo, Tm_N_hi, Tm_V_lo, Tm_V_hi;
+    int n_points;                                  /* grid points used (status ok) */
+} vb_scaling;
+VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, const vb_result *grid, vb_scaling *out);
+
 /* Warm-start p from a previous solution of a nearby bed: copies its eta0, T0* and Jacobian. A solve from
    such a start costs about 2-3 shots (see README); guess_eta0/guess_T0 alone work too, a little dearer. */
 VB_API void vb_params_warm_start(vb_params *p, const vb_result *prev);
@@ -2144,6 +2160,141 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
     return st;
 }
 
+
+/* ------------------------------------------------------------------------------------------------
+   Sweeps and scaling laws (section 6)
+   ------------------------------------------------------------------------------------------------ */
+VB_API int vb_sweep(const vb_params *base, const double *N, int nN, const double *V, int nV, vb_result *out)
+{
+    int i, j, first = VB_OK;
+    if (!base || !N || !V || !out || nN < 1 || nV < 1) return VB_ERR_INVALID_ARGUMENT;
+    for (i = 0; i < nN; ++i) {
+        for (j = 0; j < nV; ++j) {
+            vb_params p = *base;
+            const vb_result *nb = NULL;
+            int st;
+            p.N = N[i];
+            p.V = V[j];
+            if (j > 0 && out[i * nV + j - 1].status == VB_OK) nb = &out[i * nV + j - 1];
+            else if (i > 0 && out[(i - 1) * nV + j].status == VB_OK) nb = &out[(i - 1) * nV + j];
+            if (nb) vb_params_warm_start(&p, nb);
+            st = vb_solve(&p, &out[i * nV + j], NULL);
+            if (st != VB_OK && first == VB_OK) first = st;
+        }
+    }
+    return first;
+}
+
+/* Solve the 3x3 normal equations A x = b by Gaussian elimination with partial pivoting; inverse diag too. */
+static int vb__solve3(double A[3][3], double b[3], double x[3], double inv_diag[3])
+{
+    double M[3][7];
+    int i, j, k;
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j < 3; ++j) M[i][j] = A[i][j];
+        for (j = 0; j < 3; ++j) M[i][3 + j] = (i == j);
+        M[i][6] = b[i];
+    }
+    for (k = 0; k < 3; ++k) {
+        int piv = k;
+        for (i = k + 1; i < 3; ++i)
+            if (fabs(M[i][k]) > fabs(M[piv][k])) piv = i;
+        if (!(fabs(M[piv][k]) > 1e-300)) return VB_ERR_INVALID_ARGUMENT;
+        if (piv != k)
+            for (j = 0; j < 7; ++j) { double t = M[k][j]; M[k][j] = M[piv][j]; M[piv][j] = t; }
+        for (i = 0; i < 3; ++i) {
+            double f;
+            if (i == k) continue;
+            f = M[i][k] / M[k][k];
+            for (j = 0; j < 7; ++j) M[i][j] -= f * M[k][j];
+        }
+    }
+    for (i = 0; i < 3; ++i) {
+        x[i] = M[i][6] / M[i][i];
+        inv_diag[i] = M[i][3 + i] / M[i][i];
+    }
+    return VB_OK;
+}
+
+static void vb__slope_range(double s, double *lo, double *hi)
+{
+    if (s < *lo) *lo = s;
+    if (s > *hi) *hi = s;
+}
+
+VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, const vb_result *grid, vb_scaling *out)
+{
+    double A[3][3], bz[3], bt[3], xz[3], xt[3], inv[3], ssz = 0.0, sst = 0.0;
+    int i, j, n = 0, q;
+    if (!N || !V || !grid || !out || nN < 1 || nV < 1) return VB_ERR_INVALID_ARGUMENT;
+    memset(out, 0, sizeof *out);
+    memset(A, 0, sizeof A);
+    memset(bz, 0, sizeof bz);
+    memset(bt, 0, sizeof bt);
+    for (i = 0; i < nN; ++i)
+        for (j = 0; j < nV; ++j) {
+            const vb_result *r = &grid[i * nV + j];
+            double row[3], lz, lt;
+            int a, b;
+            if (r->status != VB_OK || !(r->zm > 0.0) || !(r->Tm > 0.0)) continue;
+            row[0] = 1.0;
+            row[1] = log(N[i]);
+            row[2] = log(V[j]);
+            lz = log(r->zm);
+            lt = log(r->Tm);
+            for (a = 0; a < 3; ++a) {
+                for (b = 0; b < 3; ++b) A[a][b] += row[a] * row[b];
+                bz[a] += row[a] * lz;
+                bt[a] += row[a] * lt;
+            }
+            ++n;
+        }
+    out->n_points = n;
+    if (n < 4 || vb__solve3(A, bz, xz, inv) != VB_OK || vb__solve3(A, bt, xt, inv) != VB_OK)
+        return VB_ERR_INVALID_ARGUMENT; /* needs at least two N and two V values */
+    for (i = 0; i < nN; ++i)
+        for (j = 0; j < nV; ++j) {
+            const vb_result *r = &grid[i * nV + j];
+            double dz, dt;
+            if (r->status != VB_OK || !(r->zm > 0.0) || !(r->Tm > 0.0)) continue;
+            dz = log(r->zm) - (xz[0] + xz[1] * log(N[i]) + xz[2] * log(V[j]));
+            dt = log(r->Tm) - (xt[0] + xt[1] * log(N[i]) + xt[2] * log(V[j]));
+            ssz += dz * dz;
+            sst += dt * dt;
+        }
+    out->zm_N = xz[1];
+    out->zm_V = xz[2];
+    out->Tm_N = xt[1];
+    out->Tm_V = xt[2];
+    /* standard errors: residual variance times the diagonal of (X^T X)^-1 */
+    out->err_zm_N = sqrt(ssz / (n - 3) * inv[1]);
+    out->err_zm_V = sqrt(ssz / (n - 3) * inv[2]);
+    out->err_Tm_N = sqrt(sst / (n - 3) * inv[1]);
+    out->err_Tm_V = sqrt(sst / (n - 3) * inv[2]);
+    out->zm_N_lo = out->zm_V_lo = out->Tm_N_lo = out->Tm_V_lo = HUGE_VAL;
+    out->zm_N_hi = out->zm_V_hi = out->Tm_N_hi = out->Tm_V_hi = -HUGE_VAL;
+    for (i = 0; i < nN; ++i)
+        for (j = 0; j < nV; ++j) {
+            const vb_result *r = &grid[i * nV + j];
+            if (r->status != VB_OK) continue;
+            for (q = 0; q < 2; ++q) {
+                const vb_result *s2 = q == 0 ? (i + 1 < nN ? &grid[(i + 1) * nV + j] : NULL)
+                                             : (j + 1 < nV ? &grid[i * nV + j + 1] : NULL);
+                double dl;
+                if (!s2 || s2->status != VB_OK) continue;
+                dl = q == 0 ? log(N[i + 1] / N[i]) : log(V[j + 1] / V[j]);
+                if (dl == 0.0) continue;
+                if (q == 0) {
+                    vb__slope_range(log(s2->zm / r->zm) / dl, &out->zm_N_lo, &out->zm_N_hi);
+                    vb__slope_range(log(s2->Tm / r->Tm) / dl, &out->Tm_N_lo, &out->Tm_N_hi);
+                } else {
+                    vb__slope_range(log(s2->zm / r->zm) / dl, &out->zm_V_lo, &out->zm_V_hi);
+                    vb__slope_range(log(s2->Tm / r->Tm) / dl, &out->Tm_V_lo, &out->Tm_V_hi);
+                }
+            }
+        }
+    return VB_OK;
+}
 #ifdef __cplusplus
 }
 #endif

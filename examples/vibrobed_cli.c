@@ -8,6 +8,7 @@
                             [--d D --Rdim R --freq F --amp A0 [--g 9.81]]   (physical inputs instead of --R --V)
      build/vibrobed profile [same options] [--dz 0.25]          CSV: z,eta,T
      build/vibrobed ie --T 2 --V 1.1 [--eb 0.91] [--input wh|richman|kumaran]
+     build/vibrobed scaling [--N 350,500,700,1000] [--V 0.74:1.544:6] [model options]   CSV grid + JSON exponents
 
    Output is one JSON line (solve, ie) or CSV (profile). Any failure: a non-zero exit status and
    {"status":"<code name>","error":"<message>"} on stdout. Option names and JSON keys are a stable contract. */
@@ -312,12 +313,95 @@ static int cmd_ie(int argc, char **argv)
     return 0;
 }
 
+/* A list "a,b,c" or a range "start:stop:count" (evenly spaced). Returns the count, 0 on a bad list. */
+#define CLI_MAX_GRID 64
+static int parse_list(const char *text, double *out)
+{
+    char *end;
+    int n = 0;
+    if (!text) return 0;
+    if (strchr(text, ':')) {
+        double a, b, k;
+        a = strtod(text, &end);
+        if (*end != ':') return 0;
+        b = strtod(end + 1, &end);
+        if (*end != ':') return 0;
+        k = strtod(end + 1, &end);
+        if (*end != '\0' || !(k >= 1 && k <= CLI_MAX_GRID) || k != (double)(int)k || !(a == a) || !(b == b)) return 0;
+        for (n = 0; n < (int)k; ++n) out[n] = k == 1 ? a : a + (b - a) * n / (k - 1);
+        return n;
+    }
+    for (;;) {
+        if (n >= CLI_MAX_GRID) return 0;
+        out[n++] = strtod(text, &end);
+        if (end == text) return 0;
+        if (*end == '\0') return n;
+        if (*end != ',') return 0;
+        text = end + 1;
+    }
+}
+
+/* scaling: a grid of (N, V*) solved with warm starts, printed as CSV, then the log-log exponents as JSON. */
+static int cmd_scaling(int argc, char **argv)
+{
+    static vb_result grid[CLI_MAX_GRID * CLI_MAX_GRID];
+    static char *rest[256];
+    double Ns[CLI_MAX_GRID] = {350, 500, 700, 1000}, Vs[CLI_MAX_GRID];
+    int nN = 4, nV, i, j, k = 0, st;
+    cli_options o;
+    vb_scaling sc;
+    nV = parse_list("0.74:1.544:6", Vs);
+    if (argc > 250) return fail("invalid_argument", "too many arguments", 2);
+    for (i = 0; i < argc; ++i) { /* take out --N and --V lists, hand the rest to the common parser */
+        if ((strcmp(argv[i], "--N") == 0 || strcmp(argv[i], "--V") == 0) && i >= 2) {
+            int isN = argv[i][2] == 'N', n = parse_list(i + 1 < argc ? argv[i + 1] : NULL, isN ? Ns : Vs);
+            if (n < 1) return fail("invalid_argument", "--N and --V take a list a,b,c or a range start:stop:count (at most 64 values)", 2);
+            if (isN) nN = n; else nV = n;
+            ++i;
+            continue;
+        }
+        rest[k++] = argv[i];
+    }
+    st = parse(k, rest, 0, &o);
+    if (st) return st;
+    for (i = 0; i < nN; ++i)
+        for (j = 0; j < nV; ++j)
+            if (!(Ns[i] > 0.0) || !(Vs[j] > 0.0)) return fail("invalid_argument", "grid values must be positive", 2);
+    o.p.N = Ns[0];
+    o.p.V = Vs[0];
+    if (vb_params_problem(&o.p)) return fail("invalid_argument", vb_params_problem(&o.p), 1);
+    vb_sweep(&o.p, Ns, nN, Vs, nV, grid);
+    printf("N,V,status,zm,Tm,eta0,T0,zc\n");
+    for (i = 0; i < nN; ++i)
+        for (j = 0; j < nV; ++j) {
+            const vb_result *r = &grid[i * nV + j];
+            if (r->status == VB_OK)
+            {
+                char zc[40] = "";
+                if (r->has_zc) snprintf(zc, sizeof zc, "%.10g", r->zc);
+                printf("%.10g,%.10g,ok,%.10g,%.10g,%.10g,%.10g,%s\n", Ns[i], Vs[j], r->zm, r->Tm, r->eta0, r->T0, zc);
+            }
+            else
+                printf("%.10g,%.10g,%s,,,,,\n", Ns[i], Vs[j], vb_status_name(r->status));
+        }
+    st = vb_scaling_fit(Ns, nN, Vs, nV, grid, &sc);
+    if (st != VB_OK) return fail("invalid_argument", "the grid needs at least two N and two V* values that solve", 1);
+    printf("{\"status\":\"ok\",\"zm_N\":%.6g,\"zm_V\":%.6g,\"Tm_N\":%.6g,\"Tm_V\":%.6g,"
+           "\"err_zm_N\":%.3g,\"err_zm_V\":%.3g,\"err_Tm_N\":%.3g,\"err_Tm_V\":%.3g,"
+           "\"zm_N_range\":[%.4g,%.4g],\"zm_V_range\":[%.4g,%.4g],\"Tm_N_range\":[%.4g,%.4g],\"Tm_V_range\":[%.4g,%.4g],"
+           "\"n_points\":%d}\n",
+           sc.zm_N, sc.zm_V, sc.Tm_N, sc.Tm_V, sc.err_zm_N, sc.err_zm_V, sc.err_Tm_N, sc.err_Tm_V, sc.zm_N_lo, sc.zm_N_hi,
+           sc.zm_V_lo, sc.zm_V_hi, sc.Tm_N_lo, sc.Tm_N_hi, sc.Tm_V_lo, sc.Tm_V_hi, sc.n_points);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) return fail("usage", "usage: vibrobed solve|profile|ie [options] (see README.md)", 2);
     if (strcmp(argv[1], "solve") == 0) return cmd_solve(argc, argv);
     if (strcmp(argv[1], "profile") == 0) return cmd_profile(argc, argv);
     if (strcmp(argv[1], "ie") == 0) return cmd_ie(argc, argv);
+    if (strcmp(argv[1], "scaling") == 0) return cmd_scaling(argc, argv);
     if (strcmp(argv[1], "--version") == 0) {
         printf("{\"status\":\"ok\",\"version\":\"%s\"}\n", vb_version());
         return 0;
