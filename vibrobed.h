@@ -57,6 +57,13 @@
 #define VB_VERSION_PATCH 0
 #define VB_VERSION_STRING "0.1.0"
 
+#ifndef VB_MAX_STEPS
+#define VB_MAX_STEPS 20000L /* integrator step cap per shot; also the profile capacity that always suffices */
+#endif
+#if VB_MAX_STEPS <= 0
+#error "VB_MAX_STEPS must be positive"
+#endif
+
 #ifdef VIBROBED_STATIC
 #if defined(__GNUC__) || defined(__clang__)
 #define VB_API static __attribute__((unused)) /* a private copy need not use every function */
@@ -434,12 +441,6 @@ VB_API void vb_params_warm_start(vb_params *p, const vb_result *prev);
 #ifndef VB_ASSERT
 #include <assert.h>
 #define VB_ASSERT(x) assert(x)
-#endif
-#ifndef VB_MAX_STEPS
-#define VB_MAX_STEPS 20000L
-#endif
-#if VB_MAX_STEPS <= 0
-#error "VB_MAX_STEPS must be positive"
 #endif
 
 #ifdef __cplusplus
@@ -1614,6 +1615,7 @@ typedef struct vb__solver {
     int inner_status;
     double fail_z;
     double inner_ftol;  /* Brent's |residual| target, inner loop */
+    double inner_xtol;  /* Brent's bracket width in ln T0, inner loop (a jump shows as |residual| > ftol there) */
     double outer_ftol;  /* Brent's |ln(N/N_target)| target, outer loop */
     double accept_flux; /* an inner root needs |J_top/J0| below this (else it is a collapse jump) */
 } vb__solver;
@@ -1747,7 +1749,7 @@ static int vb__solve_inner(vb__solver *S)
     if (a == b) {
         rt.x = a;
     } else {
-        st = vb_brent(vb__inner_residual, S, a, b, &fa, &fb, 1e-14, S->inner_ftol, 200, &rt);
+        st = vb_brent(vb__inner_residual, S, a, b, &fa, &fb, S->inner_xtol, S->inner_ftol, 200, &rt);
         if (st != VB_OK) return st;
     }
     if (S->shot.T0 != exp(rt.x)) {
@@ -1826,8 +1828,9 @@ static int vb__outer_bracket(vb__solver *S, double x, double xmax, double *a, do
         }
         return VB_ERR_NO_CONVERGENCE;
     }
-    for (i = 0; i < 60; ++i) { /* too few grains: walk up, secant steps with a 25 % overshoot */
-        double st_ln = vb__max(0.05, vb__min(0.7, -1.25 * fx / slope)), xn = vb__min(x * exp(st_ln), xmax), fn;
+    for (i = 0; i < 60; ++i) { /* too few grains: walk up, secant steps with a 10 % overshoot; short steps,
+                                     since dense beds lose their inner root not far above the answer */
+        double st_ln = vb__max(0.02, vb__min(0.4, -1.1 * fx / slope)), xn = vb__min(x * exp(st_ln), xmax), fn;
         if (xn <= x) return VB_ERR_TOO_DENSE;
         fail = 0;
         fn = vb__outer_residual(S, xn, &fail);
@@ -2097,6 +2100,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         mc.p.rtol = 1e-3;
         S.m = &mc;
         S.inner_ftol = 1e-2;
+        S.inner_xtol = 1e-4;
         S.outer_ftol = 3e-3;
         S.accept_flux = 5e-2;
         st = vb__nested(&S, &second);
@@ -2109,6 +2113,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         /* the safety net: the paper's nested scheme at full tolerance */
         S.m = &m;
         S.inner_ftol = 1e-3 * m.p.rtol;
+        S.inner_xtol = 1e-14;
         S.outer_ftol = 1e-2 * m.p.rtol;
         S.accept_flux = vb__max(m.p.rtol, 1e-10);
         second = 0;
