@@ -2137,9 +2137,10 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
             r->second_solution = second;
             if (polished) memcpy(r->jac, po.jac, sizeof r->jac);
             /* error estimate: the integration error allowed at rtol (measured global errors of z_m*, T_m* are
-               0.05-0.5 rtol), plus the root's: the last Newton change scaled by the step still remaining */
-            r->err_zm = m.p.rtol * fabs(r->zm) + po.root_scale * fabs(r->zm - po.prev_zm);
-            r->err_Tm = m.p.rtol * fabs(r->Tm) + po.root_scale * fabs(r->Tm - po.prev_Tm);
+               0.05-0.5 rtol) plus the root's (residuals up to rtol move them by up to ~2 rtol), then the last
+               Newton change scaled by the step still remaining */
+            r->err_zm = 3.0 * m.p.rtol * fabs(r->zm) + po.root_scale * fabs(r->zm - po.prev_zm);
+            r->err_Tm = 3.0 * m.p.rtol * fabs(r->Tm) + po.root_scale * fabs(r->Tm - po.prev_Tm);
         }
     }
     r->n_rhs = S.n_rhs;
