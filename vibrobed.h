@@ -103,13 +103,15 @@ extern "C" {
     X(VB_ERR_MAX_ITERATIONS, -10, "max_iterations", "the root finder hit its iteration limit")             \
     X(VB_ERR_ILL_POSED, -11, "ill_posed",                                                                   \
       "the chosen heat-flux law is ill-posed here (Brey: kappa* - mu* <= 0, which happens for e < ~0.2)")   \
-    X(VB_ERR_OUT_OF_DOMAIN, -12, "out_of_domain", "a point outside the profile's range [0, z_top]")
+    X(VB_ERR_OUT_OF_DOMAIN, -12, "out_of_domain", "a point outside the profile's range [0, z_top]")           \
+    X(VB_ERR_NO_STEADY_STATE, -13, "no_steady_state",                                                       \
+      "no steady state: nothing in the bed dissipates (e = e_w = 1) and the base never extracts energy")
 
 typedef enum vb_status {
 #define VB__STATUS_ENUM(name, value, shortname, message) name = value,
     VB_STATUS_LIST(VB__STATUS_ENUM)
 #undef VB__STATUS_ENUM
-    VB_STATUS_END_ = -13
+    VB_STATUS_END_ = -14
 } vb_status;
 
 VB_API const char *vb_status_string(int status); /* readable message; never NULL */
@@ -2069,6 +2071,47 @@ static void vb__fill_result(const vb_model *m, const vb_shot *fin, vb_result *r)
     r->zc = fin->has_zc ? fin->zc : 0.0;
 }
 
+/* e = e_w = 1: nothing dissipates inside the bed, so the flux is the same at every height, and the top
+   condition makes it zero: the base must neither feed nor extract energy, I_e*(T0*) = 0, and the bed is an
+   isothermal Carnahan-Starling (or ideal) atmosphere at that T0*. Only eta0 is left: Brent on N. */
+typedef struct vb__iso_ctx {
+    vb__solver *S;
+    double T0;
+    vb_shot shot;
+} vb__iso_ctx;
+
+static double vb__iso_residual(void *user, double x, int *fail)
+{
+    vb__iso_ctx *c = (vb__iso_ctx *)user;
+    const vb_model *m = c->S->m;
+    vb__shoot(m, m->p.rtol, exp(x), c->T0, &c->shot, NULL);
+    vb__count_shot(c->S, &c->shot);
+    if (c->shot.outcome != VB_SHOT_REACHED_TOP) {
+        *fail = VB_ERR_NO_CONVERGENCE;
+        return 0.0;
+    }
+    return log(6.0 * m->p.R * m->p.R * c->shot.y_end[VB_M0] / m->p.N);
+}
+
+static int vb__solve_isothermal(vb__solver *S, vb_profile *prof, vb_shot *fin)
+{
+    const vb_model *m = S->m;
+    vb__iso_ctx c;
+    vb_root rt;
+    int st;
+    if (!vb__finite(S->T_crit)) return VB_ERR_NO_STEADY_STATE; /* the base only ever feeds: it heats forever */
+    memset(&c, 0, sizeof c);
+    c.S = S;
+    c.T0 = S->T_crit;
+    st = vb_brent(vb__iso_residual, &c, log(1e-12), log(VB__ETA_MAX * (1.0 - 1e-6)), NULL, NULL, 1e-15,
+                  1e-2 * m->p.rtol, 200, &rt);
+    if (st == VB_ERR_NO_SIGN_CHANGE) return rt.fb < 0.0 ? VB_ERR_TOO_DENSE : VB_ERR_NO_CONVERGENCE;
+    if (st != VB_OK) return st;
+    vb__shoot(m, m->p.rtol, exp(rt.x), c.T0, fin, prof);
+    vb__count_shot(S, fin);
+    return fin->outcome == VB_SHOT_REACHED_TOP ? VB_OK : VB_ERR_NO_CONVERGENCE;
+}
+
 /* Solve. Warm start: Newton polish from the caller's guess. Cold start: a coarse nested solve (shots at
    rtol 1e-3, loose root tolerances) puts Newton in its basin, then the polish at full tolerance. Either
    failing, the nested solve at full tolerance decides (it also classifies too_dense / not_fluidized). */
@@ -2078,7 +2121,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
     vb__solver S;
     vb_result local;
     vb__polish_out po;
-    int st, second = 0, polished = 0;
+    int st, second = 0, polished = 0, iso;
     if (!r) r = &local;
     memset(r, 0, sizeof *r);
     if (prof) prof->count = 0;
@@ -2091,11 +2134,18 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
     memset(&po, 0, sizeof po);
     S.m = &m;
     S.T_crit = vb__critical_temperature(&m);
+    iso = m.gg_coeff == 0.0 && m.gw_coeff == 0.0;
 
     st = VB_ERR_NO_CONVERGENCE;
-    if (m.p.guess_eta0 > 0.0 && m.p.guess_T0 > 0.0 && vb__finite(m.p.guess_eta0) && vb__finite(m.p.guess_T0))
+    if (iso) {
+        st = vb__solve_isothermal(&S, prof, &po.fin);
+        if (st == VB_OK) {
+            po.prev_zm = po.fin.y_end[VB_M1] / po.fin.y_end[VB_M0];
+            po.prev_Tm = po.fin.y_end[VB_M2] / po.fin.y_end[VB_M0];
+        }
+    } else if (m.p.guess_eta0 > 0.0 && m.p.guess_T0 > 0.0 && vb__finite(m.p.guess_eta0) && vb__finite(m.p.guess_T0))
         st = vb__polish(&S, m.p.guess_eta0, m.p.guess_T0, (const double(*)[2])m.p.guess_jac, prof, &po);
-    if (st != VB_OK && m.p.rtol < 1e-3) {
+    if (!iso && st != VB_OK && m.p.rtol < 1e-3) {
         mc = m;
         mc.p.rtol = 1e-3;
         S.m = &mc;
@@ -2107,8 +2157,8 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         S.m = &m;
         if (st == VB_OK) st = vb__polish(&S, S.root_shot.eta0, S.root_shot.T0, NULL, prof, &po);
     }
-    if (st == VB_OK) {
-        polished = 1;
+    if (st == VB_OK || iso) {
+        polished = st == VB_OK && !iso;
     } else {
         /* the safety net: the paper's nested scheme at full tolerance */
         S.m = &m;
