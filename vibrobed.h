@@ -1499,6 +1499,7 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
         out->eta_c = eta0;
         out->T_c = T0;
         out->z_end = 0.0;
+        out->dT0 = 0.0; /* isothermal from the base up */
         memcpy(out->y_end, y, sizeof y);
         out->y_end[VB_M0] = eta0 * T0;
         out->y_end[VB_M1] = eta0 * T0 * T0;
@@ -1970,6 +1971,11 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
     x[0] = log(eta0);
     x[1] = log(T0);
     st = vb__polish_eval(S, x, tol0, F, &sh, NULL);
+    for (k = 0; st != VB_OK && sh.outcome != VB_SHOT_REACHED_TOP && sh.outcome != VB_SHOT_FAILED && k < 6; ++k) {
+        /* a guess from a weaker-driven neighbour is too cold and collapses: warm it up (growing steps) */
+        x[1] += 0.05 * (1 << k);
+        st = vb__polish_eval(S, x, tol0, F, &sh, NULL);
+    }
     if (st != VB_OK) return st;
     out->prev_zm = sh.y_end[VB_M1] / sh.y_end[VB_M0];
     out->prev_Tm = sh.y_end[VB_M2] / sh.y_end[VB_M0];
@@ -2231,9 +2237,23 @@ VB_API int vb_sweep(const vb_params *base, const double *N, int nN, const double
             int st;
             p.N = N[i];
             p.V = V[j];
-            if (j > 0 && out[i * nV + j - 1].status == VB_OK) nb = &out[i * nV + j - 1];
-            else if (i > 0 && out[(i - 1) * nV + j].status == VB_OK) nb = &out[(i - 1) * nV + j];
-            if (nb) vb_params_warm_start(&p, nb);
+            double sc_eta = 1.0, sc_T = 1.0;
+            if (j > 0 && out[i * nV + j - 1].status == VB_OK) {
+                nb = &out[i * nV + j - 1];
+                /* carry the neighbour along the typical scaling T0 ~ V^1.75, eta0 ~ V^-1.3 (Table 2 and the
+                   measured grids), so the warm start begins near the new bed */
+                sc_T = pow(V[j] / V[j - 1], 1.75);
+                sc_eta = pow(V[j] / V[j - 1], -1.3);
+            } else if (i > 0 && out[(i - 1) * nV + j].status == VB_OK) {
+                nb = &out[(i - 1) * nV + j];
+                sc_eta = N[i] / N[i - 1]; /* more grains: a denser, cooler base, eta0 ~ N, T0 ~ N^-1/2 */
+                sc_T = pow(N[i] / N[i - 1], -0.5);
+            }
+            if (nb) {
+                vb_params_warm_start(&p, nb);
+                p.guess_T0 *= sc_T;
+                p.guess_eta0 = vb__min(p.guess_eta0 * sc_eta, 0.24);
+            }
             st = vb_solve(&p, &out[i * nV + j], NULL);
             if (st != VB_OK && first == VB_OK) first = st;
         }
@@ -2255,7 +2275,7 @@ static int vb__solve3(double A[3][3], double b[3], double x[3], double inv_diag[
         int piv = k;
         for (i = k + 1; i < 3; ++i)
             if (fabs(M[i][k]) > fabs(M[piv][k])) piv = i;
-        if (!(fabs(M[piv][k]) > 1e-300)) return VB_ERR_INVALID_ARGUMENT;
+        if (!(fabs(M[piv][k]) > 1e-12 * (fabs(A[0][0]) + fabs(A[1][1]) + fabs(A[2][2])))) return VB_ERR_INVALID_ARGUMENT;
         if (piv != k)
             for (j = 0; j < 7; ++j) { double t = M[k][j]; M[k][j] = M[piv][j]; M[piv][j] = t; }
         for (i = 0; i < 3; ++i) {
@@ -2280,10 +2300,14 @@ static void vb__slope_range(double s, double *lo, double *hi)
 
 VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, const vb_result *grid, vb_scaling *out)
 {
-    double A[3][3], bz[3], bt[3], xz[3], xt[3], inv[3], ssz = 0.0, sst = 0.0;
+    double A[3][3], bz[3], bt[3], xz[3], xt[3], inv[3], ssz = 0.0, sst = 0.0, nmin = 0, nmax = 0, vmin = 0, vmax = 0;
     int i, j, n = 0, q;
     if (!N || !V || !grid || !out || nN < 1 || nV < 1) return VB_ERR_INVALID_ARGUMENT;
     memset(out, 0, sizeof *out);
+    for (i = 0; i < nN; ++i)
+        if (!vb__finite(N[i]) || !(N[i] > 0.0)) return VB_ERR_INVALID_ARGUMENT;
+    for (j = 0; j < nV; ++j)
+        if (!vb__finite(V[j]) || !(V[j] > 0.0)) return VB_ERR_INVALID_ARGUMENT;
     memset(A, 0, sizeof A);
     memset(bz, 0, sizeof bz);
     memset(bt, 0, sizeof bt);
@@ -2292,7 +2316,12 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
             const vb_result *r = &grid[i * nV + j];
             double row[3], lz, lt;
             int a, b;
-            if (r->status != VB_OK || !(r->zm > 0.0) || !(r->Tm > 0.0)) continue;
+            if (r->status != VB_OK || !(r->zm > 0.0) || !(r->Tm > 0.0) || !vb__finite(r->zm) || !vb__finite(r->Tm))
+                continue;
+            if (!(N[i] > 0.0) || !(V[j] > 0.0)) continue;
+            if (n == 0) { nmin = nmax = N[i]; vmin = vmax = V[j]; }
+            nmin = vb__min(nmin, N[i]); nmax = vb__max(nmax, N[i]);
+            vmin = vb__min(vmin, V[j]); vmax = vb__max(vmax, V[j]);
             row[0] = 1.0;
             row[1] = log(N[i]);
             row[2] = log(V[j]);
@@ -2306,13 +2335,16 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
             ++n;
         }
     out->n_points = n;
-    if (n < 4 || vb__solve3(A, bz, xz, inv) != VB_OK || vb__solve3(A, bt, xt, inv) != VB_OK)
+    /* both exponents need at least two distinct N and two distinct V* among the solved points */
+    if (n < 4 || !(nmax > nmin * (1.0 + 1e-9)) || !(vmax > vmin * (1.0 + 1e-9)) || vb__solve3(A, bz, xz, inv) != VB_OK || vb__solve3(A, bt, xt, inv) != VB_OK)
         return VB_ERR_INVALID_ARGUMENT; /* needs at least two N and two V values */
     for (i = 0; i < nN; ++i)
         for (j = 0; j < nV; ++j) {
             const vb_result *r = &grid[i * nV + j];
             double dz, dt;
-            if (r->status != VB_OK || !(r->zm > 0.0) || !(r->Tm > 0.0)) continue;
+            if (r->status != VB_OK || !(r->zm > 0.0) || !(r->Tm > 0.0) || !vb__finite(r->zm) || !vb__finite(r->Tm) ||
+                !(N[i] > 0.0) || !(V[j] > 0.0))
+                continue;
             dz = log(r->zm) - (xz[0] + xz[1] * log(N[i]) + xz[2] * log(V[j]));
             dt = log(r->Tm) - (xt[0] + xt[1] * log(N[i]) + xt[2] * log(V[j]));
             ssz += dz * dz;

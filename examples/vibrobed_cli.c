@@ -279,7 +279,7 @@ static int cmd_profile(int argc, char **argv)
     cli_options o;
     vb_result r;
     vb_profile prof;
-    double t_us = 0.0, z;
+    double t_us = 0.0, z, zend;
     long i, n;
     int st = parse(argc, argv, 0, &o);
     if (st) return st;
@@ -287,12 +287,14 @@ static int cmd_profile(int argc, char **argv)
     vb_profile_init(&prof, g_nodes, (int)(sizeof g_nodes / sizeof g_nodes[0]));
     st = solve_repeated(&o, &r, &prof, &t_us);
     if (st != VB_OK) return fail_status(st);
-    n = (long)floor(prof.z_top / o.dz + 1e-9);
+    /* to z_top; a Knudsen tail is printed up to z_top as well (it is defined above z_c without limit) */
+    zend = prof.has_tail ? vb__max(o.p.z_top == 0.0 ? 50.0 : o.p.z_top, prof.z_c) : prof.z_top;
+    n = (long)floor(zend / o.dz + 1e-9);
     printf("z,eta,T\n");
     for (i = 0; i <= n; ++i) {
         double eta, T;
         z = i * o.dz;
-        if (z > prof.z_top) z = prof.z_top;
+        if (z > zend) z = zend;
         if (vb_profile_eval(&prof, z, &eta, &T) != VB_OK) break;
         printf("%.6g,%.10g,%.10g\n", z, eta, T);
     }

@@ -1,0 +1,312 @@
+/* The Knudsen tops of section 5 (issue 4): z_c is where eta meets the criterion (and not earlier); the tail's
+   analytic integrals agree with a numerical integration of the tail; N, z_m* and T_m* include the tail; the
+   flux at z_c equals the tail's wall loss (and the energy balance closes over the whole bed); the profile is
+   continuous at z_c and defined above z_top; the radial criterion changes z_m* and T_m* by < 3 % for
+   N >= 700 (the paper's statement); hydrodynamic tops have no z_c. */
+#define VIBROBED_IMPLEMENTATION
+#include "vibrobed.h"
+#include "vb_test.h"
+
+static const double KV[3] = {0.740, 1.142, 1.544};
+static const vb_top KTOPS[2] = {VB_TOP_KNUDSEN_V, VB_TOP_KNUDSEN_R};
+static const char *const KNAME[3] = {"hydro", "knudsen-v", "knudsen-r"};
+
+static vb_profile_node nodes[VB_MAX_STEPS];
+
+#define SQRTPI 1.77245385090551602730
+
+/* A solved bed with its profile (the profile lives in the static node buffer: one case at a time). */
+typedef struct kcase {
+    vb_params p;
+    vb_result r;
+    vb_profile prof;
+} kcase;
+
+static void solve_case(kcase *c, vb_top top, double V, double N)
+{
+    int st;
+    c->p = vb_params_default();
+    c->p.top = top;
+    c->p.V = V;
+    c->p.N = N;
+    vb_profile_init(&c->prof, nodes, VB_MAX_STEPS);
+    st = vb_solve(&c->p, &c->r, &c->prof);
+    if (st != VB_OK) fail_msg("%s V* = %g N = %g: %s", KNAME[top], V, N, vb_status_name(st));
+}
+
+static double criterion(const vb_params *p, double T)
+{
+    return SQRTPI / (24.0 * (p->top == VB_TOP_KNUDSEN_V ? T : p->R));
+}
+
+/* eta(z) meets the criterion at z_c (to the event location: Brent on the dense output to 1e-2 rtol of a step in
+   z, so |eta - eta_crit| ~ |d(eta - eta_crit)/dz| 1e-10 h, far below 1e-9 relative), and eta exceeds it
+   everywhere below z_c (the first crossing): checked on 400 points of [0, z_c) and just below z_c. */
+static void test_zc_meets_criterion(void **state)
+{
+    int t, i, k;
+    (void)state;
+    for (t = 0; t < 2; ++t)
+        for (i = 0; i < 3; ++i) {
+            kcase c;
+            double eta, T;
+            solve_case(&c, KTOPS[t], KV[i], 700.0);
+            assert_int_equal(c.r.has_zc, 1);
+            assert_int_equal(c.prof.has_tail, 1);
+            assert_true(c.r.zc > 1.0 && c.r.zc < 50.0);
+            VB_ASSERT_CLOSE(c.prof.z_c, c.r.zc, 0, 0, "profile and result carry the same z_c");
+            /* the tail's eta_c, T_c are the hydrodynamic solution at z_c */
+            VB_ASSERT_CLOSE(c.prof.eta_c, criterion(&c.p, c.prof.T_c), 1e-9, 0, "eta_c = criterion(T_c), event location");
+            assert_int_equal(vb_profile_eval(&c.prof, c.r.zc * (1.0 - 1e-12), &eta, &T), VB_OK);
+            VB_ASSERT_CLOSE(eta, criterion(&c.p, T), 1e-9, 0, "eta(z_c-) = criterion(T(z_c-)), event location");
+            for (k = 0; k < 400; ++k) {
+                double z = c.r.zc * k / 400.0;
+                assert_int_equal(vb_profile_eval(&c.prof, z, &eta, &T), VB_OK);
+                if (!(eta > criterion(&c.p, T)))
+                    fail_msg("%s V* = %g: eta(%g) = %g <= criterion %g below z_c = %g", KNAME[KTOPS[t]], KV[i], z, eta,
+                             criterion(&c.p, T), c.r.zc);
+            }
+            for (k = 1; k <= 4; ++k) { /* a few points just below z_c: eta still above, by a margin ~ dz eta/T */
+                double dz = pow(10.0, -k), z = c.r.zc - dz;
+                assert_int_equal(vb_profile_eval(&c.prof, z, &eta, &T), VB_OK);
+                assert_true(eta > criterion(&c.p, T));
+            }
+        }
+}
+
+/* Composite Simpson of f over [a, b] with n (even) intervals, f(z) from the profile. which: 0 eta, 1 z eta,
+   2 T eta, 3 gamma_gw (per unit wall area, e_w = ew). */
+static double simpson(const vb_profile *prof, double a, double b, int n, int which, double ew)
+{
+    double h = (b - a) / n, s = 0.0;
+    int i;
+    for (i = 0; i <= n; ++i) {
+        double z = i == n ? b : a + i * h, w = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0), eta, T, f;
+        if (vb_profile_eval(prof, z, &eta, &T) != VB_OK) fail_msg("profile_eval failed at z = %g", z);
+        switch (which) {
+        case 0: f = eta; break;
+        case 1: f = z * eta; break;
+        case 2: f = T * eta; break;
+        default: f = vb_gamma_gw(eta, T, ew); break;
+        }
+        s += w * f;
+    }
+    return s * h / 3.0;
+}
+
+/* The tail's integrals: Simpson of the profile's own tail, eta_c exp(-(z - z_c)/T_c) evaluated by
+   vb_profile_eval (far above z_top), over [z_c, z_c + 60 T_c] with 6000 intervals (h = 0.01 T_c: Simpson's
+   error ~ h^4/180 ~ 1e-10 relative; exp(-60) ~ 1e-26 left out) against the analytic eta_c T_c,
+   eta_c T_c (z_c + T_c) and eta_c T_c^2. Then N, z_m* and T_m*: Simpson of the profile on [0, z_c] (4000
+   intervals on the dense output) plus the analytic tail recovers N = 700 and the solver's z_m*, T_m* (the
+   dense output and the integrated moments agree to ~rtol; 1e-7 allows for it). */
+static void test_mass_and_tail_integrals(void **state)
+{
+    int t, i;
+    (void)state;
+    for (t = 0; t < 2; ++t)
+        for (i = 0; i < 3; ++i) {
+            kcase c;
+            double zc, ec, Tc, top, a0, a1, a2, s0, s1, s2, R2 = 6.0 * 14.0 * 14.0;
+            solve_case(&c, KTOPS[t], KV[i], 700.0);
+            zc = c.prof.z_c;
+            ec = c.prof.eta_c;
+            Tc = c.prof.T_c;
+            top = zc + 60.0 * Tc;
+            a0 = ec * Tc;
+            a1 = ec * Tc * (zc + Tc);
+            a2 = ec * Tc * Tc;
+            VB_ASSERT_CLOSE(simpson(&c.prof, zc, top, 6000, 0, 0.0), a0, 1e-9, 0, "tail integral eta = eta_c T_c");
+            VB_ASSERT_CLOSE(simpson(&c.prof, zc, top, 6000, 1, 0.0), a1, 1e-9, 0, "tail z eta = eta_c T_c (z_c + T_c)");
+            VB_ASSERT_CLOSE(simpson(&c.prof, zc, top, 6000, 2, 0.0), a2, 1e-9, 0, "tail T eta = eta_c T_c^2");
+            s0 = simpson(&c.prof, 0.0, zc, 4000, 0, 0.0) + a0;
+            s1 = simpson(&c.prof, 0.0, zc, 4000, 1, 0.0) + a1;
+            s2 = simpson(&c.prof, 0.0, zc, 4000, 2, 0.0) + a2;
+            VB_ASSERT_CLOSE(R2 * s0, 700.0, 1e-7, 0, "N = 6 R*^2 (Simpson below z_c + analytic tail)");
+            VB_ASSERT_CLOSE(c.r.N, 700.0, c.p.rtol, 0, "solver's N includes the tail, to rtol");
+            VB_ASSERT_CLOSE(s1 / s0, c.r.zm, 1e-7, 0, "z_m* includes the tail");
+            VB_ASSERT_CLOSE(s2 / s0, c.r.Tm, 1e-7, 0, "T_m* includes the tail");
+            /* the tail is a real share of the bed (so the checks above see it): > 0.1 % of N */
+            assert_true(R2 * a0 > 0.7);
+        }
+}
+
+/* The flux condition at z_c. vb_shoot at the solution's (eta0, T0*) reproduces the final shot: J_end =
+   J(z_c) - tail loss ~ 0 against J0 (a few rtol). J(z_c) = vb_model_flux at the shot's state at z_c (eta, T*,
+   T*' there) equals the tail's wall loss (2/R*) integral gamma_gw dz, integrated numerically on the profile's
+   tail (Simpson as above, 1e-9) to 1e-7 J0 (the root's residual, rtol, plus the shot's J error). And the energy
+   balance over the bed: J0 = integral_0^z_c Gamma dz + tail loss, Gamma = vb_model_dissipation of the
+   profile's (eta, T*) by Simpson (4000 intervals on the dense output): 1e-7 of J0 (the dense output carries
+   ~rtol relative errors into Gamma ~ eta T^1.5; integrated over the bed). */
+static void test_flux_at_zc(void **state)
+{
+    int t, i, k;
+    (void)state;
+    for (t = 0; t < 2; ++t)
+        for (i = 0; i < 3; ++i) {
+            kcase c;
+            vb_model m;
+            vb_shot sh;
+            double Jzc, loss, diss = 0.0, h;
+            const int n = 4000;
+            solve_case(&c, KTOPS[t], KV[i], 700.0);
+            assert_int_equal(vb_model_init(&m, &c.p), VB_OK);
+            assert_int_equal(vb_shoot(&m, c.r.eta0, c.r.T0, &sh, NULL), VB_OK);
+            assert_int_equal(sh.outcome, VB_SHOT_REACHED_TOP);
+            assert_int_equal(sh.has_zc, 1);
+            VB_ASSERT_CLOSE(sh.zc, c.r.zc, 1e-12, 0, "vb_shoot at the solution reproduces the final shot's z_c");
+            VB_ASSERT_CLOSE(sh.z_end, sh.zc, 0, 0, "a Knudsen shot ends at z_c");
+            VB_ASSERT_CLOSE(sh.eta_c, c.prof.eta_c, 1e-12, 0, "same eta_c");
+            VB_ASSERT_CLOSE(sh.T_c, c.prof.T_c, 1e-12, 0, "same T_c");
+            VB_ASSERT_CLOSE(sh.J0, c.r.J0, 1e-14, 0, "same base flux");
+            VB_ASSERT_CLOSE(sh.J_end / sh.J0, 0.0, 0, 3.0 * c.p.rtol, "J(z_c) - tail loss ~ 0: the solved flux condition");
+            Jzc = vb_model_flux(&m, sh.y_end);
+            loss = 2.0 / c.p.R * simpson(&c.prof, sh.zc, sh.zc + 60.0 * sh.T_c, 6000, 3, c.p.e_w);
+            assert_true(loss > 1e-4 * sh.J0); /* the condition is not trivially 0 = 0 */
+            VB_ASSERT_CLOSE(Jzc, loss, 0, 1e-7 * sh.J0, "J(z_c) = (2/R*) integral of gamma_gw over the tail");
+            /* energy balance: the base flux is dissipated below z_c or lost to the walls of the tail */
+            h = sh.zc / n;
+            for (k = 0; k <= n; ++k) {
+                double z = k == n ? sh.zc * (1.0 - 1e-15) : k * h, w = (k == 0 || k == n) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+                double y[VB_NSTATE] = {0};
+                assert_int_equal(vb_profile_eval(&c.prof, z, &y[VB_ETA], &y[VB_T]), VB_OK);
+                diss += w * vb_model_dissipation(&m, y);
+            }
+            diss *= h / 3.0;
+            VB_ASSERT_CLOSE(diss + loss, sh.J0, 1e-7, 0, "J0 = dissipation below z_c + tail wall loss");
+        }
+}
+
+/* Continuity at z_c: just below (hydrodynamic dense output) and at/above (the tail) agree. 1e-8 relative: the
+   gap is |eta'| 2e-10 z_c ~ 1e-9 eta (eta' ~ -eta/T) and |T'| 2e-10 z_c ~ 1e-10 T. Above z_top the tail goes
+   on: z = 80 gives eta_c exp(-(80 - z_c)/T_c), z = 1000 a tiny positive eta; T* = T_c throughout. */
+static void test_continuity_and_above_ztop(void **state)
+{
+    int t, i;
+    (void)state;
+    for (t = 0; t < 2; ++t)
+        for (i = 0; i < 3; ++i) {
+            kcase c;
+            double zc, e1, T1, e2, T2, e3, T3;
+            solve_case(&c, KTOPS[t], KV[i], 700.0);
+            zc = c.prof.z_c;
+            assert_int_equal(vb_profile_eval(&c.prof, zc * (1.0 - 1e-10), &e1, &T1), VB_OK);
+            assert_int_equal(vb_profile_eval(&c.prof, zc, &e2, &T2), VB_OK);
+            assert_int_equal(vb_profile_eval(&c.prof, zc * (1.0 + 1e-10), &e3, &T3), VB_OK);
+            VB_ASSERT_CLOSE(e1, e2, 1e-8, 0, "eta continuous at z_c (below vs at)");
+            VB_ASSERT_CLOSE(e3, e2, 1e-8, 0, "eta continuous at z_c (above vs at)");
+            VB_ASSERT_CLOSE(T1, T2, 1e-8, 0, "T* continuous at z_c (below vs at)");
+            VB_ASSERT_CLOSE(T3, c.prof.T_c, 0, 0, "T* = T_c in the tail");
+            VB_ASSERT_CLOSE(e2, c.prof.eta_c, 0, 0, "eta = eta_c at z_c");
+            assert_int_equal(vb_profile_eval(&c.prof, 50.0, &e1, &T1), VB_OK);
+            assert_int_equal(vb_profile_eval(&c.prof, 80.0, &e1, &T1), VB_OK);
+            VB_ASSERT_CLOSE(e1, c.prof.eta_c * exp(-(80.0 - zc) / c.prof.T_c), 1e-14, 0, "tail at z = 80 > z_top");
+            VB_ASSERT_CLOSE(T1, c.prof.T_c, 0, 0, "isothermal at z = 80");
+            assert_int_equal(vb_profile_eval(&c.prof, 1000.0, &e1, &T1), VB_OK);
+            assert_true(e1 > 0.0 && e1 < 1e-50);
+            VB_ASSERT_CLOSE(e1, c.prof.eta_c * exp(-(1000.0 - zc) / c.prof.T_c), 1e-12, 0, "tail at z = 1000");
+            VB_ASSERT_CLOSE(T1, c.prof.T_c, 0, 0, "isothermal at z = 1000");
+            assert_int_equal(vb_profile_eval(&c.prof, -0.01, &e1, &T1), VB_ERR_OUT_OF_DOMAIN);
+            assert_int_equal(vb_profile_eval(&c.prof, NAN, &e1, &T1), VB_ERR_OUT_OF_DOMAIN);
+            assert_int_equal(vb_profile_eval(&c.prof, HUGE_VAL, &e1, &T1), VB_ERR_OUT_OF_DOMAIN);
+            /* the bulk numbers do not depend on whether a profile was recorded */
+            {
+                vb_result rb;
+                assert_int_equal(vb_solve(&c.p, &rb, NULL), VB_OK);
+                VB_ASSERT_CLOSE(rb.zm, c.r.zm, 1e-12, 0, "bulk solve = profile solve");
+                VB_ASSERT_CLOSE(rb.zc, c.r.zc, 1e-12, 0, "bulk solve = profile solve (z_c)");
+            }
+        }
+}
+
+/* Section 6: "The radial limit changes these properties only slightly (less than 3 %)" - for N >= 700, the
+   issue's reading - at the three V* of Table 1 and N = 700, 1000. The vertical criterion, for contrast, changes
+   z_m* most at the lowest V* (its z_c is lowest there). */
+static void test_radial_under_3_percent(void **state)
+{
+    static const double Ns[2] = {700.0, 1000.0};
+    int i, j;
+    (void)state;
+    for (i = 0; i < 2; ++i)
+        for (j = 0; j < 3; ++j) {
+            vb_params p = vb_params_default();
+            vb_result h, r;
+            p.N = Ns[i];
+            p.V = KV[j];
+            assert_int_equal(vb_solve(&p, &h, NULL), VB_OK);
+            p.top = VB_TOP_KNUDSEN_R;
+            assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+            assert_int_equal(r.has_zc, 1);
+            if (!(fabs(r.zm / h.zm - 1.0) < 0.03) || !(fabs(r.Tm / h.Tm - 1.0) < 0.03))
+                fail_msg("radial criterion at N = %g, V* = %g changes z_m* by %+.2f %%, T_m* by %+.2f %% (paper: < 3 %%)",
+                         Ns[i], KV[j], 100.0 * (r.zm / h.zm - 1.0), 100.0 * (r.Tm / h.Tm - 1.0));
+        }
+}
+
+/* Hydrodynamic tops: no z_c anywhere (result, profile, shot), and the profile ends at z_top. */
+static void test_hydro_has_no_zc(void **state)
+{
+    int i;
+    (void)state;
+    for (i = 0; i < 3; ++i) {
+        kcase c;
+        vb_model m;
+        vb_shot sh;
+        double eta, T;
+        solve_case(&c, VB_TOP_HYDRO, KV[i], 700.0);
+        assert_int_equal(c.r.has_zc, 0);
+        VB_ASSERT_CLOSE(c.r.zc, 0.0, 0, 0, "hydro: zc = 0");
+        assert_int_equal(c.prof.has_tail, 0);
+        assert_int_equal(vb_profile_eval(&c.prof, 50.0, &eta, &T), VB_OK);
+        assert_int_equal(vb_profile_eval(&c.prof, 80.0, &eta, &T), VB_ERR_OUT_OF_DOMAIN);
+        assert_int_equal(vb_model_init(&m, &c.p), VB_OK);
+        assert_int_equal(vb_shoot(&m, c.r.eta0, c.r.T0, &sh, NULL), VB_OK);
+        assert_int_equal(sh.has_zc, 0);
+        VB_ASSERT_CLOSE(sh.z_end, 50.0, 0, 0, "hydro shot ends at z_top");
+    }
+}
+
+/* A bed so dilute that its base is already below the criterion: the whole bed is the isothermal atmosphere
+   (z_c = 0), so N = 6 R*^2 eta0 T0*, z_m* = T_m* = T0*, and the base flux equals the wall loss of the whole
+   atmosphere, (2/R*) integral gamma_gw dz (Simpson over [0, 60 T0*], 1e-9 of it; the solver's residual is
+   rtol of J0). */
+static void test_all_knudsen_bed(void **state)
+{
+    int t;
+    (void)state;
+    for (t = 0; t < 2; ++t) {
+        kcase c;
+        vb_model m;
+        vb_shot sh;
+        double loss, eta, T;
+        solve_case(&c, KTOPS[t], 1.142, 20.0);
+        assert_int_equal(c.r.has_zc, 1);
+        VB_ASSERT_CLOSE(c.r.zc, 0.0, 0, 0, "whole bed in the Knudsen regime: z_c = 0");
+        assert_true(c.r.eta0 <= criterion(&c.p, c.r.T0));
+        VB_ASSERT_CLOSE(6.0 * 14.0 * 14.0 * c.r.eta0 * c.r.T0, 20.0, c.p.rtol, 0, "N of an isothermal atmosphere");
+        VB_ASSERT_CLOSE(c.r.zm, c.r.T0, 1e-14, 0, "z_m* = T0* for an isothermal atmosphere");
+        VB_ASSERT_CLOSE(c.r.Tm, c.r.T0, 1e-14, 0, "T_m* = T0*");
+        assert_int_equal(vb_profile_eval(&c.prof, 0.0, &eta, &T), VB_OK);
+        VB_ASSERT_CLOSE(eta, c.r.eta0, 1e-15, 0, "profile starts at eta0");
+        assert_int_equal(vb_profile_eval(&c.prof, 80.0, &eta, &T), VB_OK);
+        VB_ASSERT_CLOSE(eta, c.r.eta0 * exp(-80.0 / c.r.T0), 1e-14, 0, "atmosphere at z = 80");
+        assert_int_equal(vb_model_init(&m, &c.p), VB_OK);
+        assert_int_equal(vb_shoot(&m, c.r.eta0, c.r.T0, &sh, NULL), VB_OK);
+        loss = 2.0 / c.p.R * simpson(&c.prof, 0.0, 60.0 * c.r.T0, 6000, 3, c.p.e_w);
+        VB_ASSERT_CLOSE(loss, sh.J0, 2.0 * c.p.rtol + 1e-9, 0, "base flux = the atmosphere's wall loss");
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_zc_meets_criterion),
+        cmocka_unit_test(test_mass_and_tail_integrals),
+        cmocka_unit_test(test_flux_at_zc),
+        cmocka_unit_test(test_continuity_and_above_ztop),
+        cmocka_unit_test(test_radial_under_3_percent),
+        cmocka_unit_test(test_hydro_has_no_zc),
+        cmocka_unit_test(test_all_knudsen_bed),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
