@@ -593,6 +593,42 @@ static FILE *open_csv(const char *dir, const char *name)
     return f;
 }
 
+/* Issue 4: a warm-started sweep (vb_sweep) against independent cold solves of the same grid, per solve. */
+static void print_sweep(int quick)
+{
+    static const double N[4] = {350, 500, 700, 1000}, V[6] = {0.74, 0.9008, 1.0616, 1.2224, 1.3832, 1.544};
+    static vb_result grid[24];
+    double tw[9], tc[9], t0;
+    long rw = 0, rc = 0;
+    int k, i, j, reps = quick ? 3 : 9;
+    vb_params base = vb_params_default();
+    for (k = 0; k < reps; ++k) {
+        t0 = bench_now();
+        vb_sweep(&base, N, 4, V, 6, grid);
+        tw[k] = bench_now() - t0;
+        if (k == 0)
+            for (i = 0; i < 24; ++i) rw += grid[i].n_rhs;
+        t0 = bench_now();
+        for (i = 0; i < 4; ++i)
+            for (j = 0; j < 6; ++j) {
+                vb_params p = base;
+                vb_result r;
+                p.N = N[i];
+                p.V = V[j];
+                vb_solve(&p, &r, NULL);
+                if (k == 0) rc += r.n_rhs;
+            }
+        tc[k] = bench_now() - t0;
+    }
+    printf("\nSweep (issue 4): N = 350,500,700,1000 x V* = 0.74:1.544:6 (24 beds), median of %d runs\n", reps);
+    printf("  warm-started vb_sweep : %8.1f us per solve, %6.0f RHS per solve\n", bench_median(tw, reps) / 24 * 1e6,
+           rw / 24.0);
+    printf("  independent cold      : %8.1f us per solve, %6.0f RHS per solve\n", bench_median(tc, reps) / 24 * 1e6,
+           rc / 24.0);
+    printf("  ==> SWEEP: warm / cold = %.2f in time, %.2f in RHS evaluations\n", bench_median(tw, reps) / bench_median(tc, reps),
+           (double)rw / rc);
+}
+
 int main(int argc, char **argv)
 {
     const char *dir = "build/bench";
@@ -625,6 +661,7 @@ int main(int argc, char **argv)
     print_ratio(f);
     fclose(f);
     print_checks();
+    print_sweep(quick);
     write_plot(dir);
     printf("\nCSV: %s/micro.csv, %s/workprecision.csv, %s/speedratio.csv; plot data %s/workprecision.dat\n", dir, dir,
            dir, dir);
