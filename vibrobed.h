@@ -105,13 +105,18 @@ extern "C" {
       "the chosen heat-flux law is ill-posed here (Brey: kappa* - mu* <= 0, which happens for e < ~0.2)")   \
     X(VB_ERR_OUT_OF_DOMAIN, -12, "out_of_domain", "a point outside the profile's range [0, z_top]")           \
     X(VB_ERR_NO_STEADY_STATE, -13, "no_steady_state",                                                       \
-      "no steady state: nothing in the bed dissipates (e = e_w = 1) and the base never extracts energy")
+      "no steady state: nothing in the bed dissipates (e = e_w = 1) and the base never extracts energy")      \
+    X(VB_ERR_TARGET_OUT_OF_REACH, -14, "target_out_of_reach",                                                 \
+      "the target z_m* or T_m* is not reached for V* in [1e-3, 1e3]: below the densest fluidized bed, or "    \
+      "above the largest value in that range")                                                                \
+    X(VB_ERR_PLACEMENT_FAILED, -15, "placement_failed",                                                       \
+      "no overlap-free position found for a particle (the bed is too dense for random placement)")
 
 typedef enum vb_status {
 #define VB__STATUS_ENUM(name, value, shortname, message) name = value,
     VB_STATUS_LIST(VB__STATUS_ENUM)
 #undef VB__STATUS_ENUM
-    VB_STATUS_END_ = -14
+    VB_STATUS_END_ = -16
 } vb_status;
 
 VB_API const char *vb_status_string(int status); /* readable message; never NULL */
@@ -422,6 +427,85 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
 /* Warm-start p from a previous solution of a nearby bed: copies its eta0, T0* and Jacobian. A solve from
    such a start costs about 2-3 shots (see README); guess_eta0/guess_T0 alone work too, a little dearer. */
 VB_API void vb_params_warm_start(vb_params *p, const vb_result *prev);
+
+/* ================================================================================================
+   API DECLARATIONS
+   ================================================================================================ */
+/* ------------------------------------------------------------------------------------------------
+   THE INVERSE PROBLEM: the base velocity V* that gives a target z_m* (or T_m*), other parameters fixed.
+   Both increase with V* (the paper's figure 5), so the answer is unique where it exists (on the branch
+   vb_solve finds cold; near the dense end a second, denser solution exists too). z_m* saturates (near
+   28.4 for the default bed with the hydrodynamic top: J = 0 at z_top = 50), T_m* grows like V*^2, and
+   below some V* the base no longer fluidizes the bed (too_dense / not_fluidized): a target outside the
+   range reached for V* in [VB_TARGET_V_MIN, VB_TARGET_V_MAX] is VB_ERR_TARGET_OUT_OF_REACH.
+   ------------------------------------------------------------------------------------------------ */
+typedef enum vb_target_kind {
+    VB_TARGET_ZM = 0, /* centre-of-mass height z_m* */
+    VB_TARGET_TM = 1  /* eta-weighted mean temperature T_m* */
+} vb_target_kind;
+
+#define VB_TARGET_V_MIN 1e-3 /* the V* range searched */
+#define VB_TARGET_V_MAX 1e3
+#ifndef VB_TARGET_EDGE_TOL
+#define VB_TARGET_EDGE_TOL 1e-3 /* how closely (in ln V*) the fluidization edge is resolved before a target
+                                   below it is declared out of reach (z_m* there varies by ~0.05 %) */
+#endif
+
+/* Find V* with zm (or Tm) = target for p's other fields (p->V is ignored). V_guess: a start (e.g. the
+   previous answer of a control loop; clamped into the range), 0 = none (start at V* = 1). Each solve is
+   warm-started (guess_eta0/guess_T0) from the previous one's eta0, T0*, the first from p's guess, except
+   where that eta0 is 0.2 or more: there solves are cold (see VB__TARGET_WARM_ETA_MAX). On VB_OK: *out is the solution at that V*, except that
+   n_rhs, n_shots, n_steps, n_rejected count all solves made; *out_params = *p with V the answer and
+   guess_eta0/guess_T0 its eta0/T0* (pass it back as p next time for a warm start). On error *out holds
+   the status and the counters only; on VB_ERR_TARGET_OUT_OF_REACH, *out_params is the reachable bed
+   nearest the target (V* at the fluidization edge, to VB_TARGET_EDGE_TOL in ln V*, or at a range end),
+   with its warm start (a cold vb_solve may fail that close to the edge); else *out_params = *p. Other
+   errors are vb_solve's, passed on. Cost: 5-10 solves (about 1 ms each for the default bed, warm); a
+   target near or below the edge takes 10-15 solves there, of which too_dense / no_convergence ones cost
+   ~0.3 s each (vb_solve's 350-1700 shots): 0.4 s for z_m* = 1.45, a few s for an out-of-reach 1.0. */
+VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double target, double V_guess,
+                           vb_params *out_params, vb_result *out);
+
+/* The amplitude A0 of a sinusoidal base A0 sin(2 pi f t) with the same mean-square velocity as the
+   triangle of V*: A0 = sqrt(2) V* sqrt(g d) / (2 pi f) (the inverse of vb_params_from_physical's map).
+   g = 0 means 9.81. NaN unless V > 0, freq > 0, d > 0, g >= 0 (all finite). Whether that base can
+   fluidize the bed at all is A0 (2 pi f)^2 > g, as vb_params_from_physical checks. */
+VB_API double vb_amplitude_from_V(double V, double freq, double d, double g);
+
+/* ------------------------------------------------------------------------------------------------
+   DEM INITIALIZER: M spheres of diameter d placed in the solved bed's steady state.
+   ------------------------------------------------------------------------------------------------ */
+/* A uniform random number generator supplied by the caller: return a value in [0, 1). */
+typedef double (*vb_uniform01_fn)(void *rng);
+
+#ifndef VB_DEM_MAX_TRIES
+#define VB_DEM_MAX_TRIES 100000 /* horizontal positions tried per particle before VB_ERR_PLACEMENT_FAILED */
+#endif
+
+/* The height z* whose share of the profile's grains below it is u in [0, 1]: the inverse of
+   F(z) = integral_0^z eta / integral eta, exact for the stored dense output (per-node 3-point Gauss is
+   exact for its quartic eta; Newton with bisection inside a node) and for a Knudsen tail (explicit; u = 1
+   gives z_c + 36 T_c there rather than infinity). O(profile nodes) per call. */
+VB_API int vb_profile_sample_height(const vb_profile *prof, double u, double *z);
+
+/* Fill xyz[3M] (x, y, z) and vel[3M] (vx, vy, vz) in the caller's units of d and g (g = 0: 9.81).
+   prof: a profile solved for p (vb_solve with a profile); p->R gives the cell radius R = R* d.
+   Heights: z*, drawn from eta(z*) by vb_profile_sample_height, becomes a centre height z = (z* + 1/2) d
+   above the base: the model's base plane z* = 0 is where a centre touching the base sits, so no sphere
+   cuts the base. Horizontal: uniform over the disc of radius R - d/2 (no sphere cuts the wall).
+   No overlaps: a candidate within d of an accepted centre is rejected and a new horizontal position is
+   drawn at the same height (the height is never redrawn, which would bias it towards sparse layers); after
+   VB_DEM_MAX_TRIES rejections of one particle: VB_ERR_PLACEMENT_FAILED (xyz/vel then hold the particles
+   placed so far, the rest is unspecified). Overlap checks: work = NULL checks all accepted centres (O(M^2)
+   in all, fine for M of a few thousand); else work must hold 2 M ints, used as a hashed grid of cells of
+   side d (27 cells' short lists per candidate: O(M) in all; 1e5 particles in ~0.2 s). Velocities: each component from a Maxwellian of
+   variance T*(z*) g d (k_B T = m <v_z^2>, isotropic), by Box-Muller on the callback's numbers.
+   Random numbers per particle, in order: 1 (height), 2 per horizontal try, 4 (velocities). M = N is the
+   model's own bed; any M >= 1 samples the same distribution (it is the caller's business whether it fits).
+   With a Knudsen top the tail has no upper end: size a simulation box from the heights returned.
+   Writing a file (e.g. LAMMPS data) is left to the caller: the library does no I/O. */
+VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, double g, int M,
+                       vb_uniform01_fn uniform01, void *rng, double *xyz, double *vel, int *work);
 
 #ifdef __cplusplus
 }
@@ -2383,6 +2467,535 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
         }
     return VB_OK;
 }
+/* ================================================================================================
+   IMPLEMENTATION
+   ================================================================================================ */
+/* ------------------------------------------------------------------------------------------------
+   Inverse problem: Brent on x = ln V* with residual ln(value(V*)/target). In ln V* both z_m* and T_m* are
+   close to power laws (the paper's table 2: z_m* ~ V*^1.3, T_m* ~ V*^2), so the residual is nearly linear
+   there and Brent converges in a few solves; it is also bounded away from the singular V* -> 0.
+   ------------------------------------------------------------------------------------------------ */
+#define VB__TARGET_MAX_ITER 200  /* Brent evaluations */
+/* Warm starts only from beds with eta0 below this. Near the dense end (eta0 -> 1/4, V* ~ 0.24-0.3 for the
+   default bed) the model has a second, denser solution close to the first, and a warm-started solve can
+   converge to it (measured: at V* = 0.3, warm from V* = 0.2786 gives eta0 0.2385, z_m* 1.375, where the
+   cold solve gives eta0 0.2348, z_m* 1.497); the inverse problem needs the branch on which z_m* rises
+   with V*, which is the one vb_solve finds cold. Below 0.2 the two are far apart. */
+#define VB__TARGET_WARM_ETA_MAX 0.2
+
+typedef struct vb__target_ctx {
+    vb_params q;          /* working copy: V and the warm start change with every solve */
+    vb_target_kind what;
+    double ln_target;
+    vb_result last;       /* the last successful solve (warm start, and the answer if Brent ends on it) */
+    double last_x;
+    int have_last;
+    long n_rhs, n_shots, n_steps, n_rejected; /* totals over all solves */
+} vb__target_ctx;
+
+/* One solve at V* = exp(x), warm-started from the previous success; *f = ln(value/target). */
+static int vb__target_eval(vb__target_ctx *c, double x, double *f)
+{
+    vb_result r;
+    double val;
+    int st;
+    memset(&r, 0, sizeof r);
+    if (c->have_last) { /* the previous solution is the nearest known one: start the shooting there, carried
+                           along the typical scaling T0 ~ V^1.75, eta0 ~ V^-1.3 (as vb_sweep does) */
+        double ratio = exp(x) / c->q.V;
+        vb_params_warm_start(&c->q, &c->last);
+        c->q.guess_T0 *= pow(ratio, 1.75);
+        c->q.guess_eta0 = vb__min(c->q.guess_eta0 * pow(ratio, -1.3), 0.24);
+    }
+    c->q.V = exp(x);
+    if (c->q.guess_eta0 >= VB__TARGET_WARM_ETA_MAX) c->q.guess_eta0 = c->q.guess_T0 = 0.0; /* cold */
+    st = vb_solve(&c->q, &r, NULL);
+    c->n_rhs += r.n_rhs;
+    c->n_shots += r.n_shots;
+    c->n_steps += r.n_steps;
+    c->n_rejected += r.n_rejected;
+    if (st != VB_OK) return st;
+    val = c->what == VB_TARGET_TM ? r.Tm : r.zm;
+    if (!(val > 0.0) || val != val || val > DBL_MAX) return VB_ERR_NONFINITE;
+    *f = log(val) - c->ln_target;
+    c->last = r;
+    c->last_x = x;
+    c->have_last = 1;
+    return VB_OK;
+}
+
+static double vb__target_fn(void *user, double x, int *fail)
+{
+    double f = 0.0;
+    int st = vb__target_eval((vb__target_ctx *)user, x, &f);
+    if (st != VB_OK) {
+        *fail = st;
+        return 0.0;
+    }
+    return f;
+}
+
+/* The statuses by which vb_solve says that V* is below the fluidization edge. */
+static int vb__target_below_edge(int st)
+{
+    return st == VB_ERR_TOO_DENSE || st == VB_ERR_NOT_FLUIDIZED;
+}
+
+/* The next step of the bracket search, |dx|: at most double the last one (a geometric expansion), and
+   less when the secant through the last two points predicts the crossing nearer: 1.5 times the predicted
+   distance plus 0.01, to land just beyond it. Blind doubling from V* = 1 down to the target 1.45 (near the
+   edge) probed V* = 0.125, 0.18, 0.23, each too_dense at ~0.3 s; the secant lands beside the root. */
+static double vb__target_step(double step, int have_prev, double x_prev, double f_prev, double x, double f)
+{
+    double s = 2.0 * step;
+    if (have_prev && x != x_prev) {
+        double slope = (f - f_prev) / (x - x_prev), pred;
+        if (slope > 0.0 && slope <= DBL_MAX) {
+            pred = 1.5 * fabs(f) / slope + 0.01;
+            if (pred < s) s = pred;
+        }
+    }
+    return s;
+}
+
+VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double target, double V_guess,
+                           vb_params *out_params, vb_result *out)
+{
+    enum { UP, DOWN, EDGE, BRACKETED, EXACT, OUT_OF_REACH };
+    vb__target_ctx c;
+    vb_root root;
+    double x_min = log(VB_TARGET_V_MIN), x_max = log(VB_TARGET_V_MAX);
+    double x, x0, step, a = 0.0, b = 0.0, fa = 0.0, fb = 0.0, f = 0.0, xtol;
+    int st, phase;
+    if (!out) return VB_ERR_INVALID_ARGUMENT;
+    memset(out, 0, sizeof *out);
+    memset(&c, 0, sizeof c);
+    if (!p || !out_params || (what != VB_TARGET_ZM && what != VB_TARGET_TM) || !(target > 0.0) ||
+        !(target <= DBL_MAX) || !(V_guess >= 0.0) || !(V_guess <= DBL_MAX)) {
+        st = VB_ERR_INVALID_ARGUMENT;
+        goto fail;
+    }
+    *out_params = *p;
+    c.q = *p;
+    c.q.V = 1.0; /* p->V is not an input: validate the rest */
+    if (vb_params_problem(&c.q)) {
+        st = VB_ERR_INVALID_ARGUMENT;
+        goto fail;
+    }
+    c.what = what;
+    c.ln_target = log(target);
+    /* Brent's tolerance in ln V*: the solve's own relative accuracy (z_m*, T_m* are good to about rtol,
+       and d ln z_m* / d ln V* is of order 1), so a tighter one would only chase the solver's noise. */
+    xtol = p->rtol > 0.0 ? p->rtol : 1e-8;
+
+    /* A guess is probably close (a control loop's previous answer): small first steps; cold: factor 2. */
+    if (V_guess > 0.0) {
+        x0 = log(V_guess);
+        x0 = x0 < x_min ? x_min : (x0 > x_max ? x_max : x0);
+        step = 0.05;
+    } else {
+        x0 = 0.0;
+        step = log(2.0);
+    }
+    st = vb__target_eval(&c, x0, &f);
+    if (vb__target_below_edge(st)) {
+        /* below the edge already: climb until the bed fluidizes */
+        a = x = x0;
+        while (vb__target_below_edge(st)) {
+            a = x; /* the last V* without a fluidized bed */
+            if (x >= x_max) goto fail; /* none in the whole range: vb_solve's status says why */
+            x = x + step > x_max ? x_max : x + step;
+            step *= 2.0;
+            st = vb__target_eval(&c, x, &f);
+        }
+        if (st != VB_OK) goto fail;
+        if (f > 0.0) { /* fluidized at x but already above the target: the edge decides */
+            b = x;
+            fb = f;
+            phase = EDGE;
+        } else {
+            a = x;
+            fa = f;
+            phase = f < 0.0 ? UP : EXACT;
+        }
+    } else if (st != VB_OK) {
+        goto fail;
+    } else if (f < 0.0) {
+        a = x0;
+        fa = f;
+        phase = UP;
+    } else if (f > 0.0) {
+        b = x0;
+        fb = f;
+        phase = DOWN;
+    } else {
+        phase = EXACT;
+    }
+
+    /* value(a) < target: walk up (vb__target_step) until it is exceeded */
+    while (phase == UP) {
+        if (a >= x_max) {
+            phase = OUT_OF_REACH;
+            break;
+        }
+        x = a + step > x_max ? x_max : a + step;
+        st = vb__target_eval(&c, x, &f);
+        if (st != VB_OK) goto fail;
+        if (f >= 0.0) {
+            b = x;
+            fb = f;
+            phase = f > 0.0 ? BRACKETED : EXACT;
+        } else {
+            step = vb__target_step(step, 1, a, fa, x, f);
+            a = x;
+            fa = f;
+        }
+    }
+    /* value(b) > target: walk down until it falls below, or the bed stops fluidizing */
+    while (phase == DOWN) {
+        if (b <= x_min) {
+            phase = OUT_OF_REACH;
+            break;
+        }
+        x = b - step < x_min ? x_min : b - step;
+        st = vb__target_eval(&c, x, &f);
+        if (vb__target_below_edge(st)) {
+            a = x;
+            phase = EDGE;
+        } else if (st != VB_OK) {
+            goto fail;
+        } else if (f <= 0.0) {
+            a = x;
+            fa = f;
+            phase = f < 0.0 ? BRACKETED : EXACT;
+        } else {
+            step = vb__target_step(step, 1, b, fb, x, f);
+            b = x;
+            fb = f;
+        }
+    }
+    /* a: no fluidized bed, b: fluidized with value > target. The smallest value a fluidized bed has is at
+       the edge (values increase with V*), so bisect towards it until a fluidized V* undershoots the target
+       (a bracket), or the edge is resolved and the target is below every fluidized bed. Here a
+       no_convergence also counts as beyond the edge: vb_solve gives it in thin bands at the edge (default
+       bed: near V* = 0.2386-0.2389, where solves interleave ok / too_dense / no_convergence on a 1e-5
+       scale), which is also why the edge is resolved only to VB_TARGET_EDGE_TOL. */
+    while (phase == EDGE) {
+        if (b - a <= VB_TARGET_EDGE_TOL) {
+            phase = OUT_OF_REACH;
+            break;
+        }
+        x = 0.5 * (a + b);
+        st = vb__target_eval(&c, x, &f);
+        if (vb__target_below_edge(st) || st == VB_ERR_NO_CONVERGENCE) {
+            a = x;
+        } else if (st != VB_OK) {
+            goto fail;
+        } else if (f > 0.0) {
+            b = x;
+            fb = f;
+        } else {
+            a = x;
+            fa = f;
+            phase = f < 0.0 ? BRACKETED : EXACT;
+        }
+    }
+    if (phase == OUT_OF_REACH) {
+        /* the last success is the reachable end nearest the target: b (edge), or a range end */
+        st = VB_ERR_TARGET_OUT_OF_REACH;
+        out_params->V = exp(c.last_x);
+        out_params->guess_eta0 = c.last.eta0;
+        out_params->guess_T0 = c.last.T0;
+        goto fail;
+    }
+    if (phase == BRACKETED) {
+        st = vb_brent(vb__target_fn, &c, a, b, &fa, &fb, xtol, 0.0, VB__TARGET_MAX_ITER, &root);
+        if (st != VB_OK) goto fail;
+        if (!(c.have_last && c.last_x == root.x)) { /* Brent's best point was not its last evaluation */
+            st = vb__target_eval(&c, root.x, &f);
+            if (st != VB_OK) goto fail;
+        }
+    }
+    /* the answer is the last successful solve */
+    *out = c.last;
+    out->n_rhs = c.n_rhs;
+    out->n_shots = c.n_shots;
+    out->n_steps = c.n_steps;
+    out->n_rejected = c.n_rejected;
+    *out_params = *p;
+    out_params->V = exp(c.last_x);
+    out_params->guess_eta0 = c.last.eta0;
+    out_params->guess_T0 = c.last.T0;
+    return VB_OK;
+
+fail:
+    memset(out, 0, sizeof *out);
+    out->n_rhs = c.n_rhs;
+    out->n_shots = c.n_shots;
+    out->n_steps = c.n_steps;
+    out->n_rejected = c.n_rejected;
+    out->status = st;
+    return st;
+}
+
+VB_API double vb_amplitude_from_V(double V, double freq, double d, double g)
+{
+    if (g == 0.0) g = 9.81; /* as vb_physical */
+    if (!(V > 0.0) || !(freq > 0.0) || !(d > 0.0) || !(g > 0.0) || V > DBL_MAX || freq > DBL_MAX || d > DBL_MAX ||
+        g > DBL_MAX)
+        return NAN;
+    /* V^2 = A0^2 omega^2 / 2 (vb_params_from_physical), V = V* sqrt(g d), omega = 2 pi f */
+    return sqrt(2.0) * V * sqrt(g * d) / (2.0 * 3.14159265358979323846 * freq);
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Heights: the inverse CDF of eta over the profile. Each dense-output node holds a quartic in z for eta,
+   so 3-point Gauss-Legendre (exact to degree 5) integrates a node, or part of one, exactly. A Knudsen
+   tail (has_tail: eta = eta_c exp(-(z - z_c)/T_c) above z_c, section 5) has mass eta_c T_c and an
+   explicit inverse.
+   ------------------------------------------------------------------------------------------------ */
+#define VB__DEM_BLOCKS 64 /* cumulative sums kept for this many blocks of nodes (stack: 65 doubles) */
+
+typedef struct vb__dem_cdf {
+    double cum[VB__DEM_BLOCKS + 1]; /* cum[k]: mass of nodes [0, k bs); cum[nb]: all nodes */
+    int bs, nb;
+    double tail;                    /* mass of the Knudsen tail, 0 without */
+} vb__dem_cdf;
+
+/* eta at z, clipped at 0 (a dense-output interpolant may dip below zero where eta ~ 1e-20) */
+static double vb__dem_eta(const vb_profile *prof, double z)
+{
+    double eta = 0.0;
+    if (vb_profile_eval(prof, z, &eta, NULL) != VB_OK || !(eta > 0.0)) return 0.0;
+    return eta;
+}
+
+/* integral of eta over [z0, z0 + s], inside one node */
+static double vb__dem_mass(const vb_profile *prof, double z0, double s)
+{
+    const double r = 0.77459666924148337704; /* sqrt(3/5) */
+    double hm = 0.5 * s, zc = z0 + hm;
+    if (!(s > 0.0)) return 0.0;
+    return hm * ((5.0 / 9.0) * (vb__dem_eta(prof, zc - r * hm) + vb__dem_eta(prof, zc + r * hm)) +
+                 (8.0 / 9.0) * vb__dem_eta(prof, zc));
+}
+
+/* the part of node i in use: [z, z + h] below z_top, or below z_c where a Knudsen tail takes over */
+static double vb__dem_node_h(const vb_profile *prof, int i)
+{
+    double z = prof->nodes[i].z, h = prof->nodes[i].h, zlim = prof->has_tail ? prof->z_c : prof->z_top;
+    if (z + h > zlim) h = zlim - z;
+    return h > 0.0 ? h : 0.0;
+}
+
+static double vb__dem_node_mass(const vb_profile *prof, int i)
+{
+    return vb__dem_mass(prof, prof->nodes[i].z, vb__dem_node_h(prof, i));
+}
+
+/* Inside node i, the s in [0, h] with mass(z_i, s) = rem (0 <= rem <= m = the node's mass): Newton on a
+   monotone function, falling back to bisection whenever a step leaves the bracket. */
+static double vb__dem_invert_node(const vb_profile *prof, int i, double rem, double m)
+{
+    double z0 = prof->nodes[i].z, h = vb__dem_node_h(prof, i), lo = 0.0, hi = h, s;
+    int it;
+    if (!(m > 0.0) || !(rem > 0.0)) return z0;
+    if (rem >= m) return z0 + h;
+    s = h * rem / m;
+    for (it = 0; it < 100; ++it) {
+        double F = vb__dem_mass(prof, z0, s) - rem, dF = vb__dem_eta(prof, z0 + s), s_new;
+        if (F == 0.0) break;
+        if (F < 0.0) lo = s; else hi = s;
+        s_new = dF > 0.0 ? s - F / dF : 0.5 * (lo + hi);
+        if (!(s_new > lo && s_new < hi)) s_new = 0.5 * (lo + hi);
+        if (fabs(s_new - s) <= 4.0 * DBL_EPSILON * (z0 + h)) {
+            s = s_new;
+            break;
+        }
+        s = s_new;
+    }
+    return z0 + s;
+}
+
+/* Check the profile (as vb_profile_eval does) and build the block sums; VB_ERR_INVALID_ARGUMENT if it
+   holds no grains. */
+static int vb__dem_cdf_init(const vb_profile *prof, vb__dem_cdf *cdf)
+{
+    int k, i;
+    double total = 0.0;
+    if (!prof || (prof->count < 1 && !prof->has_tail) || (prof->count > 0 && !prof->nodes))
+        return VB_ERR_INVALID_ARGUMENT;
+    if (prof->needed > prof->count) return VB_ERR_PROFILE_CAPACITY; /* as vb_profile_eval: no truncated profile */
+    cdf->bs = prof->count > 0 ? (prof->count + VB__DEM_BLOCKS - 1) / VB__DEM_BLOCKS : 1;
+    cdf->nb = prof->count > 0 ? (prof->count + cdf->bs - 1) / cdf->bs : 0;
+    for (k = 0; k < cdf->nb; ++k) {
+        cdf->cum[k] = total;
+        for (i = k * cdf->bs; i < (k + 1) * cdf->bs && i < prof->count; ++i) total += vb__dem_node_mass(prof, i);
+    }
+    cdf->cum[cdf->nb] = total;
+    cdf->tail = prof->has_tail ? prof->eta_c * prof->T_c : 0.0;
+    if (!(cdf->tail >= 0.0) || !(total + cdf->tail > 0.0) || total + cdf->tail > DBL_MAX) return VB_ERR_INVALID_ARGUMENT;
+    return VB_OK;
+}
+
+/* The height at cumulative share u in [0, 1]. */
+static double vb__dem_height(const vb_profile *prof, const vb__dem_cdf *cdf, double u)
+{
+    double nodes = cdf->cum[cdf->nb], t = u * (nodes + cdf->tail), acc;
+    int lo = 0, hi = cdf->nb - 1, i, last = -1;
+    if (cdf->nb == 0 || (cdf->tail > 0.0 && t > nodes)) {
+        /* in the tail: share q of eta_c T_c above z_c at z_c - T_c ln(1 - q); q = 1 would be infinitely high */
+        double q = cdf->tail > 0.0 ? (t - nodes) / cdf->tail : 0.0;
+        if (q > 1.0 - DBL_EPSILON) q = 1.0 - DBL_EPSILON;
+        if (q < 0.0) q = 0.0;
+        return prof->z_c - prof->T_c * log(1.0 - q);
+    }
+    while (lo < hi) { /* last block whose start is <= t */
+        int mid = (lo + hi + 1) / 2;
+        if (cdf->cum[mid] <= t) lo = mid; else hi = mid - 1;
+    }
+    acc = cdf->cum[lo];
+    for (i = lo * cdf->bs; i < (lo + 1) * cdf->bs && i < prof->count; ++i) {
+        double m = vb__dem_node_mass(prof, i);
+        if (m > 0.0) last = i;
+        if (m > 0.0 && acc + m >= t) return vb__dem_invert_node(prof, i, t - acc, m);
+        acc += m;
+    }
+    /* rounding left t above the block's sum: the top of the last node with grains */
+    if (last < 0) last = lo * cdf->bs;
+    return prof->nodes[last].z + vb__dem_node_h(prof, last);
+}
+
+VB_API int vb_profile_sample_height(const vb_profile *prof, double u, double *z)
+{
+    vb__dem_cdf cdf;
+    int st;
+    if (!z) return VB_ERR_INVALID_ARGUMENT;
+    *z = 0.0;
+    st = vb__dem_cdf_init(prof, &cdf);
+    if (st != VB_OK) return st;
+    if (!(u >= 0.0 && u <= 1.0)) return VB_ERR_INVALID_ARGUMENT;
+    *z = vb__dem_height(prof, &cdf, u);
+    return VB_OK;
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Placement. Internally in units of d, centres at (x, y, z* + 1/2); the hashed grid has cells of side 1,
+   so any centre closer than 1 to a candidate lies in one of the 27 cells around the candidate's.
+   ------------------------------------------------------------------------------------------------ */
+static long vb__dem_cell(double v) { return (long)floor(v); }
+
+static int vb__dem_bucket(long ix, long iy, long iz, int M)
+{
+    /* the spatial hash of Teschner et al. (2003): primes, xor, modulo the table size */
+    unsigned long h = ((unsigned long)ix * 73856093UL) ^ ((unsigned long)iy * 19349663UL) ^
+                      ((unsigned long)iz * 83492791UL);
+    return (int)(h % (unsigned long)M);
+}
+
+/* 1 if (x, y, z) (units of d) is at distance < 1 from an accepted centre 0..k-1 */
+static int vb__dem_overlaps(const double *c, int k, const int *head, const int *next, int M, double x, double y,
+                            double z)
+{
+    int j;
+    if (!head) {
+        for (j = 0; j < k; ++j) {
+            double dx = c[3 * j] - x, dy = c[3 * j + 1] - y, dz = c[3 * j + 2] - z;
+            if (dx * dx + dy * dy + dz * dz < 1.0) return 1;
+        }
+        return 0;
+    } else {
+        long ix = vb__dem_cell(x), iy = vb__dem_cell(y), iz = vb__dem_cell(z), a, b2, e;
+        for (a = ix - 1; a <= ix + 1; ++a)
+            for (b2 = iy - 1; b2 <= iy + 1; ++b2)
+                for (e = iz - 1; e <= iz + 1; ++e)
+                    for (j = head[vb__dem_bucket(a, b2, e, M)]; j >= 0; j = next[j]) {
+                        double dx = c[3 * j] - x, dy = c[3 * j + 1] - y, dz = c[3 * j + 2] - z;
+                        if (dx * dx + dy * dy + dz * dz < 1.0) return 1;
+                    }
+        return 0;
+    }
+}
+
+/* one number from the callback, checked to lie in [0, 1) */
+static int vb__dem_uniform(vb_uniform01_fn f, void *rng, double *u)
+{
+    *u = f(rng);
+    return (*u >= 0.0 && *u < 1.0) ? VB_OK : VB_ERR_INVALID_ARGUMENT;
+}
+
+/* Place particle k (units of d): height, horizontal position without overlap, velocities. */
+static int vb__dem_place(const vb_profile *prof, const vb__dem_cdf *cdf, double Rc, double d, double g, int k, int M,
+                         vb_uniform01_fn uniform01, void *rng, double *xyz, double *vel, int *head, int *next)
+{
+    const double two_pi = 6.28318530717958647692;
+    double u, zs, T = 0.0, x = 0.0, y = 0.0, zc, n[4];
+    int tries, placed = 0, i, st;
+    /* height from the profile, and the local temperature there */
+    if ((st = vb__dem_uniform(uniform01, rng, &u)) != VB_OK) return st;
+    zs = vb__dem_height(prof, cdf, u);
+    if (vb_profile_eval(prof, zs, NULL, &T) != VB_OK || !(T > 0.0)) return VB_ERR_NONFINITE;
+    zc = zs + 0.5;
+    /* horizontal: uniform in the disc (r = Rc sqrt(u) has density proportional to r), until no overlap */
+    for (tries = 0; tries < VB_DEM_MAX_TRIES && !placed; ++tries) {
+        double u1, u2, r;
+        if ((st = vb__dem_uniform(uniform01, rng, &u1)) != VB_OK) return st;
+        if ((st = vb__dem_uniform(uniform01, rng, &u2)) != VB_OK) return st;
+        r = Rc * sqrt(u1);
+        x = r * cos(two_pi * u2);
+        y = r * sin(two_pi * u2);
+        placed = !vb__dem_overlaps(xyz, k, head, next, M, x, y, zc);
+    }
+    if (!placed) return VB_ERR_PLACEMENT_FAILED;
+    /* velocities: Box-Muller; 1 - u in (0, 1] keeps the logarithm finite */
+    for (i = 0; i < 4; i += 2) {
+        double u1, u2, rad;
+        if ((st = vb__dem_uniform(uniform01, rng, &u1)) != VB_OK) return st;
+        if ((st = vb__dem_uniform(uniform01, rng, &u2)) != VB_OK) return st;
+        rad = sqrt(-2.0 * log(1.0 - u1));
+        n[i] = rad * cos(two_pi * u2);
+        n[i + 1] = rad * sin(two_pi * u2);
+    }
+    xyz[3 * k] = x;
+    xyz[3 * k + 1] = y;
+    xyz[3 * k + 2] = zc;
+    for (i = 0; i < 3; ++i) vel[3 * k + i] = n[i] * sqrt(T * g * d);
+    if (head) {
+        int bkt = vb__dem_bucket(vb__dem_cell(x), vb__dem_cell(y), vb__dem_cell(zc), M);
+        next[k] = head[bkt];
+        head[bkt] = k;
+    }
+    return VB_OK;
+}
+
+VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, double g, int M,
+                       vb_uniform01_fn uniform01, void *rng, double *xyz, double *vel, int *work)
+{
+    vb__dem_cdf cdf;
+    double Rc;
+    int st, k, *head = NULL, *next = NULL;
+    long i;
+    if (g == 0.0) g = 9.81; /* as vb_physical */
+    if (!p || !uniform01 || !xyz || !vel || M < 1 || !(d > 0.0) || !(d <= DBL_MAX) || !(g > 0.0) ||
+        !(g <= DBL_MAX) || vb_params_problem(p))
+        return VB_ERR_INVALID_ARGUMENT;
+    st = vb__dem_cdf_init(prof, &cdf);
+    if (st != VB_OK) return st;
+    Rc = p->R - 0.5; /* centres within R - d/2 of the axis; vb_params_problem has checked R* > 0.5 */
+    if (work) {
+        head = work;
+        next = work + M;
+        for (k = 0; k < M; ++k) head[k] = -1;
+    }
+    for (k = 0; k < M; ++k) {
+        st = vb__dem_place(prof, &cdf, Rc, d, g, k, M, uniform01, rng, xyz, vel, head, next);
+        if (st != VB_OK) break;
+    }
+    /* the k placed centres to the caller's units (placement ran in units of d: scale-free checks) */
+    for (i = 0; i < 3L * k; ++i) xyz[i] *= d;
+    return st;
+}
+
 #ifdef __cplusplus
 }
 #endif

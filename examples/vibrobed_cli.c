@@ -8,6 +8,8 @@
                             [--d D --Rdim R --freq F --amp A0 [--g 9.81]]   (physical inputs instead of --R --V)
      build/vibrobed profile [same options] [--dz 0.25]          CSV: z,eta,T
      build/vibrobed ie --T 2 --V 1.1 [--eb 0.91] [--input wh|richman|kumaran]
+     build/vibrobed target --zm Z | --Tm T [model options] [--V guess] [--Rdim R --d D] [--freq F --d D [--g G]]
+     build/vibrobed init --out FILE --d D --rho RHO [model options] [--M count] [--seed S]   (LAMMPS data file)
      build/vibrobed scaling [--N 350,500,700,1000] [--V 0.74:1.544:6] [model options]   CSV grid + JSON exponents
 
    Output is one JSON line (solve, ie) or CSV (profile). Any failure: a non-zero exit status and
@@ -16,6 +18,7 @@
 #define VIBROBED_IMPLEMENTATION
 #include "vibrobed.h"
 
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -37,7 +40,15 @@ typedef struct cli_options {
     int have_T;
     int bulk;     /* solve: do not record the profile */
     int have_rtol, preset;
+    double zm_target, Tm_target; /* target: --zm / --Tm */
+    int have_zm, have_Tm;
+    const char *out;              /* init: --out, --rho, --M, --seed */
+    double rho, M, seed;
+    int have_M, have_seed;
 } cli_options;
+
+/* what parse() accepts: solve/profile options, ie's, and target's and init's on top of solve's */
+enum { CLI_SOLVE = 0, CLI_IE = 1, CLI_TARGET = 2, CLI_INIT = 3 };
 
 static void json_string(const char *s)
 {
@@ -133,8 +144,24 @@ static int parse_guess(const char *text, vb_params *p)
     return 1;
 }
 
-/* Parse argv[2..]; returns 0 on success, else the exit code (the error line is already printed). */
-static int parse(int argc, char **argv, int is_ie, cli_options *o)
+/* An integer option in [lo, hi] (given as a number). */
+static int parse_count(const char *opt, const char *text, double lo, double hi, double *out)
+{
+    char msg[256];
+    double x;
+    if (!parse_double(opt, text, &x)) return 0;
+    if (!(x >= lo && x <= hi) || x != floor(x)) {
+        snprintf(msg, sizeof msg, "option %s needs an integer from %.0f to %.0f", opt, lo, hi);
+        fail("invalid_argument", msg, 2);
+        return 0;
+    }
+    *out = x;
+    return 1;
+}
+
+/* Parse argv[2..] for a mode (CLI_*); returns 0 on success, else the exit code (the error line is already
+   printed). target and init get the raw physical options (--d --Rdim --freq --amp --g) and check them. */
+static int parse(int argc, char **argv, int mode, cli_options *o)
 {
     int i;
     memset(o, 0, sizeof *o);
@@ -148,7 +175,7 @@ static int parse(int argc, char **argv, int is_ie, cli_options *o)
         char msg[256];
 #define NUM(name, field) \
     if (strcmp(a, name) == 0) { if (!parse_double(a, v, &x)) return 2; field = x; ++i; continue; }
-        if (!is_ie) {
+        if (mode != CLI_IE) {
             NUM("--N", o->p.N)
             if (strcmp(a, "--R") == 0) { if (!parse_double(a, v, &x)) return 2; o->p.R = x; o->have_R = 1; ++i; continue; }
             NUM("--e", o->p.e)
@@ -180,6 +207,21 @@ static int parse(int argc, char **argv, int is_ie, cli_options *o)
             }
             if (strcmp(a, "--flux") == 0) { if (!parse_choice(a, v, FLUX_NAMES, 4, &c)) return 2; o->p.flux = (vb_flux_law)c; ++i; continue; }
             if (strcmp(a, "--eos") == 0) { if (!parse_choice(a, v, EOS_NAMES, 2, &c)) return 2; o->p.eos = (vb_eos)c; ++i; continue; }
+            if (mode == CLI_TARGET) {
+                if (strcmp(a, "--zm") == 0) { if (!parse_double(a, v, &x)) return 2; o->zm_target = x; o->have_zm = 1; ++i; continue; }
+                if (strcmp(a, "--Tm") == 0) { if (!parse_double(a, v, &x)) return 2; o->Tm_target = x; o->have_Tm = 1; ++i; continue; }
+            }
+            if (mode == CLI_INIT) {
+                if (strcmp(a, "--out") == 0) {
+                    if (!v) return fail("invalid_argument", "option --out needs a value", 2);
+                    o->out = v;
+                    ++i;
+                    continue;
+                }
+                NUM("--rho", o->rho)
+                if (strcmp(a, "--M") == 0) { if (!parse_count(a, v, 1, 1e7, &o->M)) return 2; o->have_M = 1; ++i; continue; }
+                if (strcmp(a, "--seed") == 0) { if (!parse_count(a, v, 0, 9007199254740992.0, &o->seed)) return 2; o->have_seed = 1; ++i; continue; }
+            }
         } else {
             if (strcmp(a, "--T") == 0) { if (!parse_double(a, v, &x)) return 2; o->T = x; o->have_T = 1; ++i; continue; }
         }
@@ -191,6 +233,7 @@ static int parse(int argc, char **argv, int is_ie, cli_options *o)
         return fail("unknown_option", msg, 2);
     }
     if (!o->have_rtol) vb_params_preset(&o->p, (vb_preset)o->preset); /* an explicit --rtol wins */
+    if (mode == CLI_TARGET || mode == CLI_INIT) return 0; /* they interpret the physical options themselves */
     o->have_phys = o->d != 0.0 || o->Rdim != 0.0 || o->freq != 0.0 || o->amp != 0.0 || o->g != 0.0;
     if (o->have_phys) {
         vb_physical ph;
@@ -397,12 +440,237 @@ static int cmd_scaling(int argc, char **argv)
     return 0;
 }
 
+/* The embedding commands: `target` (the inverse problem) and `init` (a LAMMPS data file in the steady state).
+
+     build/vibrobed target --zm Z | --Tm T  [model options] [--V guess] [--Rdim R --d D] [--freq F --d D [--g G]]
+         one JSON line: "target", "value", "V", "amp" (with --freq and --d), then the solve's keys
+     build/vibrobed init --out FILE --d D --rho RHO [model options] [--Rdim R --freq F --amp A0] [--g G]
+                         [--M count (default N)] [--seed S (default 1)]
+         writes a LAMMPS data file (atom_style sphere; z from the base), prints one JSON line */
+
+/* splitmix64 (Steele, Lea & Flood 2014) for --seed: small, well mixed, and reproducible everywhere. */
+typedef struct cli_rng {
+    uint64_t s;
+} cli_rng;
+
+static double cli_uniform(void *user)
+{
+    cli_rng *r = (cli_rng *)user;
+    uint64_t z = (r->s += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    z ^= z >> 31;
+    return (double)(z >> 11) * (1.0 / 9007199254740992.0); /* 53 bits: [0, 1) */
+}
+
+/* The solve's keys, as cmd_solve prints them (after "status" and the command's own keys). */
+static void print_solution_keys(const vb_result *r, double t_us)
+{
+    printf("\"eta0\":%.15g,\"T0\":%.15g,\"dT0\":%.15g,\"zm\":%.15g,\"Tm\":%.15g,\"N\":%.15g,"
+           "\"n_rhs\":%ld,\"n_rhs_last\":%ld,\"n_shots\":%ld,\"time_us\":%.1f,"
+           "\"flux_residual\":%.3e,\"number_residual\":%.3e,\"n_steps\":%ld,\"n_outer\":%d,\"second_solution\":%s}\n",
+           r->eta0, r->T0, r->dT0, r->zm, r->Tm, r->N, r->n_rhs, r->n_rhs_last, r->n_shots, t_us, r->flux_residual,
+           r->number_residual, r->n_steps, r->n_outer, r->second_solution ? "true" : "false");
+}
+
+/* target: the V* (and, with --freq and --d, the amplitude) that gives --zm or --Tm. --V is the start guess.
+   Counters (n_rhs, n_shots, n_steps) add up all solves made; time_us is the median over --repeat. */
+static int cmd_target(int argc, char **argv)
+{
+    static double times[CLI_MAX_REPEAT];
+    cli_options o;
+    vb_params op, chk;
+    vb_result r;
+    vb_target_kind what;
+    double value, amp = 0.0, t_us = 0.0, g;
+    long k;
+    int st = parse(argc, argv, CLI_TARGET, &o);
+    if (st) return st;
+    if (o.have_zm == o.have_Tm) return fail("invalid_argument", "target needs exactly one of --zm and --Tm", 2);
+    if (o.amp != 0.0) return fail("invalid_argument", "target finds the amplitude: give --freq and --d, not --amp", 2);
+    if (o.Rdim != 0.0) { /* the physical cell radius, with --d */
+        if (o.have_R) return fail("invalid_argument", "give either --R or --Rdim with --d, not both", 2);
+        if (!(o.d > 0.0) || !(o.Rdim > 0.0)) return fail("invalid_argument", "--Rdim needs --d, both positive", 2);
+        o.p.R = o.Rdim / o.d;
+    }
+    if (o.freq != 0.0 && !(o.d > 0.0 && o.freq > 0.0))
+        return fail("invalid_argument", "the amplitude needs --freq and --d, both positive", 2);
+    if (o.g != 0.0 && !(o.g > 0.0)) return fail("invalid_argument", "--g must be positive", 2);
+    g = o.g != 0.0 ? o.g : 9.81;
+    what = o.have_zm ? VB_TARGET_ZM : VB_TARGET_TM;
+    value = o.have_zm ? o.zm_target : o.Tm_target;
+    if (!(value > 0.0) || value != value || value > 1e300)
+        return fail("invalid_argument", o.have_zm ? "--zm must be positive" : "--Tm must be positive", 2);
+    if (o.have_V && !(o.p.V > 0.0)) return fail("invalid_argument", "--V (the start guess) must be positive", 2);
+    chk = o.p;
+    chk.V = 1.0; /* V* is the unknown */
+    if (vb_params_problem(&chk)) return fail("invalid_argument", vb_params_problem(&chk), 1);
+    for (k = 0; k < o.repeat; ++k) {
+        double t0 = now_us();
+        st = vb_solve_target(&o.p, what, value, o.have_V ? o.p.V : 0.0, &op, &r);
+        times[k] = now_us() - t0;
+        if (st != VB_OK) break;
+    }
+    if (st == VB_ERR_TARGET_OUT_OF_REACH) {
+        char msg[512];
+        snprintf(msg, sizeof msg, "%s (nearest reachable: V* = %.6g)", vb_status_string(st), op.V);
+        return fail(vb_status_name(st), msg, 1);
+    }
+    if (st != VB_OK) return fail_status(st);
+    qsort(times, (size_t)o.repeat, sizeof times[0], cmp_double);
+    t_us = (o.repeat % 2) ? times[o.repeat / 2] : 0.5 * (times[o.repeat / 2 - 1] + times[o.repeat / 2]);
+    if (o.freq != 0.0) {
+        double omega = 2.0 * 3.14159265358979323846 * o.freq;
+        amp = vb_amplitude_from_V(op.V, o.freq, o.d, g);
+        /* as solve's physical inputs: a sinusoid whose peak acceleration is below g never lifts a grain */
+        if (!(amp * omega * omega > g)) {
+            char msg[512];
+            snprintf(msg, sizeof msg,
+                     "V* = %.6g needs amplitude %.6g at %g Hz, whose peak acceleration A0 omega^2 = %.4g g does not "
+                     "exceed g: a sinusoidal base cannot fluidize the bed there",
+                     op.V, amp, o.freq, amp * omega * omega / g);
+            return fail("not_fluidized", msg, 1);
+        }
+    }
+    printf("{\"status\":\"ok\",\"target\":\"%s\",\"value\":%.15g,\"V\":%.15g,", o.have_zm ? "zm" : "Tm", value, op.V);
+    if (o.freq != 0.0) printf("\"amp\":%.15g,", amp);
+    print_solution_keys(&r, t_us);
+    return 0;
+}
+
+#define CLI_MAX_M 10000000 /* --M: 10 million particles, ~500 MB of coordinates, velocities and grid */
+
+/* Write the LAMMPS data file (read_data with atom_style sphere): Atoms "id type diameter density x y z",
+   Velocities "id vx vy vz wx wy wz" (no spin). Box: the cell's square [-R, R]^2, z from the base (0) to
+   (z_top + 1) d or higher, above every sphere (a Knudsen tail has no top). Returns 0, or 1 on a write error. */
+static int write_lammps(FILE *f, const cli_options *o, const vb_result *r, const vb_profile *prof, double g, int M,
+                        uint64_t seed, const double *xyz, const double *vel)
+{
+    double R = o->p.R * o->d, zhi = (prof->z_top + 1.0) * o->d;
+    int i;
+    for (i = 0; i < M; ++i)
+        if (xyz[3 * i + 2] + o->d > zhi) zhi = xyz[3 * i + 2] + o->d;
+    fprintf(f,
+            "LAMMPS data file: vibrobed %s init, N %.15g R* %.15g V* %.15g e %g e_w %g e_b %g (z_m* %.6g T_m* %.6g); "
+            "d %.15g rho %.15g g %.15g seed %llu\n\n",
+            vb_version(), o->p.N, o->p.R, o->p.V, o->p.e, o->p.e_w, o->p.e_b, r->zm, r->Tm, o->d, o->rho, g,
+            (unsigned long long)seed);
+    fprintf(f, "%d atoms\n1 atom types\n\n", M);
+    fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n0 %.17g zlo zhi\n\n", -R, R, -R, R, zhi);
+    fprintf(f, "Atoms # sphere\n\n");
+    for (i = 0; i < M; ++i)
+        fprintf(f, "%d 1 %.17g %.17g %.17g %.17g %.17g\n", i + 1, o->d, o->rho, xyz[3 * i], xyz[3 * i + 1],
+                xyz[3 * i + 2]);
+    fprintf(f, "\nVelocities\n\n");
+    for (i = 0; i < M; ++i)
+        fprintf(f, "%d %.17g %.17g %.17g 0 0 0\n", i + 1, vel[3 * i], vel[3 * i + 1], vel[3 * i + 2]);
+    return ferror(f) ? 1 : 0;
+}
+
+/* init: solve the bed, place --M particles in its steady state (vb_dem_init), write them for LAMMPS. */
+static int cmd_init(int argc, char **argv)
+{
+    cli_options o;
+    vb_result r;
+    vb_profile prof;
+    cli_rng rng;
+    double *xyz = NULL, *vel = NULL, g, zsum = 0.0, v2sum = 0.0;
+    int *work = NULL, M, st, i, werr;
+    FILE *f;
+    char msg[512];
+    st = parse(argc, argv, CLI_INIT, &o);
+    if (st) return st;
+    if (!o.have_seed) o.seed = 1.0;
+    if (!o.out || !o.out[0]) return fail("invalid_argument", "init needs --out FILE", 2);
+    if (!(o.d > 0.0)) return fail("invalid_argument", "init needs --d (the grain diameter), positive", 2);
+    if (!(o.rho > 0.0)) return fail("invalid_argument", "init needs --rho (the grain density), positive", 2);
+    if (o.g != 0.0 && !(o.g > 0.0)) return fail("invalid_argument", "--g must be positive", 2);
+    g = o.g != 0.0 ? o.g : 9.81;
+    if (o.Rdim != 0.0 || o.freq != 0.0 || o.amp != 0.0) { /* physical inputs, as solve's */
+        vb_physical ph;
+        if (o.have_R || o.have_V)
+            return fail("invalid_argument", "give either --R/--V or the physical --Rdim --freq --amp, not both", 2);
+        if (o.Rdim == 0.0 || o.freq == 0.0 || o.amp == 0.0)
+            return fail("invalid_argument", "physical inputs need all of --Rdim --freq --amp (with --d)", 2);
+        memset(&ph, 0, sizeof ph);
+        ph.d = o.d;
+        ph.N = o.p.N;
+        ph.R = o.Rdim;
+        ph.freq = o.freq;
+        ph.amp = o.amp;
+        ph.g = o.g;
+        ph.e = o.p.e;
+        ph.e_w = o.p.e_w;
+        ph.e_b = o.p.e_b;
+        st = vb_params_from_physical(&ph, &o.p);
+        if (st != VB_OK) return fail_status(st);
+    }
+    if (vb_params_problem(&o.p)) return fail("invalid_argument", vb_params_problem(&o.p), 1);
+    if (o.have_M) {
+        M = (int)o.M;
+    } else {
+        if (!(o.p.N >= 1.0 && o.p.N <= CLI_MAX_M)) return fail("invalid_argument", "N is not a usable --M: give --M", 2);
+        M = (int)floor(o.p.N + 0.5);
+    }
+    vb_profile_init(&prof, g_nodes, (int)(sizeof g_nodes / sizeof g_nodes[0]));
+    st = vb_solve(&o.p, &r, &prof);
+    if (st != VB_OK) return fail_status(st);
+    xyz = (double *)malloc(sizeof(double) * 3 * (size_t)M);
+    vel = (double *)malloc(sizeof(double) * 3 * (size_t)M);
+    work = (int *)malloc(sizeof(int) * 2 * (size_t)M);
+    if (!xyz || !vel || !work) {
+        free(xyz);
+        free(vel);
+        free(work);
+        snprintf(msg, sizeof msg, "not enough memory for --M %d particles", M);
+        return fail("invalid_argument", msg, 1);
+    }
+    rng.s = (uint64_t)o.seed;
+    st = vb_dem_init(&prof, &o.p, o.d, g, M, cli_uniform, &rng, xyz, vel, work);
+    free(work);
+    if (st != VB_OK) {
+        free(xyz);
+        free(vel);
+        return fail_status(st);
+    }
+    f = fopen(o.out, "w");
+    if (!f) {
+        free(xyz);
+        free(vel);
+        snprintf(msg, sizeof msg, "cannot open '%s' for writing", o.out);
+        return fail("io_error", msg, 1);
+    }
+    werr = write_lammps(f, &o, &r, &prof, g, M, (uint64_t)o.seed, xyz, vel);
+    if (fclose(f) != 0) werr = 1;
+    if (werr) {
+        free(xyz);
+        free(vel);
+        snprintf(msg, sizeof msg, "error writing '%s'", o.out);
+        return fail("io_error", msg, 1);
+    }
+    /* the sample's own z_m* and T_m* beside the model's: a quick check that the file is the steady state */
+    for (i = 0; i < M; ++i) {
+        zsum += xyz[3 * i + 2] / o.d - 0.5;
+        v2sum += (vel[3 * i] * vel[3 * i] + vel[3 * i + 1] * vel[3 * i + 1] + vel[3 * i + 2] * vel[3 * i + 2]) / (g * o.d);
+    }
+    printf("{\"status\":\"ok\",\"out\":");
+    json_string(o.out);
+    printf(",\"M\":%d,\"seed\":%.0f,\"d\":%.15g,\"rho\":%.15g,\"g\":%.15g,\"V\":%.15g,\"zm\":%.15g,\"Tm\":%.15g,"
+           "\"zm_sample\":%.6g,\"Tm_sample\":%.6g}\n",
+           M, o.seed, o.d, o.rho, g, o.p.V, r.zm, r.Tm, zsum / M, v2sum / (3.0 * M));
+    free(xyz);
+    free(vel);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
-    if (argc < 2) return fail("usage", "usage: vibrobed solve|profile|ie [options] (see README.md)", 2);
+    if (argc < 2) return fail("usage", "usage: vibrobed solve|profile|ie|target|init [options] (see README.md)", 2);
     if (strcmp(argv[1], "solve") == 0) return cmd_solve(argc, argv);
     if (strcmp(argv[1], "profile") == 0) return cmd_profile(argc, argv);
     if (strcmp(argv[1], "ie") == 0) return cmd_ie(argc, argv);
+    if (strcmp(argv[1], "target") == 0) return cmd_target(argc, argv);
+    if (strcmp(argv[1], "init") == 0) return cmd_init(argc, argv);
     if (strcmp(argv[1], "scaling") == 0) return cmd_scaling(argc, argv);
     if (strcmp(argv[1], "--version") == 0) {
         printf("{\"status\":\"ok\",\"version\":\"%s\"}\n", vb_version());
@@ -410,7 +678,7 @@ int main(int argc, char **argv)
     }
     {
         char msg[256];
-        snprintf(msg, sizeof msg, "unknown command '%s': use solve, profile or ie", argv[1]);
+        snprintf(msg, sizeof msg, "unknown command '%s': use solve, profile, ie, target or init", argv[1]);
         return fail("unknown_option", msg, 2);
     }
 }
