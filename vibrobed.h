@@ -1598,7 +1598,7 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
             prof->T_c = T0;
         }
         out->outcome = VB_SHOT_REACHED_TOP;
-        out->residual = out->J_end / J0;
+        out->residual = J0 != 0.0 ? out->J_end / J0 : out->J_end; /* J0 = 0 only for the isothermal bed */
         out->status = VB_OK;
         return VB_OK;
     }
@@ -1675,7 +1675,7 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
         }
     }
     out->outcome = VB_SHOT_REACHED_TOP;
-    out->residual = out->J_end / J0;
+    out->residual = J0 != 0.0 ? out->J_end / J0 : out->J_end; /* J0 = 0 only for the isothermal bed */
     return VB_OK;
 }
 
@@ -2153,7 +2153,8 @@ static void vb__fill_result(const vb_model *m, const vb_shot *fin, vb_result *r)
     r->N = 6.0 * m->p.R * m->p.R * M0;
     r->J0 = fin->J0;
     r->ie = fin->ie;
-    r->flux_residual = fin->J_end / fin->J0;
+    /* relative to the base flux; the isothermal bed of e = e_w = 1 has J0 = 0, and then J_end itself */
+    r->flux_residual = fin->J0 != 0.0 ? fin->J_end / fin->J0 : fin->J_end;
     r->number_residual = r->N / m->p.N - 1.0;
     r->n_rhs_last = fin->n_rhs;
     r->n_steps_last = fin->n_steps;
