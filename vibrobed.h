@@ -1705,6 +1705,7 @@ typedef struct vb__solver {
     double inner_xtol;  /* Brent's bracket width in ln T0, inner loop (a jump shows as |residual| > ftol there) */
     double outer_ftol;  /* Brent's |ln(N/N_target)| target, outer loop */
     double accept_flux; /* an inner root needs |J_top/J0| below this (else it is a collapse jump) */
+    int retry_cold;     /* retry a failed warm inner solve from cold (the cheap coarse phase only) */
 } vb__solver;
 
 /* T* at which the energy input changes sign (WH and Richman with e_b < 1), else HUGE_VAL. */
@@ -1810,8 +1811,23 @@ static double vb__isothermal_T0(const vb_model *m, double eta0)
     return 2.0 * m->p.V / (pow(2.0, 0.75) * sqrt(vb__max(loss, 1e-12)));
 }
 
-/* Solve the inner problem at S->eta0. On success S->root_shot reached z_top with |J_top/J0| small. */
+static int vb__solve_inner_from(vb__solver *S);
+
+/* Solve the inner problem at S->eta0. On success S->root_shot reached z_top with |J_top/J0| small. A warm
+   bracket that fails (beds with several inner branches, e.g. narrow cells) is retried from cold. */
 static int vb__solve_inner(vb__solver *S)
+{
+    int st = vb__solve_inner_from(S);
+    if (st != VB_OK && S->T_guess > 0.0 && S->retry_cold) {
+        double keep = S->T_guess;
+        S->T_guess = 0.0;
+        st = vb__solve_inner_from(S);
+        if (st != VB_OK) S->T_guess = keep;
+    }
+    return st;
+}
+
+static int vb__solve_inner_from(vb__solver *S)
 {
     const vb_model *m = S->m;
     double xmax, xmin, x0, a, b, fa, fb;
@@ -2242,10 +2258,12 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         S.m = &mc;
         S.inner_ftol = 1e-2;
         S.inner_xtol = 1e-4;
+        S.retry_cold = 1;
         S.outer_ftol = 3e-3;
         S.accept_flux = 5e-2;
         st = vb__nested(&S, &second);
         S.m = &m;
+        S.retry_cold = 0;
         if (st == VB_OK) st = vb__polish(&S, S.root_shot.eta0, S.root_shot.T0, NULL, prof, &po);
     }
     if (st == VB_OK || iso) {
