@@ -113,8 +113,10 @@ static void test_target_out_of_reach(void **state)
     assert_true(op.V > 0.2 && op.V < 0.3);     /* measured: too_dense at V* = 0.2, fluidized at 0.3 */
     assert_int_equal(vb_solve(&op, &e, NULL), VB_OK);
     assert_true(e.zm > 1.0 && e.zm < 1.5);
-    assert_int_equal(vb_solve_target(&p, VB_TARGET_ZM, e.zm * 1.001, 0.0, &op2, &r2), VB_OK);
-    VB_ASSERT_CLOSE(r2.zm, e.zm * 1.001, 1e-8, 0, "a target 0.1 % above the edge bed is reached");
+    /* at the edge the bed has two branches (eta0 0.2445 at z_m* 1.388, and a looser one 2 % higher, which
+       the cold solver finds just above the edge): a target 3 % above the edge bed is on the looser branch */
+    assert_int_equal(vb_solve_target(&p, VB_TARGET_ZM, e.zm * 1.03, 0.0, &op2, &r2), VB_OK);
+    VB_ASSERT_CLOSE(r2.zm, e.zm * 1.03, 1e-8, 0, "a target 3 % above the edge bed is reached");
     /* a guess far below the edge (too_dense there): climb, then solve */
     assert_int_equal(vb_solve_target(&p, VB_TARGET_ZM, 4.75, 0.01, &op2, &r2), VB_OK);
     VB_ASSERT_CLOSE(r2.zm, 4.75, 1e-8, 0, "from a guess below the edge");
