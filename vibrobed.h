@@ -453,8 +453,9 @@ typedef enum vb_target_kind {
 
 /* Find V* with zm (or Tm) = target for p's other fields (p->V is ignored). V_guess: a start (e.g. the
    previous answer of a control loop; clamped into the range), 0 = none (start at V* = 1). Each solve is
-   warm-started (guess_eta0/guess_T0) from the previous one's eta0, T0*, the first from p's guess, except
-   where that eta0 is 0.2 or more: there solves are cold (see VB__TARGET_WARM_ETA_MAX). On VB_OK: *out is the solution at that V*, except that
+   warm-started (vb_params_warm_start, carried along T0 ~ V^1.75, eta0 ~ V^-1.3) from the previous one, the
+   first from p's guess, except where that eta0 is 0.2 or more: there solves are cold (dense beds can have a
+   second, denser solution a warm start may fall into). On VB_OK: *out is the solution at that V*, except that
    n_rhs, n_shots, n_steps, n_rejected count all solves made; *out_params = *p with V the answer and
    guess_eta0/guess_T0 its eta0/T0* (pass it back as p next time for a warm start). On error *out holds
    the status and the counters only; on VB_ERR_TARGET_OUT_OF_REACH, *out_params is the reachable bed
