@@ -136,7 +136,9 @@ typedef enum vb_flux_law {
 typedef enum vb_energy_input {
     VB_INPUT_WARR_HUNTLEY = 0, /* triangular base velocity +-V, exact (the paper's choice) */
     VB_INPUT_RICHMAN = 1,      /* flat frictionless Gaussian-velocity boundary */
-    VB_INPUT_KUMARAN = 2       /* 16 T* V*^2: no base restitution, never extracts energy */
+    VB_INPUT_KUMARAN = 2,      /* 16 T* V*^2: no base restitution, never extracts energy */
+    VB_INPUT_WH_TABLE = 3,     /* Warr-Huntley from vb_params.ie_table (kind VB_IE_WARR_HUNTLEY, same e_b) */
+    VB_INPUT_SINE = 4          /* the sinusoidal base from vb_params.ie_table (kind VB_IE_SINE, same e_b) */
 } vb_energy_input;
 
 typedef enum vb_top {
@@ -202,6 +204,67 @@ VB_API double vb_ie_kumaran(double T, double V);
 /* Checked dispatcher: T > 0, V >= 0, e_b in (0, 1], all finite, else VB_ERR_INVALID_ARGUMENT. */
 VB_API int vb_energy_input_eval(vb_energy_input input, double T, double V, double e_b, double *ie);
 VB_API double vb_base_flux(double eta0, double T0, double ie); /* J0* of (3.1) */
+
+/* ------------------------------------------------------------------------------------------------
+   THE SINUSOIDAL BASE, position A0 sin(omega t), in Warr-Huntley's high-frequency limit (random impact
+   phase weighted by the approach speed, no gravity during the encounter, every repeated impact followed;
+   a chain that collapses onto the accelerating base rides it and leaves where the base starts to
+   decelerate, with the base's peak velocity A0 omega). V is the rms velocity A0 omega/sqrt(2), as for
+   --V everywhere. Derivation: docs/sine_base.md.
+   ------------------------------------------------------------------------------------------------ */
+/* Final upward speed of a grain that arrives at speed c and first meets the base at base phase `phase`
+   (base position A0 sin(phase)); *n_impacts (may be NULL) gets the number of impacts, -1 for a collapse. */
+VB_API double vb_sine_exit_speed(double c, double V, double e_b, double phase, int *n_impacts);
+/* <Delta v^2>(c) on the sinusoidal base: deterministic quadrature over the first-contact phase
+   (relative accuracy ~1e-10 typically; 0.1-60 ms per call; closed form for c >= (2+e_b) sqrt(2) V/e_b). */
+VB_API double vb_sine_delta_v2(double c, double V, double e_b);
+/* I_e* of the sinusoidal base by the fixed rule of VB_SINE_RULE (about 1500 calls of vb_sine_delta_v2:
+   seconds). Use a vb_ie_table of kind VB_IE_SINE for anything repeated. */
+VB_API double vb_ie_sine(double T, double V, double e_b);
+
+/* ------------------------------------------------------------------------------------------------
+   TABULATED ENERGY INPUT. G(theta) = I_e*(theta V^2, V) / V^4 for one e_b, as piecewise Chebyshev series
+   in ln theta over theta in [VB_IE_TABLE_THETA_LO, VB_IE_TABLE_THETA_HI] = [1e-12, 1e9]. That domain holds
+   every base temperature the solver tries: T0* in [1e-9 T_crit, T_crit] with T_crit/V*^2 between ~1
+   (e_b -> 0) and 1e9 (e_b = 1 - 2e-9); for e_b = 1 (no T_crit) the solver's [1e-3, 1e6] max(V*^2, 1)
+   is inside for V* >= 0.032. Outside the domain a lookup calls the exact evaluation (never extrapolates).
+   What is interpolated is G/sigma with sigma(theta) a smooth positive scale with G's asymptotes
+   (WH: 2(1+e)^2 theta + 4(1-e^2) theta^2; sine: 4 pi^(3/2)(1+e)^2 theta^(3/2)/(1+sqrt theta) + 4(1-e^2) theta^2),
+   so the error is relative: err = |table - exact| / max(|exact|, sigma/10), i.e. relative to I_e* itself
+   except within the zero crossing near T_crit, where |I_e*| < sigma/10 and the error is bounded relative to
+   sigma/10 instead. Measured at build (max_err) and in the test: WH <= 3e-12; sine 2e-12 against its rule.
+   Fixed-size struct (VB_IE_TABLE_PIECES x VB_IE_TABLE_NCOEF doubles, 7.4 KiB); built once, then read-only:
+   any number of threads may share one table.
+   ------------------------------------------------------------------------------------------------ */
+typedef enum vb_ie_kind {
+    VB_IE_WARR_HUNTLEY = 0, /* triangular base +-V (vb_ie_warr_huntley) */
+    VB_IE_SINE = 1          /* sinusoidal base of rms velocity V (vb_ie_sine) */
+} vb_ie_kind;
+
+#define VB_IE_TABLE_THETA_LO 1e-12
+#define VB_IE_TABLE_THETA_HI 1e9
+#define VB_IE_TABLE_PIECES 48 /* equal pieces in ln theta, width ~1.01 */
+#define VB_IE_TABLE_NCOEF 19  /* Chebyshev coefficients per piece (degree 18) */
+
+typedef struct vb_ie_table {
+    int kind;          /* vb_ie_kind */
+    double e_b;        /* base restitution it was built for */
+    double u_lo, inv_du; /* ln theta of the domain's start, pieces per unit ln theta */
+    double theta_crit; /* G(theta) > 0 below it, < 0 above (HUGE_VAL for e_b = 1: never changes sign) */
+    double max_err;    /* worst err (see above) over 8 off-node points per piece, measured at build */
+    double build_s;    /* not set by the library (no clock): callers may store a build time here */
+    double coef[VB_IE_TABLE_PIECES][VB_IE_TABLE_NCOEF];
+} vb_ie_table;
+
+/* Build the table for kind and e_b in (0, 1]. VB_OK, or VB_ERR_INVALID_ARGUMENT (NULL, bad kind, e_b).
+   WH takes ~0.3 ms; the sine evaluates vb_sine_delta_v2 ~1500 times (about 1-3 s for e_b = 0.91). */
+VB_API int vb_ie_table_init(vb_ie_table *t, vb_ie_kind kind, double e_b);
+/* I_e*(T, V) from the table; T > 0, V >= 0. Falls back to the exact evaluation outside the domain. */
+VB_API double vb_ie_table_eval(const vb_ie_table *t, double T, double V);
+/* G(theta) = I_e*(theta, 1) from the table (exact evaluation outside the domain). */
+VB_API double vb_ie_table_G(const vb_ie_table *t, double theta);
+/* T* where the tabulated input changes sign at base velocity V: theta_crit V^2 (HUGE_VAL if none). */
+VB_API double vb_ie_table_critical_T(const vb_ie_table *t, double V);
 
 /* ================================================================================================
    DORMAND-PRINCE 5(4) INTEGRATOR (Hairer's DOPRI5 scheme, own code). Fixed-size state, no allocation.
@@ -285,6 +348,7 @@ typedef struct vb_params {
     double e_b;    /* grain-base restitution (0, 1] */
     vb_flux_law flux;
     vb_energy_input input;
+    const vb_ie_table *ie_table; /* VB_INPUT_WH_TABLE / VB_INPUT_SINE: a built table, shared read-only */
     vb_eos eos;
     double z_top;  /* height where J = 0 is imposed; 0 = default 50 */
     double rtol;   /* relative tolerance of the whole solve; 0 = default 1e-8 */
@@ -429,7 +493,7 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
 VB_API void vb_params_warm_start(vb_params *p, const vb_result *prev);
 
 /* ================================================================================================
-   API DECLARATIONS
+   EMBEDDING: THE INVERSE PROBLEM (V* for a target z_m* or T_m*)
    ================================================================================================ */
 /* ------------------------------------------------------------------------------------------------
    THE INVERSE PROBLEM: the base velocity V* that gives a target z_m* (or T_m*), other parameters fixed.
@@ -833,9 +897,11 @@ VB_API double vb_ie_richman(double T, double V, double e_b)
 
 VB_API double vb_ie_kumaran(double T, double V) { return 16.0 * T * V * V; }
 
-static double vb__energy_input(vb_energy_input input, double T, double V, double e_b)
+static double vb__energy_input(vb_energy_input input, const vb_ie_table *tab, double T, double V, double e_b)
 {
     switch (input) {
+    case VB_INPUT_WH_TABLE:
+    case VB_INPUT_SINE: return vb_ie_table_eval(tab, T, V);
     case VB_INPUT_RICHMAN: return vb_ie_richman(T, V, e_b);
     case VB_INPUT_KUMARAN: return vb_ie_kumaran(T, V);
     default: return vb_ie_warr_huntley(T, V, e_b);
@@ -848,7 +914,7 @@ VB_API int vb_energy_input_eval(vb_energy_input input, double T, double V, doubl
     if (!ie || !vb__finite(T) || !vb__finite(V) || !vb__finite(e_b) || !(T > 0.0) || !(V >= 0.0) ||
         !(e_b > 0.0) || !(e_b <= 1.0) || (int)input < 0 || (int)input > 2)
         return VB_ERR_INVALID_ARGUMENT;
-    *ie = vb__energy_input(input, T, V, e_b);
+    *ie = vb__energy_input(input, NULL, T, V, e_b);
     return vb__finite(*ie) ? VB_OK : VB_ERR_NONFINITE;
 }
 
@@ -856,6 +922,574 @@ VB_API double vb_base_flux(double eta0, double T0, double ie)
 {
     return 3.0 * eta0 * vb_chi(eta0) * ie / (2.0 * VB__PI * sqrt(2.0 * VB__PI) * sqrt(T0));
 }
+
+/* ------------------------------------------------------------------------------------------------
+   Energy input: the sinusoidal base, and tables of I_e*
+   ------------------------------------------------------------------------------------------------ */
+
+#define VB__TWOPI (2.0 * VB__PI)
+#define VB__HALFPI (0.5 * VB__PI)
+
+/* ------------------------------------------------------------------------------------------------
+   One grain on the sinusoidal base. Units inside: peak base velocity U = A0 omega = 1, omega = 1, so the
+   base is at sin s with velocity cos s and acceleration -sin s; a grain in free flight (no gravity) keeps
+   its velocity v. After an impact at phase s the gap is g(d) = v d - (sin(s+d) - sin s); with w = v - cos s
+   the post-impact relative velocity, g(d) = w d + C (d - sin d) + S (1 - cos d), C = cos s, S = sin s,
+   written so that short flights (d -> 0, the near-collapse chains) do not cancel.
+   ------------------------------------------------------------------------------------------------ */
+static double vb__omsin(double d) /* d - sin d without cancellation */
+{
+    if (fabs(d) < 0.25) {
+        double d2 = d * d;
+        return d * d2 *
+               (1.0 / 6.0 -
+                d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0 - d2 * (1.0 / 362880.0 - d2 * (1.0 / 39916800.0 -
+                                                                                    d2 / 6227020800.0)))));
+    }
+    return d - sin(d);
+}
+
+static double vb__omcos(double d) /* 1 - cos d without cancellation */
+{
+    double h = sin(0.5 * d);
+    return 2.0 * h * h;
+}
+
+/* Collapse test, at an impact in the accelerating half (S < 0) with relative velocity w. In the base frame
+   the grain feels an effective gravity alpha(t) = -sin t, concave on (pi, 2 pi), so on [s, s + L] it is at
+   least am = min(alpha(s), alpha(s + L)). A flight launched at w then lasts at most 2w/am and (energy
+   bound, |alpha'| <= 1) returns at no more than w sqrt(1 + 2w/am^2); so if e_eff = e sqrt(1 + 2w/am^2) < 1
+   the remaining flights sum to at most 2w/(am (1 - e_eff)). If that fits in L, the chain is certain to
+   end in contact before the base stops accelerating: a collapse, no matter how its tail is resolved. */
+static int vb__sine_collapses(double s, double S, double w, double e)
+{
+    double r = VB__TWOPI - s, a0 = -S, L;
+    int k;
+    if (w <= 0.0) return 1;
+    if (e >= 1.0) return 0;
+    L = 4.0 * w / (a0 * (1.0 - e));
+    for (k = 0; k < 8; ++k, L *= 2.0) {
+        double aL, am, ee;
+        if (L > r) L = r;
+        aL = -sin(s + L);
+        am = aL < a0 ? aL : a0;
+        if (am > 0.0) {
+            ee = e * sqrt(1.0 + 2.0 * w / (am * am));
+            if (ee < 1.0 && 2.0 * w / (am * (1.0 - ee)) <= L) return 1;
+        }
+        if (L >= r) break;
+    }
+    return 0;
+}
+
+#define VB__SINE_MAX_IMPACTS 20000
+
+/* The impact chain of a grain of velocity -kappa (kappa = c/U) meeting the base at phase s (C = cos s and
+   S = sin s passed in, so callers near s = pi/2 keep their precision). Returns the final velocity; *n gets
+   the number of impacts, or -1 for a collapse (the grain then leaves at phase 2 pi with velocity 1). */
+static double vb__sine_chain(double kappa, double e, double s, double C, double S, int *n_out)
+{
+    double w = e * (kappa + C), v = C + w; /* v' = u - e (v - u) with v = -kappa, u = C */
+    int n = 1;
+    s = fmod(s, VB__TWOPI);
+    if (s < 0.0) s += VB__TWOPI;
+    for (;;) {
+        double a, d1, d2, g2, lo, hi, x, prev = HUGE_VAL;
+        int it;
+        if (v >= 1.0) break; /* faster than the base can ever move: gone */
+        if (n > 1) {
+            C = cos(s);
+            S = sin(s);
+        }
+        if (S < 0.0 && vb__sine_collapses(s, S, w, e)) {
+            *n_out = -1;
+            return 1.0;
+        }
+        if (n >= VB__SINE_MAX_IMPACTS) { /* only e_b = 1 grazing chains get here: it rides out the half-period */
+            *n_out = n;
+            return 1.0 + w;
+        }
+        /* The gap has its next maximum where the accelerating base passes v (phase 2 pi - a) and its next
+           minimum where the decelerating base falls back to v (phase 2 pi + a), a = arccos v; it is
+           monotone between, so the next impact, if any, is bracketed there. */
+        a = acos(v);
+        d1 = (VB__TWOPI - a) - s;
+        if (d1 < 0.0) d1 = 0.0; /* round-off: cos s < v is guaranteed by w > 0 */
+        if (d1 > VB__TWOPI - 2.0 * a) d1 = VB__TWOPI - 2.0 * a;
+        d2 = d1 + 2.0 * a;
+        g2 = w * d2 + C * vb__omsin(d2) + S * vb__omcos(d2);
+        if (g2 > 0.0) {
+            double k;
+            /* missed at the first minimum: a rising grain is never caught (later minima are higher); a
+               falling one is, in the first period whose minimum is <= 0 (minima fall by 2 pi |v| each) */
+            if (v >= 0.0) break;
+            k = ceil(g2 / (-VB__TWOPI * v));
+            for (it = 0; it < 4; ++it) {
+                d1 += VB__TWOPI * k;
+                d2 += VB__TWOPI * k;
+                g2 = w * d2 + C * vb__omsin(d2) + S * vb__omcos(d2);
+                if (g2 <= 0.0) break;
+                k = 1.0;
+            }
+        }
+        /* safeguarded Newton for the root of g on [d1, d2]; the short-flight guess 2w/alpha first */
+        lo = d1;
+        hi = d2;
+        x = 0.5 * (lo + hi);
+        if (lo == 0.0 && S < 0.0) {
+            double gs = 2.0 * w / (-S);
+            if (gs > 0.0 && gs < hi) x = gs;
+        }
+        for (it = 0; it < 100; ++it) {
+            double g = w * x + C * vb__omsin(x) + S * vb__omcos(x);
+            double gp = w + C * vb__omcos(x) + S * sin(x);
+            double xn, st;
+            if (g > 0.0) lo = x;
+            else if (g < 0.0) hi = x;
+            else break;
+            xn = gp < 0.0 ? x - g / gp : 0.5 * (lo + hi);
+            if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
+            st = fabs(xn - x);
+            x = xn;
+            if (st <= 1e-15 * x || hi - lo <= 1e-15 * hi) break;
+            if (st < 1e-9 * x && st > 0.5 * prev) break; /* round-off floor: Newton no longer halves the step */
+            prev = st;
+        }
+        {
+            /* approach speed u - v = -g'(x), without cancellation; the impact adds (1+e) of it */
+            double ap = -(w + C * vb__omcos(x) + S * sin(x));
+            if (ap < 0.0) ap = 0.0;
+            s = fmod(s + x, VB__TWOPI);
+            w = e * ap;
+            v += (1.0 + e) * ap;
+        }
+        ++n;
+    }
+    *n_out = n;
+    return v;
+}
+
+VB_API double vb_sine_exit_speed(double c, double V, double e_b, double phase, int *n_impacts)
+{
+    double U = VB__SQRT2 * V, v;
+    int n = 0;
+    if (!(V > 0.0)) { /* motionless base: one bounce */
+        if (n_impacts) *n_impacts = 1;
+        return e_b * c;
+    }
+    v = vb__sine_chain(c / U, e_b, phase, cos(phase), sin(phase), &n);
+    if (n_impacts) *n_impacts = n;
+    return U * v;
+}
+
+/* ------------------------------------------------------------------------------------------------
+   <Delta v^2> as an integral over the first-contact phase. A grain at -kappa meets the base first at the
+   phases where h(s) = kappa s + sin s reaches a new running maximum (uniform arrival times = uniform levels
+   of h), with density h'(s)/(2 pi kappa) = (kappa + cos s)/(2 pi kappa): the approach-speed weighting. For
+   kappa >= 1 that is the whole period; for kappa < 1 the phases behind the crest are shadowed and the set
+   is [s_r - 2 pi, s_m], s_m = arccos(-kappa) (the grazing contact) and h(s_r) = h(s_m). It is integrated in
+   y = s - pi/2, where the weight kappa - sin y stays accurate for tiny kappa.
+   The exit speed is continuous in the phase but has square-root kinks where one impact of the chain
+   becomes a grazing one, i.e. where the number of impacts changes, and those accumulate at the edges of
+   the collapse region. So: classify phases by their impact count (collapse = one class), locate every
+   change on a 64-cell grid by bisection to ~1e-15, and integrate each piece by tanh-sinh, which is
+   insensitive to the endpoint square roots. Counts above VB__SINE_NSIG (the accumulating tail next to a
+   collapse region, where the exit speed is within a few % of the collapse value) are one class,
+   integrated by a level-5 rule without refinement: its kinks are small, the tail contributes <~1e-6.
+   ------------------------------------------------------------------------------------------------ */
+#define VB__SINE_NSIG 40
+#define VB__SINE_GRID 64
+#define VB__SINE_MAX_BREAKS 512
+
+typedef struct vb__sine_ctx {
+    double kappa, e;
+    int small; /* 1: variable y = s - pi/2 (kappa < 1), 0: variable s */
+    double brk[VB__SINE_MAX_BREAKS];
+    int n_brk;
+    long evals;  /* chains followed */
+    long budget; /* refinement stops when evals exceed it (bounded cost at structural points) */
+} vb__sine_ctx;
+
+static int vb__sine_class(int n) { return n < 0 ? -1 : (n > VB__SINE_NSIG ? VB__SINE_NSIG + 1 : n); }
+
+static double vb__sine_integrand(vb__sine_ctx *P, double x, int *cls)
+{
+    double s, C, S, wt, v;
+    int n;
+    if (P->small) {
+        s = VB__HALFPI + x;
+        C = -sin(x);
+        S = cos(x);
+        wt = P->kappa - sin(x);
+    } else {
+        s = x;
+        C = cos(x);
+        S = sin(x);
+        wt = P->kappa + C;
+    }
+    v = vb__sine_chain(P->kappa, P->e, s, C, S, &n);
+    ++P->evals;
+    if (cls) *cls = vb__sine_class(n);
+    return wt * (v * v - P->kappa * P->kappa);
+}
+
+/* Record the class changes in [a, b] (classes sa at a, sb at b), left to right. */
+static void vb__sine_locate(vb__sine_ctx *P, double a, int sa, double b, int sb, int depth)
+{
+    while (b - a > 1e-15 * (fabs(a) + fabs(b)) + 1e-300) {
+        double m = 0.5 * (a + b);
+        int sm;
+        if (!(m > a && m < b)) break;
+        vb__sine_integrand(P, m, &sm);
+        if (sm == sa) {
+            a = m;
+        } else if (sm == sb || depth > 40) {
+            b = m;
+        } else { /* a third class: the left half holds a change of its own */
+            vb__sine_locate(P, a, sa, m, sm, depth + 1);
+            a = m;
+            sa = sm;
+        }
+    }
+    if (P->n_brk < VB__SINE_MAX_BREAKS) P->brk[P->n_brk++] = 0.5 * (a + b);
+}
+
+/* tanh-sinh on [a, b] up to level maxlvl (step 2^-level); *ok when two levels agree to tol (absolute).
+   Nodes are placed by their distance from the nearer end, so none lands on a located break. */
+static double vb__sine_tanhsinh(vb__sine_ctx *P, double a, double b, double tol, int maxlvl, int *ok)
+{
+    double hw = 0.5 * (b - a), h = 1.0, sum, prev = 0.0, I = 0.0;
+    int lvl, k;
+    sum = VB__HALFPI * vb__sine_integrand(P, 0.5 * (a + b), NULL);
+    *ok = 0;
+    for (lvl = 0; lvl <= maxlvl; ++lvl) {
+        int step = lvl == 0 ? 1 : 2;
+        for (k = 1;; k += step) {
+            double t = k * h, u = VB__HALFPI * sinh(t), ch = cosh(u), wgt = VB__HALFPI * cosh(t) / (ch * ch);
+            double dist = hw * 2.0 / (1.0 + exp(2.0 * u)); /* hw (1 - tanh u) */
+            if (t > 3.2 || wgt < 1e-20) break;
+            sum += wgt * (vb__sine_integrand(P, a + dist, NULL) + vb__sine_integrand(P, b - dist, NULL));
+        }
+        I = hw * h * sum;
+        if (lvl >= 2 && fabs(I - prev) <= tol) {
+            *ok = 1;
+            return I;
+        }
+        prev = I;
+        h *= 0.5;
+    }
+    return I;
+}
+
+static double vb__sine_piece(vb__sine_ctx *P, double a, double b, double tol, int depth)
+{
+    int ok, cls;
+    double I, m = 0.5 * (a + b);
+    vb__sine_integrand(P, m, &cls);
+    if (cls > VB__SINE_NSIG) return vb__sine_tanhsinh(P, a, b, tol, 5, &ok);
+    I = vb__sine_tanhsinh(P, a, b, tol, 6, &ok);
+    if (ok || depth >= 14 || P->evals > P->budget) return I;
+    /* a change hidden between two grid points of one class: split */
+    return vb__sine_piece(P, a, m, 0.5 * tol, depth + 1) + vb__sine_piece(P, m, b, 0.5 * tol, depth + 1);
+}
+
+/* D(kappa) = <Delta v^2>/U^2 for a grain arriving at kappa = c/U. */
+static double vb__sine_D(double kappa, double e)
+{
+    vb__sine_ctx P;
+    double ta, tb, x[VB__SINE_GRID + 1], mass = 0.0, tol, sum = 0.0;
+    int cls[VB__SINE_GRID + 1], i;
+    if (kappa >= (2.0 + e) / e) /* one impact at every phase: (e^2-1) kappa^2 + (1+e)(1+3e) <u^2>, <u^2> = 1/2 */
+        return (e * e - 1.0) * kappa * kappa + 0.5 * (1.0 + e) * (1.0 + 3.0 * e);
+    if (!(kappa > 0.0)) return 0.0;
+    P.kappa = kappa;
+    P.e = e;
+    P.n_brk = 0;
+    P.evals = 0;
+    P.budget = 400000;
+    if (kappa < 1.0) {
+        /* y_r: kappa (y - y_m + 2 pi) = cos y_m - cos y, the first point of the next rising flank that
+           regains the crest's level; bisection on the monotone difference */
+        double ym = asin(kappa), lo = -VB__PI - ym, hi = ym;
+        for (i = 0; i < 200 && hi - lo > 1e-16 * (fabs(hi) + fabs(lo)); ++i) {
+            double m = 0.5 * (lo + hi);
+            double F = kappa * (m - ym + VB__TWOPI) + 2.0 * sin(0.5 * (ym + m)) * sin(0.5 * (ym - m));
+            if (F > 0.0) hi = m;
+            else lo = m;
+        }
+        P.small = 1;
+        ta = 0.5 * (lo + hi);
+        tb = ym;
+    } else {
+        P.small = 0;
+        ta = 0.0;
+        tb = VB__TWOPI;
+    }
+    for (i = 0; i <= VB__SINE_GRID; ++i) {
+        x[i] = ta + (tb - ta) * i / VB__SINE_GRID;
+        mass += fabs(vb__sine_integrand(&P, x[i], &cls[i]));
+    }
+    tol = 1e-11 * mass * (tb - ta) / (VB__SINE_GRID + 1); /* absolute, against the integral of |integrand|; round-off in the chains floors the level-to-level difference near 1e-13 of it, so do not ask for less */
+    P.brk[P.n_brk++] = ta;
+    for (i = 0; i < VB__SINE_GRID; ++i)
+        if (cls[i] != cls[i + 1]) vb__sine_locate(&P, x[i], cls[i], x[i + 1], cls[i + 1], 0);
+    P.brk[P.n_brk++] = tb;
+    for (i = 0; i + 1 < P.n_brk; ++i)
+        if (P.brk[i + 1] > P.brk[i]) sum += vb__sine_piece(&P, P.brk[i], P.brk[i + 1], tol * (P.brk[i + 1] - P.brk[i]) / (tb - ta), 0);
+    return sum / (VB__TWOPI * kappa);
+}
+
+VB_API double vb_sine_delta_v2(double c, double V, double e_b)
+{
+    double U2 = 2.0 * V * V;
+    if (!(V > 0.0)) return (e_b * e_b - 1.0) * c * c;
+    if (!(c > 0.0)) return 0.0;
+    return U2 * vb__sine_D(c / (VB__SQRT2 * V), e_b);
+}
+
+/* ------------------------------------------------------------------------------------------------
+   The fixed rule for Ghat(th) = 2 int_0^inf x e^{-x^2/2th} D(x) dx (x = c/U, th = T/U^2), shared by
+   vb_ie_sine and the table, so that the table interpolates exactly what vb_ie_sine computes:
+   - x < 1/4 in t = sqrt x (D ~ 2 pi (1+e)^2 x (1 + O(sqrt x)) is smooth in t): geometric panels of ratio
+     2^(1/4) from t = 2^-22 (th down to 5e-13 has its mass well above) to 1/2, Gauss-Legendre 10 each;
+   - 1/4 <= x < x_tail = (2+e)/e: panels of width <= 0.02, Gauss-Legendre 4 each (D has slope kinks at
+     structural changes near x ~ 0.7-2.3 that are not located: this sets the rule's accuracy, ~1e-7);
+   - x >= x_tail: D is the one-impact quadratic, integrated in closed form.
+   ------------------------------------------------------------------------------------------------ */
+#define VB__SINE_A_PANELS 84 /* 21 octaves in t, 4 panels each */
+#define VB__SINE_A_GL 10
+#define VB__SINE_B_GL 4
+#define VB__SINE_B_H 0.02
+#define VB__SINE_B_MAX 300 /* panels above x = 1/4 (wider than 0.02 only for e_b < 0.38) */
+#define VB__SINE_MAX_NODES (VB__SINE_A_PANELS * VB__SINE_A_GL + VB__SINE_B_MAX * VB__SINE_B_GL)
+
+static void vb__gauss_legendre(int n, double *x, double *w)
+{
+    int i, j, it;
+    for (i = 0; i < (n + 1) / 2; ++i) {
+        double z = cos(VB__PI * (i + 0.75) / (n + 0.5)), pp = 1.0;
+        for (it = 0; it < 100; ++it) {
+            double p1 = 1.0, p2 = 0.0, z1;
+            for (j = 0; j < n; ++j) {
+                double p3 = p2;
+                p2 = p1;
+                p1 = ((2.0 * j + 1.0) * z * p2 - j * p3) / (j + 1.0);
+            }
+            pp = n * (z * p1 - p2) / (z * z - 1.0);
+            z1 = z;
+            z = z1 - p1 / pp;
+            if (fabs(z - z1) <= 1e-16) break;
+        }
+        x[i] = -z;
+        x[n - 1 - i] = z;
+        w[i] = w[n - 1 - i] = 2.0 / ((1.0 - z * z) * pp * pp);
+    }
+}
+
+typedef struct vb__sine_rule {
+    double ga[VB__SINE_A_GL], wa[VB__SINE_A_GL], gb[VB__SINE_B_GL], wb[VB__SINE_B_GL];
+    double e, xt, hb; /* x_tail, panel width above x = 1/4 */
+    int nb, n;        /* panels above 1/4, nodes in all */
+} vb__sine_rule;
+
+static void vb__sine_rule_init(vb__sine_rule *R, double e)
+{
+    vb__gauss_legendre(VB__SINE_A_GL, R->ga, R->wa);
+    vb__gauss_legendre(VB__SINE_B_GL, R->gb, R->wb);
+    R->e = e;
+    R->xt = (2.0 + e) / e;
+    R->nb = (int)ceil((R->xt - 0.25) / VB__SINE_B_H);
+    if (R->nb > VB__SINE_B_MAX) R->nb = VB__SINE_B_MAX;
+    R->hb = (R->xt - 0.25) / R->nb;
+    R->n = VB__SINE_A_PANELS * VB__SINE_A_GL + R->nb * VB__SINE_B_GL;
+}
+
+/* Node i: x and weight wx with sum wx f(x) ~ int_0^x_tail f(x) dx. */
+static void vb__sine_rule_node(const vb__sine_rule *R, int i, double *x, double *wx)
+{
+    if (i < VB__SINE_A_PANELS * VB__SINE_A_GL) { /* t = sqrt x in [2^-(k/4), 2^-((k-1)/4)] / 2: dx = 2 t dt */
+        int k = VB__SINE_A_PANELS - i / VB__SINE_A_GL, j = i % VB__SINE_A_GL;
+        double ta = 0.5 * pow(2.0, -0.25 * k), tb = 0.5 * pow(2.0, -0.25 * (k - 1));
+        double t = 0.5 * (ta + tb) + 0.5 * (tb - ta) * R->ga[j];
+        *x = t * t;
+        *wx = 0.5 * (tb - ta) * R->wa[j] * 2.0 * t;
+    } else {
+        int q = i - VB__SINE_A_PANELS * VB__SINE_A_GL, k = q / VB__SINE_B_GL, j = q % VB__SINE_B_GL;
+        *x = 0.25 + R->hb * (k + 0.5 + 0.5 * R->gb[j]);
+        *wx = 0.5 * R->hb * R->wb[j];
+    }
+}
+
+/* Ghat(th) = 2 int x e^{-x^2/2th} D(x) dx by the rule, D at its nodes given (NULL: compute them), plus the
+   one-impact tail beyond x_tail in closed form. */
+static double vb__sine_Ghat(const vb__sine_rule *R, double th, const double *D)
+{
+    double e = R->e, xt = R->xt, A = e * e - 1.0, B = 0.5 * (1.0 + e) * (1.0 + 3.0 * e), s = 0.0;
+    int i;
+    for (i = 0; i < R->n; ++i) {
+        double x, wx, q;
+        vb__sine_rule_node(R, i, &x, &wx);
+        q = x * x / (2.0 * th);
+        if (q < 745.0) s += wx * x * exp(-q) * (D ? D[i] : vb__sine_D(x, e));
+    }
+    /* 2 int_xt^inf x e^{-x^2/2th} (A x^2 + B) dx = 2 th e^{-xt^2/2th} [A (xt^2 + 2 th) + B] */
+    return 2.0 * s + 2.0 * th * exp(-xt * xt / (2.0 * th)) * (A * (xt * xt + 2.0 * th) + B);
+}
+
+VB_API double vb_ie_sine(double T, double V, double e_b)
+{
+    vb__sine_rule R;
+    double U2 = 2.0 * V * V;
+    if (!(V > 0.0)) return -4.0 * (1.0 - e_b * e_b) * T * T;
+    vb__sine_rule_init(&R, e_b);
+    return U2 * U2 * vb__sine_Ghat(&R, T / U2, NULL);
+}
+
+/* ------------------------------------------------------------------------------------------------
+   The table
+   ------------------------------------------------------------------------------------------------ */
+/* The smooth scale sigma(theta) > 0 carrying G's asymptotes (see the declarations). */
+static double vb__ie_sigma(int kind, double e, double th)
+{
+    double loss = 4.0 * (1.0 - e * e) * th * th;
+    if (kind == VB_IE_SINE) {
+        double r = sqrt(th);
+        return 4.0 * VB__PI * sqrt(VB__PI) * (1.0 + e) * (1.0 + e) * th * r / (1.0 + r) + loss;
+    }
+    return 2.0 * (1.0 + e) * (1.0 + e) * th + loss;
+}
+
+static double vb__ie_cheb(const double *c, double s) /* Clenshaw for sum' c_k T_k(s) */
+{
+    double b1 = 0.0, b2 = 0.0, s2 = 2.0 * s;
+    int k;
+    for (k = VB_IE_TABLE_NCOEF - 1; k >= 1; --k) {
+        double b0 = s2 * b1 - b2 + c[k];
+        b2 = b1;
+        b1 = b0;
+    }
+    return s * b1 - b2 + 0.5 * c[0];
+}
+
+/* G from the table for theta inside the domain (no checks). */
+static double vb__ie_table_inside(const vb_ie_table *t, double th)
+{
+    double p = (log(th) - t->u_lo) * t->inv_du;
+    int j = (int)p;
+    if (j < 0) j = 0;
+    if (j > VB_IE_TABLE_PIECES - 1) j = VB_IE_TABLE_PIECES - 1;
+    return vb__ie_cheb(t->coef[j], 2.0 * (p - j) - 1.0) * vb__ie_sigma(t->kind, t->e_b, th);
+}
+
+/* The exact G behind a table: WH in closed form; the sine from its rule (D at the rule's nodes given). */
+typedef struct vb__ie_exact {
+    int kind;
+    double e;
+    const vb__sine_rule *R;
+    const double *D;
+} vb__ie_exact;
+
+static double vb__ie_exact_G(const vb__ie_exact *X, double th)
+{
+    if (X->kind == VB_IE_SINE) return 4.0 * vb__sine_Ghat(X->R, 0.5 * th, X->D); /* G(th) = 4 Ghat(th/2) */
+    return vb_ie_warr_huntley(th, 1.0, X->e);
+}
+
+static int vb__ie_table_fill(vb_ie_table *t, const vb__ie_exact *X)
+{
+    double ulo = log(VB_IE_TABLE_THETA_LO), uhi = log(VB_IE_TABLE_THETA_HI), du = (uhi - ulo) / VB_IE_TABLE_PIECES;
+    double f[VB_IE_TABLE_NCOEF], worst = 0.0;
+    int j, k, m, N = VB_IE_TABLE_NCOEF;
+    t->u_lo = ulo;
+    t->inv_du = 1.0 / du;
+    for (j = 0; j < VB_IE_TABLE_PIECES; ++j) {
+        for (k = 0; k < N; ++k) { /* Chebyshev points of the first kind */
+            double s = cos(VB__PI * (k + 0.5) / N), th = exp(ulo + du * (j + 0.5 * (s + 1.0)));
+            f[k] = vb__ie_exact_G(X, th) / vb__ie_sigma(t->kind, t->e_b, th);
+        }
+        for (m = 0; m < N; ++m) {
+            double acc = 0.0;
+            for (k = 0; k < N; ++k) acc += f[k] * cos(VB__PI * m * (k + 0.5) / N);
+            t->coef[j][m] = 2.0 * acc / N;
+        }
+    }
+    /* measured error at 8 off-node points per piece */
+    for (j = 0; j < VB_IE_TABLE_PIECES; ++j)
+        for (k = 0; k < 8; ++k) {
+            double th = exp(ulo + du * (j + (k + 0.37) / 8.0)), g = vb__ie_exact_G(X, th);
+            double err = fabs(vb__ie_table_inside(t, th) - g) / vb__max(fabs(g), 0.1 * vb__ie_sigma(t->kind, t->e_b, th));
+            if (!(err <= worst)) worst = err; /* NaN-safe */
+        }
+    t->max_err = worst;
+    /* sign change of G (positive at small theta): bisection in ln theta on the table, then on the exact */
+    t->theta_crit = HUGE_VAL;
+    if (t->e_b < 1.0) {
+        double lo = ulo, hi = uhi;
+        int it;
+        if (vb__ie_table_inside(t, exp(hi)) < 0.0) {
+            for (it = 0; it < 200 && hi - lo > 1e-15 * fabs(hi) + 1e-300; ++it) {
+                double mid = 0.5 * (lo + hi);
+                if (vb__ie_table_inside(t, exp(mid)) > 0.0) lo = mid;
+                else hi = mid;
+            }
+            t->theta_crit = exp(lo);
+        }
+    }
+    return vb__finite(worst) ? VB_OK : VB_ERR_NONFINITE;
+}
+
+VB_API int vb_ie_table_init(vb_ie_table *t, vb_ie_kind kind, double e_b)
+{
+    vb__ie_exact X;
+    if (!t || !vb__finite(e_b) || !(e_b > 0.0) || !(e_b <= 1.0) || (kind != VB_IE_WARR_HUNTLEY && kind != VB_IE_SINE))
+        return VB_ERR_INVALID_ARGUMENT;
+    memset(t, 0, sizeof *t);
+    t->kind = (int)kind;
+    t->e_b = e_b;
+    X.kind = (int)kind;
+    X.e = e_b;
+    X.R = NULL;
+    X.D = NULL;
+    if (kind == VB_IE_SINE) {
+        /* D at the rule's nodes once (the costly part: ~1500 phase quadratures), then every theta is a sum */
+        vb__sine_rule R;
+        double D[VB__SINE_MAX_NODES]; /* 17 KiB of stack, only while building */
+        int i;
+        vb__sine_rule_init(&R, e_b);
+        for (i = 0; i < R.n; ++i) {
+            double x, wx;
+            vb__sine_rule_node(&R, i, &x, &wx);
+            D[i] = vb__sine_D(x, e_b);
+        }
+        X.R = &R;
+        X.D = D;
+        return vb__ie_table_fill(t, &X);
+    }
+    return vb__ie_table_fill(t, &X);
+}
+
+VB_API double vb_ie_table_G(const vb_ie_table *t, double theta)
+{
+    if (theta >= VB_IE_TABLE_THETA_LO && theta <= VB_IE_TABLE_THETA_HI) return vb__ie_table_inside(t, theta);
+    /* outside: the exact evaluation */
+    return t->kind == VB_IE_SINE ? vb_ie_sine(theta, 1.0, t->e_b) : vb_ie_warr_huntley(theta, 1.0, t->e_b);
+}
+
+VB_API double vb_ie_table_eval(const vb_ie_table *t, double T, double V)
+{
+    double V2 = V * V, th;
+    if (V2 > 0.0) {
+        th = T / V2;
+        if (th >= VB_IE_TABLE_THETA_LO && th <= VB_IE_TABLE_THETA_HI) return V2 * V2 * vb__ie_table_inside(t, th);
+    }
+    return t->kind == VB_IE_SINE ? vb_ie_sine(T, V, t->e_b) : vb_ie_warr_huntley(T, V, t->e_b);
+}
+
+VB_API double vb_ie_table_critical_T(const vb_ie_table *t, double V)
+{
+    return vb__finite(t->theta_crit) ? t->theta_crit * V * V : HUGE_VAL;
+}
+
 
 /* ------------------------------------------------------------------------------------------------
    Integrator: Dormand-Prince 5(4) with PI step control, FSAL, 4th-order dense output, terminal events
@@ -1355,7 +1989,11 @@ VB_API const char *vb_params_problem(const vb_params *p)
     if (!vb__finite(zt) || !(zt > 0.0)) return "z_top must be a finite number > 0";
     if (!vb__finite(rt) || !(rt >= 1e-13) || !(rt < 0.1)) return "rtol must lie in [1e-13, 0.1)";
     if ((int)p->flux < 0 || (int)p->flux > 3) return "unknown heat-flux law";
-    if ((int)p->input < 0 || (int)p->input > 2) return "unknown energy input";
+    if ((int)p->input < 0 || (int)p->input > 4) return "unknown energy input";
+    if ((p->input == VB_INPUT_WH_TABLE || p->input == VB_INPUT_SINE) &&
+        (!p->ie_table || p->ie_table->kind != (p->input == VB_INPUT_SINE ? VB_IE_SINE : VB_IE_WARR_HUNTLEY) ||
+         p->ie_table->e_b != p->e_b))
+        return "input wh-table/sine needs ie_table built for that kind and the same e_b";
     if ((int)p->eos < 0 || (int)p->eos > 1) return "unknown equation of state";
     if ((int)p->top < 0 || (int)p->top > 2) return "unknown upper boundary (top)";
     return NULL;
@@ -1563,7 +2201,7 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
         return out->status;
     }
     ztop = m->p.z_top;
-    ie = vb__energy_input(m->p.input, T0, m->p.V, m->p.e_b);
+    ie = vb__energy_input(m->p.input, m->p.ie_table, T0, m->p.V, m->p.e_b);
     J0 = vb_base_flux(eta0, T0, ie);
     p0 = vb_base_gradient(m, eta0, T0, J0);
     out->ie = ie;
@@ -1716,6 +2354,7 @@ static double vb__critical_temperature(const vb_model *m)
     int i;
     if (m->p.input == VB_INPUT_KUMARAN || e >= 1.0) return HUGE_VAL;
     if (m->p.input == VB_INPUT_RICHMAN) return (1.0 + e) * V * V / (1.0 - e);
+    if (m->p.input == VB_INPUT_WH_TABLE || m->p.input == VB_INPUT_SINE) return vb_ie_table_critical_T(m->p.ie_table, V);
     lo = 1e-6 * V * V; /* I_e* > 0 for slow arrivals: they always meet the rising base */
     hi = (1.0 + e) * V * V / (1.0 - e);
     flo = vb_ie_warr_huntley(lo, V, e);
@@ -2487,11 +3126,9 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
         }
     return VB_OK;
 }
-/* ================================================================================================
-   IMPLEMENTATION
-   ================================================================================================ */
+
 /* ------------------------------------------------------------------------------------------------
-   Inverse problem: Brent on x = ln V* with residual ln(value(V*)/target). In ln V* both z_m* and T_m* are
+   Embedding. Inverse problem: Brent on x = ln V* with residual ln(value(V*)/target). In ln V* both z_m* and T_m* are
    close to power laws (the paper's table 2: z_m* ~ V*^1.3, T_m* ~ V*^2), so the residual is nearly linear
    there and Brent converges in a few solves; it is also bounded away from the singular V* -> 0.
    ------------------------------------------------------------------------------------------------ */

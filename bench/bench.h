@@ -10,6 +10,7 @@
 double bench_now(void);              /* seconds, CLOCK_MONOTONIC */
 extern volatile double bench_sink;   /* results are folded into this so nothing is optimised away */
 double bench_median(double *v, int n); /* sorts v */
+void bench_energy(void);              /* issue 3: energy-input evaluations, tables, solves */
 
 /* ---- one solve, by any method ---- */
 typedef struct bench_solve {

@@ -662,6 +662,8 @@ int main(int argc, char **argv)
     fclose(f);
     print_checks();
     print_sweep(quick);
+    printf("\n");
+    bench_energy();
     write_plot(dir);
     printf("\nCSV: %s/micro.csv, %s/workprecision.csv, %s/speedratio.csv; plot data %s/workprecision.dat\n", dir, dir,
            dir, dir);

@@ -68,5 +68,29 @@ int main(void)
         }
     }
     printf("\n(too_dense: no solution with eta0 < 1/4 in that model; see README)\n");
+
+    /* The experiment's base is sinusoidal; the paper maps it to Warr-Huntley's triangle by equal mean-square
+       velocity. With the exact sinusoidal base (tabulated once: about 2 s) the mapping is not needed. */
+    {
+        static vb_ie_table sine;
+        double t0 = now_ms();
+        if (vb_ie_table_init(&sine, VB_IE_SINE, 0.91) == VB_OK) {
+            printf("\nThe sinusoidal base itself (table built in %.1f s) beside the triangle mapping and the paper:\n",
+                   (now_ms() - t0) * 1e-3);
+            printf("  V*     paper z_m*  triangle  sine      change    paper T_m*  triangle  sine      change\n");
+            for (i = 0; i < 3; ++i) {
+                vb_params p = vb_params_default();
+                vb_result tri, sin_r;
+                p.V = V[i];
+                if (vb_solve(&p, &tri, NULL) != VB_OK) continue;
+                p.input = VB_INPUT_SINE;
+                p.ie_table = &sine;
+                if (vb_solve(&p, &sin_r, NULL) != VB_OK) continue;
+                printf("  %.3f  %6.2f      %7.4f   %7.4f   %+5.2f%%    %6.2f      %7.4f   %7.4f   %+5.2f%%\n", V[i],
+                       paper_zm[i], tri.zm, sin_r.zm, 100.0 * (sin_r.zm / tri.zm - 1.0), paper_Tm[i], tri.Tm, sin_r.Tm,
+                       100.0 * (sin_r.Tm / tri.Tm - 1.0));
+            }
+        }
+    }
     return worst_fail;
 }

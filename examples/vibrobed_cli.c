@@ -111,7 +111,20 @@ static int parse_choice(const char *opt, const char *text, const char *const *na
 }
 
 static const char *const FLUX_NAMES[] = {"brey", "jenkins", "fourier", "fourier-nog0"};
-static const char *const INPUT_NAMES[] = {"wh", "richman", "kumaran"};
+static const char *const INPUT_NAMES[] = {"wh", "richman", "kumaran", "wh-table", "sine"};
+
+/* --input wh-table | sine: the tabulated inputs need a table for the run's e_b, built once (the sine's takes
+   a second or two: it is the exact sinusoidal base, evaluated ~1500 times) and shared read-only. */
+static vb_ie_table g_table;
+static int attach_table(vb_params *p)
+{
+    if (p->input != VB_INPUT_WH_TABLE && p->input != VB_INPUT_SINE) return 0;
+    if (!(p->e_b > 0.0 && p->e_b <= 1.0)) return 0; /* reported by the parameter check */
+    if (vb_ie_table_init(&g_table, p->input == VB_INPUT_SINE ? VB_IE_SINE : VB_IE_WARR_HUNTLEY, p->e_b) != VB_OK)
+        return fail("invalid_argument", "cannot build the energy-input table for this e_b", 1);
+    p->ie_table = &g_table;
+    return 0;
+}
 static const char *const EOS_NAMES[] = {"cs", "ideal"};
 static const char *const PRESET_NAMES[] = {"default", "fast", "precise"};
 static const char *const TOP_NAMES[] = {"hydro", "knudsen-v", "knudsen-r"};
@@ -227,12 +240,16 @@ static int parse(int argc, char **argv, int mode, cli_options *o)
         }
         if (strcmp(a, "--V") == 0) { if (!parse_double(a, v, &x)) return 2; o->p.V = x; o->have_V = 1; ++i; continue; }
         NUM("--eb", o->p.e_b)
-        if (strcmp(a, "--input") == 0) { if (!parse_choice(a, v, INPUT_NAMES, 3, &c)) return 2; o->p.input = (vb_energy_input)c; ++i; continue; }
+        if (strcmp(a, "--input") == 0) { if (!parse_choice(a, v, INPUT_NAMES, 5, &c)) return 2; o->p.input = (vb_energy_input)c; ++i; continue; }
 #undef NUM
         snprintf(msg, sizeof msg, "unknown option '%s' for %s", a, argv[1]);
         return fail("unknown_option", msg, 2);
     }
     if (!o->have_rtol) vb_params_preset(&o->p, (vb_preset)o->preset); /* an explicit --rtol wins */
+    if (mode != CLI_IE) {
+        int st = attach_table(&o->p);
+        if (st) return st;
+    }
     if (mode == CLI_TARGET || mode == CLI_INIT) return 0; /* they interpret the physical options themselves */
     o->have_phys = o->d != 0.0 || o->Rdim != 0.0 || o->freq != 0.0 || o->amp != 0.0 || o->g != 0.0;
     if (o->have_phys) {
@@ -351,8 +368,16 @@ static int cmd_ie(int argc, char **argv)
     int st = parse(argc, argv, 1, &o);
     if (st) return st;
     if (!o.have_T || !o.have_V) return fail("invalid_argument", "ie needs --T and --V", 2);
-    st = vb_energy_input_eval(o.p.input, o.T, o.p.V, o.p.e_b, &ie);
-    if (st != VB_OK) return fail_status(st);
+    if (o.p.input == VB_INPUT_WH_TABLE || o.p.input == VB_INPUT_SINE) {
+        /* the tables: the same domain checks as vb_energy_input_eval, then a lookup */
+        st = vb_energy_input_eval(VB_INPUT_WARR_HUNTLEY, o.T, o.p.V, o.p.e_b, &ie);
+        if (st != VB_OK) return fail_status(st);
+        if ((st = attach_table(&o.p)) != 0) return st;
+        ie = vb_ie_table_eval(o.p.ie_table, o.T, o.p.V);
+    } else {
+        st = vb_energy_input_eval(o.p.input, o.T, o.p.V, o.p.e_b, &ie);
+        if (st != VB_OK) return fail_status(st);
+    }
     printf("{\"status\":\"ok\",\"input\":\"%s\",\"T\":%.15g,\"V\":%.15g,\"eb\":%.15g,\"ie\":%.17g}\n",
            INPUT_NAMES[o.p.input], o.T, o.p.V, o.p.e_b, ie);
     return 0;

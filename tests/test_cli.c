@@ -120,6 +120,10 @@ static void test_ie(void **state)
     VB_ASSERT_CLOSE(json_number("ie"), vb_ie_richman(2, 1.1, 0.91), 1e-16, 0, "17 digits");
     assert_int_equal(run("ie --T 2 --V 1.1 --input kumaran"), 0);
     VB_ASSERT_CLOSE(json_number("ie"), vb_ie_kumaran(2, 1.1), 1e-16, 0, "17 digits");
+    assert_int_equal(run("ie --T 2 --V 1.1 --eb 0.91 --input wh-table"), 0);
+    VB_ASSERT_CLOSE(json_number("ie"), vb_ie_warr_huntley(2, 1.1, 0.91), 1e-12, 0, "the table's error is ~1e-14");
+    assert_int_equal(run("solve --input wh-table --bulk"), 0);
+    VB_ASSERT_FINITE(json_number("zm"));
     expect_error("ie --T -1 --V 1.1", "invalid_argument");
     expect_error("ie --V 1.1", "invalid_argument");
     expect_error("ie --T 2 --V 1.1 --N 3", "unknown_option");
