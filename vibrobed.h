@@ -1616,8 +1616,8 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
 {
     const double safe = 0.9, beta = 0.04, expo1 = 0.2 - 0.04 * 0.75, facc1 = 5.0, facc2 = 0.1;
     double k[7][VB_ODE_MAX_DIM], ys[VB_ODE_MAX_DIM], y1[VB_ODE_MAX_DIM], sk[VB_ODE_MAX_DIM];
-    double errv[VB_ODE_MAX_DIM], gstart[VB_ODE_MAX_EVENTS];
-    double t = t0, h, hmax, facold = 1e-4, rtol;
+    double errv[VB_ODE_MAX_DIM], gstart[VB_ODE_MAX_EVENTS], gend[VB_ODE_MAX_EVENTS];
+    double t = t0, h, hmax, log_facold = log(1e-4), rtol;
     long max_steps;
     int n, i, j, s, reject = 0, n_shrink = 0, last = 0;
     vb_dense_step st;
@@ -1698,9 +1698,10 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
         }
         if (!bad) {
             for (i = 0; i < n; ++i) {
-                double acc = 0.0;
+                /* vb__dp_e written out: its second weight is zero */
+                double acc = vb__dp_e[0] * k[0][i] + vb__dp_e[2] * k[2][i] + vb__dp_e[3] * k[3][i] +
+                             vb__dp_e[4] * k[4][i] + vb__dp_e[5] * k[5][i] + vb__dp_e[6] * k[6][i];
                 y1[i] = ys[i];
-                for (j = 0; j < 7; ++j) acc += vb__dp_e[j] * k[j][i];
                 errv[i] = h * acc;
                 sk[i] = opt->atol[i] + rtol * vb__max(fabs(y[i]), fabs(y1[i]));
             }
@@ -1720,30 +1721,45 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
             continue;
         }
         {
-            double fac11 = pow(err, expo1);
-            double fac = fac11 / pow(facold, beta);
+            /* err^expo1 / facold^beta from one logarithm (pow twice per step is a visible share of a step) */
+            double lerr = log(vb__max(err, 1e-300)), fac11 = exp(expo1 * lerr);
+            double fac = fac11 * exp(-beta * log_facold);
             double hnew;
             fac = vb__max(facc2, vb__min(facc1, fac / safe));
             hnew = h / fac;
             if (err <= 1.0) {
                 int ev = -1;
                 double te = t + h;
-                facold = vb__max(err, 1e-4);
+                log_facold = vb__max(lerr, log(1e-4));
                 ++rep->n_steps;
                 n_shrink = 0;
+                int probe = 0, kk;
                 st.t = t;
                 st.h = h;
+                if (prob->n_events > 0) {
+                    /* events at the step's end; the interior is probed only where an event fires, or where a
+                       function comes within one step's change of zero (a quick dip and back could hide there) */
+                    prob->events(prob->user, t + h, y1, gend);
+                    for (kk = 0; kk < prob->n_events; ++kk)
+                        if (vb__event_fires(prob->event_dir[kk], gstart[kk], gend[kk]) ||
+                            vb__min(fabs(gstart[kk]), fabs(gend[kk])) < fabs(gend[kk] - gstart[kk]))
+                            probe = 1;
+                }
                 for (i = 0; i < n; ++i) {
                     double dy = y1[i] - y[i], bspl = h * k[0][i] - dy;
-                    double acc = 0.0;
-                    for (j = 0; j < 7; ++j) acc += vb__dp_d[j] * k[j][i];
                     st.c[0][i] = y[i];
                     st.c[1][i] = dy;
                     st.c[2][i] = bspl;
                     st.c[3][i] = dy - h * k[6][i] - bspl;
-                    st.c[4][i] = h * acc;
+                    if (probe || prob->on_step) { /* the fifth coefficient only when dense output is used */
+                        double acc = 0.0;
+                        for (j = 0; j < 7; ++j) acc += vb__dp_d[j] * k[j][i];
+                        st.c[4][i] = h * acc;
+                    } else {
+                        st.c[4][i] = 0.0;
+                    }
                 }
-                if (prob->n_events > 0) ev = vb__locate_event(prob, &st, gstart, rtol * 1e-2, &te);
+                if (probe) ev = vb__locate_event(prob, &st, gstart, rtol * 1e-2, &te);
                 if (prob->on_step) {
                     int cb = prob->on_step(prob->user, &st, n);
                     if (cb != 0) {
@@ -1766,7 +1782,7 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
                 }
                 t = last ? t1 : t + h;
                 rep->t = t;
-                if (prob->n_events > 0) prob->events(prob->user, t, y, gstart);
+                for (kk = 0; kk < prob->n_events; ++kk) gstart[kk] = gend[kk];
                 if (last) {
                     rep->status = VB_OK;
                     return VB_OK;
