@@ -60,6 +60,12 @@
 #ifndef VB_MAX_STEPS
 #define VB_MAX_STEPS 20000L /* integrator step cap per shot; also the profile capacity that always suffices */
 #endif
+#ifndef VB_MAX_SHOTS
+#define VB_MAX_SHOTS 1500L /* shots per solve before VB_ERR_WORK_LIMIT (ordinary beds take 5-30) */
+#endif
+#ifndef VB_MAX_RHS
+#define VB_MAX_RHS 5000000L /* right-hand-side evaluations per solve before VB_ERR_WORK_LIMIT (~0.3 s) */
+#endif
 #if VB_MAX_STEPS <= 0
 #error "VB_MAX_STEPS must be positive"
 #endif
@@ -110,13 +116,15 @@ extern "C" {
       "the target z_m* or T_m* is not reached for V* in [1e-3, 1e3]: below the densest fluidized bed, or "    \
       "above the largest value in that range")                                                                \
     X(VB_ERR_PLACEMENT_FAILED, -15, "placement_failed",                                                       \
-      "no overlap-free position found for a particle (the bed is too dense for random placement)")
+      "no overlap-free position found for a particle (the bed is too dense for random placement)")           \
+    X(VB_ERR_WORK_LIMIT, -16, "work_limit",                                                                 \
+      "the solve reached its work limit (VB_MAX_SHOTS shots or VB_MAX_RHS right-hand sides) unconverged")
 
 typedef enum vb_status {
 #define VB__STATUS_ENUM(name, value, shortname, message) name = value,
     VB_STATUS_LIST(VB__STATUS_ENUM)
 #undef VB__STATUS_ENUM
-    VB_STATUS_END_ = -16
+    VB_STATUS_END_ = -17
 } vb_status;
 
 VB_API const char *vb_status_string(int status); /* readable message; never NULL */
@@ -1737,14 +1745,12 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
                 st.t = t;
                 st.h = h;
                 if (prob->n_events > 0) {
-                    /* events at the step's end; the interior is probed only where an event fires, or where a
-                       function comes within one step's change of zero (a quick dip and back could hide there) */
+                    /* events at the step's end, and always at interior dense-output points too: a quick dip
+                       and back inside one step (seen at loose tolerances, eta touching 1/4) must not hide */
                     prob->events(prob->user, t + h, y1, gend);
-                    for (kk = 0; kk < prob->n_events; ++kk)
-                        if (vb__event_fires(prob->event_dir[kk], gstart[kk], gend[kk]) ||
-                            vb__min(fabs(gstart[kk]), fabs(gend[kk])) < fabs(gend[kk] - gstart[kk]))
-                            probe = 1;
+                    probe = 1;
                 }
+                (void)kk;
                 for (i = 0; i < n; ++i) {
                     double dy = y1[i] - y[i], bspl = h * k[0][i] - dy;
                     st.c[0][i] = y[i];
@@ -1928,6 +1934,8 @@ VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double
    The model: parameters, right-hand side, base condition
    ------------------------------------------------------------------------------------------------ */
 #define VB__ETA_MAX 0.25      /* chi(eta) (2.23) is singular here: every solution keeps eta below it */
+#define VB__ETA_COLLAPSE (VB__ETA_MAX * (1.0 - 1e-6))
+
 #define VB__DEFAULT_ZTOP 50.0
 #define VB__DEFAULT_RTOL 1e-8
 
@@ -2118,9 +2126,12 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
         if (T) *T = prof->T_c;
         return VB_OK;
     }
-    if (!vb__finite(z) || z < 0.0 || z > prof->z_top ||
-        z > prof->nodes[prof->count - 1].z + prof->nodes[prof->count - 1].h)
-        return VB_ERR_OUT_OF_DOMAIN;
+    {
+        /* the last node ends at z_top up to the rounding of its z + h */
+        double last_end = prof->nodes[prof->count - 1].z + prof->nodes[prof->count - 1].h;
+        if (!vb__finite(z) || z < 0.0 || z > prof->z_top || (z > last_end && last_end < prof->z_top * (1.0 - 1e-12)))
+            return VB_ERR_OUT_OF_DOMAIN;
+    }
     lo = 0;
     hi = prof->count - 1;
     while (lo < hi) { /* last node with nd->z <= z */
@@ -2133,8 +2144,10 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
         i = comp;
         out[comp] = nd->c[0][i] + th * (nd->c[1][i] + th1 * (nd->c[2][i] + th * (nd->c[3][i] + th1 * nd->c[4][i])));
     }
-    if (eta) *eta = out[0];
-    if (T) *T = out[1];
+    /* the quartic interpolant can overshoot between nodes by about the tolerance; keep it in the model's
+       domain (0 <= eta < 1/4, T* > 0) so that a loose solve never reports an unphysical point */
+    if (eta) *eta = vb__max(0.0, vb__min(out[0], VB__ETA_COLLAPSE));
+    if (T) *T = vb__max(out[1], DBL_MIN);
     return VB_OK;
 }
 
@@ -2143,7 +2156,6 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
    ------------------------------------------------------------------------------------------------ */
 #define VB__T_COLLAPSE 1e-2  /* T* below this fraction of T0* counts as a collapsed shot (solutions seen stay
                                 above 0.13 T0*, the Fourier law's dense layer being the lowest) */
-#define VB__ETA_COLLAPSE (VB__ETA_MAX * (1.0 - 1e-6))
 
 typedef struct vb__shot_ctx {
     const vb_model *m;
@@ -2404,6 +2416,9 @@ static double vb__critical_temperature(const vb_model *m)
     }
 }
 
+/* Bounded work: every residual evaluation asks first (the final recorded shot may add one more). */
+static int vb__out_of_work(const vb__solver *S) { return S->n_shots >= VB_MAX_SHOTS || S->n_rhs >= VB_MAX_RHS; }
+
 static void vb__count_shot(vb__solver *S, const vb_shot *sh)
 {
     S->n_rhs += sh->n_rhs;
@@ -2419,6 +2434,10 @@ static void vb__count_shot(vb__solver *S, const vb_shot *sh)
 static double vb__inner_residual(void *user, double x, int *fail)
 {
     vb__solver *S = (vb__solver *)user;
+    if (vb__out_of_work(S)) {
+        *fail = VB_ERR_WORK_LIMIT;
+        return 0.0;
+    }
     vb_shoot(S->m, S->eta0, exp(x), &S->shot, NULL);
     vb__count_shot(S, &S->shot);
     if (S->shot.outcome == VB_SHOT_REACHED_TOP) return S->shot.J_end / (2.0 * S->shot.J0 - S->shot.J_end);
@@ -2701,6 +2720,7 @@ static int vb__polish_eval(vb__solver *S, const double x[2], double tol, double 
 {
     const vb_model *m = S->m;
     double eta0 = exp(x[0]), T0 = exp(x[1]);
+    if (vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
     if (!(eta0 < VB__ETA_MAX * (1.0 - 1e-6)) || !(T0 < S->T_crit) || !(eta0 > 0.0) || !(T0 > 0.0))
         return VB_ERR_NO_CONVERGENCE;
     vb__shoot(m, tol, eta0, T0, sh, prof);
@@ -2847,6 +2867,10 @@ static double vb__iso_residual(void *user, double x, int *fail)
 {
     vb__iso_ctx *c = (vb__iso_ctx *)user;
     const vb_model *m = c->S->m;
+    if (vb__out_of_work(c->S)) {
+        *fail = VB_ERR_WORK_LIMIT;
+        return 0.0;
+    }
     vb__shoot(m, m->p.rtol, exp(x), c->T0, &c->shot, NULL);
     vb__count_shot(c->S, &c->shot);
     if (c->shot.outcome != VB_SHOT_REACHED_TOP) {
@@ -2922,7 +2946,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         S.retry_cold = 0;
         if (st == VB_OK) st = vb__polish(&S, S.root_shot.eta0, S.root_shot.T0, NULL, prof, &po);
     }
-    if (st == VB_OK || iso) {
+    if (st == VB_OK || iso || st == VB_ERR_WORK_LIMIT) {
         polished = st == VB_OK && !iso;
     } else {
         /* the safety net: the paper's nested scheme at full tolerance */
