@@ -3232,10 +3232,11 @@ static double vb__target_fn(void *user, double x, int *fail)
     return f;
 }
 
-/* The statuses by which vb_solve says that V* is below the fluidization edge. */
+/* The statuses by which vb_solve says that V* is below the fluidization edge (a solve that runs out of work
+   there is one of the near-edge beds the model cannot settle: counted as below). */
 static int vb__target_below_edge(int st)
 {
-    return st == VB_ERR_TOO_DENSE || st == VB_ERR_NOT_FLUIDIZED;
+    return st == VB_ERR_TOO_DENSE || st == VB_ERR_NOT_FLUIDIZED || st == VB_ERR_WORK_LIMIT;
 }
 
 /* The next step of the bracket search, |dx|: at most double the last one (a geometric expansion), and
