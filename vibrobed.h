@@ -643,7 +643,12 @@ VB_API const char *vb_version(void) { return VB_VERSION_STRING; }
 
 static double vb__max(double a, double b) { return a > b ? a : b; }
 static double vb__min(double a, double b) { return a < b ? a : b; }
-static int vb__finite(double x) { return x - x == 0.0; } /* false for NaN and +-inf, no <math.h> macro needed */
+/* False for NaN and +-inf, without raising a floating-point exception (x - x would, for infinity). */
+#if defined(__GNUC__) || defined(__clang__)
+static int vb__finite(double x) { return __builtin_isfinite(x); }
+#else
+static int vb__finite(double x) { return isfinite(x); }
+#endif
 
 /* ------------------------------------------------------------------------------------------------
    Closures (section 2)
@@ -2373,6 +2378,7 @@ typedef struct vb__solver {
     double outer_ftol;  /* Brent's |ln(N/N_target)| target, outer loop */
     double accept_flux; /* an inner root needs |J_top/J0| below this (else it is a collapse jump) */
     int retry_cold;     /* retry a failed warm inner solve from cold (the cheap coarse phase only) */
+    double N_max_seen;  /* the most grains of any bed the outer loop solved (to classify too_dense) */
 } vb__solver;
 
 /* T* at which the energy input changes sign (WH and Richman with e_b < 1), else HUGE_VAL. */
@@ -2559,6 +2565,7 @@ static double vb__outer_residual(void *user, double eta0, int *fail)
         *fail = st;
         return 0.0;
     }
+    S->N_max_seen = vb__max(S->N_max_seen, 6.0 * m->p.R * m->p.R * S->root_shot.y_end[VB_M0]);
     return log(6.0 * m->p.R * m->p.R * S->root_shot.y_end[VB_M0] / m->p.N);
 }
 
@@ -2908,7 +2915,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
     vb__solver S;
     vb_result local;
     vb__polish_out po;
-    int st, second = 0, polished = 0, iso;
+    int st, second = 0, polished = 0, iso, coarse_final = 0;
     if (!r) r = &local;
     memset(r, 0, sizeof *r);
     if (prof) prof->count = 0;
@@ -2944,15 +2951,18 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         st = vb__nested(&S, &second);
         S.m = &m;
         S.retry_cold = 0;
+        /* the coarse phase's too_dense stands when N is well above every bed it could solve (its N is good to
+           ~1e-3); only a bed near its capacity is worth the full-tolerance confirmation */
+        if (st == VB_ERR_TOO_DENSE && S.N_max_seen > 0.0 && m.p.N > 1.02 * S.N_max_seen) coarse_final = 1;
         if (st == VB_OK) st = vb__polish(&S, S.root_shot.eta0, S.root_shot.T0, NULL, prof, &po);
     }
-    if (st == VB_OK || iso || st == VB_ERR_WORK_LIMIT) {
+    if (st == VB_OK || iso || st == VB_ERR_WORK_LIMIT || coarse_final) {
         polished = st == VB_OK && !iso;
     } else {
         /* the safety net: the paper's nested scheme at full tolerance */
         S.m = &m;
         S.inner_ftol = 1e-3 * m.p.rtol;
-        S.inner_xtol = 1e-14;
+        S.inner_xtol = vb__max(1e-14, 1e-2 * m.p.rtol); /* ends a jump sooner; a continuous root stops on ftol */
         S.outer_ftol = 1e-2 * m.p.rtol;
         S.accept_flux = vb__max(m.p.rtol, 1e-10);
         second = 0;

@@ -1,0 +1,247 @@
+/* libFuzzer target over the CLI's argument parser (issue 6). examples/vibrobed_cli.c is compiled separately
+   with -Dmain=vibrobed_cli_main and linked in (see mk/fuzz.mk); this file builds an argv from the input:
+   a subcommand (solve, profile, ie, scaling, --version, junk) and up to 14 option tokens, each an option
+   name (known, misspelt or junk) followed by a value from a per-option dictionary (numbers, NaN, inf,
+   1e-300, junk, empty, missing) or, for the cheap numeric options, a raw string from the input.
+
+   Invariants (a violation aborts):
+     - no crash, no sanitizer report;
+     - the exit code is 0, 1 or 2, and non-zero exits end with a {"status":...,"error":...} line;
+     - exit 0 prints what the command promises (a JSON line with "status":"ok", a "z,eta,T" CSV header,
+       the scaling CSV) and no NaN or infinity anywhere; for solve, both residuals are within
+       max(rtol, 1e-10), rtol as the JSON reports it (the flux residual is exempt for e = e_w = 1, where
+       J0* = 0 and J_top/J0* is 0/0).
+
+   Cost: every solve gets --rtol 1e-3 first (later tokens may override it with values from the --rtol
+   dictionary); --repeat only takes values <= 3 or invalid ones; --dz and scaling's --N/--V lists come from
+   small dictionaries (the --dz dictionary includes 1e-300, whose floor(z_top/dz) does not fit a long). */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <unistd.h>
+
+int vibrobed_cli_main(int argc, char **argv);
+int LLVMFuzzerInitialize(int *argc, char ***argv);
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+#define MAX_ARGS 40
+#define OUT_CAP (1 << 20)
+
+static char g_out[OUT_CAP + 1];
+static char g_cmdline[4096];
+
+#define CHECK(cond, ...)                                                                                        \
+    do {                                                                                                        \
+        if (!(cond)) {                                                                                          \
+            fprintf(stderr, "fuzz_cli invariant failed (%s:%d): %s\n  ", __FILE__, __LINE__, #cond);             \
+            fprintf(stderr, __VA_ARGS__);                                                                       \
+            fprintf(stderr, "\n  command: vibrobed%s\n  output: %.400s\n", g_cmdline, g_out);                   \
+            abort();                                                                                            \
+        }                                                                                                       \
+    } while (0)
+
+/* stdout goes to an unlinked temporary file, read back after each run */
+int LLVMFuzzerInitialize(int *argc, char ***argv)
+{
+    char path[] = "/tmp/fuzz_cli_out_XXXXXX";
+    int fd = mkstemp(path);
+    (void)argc;
+    (void)argv;
+    if (fd < 0 || !freopen(path, "w+", stdout)) {
+        perror("fuzz_cli: redirecting stdout");
+        abort();
+    }
+    close(fd);
+    unlink(path);
+    return 0;
+}
+
+typedef struct reader {
+    const uint8_t *p;
+    size_t n;
+} reader;
+
+static unsigned rd_u8(reader *r)
+{
+    if (r->n == 0) return 0;
+    --r->n;
+    return *r->p++;
+}
+
+static const char *const COMMANDS[] = {"solve", "profile", "ie", "scaling", "--version", "", "Solve", "help", "-h"};
+
+typedef enum { V_NUM, V_RTOL, V_REPEAT, V_DZ, V_LIST, V_FLUX, V_INPUT, V_EOS, V_PRESET, V_TOP, V_GUESS, V_FLAG } vkind;
+typedef struct opt {
+    const char *name;
+    vkind kind;
+} opt;
+static const opt OPTIONS[] = {
+    {"--N", V_NUM},       {"--R", V_NUM},       {"--V", V_NUM},         {"--e", V_NUM},       {"--ew", V_NUM},
+    {"--eb", V_NUM},      {"--ztop", V_NUM},    {"--rtol", V_RTOL},     {"--repeat", V_REPEAT}, {"--dz", V_DZ},
+    {"--d", V_NUM},       {"--Rdim", V_NUM},    {"--freq", V_NUM},      {"--amp", V_NUM},     {"--g", V_NUM},
+    {"--T", V_NUM},       {"--flux", V_FLUX},   {"--input", V_INPUT},   {"--eos", V_EOS},     {"--preset", V_PRESET},
+    {"--top", V_TOP},     {"--guess", V_GUESS}, {"--bulk", V_FLAG},     {"--N", V_LIST},      {"--V", V_LIST},
+    {"--n", V_NUM},       {"-N", V_NUM},        {"--", V_FLAG},         {"--N=700", V_FLAG},  {"--unknown", V_NUM},
+    {"", V_FLAG},         {"--e", V_FLAG},      {"--rtol", V_FLAG},
+};
+
+static const char *const NUMS[] = {"0",     "-0",   "1",     "-1",    "0.5",   "700",    "14",     "1.142", "0.91",
+                                   "0.68",  "1e-300", "1e300", "inf", "-inf", "nan",    "NaN",    "1e-13", "0.1",
+                                   "abc",   "",     " 1",    "1 ",    "0x10",  "1e",     "2.5e-1", "1e308", "4.9e-324",
+                                   "1.0",   "50",   "200",   "0.01",  "5e-3",  "0.07",   "50",     "3e-3",  "0.999"};
+static const char *const RTOLS[] = {"1e-3", "1e-2", "1e-4", "0.1", "1e-14", "1e-13", "0", "nan", "-1", "abc", "0.05"};
+static const char *const REPEATS[] = {"1", "2", "3", "0", "-1", "1.5", "100001", "1e9", "nan", "abc", ""};
+static const char *const DZS[] = {"0.25", "1", "0.05", "0", "-1", "inf", "nan", "1e-300", "1e300", "abc", "5"};
+static const char *const LISTS[] = {"350,700", "0.74:1.544:2", "1,2,3", "1:2:65", "a,b", "", ",", "1:2", "700",
+                                    "-1,2", "nan,1", "0.74,1.142", "500,700,1000", "1:2:0", "1:2:1.5", "1:inf:2"};
+static const char *const FLUXES[] = {"brey", "jenkins", "fourier", "fourier-nog0", "Brey", "", "fourier-"};
+static const char *const INPUTS[] = {"wh", "richman", "kumaran", "WH", "", "x"};
+static const char *const EOSES[] = {"cs", "ideal", "vdw", ""};
+static const char *const PRESETS[] = {"fast", "default", "precise", "slow", ""};
+static const char *const TOPS[] = {"hydro", "knudsen-v", "knudsen-r", "knudsen", ""};
+static const char *const GUESSES[] = {"0.09,4.5",  "0.09,4.5,1,0,0,1", "0.3,4",   "0,1",        "nan,nan",
+                                      "0.09",      "0.09,4.5,",        "abc",     "0.09,4.5,1,2,3", "1e-300,1e300",
+                                      "0.2,1e-300", "0.09,4.5,nan,0,0,1", "0.01,50", ""};
+
+#define PICK(tab, b) (tab[(b) % (sizeof tab / sizeof tab[0])])
+
+/* a raw string of up to 12 bytes from the input (stops at NUL) */
+static char *raw_string(reader *r, char *buf)
+{
+    unsigned len = rd_u8(r) % 13, i;
+    for (i = 0; i < len && r->n > 0; ++i) {
+        char c = (char)rd_u8(r);
+        if (c == '\0') break;
+        buf[i] = c;
+    }
+    buf[i] = '\0';
+    return buf;
+}
+
+/* the JSON number after "key": in the output, or NAN */
+static double json_number(const char *key)
+{
+    char pat[64];
+    const char *s;
+    snprintf(pat, sizeof pat, "\"%s\":", key);
+    s = strstr(g_out, pat);
+    return s ? strtod(s + strlen(pat), NULL) : NAN;
+}
+
+/* any token "nan" or "inf" (signed, any case) among the separators of JSON and CSV */
+static int has_nonfinite_token(const char *s)
+{
+    while (*s) {
+        const char *t;
+        size_t n;
+        while (*s && strchr(",:[]{}\n\" ", *s)) ++s;
+        t = s;
+        while (*s && !strchr(",:[]{}\n\" ", *s)) ++s;
+        n = (size_t)(s - t);
+        if (n > 0 && (*t == '-' || *t == '+')) { ++t; --n; }
+        if ((n == 3 && (strncasecmp(t, "nan", 3) == 0 || strncasecmp(t, "inf", 3) == 0)) ||
+            (n == 8 && strncasecmp(t, "infinity", 8) == 0))
+            return 1;
+    }
+    return 0;
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    static char raw[MAX_ARGS][16];
+    char *argv[MAX_ARGS + 1];
+    reader rd;
+    int argc = 0, n_tok, k, rc, cmd;
+    double e_last = 0.91, ew_last = 0.68; /* the CLI's defaults; the last valid --e / --ew win */
+    ssize_t got;
+    rd.p = data;
+    rd.n = size;
+    argv[argc++] = (char *)"vibrobed";
+    cmd = (int)(rd_u8(&rd) % (sizeof COMMANDS / sizeof COMMANDS[0]));
+    if (!(cmd == 4 && (rd.n & 1))) argv[argc++] = (char *)COMMANDS[cmd]; /* sometimes no command at all */
+    if (cmd == 0 || cmd == 1 || cmd == 3) { /* cheap solves unless a later token says otherwise */
+        argv[argc++] = (char *)"--rtol";
+        argv[argc++] = (char *)"1e-3";
+    }
+    n_tok = (int)(rd_u8(&rd) % 15);
+    for (k = 0; k < n_tok && argc < MAX_ARGS - 1; ++k) {
+        const opt *o = &PICK(OPTIONS, rd_u8(&rd));
+        unsigned b = rd_u8(&rd);
+        const char *v = NULL;
+        argv[argc++] = (char *)o->name;
+        if (o->kind == V_FLAG) continue;
+        if (b == 255) continue; /* the value is missing */
+        switch (o->kind) {
+        case V_NUM: v = (b >= 200) ? raw_string(&rd, raw[argc]) : PICK(NUMS, b); break;
+        case V_RTOL: v = PICK(RTOLS, b); break;
+        case V_REPEAT: v = PICK(REPEATS, b); break;
+        case V_DZ: v = PICK(DZS, b); break;
+        case V_LIST: v = PICK(LISTS, b); break;
+        case V_FLUX: v = PICK(FLUXES, b); break;
+        case V_INPUT: v = PICK(INPUTS, b); break;
+        case V_EOS: v = PICK(EOSES, b); break;
+        case V_PRESET: v = PICK(PRESETS, b); break;
+        case V_TOP: v = PICK(TOPS, b); break;
+        case V_GUESS: v = PICK(GUESSES, b); break;
+        default: break;
+        }
+        if (o->kind == V_NUM && v) {
+            char *end;
+            double x = strtod(v, &end);
+            if (end != v && *end == '\0') {
+                if (strcmp(o->name, "--e") == 0) e_last = x;
+                if (strcmp(o->name, "--ew") == 0) ew_last = x;
+            }
+        }
+        argv[argc++] = (char *)v;
+    }
+    argv[argc] = NULL;
+    {
+        size_t off = 0;
+        int i;
+        g_cmdline[0] = '\0';
+        for (i = 1; i < argc && off + 4 < sizeof g_cmdline; ++i)
+            off += (size_t)snprintf(g_cmdline + off, sizeof g_cmdline - off, " '%s'", argv[i]);
+    }
+
+    fflush(stdout);
+    if (ftruncate(fileno(stdout), 0) != 0) abort();
+    rewind(stdout);
+    g_out[0] = '\0';
+    rc = vibrobed_cli_main(argc, argv);
+    fflush(stdout);
+    got = pread(fileno(stdout), g_out, OUT_CAP, 0);
+    g_out[got > 0 ? got : 0] = '\0';
+
+    CHECK(rc == 0 || rc == 1 || rc == 2, "exit code %d", rc);
+    if (rc != 0) { /* the last line is the error (scaling prints its grid first) */
+        size_t len = strlen(g_out);
+        const char *last;
+        while (len > 0 && g_out[len - 1] == '\n') g_out[--len] = '\0';
+        last = strrchr(g_out, '\n');
+        last = last ? last + 1 : g_out;
+        CHECK(strncmp(last, "{\"status\":\"", 11) == 0 && strstr(last, "\"error\":") != NULL, "error line");
+        return 0;
+    }
+    CHECK(!has_nonfinite_token(g_out), "NaN or infinity in the output of a successful command");
+    if (argc >= 2 && strcmp(argv[1], "solve") == 0) {
+        double rtol = json_number("rtol"), fr = json_number("flux_residual"), nr = json_number("number_residual");
+        double tol = fmax(1.01 * rtol, 1e-10); /* rtol is printed with 3 digits */
+        CHECK(strstr(g_out, "\"status\":\"ok\"") != NULL, "solve: status ok");
+        CHECK(isfinite(rtol) && isfinite(fr) && isfinite(nr), "solve: rtol %g fr %g nr %g", rtol, fr, nr);
+        if (!(e_last == 1.0 && ew_last == 1.0)) CHECK(fabs(fr) <= tol, "solve: flux residual %g > %g", fr, tol);
+        CHECK(fabs(nr) <= tol, "solve: number residual %g > %g", nr, tol);
+    } else if (argc >= 2 && strcmp(argv[1], "profile") == 0) {
+        CHECK(strncmp(g_out, "z,eta,T\n", 8) == 0, "profile: CSV header");
+    } else if (argc >= 2 && strcmp(argv[1], "ie") == 0) {
+        CHECK(strstr(g_out, "\"status\":\"ok\"") != NULL && isfinite(json_number("ie")), "ie: status ok and finite");
+    } else if (argc >= 2 && strcmp(argv[1], "scaling") == 0) {
+        CHECK(strncmp(g_out, "N,V,status,", 11) == 0 && strstr(g_out, "\"status\":\"ok\"") != NULL, "scaling output");
+    }
+    return 0;
+}

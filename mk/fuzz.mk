@@ -1,0 +1,74 @@
+# Fuzzing (issue 6): libFuzzer targets over the solve API (fuzz/fuzz_solve.c) and the CLI's argument parser
+# (fuzz/fuzz_cli.c, linking examples/vibrobed_cli.c built with -Dmain=vibrobed_cli_main), under ASan and UBSan.
+# Needs clang and its fuzzer runtime (Debian: apt-get install clang libclang-rt-14-dev).
+#
+#   make fuzz        FUZZ_SOLVE_RUNS (1e6) executions of fuzz_solve, then FUZZ_CLI_RUNS (1e5) of fuzz_cli,
+#                    each in FUZZ_JOBS (2) parallel processes (libFuzzer -fork); stops at the first finding
+#   make fuzz-short  the CI-sized run: FUZZ_SHORT_SECONDS (25) seconds per target, < 60 s in all
+#
+# Corpora persist in $(BUILD)/fuzz/corpus/<target>; findings (crash-*, timeout-*, oom-*) land in
+# $(BUILD)/fuzz/artifacts/<target>/ (emptied at the start of each run) and fail the target. Reproduce one with ./$(BUILD)/fuzz/<target> <file>
+# (FUZZ_VERBOSE=1 prints fuzz_solve's parameters before each solve). Add FUZZ_ARGS=-ignore_crashes=1 to
+# keep going past findings and collect them all.
+FUZZ_CC            ?= clang
+FUZZ_SAN           := -fsanitize=address,undefined -fno-sanitize-recover=all
+FUZZ_CFLAGS        := -std=c99 -Wall -Wextra -pedantic -O1 -g -I.
+FUZZ_SOLVE_RUNS    ?= 1000000
+FUZZ_CLI_RUNS      ?= 100000
+FUZZ_JOBS          ?= 2
+FUZZ_SHORT_SECONDS ?= 25
+FUZZ_TIMEOUT       ?= 30
+FUZZ_ARGS          ?=
+FUZZ_DIR           := $(BUILD)/fuzz
+
+.PHONY: fuzz fuzz-short fuzz-build
+
+$(FUZZ_DIR):
+	mkdir -p $(FUZZ_DIR)
+
+$(FUZZ_DIR)/fuzz_solve: fuzz/fuzz_solve.c vibrobed.h | $(FUZZ_DIR)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer $(FUZZ_SAN) -o $@ fuzz/fuzz_solve.c -lm
+
+$(FUZZ_DIR)/vibrobed_cli.o: examples/vibrobed_cli.c vibrobed.h | $(FUZZ_DIR)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link $(FUZZ_SAN) -Dmain=vibrobed_cli_main -c -o $@ examples/vibrobed_cli.c
+
+$(FUZZ_DIR)/fuzz_cli: fuzz/fuzz_cli.c $(FUZZ_DIR)/vibrobed_cli.o | $(FUZZ_DIR)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer $(FUZZ_SAN) -o $@ fuzz/fuzz_cli.c $(FUZZ_DIR)/vibrobed_cli.o -lm
+
+fuzz-build: $(FUZZ_DIR)/fuzz_solve $(FUZZ_DIR)/fuzz_cli
+
+# $(call fuzz_run,target,libFuzzer limits): run one target with its corpus and artifact directories, then
+# fail if it left a finding. Prints the executions and wall time.
+define fuzz_run
+	@mkdir -p $(FUZZ_DIR)/corpus/$(1) $(FUZZ_DIR)/artifacts/$(1)
+	@rm -f $(FUZZ_DIR)/artifacts/$(1)/*
+	@echo "== fuzz $(1): $(2)"
+	@start=$$(date +%s); rc=0; \
+	./$(FUZZ_DIR)/$(1) $(2) -timeout=$(FUZZ_TIMEOUT) -print_final_stats=1 $(FUZZ_ARGS) \
+	  -artifact_prefix=$(FUZZ_DIR)/artifacts/$(1)/ $(FUZZ_DIR)/corpus/$(1) > $(FUZZ_DIR)/$(1).log 2>&1 || rc=$$?; \
+	end=$$(date +%s); \
+	runs=$$(grep -oE '^#[0-9]+' $(FUZZ_DIR)/$(1).log | tail -1 | tr -d '#'); \
+	echo "   $(1): $${runs:-?} executions in $$((end - start)) s, exit $$rc (log: $(FUZZ_DIR)/$(1).log)"; \
+	found=$$(ls $(FUZZ_DIR)/artifacts/$(1) | wc -l); \
+	if [ "$$found" -ne 0 ]; then echo "   $(1): $$found finding(s) in $(FUZZ_DIR)/artifacts/$(1)/"; \
+	  grep -m3 -A3 'invariant failed\|runtime error\|ERROR: AddressSanitizer\|ERROR: libFuzzer' $(FUZZ_DIR)/$(1).log; exit 1; fi; \
+	if [ $$rc -ne 0 ]; then tail -20 $(FUZZ_DIR)/$(1).log; exit $$rc; fi
+endef
+
+fuzz: fuzz-build
+	$(call fuzz_run,fuzz_solve,-fork=$(FUZZ_JOBS) -runs=$(FUZZ_SOLVE_RUNS))
+	$(call fuzz_run,fuzz_cli,-fork=$(FUZZ_JOBS) -runs=$(FUZZ_CLI_RUNS))
+
+# CI: both targets even if the first finds something; fails if either did.
+fuzz-short: fuzz-build
+	@rc=0; \
+	$(MAKE) --no-print-directory fuzz-short-solve || rc=1; \
+	$(MAKE) --no-print-directory fuzz-short-cli || rc=1; \
+	exit $$rc
+
+.PHONY: fuzz-short-solve fuzz-short-cli
+fuzz-short-solve: $(FUZZ_DIR)/fuzz_solve
+	$(call fuzz_run,fuzz_solve,-max_total_time=$(FUZZ_SHORT_SECONDS))
+
+fuzz-short-cli: $(FUZZ_DIR)/fuzz_cli
+	$(call fuzz_run,fuzz_cli,-max_total_time=$(FUZZ_SHORT_SECONDS))

@@ -1,0 +1,665 @@
+/* Hard cases (issue 6): dense beds at and beyond the most grains the cell holds, nearly and exactly elastic
+   grains, the isothermal e = e_w = 1 bed against its analytic solution, very dilute and very hot beds, a base
+   too weak for the bed, very wide and narrow cells, short and tall z_top, extreme tolerances.
+
+   Every solution is checked the same way (check_solution): both residuals within max(rtol, 1e-10), N
+   recovered, every returned double finite, and, on the recorded profile, an independent composite-Simpson
+   quadrature of N, z_m*, T_m* and of the energy balance J0* = J*(z_top) + integral of the dissipation
+   (vb_model_dissipation depends on eta and T* only, so the profile's eta and T* suffice). Every error is
+   checked too (check_error): the documented status, zeroed physical fields, finite everything.
+
+   Bounded work. The library documents a per-shot step cap (VB_MAX_STEPS) but no cap on a whole solve;
+   this file enforces, on every solve, success or not:
+       n_shots <= CAP_SHOTS = 2000,  n_rhs <= CAP_RHS = 2e7,  n_steps_last <= VB_MAX_STEPS.
+   (The dearest solves seen: a too_dense bed with a weak base, V* = 0.2, about 1800 shots and 9e6 RHS
+   evaluations; a default solve takes 15-45 shots and 4e3-3e4 evaluations.)
+
+   Where the library's answer is checked against the model rather than against itself (the capacity, the
+   two solutions near the peak of N, the narrow cell), the reference is computed here from vb_shoot alone:
+   scans and bisections on the top-flux residual of single shots at rtol 1e-10. */
+#define VIBROBED_IMPLEMENTATION
+#include "vibrobed.h"
+#include "vb_test.h"
+
+#include <string.h>
+
+#define CAP_SHOTS 2000L
+#define CAP_RHS 20000000L
+
+static vb_profile_node nodes[VB_MAX_STEPS];
+
+/* ------------------------------------------------------------------------------------------------
+   Checks shared by every case
+   ------------------------------------------------------------------------------------------------ */
+static double tol_of(const vb_params *p) { return fmax(p->rtol == 0.0 ? 1e-8 : p->rtol, 1e-10); }
+
+/* every double of vb_result, so "never NaN or Inf in a returned value" covers them all */
+static void check_all_finite(const vb_result *r, const char *what)
+{
+    const double v[] = {r->eta0, r->T0, r->dT0, r->zm, r->Tm, r->N, r->J0, r->ie, r->flux_residual,
+                        r->number_residual, r->zc, r->fail_z, r->err_zm, r->err_Tm, r->jac[0][0], r->jac[0][1],
+                        r->jac[1][0], r->jac[1][1]};
+    static const char *const names[] = {"eta0", "T0", "dT0", "zm", "Tm", "N", "J0", "ie", "flux_residual",
+                                        "number_residual", "zc", "fail_z", "err_zm", "err_Tm", "jac[0][0]", "jac[0][1]",
+                                        "jac[1][0]", "jac[1][1]"};
+    size_t i;
+    for (i = 0; i < sizeof v / sizeof v[0]; ++i)
+        if (!isfinite(v[i])) fail_msg("%s: vb_result.%s = %g (status %s)", what, names[i], v[i], vb_status_name(r->status));
+}
+
+static void check_work(const vb_result *r, const char *what)
+{
+    if (!(r->n_shots >= 0 && r->n_shots <= CAP_SHOTS))
+        fail_msg("%s: n_shots = %ld exceeds the cap %ld (status %s)", what, r->n_shots, CAP_SHOTS,
+                 vb_status_name(r->status));
+    if (!(r->n_rhs >= 0 && r->n_rhs <= CAP_RHS))
+        fail_msg("%s: n_rhs = %ld exceeds the cap %ld (status %s)", what, r->n_rhs, CAP_RHS,
+                 vb_status_name(r->status));
+    if (!(r->n_steps_last >= 0 && r->n_steps_last <= VB_MAX_STEPS))
+        fail_msg("%s: n_steps_last = %ld exceeds VB_MAX_STEPS", what, r->n_steps_last);
+}
+
+static void check_error(const vb_result *r, int st, int expected, const char *what)
+{
+    if (st != expected)
+        fail_msg("%s: status %s (%d), expected %s (%d)", what, vb_status_name(st), st, vb_status_name(expected),
+                 expected);
+    assert_int_equal(r->status, expected);
+    check_all_finite(r, what);
+    check_work(r, what);
+    /* never a half-written answer */
+    VB_ASSERT_CLOSE(r->eta0, 0.0, 0, 0, "error: physical fields zero");
+    VB_ASSERT_CLOSE(r->T0, 0.0, 0, 0, "error: physical fields zero");
+    VB_ASSERT_CLOSE(r->zm, 0.0, 0, 0, "error: physical fields zero");
+    VB_ASSERT_CLOSE(r->N, 0.0, 0, 0, "error: physical fields zero");
+}
+
+/* Simpson sums over the recorded profile */
+typedef struct quad {
+    double M0, M1, M2, G; /* integrals of eta, z eta, T eta and of the dissipation (-dJ / dz) */
+    double eta_min, T_min;
+} quad;
+
+static void profile_quadrature(const vb_model *m, const vb_profile *prof, quad *q)
+{
+    /* composite Simpson on each recorded step (8 panels a step, so the rule follows the integrator's own
+       resolution: steps are short where the bed is dense or cold) */
+    double y[VB_NSTATE];
+    int i, k;
+    memset(q, 0, sizeof *q);
+    memset(y, 0, sizeof y);
+    q->eta_min = q->T_min = HUGE_VAL;
+    VB_ASSERT_CLOSE(prof->nodes[0].z, 0.0, 0, 0, "the profile starts at the base");
+    VB_ASSERT_CLOSE(prof->nodes[prof->count - 1].z + prof->nodes[prof->count - 1].h, prof->z_top, 1e-12, 0,
+                    "the profile ends at z_top");
+    for (i = 0; i < prof->count; ++i) {
+        double z0 = prof->nodes[i].z, z1 = fmin(z0 + prof->nodes[i].h, prof->z_top), dz = (z1 - z0) / 8.0;
+        double s[4] = {0, 0, 0, 0};
+        for (k = 0; k <= 8; ++k) {
+            double z = k == 8 ? z1 : z0 + k * dz, w = (k == 0 || k == 8) ? 1.0 : (k % 2 ? 4.0 : 2.0), eta, T;
+            int st = vb_profile_eval(prof, z, &eta, &T);
+            if (st != VB_OK) fail_msg("vb_profile_eval(%g) = %s on [0, %g]", z, vb_status_name(st), prof->z_top);
+            if (!isfinite(eta) || !isfinite(T) || !(eta >= 0.0) || !(eta < 0.25) || !(T > 0.0))
+                fail_msg("profile at z* = %g: eta = %g, T* = %g (need 0 <= eta < 1/4, T* > 0, finite)", z, eta, T);
+            y[VB_ETA] = eta;
+            y[VB_T] = T;
+            s[0] += w * eta;
+            s[1] += w * z * eta;
+            s[2] += w * T * eta;
+            s[3] += w * vb_model_dissipation(m, y);
+            q->eta_min = fmin(q->eta_min, eta);
+            q->T_min = fmin(q->T_min, T);
+        }
+        q->M0 += s[0] * dz / 3.0;
+        q->M1 += s[1] * dz / 3.0;
+        q->M2 += s[2] * dz / 3.0;
+        q->G += s[3] * dz / 3.0;
+        if (i + 1 < prof->count)
+            VB_ASSERT_CLOSE(prof->nodes[i + 1].z, z0 + prof->nodes[i].h, 1e-12, 0, "profile steps are contiguous");
+    }
+}
+
+/* A solution: residuals, N, finiteness, work, and (with a profile) the independent quadratures. The
+   quadrature tolerance qtol = max(10 rtol, 1e-7): the profile is the final shot's 4th-order dense output,
+   accurate to about rtol; Simpson with 8 panels per step adds < 1e-9 here. */
+static void check_solution(const vb_params *p, const vb_result *r, int st, const vb_profile *prof, const char *what)
+{
+    double tol = tol_of(p), rtol = p->rtol == 0.0 ? 1e-8 : p->rtol, qtol = fmax(10.0 * rtol, 1e-7);
+    if (st != VB_OK) fail_msg("%s: status %s (%d), expected ok", what, vb_status_name(st), st);
+    assert_int_equal(r->status, VB_OK);
+    check_all_finite(r, what);
+    check_work(r, what);
+    if (!(r->eta0 > 0.0 && r->eta0 < 0.25 && r->T0 > 0.0 && r->J0 > 0.0))
+        fail_msg("%s: eta0 = %g, T0 = %g, J0 = %g out of range", what, r->eta0, r->T0, r->J0);
+    if (!(fabs(r->flux_residual) <= tol))
+        fail_msg("%s: |flux_residual| = %.3g > %.3g", what, fabs(r->flux_residual), tol);
+    if (!(fabs(r->number_residual) <= tol))
+        fail_msg("%s: |number_residual| = %.3g > %.3g", what, fabs(r->number_residual), tol);
+    VB_ASSERT_CLOSE(r->N, p->N, tol, 0, "N recovered to max(rtol, 1e-10)");
+    if (prof) {
+        vb_model m;
+        quad q;
+        double eta, T, R2 = 6.0 * p->R * p->R, Jtop = r->flux_residual * r->J0;
+        int est;
+        assert_int_equal(vb_model_init(&m, p), VB_OK);
+        assert_true(prof->count > 0 && prof->count <= prof->capacity);
+        VB_ASSERT_CLOSE(prof->z_top, m.p.z_top, 0, 0, "a solution's profile spans [0, z_top]");
+        assert_int_equal(vb_profile_eval(prof, 0.0, &eta, &T), VB_OK);
+        VB_ASSERT_CLOSE(eta, r->eta0, 1e-15, 0, "profile starts at eta0");
+        VB_ASSERT_CLOSE(T, r->T0, 1e-15, 0, "profile starts at T0");
+        est = vb_profile_eval(prof, m.p.z_top, &eta, &T); /* README: evaluable anywhere on [0, z_top] */
+        if (est != VB_OK)
+            fail_msg("%s: vb_profile_eval(z_top = %.17g) = %s (last node ends at %.17g)", what, m.p.z_top,
+                     vb_status_name(est), prof->nodes[prof->count - 1].z + prof->nodes[prof->count - 1].h);
+        profile_quadrature(&m, prof, &q);
+        VB_ASSERT_CLOSE(R2 * q.M0, p->N, qtol, 0, "N = 6 R*^2 (Simpson of the profile's eta)");
+        VB_ASSERT_CLOSE(q.M1 / q.M0, r->zm, qtol, 0, "z_m* from Simpson of the profile");
+        VB_ASSERT_CLOSE(q.M2 / q.M0, r->Tm, qtol, 0, "T_m* from Simpson of the profile");
+        /* The energy balance of the whole bed: what the base puts in leaves through the top or is dissipated.
+           J* is a difference of conduction and (Brey) the mu-term, each integrated to about rtol; where they
+           nearly cancel (a cold bed on a weak base: J0* is 0.2 % of either at V* = 0.05) J0*'s own error is
+           rtol times the terms, not times J0*. So the tolerance is qtol times the larger of J0* and the terms. */
+        {
+            double mu_term = vb_energy_flux(p->flux, p->eos, p->e, r->eta0, r->T0, 0.0);
+            double cond = vb_energy_flux(p->flux, p->eos, p->e, r->eta0, r->T0, r->dT0) - mu_term;
+            double Jscale = fmax(fabs(r->J0), fabs(cond) + fabs(mu_term));
+            VB_ASSERT_CLOSE(Jtop + q.G, r->J0, 0, qtol * Jscale, "flux balance J0* = J*(z_top) + integral of dissipation");
+        }
+    }
+}
+
+static int solve(const vb_params *p, vb_result *r, vb_profile *prof)
+{
+    if (prof) vb_profile_init(prof, nodes, VB_MAX_STEPS);
+    return vb_solve(p, r, prof);
+}
+
+static void expect_solution(const vb_params *p, vb_result *r, const char *what)
+{
+    vb_profile prof;
+    int st = solve(p, r, &prof);
+    check_solution(p, r, st, &prof, what);
+}
+
+static void expect_error(const vb_params *p, int expected, const char *what)
+{
+    vb_result r;
+    int st = solve(p, &r, NULL);
+    check_error(&r, st, expected, what);
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Independent reference from single shots (vb_shoot at rtol 1e-10)
+   ------------------------------------------------------------------------------------------------ */
+typedef struct ref {
+    double eta0, T0, N, res, zm;
+} ref;
+
+/* One shot; 1 if it reached z_top (then *res = J*(z_top)/J0* and *N = 6 R*^2 integral eta). */
+static int ref_shot(const vb_model *m, double eta0, double T0, double *res, double *N, double *zm)
+{
+    vb_shot s;
+    if (vb_shoot(m, eta0, T0, &s, NULL) != VB_OK || s.outcome != VB_SHOT_REACHED_TOP) return 0;
+    *res = s.J_end / s.J0;
+    *N = 6.0 * m->p.R * m->p.R * s.y_end[VB_M0];
+    if (zm) *zm = s.y_end[VB_M1] / s.y_end[VB_M0];
+    return 1;
+}
+
+/* A root T0* of the top flux at eta0 on one branch: scan [Tlo, Thi] in n intervals for a sign change
+   between two shots that both reached z_top (upper branch: the last crossing from + to -; lower: the first
+   from - to +), then bisect it. Returns 1 and the root's N if found. */
+static int ref_branch_root(const vb_model *m, double eta0, int upper, double Tlo, double Thi, int n, ref *out)
+{
+    double Tp = Tlo, rp = 0, Np, a = 0, b = 0, ra = 0;
+    int okp = ref_shot(m, eta0, Tp, &rp, &Np, NULL), i, found = 0;
+    for (i = 1; i <= n; ++i) {
+        double T = Tlo + (Thi - Tlo) * i / n, r, N;
+        int ok = ref_shot(m, eta0, T, &r, &N, NULL);
+        if (ok && okp && ((upper && rp > 0.0 && r <= 0.0) || (!upper && rp < 0.0 && r >= 0.0))) {
+            a = Tp;
+            b = T;
+            ra = rp;
+            found = 1;
+            if (!upper) break;
+        }
+        Tp = T;
+        rp = r;
+        okp = ok;
+    }
+    if (!found) return 0;
+    for (i = 0; i < 60 && b - a > 1e-14 * b; ++i) {
+        double c = 0.5 * (a + b), rc, Nc;
+        if (!ref_shot(m, eta0, c, &rc, &Nc, NULL)) return 0; /* the root must lie inside a reached-top stretch */
+        if ((rc > 0.0) == (ra > 0.0)) {
+            a = c;
+            ra = rc;
+        } else {
+            b = c;
+        }
+    }
+    out->eta0 = eta0;
+    out->T0 = 0.5 * (a + b);
+    return ref_shot(m, eta0, out->T0, &out->res, &out->N, &out->zm);
+}
+
+/* A solution on one branch with N(eta0) = N: bisection on eta0 in [ea, eb] (N rising with eta0 along the
+   branch), the T0* root re-scanned at each eta0 in [Tlo, Thi]. */
+static int ref_branch_solution(const vb_params *p, double N, int upper, double ea, double eb, double Tlo, double Thi,
+                               ref *out)
+{
+    vb_model m;
+    vb_params q = *p;
+    ref ra, rb, rc;
+    int i;
+    q.N = N;
+    q.rtol = 1e-10;
+    assert_int_equal(vb_model_init(&m, &q), VB_OK);
+    if (!ref_branch_root(&m, ea, upper, Tlo, Thi, 200, &ra) || !ref_branch_root(&m, eb, upper, Tlo, Thi, 200, &rb))
+        return 0;
+    if (!(ra.N < N && rb.N > N)) return 0;
+    for (i = 0; i < 45; ++i) {
+        double c = 0.5 * (ra.eta0 + rb.eta0);
+        double Tc = upper ? rb.T0 : ra.T0;
+        if (!ref_branch_root(&m, c, upper, fmax(Tlo, Tc - 0.02), fmin(Thi, Tc + 0.02), 40, &rc)) return 0;
+        if (rc.N < N) ra = rc; else rb = rc;
+        if (fabs(rc.N / N - 1.0) < 1e-12) break;
+    }
+    *out = rc;
+    return 1;
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Dense beds
+   ------------------------------------------------------------------------------------------------ */
+/* The library's capacity at V* = 1.142 (R* = 14, default bed) by bisection on N: every solve on the way is
+   either ok or too_dense (no other outcome near the edge), N just below the edge solves, N just above
+   and far above give too_dense. */
+static void test_dense_capacity_bisection(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    double lo = 1000.0, hi = 2000.0;
+    int i, st;
+    (void)state;
+    p.N = lo;
+    assert_int_equal(solve(&p, &r, NULL), VB_OK);
+    p.N = hi;
+    assert_int_equal(solve(&p, &r, NULL), VB_ERR_TOO_DENSE);
+    for (i = 0; i < 40 && hi - lo > 1e-6 * hi; ++i) {
+        p.N = 0.5 * (lo + hi);
+        st = solve(&p, &r, NULL);
+        check_work(&r, "capacity bisection");
+        if (st == VB_OK) lo = p.N;
+        else if (st == VB_ERR_TOO_DENSE) hi = p.N;
+        else fail_msg("N = %.10g (V* 1.142): status %s, expected ok or too_dense", p.N, vb_status_name(st));
+    }
+    print_message("  library capacity at V* = 1.142, R* = 14: N in [%.7f, %.7f]\n", lo, hi);
+    p.N = lo;
+    expect_solution(&p, &r, "N just below the capacity");
+    print_message("  N = %.7f: eta0 %.6f T0 %.6f z_m %.6f second_solution %d, %ld shots\n", lo, r.eta0, r.T0, r.zm,
+                  r.second_solution, r.n_shots);
+    p.N = hi;
+    expect_error(&p, VB_ERR_TOO_DENSE, "N just above the capacity");
+    p.N = 1.001 * hi;
+    expect_error(&p, VB_ERR_TOO_DENSE, "N 0.1 % above the capacity");
+    p.N = 2.0 * hi;
+    expect_error(&p, VB_ERR_TOO_DENSE, "N twice the capacity");
+    p.N = 1e6;
+    expect_error(&p, VB_ERR_TOO_DENSE, "N = 1e6");
+}
+
+/* The capacity must be the model's: at N = 1530 a solution exists (found here from shots alone: eta0 ~
+   0.16207, T0* ~ 3.9902, the hotter T0* root of the top flux), so vb_solve must return it; and
+   none exists above N ~ 1531.1 (the two T0* roots merge at eta0 ~ 0.16211; scans of eta0 up to 0.2499 find
+   no other root), so N = 1540 is too_dense. */
+static void test_dense_capacity_is_the_models(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    vb_profile prof;
+    ref s;
+    int st;
+    (void)state;
+    p.N = 1530.0;
+    assert_true(ref_branch_solution(&p, p.N, 1, 0.1605, 0.1621, 3.9, 4.1, &s));
+    assert_true(fabs(s.res) <= 1e-9);
+    VB_ASSERT_CLOSE(s.N, 1530.0, 1e-9, 0, "reference solution holds N = 1530");
+    print_message("  reference solution N = 1530: eta0 %.9f T0 %.9f z_m %.7f (|J_top/J0| %.1e)\n", s.eta0, s.T0, s.zm,
+                  fabs(s.res));
+    p.N = 1540.0;
+    expect_error(&p, VB_ERR_TOO_DENSE, "N = 1540, above the model's capacity");
+    p.N = 1530.0;
+    st = solve(&p, &r, &prof);
+    if (st != VB_OK)
+        fail_msg("N = 1530, V* = 1.142, R* = 14: vb_solve says %s, but the model has a solution there (eta0 %.7f, "
+                 "T0* %.7f, z_m* %.6f)",
+                 vb_status_name(st), s.eta0, s.T0, s.zm);
+    check_solution(&p, &r, st, &prof, "N = 1530");
+}
+
+/* Near the peak of N there are two solutions. At N = 1520 (default bed) the top flux has two T0* roots for
+   each eta0 near 0.161, and each branch meets N = 1520: the hotter at eta0 ~ 0.16143, the cooler and denser
+   at eta0 ~ 0.16182 (both found here from shots alone). The library must return one of them and flag the
+   other (second_solution: "a second, denser solution exists"). */
+static void test_dense_two_solutions_near_peak(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    vb_profile prof;
+    ref up, low;
+    int st;
+    (void)state;
+    p.N = 1520.0;
+    assert_true(ref_branch_solution(&p, p.N, 1, 0.1605, 0.1621, 3.9, 4.1, &up));
+    assert_true(ref_branch_solution(&p, p.N, 0, 0.1605, 0.1621, 3.9, 4.1, &low));
+    assert_true(fabs(up.res) <= 1e-9 && fabs(low.res) <= 1e-9);
+    VB_ASSERT_CLOSE(up.N, 1520.0, 1e-9, 0, "reference solution 1 holds N");
+    VB_ASSERT_CLOSE(low.N, 1520.0, 1e-9, 0, "reference solution 2 holds N");
+    assert_true(low.eta0 > up.eta0 * (1.0 + 1e-3)); /* two distinct beds */
+    print_message("  N = 1520: solution 1 eta0 %.9f T0 %.9f z_m %.7f; solution 2 eta0 %.9f T0 %.9f z_m %.7f\n",
+                  up.eta0, up.T0, up.zm, low.eta0, low.T0, low.zm);
+    st = solve(&p, &r, &prof);
+    if (st != VB_OK)
+        fail_msg("N = 1520, V* = 1.142, R* = 14: vb_solve says %s; the model has two solutions (eta0 %.7f and %.7f)",
+                 vb_status_name(st), up.eta0, low.eta0);
+    check_solution(&p, &r, st, &prof, "N = 1520");
+    if (!(fabs(r.eta0 / up.eta0 - 1.0) <= 1e-6 || fabs(r.eta0 / low.eta0 - 1.0) <= 1e-6))
+        fail_msg("N = 1520: vb_solve's eta0 = %.9f is neither solution (%.9f, %.9f)", r.eta0, up.eta0, low.eta0);
+    /* Known limitation (README, robustness table): these two solutions lie on the two T0* branches of the
+       inner problem, which merge at the capacity; vb_solve's second_solution flag only covers a peak of
+       N(eta0) along one branch, so it is not raised here. Returned: the looser bed, valid as checked above. */
+    VB_ASSERT_CLOSE(r.eta0, up.eta0, 1e-6, 0, "vb_solve returns the looser of the two beds");
+}
+
+/* A narrow cell near its capacity. R* = 2 holds at most about 26.3 grains in this model (the T0* roots merge
+   at eta0 ~ 0.1586); at N = 24.5 a solution exists at eta0 ~ 0.15193, T0* ~ 3.49824 (found here from shots
+   alone). N = 700 is far beyond and too_dense; N = 10 solves easily. */
+static void test_narrow_cell(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    vb_profile prof;
+    ref s;
+    int st;
+    (void)state;
+    p.R = 2.0;
+    p.N = 700.0;
+    expect_error(&p, VB_ERR_TOO_DENSE, "R* = 2, N = 700");
+    p.N = 30.0;
+    expect_error(&p, VB_ERR_TOO_DENSE, "R* = 2, N = 30 (above the model's ~26.3)");
+    p.N = 10.0;
+    expect_solution(&p, &r, "R* = 2, N = 10");
+    p.N = 24.5;
+    assert_true(ref_branch_solution(&p, p.N, 1, 0.148, 0.156, 3.3, 3.7, &s));
+    assert_true(fabs(s.res) <= 1e-9);
+    VB_ASSERT_CLOSE(s.N, 24.5, 1e-9, 0, "reference solution holds N = 24.5");
+    print_message("  R* = 2, N = 24.5 reference: eta0 %.9f T0 %.9f z_m %.7f\n", s.eta0, s.T0, s.zm);
+    st = solve(&p, &r, &prof);
+    if (st != VB_OK)
+        fail_msg("R* = 2, N = 24.5: vb_solve says %s, but the model has a solution (eta0 %.7f, T0* %.7f, z_m* %.6f)",
+                 vb_status_name(st), s.eta0, s.T0, s.zm);
+    check_solution(&p, &r, st, &prof, "R* = 2, N = 24.5");
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Nearly and exactly elastic
+   ------------------------------------------------------------------------------------------------ */
+static void test_nearly_elastic(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result a, b;
+    (void)state;
+    p.e = 0.999;
+    expect_solution(&p, &a, "e = 0.999");
+    p.e = 1.0; /* lossy walls (e_w 0.68) and base still dissipate */
+    expect_solution(&p, &b, "e = 1, e_w = 0.68");
+    /* continuous in e: the grain-grain loss at e = 0.999 is 0.2 % of that at e = 0.91 */
+    VB_ASSERT_CLOSE(a.zm, b.zm, 0.02, 0, "z_m* at e = 0.999 within 2 % of e = 1");
+    p = vb_params_default();
+    p.e_w = 1.0; /* no wall loss */
+    expect_solution(&p, &a, "e_w = 1");
+}
+
+/* e = e_w = 1: the bed loses energy only at the base, so J* is constant; J*(z_top) = 0 makes it zero
+   everywhere. Then T*' = 0 (Brey's mu* vanishes at e = 1): the bed is isothermal at T_c, the root of
+   I_e*(T_c) = 0, and the Carnahan-Starling force balance d/dz [eta Z(eta)] T_c = -eta integrates to
+       ln eta + (8 eta - 9 eta^2 + 3 eta^3)/(1 - eta)^3 = F(eta0) - z* / T_c
+   (d/d eta of the left side is D(eta)/(eta (1-eta)^4), D = 1 + 4 eta + 4 eta^2 - 4 eta^3 + eta^4), while
+   integral eta dz* = T_c [P(eta0) - P(eta(z_top))], P = eta Z = eta (1 + eta + eta^2 - eta^3)/(1-eta)^3. */
+static double cs_F(double x)
+{
+    double om = 1.0 - x;
+    return log(x) + (8.0 * x - 9.0 * x * x + 3.0 * x * x * x) / (om * om * om);
+}
+
+static double cs_P(double x)
+{
+    double om = 1.0 - x;
+    return x * (1.0 + x + x * x - x * x * x) / (om * om * om);
+}
+
+static double cs_eta_at(double eta0, double z, double T)
+{
+    double target = cs_F(eta0) - z / T, lo = log(1e-300), hi = log(eta0);
+    int i;
+    for (i = 0; i < 200; ++i) {
+        double mid = 0.5 * (lo + hi);
+        if (cs_F(exp(mid)) > target) hi = mid; else lo = mid;
+    }
+    return exp(0.5 * (lo + hi));
+}
+
+static double ie_of(vb_energy_input in, double T, double V, double e_b)
+{
+    double ie = 0.0;
+    assert_int_equal(vb_energy_input_eval(in, T, V, e_b, &ie), VB_OK);
+    return ie;
+}
+
+static void isothermal_case(vb_energy_input in, const char *name)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    vb_profile prof;
+    double Tc, a = 1e-3, b = 1e4, lo, hi, eta0, zt = 50.0, R2, Jscale, s0 = 0, s1 = 0;
+    int i, st, n = 20000;
+    p.e = 1.0;
+    p.e_w = 1.0;
+    p.input = in;
+    R2 = 6.0 * p.R * p.R;
+    /* the analytic bed */
+    assert_true(ie_of(in, a, p.V, p.e_b) > 0.0 && ie_of(in, b, p.V, p.e_b) < 0.0);
+    for (i = 0; i < 200; ++i) {
+        double c = 0.5 * (a + b);
+        if (ie_of(in, c, p.V, p.e_b) > 0.0) a = c; else b = c;
+    }
+    Tc = 0.5 * (a + b);
+    lo = 1e-12;
+    hi = 0.25 * (1.0 - 1e-9);
+    for (i = 0; i < 200; ++i) {
+        double e0 = 0.5 * (lo + hi);
+        if (R2 * Tc * (cs_P(e0) - cs_P(cs_eta_at(e0, zt, Tc))) < p.N) lo = e0; else hi = e0;
+    }
+    eta0 = 0.5 * (lo + hi);
+    for (i = 0; i <= n; ++i) {
+        double z = zt * i / n, w = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0), e = cs_eta_at(eta0, z, Tc);
+        s0 += w * e;
+        s1 += w * z * e;
+    }
+    print_message("  %s analytic: T_c %.12f, eta0 %.12f, z_m %.9f\n", name, Tc, eta0, s1 / s0);
+    st = solve(&p, &r, &prof);
+    if (st != VB_OK)
+        fail_msg("e = e_w = 1, %s (N 700, R* 14, V* 1.142, e_b 0.91): vb_solve says %s (%ld shots); the model's answer "
+                 "is the isothermal bed T* = %.9f, eta0 = %.9f, z_m* = %.7f",
+                 name, vb_status_name(st), r.n_shots, Tc, eta0, s1 / s0);
+    check_all_finite(&r, name);
+    check_work(&r, name);
+    VB_ASSERT_CLOSE(r.T0, Tc, 1e-7, 0, "T0* = T_c where I_e* = 0 (10 rtol)");
+    VB_ASSERT_CLOSE(r.eta0, eta0, 1e-7, 0, "eta0 of the analytic isothermal bed holding N");
+    VB_ASSERT_CLOSE(r.Tm, Tc, 1e-7, 0, "T_m* = T_c");
+    VB_ASSERT_CLOSE(r.zm, s1 / s0, 1e-6, 0, "z_m* of the analytic bed (Simpson, n = 20000)");
+    VB_ASSERT_CLOSE(r.N, p.N, 1e-8, 0, "N recovered");
+    /* J0* vanishes at T_c; the flux residual J_top/J0 is then 0/0: require it finite, and require the top
+       flux to be negligible against the base flux the bed would get at half the critical temperature */
+    Jscale = vb_base_flux(eta0, Tc, ie_of(in, 0.5 * Tc, p.V, p.e_b));
+    assert_true(fabs(r.flux_residual * r.J0) <= 1e-8 * Jscale);
+    assert_true(fabs(r.J0) <= 1e-6 * Jscale);
+    for (i = 0; i <= 100; ++i) {
+        double z = 0.5 * i, eta, T;
+        assert_int_equal(vb_profile_eval(&prof, z, &eta, &T), VB_OK);
+        VB_ASSERT_CLOSE(T, Tc, 1e-7, 0, "isothermal: T*(z) = T_c");
+        VB_ASSERT_CLOSE(eta, cs_eta_at(eta0, z, Tc), 1e-6, 0, "eta(z): Carnahan-Starling barometric law");
+    }
+}
+
+static void test_isothermal_elastic(void **state)
+{
+    (void)state;
+    isothermal_case(VB_INPUT_WARR_HUNTLEY, "Warr-Huntley");
+}
+
+/* the same with Richman's input, whose I_e* vanishes at T_c = (1 + e_b) V*^2/(1 - e_b) */
+static void test_isothermal_elastic_richman(void **state)
+{
+    (void)state;
+    isothermal_case(VB_INPUT_RICHMAN, "Richman");
+}
+
+/* Kumaran's input never extracts energy: with nothing dissipating there is no steady state (README's
+   no_steady_state); e = e_w = e_b = 1 under Warr-Huntley likewise (I_e* > 0 at every T*) */
+static void test_no_loss_anywhere(void **state)
+{
+    vb_params p = vb_params_default();
+    (void)state;
+    p.e = p.e_w = 1.0;
+    p.input = VB_INPUT_KUMARAN;
+    expect_error(&p, VB_ERR_NO_STEADY_STATE, "e = e_w = 1, Kumaran");
+    p.input = VB_INPUT_WARR_HUNTLEY;
+    p.e_b = 1.0;
+    expect_error(&p, VB_ERR_NO_STEADY_STATE, "e = e_w = e_b = 1, Warr-Huntley");
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Dilute, hot, weak base, wide and narrow, z_top, tolerances
+   ------------------------------------------------------------------------------------------------ */
+static void test_very_dilute(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    (void)state;
+    p.N = 10.0;
+    expect_solution(&p, &r, "N = 10");
+    p.N = 1.0;
+    expect_solution(&p, &r, "N = 1");
+}
+
+static void test_very_hot(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r5, r10;
+    (void)state;
+    p.V = 5.0;
+    expect_solution(&p, &r5, "V* = 5");
+    p.V = 10.0;
+    expect_solution(&p, &r10, "V* = 10");
+    assert_true(r10.Tm > r5.Tm && r10.zm > r5.zm);
+}
+
+/* README: too_dense is "no solution with eta0 < 1/4: the cell holds fewer grains than N"; not_fluidized is
+   a base whose energy input is not positive where the bed needs it, or a sinusoidal base whose peak
+   acceleration does not exceed g (vb_params_from_physical). A weak triangular base (V* = 0.05, 0.2) still
+   feeds a cold bed (I_e* > 0 below T_c ~ 0.05 at V* 0.05), which holds ~47 grains at most: 700 grains
+   are too_dense, 10 grains solve. */
+static void test_weak_base(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    vb_physical ph;
+    (void)state;
+    p.V = 0.05;
+    expect_error(&p, VB_ERR_TOO_DENSE, "V* = 0.05, N = 700");
+    p.V = 0.2;
+    expect_error(&p, VB_ERR_TOO_DENSE, "V* = 0.2, N = 700");
+    p.V = 0.05;
+    p.N = 10.0;
+    expect_solution(&p, &r, "V* = 0.05, N = 10");
+    memset(&ph, 0, sizeof ph);
+    ph.d = 5e-3;
+    ph.N = 700;
+    ph.R = 70e-3;
+    ph.freq = 50.0;
+    ph.amp = 0.05e-3; /* A0 omega^2 = 4.9 m/s^2 < g */
+    ph.e = ph.e_b = 0.91;
+    ph.e_w = 0.68;
+    p = vb_params_default();
+    assert_int_equal(vb_params_from_physical(&ph, &p), VB_ERR_NOT_FLUIDIZED);
+}
+
+static void test_wide_cell(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r, nowall;
+    (void)state;
+    p.R = 1000.0;
+    expect_solution(&p, &r, "R* = 1000");
+    /* At N = 700 the bed is so dilute (eta0 ~ 5e-6) that grain-grain loss, ~ eta, is below the wall loss,
+       ~ 1/R*. With the default bed's areal density (N = 700 (1000/14)^2) the walls are negligible: e_w = 1
+       instead of 0.68 changes z_m* by the wall/grain loss ratio, ~ 4e-4 / 0.4. */
+    p.N = 700.0 * (1000.0 / 14.0) * (1000.0 / 14.0);
+    expect_solution(&p, &r, "R* = 1000, N = 3.57e6");
+    p.e_w = 1.0;
+    expect_solution(&p, &nowall, "R* = 1000, N = 3.57e6, e_w = 1");
+    VB_ASSERT_CLOSE(r.zm, nowall.zm, 5e-3, 0, "R* = 1000 at the default areal density: walls change z_m* < 0.5 %");
+}
+
+static void test_z_top(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r20, r200;
+    (void)state;
+    p.z_top = 20.0;
+    expect_solution(&p, &r20, "z_top = 20");
+    p.z_top = 200.0;
+    expect_solution(&p, &r200, "z_top = 200");
+    /* the default bed is cold (T* ~ 4): the tail above 20 holds little */
+    VB_ASSERT_CLOSE(r20.zm, r200.zm, 0.05, 0, "z_top 20 vs 200 within 5 %");
+}
+
+static void test_tolerances(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result loose, tight;
+    (void)state;
+    p.rtol = 1e-2;
+    expect_solution(&p, &loose, "rtol = 1e-2");
+    p.rtol = 1e-13;
+    expect_solution(&p, &tight, "rtol = 1e-13 (the smallest valid)");
+    VB_ASSERT_CLOSE(loose.zm, tight.zm, 1e-2, 0, "a loose tolerance costs accuracy, never the root");
+    VB_ASSERT_CLOSE(loose.Tm, tight.Tm, 1e-2, 0, "a loose tolerance costs accuracy, never the root");
+    p.rtol = 1e-14; /* documented: 1e-13 <= rtol < 0.1 */
+    expect_error(&p, VB_ERR_INVALID_ARGUMENT, "rtol = 1e-14");
+    p.rtol = 0.1;
+    expect_error(&p, VB_ERR_INVALID_ARGUMENT, "rtol = 0.1");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_dense_capacity_bisection),
+        cmocka_unit_test(test_dense_capacity_is_the_models),
+        cmocka_unit_test(test_dense_two_solutions_near_peak),
+        cmocka_unit_test(test_narrow_cell),
+        cmocka_unit_test(test_nearly_elastic),
+        cmocka_unit_test(test_isothermal_elastic),
+        cmocka_unit_test(test_isothermal_elastic_richman),
+        cmocka_unit_test(test_no_loss_anywhere),
+        cmocka_unit_test(test_very_dilute),
+        cmocka_unit_test(test_very_hot),
+        cmocka_unit_test(test_weak_base),
+        cmocka_unit_test(test_wide_cell),
+        cmocka_unit_test(test_z_top),
+        cmocka_unit_test(test_tolerances),
+    };
+    return cmocka_run_group_tests_name("hard cases", tests, NULL, NULL);
+}
