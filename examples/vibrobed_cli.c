@@ -54,8 +54,15 @@ static void json_string(const char *s)
 {
     putchar('"');
     for (; *s; ++s) {
-        if (*s == '"' || *s == '\\') putchar('\\');
-        putchar(*s);
+        unsigned char ch = (unsigned char)*s;
+        if (ch == '"' || ch == '\\') {
+            putchar('\\');
+            putchar(ch);
+        } else if (ch < 0x20) {
+            printf("\\u%04x", ch); /* control characters (an argument may hold a newline) */
+        } else {
+            putchar(ch);
+        }
     }
     putchar('"');
 }

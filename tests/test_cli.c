@@ -150,6 +150,10 @@ static void test_errors(void **state)
     expect_error("solve --N 5000", "too_dense");
     expect_error("profile --dz 0", "invalid_argument");
     expect_error("solve --e 0.1", "ill_posed");
+    /* an argument with a newline is escaped: the error stays one valid JSON line */
+    expect_error("solve --eb \"$(printf 'a\\nb')\"", "invalid_argument");
+    assert_non_null(strstr(out, "a\\u000ab"));
+    assert_int_equal((int)(strchr(out, '\n') - out), (int)strlen(out) - 1);
 }
 
 /* --guess, --preset, --bulk and the new keys err_zm, err_Tm, jac. */
