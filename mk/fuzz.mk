@@ -6,7 +6,8 @@
 #                    each in FUZZ_JOBS (2) parallel processes (libFuzzer -fork); stops at the first finding
 #   make fuzz-short  the CI-sized run: FUZZ_SHORT_SECONDS (25) seconds per target, < 60 s in all
 #
-# Corpora persist in $(BUILD)/fuzz/corpus/<target>; findings (crash-*, timeout-*, oom-*) land in
+# Corpora persist in $(BUILD)/fuzz/corpus/<target>; findings (crash-*, timeout-*, oom-*; slow-unit-* are kept
+# but are not findings: a bed near its capacity may take the solver's whole work budget) land in
 # $(BUILD)/fuzz/artifacts/<target>/ (emptied at the start of each run) and fail the target. Reproduce one with ./$(BUILD)/fuzz/<target> <file>
 # (FUZZ_VERBOSE=1 prints fuzz_solve's parameters before each solve). Add FUZZ_ARGS=-ignore_crashes=1 to
 # keep going past findings and collect them all.
@@ -49,7 +50,7 @@ define fuzz_run
 	end=$$(date +%s); \
 	runs=$$(grep -oE '^#[0-9]+' $(FUZZ_DIR)/$(1).log | tail -1 | tr -d '#'); \
 	echo "   $(1): $${runs:-?} executions in $$((end - start)) s, exit $$rc (log: $(FUZZ_DIR)/$(1).log)"; \
-	found=$$(ls $(FUZZ_DIR)/artifacts/$(1) | wc -l); \
+	found=$$(ls $(FUZZ_DIR)/artifacts/$(1) | grep -v '^slow-unit-' | wc -l); \
 	if [ "$$found" -ne 0 ]; then echo "   $(1): $$found finding(s) in $(FUZZ_DIR)/artifacts/$(1)/"; \
 	  grep -m3 -A3 'invariant failed\|runtime error\|ERROR: AddressSanitizer\|ERROR: libFuzzer' $(FUZZ_DIR)/$(1).log; exit 1; fi; \
 	if [ $$rc -ne 0 ]; then tail -20 $(FUZZ_DIR)/$(1).log; exit $$rc; fi
