@@ -6,10 +6,23 @@
    one-dimensional hydrodynamic model of the paper in shared/paper ("Hydrodynamic model for a vibrofluidized
    granular bed"): Carnahan-Starling force balance (2.4), energy balance (2.25) with the Brey (2.9), Jenkins
    (2.18) or Fourier (2.8) heat flux, grain-grain (2.21) and grain-wall (2.22) dissipation, Warr-Huntley,
-   Richman or Kumaran energy input at the base (3.1), and shooting on (eta0, T0*) to meet J(z_top) = 0 and
-   6 R*^2 integral(eta) = N (3.6). Inputs are measurable: N, R* = R/d, V* = V/sqrt(g d), restitutions e
-   (grain-grain), e_w (grain-wall), e_b (grain-base). Outputs: eta0, T0*, the profiles eta(z*) and T*(z*),
-   the centre-of-mass height z_m* and the eta-weighted mean temperature T_m*.
+   Richman or Kumaran energy input at the base (3.1) (or the exact sinusoidal base, tabulated), and shooting
+   on (eta0, T0*) to meet J(z_top) = 0 and 6 R*^2 integral(eta) = N (3.6); optionally a Knudsen cap
+   (section 5). Inputs are measurable: N, R* = R/d, V* = V/sqrt(g d), restitutions e (grain-grain), e_w
+   (grain-wall), e_b (grain-base). Outputs: eta0, T0*, the profiles eta(z*) and T*(z*), the centre-of-mass
+   height z_m* and the eta-weighted mean temperature T_m*, with error estimates. Also: sweeps and scaling
+   fits (section 6), the inverse problem (V* for a target z_m*), and a DEM initializer.
+
+   API GUIDE (in the order of the declarations below)
+   ---------
+       status codes ........ vb_status_string, vb_status_name
+       closures ............ vb_eos_force_balance, vb_g0, vb_chi, vb_brey_*, vb_jenkins_bracket, vb_gamma_*
+       energy input ........ vb_ie_warr_huntley, vb_ie_richman, vb_ie_kumaran, vb_ie_sine, vb_ie_table_*
+       integrator, roots ... vb_dopri5, vb_dense_eval, vb_brent
+       the model ........... vb_params(_default, _preset, _from_physical), vb_model_init, vb_rhs
+       profiles ............ vb_profile_init, vb_profile_eval
+       solving ............. vb_shoot, vb_solve, vb_params_warm_start, vb_sweep, vb_scaling_fit
+       embedding ........... vb_solve_target, vb_amplitude_from_V, vb_profile_sample_height, vb_dem_init
 
    HOW TO INCLUDE
    --------------
@@ -25,7 +38,7 @@
        int st = vb_solve(&p, &r, NULL);            // NULL: bulk numbers only, no profile storage
        if (st != VB_OK) { fprintf(stderr, "%s\n", vb_status_string(st)); return 1; }
        printf("z_m* = %.4f  T_m* = %.4f\n", r.zm, r.Tm);
-       // profiles: vb_profile_node buf[4096]; vb_profile prof; vb_profile_init(&prof, buf, 4096);
+       // profiles: static vb_profile_node buf[VB_MAX_STEPS]; vb_profile prof; vb_profile_init(&prof, buf, VB_MAX_STEPS);
        // vb_solve(&p, &r, &prof); vb_profile_eval(&prof, 3.0, &eta, &T);
 
    MEMORY AND THREADS
@@ -38,7 +51,11 @@
    --------------------
        VIBROBED_STATIC        make every function static (private copy per translation unit)
        VB_ASSERT(x)           internal consistency checks (default: assert from <assert.h>)
-       VB_MAX_STEPS           integrator step cap per shot (default 20000)
+       VB_MAX_STEPS           integrator step cap per shot, and a profile capacity that always suffices (20000)
+       VB_MAX_SHOTS           shots per solve before VB_ERR_WORK_LIMIT (1500)
+       VB_MAX_RHS             right-hand-side evaluations per solve before VB_ERR_WORK_LIMIT (5000000)
+       VB_DEM_MAX_TRIES       placement attempts per particle in vb_dem_init (100000)
+       VB_TARGET_EDGE_TOL     resolution in ln V* of the fluidization edge in vb_solve_target (1e-3)
 
    DIMENSIONLESS UNITS
    -------------------
@@ -47,7 +64,9 @@
 
    VERSION HISTORY
    ---------------
-   0.1.0 (2026-12-12)  first release: closures, exact Warr-Huntley, DOPRI5 shooting, CLI.
+   0.1.0 (2026-12-12)  first release: closures, exact Warr-Huntley and sinusoidal bases, tables, DOPRI5,
+                       coarse-nested + Newton shooting, Knudsen tops, sweeps and scaling, inverse problem,
+                       DEM initializer, CLI.
 */
 #ifndef VIBROBED_H_INCLUDED
 #define VIBROBED_H_INCLUDED
