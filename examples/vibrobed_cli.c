@@ -356,6 +356,7 @@ static int cmd_profile(int argc, char **argv)
     if (st != VB_OK) return fail_status(st);
     /* to z_top; a Knudsen tail is printed up to z_top as well (it is defined above z_c without limit) */
     zend = prof.has_tail ? vb__max(o.p.z_top == 0.0 ? 50.0 : o.p.z_top, prof.z_c) : prof.z_top;
+    if (!(zend / o.dz <= 1e7)) return fail("invalid_argument", "--dz is too small for this z_top (over 10^7 rows)", 2);
     n = (long)floor(zend / o.dz + 1e-9);
     printf("z,eta,T\n");
     for (i = 0; i <= n; ++i) {

@@ -13,8 +13,10 @@
        J0* = 0 and J_top/J0* is 0/0).
 
    Cost: every solve gets --rtol 1e-3 first (later tokens may override it with values from the --rtol
-   dictionary); --repeat only takes values <= 3 or invalid ones; --dz and scaling's --N/--V lists come from
-   small dictionaries (the --dz dictionary includes 1e-300, whose floor(z_top/dz) does not fit a long). */
+   dictionary), scaling a 2 x 2 grid; --ztop takes dictionary values only (z_top < 2 or 1e300 makes a
+   0.1-0.2 s solve, 30 times that instrumented); --repeat only takes values <= 3 or invalid ones; --dz and scaling's
+   --N/--V lists come from small dictionaries (lists of at most 3 values; the --dz dictionary includes
+   1e-300, whose floor(z_top/dz) does not fit a long). FUZZ_VERBOSE=1 prints each command line. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stddef.h>
@@ -75,14 +77,14 @@ static unsigned rd_u8(reader *r)
 
 static const char *const COMMANDS[] = {"solve", "profile", "ie", "scaling", "--version", "", "Solve", "help", "-h"};
 
-typedef enum { V_NUM, V_RTOL, V_REPEAT, V_DZ, V_LIST, V_FLUX, V_INPUT, V_EOS, V_PRESET, V_TOP, V_GUESS, V_FLAG } vkind;
+typedef enum { V_NUM, V_ZTOP, V_RTOL, V_REPEAT, V_DZ, V_LIST, V_FLUX, V_INPUT, V_EOS, V_PRESET, V_TOP, V_GUESS, V_FLAG } vkind;
 typedef struct opt {
     const char *name;
     vkind kind;
 } opt;
 static const opt OPTIONS[] = {
     {"--N", V_NUM},       {"--R", V_NUM},       {"--V", V_NUM},         {"--e", V_NUM},       {"--ew", V_NUM},
-    {"--eb", V_NUM},      {"--ztop", V_NUM},    {"--rtol", V_RTOL},     {"--repeat", V_REPEAT}, {"--dz", V_DZ},
+    {"--eb", V_NUM},      {"--ztop", V_ZTOP},    {"--rtol", V_RTOL},     {"--repeat", V_REPEAT}, {"--dz", V_DZ},
     {"--d", V_NUM},       {"--Rdim", V_NUM},    {"--freq", V_NUM},      {"--amp", V_NUM},     {"--g", V_NUM},
     {"--T", V_NUM},       {"--flux", V_FLUX},   {"--input", V_INPUT},   {"--eos", V_EOS},     {"--preset", V_PRESET},
     {"--top", V_TOP},     {"--guess", V_GUESS}, {"--bulk", V_FLAG},     {"--N", V_LIST},      {"--V", V_LIST},
@@ -94,6 +96,8 @@ static const char *const NUMS[] = {"0",     "-0",   "1",     "-1",    "0.5",   "
                                    "0.68",  "1e-300", "1e300", "inf", "-inf", "nan",    "NaN",    "1e-13", "0.1",
                                    "abc",   "",     " 1",    "1 ",    "0x10",  "1e",     "2.5e-1", "1e308", "4.9e-324",
                                    "1.0",   "50",   "200",   "0.01",  "5e-3",  "0.07",   "50",     "3e-3",  "0.999"};
+/* z_top below ~2 or huge is a 0.1-0.2 s too_dense / not_fluidized solve (5 s instrumented): kept out */
+static const char *const ZTOPS[] = {"5", "20", "50", "200", "0", "-1", "nan", "inf", "-inf", "abc", "", "1e-300", "2e1"};
 static const char *const RTOLS[] = {"1e-3", "1e-2", "1e-4", "0.1", "1e-14", "1e-13", "0", "nan", "-1", "abc", "0.05"};
 static const char *const REPEATS[] = {"1", "2", "3", "0", "-1", "1.5", "100001", "1e9", "nan", "abc", ""};
 static const char *const DZS[] = {"0.25", "1", "0.05", "0", "-1", "inf", "nan", "1e-300", "1e300", "abc", "5"};
@@ -168,6 +172,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         argv[argc++] = (char *)"--rtol";
         argv[argc++] = (char *)"1e-3";
     }
+    if (cmd == 3) { /* scaling: a 2 x 2 grid; later --N/--V tokens replace it by at most 3 values each */
+        argv[argc++] = (char *)"--N";
+        argv[argc++] = (char *)"350,700";
+        argv[argc++] = (char *)"--V";
+        argv[argc++] = (char *)"1.142,1.544";
+    }
     n_tok = (int)(rd_u8(&rd) % 15);
     for (k = 0; k < n_tok && argc < MAX_ARGS - 1; ++k) {
         const opt *o = &PICK(OPTIONS, rd_u8(&rd));
@@ -178,6 +188,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (b == 255) continue; /* the value is missing */
         switch (o->kind) {
         case V_NUM: v = (b >= 200) ? raw_string(&rd, raw[argc]) : PICK(NUMS, b); break;
+        case V_ZTOP: v = PICK(ZTOPS, b); break;
         case V_RTOL: v = PICK(RTOLS, b); break;
         case V_REPEAT: v = PICK(REPEATS, b); break;
         case V_DZ: v = PICK(DZS, b); break;
@@ -209,6 +220,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             off += (size_t)snprintf(g_cmdline + off, sizeof g_cmdline - off, " '%s'", argv[i]);
     }
 
+    if (getenv("FUZZ_VERBOSE")) fprintf(stderr, "fuzz_cli: vibrobed%s\n", g_cmdline); /* to reproduce a slow input */
     fflush(stdout);
     if (ftruncate(fileno(stdout), 0) != 0) abort();
     rewind(stdout);

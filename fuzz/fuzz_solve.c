@@ -8,8 +8,8 @@
      - vb_solve: invalid_argument exactly when vb_params_problem() names a problem; on success every
        returned double is finite, 0 < eta0 < 1/4, T0* > 0, both residuals <= max(rtol, 1e-10), N recovered,
        the profile (if any) starts at (eta0, T0*) and stays in 0 <= eta < 1/4, T* > 0; on error the
-       physical fields are zero; work stays under the caps of tests/test_hard_cases.c (2000 shots,
-       2e7 right-hand sides);
+       physical fields are zero; work stays under the documented caps (VB_MAX_SHOTS shots and VB_MAX_RHS
+       right-hand sides, plus the final recorded shot);
      - closures evaluated inside their documented domain (0 <= eta < 1/4, T* > 0, restitutions in (0, 1],
        moderate magnitudes) are finite; vb_energy_input_eval is ok exactly for valid arguments (or
        nonfinite when the value overflows), and then finite; V* = 0 gives -4 (1 - e_b^2) T*^2;
@@ -33,8 +33,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define CAP_SHOTS 2000L
-#define CAP_RHS 20000000L
+/* the documented work caps, plus the final recorded shot (see tests/test_hard_cases.c) */
+#define CAP_SHOTS (VB_MAX_SHOTS + 2L)
+#define CAP_RHS (VB_MAX_RHS + 2L * 7L * VB_MAX_STEPS)
 
 static void print_context(void);
 #define CHECK(cond, ...)                                                                                        \

@@ -4,7 +4,8 @@
 #
 #   make fuzz        FUZZ_SOLVE_RUNS (1e6) executions of fuzz_solve, then FUZZ_CLI_RUNS (1e5) of fuzz_cli,
 #                    each in FUZZ_JOBS (2) parallel processes (libFuzzer -fork); stops at the first finding
-#   make fuzz-short  the CI-sized run: FUZZ_SHORT_SECONDS (25) seconds per target, < 60 s in all
+#   make fuzz-short  the CI-sized run: FUZZ_SHORT_SECONDS (20) seconds per target (a slow
+#                    input can overrun it by a few seconds), < 60 s in all
 #
 # Corpora persist in $(BUILD)/fuzz/corpus/<target>; findings (crash-*, timeout-*, oom-*; slow-unit-* are kept
 # but are not findings: a bed near its capacity may take the solver's whole work budget) land in
@@ -17,7 +18,7 @@ FUZZ_CFLAGS        := -std=c99 -Wall -Wextra -pedantic -O1 -g -I.
 FUZZ_SOLVE_RUNS    ?= 1000000
 FUZZ_CLI_RUNS      ?= 100000
 FUZZ_JOBS          ?= 2
-FUZZ_SHORT_SECONDS ?= 25
+FUZZ_SHORT_SECONDS ?= 20
 FUZZ_TIMEOUT       ?= 30
 FUZZ_ARGS          ?=
 FUZZ_DIR           := $(BUILD)/fuzz
@@ -48,11 +49,11 @@ define fuzz_run
 	./$(FUZZ_DIR)/$(1) $(2) -timeout=$(FUZZ_TIMEOUT) -print_final_stats=1 $(FUZZ_ARGS) \
 	  -artifact_prefix=$(FUZZ_DIR)/artifacts/$(1)/ $(FUZZ_DIR)/corpus/$(1) > $(FUZZ_DIR)/$(1).log 2>&1 || rc=$$?; \
 	end=$$(date +%s); \
-	runs=$$(grep -oE '^#[0-9]+' $(FUZZ_DIR)/$(1).log | tail -1 | tr -d '#'); \
+	runs=$$(grep -aoE '^#[0-9]+' $(FUZZ_DIR)/$(1).log | tail -1 | tr -d '#'); \
 	echo "   $(1): $${runs:-?} executions in $$((end - start)) s, exit $$rc (log: $(FUZZ_DIR)/$(1).log)"; \
 	found=$$(ls $(FUZZ_DIR)/artifacts/$(1) | grep -v '^slow-unit-' | wc -l); \
 	if [ "$$found" -ne 0 ]; then echo "   $(1): $$found finding(s) in $(FUZZ_DIR)/artifacts/$(1)/"; \
-	  grep -m3 -A3 'invariant failed\|runtime error\|ERROR: AddressSanitizer\|ERROR: libFuzzer' $(FUZZ_DIR)/$(1).log; exit 1; fi; \
+	  grep -a -m3 -A3 'invariant failed\|runtime error\|ERROR: AddressSanitizer\|ERROR: libFuzzer' $(FUZZ_DIR)/$(1).log; exit 1; fi; \
 	if [ $$rc -ne 0 ]; then tail -20 $(FUZZ_DIR)/$(1).log; exit $$rc; fi
 endef
 

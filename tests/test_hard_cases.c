@@ -8,11 +8,11 @@
    (vb_model_dissipation depends on eta and T* only, so the profile's eta and T* suffice). Every error is
    checked too (check_error): the documented status, zeroed physical fields, finite everything.
 
-   Bounded work. The library documents a per-shot step cap (VB_MAX_STEPS) but no cap on a whole solve;
-   this file enforces, on every solve, success or not:
-       n_shots <= CAP_SHOTS = 2000,  n_rhs <= CAP_RHS = 2e7,  n_steps_last <= VB_MAX_STEPS.
-   (The dearest solves seen: a too_dense bed with a weak base, V* = 0.2, about 1800 shots and 9e6 RHS
-   evaluations; a default solve takes 15-45 shots and 4e3-3e4 evaluations.)
+   Bounded work: the documented caps. A shot takes at most VB_MAX_STEPS steps; a solve asks for work before
+   every residual evaluation and stops at VB_MAX_SHOTS shots or VB_MAX_RHS right-hand sides (work_limit),
+   and its final recorded shot may add one more. So on every solve, success or not:
+       n_shots <= CAP_SHOTS = VB_MAX_SHOTS + 2,  n_rhs <= CAP_RHS = VB_MAX_RHS + 2 shots of 7 VB_MAX_STEPS,
+       n_steps_last <= VB_MAX_STEPS.
 
    Where the library's answer is checked against the model rather than against itself (the capacity, the
    two solutions near the peak of N, the narrow cell), the reference is computed here from vb_shoot alone:
@@ -23,8 +23,8 @@
 
 #include <string.h>
 
-#define CAP_SHOTS 2000L
-#define CAP_RHS 20000000L
+#define CAP_SHOTS (VB_MAX_SHOTS + 2L)
+#define CAP_RHS (VB_MAX_RHS + 2L * 7L * VB_MAX_STEPS)
 
 static vb_profile_node nodes[VB_MAX_STEPS];
 
