@@ -336,7 +336,8 @@ static int cmd_solve(int argc, char **argv)
            "\"flux_residual\":%.3e,\"number_residual\":%.3e,\"n_steps\":%ld,\"n_outer\":%d,\"second_solution\":%s,"
            "\"rtol\":%.3g,\"profile_nodes\":%d,\"jac\":[%.10g,%.10g,%.10g,%.10g],\"zc\":%s}\n",
            r.eta0, r.T0, r.dT0, r.zm, r.Tm, r.N, r.n_rhs, r.n_rhs_last, r.n_shots, t_us, r.err_zm, r.err_Tm,
-           r.flux_residual, r.number_residual, r.n_steps, r.n_outer, r.second_solution ? "true" : "false", o.p.rtol,
+           r.flux_residual, r.number_residual, r.n_steps, r.n_outer, r.second_solution ? "true" : "false",
+           o.p.rtol == 0.0 ? 1e-8 : o.p.rtol, /* the tolerance in force: 0 means the default */
            o.bulk ? 0 : prof.count, r.jac[0][0], r.jac[0][1], r.jac[1][0], r.jac[1][1], zc);
     return 0;
 }
