@@ -7,7 +7,7 @@
 #   make fuzz-short  the CI-sized run: FUZZ_SHORT_SECONDS (20) seconds per target (a slow
 #                    input can overrun it by a few seconds), < 60 s in all
 #
-# Corpora persist in $(BUILD)/fuzz/corpus/<target>; findings (crash-*, timeout-*, oom-*; slow-unit-* are kept
+# `make fuzz` corpora persist in $(BUILD)/fuzz/corpus/<target> (fuzz-short starts from an empty one); findings (crash-*, timeout-*, oom-*; slow-unit-* are kept
 # but are not findings: a bed near its capacity may take the solver's whole work budget) land in
 # $(BUILD)/fuzz/artifacts/<target>/ (emptied at the start of each run) and fail the target. Reproduce one with ./$(BUILD)/fuzz/<target> <file>
 # (FUZZ_VERBOSE=1 prints fuzz_solve's parameters before each solve). Add FUZZ_ARGS=-ignore_crashes=1 to
@@ -39,15 +39,15 @@ $(FUZZ_DIR)/fuzz_cli: fuzz/fuzz_cli.c $(FUZZ_DIR)/vibrobed_cli.o | $(FUZZ_DIR)
 
 fuzz-build: $(FUZZ_DIR)/fuzz_solve $(FUZZ_DIR)/fuzz_cli
 
-# $(call fuzz_run,target,libFuzzer limits): run one target with its corpus and artifact directories, then
-# fail if it left a finding. Prints the executions and wall time.
+# $(call fuzz_run,target,libFuzzer limits,corpus directory): run one target with its corpus and artifact
+# directories, then fail if it left a finding. Prints the executions and wall time.
 define fuzz_run
-	@mkdir -p $(FUZZ_DIR)/corpus/$(1) $(FUZZ_DIR)/artifacts/$(1)
+	@mkdir -p $(3) $(FUZZ_DIR)/artifacts/$(1)
 	@rm -f $(FUZZ_DIR)/artifacts/$(1)/*
 	@echo "== fuzz $(1): $(2)"
 	@start=$$(date +%s); rc=0; \
 	./$(FUZZ_DIR)/$(1) $(2) -timeout=$(FUZZ_TIMEOUT) -print_final_stats=1 $(FUZZ_ARGS) \
-	  -artifact_prefix=$(FUZZ_DIR)/artifacts/$(1)/ $(FUZZ_DIR)/corpus/$(1) > $(FUZZ_DIR)/$(1).log 2>&1 || rc=$$?; \
+	  -artifact_prefix=$(FUZZ_DIR)/artifacts/$(1)/ $(3) > $(FUZZ_DIR)/$(1).log 2>&1 || rc=$$?; \
 	end=$$(date +%s); \
 	runs=$$(grep -aoE '^#[0-9]+' $(FUZZ_DIR)/$(1).log | tail -1 | tr -d '#'); \
 	echo "   $(1): $${runs:-?} executions in $$((end - start)) s, exit $$rc (log: $(FUZZ_DIR)/$(1).log)"; \
@@ -58,8 +58,8 @@ define fuzz_run
 endef
 
 fuzz: fuzz-build
-	$(call fuzz_run,fuzz_solve,-fork=$(FUZZ_JOBS) -runs=$(FUZZ_SOLVE_RUNS))
-	$(call fuzz_run,fuzz_cli,-fork=$(FUZZ_JOBS) -runs=$(FUZZ_CLI_RUNS))
+	$(call fuzz_run,fuzz_solve,-fork=$(FUZZ_JOBS) -runs=$(FUZZ_SOLVE_RUNS),$(FUZZ_DIR)/corpus/fuzz_solve)
+	$(call fuzz_run,fuzz_cli,-fork=$(FUZZ_JOBS) -runs=$(FUZZ_CLI_RUNS),$(FUZZ_DIR)/corpus/fuzz_cli)
 
 # CI: both targets even if the first finds something; fails if either did.
 fuzz-short: fuzz-build
@@ -69,8 +69,11 @@ fuzz-short: fuzz-build
 	exit $$rc
 
 .PHONY: fuzz-short-solve fuzz-short-cli
+# a fresh corpus each time, so the run's length does not grow with what `make fuzz` has collected
 fuzz-short-solve: $(FUZZ_DIR)/fuzz_solve
-	$(call fuzz_run,fuzz_solve,-max_total_time=$(FUZZ_SHORT_SECONDS))
+	@rm -rf $(FUZZ_DIR)/corpus-short/fuzz_solve
+	$(call fuzz_run,fuzz_solve,-max_total_time=$(FUZZ_SHORT_SECONDS),$(FUZZ_DIR)/corpus-short/fuzz_solve)
 
 fuzz-short-cli: $(FUZZ_DIR)/fuzz_cli
-	$(call fuzz_run,fuzz_cli,-max_total_time=$(FUZZ_SHORT_SECONDS))
+	@rm -rf $(FUZZ_DIR)/corpus-short/fuzz_cli
+	$(call fuzz_run,fuzz_cli,-max_total_time=$(FUZZ_SHORT_SECONDS),$(FUZZ_DIR)/corpus-short/fuzz_cli)
