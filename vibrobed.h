@@ -613,6 +613,7 @@ VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, dou
 #define VIBROBED_IMPLEMENTATION_INCLUDED
 
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 #include <float.h>
 
@@ -628,6 +629,16 @@ extern "C" {
 #define VB__PI 3.14159265358979323846
 #define VB__SQRT2 1.41421356237309504880
 #define VB__SQRTPI 1.77245385090551602730
+
+/* Small helpers on the integrator's per-stage path: inlined, since a call per closure costs as much as
+   the closure (measured: the shot's right-hand side with and without). */
+#if defined(__GNUC__) || defined(__clang__)
+#define VB__INLINE static __inline__ __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define VB__INLINE static __forceinline
+#else
+#define VB__INLINE static inline
+#endif
 
 /* ------------------------------------------------------------------------------------------------
    Utilities
@@ -672,7 +683,9 @@ static int vb__finite(double x) { return isfinite(x); }
 /* ------------------------------------------------------------------------------------------------
    Closures (section 2)
    ------------------------------------------------------------------------------------------------ */
-VB_API vb_eos_terms vb_eos_force_balance(vb_eos eos, double eta)
+/* The force-balance terms, with one division (1/D) instead of four: they sit on the integrator's serial
+   path, where each division's latency counts. */
+VB__INLINE vb_eos_terms vb__eos_terms(vb_eos eos, double eta)
 {
     vb_eos_terms t;
     if (eos == VB_EOS_IDEAL) {
@@ -686,20 +699,22 @@ VB_API vb_eos_terms vb_eos_force_balance(vb_eos eos, double eta)
         double x = eta, om = 1.0 - x;
         double D = 1.0 + x * (4.0 + x * (4.0 + x * (-4.0 + x)));
         double dD = 4.0 + x * (8.0 + x * (-12.0 + 4.0 * x));
-        double om3 = om * om * om, om4 = om3 * om;
+        double iD = 1.0 / D, om3 = om * om * om, om4 = om3 * om;
         double q = 1.0 + x * (1.0 + x * (1.0 - x)); /* 1 + eta + eta^2 - eta^3 */
         double dq = 1.0 + x * (2.0 - 3.0 * x);
-        t.psi = om4 / D;
-        t.phi = om * q / D;
-        t.dpsi = (-4.0 * om3 * D - om4 * dD) / (D * D);
-        t.dphi = ((-q + om * dq) * D - om * q * dD) / (D * D);
+        t.psi = om4 * iD;
+        t.phi = om * q * iD;
+        t.dpsi = (-4.0 * om3 - om4 * dD * iD) * iD;
+        t.dphi = ((-q + om * dq) - om * q * dD * iD) * iD;
     }
     return t;
 }
 
+VB_API vb_eos_terms vb_eos_force_balance(vb_eos eos, double eta) { return vb__eos_terms(eos, eta); }
+
 VB_API double vb_deta_dz(vb_eos eos, double eta, double T, double dTdz)
 {
-    vb_eos_terms t = vb_eos_force_balance(eos, eta);
+    vb_eos_terms t = vb__eos_terms(eos, eta);
     return -eta / T * (t.psi + t.phi * dTdz);
 }
 
@@ -744,7 +759,7 @@ VB_API double vb_jenkins_bracket(double eta)
 }
 
 /* eta * bracket, regular at eta = 0 because eta/G = 2(1-eta)^3/(2-eta); and its eta-derivative. */
-static void vb__jenkins_eta_bracket(double eta, double *L, double *dL)
+VB__INLINE void vb__jenkins_eta_bracket(double eta, double *L, double *dL)
 {
     double om = 1.0 - eta, tm = 2.0 - eta;
     double G = eta * (2.0 - eta) / (2.0 * om * om * om);
@@ -790,7 +805,7 @@ static double vb__flux_coeff(vb_flux_law law)
 }
 
 /* k(eta) and dk/d eta of the unified flux form above. */
-static void vb__conductivity(vb_flux_law law, double kappa_star, double mu_star, const vb_eos_terms *et,
+VB__INLINE void vb__conductivity(vb_flux_law law, double kappa_star, double mu_star, const vb_eos_terms *et,
                              double eta, double *k, double *dk)
 {
     switch (law) {
@@ -817,7 +832,7 @@ static void vb__conductivity(vb_flux_law law, double kappa_star, double mu_star,
 VB_API double vb_energy_flux(vb_flux_law law, vb_eos eos, double e, double eta, double T, double dTdz)
 {
     double ks = 0.0, ms = 0.0, k, dk;
-    vb_eos_terms et = vb_eos_force_balance(eos, eta);
+    vb_eos_terms et = vb__eos_terms(eos, eta);
     if (law == VB_FLUX_BREY) {
         ks = vb_brey_kappa_star(e);
         ms = vb_brey_mu_star(e);
@@ -1544,11 +1559,6 @@ static const double vb__dp_d[7] = {-12715105075.0 / 11282082432.0, 0.0, 87487479
                                    -10690763975.0 / 1880347072.0,  701980252875.0 / 199316789632.0,
                                    -1453857185.0 / 822651844.0,    69997945.0 / 29380423.0};
 
-VB_API double vb_dense_eval(const vb_dense_step *s, int i, double t)
-{
-    double th = (t - s->t) / s->h, th1 = 1.0 - th;
-    return s->c[0][i] + th * (s->c[1][i] + th1 * (s->c[2][i] + th * (s->c[3][i] + th1 * s->c[4][i])));
-}
 
 static double vb__rms_norm(int n, const double *v, const double *sk)
 {
@@ -1559,6 +1569,47 @@ static double vb__rms_norm(int n, const double *v, const double *sk)
         s += q * q;
     }
     return sqrt(s / n);
+}
+
+/* x^a (x > 0, |a| < 1) to about 0.1 % relative, for the step-size controller only: 2^(a log2 x) with
+   log2 and 2^f from the exponent bits and quadratic fits on the mantissa. libm's pow (or an exp and a log)
+   costs a sixth of a step on the 6-component shot, while the controller's factor, clamped to [0.1, 5]
+   and multiplied by a safety factor 0.9, needs two digits. Deterministic: repeated solves stay
+   bit-identical. */
+VB__INLINE double vb__pow_rough(double x, double a)
+{
+    uint64_t bits;
+    double f, l2, y, r, scale;
+    int e, n;
+    memcpy(&bits, &x, sizeof bits);
+    e = (int)((bits >> 52) & 0x7ff) - 1023;
+    if (e == -1023) return a > 0.0 ? 0.0 : 1e300; /* zero or subnormal: not reached (callers clamp) */
+    bits = (bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL;
+    memcpy(&f, &bits, sizeof f);
+    f -= 1.0;                                              /* x = 2^e (1 + f), f in [0, 1) */
+    l2 = (double)e + f * (1.4426950408889634 - f * (0.6397 - f * 0.1970)); /* log2(1+f), |err| < 1e-3 */
+    y = a * l2;
+    n = (int)floor(y);
+    f = y - (double)n;                                    /* 2^f, f in [0, 1) */
+    r = 1.0 + f * (0.6931471805599453 + f * (0.2274 + f * 0.0794));
+    bits = (uint64_t)(n + 1023) << 52;
+    memcpy(&scale, &bits, sizeof scale);
+    return r * scale;
+}
+
+/* All components of a step's dense output at t (theta computed once). */
+VB__INLINE void vb__dense_all(const vb_dense_step *s, int n, double t, double *y)
+{
+    double th = (t - s->t) / s->h, th1 = 1.0 - th;
+    int i;
+    for (i = 0; i < n; ++i)
+        y[i] = s->c[0][i] + th * (s->c[1][i] + th1 * (s->c[2][i] + th * (s->c[3][i] + th1 * s->c[4][i])));
+}
+
+VB_API double vb_dense_eval(const vb_dense_step *s, int i, double t)
+{
+    double th = (t - s->t) / s->h, th1 = 1.0 - th;
+    return s->c[0][i] + th * (s->c[1][i] + th1 * (s->c[2][i] + th * (s->c[3][i] + th1 * s->c[4][i])));
 }
 
 /* Brent on an event function along the dense output of one step. */
@@ -1572,9 +1623,8 @@ static double vb__event_on_dense(void *user, double t, int *fail)
 {
     const vb__event_ctx *ctx = (const vb__event_ctx *)user;
     double y[VB_ODE_MAX_DIM], g[VB_ODE_MAX_EVENTS];
-    int i;
     (void)fail;
-    for (i = 0; i < ctx->prob->dim; ++i) y[i] = vb_dense_eval(ctx->step, i, t);
+    vb__dense_all(ctx->step, ctx->prob->dim, t, y);
     ctx->prob->events(ctx->prob->user, t, y, g);
     return g[ctx->which];
 }
@@ -1587,38 +1637,51 @@ static int vb__event_fires(int dir, double g0, double g1)
     return 0;
 }
 
-/* Look for the earliest event inside an accepted step: sign checks at the end and at two interior
-   dense-output points (so a quick double crossing is not missed), then Brent on the dense output. */
-static int vb__locate_event(const vb_ode_problem *prob, const vb_dense_step *st, const double *g_start, double rtol,
-                            double *t_event)
+/* Look for the earliest event inside an accepted step. First a screen: the event functions at the step's
+   start, middle and end; if each keeps its sign with a margin of twice its second difference (four times
+   the largest departure of the parabola through the three values from its chord), no crossing can hide in
+   the step and the search stops there, at one dense evaluation per step. Otherwise sign checks at 1/4,
+   1/2, 3/4 and the end (a quick dip and back, seen at loose tolerances with eta touching 1/4, must not
+   hide), then Brent on the dense output of the first bracketing quarter. */
+static int vb__locate_event(const vb_ode_problem *prob, const vb_dense_step *st, const double *g_start,
+                            const double *g_end, double rtol, double *t_event)
 {
-    static const double probe[3] = {1.0 / 3.0, 2.0 / 3.0, 1.0};
-    double gprev[VB_ODE_MAX_EVENTS], gcur[VB_ODE_MAX_EVENTS], y[VB_ODE_MAX_DIM];
+    double gprev[VB_ODE_MAX_EVENTS], gcur[VB_ODE_MAX_EVENTS], gmid[VB_ODE_MAX_EVENTS], y[VB_ODE_MAX_DIM];
     double tprev = st->t;
-    int j, i, k;
+    int j, k, quiet = 1;
     VB_ASSERT(prob->n_events > 0 && prob->n_events <= VB_ODE_MAX_EVENTS);
+    vb__dense_all(st, prob->dim, st->t + 0.5 * st->h, y);
+    prob->events(prob->user, st->t + 0.5 * st->h, y, gmid);
+    for (k = 0; k < prob->n_events && quiet; ++k) {
+        double g0 = g_start[k], gm = gmid[k], g1 = g_end[k], margin = 2.0 * fabs(g0 - 2.0 * gm + g1);
+        quiet = vb__finite(g0) && vb__finite(gm) && vb__finite(g1) &&
+                ((g0 > margin && gm > margin && g1 > margin) || (g0 < -margin && gm < -margin && g1 < -margin));
+    }
+    if (quiet) return -1;
     for (k = 0; k < prob->n_events; ++k) gprev[k] = g_start[k];
-    for (j = 0; j < 3; ++j) {
-        double t = st->t + probe[j] * st->h;
+    for (j = 1; j <= 4; ++j) {
+        double t = st->t + 0.25 * j * st->h;
         int best = -1;
         double tbest = t;
-        for (i = 0; i < prob->dim; ++i) y[i] = vb_dense_eval(st, i, t);
-        prob->events(prob->user, t, y, gcur);
+        for (k = 0; k < prob->n_events; ++k) gcur[k] = j == 2 ? gmid[k] : g_end[k];
+        if (j == 1 || j == 3) {
+            vb__dense_all(st, prob->dim, t, y);
+            prob->events(prob->user, t, y, gcur);
+        }
         for (k = 0; k < prob->n_events; ++k) {
             if (vb__event_fires(prob->event_dir[k], gprev[k], gcur[k])) {
                 vb__event_ctx ctx;
                 vb_root rt;
+                double tk;
                 ctx.prob = prob;
                 ctx.step = st;
                 ctx.which = k;
                 vb_brent(vb__event_on_dense, &ctx, tprev, t, &gprev[k], &gcur[k], rtol * fabs(st->h) + 1e-300,
                          0.0, 100, &rt);
-                {
-                    double tk = (rt.status == VB_OK) ? rt.x : t;
-                    if (best < 0 || tk < tbest) {
-                        best = k;
-                        tbest = tk;
-                    }
+                tk = (rt.status == VB_OK) ? rt.x : t;
+                if (best < 0 || tk < tbest) {
+                    best = k;
+                    tbest = tk;
                 }
             }
         }
@@ -1643,15 +1706,49 @@ static int vb__eval_rhs(const vb_ode_problem *prob, double t, const double *y, d
     return 0;
 }
 
+/* The six stages after the first, written out so the compiler sees constant coefficients (a loop over a
+   table costs about as much as the right-hand side itself here). Stage 7 at (t + h, y1) is the next step's
+   stage 1 (FSAL). Returns nonzero when a stage leaves the right-hand side's domain.
+   Non-finite values are not checked per stage: they reach the error norm (every stage but the second,
+   whose weights are zero, enters it, and the second enters all later stages), which rejects the step. */
+static int vb__dp_stages(const vb_ode_problem *prob, double t, double h, const double *y,
+                         double k[7][VB_ODE_MAX_DIM], double *ys, double *y1, long *n_rhs)
+{
+    const int n = prob->dim;
+    int i;
+#define VB__A(s, j) vb__dp_a[s][j]
+    for (i = 0; i < n; ++i) ys[i] = y[i] + h * VB__A(1, 0) * k[0][i];
+    if (prob->rhs(prob->user, t + vb__dp_c[1] * h, ys, k[1])) return *n_rhs += 1, 1;
+    for (i = 0; i < n; ++i) ys[i] = y[i] + h * (VB__A(2, 0) * k[0][i] + VB__A(2, 1) * k[1][i]);
+    if (prob->rhs(prob->user, t + vb__dp_c[2] * h, ys, k[2])) return *n_rhs += 2, 1;
+    for (i = 0; i < n; ++i)
+        ys[i] = y[i] + h * (VB__A(3, 0) * k[0][i] + VB__A(3, 1) * k[1][i] + VB__A(3, 2) * k[2][i]);
+    if (prob->rhs(prob->user, t + vb__dp_c[3] * h, ys, k[3])) return *n_rhs += 3, 1;
+    for (i = 0; i < n; ++i)
+        ys[i] = y[i] + h * (VB__A(4, 0) * k[0][i] + VB__A(4, 1) * k[1][i] + VB__A(4, 2) * k[2][i] +
+                            VB__A(4, 3) * k[3][i]);
+    if (prob->rhs(prob->user, t + vb__dp_c[4] * h, ys, k[4])) return *n_rhs += 4, 1;
+    for (i = 0; i < n; ++i)
+        ys[i] = y[i] + h * (VB__A(5, 0) * k[0][i] + VB__A(5, 1) * k[1][i] + VB__A(5, 2) * k[2][i] +
+                            VB__A(5, 3) * k[3][i] + VB__A(5, 4) * k[4][i]);
+    if (prob->rhs(prob->user, t + h, ys, k[5])) return *n_rhs += 5, 1;
+    for (i = 0; i < n; ++i) /* the 5th-order solution; its second weight is zero */
+        y1[i] = y[i] + h * (VB__A(6, 0) * k[0][i] + VB__A(6, 2) * k[2][i] + VB__A(6, 3) * k[3][i] +
+                            VB__A(6, 4) * k[4][i] + VB__A(6, 5) * k[5][i]);
+    *n_rhs += 6;
+    return prob->rhs(prob->user, t + h, y1, k[6]) != 0;
+#undef VB__A
+}
+
 VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y, const vb_ode_options *opt,
                      vb_ode_report *rep)
 {
     const double safe = 0.9, beta = 0.04, expo1 = 0.2 - 0.04 * 0.75, facc1 = 5.0, facc2 = 0.1;
     double k[7][VB_ODE_MAX_DIM], ys[VB_ODE_MAX_DIM], y1[VB_ODE_MAX_DIM], sk[VB_ODE_MAX_DIM];
     double errv[VB_ODE_MAX_DIM], gstart[VB_ODE_MAX_EVENTS], gend[VB_ODE_MAX_EVENTS];
-    double t = t0, h, hmax, log_facold = log(1e-4), rtol;
+    double t = t0, h, hmax, facold = 1e-4, rtol;
     long max_steps;
-    int n, i, j, s, reject = 0, n_shrink = 0, last = 0;
+    int n, i, j, reject = 0, n_shrink = 0, last = 0;
     vb_dense_step st;
     vb_ode_report local;
     if (!rep) rep = &local;
@@ -1705,7 +1802,6 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
     }
 
     for (;;) {
-        int bad = 0;
         double err;
         if (rep->n_steps + rep->n_rejected >= max_steps) {
             rep->status = VB_ERR_TOO_MANY_STEPS;
@@ -1719,25 +1815,17 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
             h = t1 - t;
             last = 1;
         }
-        /* stages 2..7; stage 7 at (t + h, y1) is the next step's stage 1 (FSAL) */
-        for (s = 1; s < 7 && !bad; ++s) {
-            for (i = 0; i < n; ++i) {
-                double acc = 0.0;
-                for (j = 0; j < s; ++j) acc += vb__dp_a[s][j] * k[j][i];
-                ys[i] = y[i] + h * acc;
-            }
-            bad = vb__eval_rhs(prob, t + vb__dp_c[s] * h, ys, k[s], &rep->n_rhs);
-        }
-        if (!bad) {
+        if (!vb__dp_stages(prob, t, h, y, k, ys, y1, &rep->n_rhs)) {
             for (i = 0; i < n; ++i) {
                 /* vb__dp_e written out: its second weight is zero */
                 double acc = vb__dp_e[0] * k[0][i] + vb__dp_e[2] * k[2][i] + vb__dp_e[3] * k[3][i] +
                              vb__dp_e[4] * k[4][i] + vb__dp_e[5] * k[5][i] + vb__dp_e[6] * k[6][i];
-                y1[i] = ys[i];
                 errv[i] = h * acc;
                 sk[i] = opt->atol[i] + rtol * vb__max(fabs(y[i]), fabs(y1[i]));
             }
             err = vb__rms_norm(n, errv, sk);
+            for (i = 0; i < n && vb__finite(err); ++i)
+                if (!vb__finite(y1[i])) err = HUGE_VAL; /* a stage that produced inf/NaN with weight 0 */
         } else {
             err = HUGE_VAL;
         }
@@ -1753,28 +1841,20 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
             continue;
         }
         {
-            /* err^expo1 / facold^beta from one logarithm (pow twice per step is a visible share of a step) */
-            double lerr = log(vb__max(err, 1e-300)), fac11 = exp(expo1 * lerr);
-            double fac = fac11 * exp(-beta * log_facold);
+            /* Hairer's PI controller: h_new = h / (err^expo1 / facold^beta / safe), clamped */
+            double fac11 = vb__pow_rough(vb__max(err, 1e-300), expo1);
+            double fac = fac11 / vb__pow_rough(facold, beta);
             double hnew;
             fac = vb__max(facc2, vb__min(facc1, fac / safe));
             hnew = h / fac;
             if (err <= 1.0) {
-                int ev = -1;
+                int ev = -1, probe = prob->n_events > 0;
                 double te = t + h;
-                log_facold = vb__max(lerr, log(1e-4));
+                facold = vb__max(err, 1e-4);
                 ++rep->n_steps;
                 n_shrink = 0;
-                int probe = 0, kk;
                 st.t = t;
                 st.h = h;
-                if (prob->n_events > 0) {
-                    /* events at the step's end, and always at interior dense-output points too: a quick dip
-                       and back inside one step (seen at loose tolerances, eta touching 1/4) must not hide */
-                    prob->events(prob->user, t + h, y1, gend);
-                    probe = 1;
-                }
-                (void)kk;
                 for (i = 0; i < n; ++i) {
                     double dy = y1[i] - y[i], bspl = h * k[0][i] - dy;
                     st.c[0][i] = y[i];
@@ -1789,7 +1869,10 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
                         st.c[4][i] = 0.0;
                     }
                 }
-                if (probe) ev = vb__locate_event(prob, &st, gstart, rtol * 1e-2, &te);
+                if (probe) {
+                    prob->events(prob->user, t + h, y1, gend);
+                    ev = vb__locate_event(prob, &st, gstart, gend, rtol * 1e-2, &te);
+                }
                 if (prob->on_step) {
                     int cb = prob->on_step(prob->user, &st, n);
                     if (cb != 0) {
@@ -1800,7 +1883,7 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
                     }
                 }
                 if (ev >= 0) {
-                    for (i = 0; i < n; ++i) y[i] = vb_dense_eval(&st, i, te);
+                    vb__dense_all(&st, n, te, y);
                     rep->t = te;
                     rep->event = ev;
                     rep->status = VB_OK;
@@ -1812,7 +1895,7 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
                 }
                 t = last ? t1 : t + h;
                 rep->t = t;
-                for (kk = 0; kk < prob->n_events; ++kk) gstart[kk] = gend[kk];
+                for (j = 0; j < prob->n_events; ++j) gstart[j] = gend[j];
                 if (last) {
                     rep->status = VB_OK;
                     return VB_OK;
@@ -2069,11 +2152,19 @@ VB_API int vb_model_init(vb_model *m, const vb_params *p)
     return VB_OK;
 }
 
+/* The bracket of (2.25)'s loss, 24 eta g0 (1-e^2) + chi (1-e_w^2)/(sqrt(2) R*), over one common denominator
+   2(1-eta)^3 (1-4 eta): one division where g0 and chi take two. */
+VB__INLINE double vb__loss_bracket(const vb_model *m, double eta)
+{
+    double om = 1.0 - eta, om3 = om * om * om, w = 1.0 - 4.0 * eta;
+    return (m->gg_coeff * eta * (2.0 - eta) * w + 2.0 * m->gw_coeff * om3 * (1.0 - 2.0 * eta)) / (2.0 * om3 * w);
+}
+
 /* -dJ* /dz* of (2.25): (3/pi^(3/2)) eta T*^(3/2) [24 eta g0 (1-e^2) + chi (1-e_w^2)/(sqrt(2) R*)],
    the sum of (2.21) and 2/R* times (2.22) in units m (g d)^(3/2)/d^4. */
 static double vb__dissipation(const vb_model *m, double eta, double T)
 {
-    return 3.0 / (VB__PI * VB__SQRTPI) * eta * T * sqrt(T) * (m->gg_coeff * eta * vb_g0(eta) + m->gw_coeff * vb_chi(eta));
+    return 3.0 / (VB__PI * VB__SQRTPI) * eta * T * sqrt(T) * vb__loss_bracket(m, eta);
 }
 
 VB_API double vb_model_dissipation(const vb_model *m, const double *y) { return vb__dissipation(m, y[VB_ETA], y[VB_T]); }
@@ -2081,7 +2172,7 @@ VB_API double vb_model_dissipation(const vb_model *m, const double *y) { return 
 VB_API double vb_model_flux(const vb_model *m, const double *y)
 {
     double k, dk;
-    vb_eos_terms et = vb_eos_force_balance(m->p.eos, y[VB_ETA]);
+    vb_eos_terms et = vb__eos_terms(m->p.eos, y[VB_ETA]);
     vb__conductivity(m->p.flux, m->kappa_star, m->mu_star, &et, y[VB_ETA], &k, &dk);
     return -m->flux_coeff * sqrt(y[VB_T]) * (k * y[VB_DT] - m->mu_star * et.psi);
 }
@@ -2092,33 +2183,39 @@ VB_API double vb_model_flux(const vb_model *m, const double *y)
    hence
        T'' = [Gamma/(c sqrt(T)) - T' A/(2T) - eta' (dk T' - mu dpsi)] / k,
    with eta' from (2.4). For Brey (dk = -mu* dphi) this is (2.28) with its sign erratum corrected; for
-   Jenkins (k = eta K) it is (2.30). Tests compare it with a finite difference of B. */
-VB_API int vb_rhs(const vb_model *m, double z, const double *y, double *dydz)
+   Jenkins (k = eta K) it is (2.30). Tests compare it with a finite difference of B.
+   Gamma/(c sqrt(T)) = (3/pi^(3/2)) eta T [bracket]/c needs no square root, and 1/T, 1/k and the bracket's
+   division do not depend on one another: this function is on the integrator's serial path (each stage
+   waits for the previous one), so its latency, not its operation count, sets the cost of a shot. */
+VB__INLINE int vb__rhs(const vb_model *m, double z, const double *y, double *dydz)
 {
     double eta = y[VB_ETA], T = y[VB_T], p = y[VB_DT];
-    double k, dk, sT, A, deta, gam;
+    double k, dk, inv_T, inv_k, A, deta, gam_c;
     vb_eos_terms et;
     if (!(T > 0.0) || !(eta >= 0.0) || !(eta < VB__ETA_MAX) || !vb__finite(p) || !vb__finite(T)) return VB_ERR_NONFINITE;
-    et = vb_eos_force_balance(m->p.eos, eta);
+    et = vb__eos_terms(m->p.eos, eta);
     vb__conductivity(m->p.flux, m->kappa_star, m->mu_star, &et, eta, &k, &dk);
-    sT = sqrt(T);
+    inv_T = 1.0 / T;
+    inv_k = 1.0 / k;
     A = k * p - m->mu_star * et.psi;
-    deta = -eta / T * (et.psi + et.phi * p);
-    gam = vb__dissipation(m, eta, T);
+    deta = -eta * inv_T * (et.psi + et.phi * p);
+    gam_c = 3.0 / (VB__PI * VB__SQRTPI) / m->flux_coeff * eta * T * vb__loss_bracket(m, eta);
     dydz[VB_ETA] = deta;
     dydz[VB_T] = p;
-    dydz[VB_DT] = (gam / (m->flux_coeff * sT) - p * A / (2.0 * T) - deta * (dk * p - m->mu_star * et.dpsi)) / k;
+    dydz[VB_DT] = (gam_c - 0.5 * p * A * inv_T - deta * (dk * p - m->mu_star * et.dpsi)) * inv_k;
     dydz[VB_M0] = eta;
     dydz[VB_M1] = z * eta;
     dydz[VB_M2] = T * eta;
     return 0;
 }
 
+VB_API int vb_rhs(const vb_model *m, double z, const double *y, double *dydz) { return vb__rhs(m, z, y, dydz); }
+
 /* (3.3)/(3.4): -c sqrt(T0) [k T0' - mu psi] = J0 (the printed (3.4) has lost this minus sign). */
 VB_API double vb_base_gradient(const vb_model *m, double eta0, double T0, double J0)
 {
     double k, dk;
-    vb_eos_terms et = vb_eos_force_balance(m->p.eos, eta0);
+    vb_eos_terms et = vb__eos_terms(m->p.eos, eta0);
     vb__conductivity(m->p.flux, m->kappa_star, m->mu_star, &et, eta0, &k, &dk);
     return (m->mu_star * et.psi - J0 / (m->flux_coeff * sqrt(T0))) / k;
 }
@@ -2204,7 +2301,7 @@ static double vb__tail_wall_loss(const vb_model *m, double eta_c, double T_c)
 
 static int vb__shot_rhs(void *user, double z, const double *y, double *f)
 {
-    return vb_rhs(((const vb__shot_ctx *)user)->m, z, y, f);
+    return vb__rhs(((const vb__shot_ctx *)user)->m, z, y, f);
 }
 
 static void vb__shot_events(void *user, double z, const double *y, double *g)
@@ -2812,13 +2909,18 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
         step = vb__max(fabs(dx[0]), fabs(dx[1]));
         if (step > 0.2) { dx[0] *= 0.2 / step; dx[1] *= 0.2 / step; } /* stay near the basin */
         /* the tolerance this shot needs. Its residual will be about pred = max(|F|^2, lin |F|) (Newton's
-           quadratic term, and the linear one of an approximate Jacobian); a shot resolves it if its noise
-           (about its tolerance) is ten times smaller; and if the step after it should land within rtol, it
-           must already be accurate to rtol, since that step can be no better than this shot's residual */
+           quadratic term, and the linear one of an approximate Jacobian), and no better than the last
+           shot's noise (measured: a shot's F is good to 0.03-0.1 of its tolerance). If pred is within
+           rtol, this shot is the answer and runs at rtol. If only the next step should land within rtol,
+           this shot need only resolve F to about rtol: 3 rtol does (a measured 5-10 % cheaper than rtol,
+           and the step after it then lands in one full-tolerance shot instead of two). Otherwise a shot
+           ten times finer than the residual it must resolve. */
         {
-            double pred = vb__max(vb__max(f * f, lin * f), 0.3 * tol_prev); /* F itself is only this good */
+            double pred = vb__max(vb__max(f * f, lin * f), 0.1 * tol_prev); /* F itself is only this good */
             double pred2 = vb__max(pred * pred, lin * pred);
-            tol = pred2 <= rtol ? rtol : vb__min(tol0, vb__max(rtol, 0.1 * pred));
+            if (pred <= 0.5 * rtol) tol = rtol;                              /* this shot should be the answer */
+            else if (pred2 <= rtol) tol = vb__min(tol0, 3.0 * rtol);         /* the next one should be */
+            else tol = vb__min(tol0, vb__max(rtol, 0.1 * pred));
             if (tol < 2.0 * rtol) tol = rtol;
         }
         for (tries = 0;; ++tries) {
@@ -3572,7 +3674,8 @@ static double vb__dem_height(const vb_profile *prof, const vb__dem_cdf *cdf, dou
     int lo = 0, hi = cdf->nb - 1, i, last = -1;
     if (cdf->nb == 0 || (cdf->tail > 0.0 && t > nodes)) {
         /* in the tail: share q of eta_c T_c above z_c at z_c - T_c ln(1 - q); q = 1 would be infinitely high */
-        double q = cdf->tail > 0.0 ? (t - nodes) / cdf->tail : 0.0;
+        double q = cdf->tail > 0.0 ? (u >= 1.0 ? 1.0 : (t - nodes) / cdf->tail) : 0.0; /* u = 1 exactly: the cap,
+                                                                      whatever the rounding of nodes + tail */
         if (q > 1.0 - DBL_EPSILON) q = 1.0 - DBL_EPSILON;
         if (q < 0.0) q = 0.0;
         return prof->z_c - prof->T_c * log(1.0 - q);

@@ -783,6 +783,51 @@ static void test_zero_atol(void **state)
     assert_int_equal(vb_dopri5(&p, 0.0, 1.0, y, &o, &r), VB_ERR_INVALID_ARGUMENT);
 }
 
+/* The step-size controller's x^a (vb__pow_rough, internal): within 2e-3 of pow over the range it sees
+   (err from 1e-300 to 1e100, facold in [1e-4, 1]). Measured worst 9.1e-4; the controller needs two digits
+   (its factor is clamped to [0.1, 5] and multiplied by 0.9). */
+static void test_pow_rough(void **state)
+{
+    static const double expo[4] = {0.17, 0.04, 0.2, -0.2};
+    double worst = 0.0;
+    int i, j;
+    (void)state;
+    for (j = 0; j < 4; ++j)
+        for (i = -3000; i <= 1000; ++i) {
+            double x = pow(10.0, i / 10.0), rel = fabs(vb__pow_rough(x, expo[j]) / pow(x, expo[j]) - 1.0);
+            if (rel > worst) worst = rel;
+        }
+    VB_ASSERT_CLOSE(worst, 0.0, 0.0, 2e-3, "rough power within 2e-3 of pow");
+    VB_ASSERT_CLOSE(vb__pow_rough(1.0, 0.17), 1.0, 0.0, 1e-12, "1^a = 1 exactly up to rounding");
+}
+
+/* g = (y - 0.5)^2 - 1e-6 on y = t: positive at both ends of a single step over [0, 1] (h0 = 1, and y = t
+   is integrated exactly, so the step is accepted), negative only on (0.499, 0.501). The screen's midpoint
+   sees the dip and the quarter scan brackets it: the falling event is found at t = 0.499. */
+static void ev_narrow_dip(void *u, double t, const double *y, double *g)
+{
+    (void)u;
+    (void)t;
+    g[0] = (y[0] - 0.5) * (y[0] - 0.5) - 1e-6;
+}
+
+static void test_event_narrow_dip(void **state)
+{
+    vb_ode_problem p = make_problem(1, rhs_one, NULL);
+    vb_ode_options o = make_options(1e-8, 1e-8);
+    vb_ode_report rep;
+    double y[1] = {0.0};
+    (void)state;
+    o.h0 = 1.0;
+    p.n_events = 1;
+    p.events = ev_narrow_dip;
+    p.event_dir[0] = -1;
+    assert_int_equal(vb_dopri5(&p, 0.0, 1.0, y, &o, &rep), VB_OK);
+    assert_int_equal(rep.event, 0);
+    assert_int_equal(rep.n_steps, 1);
+    VB_ASSERT_CLOSE(rep.t, 0.499, 0.0, 1e-9, "dip inside one step: its falling edge (Brent tolerance 1e-10)");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -801,6 +846,8 @@ int main(void)
         cmocka_unit_test(test_max_steps),
         cmocka_unit_test(test_on_step_stop),
         cmocka_unit_test(test_counters),
+        cmocka_unit_test(test_pow_rough),
+        cmocka_unit_test(test_event_narrow_dip),
     };
     return cmocka_run_group_tests_name("integrator", tests, NULL, NULL);
 }
