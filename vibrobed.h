@@ -1717,24 +1717,32 @@ static int vb__dp_stages(const vb_ode_problem *prob, double t, double h, const d
     const int n = prob->dim;
     int i;
 #define VB__A(s, j) vb__dp_a[s][j]
-    for (i = 0; i < n; ++i) ys[i] = y[i] + h * VB__A(1, 0) * k[0][i];
+    /* each sum adds the newest stage last, as one multiply-add by a precomputed h a: the part from older
+       stages is ready while the newest right-hand side is still being evaluated */
+    double w;
+    w = h * VB__A(1, 0);
+    for (i = 0; i < n; ++i) ys[i] = y[i] + w * k[0][i];
     if (prob->rhs(prob->user, t + vb__dp_c[1] * h, ys, k[1])) return *n_rhs += 1, 1;
-    for (i = 0; i < n; ++i) ys[i] = y[i] + h * (VB__A(2, 0) * k[0][i] + VB__A(2, 1) * k[1][i]);
+    w = h * VB__A(2, 1);
+    for (i = 0; i < n; ++i) ys[i] = (y[i] + h * VB__A(2, 0) * k[0][i]) + w * k[1][i];
     if (prob->rhs(prob->user, t + vb__dp_c[2] * h, ys, k[2])) return *n_rhs += 2, 1;
+    w = h * VB__A(3, 2);
     for (i = 0; i < n; ++i)
-        ys[i] = y[i] + h * (VB__A(3, 0) * k[0][i] + VB__A(3, 1) * k[1][i] + VB__A(3, 2) * k[2][i]);
+        ys[i] = (y[i] + h * (VB__A(3, 0) * k[0][i] + VB__A(3, 1) * k[1][i])) + w * k[2][i];
     if (prob->rhs(prob->user, t + vb__dp_c[3] * h, ys, k[3])) return *n_rhs += 3, 1;
+    w = h * VB__A(4, 3);
     for (i = 0; i < n; ++i)
-        ys[i] = y[i] + h * (VB__A(4, 0) * k[0][i] + VB__A(4, 1) * k[1][i] + VB__A(4, 2) * k[2][i] +
-                            VB__A(4, 3) * k[3][i]);
+        ys[i] = (y[i] + h * (VB__A(4, 0) * k[0][i] + VB__A(4, 1) * k[1][i] + VB__A(4, 2) * k[2][i])) + w * k[3][i];
     if (prob->rhs(prob->user, t + vb__dp_c[4] * h, ys, k[4])) return *n_rhs += 4, 1;
+    w = h * VB__A(5, 4);
     for (i = 0; i < n; ++i)
-        ys[i] = y[i] + h * (VB__A(5, 0) * k[0][i] + VB__A(5, 1) * k[1][i] + VB__A(5, 2) * k[2][i] +
-                            VB__A(5, 3) * k[3][i] + VB__A(5, 4) * k[4][i]);
+        ys[i] = (y[i] + h * (VB__A(5, 0) * k[0][i] + VB__A(5, 1) * k[1][i] + VB__A(5, 2) * k[2][i] +
+                             VB__A(5, 3) * k[3][i])) + w * k[4][i];
     if (prob->rhs(prob->user, t + h, ys, k[5])) return *n_rhs += 5, 1;
+    w = h * VB__A(6, 5);
     for (i = 0; i < n; ++i) /* the 5th-order solution; its second weight is zero */
-        y1[i] = y[i] + h * (VB__A(6, 0) * k[0][i] + VB__A(6, 2) * k[2][i] + VB__A(6, 3) * k[3][i] +
-                            VB__A(6, 4) * k[4][i] + VB__A(6, 5) * k[5][i]);
+        y1[i] = (y[i] + h * (VB__A(6, 0) * k[0][i] + VB__A(6, 2) * k[2][i] + VB__A(6, 3) * k[3][i] +
+                             VB__A(6, 4) * k[4][i])) + w * k[5][i];
     *n_rhs += 6;
     return prob->rhs(prob->user, t + h, y1, k[6]) != 0;
 #undef VB__A
@@ -2856,8 +2864,8 @@ static int vb__polish_eval(vb__solver *S, const double x[2], double tol, double 
 
 static double vb__maxabs2(const double v[2]) { return vb__max(fabs(v[0]), fabs(v[1])); }
 
-static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)[2], vb_profile *prof,
-                      vb__polish_out *out)
+static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)[2], const vb_shot *first,
+                      vb_profile *prof, vb__polish_out *out)
 {
     /* cheap shots at rtol 1e-3 cost a fifth of a 1e-8 shot, and their finite differences are accurate to a
        few 1e-4 (their errors are correlated: same step sequence), which is all Newton needs */
@@ -2869,7 +2877,16 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
     int k, j, st, have_jac = 0;
     x[0] = log(eta0);
     x[1] = log(T0);
-    st = vb__polish_eval(S, x, tol0, F, &sh, NULL);
+    if (first && first->outcome == VB_SHOT_REACHED_TOP && first->eta0 == eta0 && first->T0 == T0) {
+        /* the coarse phase's root shot, at tol0 already: not shot again */
+        const vb_model *m = S->m;
+        sh = *first;
+        F[0] = sh.J_end / (2.0 * sh.J0 - sh.J_end);
+        F[1] = log(6.0 * m->p.R * m->p.R * sh.y_end[VB_M0] / m->p.N);
+        st = vb__finite(F[0]) && vb__finite(F[1]) ? VB_OK : VB_ERR_NONFINITE;
+    } else {
+        st = vb__polish_eval(S, x, tol0, F, &sh, NULL);
+    }
     for (k = 0; st != VB_OK && sh.outcome != VB_SHOT_REACHED_TOP && sh.outcome != VB_SHOT_FAILED && k < 6; ++k) {
         /* a guess from a weaker-driven neighbour is too cold and collapses: warm it up (growing steps) */
         x[1] += 0.05 * (1 << k);
@@ -2943,10 +2960,12 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
         }
         if (k > 3 && tol == rtol && tol_prev == rtol && vb__maxabs2(Fn) > 0.5 * f)
             return VB_ERR_NO_CONVERGENCE; /* stalled at full tolerance */
-        /* Broyden: J += ((Fn - F) - J dx) dx^T / |dx|^2, only when the change in F stands well above the
-           shots' noise (about their tolerances): a small step between noisy shots would corrupt J */
+        /* Broyden: J += ((Fn - F) - J dx) dx^T / |dx|^2, only when the change in F stands above the shots'
+           noise: twenty times their tolerances (a shot's F is good to 0.03-0.1 of its tolerance, so the change
+           is known to about 0.5 %); a small step between noisy shots would corrupt J. Measured against 100x:
+           warm-started sweeps 10 % cheaper, cold solves at rtol 1e-8 3 % dearer. */
         dd = dx[0] * dx[0] + dx[1] * dx[1];
-        if (dd > 0.0 && vb__max(fabs(Fn[0] - F[0]), fabs(Fn[1] - F[1])) > 100.0 * vb__max(tol, tol_prev)) {
+        if (dd > 0.0 && vb__max(fabs(Fn[0] - F[0]), fabs(Fn[1] - F[1])) > 20.0 * vb__max(tol, tol_prev)) {
             double r0 = Fn[0] - F[0] - (Jm[0][0] * dx[0] + Jm[0][1] * dx[1]);
             double r1 = Fn[1] - F[1] - (Jm[1][0] * dx[0] + Jm[1][1] * dx[1]);
             Jm[0][0] += r0 * dx[0] / dd; Jm[0][1] += r0 * dx[1] / dd;
@@ -3059,7 +3078,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
             po.prev_Tm = po.fin.y_end[VB_M2] / po.fin.y_end[VB_M0];
         }
     } else if (m.p.guess_eta0 > 0.0 && m.p.guess_T0 > 0.0 && vb__finite(m.p.guess_eta0) && vb__finite(m.p.guess_T0))
-        st = vb__polish(&S, m.p.guess_eta0, m.p.guess_T0, (const double(*)[2])m.p.guess_jac, prof, &po);
+        st = vb__polish(&S, m.p.guess_eta0, m.p.guess_T0, (const double(*)[2])m.p.guess_jac, NULL, prof, &po);
     if (!iso && st != VB_OK && m.p.rtol < 1e-3) {
         mc = m;
         mc.p.rtol = 1e-3;
@@ -3075,7 +3094,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         /* the coarse phase's too_dense stands when N is well above every bed it could solve (its N is good to
            ~1e-3); only a bed near its capacity is worth the full-tolerance confirmation */
         if (st == VB_ERR_TOO_DENSE && S.N_max_seen > 0.0 && m.p.N > 1.02 * S.N_max_seen) coarse_final = 1;
-        if (st == VB_OK) st = vb__polish(&S, S.root_shot.eta0, S.root_shot.T0, NULL, prof, &po);
+        if (st == VB_OK) st = vb__polish(&S, S.root_shot.eta0, S.root_shot.T0, NULL, &S.root_shot, prof, &po);
     }
     if (st == VB_OK || iso || st == VB_ERR_WORK_LIMIT || coarse_final) {
         polished = st == VB_OK && !iso;
@@ -3152,14 +3171,31 @@ VB_API int vb_sweep(const vb_params *base, const double *N, int nN, const double
             p.N = N[i];
             p.V = V[j];
             double sc_eta = 1.0, sc_T = 1.0;
-            if (j > 0 && out[i * nV + j - 1].status == VB_OK) {
-                nb = &out[i * nV + j - 1];
+            const vb_result *left = j > 0 && out[i * nV + j - 1].status == VB_OK ? &out[i * nV + j - 1] : NULL;
+            const vb_result *left2 = j > 1 && out[i * nV + j - 2].status == VB_OK ? &out[i * nV + j - 2] : NULL;
+            const vb_result *up = i > 0 && out[(i - 1) * nV + j].status == VB_OK ? &out[(i - 1) * nV + j] : NULL;
+            const vb_result *diag = i > 0 && j > 0 && out[(i - 1) * nV + j - 1].status == VB_OK
+                                        ? &out[(i - 1) * nV + j - 1] : NULL;
+            if (left && up && diag) {
+                /* the parallelogram rule in ln eta0, ln T0: left + up - diagonal, exact for a surface that is
+                   linear in each direction; the left neighbour's Jacobian */
+                nb = left;
+                sc_eta = up->eta0 / diag->eta0;
+                sc_T = up->T0 / diag->T0;
+            } else if (left && left2 && V[j - 1] != V[j - 2]) {
+                /* the secant through the two previous beds of the row, in ln V* */
+                double s = log(V[j] / V[j - 1]) / log(V[j - 1] / V[j - 2]);
+                nb = left;
+                sc_eta = pow(left->eta0 / left2->eta0, s);
+                sc_T = pow(left->T0 / left2->T0, s);
+            } else if (left) {
+                nb = left;
                 /* carry the neighbour along the typical scaling T0 ~ V^1.75, eta0 ~ V^-1.3 (Table 2 and the
                    measured grids), so the warm start begins near the new bed */
                 sc_T = pow(V[j] / V[j - 1], 1.75);
                 sc_eta = pow(V[j] / V[j - 1], -1.3);
-            } else if (i > 0 && out[(i - 1) * nV + j].status == VB_OK) {
-                nb = &out[(i - 1) * nV + j];
+            } else if (up) {
+                nb = up;
                 sc_eta = N[i] / N[i - 1]; /* more grains: a denser, cooler base, eta0 ~ N, T0 ~ N^-1/2 */
                 sc_T = pow(N[i] / N[i - 1], -0.5);
             }

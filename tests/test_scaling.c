@@ -77,9 +77,10 @@ static void test_sweep_equals_cold_knudsen(void **state)
 }
 
 /* The issue: "a warm-started sweep costs measurably less per solve than independent cold solves". Measured on
-   this grid (hydro top, RHS evaluations): 0.957 of cold with the warm starts as they are. Warm starts that
-   all succeed would give about 0.73 (the last Newton shots at full tolerance dominate either way, so 0.7 is out
-   of reach), hence the bound: at most 0.8 of the cold cost, i.e. at least 20 % saved. */
+   this grid (hydro top, RHS evaluations): 0.68 of cold (2378 against 3491 per solve; the neighbour's
+   Jacobian with Broyden updates, guesses from the parallelogram rule or the row's secant). The last Newton
+   shots at full tolerance dominate either way, hence the bound: at most 0.8 of the cold cost, i.e. at least
+   20 % saved. */
 static void test_sweep_cheaper_than_cold(void **state)
 {
     static vb_result grid[NN * NV];
