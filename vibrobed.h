@@ -1752,7 +1752,9 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
                      vb_ode_report *rep)
 {
     const double safe = 0.9, beta = 0.04, expo1 = 0.2 - 0.04 * 0.75, facc1 = 5.0, facc2 = 0.1;
-    double k[7][VB_ODE_MAX_DIM], ys[VB_ODE_MAX_DIM], y1[VB_ODE_MAX_DIM], sk[VB_ODE_MAX_DIM];
+    /* the state lives in yc, padded with zeros to VB_ODE_MAX_DIM, and goes back to y at the end: copies of
+       a fixed size compile to a few vector moves, where copies of n elements became memcpy calls */
+    double k[7][VB_ODE_MAX_DIM], ys[VB_ODE_MAX_DIM], y1[VB_ODE_MAX_DIM], sk[VB_ODE_MAX_DIM], yc[VB_ODE_MAX_DIM];
     double errv[VB_ODE_MAX_DIM], gstart[VB_ODE_MAX_EVENTS], gend[VB_ODE_MAX_EVENTS];
     double t = t0, h, hmax, facold = 1e-4, rtol;
     long max_steps;
@@ -1771,6 +1773,12 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
     }
     n = prob->dim;
     rtol = opt->rtol;
+    memset(k, 0, sizeof k);
+    memset(gstart, 0, sizeof gstart);
+    memset(gend, 0, sizeof gend);
+    memset(yc, 0, sizeof yc);
+    memset(y1, 0, sizeof y1);
+    memcpy(yc, y, (size_t)n * sizeof *y);
     hmax = opt->hmax > 0.0 ? opt->hmax : t1 - t0;
     max_steps = opt->max_steps > 0 ? opt->max_steps : VB_MAX_STEPS;
     for (i = 0; i < n; ++i) {
@@ -1783,22 +1791,22 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
             return rep->status;
         }
     }
-    if (vb__eval_rhs(prob, t, y, k[0], &rep->n_rhs)) {
+    if (vb__eval_rhs(prob, t, yc, k[0], &rep->n_rhs)) {
         rep->status = VB_ERR_NONFINITE;
         return rep->status;
     }
-    if (prob->n_events > 0) prob->events(prob->user, t, y, gstart);
+    if (prob->n_events > 0) prob->events(prob->user, t, yc, gstart);
 
     /* initial step: an explicit Euler probe of the second derivative (the idea of Hairer's HINIT) */
     h = opt->h0;
     if (!(h > 0.0)) {
         double dny, dnf, d2, h1;
-        for (i = 0; i < n; ++i) sk[i] = opt->atol[i] + rtol * fabs(y[i]);
-        dny = vb__rms_norm(n, y, sk);
+        for (i = 0; i < n; ++i) sk[i] = opt->atol[i] + rtol * fabs(yc[i]);
+        dny = vb__rms_norm(n, yc, sk);
         dnf = vb__rms_norm(n, k[0], sk);
         h = (dny <= 1e-5 || dnf <= 1e-5) ? 1e-6 : 0.01 * dny / dnf;
         h = vb__min(h, hmax);
-        for (i = 0; i < n; ++i) ys[i] = y[i] + h * k[0][i];
+        for (i = 0; i < n; ++i) ys[i] = yc[i] + h * k[0][i];
         if (vb__eval_rhs(prob, t + h, ys, k[1], &rep->n_rhs)) {
             h *= 0.01;
         } else {
@@ -1823,13 +1831,13 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
             h = t1 - t;
             last = 1;
         }
-        if (!vb__dp_stages(prob, t, h, y, k, ys, y1, &rep->n_rhs)) {
+        if (!vb__dp_stages(prob, t, h, yc, k, ys, y1, &rep->n_rhs)) {
             for (i = 0; i < n; ++i) {
                 /* vb__dp_e written out: its second weight is zero */
                 double acc = vb__dp_e[0] * k[0][i] + vb__dp_e[2] * k[2][i] + vb__dp_e[3] * k[3][i] +
                              vb__dp_e[4] * k[4][i] + vb__dp_e[5] * k[5][i] + vb__dp_e[6] * k[6][i];
                 errv[i] = h * acc;
-                sk[i] = opt->atol[i] + rtol * vb__max(fabs(y[i]), fabs(y1[i]));
+                sk[i] = opt->atol[i] + rtol * vb__max(fabs(yc[i]), fabs(y1[i]));
             }
             err = vb__rms_norm(n, errv, sk);
             for (i = 0; i < n && vb__finite(err); ++i)
@@ -1863,9 +1871,9 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
                 n_shrink = 0;
                 st.t = t;
                 st.h = h;
+                memcpy(st.c[0], yc, sizeof yc);
                 for (i = 0; i < n; ++i) {
-                    double dy = y1[i] - y[i], bspl = h * k[0][i] - dy;
-                    st.c[0][i] = y[i];
+                    double dy = y1[i] - yc[i], bspl = h * k[0][i] - dy;
                     st.c[1][i] = dy;
                     st.c[2][i] = bspl;
                     st.c[3][i] = dy - h * k[6][i] - bspl;
@@ -1886,7 +1894,7 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
                     if (cb != 0) {
                         rep->status = cb;
                         rep->t = t + h;
-                        for (i = 0; i < n; ++i) y[i] = y1[i];
+                        memcpy(y, y1, (size_t)n * sizeof *y);
                         return cb;
                     }
                 }
@@ -1897,14 +1905,13 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
                     rep->status = VB_OK;
                     return VB_OK;
                 }
-                for (i = 0; i < n; ++i) {
-                    y[i] = y1[i];
-                    k[0][i] = k[6][i];
-                }
+                memcpy(yc, y1, sizeof yc);
+                memcpy(k[0], k[6], sizeof k[0]);
                 t = last ? t1 : t + h;
                 rep->t = t;
-                for (j = 0; j < prob->n_events; ++j) gstart[j] = gend[j];
+                memcpy(gstart, gend, sizeof gstart);
                 if (last) {
+                    memcpy(y, yc, (size_t)n * sizeof *y);
                     rep->status = VB_OK;
                     return VB_OK;
                 }
@@ -1921,6 +1928,7 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
         }
     }
     rep->t = t;
+    memcpy(y, yc, (size_t)n * sizeof *y); /* the last accepted state */
     return rep->status;
 }
 

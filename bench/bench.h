@@ -19,6 +19,7 @@ typedef struct bench_solve {
     double err_zm, err_Tm;           /* the method's own error estimate (vibrobed only; else -1) */
     long n_rhs, n_rhs_last, n_shots;
     int n_outer;
+    double jac[2][2];                /* vibrobed's Jacobian at the solution (for warm starts) */
 } bench_solve;
 
 /* Run solve(ctx, out) until at least min_total seconds have been spent and min_reps made (at most max_reps);

@@ -92,6 +92,9 @@ typedef struct wp_row {
     bench_solve w;
     double tw, werr;
     int wreps, wb;
+    bench_solve g;                 /* warm from eta0, T0* alone (no Jacobian): the CLI's --guess ETA0,T0 */
+    double tg, gerr;
+    int greps;
 } wp_row;
 
 #define MAX_ROWS 256
@@ -123,6 +126,7 @@ static void from_result(const vb_result *r, int st, bench_solve *out)
     out->n_rhs_last = r->n_rhs_last;
     out->n_shots = r->n_shots;
     out->n_outer = r->n_outer;
+    memcpy(out->jac, r->jac, sizeof out->jac);
 }
 
 static void vb_solve_fn(void *ctx, bench_solve *out)
@@ -263,8 +267,11 @@ static void run_vibrobed(double min_total)
             vb_solve_fn(&pb, &base);
             if (base.status == VB_OK) {
                 wp_row tmp;
+                vb_params pg;
+                /* from the solution: eta0, T0* and its Jacobian, as vb_params_warm_start copies them */
                 p.guess_eta0 = base.eta0;
                 p.guess_T0 = base.T0;
+                memcpy(p.guess_jac, base.jac, sizeof p.guess_jac);
                 w->has_warm = 1;
                 w->tw = bench_time_solve(vb_solve_fn, &p, &w->w, min_total, 5, MAX_REPS, &w->wreps);
                 tmp = *w;
@@ -272,6 +279,14 @@ static void run_vibrobed(double min_total)
                 measure_errors(&tmp);
                 w->werr = tmp.err;
                 w->wb = tmp.bzm == 1 && tmp.bTm == 1;
+                /* from eta0, T0* alone */
+                pg = p;
+                memset(pg.guess_jac, 0, sizeof pg.guess_jac);
+                w->tg = bench_time_solve(vb_solve_fn, &pg, &w->g, min_total, 5, MAX_REPS, &w->greps);
+                tmp = *w;
+                tmp.s = w->g;
+                measure_errors(&tmp);
+                w->gerr = tmp.err;
             }
         }
     }
@@ -313,7 +328,8 @@ static void print_tables(void)
            "(tolerance proportionality); ms = median wall time of one solve over `reps` solves; rhs/last =\n"
            "n_rhs/n_rhs_last; est = the solve's own error estimates (err_zm, err_Tm) bound the true errors\n"
            "(Y both, z or T only one, n neither); est zm, est Tm = err_zm/|zm|, err_Tm/|Tm| (relative, like err);\n"
-           "warm = guess_eta0/guess_T0 from the same bed at 0.99 V* (w.ratio = n_rhs/n_rhs_last, west = est).\n");
+           "warm = from the solution of the same bed at 0.99 V* (its eta0, T0* and Jacobian, vb_params_warm_start;\n"
+           "w.ratio = n_rhs/n_rhs_last, west = est).\n");
     for (c = 0; c < N_CASES; ++c) {
         printf("\n%s: N %.0f, R* %.0f, V* %.3f (reference rtol %.0e)\n", cases[c].name, cases[c].N, cases[c].R,
                cases[c].V, ref_rtol[c]);
@@ -529,11 +545,16 @@ static void print_checks(void)
                b->rtol, b->err, 1e3 * b->t, b->s.n_rhs, b->s.n_rhs_last, (double)b->s.n_rhs / b->s.n_rhs_last,
                (double)b->s.n_rhs <= 10.0 * b->s.n_rhs_last ? "(ok)" : "(> 10)");
         if (b->has_warm && b->w.status == VB_OK)
-            printf("; warm %ld/%ld = %.1f %s, %.3f ms, err %.1e\n", b->w.n_rhs, b->w.n_rhs_last,
-                   (double)b->w.n_rhs / b->w.n_rhs_last, (double)b->w.n_rhs <= 3.0 * b->w.n_rhs_last ? "(ok)" : "(> 3)",
-                   1e3 * b->tw, b->werr);
+            printf("\n      warm from the solution at 0.99 V*: %ld/%ld = %.2f %s, %.3f ms, err %.1e", b->w.n_rhs,
+                   b->w.n_rhs_last, (double)b->w.n_rhs / b->w.n_rhs_last,
+                   (double)b->w.n_rhs <= 3.0 * b->w.n_rhs_last ? "(ok)" : "(> 3)", 1e3 * b->tw, b->werr);
         else
-            printf("; warm: failed\n");
+            printf("\n      warm: failed");
+        if (b->has_warm && b->g.status == VB_OK)
+            printf("\n      warm from its eta0, T0* alone (--guess ETA0,T0): %ld/%ld = %.2f, %.3f ms, err %.1e\n",
+                   b->g.n_rhs, b->g.n_rhs_last, (double)b->g.n_rhs / b->g.n_rhs_last, 1e3 * b->tg, b->gerr);
+        else
+            printf("\n");
     }
 }
 
