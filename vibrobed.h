@@ -897,10 +897,15 @@ static double vb__poly_moment(const double p[4], double lo, double hi, double T)
 VB_API double vb_ie_warr_huntley(double T, double V, double e_b)
 {
     double e = e_b, a = (1.0 + e) * V, E2 = e * e - 1.0;
-    double c1 = a / e, c2 = (2.0 + e) * V / e;
+    double c1 = a / e, c2 = (2.0 + e) * V / e, cut = V + 40.0 * sqrt(T);
     double pr[4], pf[4], p[4], sum = 0.0;
     int i;
     if (V <= 0.0) return -4.0 * (1.0 - e * e) * T * T;
+    /* Beyond V + 40 sqrt(T*) the Maxwellian weight is below e^-800 of its peak: nothing there counts. Kinks
+       past it (c1, c2 ~ V/e_b for a nearly plastic base, e_b < ~1e-200) move to it, so their segments are
+       empty instead of inf * 0. */
+    if (c1 > cut) c1 = cut;
+    if (c2 > cut) c2 = cut;
     /* [0, V]: always the rising segment, c [(e c + a)^2 - c^2] */
     p[0] = 0.0; p[1] = a * a; p[2] = 2.0 * e * a; p[3] = E2;
     sum += vb__poly_moment(p, 0.0, V, T);

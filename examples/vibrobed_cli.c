@@ -18,6 +18,7 @@
 #define VIBROBED_IMPLEMENTATION
 #include "vibrobed.h"
 
+#include <float.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -280,7 +281,8 @@ static int parse(int argc, char **argv, int mode, cli_options *o)
         st = vb_params_from_physical(&ph, &o->p);
         if (st != VB_OK) return fail_status(st);
     }
-    if (!(o->dz > 0.0) || o->dz != o->dz) return fail("invalid_argument", "--dz must be positive", 2);
+    if (!(o->dz > 0.0) || !(o->dz <= DBL_MAX)) /* NaN and inf fail one of the two */
+        return fail("invalid_argument", "--dz must be a positive, finite number", 2);
     return 0;
 }
 

@@ -149,6 +149,8 @@ static void test_errors(void **state)
     expect_error("", "usage");
     expect_error("solve --N 5000", "too_dense");
     expect_error("profile --dz 0", "invalid_argument");
+    expect_error("profile --dz inf", "invalid_argument"); /* used to print the header only, exit 0 */
+    expect_error("profile --dz nan", "invalid_argument");
     expect_error("solve --e 0.1", "ill_posed");
     /* an argument with a newline is escaped: the error stays one valid JSON line */
     expect_error("solve --eb \"$(printf 'a\\nb')\"", "invalid_argument");

@@ -416,9 +416,29 @@ static void test_base_flux_3_1(void **state)
     VB_ASSERT_CLOSE(vb_base_flux(0.1, 2.0, 0.0), 0.0, 0, 0, "no input, no flux");
 }
 
+/* A nearly plastic base: the kinks c1, c2 ~ V/e_b run off to infinity. Below e_b ~ 1e-200 they used to give
+   inf * 0 = NaN (a fuzz-adjacent finding); I_e* is continuous in e_b with an O(e_b) dependence, so the values
+   at e_b = 1e-250 and 1e-300 must equal the one at 1e-20 to round-off (1e-12 relative), and e_b = 1e-8 lies
+   within 1e-7 of them. */
+static void test_nearly_plastic_base(void **state)
+{
+    double ref, ie;
+    (void)state;
+    assert_int_equal(vb_energy_input_eval(VB_INPUT_WARR_HUNTLEY, 0.5, 11.0, 1e-20, &ref), VB_OK);
+    assert_int_equal(vb_energy_input_eval(VB_INPUT_WARR_HUNTLEY, 0.5, 11.0, 1e-250, &ie), VB_OK);
+    VB_ASSERT_CLOSE(ie, ref, 1e-12, 0, "e_b = 1e-250 continuous with 1e-20");
+    assert_int_equal(vb_energy_input_eval(VB_INPUT_WARR_HUNTLEY, 0.5, 11.0, 1e-300, &ie), VB_OK);
+    VB_ASSERT_CLOSE(ie, ref, 1e-12, 0, "e_b = 1e-300 continuous with 1e-20");
+    assert_int_equal(vb_energy_input_eval(VB_INPUT_WARR_HUNTLEY, 0.5, 11.0, 1e-8, &ie), VB_OK);
+    VB_ASSERT_CLOSE(ie, ref, 1e-7, 0, "e_b = 1e-8: O(e_b) away");
+    VB_ASSERT_CLOSE(vb_ie_warr_huntley(50.0, 0.3, 1e-300), vb_ie_warr_huntley(50.0, 0.3, 1e-20), 1e-12, 0,
+                    "hot bed, slow base: continuous too");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_nearly_plastic_base),
         cmocka_unit_test(test_wh_delta_v2_vs_event_driven),
         cmocka_unit_test(test_wh_delta_v2_vs_notes),
         cmocka_unit_test(test_ie_wh_vs_quadrature),
