@@ -137,13 +137,16 @@ extern "C" {
     X(VB_ERR_PLACEMENT_FAILED, -15, "placement_failed",                                                       \
       "no overlap-free position found for a particle (the bed is too dense for random placement)")           \
     X(VB_ERR_WORK_LIMIT, -16, "work_limit",                                                                 \
-      "the solve reached its work limit (VB_MAX_SHOTS shots or VB_MAX_RHS right-hand sides) unconverged")
+      "the solve reached its work limit (VB_MAX_SHOTS shots or VB_MAX_RHS right-hand sides) unconverged")  \
+    X(VB_ERR_KNUDSEN_GAP, -17, "knudsen_gap",                                                               \
+      "no solution: with a Knudsen top, N(eta0) jumps where the Knudsen transition enters the bed (at the "  \
+      "base, or at z_top), and N falls inside the jump")
 
 typedef enum vb_status {
 #define VB__STATUS_ENUM(name, value, shortname, message) name = value,
     VB_STATUS_LIST(VB__STATUS_ENUM)
 #undef VB__STATUS_ENUM
-    VB_STATUS_END_ = -17
+    VB_STATUS_END_ = -18
 } vb_status;
 
 VB_API const char *vb_status_string(int status); /* readable message; never NULL */
@@ -2516,6 +2519,7 @@ typedef struct vb__solver {
     double accept_flux; /* an inner root needs |J_top/J0| below this (else it is a collapse jump) */
     int retry_cold;     /* retry a failed warm inner solve from cold (the cheap coarse phase only) */
     double N_max_seen;  /* the most grains of any bed the outer loop solved (to classify too_dense) */
+    double outer_a, outer_b; /* the outer root's final bracket in eta0 (a jump in N shows as a tight one) */
 } vb__solver;
 
 /* T* at which the energy input changes sign (WH and Richman with e_b < 1), else HUGE_VAL. */
@@ -2834,8 +2838,12 @@ static int vb__nested(vb__solver *S, int *second)
     eta_guess = vb__max(eta_guess, 1e-9);
     S->T_guess = 0.0;
     st = vb__outer_bracket(S, eta_guess, eta_hi, &a, &fa, &b, &fb, second);
-    if (st == VB_OK && a == b) rt.x = a;
+    if (st == VB_OK && a == b) rt.x = rt.a = rt.b = a;
     else if (st == VB_OK) st = vb_brent(vb__outer_residual, S, a, b, &fa, &fb, 1e-15, S->outer_ftol, 200, &rt);
+    if (st == VB_OK) {
+        S->outer_a = vb__min(rt.a, rt.b);
+        S->outer_b = vb__max(rt.a, rt.b);
+    }
     if (st == VB_OK && S->root_shot.eta0 != rt.x) {
         S->eta0 = rt.x;
         st = vb__solve_inner(S);
@@ -3059,6 +3067,38 @@ static int vb__solve_isothermal(vb__solver *S, vb_profile *prof, vb_shot *fin)
     return fin->outcome == VB_SHOT_REACHED_TOP ? VB_OK : VB_ERR_NO_CONVERGENCE;
 }
 
+/* With a Knudsen top, N(eta0) is discontinuous where the Knudsen transition enters or leaves the bed. At
+   the base: below the threshold the whole bed is an isothermal tail (z_c = 0), just above it a hot dilute
+   layer can carry a dense one and z_c jumps to a finite height. At the top: while z_c < z_top the tail's
+   mass eta_c T_c is added, and when z_c reaches z_top the hydrodynamic top takes over without it. Either
+   way N jumps, and an outer root found at the jump is no root. 1 if the inner solutions just below and
+   just above the jump (the outer root's final bracket, widened by 1e-6) are in different regimes (all tail /
+   layer and tail / no transition) and N_target lies between their N, a relative margin inside (so a
+   coarse model's N, good to ~1e-3, can decide). */
+static int vb__knudsen_regime(const vb_shot *sh) { return !sh->has_zc ? 2 : sh->zc == 0.0 ? 0 : 1; }
+
+static int vb__knudsen_gap(vb__solver *S, double lo, double hi, double margin)
+{
+    const vb_model *m = S->m;
+    double Nside[2];
+    int regime[2];
+    int side, keep_retry = S->retry_cold;
+    if (m->p.top == VB_TOP_HYDRO || !(lo > 0.0) || !(hi >= lo) || hi > 1.01 * lo) return 0; /* not a jump */
+    for (side = 0; side < 2; ++side) {
+        S->eta0 = side == 0 ? lo * (1.0 - 1e-6) : hi * (1.0 + 1e-6);
+        S->retry_cold = 1;
+        if (vb__solve_inner(S) != VB_OK) {
+            S->retry_cold = keep_retry;
+            return 0;
+        }
+        Nside[side] = 6.0 * m->p.R * m->p.R * S->root_shot.y_end[VB_M0];
+        regime[side] = vb__knudsen_regime(&S->root_shot);
+    }
+    S->retry_cold = keep_retry;
+    if (regime[0] == regime[1]) return 0; /* a jump of another kind (a collapse) */
+    return vb__min(Nside[0], Nside[1]) * (1.0 + margin) < m->p.N && m->p.N * (1.0 + margin) < vb__max(Nside[0], Nside[1]);
+}
+
 /* Solve. Warm start: Newton polish from the caller's guess. Cold start: a coarse nested solve (shots at
    rtol 1e-3, loose root tolerances) puts Newton in its basin, then the polish at full tolerance. Either
    failing, the nested solve at full tolerance decides (it also classifies too_dense / not_fluidized). */
@@ -3107,6 +3147,16 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         /* the coarse phase's too_dense stands when N is well above every bed it could solve (its N is good to
            ~1e-3); only a bed near its capacity is worth the full-tolerance confirmation */
         if (st == VB_ERR_TOO_DENSE && S.N_max_seen > 0.0 && m.p.N > 1.02 * S.N_max_seen) coarse_final = 1;
+        if (st == VB_OK && m.p.top != VB_TOP_HYDRO &&
+            fabs(log(6.0 * m.p.R * m.p.R * S.root_shot.y_end[VB_M0] / m.p.N)) > 1e-2) {
+            /* the coarse outer root is a jump in N, not a root: a Knudsen gap when N is well inside it */
+            S.m = &mc;
+            if (vb__knudsen_gap(&S, S.outer_a, S.outer_b, 1e-2)) {
+                st = VB_ERR_KNUDSEN_GAP;
+                coarse_final = 1;
+            }
+            S.m = &m;
+        }
         if (st == VB_OK) st = vb__polish(&S, S.root_shot.eta0, S.root_shot.T0, NULL, &S.root_shot, prof, &po);
     }
     if (st == VB_OK || iso || st == VB_ERR_WORK_LIMIT || coarse_final) {
@@ -3132,6 +3182,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         if (fin->outcome != VB_SHOT_REACHED_TOP ||
             !(fabs(6.0 * m.p.R * m.p.R * fin->y_end[VB_M0] / m.p.N - 1.0) <= vb__max(m.p.rtol, 1e-10))) {
             st = VB_ERR_NO_CONVERGENCE; /* the outer root must be a root, not a jump in N(eta0) */
+            if (!polished && !iso && vb__knudsen_gap(&S, S.outer_a, S.outer_b, 0.0)) st = VB_ERR_KNUDSEN_GAP;
         } else if (prof && prof->needed > prof->capacity) {
             st = VB_ERR_PROFILE_CAPACITY;
         } else {

@@ -297,9 +297,52 @@ static void test_all_knudsen_bed(void **state)
     }
 }
 
+/* Knudsen gaps. With a Knudsen top N(eta0) jumps where the transition enters the bed; an N inside the jump has
+   no solution in the model and gets its own status, not no_convergence (random beds found this: 11 of 3000
+   Knudsen-top beds in the fuzz box). Two mechanisms, each with an N inside the gap and one on each side:
+   - at the base (eta_r, Fourier law, a dense layer floating on a hot base): below eta_r the bed is all tail
+     (z_c = 0, N <= 83.98 measured), just above it z_c jumps to 12.4 (N >= 95.59);
+   - at the top (eta_v): while z_c < z_top = 33.56 the tail's mass counts (N >= 6786 measured), when z_c passes
+     z_top it does not (N <= 5154 at the jump).
+   The N on each side are 0.5-6 % away from the measured edges, far beyond rtol. */
+static void check_gap_bed(vb_params p, double N_below, double N_gap, double N_above, int below_all_tail)
+{
+    vb_result r;
+    p.N = N_below;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+    if (below_all_tail) {
+        assert_true(r.has_zc && r.zc == 0.0);
+    } else {
+        assert_false(r.has_zc);
+    }
+    p.N = N_gap;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_ERR_KNUDSEN_GAP);
+    assert_true(r.zm == 0.0 && r.eta0 == 0.0); /* no half-written result */
+    assert_string_equal(vb_status_name(VB_ERR_KNUDSEN_GAP), "knudsen_gap");
+    p.N = N_above;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+    assert_true(r.has_zc && r.zc > 1.0);
+}
+
+static void test_knudsen_gap(void **state)
+{
+    vb_params p = vb_params_default();
+    (void)state;
+    p.R = 7.559; p.V = 4.738; p.z_top = 172.3; p.e = 0.9; p.e_w = 0.563; p.e_b = 0.533;
+    p.top = VB_TOP_KNUDSEN_R;
+    p.flux = VB_FLUX_FOURIER;
+    check_gap_bed(p, 80.0, 90.0, 100.0, 1);
+    p = vb_params_default();
+    p.R = 60.69; p.V = 6.27; p.z_top = 33.56; p.e = 0.518; p.e_w = 0.611; p.e_b = 0.672;
+    p.top = VB_TOP_KNUDSEN_V;
+    p.flux = VB_FLUX_FOURIER;
+    check_gap_bed(p, 5000.0, 5853.0, 7000.0, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_knudsen_gap),
         cmocka_unit_test(test_zc_meets_criterion),
         cmocka_unit_test(test_mass_and_tail_integrals),
         cmocka_unit_test(test_flux_at_zc),
