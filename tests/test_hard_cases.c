@@ -372,6 +372,32 @@ static void test_dense_two_solutions_near_peak(void **state)
     VB_ASSERT_CLOSE(r.eta0, up.eta0, 1e-6, 0, "vb_solve returns the looser of the two beds");
 }
 
+/* The same branch far from the fold. Past the capacity the branch continues with N falling while its dense
+   layer approaches eta = 1/4; it reaches N = 1400 at eta0 0.156645 (T0* 3.872008, z_m* 3.0826, a layer at
+   eta = 0.24999), in a window of T0* only ~0.25 % wide between two collapse regions. Cold, vb_solve returns the
+   looser bed (eta0 0.155017, z_m* 3.3889, measured at rtol 1e-12); warm-started near the denser one it
+   converges to it, which shows it is a solution to rtol (check_solution: residuals, N, energy balance). The
+   flag is not raised for it (README: open). Tolerances: 1e-6 relative on eta0 and z_m*, 100 x rtol. */
+static void test_dense_second_solution_past_the_fold(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    vb_profile prof;
+    int st;
+    (void)state;
+    p.N = 1400.0;
+    st = solve(&p, &r, &prof);
+    check_solution(&p, &r, st, &prof, "N = 1400, cold");
+    VB_ASSERT_CLOSE(r.eta0, 0.155016866, 1e-6, 0, "cold: the looser bed");
+    VB_ASSERT_CLOSE(r.zm, 3.388914, 1e-6, 0, "cold: its z_m*");
+    p.guess_eta0 = 0.1566;
+    p.guess_T0 = 3.873;
+    st = solve(&p, &r, &prof);
+    check_solution(&p, &r, st, &prof, "N = 1400, warm near the denser bed");
+    VB_ASSERT_CLOSE(r.eta0, 0.156644515, 1e-6, 0, "warm: the denser bed");
+    VB_ASSERT_CLOSE(r.zm, 3.082647, 1e-6, 0, "warm: its z_m*, 9 % below the looser bed's");
+}
+
 /* A narrow cell near its capacity. R* = 2 holds at most about 26.3 grains in this model (the T0* roots merge
    at eta0 ~ 0.1586); at N = 24.5 a solution exists at eta0 ~ 0.15193, T0* ~ 3.49824 (found here from shots
    alone). N = 700 is far beyond and too_dense; N = 10 solves easily. */
@@ -649,6 +675,7 @@ int main(void)
         cmocka_unit_test(test_dense_capacity_bisection),
         cmocka_unit_test(test_dense_capacity_is_the_models),
         cmocka_unit_test(test_dense_two_solutions_near_peak),
+        cmocka_unit_test(test_dense_second_solution_past_the_fold),
         cmocka_unit_test(test_narrow_cell),
         cmocka_unit_test(test_nearly_elastic),
         cmocka_unit_test(test_isothermal_elastic),
