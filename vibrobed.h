@@ -2829,6 +2829,7 @@ static int vb__nested(vb__solver *S, int *second)
     double eta_hi = VB__ETA_MAX * (1.0 - 1e-6), eta_guess = 0.05, a = 0, b = 0, fa = 0, fb = 0;
     vb_root rt;
     int st, i;
+    memset(&rt, 0, sizeof rt);
     /* first guess: isothermal dilute bed, N = 6 R*^2 eta0 T0(eta0), a few fixed-point passes */
     for (i = 0; i < 20; ++i) {
         double T = vb__isothermal_T0(m, eta_guess);
