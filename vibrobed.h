@@ -1,4 +1,4 @@
-/* vibrobed.h - v0.1.0 - steady state of a vibrofluidized granular bed - MIT licence (see end)
+/* vibrobed.h - v0.2.0 - steady state of a vibrofluidized granular bed - MIT licence (see end)
 
    WHAT IT DOES
    ------------
@@ -67,14 +67,18 @@
    0.1.0 (2026-12-12)  first release: closures, exact Warr-Huntley and sinusoidal bases, tables, DOPRI5,
                        coarse-nested + Newton shooting, Knudsen tops, sweeps and scaling, inverse problem,
                        DEM initializer, CLI.
+   0.2.0 (2026-12-12)  faster shots (DOPRI5 copies, controller and event screen; a latency-shaped RHS): a
+                       shot step 323 -> 206 ns; the polish's penultimate shot at 3 rtol, the coarse root shot
+                       reused, Broyden above 20x the shots' tolerance, sweep guesses by the parallelogram rule;
+                       status knudsen_gap (-17); I_e* finite for e_b -> 0; profile sampler's u = 1 exact.
 */
 #ifndef VIBROBED_H_INCLUDED
 #define VIBROBED_H_INCLUDED
 
 #define VB_VERSION_MAJOR 0
-#define VB_VERSION_MINOR 1
+#define VB_VERSION_MINOR 2
 #define VB_VERSION_PATCH 0
-#define VB_VERSION_STRING "0.1.0"
+#define VB_VERSION_STRING "0.2.0"
 
 #ifndef VB_MAX_STEPS
 #define VB_MAX_STEPS 20000L /* integrator step cap per shot; also the profile capacity that always suffices */
