@@ -143,8 +143,8 @@ extern "C" {
     X(VB_ERR_WORK_LIMIT, -16, "work_limit",                                                                 \
       "the solve reached its work limit (VB_MAX_SHOTS shots or VB_MAX_RHS right-hand sides) unconverged")  \
     X(VB_ERR_KNUDSEN_GAP, -17, "knudsen_gap",                                                               \
-      "no solution: with a Knudsen top, N(eta0) jumps where the Knudsen transition enters the bed (at the "  \
-      "base, or at z_top), and N falls inside the jump")
+      "no solution found: with a Knudsen top, N(eta0) jumps where the Knudsen transition enters the bed (at " \
+      "the base, or at z_top); the search ended at such a jump with N inside it, and found no other branch")
 
 typedef enum vb_status {
 #define VB__STATUS_ENUM(name, value, shortname, message) name = value,
@@ -1649,34 +1649,82 @@ static int vb__event_fires(int dir, double g0, double g1)
     return 0;
 }
 
-/* Look for the earliest event inside an accepted step. First a screen: the event functions at the step's
-   start, middle and end; if each keeps its sign with a margin of twice its second difference (four times
-   the largest departure of the parabola through the three values from its chord), no crossing can hide in
-   the step and the search stops there, at one dense evaluation per step. Otherwise sign checks at 1/4,
-   1/2, 3/4 and the end (a quick dip and back, seen at loose tolerances with eta touching 1/4, must not
-   hide), then Brent on the dense output of the first bracketing quarter. */
+/* The cubic through (0, g0), (1/3, ga), (2/3, gb), (1, g1): 1 if it keeps the sign of g0 on [0, 1] with a
+   margin of a quarter of the spread of the four values (its extremes are where its derivative vanishes). */
+static int vb__cubic_keeps_sign(double g0, double ga, double gb, double g1)
+{
+    /* Newton form on theta: c0 + c1 t + c2 t (t - 1/3) + c3 t (t - 1/3)(t - 2/3) */
+    double d1 = 3.0 * (ga - g0), d2 = 3.0 * (gb - ga), d3 = 3.0 * (g1 - gb);
+    double e1 = 1.5 * (d2 - d1), e2 = 1.5 * (d3 - d2), f3 = e2 - e1;
+    double lo = vb__min(vb__min(g0, ga), vb__min(gb, g1)), hi = vb__max(vb__max(g0, ga), vb__max(gb, g1));
+    double margin = 0.25 * (hi - lo), A, B, C, t[2];
+    int n = 0, i;
+    if (!(lo > 0.0 || hi < 0.0)) return 0;
+    /* the cubic is mid + sum r_i l_i(t) with |r_i| <= (hi - lo)/2 and sum |l_i| <= 1.632 (the Lebesgue
+       constant of four equispaced nodes), so it stays within 0.32 (hi - lo) of [lo, hi]: far from zero,
+       nothing to compute */
+    if (lo > 0.0 ? lo > 0.9 * (hi - lo) : hi < -0.9 * (hi - lo)) return 1;
+    /* derivative of c1 t + e1 t(t - 1/3) + f3 t(t - 1/3)(t - 2/3): 3 f3 t^2 + (2 e1 - 2 f3) t + (d1 - e1/3 + 2 f3/9) */
+    A = 3.0 * f3;
+    B = 2.0 * e1 - 2.0 * f3;
+    C = d1 - e1 / 3.0 + 2.0 * f3 / 9.0;
+    if (fabs(A) > 1e-300) {
+        double disc = B * B - 4.0 * A * C;
+        if (disc >= 0.0) {
+            double q = -0.5 * (B + (B >= 0.0 ? sqrt(disc) : -sqrt(disc)));
+            t[n++] = q / A;
+            if (q != 0.0) t[n++] = C / q;
+        }
+    } else if (fabs(B) > 1e-300) {
+        t[n++] = -C / B;
+    }
+    for (i = 0; i < n; ++i) {
+        double x = t[i], v;
+        if (!(x > 0.0 && x < 1.0)) continue;
+        v = g0 + x * (d1 + (x - 1.0 / 3.0) * (e1 + (x - 2.0 / 3.0) * f3));
+        if (lo > 0.0 ? !(v > margin) : !(v < -margin)) return 0;
+    }
+    return lo > 0.0 ? lo > margin : hi < -margin;
+}
+
+/* Look for the earliest event inside an accepted step: sign checks at 1/3, 2/3 and the end; where none fires,
+   the cubic through the four values screens for a quick dip and back (seen at loose tolerances with eta
+   touching 1/4), and only an event whose cubic comes near zero gets a scan at twelfths of the step. Then
+   Brent on the dense output of the first bracketing piece. Two dense evaluations per step, as with probes
+   alone, but a dip between them is not missed. */
 static int vb__locate_event(const vb_ode_problem *prob, const vb_dense_step *st, const double *g_start,
                             const double *g_end, double rtol, double *t_event)
 {
-    double gprev[VB_ODE_MAX_EVENTS], gcur[VB_ODE_MAX_EVENTS], gmid[VB_ODE_MAX_EVENTS], y[VB_ODE_MAX_DIM];
-    double tprev = st->t;
-    int j, k, quiet = 1;
+    double ga[VB_ODE_MAX_EVENTS], gb[VB_ODE_MAX_EVENTS], gprev[VB_ODE_MAX_EVENTS], gcur[VB_ODE_MAX_EVENTS];
+    double y[VB_ODE_MAX_DIM], tprev;
+    int j, k, pieces = 3, fine = 0;
     VB_ASSERT(prob->n_events > 0 && prob->n_events <= VB_ODE_MAX_EVENTS);
-    vb__dense_all(st, prob->dim, st->t + 0.5 * st->h, y);
-    prob->events(prob->user, st->t + 0.5 * st->h, y, gmid);
-    for (k = 0; k < prob->n_events && quiet; ++k) {
-        double g0 = g_start[k], gm = gmid[k], g1 = g_end[k], margin = 2.0 * fabs(g0 - 2.0 * gm + g1);
-        quiet = vb__finite(g0) && vb__finite(gm) && vb__finite(g1) &&
-                ((g0 > margin && gm > margin && g1 > margin) || (g0 < -margin && gm < -margin && g1 < -margin));
+    vb__dense_all(st, prob->dim, st->t + st->h / 3.0, y);
+    prob->events(prob->user, st->t + st->h / 3.0, y, ga);
+    vb__dense_all(st, prob->dim, st->t + 2.0 * st->h / 3.0, y);
+    prob->events(prob->user, st->t + 2.0 * st->h / 3.0, y, gb);
+    for (k = 0; k < prob->n_events; ++k) {
+        int dir = prob->event_dir[k];
+        if (vb__event_fires(dir, g_start[k], ga[k]) || vb__event_fires(dir, ga[k], gb[k]) ||
+            vb__event_fires(dir, gb[k], g_end[k]))
+            break; /* a sign change at the probes: the thirds locate it */
+        if (vb__finite(g_start[k]) && vb__finite(ga[k]) && vb__finite(gb[k]) && vb__finite(g_end[k]) &&
+            !vb__cubic_keeps_sign(g_start[k], ga[k], gb[k], g_end[k]))
+            fine = 1;
     }
-    if (quiet) return -1;
+    if (k == prob->n_events && !fine) return -1;
+    if (k == prob->n_events) pieces = 12; /* no sign change at the probes, but a cubic near zero */
+    tprev = st->t;
     for (k = 0; k < prob->n_events; ++k) gprev[k] = g_start[k];
-    for (j = 1; j <= 4; ++j) {
-        double t = st->t + 0.25 * j * st->h;
+    for (j = 1; j <= pieces; ++j) {
+        double t = j == pieces ? st->t + st->h : st->t + st->h * j / pieces;
         int best = -1;
         double tbest = t;
-        for (k = 0; k < prob->n_events; ++k) gcur[k] = j == 2 ? gmid[k] : g_end[k];
-        if (j == 1 || j == 3) {
+        if (j == pieces) {
+            for (k = 0; k < prob->n_events; ++k) gcur[k] = g_end[k];
+        } else if (pieces == 3) {
+            for (k = 0; k < prob->n_events; ++k) gcur[k] = j == 1 ? ga[k] : gb[k];
+        } else {
             vb__dense_all(st, prob->dim, t, y);
             prob->events(prob->user, t, y, gcur);
         }
@@ -2524,6 +2572,10 @@ typedef struct vb__solver {
     int retry_cold;     /* retry a failed warm inner solve from cold (the cheap coarse phase only) */
     double N_max_seen;  /* the most grains of any bed the outer loop solved (to classify too_dense) */
     double outer_a, outer_b; /* the outer root's final bracket in eta0 (a jump in N shows as a tight one) */
+    /* the latest outer evaluation with N below the target [0] and above it [1] (Brent's final bracket ends
+       are such points): eta0, N and the Knudsen regime of the inner root found there */
+    double orec_eta[2], orec_N[2];
+    int orec_regime[2];
 } vb__solver;
 
 /* T* at which the energy input changes sign (WH and Richman with e_b < 1), else HUGE_VAL. */
@@ -2696,6 +2748,9 @@ static int vb__solve_inner_from(vb__solver *S)
     return VB_OK;
 }
 
+/* The Knudsen regime of a shot: 0 all tail (z_c = 0), 1 a layer and a tail, 2 no transition below z_top. */
+static int vb__knudsen_regime(const vb_shot *sh) { return !sh->has_zc ? 2 : sh->zc == 0.0 ? 0 : 1; }
+
 /* Outer residual in eta0: ln(N(eta0)/N). */
 static double vb__outer_residual(void *user, double eta0, int *fail)
 {
@@ -2711,6 +2766,13 @@ static double vb__outer_residual(void *user, double eta0, int *fail)
         return 0.0;
     }
     S->N_max_seen = vb__max(S->N_max_seen, 6.0 * m->p.R * m->p.R * S->root_shot.y_end[VB_M0]);
+    {
+        double Nm = 6.0 * m->p.R * m->p.R * S->root_shot.y_end[VB_M0];
+        int k = Nm > m->p.N;
+        S->orec_eta[k] = eta0;
+        S->orec_N[k] = Nm;
+        S->orec_regime[k] = vb__knudsen_regime(&S->root_shot);
+    }
     return log(6.0 * m->p.R * m->p.R * S->root_shot.y_end[VB_M0] / m->p.N);
 }
 
@@ -2900,7 +2962,7 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
     double x[2], F[2], Jm[2][2], xn[2], Fn[2];
     vb_shot sh;
     double lin = 1e-3; /* linear contraction per step: the Jacobian's relative error (finite differences) */
-    int k, j, st, have_jac = 0;
+    int k, j, st, have_jac = 0, stalls = 0;
     x[0] = log(eta0);
     x[1] = log(T0);
     if (first && first->outcome == VB_SHOT_REACHED_TOP && first->eta0 == eta0 && first->T0 == T0) {
@@ -2984,8 +3046,10 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
             memcpy(out->jac, Jm, sizeof Jm);
             return VB_OK;
         }
-        if (k > 3 && tol == rtol && tol_prev == rtol && vb__maxabs2(Fn) > 0.5 * f)
-            return VB_ERR_NO_CONVERGENCE; /* stalled at full tolerance */
+        /* stalled at full tolerance: two full-tolerance steps in a row that did not halve |F| (one alone is
+           only slow progress, e.g. a poor Jacobian that Broyden is still correcting) */
+        stalls = k > 3 && tol == rtol && tol_prev == rtol && vb__maxabs2(Fn) > 0.5 * f ? stalls + 1 : 0;
+        if (stalls >= 2) return VB_ERR_NO_CONVERGENCE;
         /* Broyden: J += ((Fn - F) - J dx) dx^T / |dx|^2, only when the change in F stands above the shots'
            noise: twenty times their tolerances (a shot's F is good to 0.03-0.1 of its tolerance, so the change
            is known to about 0.5 %); a small step between noisy shots would corrupt J. Measured against 100x:
@@ -3078,17 +3142,28 @@ static int vb__solve_isothermal(vb__solver *S, vb_profile *prof, vb_shot *fin)
    mass eta_c T_c is added, and when z_c reaches z_top the hydrodynamic top takes over without it. Either
    way N jumps, and an outer root found at the jump is no root. 1 if the inner solutions just below and
    just above the jump (the outer root's final bracket, widened by 1e-6) are in different regimes (all tail /
-   layer and tail / no transition) and N_target lies between their N, a relative margin inside (so a
-   coarse model's N, good to ~1e-3, can decide). */
-static int vb__knudsen_regime(const vb_shot *sh) { return !sh->has_zc ? 2 : sh->zc == 0.0 ? 0 : 1; }
-
+   layer and tail / no transition) and N_target lies between their N, a relative margin inside. N(eta0) need
+   not be monotone with a Knudsen top (it can also drop where z_c reaches z_top), so this classifies a
+   failed solve; it is asked only after the full-tolerance search has failed, never to cut a search short. */
 static int vb__knudsen_gap(vb__solver *S, double lo, double hi, double margin)
 {
     const vb_model *m = S->m;
     double Nside[2];
     int regime[2];
-    int side, keep_retry = S->retry_cold;
+    int side, keep_retry = S->retry_cold, k, found = 0;
     if (m->p.top == VB_TOP_HYDRO || !(lo > 0.0) || !(hi >= lo) || hi > 1.01 * lo) return 0; /* not a jump */
+    /* first what the outer search itself saw at the bracket's ends (two inner branches can overlap in eta0,
+       and a new inner solve there may pick either); then, failing that, fresh inner solves beside them */
+    for (side = 0; side < 2; ++side)
+        for (k = 0; k < 2; ++k)
+            if (S->orec_eta[k] == (side == 0 ? lo : hi)) {
+                Nside[side] = S->orec_N[k];
+                regime[side] = S->orec_regime[k];
+                found |= 1 << side;
+            }
+    if (found == 3 && regime[0] != regime[1])
+        return vb__min(Nside[0], Nside[1]) * (1.0 + margin) < m->p.N &&
+               m->p.N * (1.0 + margin) < vb__max(Nside[0], Nside[1]);
     for (side = 0; side < 2; ++side) {
         S->eta0 = side == 0 ? lo * (1.0 - 1e-6) : hi * (1.0 + 1e-6);
         S->retry_cold = 1;
@@ -3152,16 +3227,10 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         /* the coarse phase's too_dense stands when N is well above every bed it could solve (its N is good to
            ~1e-3); only a bed near its capacity is worth the full-tolerance confirmation */
         if (st == VB_ERR_TOO_DENSE && S.N_max_seen > 0.0 && m.p.N > 1.02 * S.N_max_seen) coarse_final = 1;
-        if (st == VB_OK && m.p.top != VB_TOP_HYDRO &&
-            fabs(log(6.0 * m.p.R * m.p.R * S.root_shot.y_end[VB_M0] / m.p.N)) > 1e-2) {
-            /* the coarse outer root is a jump in N, not a root: a Knudsen gap when N is well inside it */
-            S.m = &mc;
-            if (vb__knudsen_gap(&S, S.outer_a, S.outer_b, 1e-2)) {
-                st = VB_ERR_KNUDSEN_GAP;
-                coarse_final = 1;
-            }
-            S.m = &m;
-        }
+        /* an outer "root" whose N is far off is a jump in N(eta0) (a Knudsen transition entering the bed):
+           Newton from there would land on whatever solution is nearest; the full search decides instead */
+        if (st == VB_OK && fabs(log(6.0 * m.p.R * m.p.R * S.root_shot.y_end[VB_M0] / m.p.N)) > 1e-2)
+            st = VB_ERR_NO_CONVERGENCE;
         if (st == VB_OK) st = vb__polish(&S, S.root_shot.eta0, S.root_shot.T0, NULL, &S.root_shot, prof, &po);
     }
     if (st == VB_OK || iso || st == VB_ERR_WORK_LIMIT || coarse_final) {

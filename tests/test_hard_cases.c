@@ -669,6 +669,35 @@ static void test_tolerances(void **state)
     expect_error(&p, VB_ERR_INVALID_ARGUMENT, "rtol = 0.1");
 }
 
+/* Slow Newton at full tolerance (a review's random search): Jenkins + Richman, ideal gas, a wide nearly elastic
+   cell. Newton shrinks |F| only ~4x per step here, so one full-tolerance step that does not halve |F| is no
+   stall; the polish must go on (it used to give up at rtol 2.07e-8 and 2.28e-8, and the nested fallback failed
+   too). Every rtol in the band must solve, to the same bed: z_m* within 1e-7 relative of the 1.56e-8 one
+   (about 5 rtol). */
+static void test_slow_newton_band(void **state)
+{
+    static const double rtols[4] = {1.56e-8, 2.07e-8, 2.28e-8, 2.76e-8};
+    vb_params p = vb_params_default();
+    vb_result r;
+    vb_profile prof;
+    double zm0 = 0.0;
+    int i, st;
+    (void)state;
+    p.N = 26.83878263195621; p.R = 99.345851187585211; p.V = 1.5532446384672458;
+    p.e = 0.93794858444191109; p.e_w = 0.99135143323604047; p.e_b = 0.62839670773555067;
+    p.flux = VB_FLUX_JENKINS;
+    p.input = VB_INPUT_RICHMAN;
+    p.eos = VB_EOS_IDEAL;
+    p.z_top = 26.34832453050744;
+    for (i = 0; i < 4; ++i) {
+        p.rtol = rtols[i];
+        st = solve(&p, &r, &prof);
+        check_solution(&p, &r, st, &prof, "slow Newton band");
+        if (i == 0) zm0 = r.zm;
+        VB_ASSERT_CLOSE(r.zm, zm0, 1e-7, 0, "the same bed at every rtol");
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -676,6 +705,7 @@ int main(void)
         cmocka_unit_test(test_dense_capacity_is_the_models),
         cmocka_unit_test(test_dense_two_solutions_near_peak),
         cmocka_unit_test(test_dense_second_solution_past_the_fold),
+        cmocka_unit_test(test_slow_newton_band),
         cmocka_unit_test(test_narrow_cell),
         cmocka_unit_test(test_nearly_elastic),
         cmocka_unit_test(test_isothermal_elastic),

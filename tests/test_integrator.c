@@ -828,6 +828,34 @@ static void test_event_narrow_dip(void **state)
     VB_ASSERT_CLOSE(rep.t, 0.499, 0.0, 1e-9, "dip inside one step: its falling edge (Brent tolerance 1e-10)");
 }
 
+/* A cubic that is 1 at both ends and the middle of one step: y' = -30 (3t^2 - 3t + 1/2), y(0) = 1, so
+   y = 1 - 30 (t^3 - 1.5 t^2 + 0.5 t), zero at t = 0.0890384251 (bisection). A screen from the start, middle
+   and end alone would see 1, 1, 1 and miss it (a review found this); the probes at 1/3 and 2/3 see the sign
+   change. One step (h0 = 1; DOPRI5 integrates a cubic exactly), event in either direction. */
+static int rhs_cubic(void *u, double t, const double *y, double *d)
+{
+    (void)u;
+    (void)y;
+    d[0] = -30.0 * (3.0 * t * t - 3.0 * t + 0.5);
+    return 0;
+}
+
+static void test_event_cubic_in_one_step(void **state)
+{
+    vb_ode_problem p = make_problem(1, rhs_cubic, NULL);
+    vb_ode_options o = make_options(1e-8, 1e-8);
+    vb_ode_report rep;
+    double y[1] = {1.0};
+    (void)state;
+    o.h0 = 1.0;
+    p.n_events = 1;
+    p.events = ev_y;
+    p.event_dir[0] = 0;
+    assert_int_equal(vb_dopri5(&p, 0.0, 1.0, y, &o, &rep), VB_OK);
+    assert_int_equal(rep.event, 0);
+    VB_ASSERT_CLOSE(rep.t, 0.0890384251383194, 0.0, 1e-9, "first zero of the cubic (Brent tolerance 1e-10)");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -848,6 +876,7 @@ int main(void)
         cmocka_unit_test(test_counters),
         cmocka_unit_test(test_pow_rough),
         cmocka_unit_test(test_event_narrow_dip),
+        cmocka_unit_test(test_event_cubic_in_one_step),
     };
     return cmocka_run_group_tests_name("integrator", tests, NULL, NULL);
 }

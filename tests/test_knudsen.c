@@ -339,10 +339,33 @@ static void test_knudsen_gap(void **state)
     check_gap_bed(p, 5000.0, 5853.0, 7000.0, 0);
 }
 
+/* N(eta0) need not be monotone with a Knudsen top: for this bed (found by a review's random search) it crosses
+   N smoothly at eta0 0.0072573 (z_c 5.7075), drops where z_c reaches z_top and jumps again near eta0 0.0195,
+   where the coarse search lands. The jump must not cut the search short (knudsen_gap is only a verdict on a
+   search that failed), and Newton must not start from the jump: the full search finds the looser solution, as
+   before the knudsen_gap status existed. Tolerances: 1e-4 relative on eta0 and z_c (rtol 1.27e-4). */
+static void test_knudsen_nonmonotone_N(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    (void)state;
+    p.N = 183.78496875062348; p.R = 16.742275725704513; p.V = 1.5746218152554674;
+    p.e = 0.58248343764941124; p.e_w = 0.87680750342459668; p.e_b = 0.90841551908160145;
+    p.flux = VB_FLUX_FOURIER_NOG0;
+    p.eos = VB_EOS_IDEAL;
+    p.z_top = 6.7544252063086327;
+    p.rtol = 1.2658386144100972e-4;
+    p.top = VB_TOP_KNUDSEN_V;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+    VB_ASSERT_CLOSE(r.eta0, 0.0072573, 1e-4, 0, "the looser solution");
+    VB_ASSERT_CLOSE(r.zc, 5.7075, 1e-4, 0, "its Knudsen height");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_knudsen_gap),
+        cmocka_unit_test(test_knudsen_nonmonotone_N),
         cmocka_unit_test(test_zc_meets_criterion),
         cmocka_unit_test(test_mass_and_tail_integrals),
         cmocka_unit_test(test_flux_at_zc),
