@@ -68,9 +68,10 @@
                        coarse-nested + Newton shooting, Knudsen tops, sweeps and scaling, inverse problem,
                        DEM initializer, CLI.
    0.2.0 (2026-12-12)  faster shots (DOPRI5 copies, controller and event screen; a latency-shaped RHS): a
-                       shot step 323 -> 206 ns; the polish's penultimate shot at 3 rtol, the coarse root shot
+                       shot step 323 -> 225 ns; the polish's penultimate shot at 3 rtol, the coarse root shot
                        reused, Broyden above 20x the shots' tolerance, sweep guesses by the parallelogram rule;
-                       status knudsen_gap (-17); I_e* finite for e_b -> 0; profile sampler's u = 1 exact.
+                       status knudsen_gap (-17); I_e* finite for e_b -> 0; profile sampler's u = 1 exact;
+                       events probed at 1/3, 2/3 plus a cubic screen for a dip inside one step.
 */
 #ifndef VIBROBED_H_INCLUDED
 #define VIBROBED_H_INCLUDED
@@ -3179,6 +3180,13 @@ static int vb__knudsen_gap(vb__solver *S, double lo, double hi, double margin)
     return vb__min(Nside[0], Nside[1]) * (1.0 + margin) < m->p.N && m->p.N * (1.0 + margin) < vb__max(Nside[0], Nside[1]);
 }
 
+/* 1 if a final shot reached the top and holds N to the tolerance. */
+static int vb__holds_N(const vb_model *m, const vb_shot *fin)
+{
+    return fin->outcome == VB_SHOT_REACHED_TOP &&
+           fabs(6.0 * m->p.R * m->p.R * fin->y_end[VB_M0] / m->p.N - 1.0) <= vb__max(m->p.rtol, 1e-10);
+}
+
 /* Solve. Warm start: Newton polish from the caller's guess. Cold start: a coarse nested solve (shots at
    rtol 1e-3, loose root tolerances) puts Newton in its basin, then the polish at full tolerance. Either
    failing, the nested solve at full tolerance decides (it also classifies too_dense / not_fluidized). */
@@ -3188,7 +3196,8 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
     vb__solver S;
     vb_result local;
     vb__polish_out po;
-    int st, second = 0, polished = 0, iso, coarse_final = 0;
+    int st, second = 0, polished = 0, iso, coarse_final = 0, have_jump = 0;
+    double jump_eta0 = 0.0, jump_T0 = 0.0;
     if (!r) r = &local;
     memset(r, 0, sizeof *r);
     if (prof) prof->count = 0;
@@ -3228,9 +3237,14 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
            ~1e-3); only a bed near its capacity is worth the full-tolerance confirmation */
         if (st == VB_ERR_TOO_DENSE && S.N_max_seen > 0.0 && m.p.N > 1.02 * S.N_max_seen) coarse_final = 1;
         /* an outer "root" whose N is far off is a jump in N(eta0) (a Knudsen transition entering the bed):
-           Newton from there would land on whatever solution is nearest; the full search decides instead */
-        if (st == VB_OK && fabs(log(6.0 * m.p.R * m.p.R * S.root_shot.y_end[VB_M0] / m.p.N)) > 1e-2)
+           Newton from there would land on whichever solution is nearest, so the full search goes first, and
+           Newton from the jump only if that search fails */
+        if (st == VB_OK && fabs(log(6.0 * m.p.R * m.p.R * S.root_shot.y_end[VB_M0] / m.p.N)) > 1e-2) {
+            have_jump = 1;
+            jump_eta0 = S.root_shot.eta0;
+            jump_T0 = S.root_shot.T0;
             st = VB_ERR_NO_CONVERGENCE;
+        }
         if (st == VB_OK) st = vb__polish(&S, S.root_shot.eta0, S.root_shot.T0, NULL, &S.root_shot, prof, &po);
     }
     if (st == VB_OK || iso || st == VB_ERR_WORK_LIMIT || coarse_final) {
@@ -3250,11 +3264,20 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
             po.prev_zm = S.root_shot.y_end[VB_M1] / S.root_shot.y_end[VB_M0];
             po.prev_Tm = S.root_shot.y_end[VB_M2] / S.root_shot.y_end[VB_M0];
         }
+        if (have_jump && !(st == VB_OK && vb__holds_N(&m, &po.fin))) {
+            vb__polish_out pj;
+            memset(&pj, 0, sizeof pj);
+            if (vb__polish(&S, jump_eta0, jump_T0, NULL, NULL, prof, &pj) == VB_OK) {
+                po = pj;
+                st = VB_OK;
+                polished = 1;
+                second = 0;
+            }
+        }
     }
     if (st == VB_OK) {
         const vb_shot *fin = &po.fin;
-        if (fin->outcome != VB_SHOT_REACHED_TOP ||
-            !(fabs(6.0 * m.p.R * m.p.R * fin->y_end[VB_M0] / m.p.N - 1.0) <= vb__max(m.p.rtol, 1e-10))) {
+        if (!vb__holds_N(&m, fin)) {
             st = VB_ERR_NO_CONVERGENCE; /* the outer root must be a root, not a jump in N(eta0) */
             if (!polished && !iso && vb__knudsen_gap(&S, S.outer_a, S.outer_b, 0.0)) st = VB_ERR_KNUDSEN_GAP;
         } else if (prof && prof->needed > prof->capacity) {
