@@ -342,8 +342,9 @@ static void test_knudsen_gap(void **state)
 /* N(eta0) need not be monotone with a Knudsen top: for this bed (found by a review's random search) it crosses
    N smoothly at eta0 0.0072573 (z_c 5.7075), drops where z_c reaches z_top and jumps again near eta0 0.0195,
    where the coarse search lands. The jump must not cut the search short (knudsen_gap is only a verdict on a
-   search that failed), and Newton must not start from the jump: the full search finds the looser solution, as
-   before the knudsen_gap status existed. Tolerances: 1e-4 relative on eta0 and z_c (rtol 1.27e-4). */
+   search that failed), and Newton does not start from the jump before the full search has had its turn (from
+   the jump it lands on a denser solution at eta0 0.0201): the full search finds the looser one, as before the
+   knudsen_gap status existed. Tolerances: 1e-4 relative on eta0 and z_c (rtol 1.27e-4). */
 static void test_knudsen_nonmonotone_N(void **state)
 {
     vb_params p = vb_params_default();
