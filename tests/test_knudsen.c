@@ -362,11 +362,32 @@ static void test_knudsen_nonmonotone_N(void **state)
     VB_ASSERT_CLOSE(r.zc, 5.7075, 1e-4, 0, "its Knudsen height");
 }
 
+/* The other side of that rule (random search, 3000 Knudsen-top beds against version 0.1.0): here the full
+   search at full tolerance also ends at a jump, and only Newton from the coarse jump reaches the solution
+   (eta0 0.00146209, z_c 164.57, z_m* 127.958, as 0.1.0 found). Without the fallback this bed was knudsen_gap.
+   Tolerances: 1e-4 relative (rtol 5.2e-5). */
+static void test_knudsen_newton_from_jump(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    (void)state;
+    p.N = 2535.5088362097226; p.R = 39.952995380878008; p.V = 8.2923623080662114;
+    p.z_top = 172.45444095986031; p.e = 0.87693846599928049; p.e_w = 0.89719103353859664;
+    p.e_b = 0.74652647788973647; p.rtol = 5.1663772318109805e-05;
+    p.top = VB_TOP_KNUDSEN_V;
+    p.flux = VB_FLUX_FOURIER;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+    VB_ASSERT_CLOSE(r.eta0, 0.00146209, 1e-4, 0, "the solution beside the jump");
+    VB_ASSERT_CLOSE(r.zc, 164.57, 1e-4, 0, "its Knudsen height");
+    VB_ASSERT_CLOSE(r.zm, 127.958, 1e-4, 0, "its z_m*");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_knudsen_gap),
         cmocka_unit_test(test_knudsen_nonmonotone_N),
+        cmocka_unit_test(test_knudsen_newton_from_jump),
         cmocka_unit_test(test_zc_meets_criterion),
         cmocka_unit_test(test_mass_and_tail_integrals),
         cmocka_unit_test(test_flux_at_zc),
