@@ -1597,7 +1597,7 @@ VB__INLINE double vb__pow_rough(double x, double a)
     memcpy(&bits, &x, sizeof bits);
     e = (int)((bits >> 52) & 0x7ff) - 1023;
     if (e == -1023) return a > 0.0 ? 0.0 : 1e300; /* zero or subnormal: not reached (callers clamp) */
-    bits = (bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL;
+    bits = (bits & ((((uint64_t)1) << 52) - 1)) | (((uint64_t)0x3ff) << 52); /* mantissa, exponent 0 */
     memcpy(&f, &bits, sizeof f);
     f -= 1.0;                                              /* x = 2^e (1 + f), f in [0, 1) */
     l2 = (double)e + f * (1.4426950408889634 - f * (0.6397 - f * 0.1970)); /* log2(1+f), |err| < 1e-3 */
