@@ -1770,8 +1770,8 @@ static int vb__eval_rhs(const vb_ode_problem *prob, double t, const double *y, d
 /* The six stages after the first, written out so the compiler sees constant coefficients (a loop over a
    table costs about as much as the right-hand side itself here). Stage 7 at (t + h, y1) is the next step's
    stage 1 (FSAL). Returns nonzero when a stage leaves the right-hand side's domain.
-   Non-finite values are not checked per stage: they reach the error norm (every stage but the second,
-   whose weights are zero, enters it, and the second enters all later stages), which rejects the step. */
+   Non-finite values are not checked per stage: every stage but the second enters the error norm, which then
+   rejects the step; the second (weight zero there and in y1) is checked with y1 after the stages. */
 static int vb__dp_stages(const vb_ode_problem *prob, double t, double h, const double *y,
                          double k[7][VB_ODE_MAX_DIM], double *ys, double *y1, long *n_rhs)
 {
@@ -1901,8 +1901,8 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
                 sk[i] = opt->atol[i] + rtol * vb__max(fabs(yc[i]), fabs(y1[i]));
             }
             err = vb__rms_norm(n, errv, sk);
-            for (i = 0; i < n && vb__finite(err); ++i)
-                if (!vb__finite(y1[i])) err = HUGE_VAL; /* a stage that produced inf/NaN with weight 0 */
+            for (i = 0; i < n && vb__finite(err); ++i) /* the second stage has weight 0 in y1 and err: checked */
+                if (!vb__finite(y1[i]) || !vb__finite(k[1][i])) err = HUGE_VAL;
         } else {
             err = HUGE_VAL;
         }
