@@ -68,7 +68,7 @@
                        coarse-nested + Newton shooting, Knudsen tops, sweeps and scaling, inverse problem,
                        DEM initializer, CLI.
    0.2.0 (2026-12-12)  faster shots (DOPRI5 copies, controller and event screen; a latency-shaped RHS): a
-                       shot step 323 -> 225 ns; the polish's penultimate shot at 3 rtol, the coarse root shot
+                       shot step 323 -> 228 ns; the polish's penultimate shot at 3 rtol, the coarse root shot
                        reused, Broyden above 20x the shots' tolerance, sweep guesses by the parallelogram rule;
                        status knudsen_gap (-17); I_e* finite for e_b -> 0; profile sampler's u = 1 exact;
                        events probed at 1/3, 2/3 plus a cubic screen for a dip inside one step.
