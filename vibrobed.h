@@ -2623,6 +2623,9 @@ static double vb__critical_temperature(const vb_model *m)
 /* Bounded work: every residual evaluation asks first (the final recorded shot may add one more). */
 static int vb__out_of_work(const vb__solver *S) { return S->n_shots >= VB_MAX_SHOTS || S->n_rhs >= VB_MAX_RHS; }
 
+/* The grains a shot's bed holds: N = 6 R*^2 integral eta dz (the number condition of section 3). */
+static double vb__shot_N(const vb_model *m, const vb_shot *sh) { return 6.0 * m->p.R * m->p.R * sh->y_end[VB_M0]; }
+
 static void vb__count_shot(vb__solver *S, const vb_shot *sh)
 {
     S->n_rhs += sh->n_rhs;
@@ -2766,15 +2769,15 @@ static double vb__outer_residual(void *user, double eta0, int *fail)
         *fail = st;
         return 0.0;
     }
-    S->N_max_seen = vb__max(S->N_max_seen, 6.0 * m->p.R * m->p.R * S->root_shot.y_end[VB_M0]);
+    S->N_max_seen = vb__max(S->N_max_seen, vb__shot_N(m, &S->root_shot));
     {
-        double Nm = 6.0 * m->p.R * m->p.R * S->root_shot.y_end[VB_M0];
+        double Nm = vb__shot_N(m, &S->root_shot);
         int k = Nm > m->p.N;
         S->orec_eta[k] = eta0;
         S->orec_N[k] = Nm;
         S->orec_regime[k] = vb__knudsen_regime(&S->root_shot);
     }
-    return log(6.0 * m->p.R * m->p.R * S->root_shot.y_end[VB_M0] / m->p.N);
+    return log(vb__shot_N(m, &S->root_shot) / m->p.N);
 }
 
 /* Bracket the outer root, walking up or down in eta0 from a guess. Two ways a bed is too dense: the inner
@@ -2936,6 +2939,14 @@ typedef struct vb__polish_out {
     int iterations;
 } vb__polish_out;
 
+/* F of a shot that reached the top. */
+static int vb__polish_F(const vb_model *m, const vb_shot *sh, double F[2])
+{
+    F[0] = sh->J_end / (2.0 * sh->J0 - sh->J_end);
+    F[1] = log(vb__shot_N(m, sh) / m->p.N);
+    return vb__finite(F[0]) && vb__finite(F[1]) ? VB_OK : VB_ERR_NONFINITE;
+}
+
 static int vb__polish_eval(vb__solver *S, const double x[2], double tol, double F[2], vb_shot *sh, vb_profile *prof)
 {
     const vb_model *m = S->m;
@@ -2946,9 +2957,7 @@ static int vb__polish_eval(vb__solver *S, const double x[2], double tol, double 
     vb__shoot(m, tol, eta0, T0, sh, prof);
     vb__count_shot(S, sh);
     if (sh->outcome != VB_SHOT_REACHED_TOP) return VB_ERR_NO_CONVERGENCE;
-    F[0] = sh->J_end / (2.0 * sh->J0 - sh->J_end);
-    F[1] = log(6.0 * m->p.R * m->p.R * sh->y_end[VB_M0] / m->p.N);
-    return vb__finite(F[0]) && vb__finite(F[1]) ? VB_OK : VB_ERR_NONFINITE;
+    return vb__polish_F(m, sh, F);
 }
 
 static double vb__maxabs2(const double v[2]) { return vb__max(fabs(v[0]), fabs(v[1])); }
@@ -2967,12 +2976,8 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
     x[0] = log(eta0);
     x[1] = log(T0);
     if (first && first->outcome == VB_SHOT_REACHED_TOP && first->eta0 == eta0 && first->T0 == T0) {
-        /* the coarse phase's root shot, at tol0 already: not shot again */
-        const vb_model *m = S->m;
-        sh = *first;
-        F[0] = sh.J_end / (2.0 * sh.J0 - sh.J_end);
-        F[1] = log(6.0 * m->p.R * m->p.R * sh.y_end[VB_M0] / m->p.N);
-        st = vb__finite(F[0]) && vb__finite(F[1]) ? VB_OK : VB_ERR_NONFINITE;
+        sh = *first; /* the coarse phase's root shot, at tol0 already: not shot again */
+        st = vb__polish_F(S->m, &sh, F);
     } else {
         st = vb__polish_eval(S, x, tol0, F, &sh, NULL);
     }
@@ -3115,7 +3120,7 @@ static double vb__iso_residual(void *user, double x, int *fail)
         *fail = VB_ERR_NO_CONVERGENCE;
         return 0.0;
     }
-    return log(6.0 * m->p.R * m->p.R * c->shot.y_end[VB_M0] / m->p.N);
+    return log(vb__shot_N(m, &c->shot) / m->p.N);
 }
 
 static int vb__solve_isothermal(vb__solver *S, vb_profile *prof, vb_shot *fin)
@@ -3172,7 +3177,7 @@ static int vb__knudsen_gap(vb__solver *S, double lo, double hi, double margin)
             S->retry_cold = keep_retry;
             return 0;
         }
-        Nside[side] = 6.0 * m->p.R * m->p.R * S->root_shot.y_end[VB_M0];
+        Nside[side] = vb__shot_N(m, &S->root_shot);
         regime[side] = vb__knudsen_regime(&S->root_shot);
     }
     S->retry_cold = keep_retry;
@@ -3184,7 +3189,7 @@ static int vb__knudsen_gap(vb__solver *S, double lo, double hi, double margin)
 static int vb__holds_N(const vb_model *m, const vb_shot *fin)
 {
     return fin->outcome == VB_SHOT_REACHED_TOP &&
-           fabs(6.0 * m->p.R * m->p.R * fin->y_end[VB_M0] / m->p.N - 1.0) <= vb__max(m->p.rtol, 1e-10);
+           fabs(vb__shot_N(m, fin) / m->p.N - 1.0) <= vb__max(m->p.rtol, 1e-10);
 }
 
 /* Solve. Warm start: Newton polish from the caller's guess. Cold start: a coarse nested solve (shots at
@@ -3239,7 +3244,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         /* an outer "root" whose N is far off is a jump in N(eta0) (a Knudsen transition entering the bed):
            Newton from there would land on whichever solution is nearest, so the full search goes first, and
            Newton from the jump only if that search fails */
-        if (st == VB_OK && fabs(log(6.0 * m.p.R * m.p.R * S.root_shot.y_end[VB_M0] / m.p.N)) > 1e-2) {
+        if (st == VB_OK && fabs(log(vb__shot_N(&m, &S.root_shot) / m.p.N)) > 1e-2) {
             have_jump = 1;
             jump_eta0 = S.root_shot.eta0;
             jump_T0 = S.root_shot.T0;
