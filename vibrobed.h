@@ -56,6 +56,7 @@
        VB_MAX_RHS             right-hand-side evaluations per solve before VB_ERR_WORK_LIMIT (5000000)
        VB_DEM_MAX_TRIES       placement attempts per particle in vb_dem_init (100000)
        VB_TARGET_EDGE_TOL     resolution in ln V* of the fluidization edge in vb_solve_target (1e-3)
+       VB_SECOND_CHECK_ETA    eta_max from which vb_solve looks for a second solution by default (0.12)
 
    DIMENSIONLESS UNITS
    -------------------
@@ -374,6 +375,16 @@ VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double
 /* ================================================================================================
    THE BED MODEL
    ================================================================================================ */
+/* Near its capacity a bed can have two solutions (README, robustness): the one vb_solve returns and a
+   denser one whose inverted layer nears eta = 1/4. Searching for the other one follows the solution curve
+   (100-200 cheap shots), so by default it runs only when the solution has a layer denser than
+   VB_SECOND_CHECK_ETA (0.15; every second solution measured has the looser one's eta_max above 0.18). */
+typedef enum vb_second_check {
+    VB_SECOND_AUTO = 0,   /* hydrodynamic top and eta_max >= VB_SECOND_CHECK_ETA */
+    VB_SECOND_ALWAYS = 1, /* every solve (dilute beds follow a long curve: may give up at the work cap) */
+    VB_SECOND_NEVER = -1  /* never: the cheapest solve */
+} vb_second_check;
+
 typedef struct vb_params {
     double N;      /* number of grains (> 0) */
     double R;      /* cell radius R* = R/d (> 0.5) */
@@ -390,6 +401,7 @@ typedef struct vb_params {
     double guess_eta0, guess_T0; /* warm start: a previous solution's eta0 and T0* (both > 0), or 0 = cold */
     double guess_jac[2][2];      /* optional: that solution's jac (vb_result.jac); all 0 = unknown */
     vb_top top;                  /* upper boundary: hydrodynamic (default) or a Knudsen cap (section 5) */
+    vb_second_check second_check; /* look for a second, denser solution: auto (default), always or never */
 } vb_params;
 
 /* Named accuracy presets (they set rtol; the work-precision table in README states their errors). */
@@ -478,6 +490,7 @@ typedef struct vb_shot {
     long n_rhs, n_steps, n_rejected;
     int has_zc;                 /* Knudsen top: the transition was found (z_end = z_c; J_end = J(z_c) - tail loss) */
     double zc, eta_c, T_c;      /* transition height and the isothermal tail's eta, T* there */
+    double eta_max;             /* the largest eta met (at step ends and event probes) */
 } vb_shot;
 /* One integration from the base with eta(0) = eta0, T*(0) = T0 and T*'(0) from the base condition, to
    z_top (or an event). prof may be NULL. Too low a T0 collapses (T* -> 0 or eta -> 1/4); above that the top
@@ -495,13 +508,17 @@ typedef struct vb_result {
     long n_rhs, n_rhs_last;   /* RHS evaluations: all shots, the final shot */
     long n_shots, n_steps, n_steps_last, n_rejected;
     int n_outer;              /* outer (eta0) iterations */
-    int second_solution;      /* 1 if N(eta0) peaks below 1/4 and a second, denser solution exists */
+    int second_solution;      /* 1 if the model has a second solution for this bed (see second_*) */
     int has_zc;               /* Knudsen top: 1 if the transition height zc was found */
     double zc;                /* transition height z_c* (Knudsen tops), else 0 */
     int status;
     double fail_z;            /* on integrator failure: where the failing shot stopped */
     double err_zm, err_Tm;    /* estimated absolute errors of zm and Tm */
     double jac[2][2];         /* d(flux residual, ln N)/d(ln eta0, ln T0*) at the solution (0 if unknown) */
+    double eta_max;           /* the densest layer's packing fraction (> eta0: a density inversion) */
+    /* if second_solution: the other solution (to the tolerance, else to ~1e-6), e.g. for a warm start;
+       second_eta_max near 1/4 marks the denser one. All 0 otherwise. */
+    double second_eta0, second_T0, second_zm, second_Tm, second_eta_max;
 } vb_result;
 
 /* Solve the bed. prof may be NULL (bulk numbers only). On error *r holds the counters and status only; the
@@ -2204,6 +2221,7 @@ VB_API const char *vb_params_problem(const vb_params *p)
         return "input wh-table/sine needs ie_table built for that kind and the same e_b";
     if ((int)p->eos < 0 || (int)p->eos > 1) return "unknown equation of state";
     if ((int)p->top < 0 || (int)p->top > 2) return "unknown upper boundary (top)";
+    if ((int)p->second_check < -1 || (int)p->second_check > 1) return "second_check must be auto (0), always (1) or never (-1)";
     return NULL;
 }
 
@@ -2359,6 +2377,7 @@ typedef struct vb__shot_ctx {
     const vb_model *m;
     double T_floor;
     vb_profile *prof;
+    double eta_max; /* the events see every accepted step: they keep the densest eta met */
 } vb__shot_ctx;
 
 /* The Knudsen criterion of section 5: eta_v = sqrt(pi)/(24 T*) (5.1) or eta_r = sqrt(pi)/(24 R*) (5.2). */
@@ -2383,8 +2402,9 @@ static int vb__shot_rhs(void *user, double z, const double *y, double *f)
 
 static void vb__shot_events(void *user, double z, const double *y, double *g)
 {
-    const vb__shot_ctx *ctx = (const vb__shot_ctx *)user;
+    vb__shot_ctx *ctx = (vb__shot_ctx *)user;
     (void)z;
+    if (y[VB_ETA] > ctx->eta_max) ctx->eta_max = y[VB_ETA];
     g[0] = y[VB_T] - ctx->T_floor;       /* temperature collapse */
     g[1] = VB__ETA_COLLAPSE - y[VB_ETA]; /* packing fraction reaching 1/4 */
     if (ctx->m->p.top != VB_TOP_HYDRO) g[2] = vb__knudsen_eta(ctx->m, y[VB_T]) - y[VB_ETA]; /* eta falls below it */
@@ -2446,6 +2466,7 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
         out->has_zc = 1;
         out->zc = 0.0;
         out->eta_c = eta0;
+        out->eta_max = eta0;
         out->T_c = T0;
         out->z_end = 0.0;
         out->dT0 = 0.0; /* isothermal from the base up */
@@ -2470,6 +2491,7 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
 
     ctx.m = m;
     ctx.T_floor = VB__T_COLLAPSE * T0;
+    ctx.eta_max = eta0;
     ctx.prof = prof;
     if (prof) {
         prof->count = 0;
@@ -2504,6 +2526,7 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
     out->n_rejected = rep.n_rejected;
     out->z_end = rep.t;
     memcpy(out->y_end, y, sizeof y);
+    out->eta_max = ctx.eta_max;
     out->status = st;
     if (st != VB_OK) {
         if (prof) prof->count = 0;
@@ -2963,12 +2986,14 @@ static int vb__polish_eval(vb__solver *S, const double x[2], double tol, double 
 static double vb__maxabs2(const double v[2]) { return vb__max(fabs(v[0]), fabs(v[1])); }
 
 static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)[2], const vb_shot *first,
-                      vb_profile *prof, vb__polish_out *out)
+                      double tol_start, vb_profile *prof, vb__polish_out *out)
 {
     /* cheap shots at rtol 1e-3 cost a fifth of a 1e-8 shot, and their finite differences are accurate to a
-       few 1e-4 (their errors are correlated: same step sequence), which is all Newton needs */
-    const double rtol = S->m->p.rtol, tol0 = vb__max(rtol, 1e-3), h = 1e-3;
-    double tol_prev = tol0;
+       few 1e-4 (their errors are correlated: same step sequence), which is all Newton needs. tol_start > 0
+       replaces the 1e-3 (a solution in a narrow band of T0*, like the denser one near a bed's capacity,
+       needs finer shots to stay in it). */
+    const double rtol = S->m->p.rtol, h = 1e-3;
+    double tol0 = vb__max(rtol, tol_start > 0.0 ? tol_start : 1e-3), tol_prev;
     double x[2], F[2], Jm[2][2], xn[2], Fn[2];
     vb_shot sh;
     double lin = 1e-3; /* linear contraction per step: the Jacobian's relative error (finite differences) */
@@ -2980,7 +3005,16 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
         st = vb__polish_F(S->m, &sh, F);
     } else {
         st = vb__polish_eval(S, x, tol0, F, &sh, NULL);
+        /* a guess in a narrow band of T0* (a dense solution near eta = 1/4) can collapse at a coarse
+           tolerance and reach the top at a finer one: then the whole polish runs finer */
+        if (st != VB_OK && sh.outcome != VB_SHOT_REACHED_TOP && sh.outcome != VB_SHOT_FAILED && tol0 > 1e-6) {
+            double keep = tol0;
+            tol0 = vb__max(rtol, 1e-6);
+            st = vb__polish_eval(S, x, tol0, F, &sh, NULL);
+            if (st != VB_OK) tol0 = keep; /* just too cold: warmed up below at the cheap tolerance */
+        }
     }
+    tol_prev = tol0;
     for (k = 0; st != VB_OK && sh.outcome != VB_SHOT_REACHED_TOP && sh.outcome != VB_SHOT_FAILED && k < 6; ++k) {
         /* a guess from a weaker-driven neighbour is too cold and collapses: warm it up (growing steps) */
         x[1] += 0.05 * (1 << k);
@@ -2997,16 +3031,19 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
             lin = 1e-2; /* a neighbour's Jacobian is off by about the change in the bed */
         }
     }
-    for (j = 0; j < 2 && !have_jac; ++j) { /* forward differences of cheap shots; backward if forward leaves the basin */
+    for (j = 0; j < 2 && !have_jac; ++j) {
+        /* forward differences of cheap shots; backward if forward leaves the basin, then both a hundred
+           times shorter (a narrow band) */
         double xs[2], Fs[2], hj = h;
+        int tries;
         xs[0] = x[0];
         xs[1] = x[1];
-        xs[j] += hj;
-        if (vb__polish_eval(S, xs, tol0, Fs, &sh, NULL) != VB_OK) {
-            hj = -h;
+        for (tries = 0;; ++tries) {
+            hj = (tries & 1 ? -h : h) * (tries >= 2 ? 1e-2 : 1.0);
             xs[j] = x[j] + hj;
             st = vb__polish_eval(S, xs, tol0, Fs, &sh, NULL);
-            if (st != VB_OK) return st;
+            if (st == VB_OK) break;
+            if (tries >= 3) return st;
         }
         Jm[0][j] = (Fs[0] - F[0]) / hj;
         Jm[1][j] = (Fs[1] - F[1]) / hj;
@@ -3095,6 +3132,7 @@ static void vb__fill_result(const vb_model *m, const vb_shot *fin, vb_result *r)
     r->n_steps_last = fin->n_steps;
     r->has_zc = fin->has_zc;
     r->zc = fin->has_zc ? fin->zc : 0.0;
+    r->eta_max = fin->eta_max;
 }
 
 /* e = e_w = 1: nothing dissipates inside the bed, so the flux is the same at every height, and the top
@@ -3185,11 +3223,308 @@ static int vb__knudsen_gap(vb__solver *S, double lo, double hi, double margin)
     return vb__min(Nside[0], Nside[1]) * (1.0 + margin) < m->p.N && m->p.N * (1.0 + margin) < vb__max(Nside[0], Nside[1]);
 }
 
+/* ------------------------------------------------------------------------------------------------
+   A second solution. The inner roots form a curve F(ln eta0, ln T0*) = 0 in the plane of the two unknowns
+   (F: the flux residual). On a dense bed the curve folds: past its largest eta0 it comes back as a second
+   branch, colder, with an inverted layer that approaches eta = 1/4, where the branch ends. N rises along
+   the curve to the capacity, then falls, so a target N between the branch's end and the capacity is met
+   twice (default bed: N in [1393, 1531]). That branch lives in a band of T0* only 0.1-0.8 % wide between
+   two collapse regions of the inner problem, invisible to a bracket search in T0* at fixed eta0, so the
+   search follows the curve itself: pseudo-arclength continuation (Keller) with a secant predictor and a
+   corrector along the normal, from the solution towards larger N. It stops where ln(N/N_target) changes
+   sign again (a second solution), where the curve ends (none), or at its work cap (none found).
+   ------------------------------------------------------------------------------------------------ */
+#ifndef VB_SECOND_CHECK_ETA
+#define VB_SECOND_CHECK_ETA 0.12
+#endif
+#ifndef VB__SECOND_RTOL
+#define VB__SECOND_RTOL 1e-6     /* the continuation's shots (at 1e-4 the corrector was measured to leave the band) */
+#endif
+#define VB__SECOND_FTOL 2e-7     /* the crossing's |F| target: a 1e-6 shot's F is good to about 1e-7 */
+#ifndef VB__SECOND_PATH_RTOL
+#define VB__SECOND_PATH_RTOL 1e-5
+#endif
+#ifndef VB__SECOND_PATH_FTOL
+#define VB__SECOND_PATH_FTOL 1e-5 /* on the way there: |F| = 1e-5 is ~4e-6 off the curve in ln T0*, where the
+                                     narrowest band measured is 1e-3 wide */
+#endif
+#define VB__SECOND_MAX_SHOTS 400 /* the search's work cap (a whole curve measured 130-230 shots) */
+#ifndef VB__SECOND_HMIN
+#define VB__SECOND_HMIN 1e-4 /* a step this short failing near eta = 1/4: the curve ends (N known to ~1e-4) */
+#endif
+#ifndef VB__SECOND_TURN
+#define VB__SECOND_TURN 0.6 /* the angle (radians) a step may turn the tangent by */
+#endif
+#ifndef VB__SECOND_HMAX
+#define VB__SECOND_HMAX 0.02     /* the largest arclength step in (ln eta0, ln T0*) */
+#endif
+
+typedef struct vb__curve {
+    vb__solver *S;
+    long shots0; /* S->n_shots when the search began */
+    vb_shot sh;  /* the last shot */
+    double gn;   /* dF/ds along the normal, from the latest secant or probe */
+    int slope_fresh; /* gn came from this step's corrector */
+    double rtol;     /* the shots' tolerance: VB__SECOND_PATH_RTOL on the way, VB__SECOND_RTOL at the crossing */
+} vb__curve;
+
+/* F and g = ln(N/N_target) at x = (ln eta0, ln T0*): VB_OK only for a shot that reached the top. */
+static int vb__curve_eval(vb__curve *c, const double x[2], double *F, double *g)
+{
+    double Fg[2];
+    int st;
+    if (c->S->n_shots - c->shots0 >= VB__SECOND_MAX_SHOTS) return VB_ERR_WORK_LIMIT;
+    st = vb__polish_eval(c->S, x, c->rtol, Fg, &c->sh, NULL);
+    *F = Fg[0];
+    *g = Fg[1];
+    return st;
+}
+
+/* Corrector: move x along the unit normal n to F = 0 (a Newton step with c->gn, then secant steps, which
+   also update c->gn). A corrector that does not converge fast is off the band: the step is retried shorter. */
+static int vb__curve_correct(vb__curve *c, double x[2], const double n[2], double ftol, double *F, double *g)
+{
+    double s0 = 0.0, s1, F0, xs[2];
+    int it, st = vb__curve_eval(c, x, &F0, g);
+    if (st != VB_OK) return st;
+    *F = F0;
+    if (fabs(F0) <= ftol) return VB_OK;
+    s1 = -F0 / c->gn;
+    for (it = 0; it < 6; ++it) {
+        double F1, s2;
+        if (!(fabs(s1) <= 0.05)) return VB_ERR_NO_CONVERGENCE; /* so far off the predictor: not this curve */
+        xs[0] = x[0] + s1 * n[0];
+        xs[1] = x[1] + s1 * n[1];
+        st = vb__curve_eval(c, xs, &F1, g);
+        if (st != VB_OK) return st;
+        if (fabs(F1) <= ftol) {
+            x[0] = xs[0];
+            x[1] = xs[1];
+            *F = F1;
+            return VB_OK;
+        }
+        if (F1 == F0 || (it > 0 && fabs(F1) > 0.25 * fabs(F0))) return VB_ERR_NO_CONVERGENCE; /* not converging */
+        c->gn = (F1 - F0) / (s1 - s0);
+        c->slope_fresh = 1;
+        s2 = s1 - F1 * (s1 - s0) / (F1 - F0);
+        s0 = s1;
+        F0 = F1;
+        s1 = s2;
+    }
+    return VB_ERR_NO_CONVERGENCE;
+}
+
+/* The point between curve points a (g > 0) and b (g <= 0) where g = 0: Illinois on the chord's parameter,
+   each chord point corrected onto the curve. Leaves c->sh at the best point found; 1 if |g| <= 1e-7. */
+static int vb__curve_crossing(vb__curve *c, const double a[2], double ga, const double b[2], double gb)
+{
+    double d[2], n[2], len, la = 0.0, lb = 1.0, best = HUGE_VAL;
+    vb_shot keep;
+    int k, side = 0;
+    d[0] = b[0] - a[0];
+    d[1] = b[1] - a[1];
+    len = sqrt(d[0] * d[0] + d[1] * d[1]);
+    n[0] = -d[1] / len;
+    n[1] = d[0] / len;
+    memset(&keep, 0, sizeof keep);
+    c->rtol = VB__SECOND_RTOL;
+    for (k = 0; k < 16; ++k) {
+        double lam = (la * gb - lb * ga) / (gb - ga), x[2], F, g;
+        if (!(lam > la && lam < lb)) lam = 0.5 * (la + lb);
+        x[0] = a[0] + lam * d[0];
+        x[1] = a[1] + lam * d[1];
+        if (vb__curve_correct(c, x, n, VB__SECOND_FTOL, &F, &g) != VB_OK) break;
+        if (fabs(g) < best) {
+            best = fabs(g);
+            keep = c->sh;
+        }
+        if (fabs(g) <= 1e-7) break;
+        if (g > 0.0) {
+            la = lam;
+            ga = g;
+            if (side == 1) gb *= 0.5; /* Illinois: the same end twice running halves the other's weight */
+            side = 1;
+        } else {
+            lb = lam;
+            gb = g;
+            if (side == -1) ga *= 0.5;
+            side = -1;
+        }
+    }
+    if (best == HUGE_VAL) return 0;
+    c->sh = keep;
+    return best <= 1e-7;
+}
+
+/* Follow the curve from the solution x_sol (jac: the solution's d(F, g)/d(x), or NULL) towards larger N.
+   1 if a second crossing of the target was found: then c->sh is a shot there (|g| <= 1e-7, |F| small). */
+static int vb__second_search(vb__curve *c, const double x_sol[2], const double (*jac)[2])
+{
+    double z[2], t[2], n[2], J[2][2], F, g, gz, h = 5e-3, len, hist[2][2], lh[2], zeta_max, zn_eta_max;
+    int k, st, rejected = 0, nhist = 0;
+    c->shots0 = c->S->n_shots;
+    c->rtol = VB__SECOND_PATH_RTOL;
+    z[0] = x_sol[0];
+    z[1] = x_sol[1];
+    if (vb__curve_eval(c, z, &F, &gz) != VB_OK) return 0;
+    zeta_max = c->sh.eta_max;
+    if (jac && jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0] != 0.0) {
+        memcpy(J, jac, sizeof J);
+    } else {
+        int j;
+        for (j = 0; j < 2; ++j) { /* forward differences at the continuation's tolerance */
+            double xs[2], Fs, gs;
+            xs[0] = z[0];
+            xs[1] = z[1];
+            xs[j] += 1e-4;
+            if (vb__curve_eval(c, xs, &Fs, &gs) != VB_OK) return 0;
+            J[0][j] = (Fs - F) / 1e-4;
+            J[1][j] = (gs - gz) / 1e-4;
+        }
+    }
+    c->gn = sqrt(J[0][0] * J[0][0] + J[0][1] * J[0][1]);
+    if (!(c->gn > 0.0) || !vb__finite(c->gn)) return 0;
+    n[0] = J[0][0] / c->gn;
+    n[1] = J[0][1] / c->gn;
+    t[0] = -n[1]; /* the tangent: orthogonal to grad F, oriented so that N grows */
+    t[1] = n[0];
+    if (J[1][0] * t[0] + J[1][1] * t[1] < 0.0) {
+        t[0] = -t[0];
+        t[1] = -t[1];
+    }
+    for (k = 0; k < 400; ++k) {
+        double zn[2], Fp, gp, xp[2];
+        if (nhist == 2) {
+            /* the parabola through the last three points (chord-length parameter s, z at s = 0) at s = h:
+               it follows a fold's curvature, where the tangent alone steps off the band */
+            double s0 = -(lh[0] + lh[1]), s1 = -lh[1];
+            double L0 = (h - s1) * h / ((s0 - s1) * s0), L1 = (h - s0) * h / ((s1 - s0) * s1);
+            double L2 = (h - s0) * (h - s1) / (s0 * s1), d0, d1, dl;
+            zn[0] = L0 * hist[0][0] + L1 * hist[1][0] + L2 * z[0];
+            zn[1] = L0 * hist[0][1] + L1 * hist[1][1] + L2 * z[1];
+            d0 = zn[0] - z[0];
+            d1 = zn[1] - z[1];
+            dl = sqrt(d0 * d0 + d1 * d1);
+            if (dl > 0.0) { /* correct across the predicted direction */
+                n[0] = -d1 / dl;
+                n[1] = d0 / dl;
+            }
+        } else {
+            zn[0] = z[0] + h * t[0];
+            zn[1] = z[1] + h * t[1];
+        }
+        c->slope_fresh = 0;
+        st = vb__curve_correct(c, zn, n, VB__SECOND_PATH_FTOL, &F, &g);
+#ifdef VB__SECOND_TRACE
+        fprintf(stderr, "k %d h %.3g st %d eta0 %.6f T0 %.6f g %.4g shots %ld\n", k, h, st, exp(zn[0]), exp(zn[1]), g, c->S->n_shots - c->shots0);
+#endif
+        if (st == VB_ERR_WORK_LIMIT) return 0;
+        if (st != VB_OK) {
+            h *= 0.5; /* a step off the band (or round a tight fold): shorter */
+            /* the curve ends where its layer reaches eta = 1/4; elsewhere a fold can be tighter still */
+            if (h < (zeta_max > 0.996 * VB__ETA_MAX ? VB__SECOND_HMIN : 1e-3 * VB__SECOND_HMIN)) return 0;
+            rejected = 1;
+            continue;
+        }
+        zn_eta_max = c->sh.eta_max; /* the corrector's last shot is the accepted point */
+        {
+            double tn0 = zn[0] - z[0], tn1 = zn[1] - z[1], turn;
+            len = sqrt(tn0 * tn0 + tn1 * tn1);
+            if (!(len > 0.0)) return 0;
+            tn0 /= len;
+            tn1 /= len;
+            /* the angle the curve turned over this step: steps that keep it near VB__SECOND_TURN follow a
+               tight fold without predictors that leave the band */
+            turn = acos(vb__max(-1.0, vb__min(1.0, tn0 * t[0] + tn1 * t[1])));
+            if (k > 0 && turn > 0.0) h = vb__min(h, len * VB__SECOND_TURN / turn / 1.5);
+            t[0] = tn0;
+            t[1] = tn1;
+        }
+        n[0] = -t[1];
+        n[1] = t[0];
+        if (gz > 0.0 && g <= 0.0) return vb__curve_crossing(c, z, gz, zn, g);
+        if (!c->slope_fresh) { /* the slope across the curve for the next corrector, if this one gave none */
+            xp[0] = zn[0] + 1e-4 * n[0];
+            xp[1] = zn[1] + 1e-4 * n[1];
+            st = vb__curve_eval(c, xp, &Fp, &gp);
+            if (st == VB_ERR_WORK_LIMIT) return 0;
+            if (st == VB_OK && Fp != F) c->gn = (Fp - F) / 1e-4;
+        }
+        if (nhist == 2) {
+            hist[0][0] = hist[1][0];
+            hist[0][1] = hist[1][1];
+            lh[0] = lh[1];
+        }
+        hist[nhist == 2 ? 1 : nhist][0] = z[0];
+        hist[nhist == 2 ? 1 : nhist][1] = z[1];
+        lh[nhist == 2 ? 1 : nhist] = len;
+        if (nhist < 2) ++nhist;
+        z[0] = zn[0];
+        z[1] = zn[1];
+        gz = g;
+        zeta_max = zn_eta_max;
+        if (!rejected) h = vb__min(1.5 * h, VB__SECOND_HMAX); /* no growth right after a failed step */
+        rejected = 0;
+    }
+    return 0;
+}
+
 /* 1 if a final shot reached the top and holds N to the tolerance. */
 static int vb__holds_N(const vb_model *m, const vb_shot *fin)
 {
     return fin->outcome == VB_SHOT_REACHED_TOP &&
            fabs(vb__shot_N(m, fin) / m->p.N - 1.0) <= vb__max(m->p.rtol, 1e-10);
+}
+
+/* Whether vb_solve looks for a second solution after finding r (see vb_second_check). */
+static int vb__wants_second(const vb_model *m, const vb_result *r)
+{
+    if (m->p.second_check == VB_SECOND_ALWAYS) return 1;
+    return m->p.second_check == VB_SECOND_AUTO && m->p.top == VB_TOP_HYDRO && r->eta_max >= VB_SECOND_CHECK_ETA;
+}
+
+/* Look for the other solution of r's bed and, if found, fill r->second_*: polished at full tolerance from
+   the crossing (with the crossing's own Jacobian: the polish's usual 1e-3 differences would leave the
+   band), else the crossing itself (good to about 1e-6). */
+static void vb__report_second(vb__solver *S, vb_result *r, const double (*jac)[2])
+{
+    vb__curve c;
+    vb_shot at;
+    vb__polish_out po;
+    const vb_shot *fin;
+    double x[2], J[2][2], F0[2];
+    int j, ok;
+    memset(&c, 0, sizeof c);
+    c.S = S;
+    x[0] = log(r->eta0);
+    x[1] = log(r->T0);
+    if (!vb__second_search(&c, x, jac)) return;
+    at = c.sh;
+    fin = &at;
+    x[0] = log(at.eta0);
+    x[1] = log(at.T0);
+    ok = vb__polish_F(S->m, &at, F0) == VB_OK; /* c.rtol is VB__SECOND_RTOL now */
+    for (j = 0; j < 2 && ok; ++j) {
+        double xs[2], F = 0.0, g = 0.0;
+        xs[0] = x[0];
+        xs[1] = x[1];
+        xs[j] += 1e-4;
+        ok = vb__curve_eval(&c, xs, &F, &g) == VB_OK;
+        J[0][j] = (F - F0[0]) / 1e-4;
+        J[1][j] = (g - F0[1]) / 1e-4;
+    }
+    memset(&po, 0, sizeof po);
+    if (ok && vb__polish(S, at.eta0, at.T0, (const double(*)[2])J, &at, VB__SECOND_RTOL, NULL, &po) == VB_OK &&
+        vb__holds_N(S->m, &po.fin))
+        fin = &po.fin;
+    /* the search started on r's own curve point: a crossing that lands back on r is not a second one */
+    if (vb__max(fabs(log(fin->eta0 / r->eta0)), fabs(log(fin->T0 / r->T0))) <= 1e-5) return;
+    r->second_solution = 1;
+    r->second_eta0 = fin->eta0;
+    r->second_T0 = fin->T0;
+    r->second_zm = fin->y_end[VB_M1] / fin->y_end[VB_M0];
+    r->second_Tm = fin->y_end[VB_M2] / fin->y_end[VB_M0];
+    r->second_eta_max = fin->eta_max;
 }
 
 /* Solve. Warm start: Newton polish from the caller's guess. Cold start: a coarse nested solve (shots at
@@ -3225,7 +3560,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
             po.prev_Tm = po.fin.y_end[VB_M2] / po.fin.y_end[VB_M0];
         }
     } else if (m.p.guess_eta0 > 0.0 && m.p.guess_T0 > 0.0 && vb__finite(m.p.guess_eta0) && vb__finite(m.p.guess_T0))
-        st = vb__polish(&S, m.p.guess_eta0, m.p.guess_T0, (const double(*)[2])m.p.guess_jac, NULL, prof, &po);
+        st = vb__polish(&S, m.p.guess_eta0, m.p.guess_T0, (const double(*)[2])m.p.guess_jac, NULL, 0.0, prof, &po);
     if (!iso && st != VB_OK && m.p.rtol < 1e-3) {
         mc = m;
         mc.p.rtol = 1e-3;
@@ -3250,7 +3585,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
             jump_T0 = S.root_shot.T0;
             st = VB_ERR_NO_CONVERGENCE;
         }
-        if (st == VB_OK) st = vb__polish(&S, S.root_shot.eta0, S.root_shot.T0, NULL, &S.root_shot, prof, &po);
+        if (st == VB_OK) st = vb__polish(&S, S.root_shot.eta0, S.root_shot.T0, NULL, &S.root_shot, 0.0, prof, &po);
     }
     if (st == VB_OK || iso || st == VB_ERR_WORK_LIMIT || coarse_final) {
         polished = st == VB_OK && !iso;
@@ -3272,7 +3607,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         if (have_jump && !(st == VB_OK && vb__holds_N(&m, &po.fin))) {
             vb__polish_out pj;
             memset(&pj, 0, sizeof pj);
-            if (vb__polish(&S, jump_eta0, jump_T0, NULL, NULL, prof, &pj) == VB_OK) {
+            if (vb__polish(&S, jump_eta0, jump_T0, NULL, NULL, 0.0, prof, &pj) == VB_OK) {
                 po = pj;
                 st = VB_OK;
                 polished = 1;
@@ -3291,6 +3626,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
             vb__fill_result(&m, fin, r);
             r->second_solution = second;
             if (polished) memcpy(r->jac, po.jac, sizeof r->jac);
+            if (!iso && vb__wants_second(&m, r)) vb__report_second(&S, r, polished ? (const double(*)[2])po.jac : NULL);
             /* error estimate: the integration error allowed at rtol (measured global errors of z_m*, T_m* are
                0.05-0.5 rtol) plus the root's (residuals up to rtol move them by up to ~2 rtol), then the last
                Newton change scaled by the step still remaining */
@@ -3521,6 +3857,7 @@ typedef struct vb__target_ctx {
     double last_x;
     int have_last;
     long n_rhs, n_shots, n_steps, n_rejected; /* totals over all solves */
+    vb_second_check second_check;             /* the caller's: applied to the answer alone */
 } vb__target_ctx;
 
 /* One solve at V* = exp(x), warm-started from the previous success; *f = ln(value/target). */
@@ -3552,6 +3889,31 @@ static int vb__target_eval(vb__target_ctx *c, double x, double *f)
     c->last_x = x;
     c->have_last = 1;
     return VB_OK;
+}
+
+/* The second-solution search for the answer (c->last), as the caller's second_check asks: a warm solve
+   there (it lands on the answer itself: same bed, same start) with the search on. */
+static void vb__target_second(vb__target_ctx *c)
+{
+    vb_params q = c->q;
+    vb_result r;
+    if (c->second_check == VB_SECOND_NEVER || !c->have_last) return;
+    q.V = exp(c->last_x);
+    vb_params_warm_start(&q, &c->last);
+    q.second_check = c->second_check;
+    memset(&r, 0, sizeof r);
+    if (vb_solve(&q, &r, NULL) == VB_OK && fabs(r.eta0 / c->last.eta0 - 1.0) <= 1e-6) {
+        c->last.second_solution = r.second_solution;
+        c->last.second_eta0 = r.second_eta0;
+        c->last.second_T0 = r.second_T0;
+        c->last.second_zm = r.second_zm;
+        c->last.second_Tm = r.second_Tm;
+        c->last.second_eta_max = r.second_eta_max;
+    }
+    c->n_rhs += r.n_rhs;
+    c->n_shots += r.n_shots;
+    c->n_steps += r.n_steps;
+    c->n_rejected += r.n_rejected;
 }
 
 static double vb__target_fn(void *user, double x, int *fail)
@@ -3609,12 +3971,14 @@ VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double targe
     *out_params = *p;
     c.q = *p;
     c.q.V = 1.0; /* p->V is not an input: validate the rest */
+    c.second_check = p->second_check;
     if (vb_params_problem(&c.q)) {
         st = VB_ERR_INVALID_ARGUMENT;
         goto fail;
     }
     c.what = what;
     c.ln_target = log(target);
+    c.q.second_check = VB_SECOND_NEVER; /* the search's solves: only the answer is checked (at the end) */
     /* Brent's tolerance in ln V*: the solve's own relative accuracy (z_m*, T_m* are good to about rtol,
        and d ln z_m* / d ln V* is of order 1), so a tighter one would only chase the solver's noise. */
     xtol = p->rtol > 0.0 ? p->rtol : 1e-8;
@@ -3747,6 +4111,7 @@ VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double targe
             if (st != VB_OK) goto fail;
         }
     }
+    vb__target_second(&c);
     /* the answer is the last successful solve */
     *out = c.last;
     out->n_rhs = c.n_rhs;

@@ -4,7 +4,7 @@
                             [--flux brey|jenkins|fourier|fourier-nog0] [--input wh|richman|kumaran]
                             [--eos cs|ideal] [--ztop 50] [--rtol 1e-8] [--repeat K]
                             [--preset fast|default|precise] [--guess ETA0,T0[,J00,J01,J10,J11]] [--bulk]
-                            [--top hydro|knudsen-v|knudsen-r]
+                            [--top hydro|knudsen-v|knudsen-r] [--second auto|always|never]
                             [--d D --Rdim R --freq F --amp A0 [--g 9.81]]   (physical inputs instead of --R --V)
      build/vibrobed profile [same options] [--dz 0.25]          CSV: z,eta,T
      build/vibrobed ie --T 2 --V 1.1 [--eb 0.91] [--input wh|richman|kumaran]
@@ -12,6 +12,8 @@
      build/vibrobed init --out FILE --d D --rho RHO [model options] [--M count] [--seed S]   (LAMMPS data file)
      build/vibrobed scaling [--N 350,500,700,1000] [--V 0.74:1.544:6] [model options]   CSV grid + JSON exponents
 
+   solve's "second" is null, or the model's other solution for the same bed ({"eta0","T0","zm","Tm","eta_max"}):
+   near its capacity a bed can have two (--second: when to look; auto = when eta_max >= 0.12).
    Output is one JSON line (solve, ie) or CSV (profile). Any failure: a non-zero exit status and
    {"status":"<code name>","error":"<message>"} on stdout. Option names and JSON keys are a stable contract. */
 #define _POSIX_C_SOURCE 199309L
@@ -136,6 +138,7 @@ static int attach_table(vb_params *p)
 static const char *const EOS_NAMES[] = {"cs", "ideal"};
 static const char *const PRESET_NAMES[] = {"default", "fast", "precise"};
 static const char *const TOP_NAMES[] = {"hydro", "knudsen-v", "knudsen-r"};
+static const char *const SECOND_NAMES[] = {"auto", "always", "never"}; /* vb_second_check 0, 1, -1 */
 
 /* --guess ETA0,T0 or ETA0,T0,J00,J01,J10,J11 (the "jac" of a previous solve's JSON) */
 static int parse_guess(const char *text, vb_params *p)
@@ -206,6 +209,12 @@ static int parse(int argc, char **argv, int mode, cli_options *o)
             if (strcmp(a, "--preset") == 0) { if (!parse_choice(a, v, PRESET_NAMES, 3, &c)) return 2; o->preset = c; ++i; continue; }
             if (strcmp(a, "--bulk") == 0) { o->bulk = 1; continue; }
             if (strcmp(a, "--top") == 0) { if (!parse_choice(a, v, TOP_NAMES, 3, &c)) return 2; o->p.top = (vb_top)c; ++i; continue; }
+            if (strcmp(a, "--second") == 0) {
+                if (!parse_choice(a, v, SECOND_NAMES, 3, &c)) return 2;
+                o->p.second_check = c == 2 ? VB_SECOND_NEVER : (vb_second_check)c;
+                ++i;
+                continue;
+            }
             if (strcmp(a, "--guess") == 0) {
                 if (!parse_guess(v, &o->p))
                     return fail("invalid_argument", "option --guess needs ETA0,T0 (0 < ETA0 < 1/4, T0 > 0) or ETA0,T0,J00,J01,J10,J11", 2);
@@ -324,7 +333,7 @@ static int cmd_solve(int argc, char **argv)
     vb_result r;
     vb_profile prof;
     double t_us = 0.0;
-    char zc[40];
+    char zc[40], second[256];
     int st = parse(argc, argv, 0, &o);
     if (st) return st;
     if (vb_params_problem(&o.p)) return fail("invalid_argument", vb_params_problem(&o.p), 1);
@@ -333,14 +342,20 @@ static int cmd_solve(int argc, char **argv)
     if (st != VB_OK) return fail_status(st);
     if (r.has_zc) snprintf(zc, sizeof zc, "%.15g", r.zc);
     else strcpy(zc, "null");
+    if (r.second_solution && r.second_eta0 > 0.0)
+        snprintf(second, sizeof second, "{\"eta0\":%.15g,\"T0\":%.15g,\"zm\":%.15g,\"Tm\":%.15g,\"eta_max\":%.15g}",
+                 r.second_eta0, r.second_T0, r.second_zm, r.second_Tm, r.second_eta_max);
+    else
+        strcpy(second, "null");
     printf("{\"status\":\"ok\",\"eta0\":%.15g,\"T0\":%.15g,\"dT0\":%.15g,\"zm\":%.15g,\"Tm\":%.15g,\"N\":%.15g,"
            "\"n_rhs\":%ld,\"n_rhs_last\":%ld,\"n_shots\":%ld,\"time_us\":%.1f,\"err_zm\":%.3e,\"err_Tm\":%.3e,"
            "\"flux_residual\":%.3e,\"number_residual\":%.3e,\"n_steps\":%ld,\"n_outer\":%d,\"second_solution\":%s,"
-           "\"rtol\":%.3g,\"profile_nodes\":%d,\"jac\":[%.10g,%.10g,%.10g,%.10g],\"zc\":%s}\n",
+           "\"rtol\":%.3g,\"profile_nodes\":%d,\"jac\":[%.10g,%.10g,%.10g,%.10g],\"zc\":%s,\"eta_max\":%.15g,"
+           "\"second\":%s}\n",
            r.eta0, r.T0, r.dT0, r.zm, r.Tm, r.N, r.n_rhs, r.n_rhs_last, r.n_shots, t_us, r.err_zm, r.err_Tm,
            r.flux_residual, r.number_residual, r.n_steps, r.n_outer, r.second_solution ? "true" : "false",
            o.p.rtol == 0.0 ? 1e-8 : o.p.rtol, /* the tolerance in force: 0 means the default */
-           o.bulk ? 0 : prof.count, r.jac[0][0], r.jac[0][1], r.jac[1][0], r.jac[1][1], zc);
+           o.bulk ? 0 : prof.count, r.jac[0][0], r.jac[0][1], r.jac[1][0], r.jac[1][1], zc, r.eta_max, second);
     return 0;
 }
 

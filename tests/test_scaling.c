@@ -88,6 +88,9 @@ static void test_sweep_cheaper_than_cold(void **state)
     long warm = 0, cold = 0;
     int i, j;
     (void)state;
+    /* the second-solution search costs the same warm or cold (it follows the curve from the answer) and
+       runs on this grid's densest beds: it would only dilute the warm start's saving measured here */
+    base.second_check = VB_SECOND_NEVER;
     assert_int_equal(vb_sweep(&base, GN, NN, GV, NV, grid), VB_OK);
     for (i = 0; i < NN; ++i)
         for (j = 0; j < NV; ++j) {
