@@ -77,7 +77,7 @@ static unsigned rd_u8(reader *r)
 
 static const char *const COMMANDS[] = {"solve", "profile", "ie", "scaling", "--version", "", "Solve", "help", "-h"};
 
-typedef enum { V_NUM, V_ZTOP, V_RTOL, V_REPEAT, V_DZ, V_LIST, V_FLUX, V_INPUT, V_EOS, V_PRESET, V_TOP, V_GUESS, V_FLAG } vkind;
+typedef enum { V_NUM, V_ZTOP, V_RTOL, V_REPEAT, V_DZ, V_LIST, V_FLUX, V_INPUT, V_EOS, V_PRESET, V_TOP, V_GUESS, V_FLAG, V_SECOND } vkind;
 typedef struct opt {
     const char *name;
     vkind kind;
@@ -89,7 +89,7 @@ static const opt OPTIONS[] = {
     {"--T", V_NUM},       {"--flux", V_FLUX},   {"--input", V_INPUT},   {"--eos", V_EOS},     {"--preset", V_PRESET},
     {"--top", V_TOP},     {"--guess", V_GUESS}, {"--bulk", V_FLAG},     {"--N", V_LIST},      {"--V", V_LIST},
     {"--n", V_NUM},       {"-N", V_NUM},        {"--", V_FLAG},         {"--N=700", V_FLAG},  {"--unknown", V_NUM},
-    {"", V_FLAG},         {"--e", V_FLAG},      {"--rtol", V_FLAG},
+    {"", V_FLAG},         {"--e", V_FLAG},      {"--rtol", V_FLAG},     {"--second", V_SECOND},
 };
 
 static const char *const NUMS[] = {"0",     "-0",   "1",     "-1",    "0.5",   "700",    "14",     "1.142", "0.91",
@@ -108,6 +108,7 @@ static const char *const INPUTS[] = {"wh", "richman", "kumaran", "WH", "", "x"};
 static const char *const EOSES[] = {"cs", "ideal", "vdw", ""};
 static const char *const PRESETS[] = {"fast", "default", "precise", "slow", ""};
 static const char *const TOPS[] = {"hydro", "knudsen-v", "knudsen-r", "knudsen", ""};
+static const char *const SECONDS[] = {"auto", "always", "never", "Never", "1", ""};
 static const char *const GUESSES[] = {"0.09,4.5",  "0.09,4.5,1,0,0,1", "0.3,4",   "0,1",        "nan,nan",
                                       "0.09",      "0.09,4.5,",        "abc",     "0.09,4.5,1,2,3", "1e-300,1e300",
                                       "0.2,1e-300", "0.09,4.5,nan,0,0,1", "0.01,50", ""};
@@ -199,6 +200,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         case V_PRESET: v = PICK(PRESETS, b); break;
         case V_TOP: v = PICK(TOPS, b); break;
         case V_GUESS: v = PICK(GUESSES, b); break;
+        case V_SECOND: v = PICK(SECONDS, b); break;
         default: break;
         }
         if (o->kind == V_NUM && v) {

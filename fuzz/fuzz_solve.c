@@ -110,7 +110,8 @@ static int all_finite_result(const vb_result *r)
 {
     const double v[] = {r->eta0, r->T0, r->dT0, r->zm, r->Tm, r->N, r->J0, r->ie, r->flux_residual,
                         r->number_residual, r->zc, r->fail_z, r->err_zm, r->err_Tm, r->jac[0][0], r->jac[0][1],
-                        r->jac[1][0], r->jac[1][1]};
+                        r->jac[1][0], r->jac[1][1], r->eta_max, r->second_eta0, r->second_T0, r->second_zm,
+                        r->second_Tm, r->second_eta_max};
     size_t i;
     for (i = 0; i < sizeof v / sizeof v[0]; ++i)
         if (!isfinite(v[i])) return 0;
@@ -120,9 +121,9 @@ static int all_finite_result(const vb_result *r)
 static void print_params(const vb_params *p)
 {
     fprintf(stderr, "  N %.17g R %.17g V %.17g e %.17g e_w %.17g e_b %.17g flux %d input %d eos %d z_top %.17g rtol %.17g "
-            "guess %.17g %.17g top %d\n",
+            "guess %.17g %.17g top %d second_check %d\n",
             p->N, p->R, p->V, p->e, p->e_w, p->e_b, (int)p->flux, (int)p->input, (int)p->eos, p->z_top, p->rtol,
-            p->guess_eta0, p->guess_T0, (int)p->top);
+            p->guess_eta0, p->guess_T0, (int)p->top, (int)p->second_check);
 }
 
 static vb_profile_node g_nodes[VB_MAX_STEPS];
@@ -162,6 +163,7 @@ static void fuzz_solve_params(reader *rd)
     p.z_top = rd_double(rd, 5.0, 200.0, 1);
     p.top = (vb_top)rd_enum(rd, 3);
     p.rtol = rd_double(rd, 1e-4, 0.05, 1);
+    p.second_check = (vb_second_check)(rd_enum(rd, 3) - 1); /* auto, always, never, or one past: invalid */
     if (rd_u8(rd) & 1) { /* a warm start, sane or not */
         p.guess_eta0 = rd_double(rd, 1e-6, 0.24, 1);
         p.guess_T0 = rd_double(rd, 0.01, 300.0, 1);
@@ -214,6 +216,15 @@ static void fuzz_solve_params(reader *rd)
             CHECK(fabs(r.flux_residual) <= tol, "flux residual %g > %g", r.flux_residual, tol);
         CHECK(fabs(r.number_residual) <= tol, "number residual %g > %g", r.number_residual, tol);
         CHECK(fabs(r.N / p.N - 1.0) <= tol, "N %g vs %g", r.N, p.N);
+        CHECK(r.eta_max >= r.eta0 && r.eta_max < 0.25, "eta_max %g (eta0 %g)", r.eta_max, r.eta0);
+        if (r.second_eta0 != 0.0) /* a reported second solution: a distinct bed in the model's domain */
+            CHECK(r.second_solution == 1 && r.second_eta0 > 0.0 && r.second_eta0 < 0.25 && r.second_T0 > 0.0 &&
+                      r.second_zm > 0.0 && r.second_Tm > 0.0 && r.second_eta_max < 0.25 &&
+                      (r.second_eta0 != r.eta0 || r.second_T0 != r.T0),
+                  "second solution eta0 %g T0 %g zm %g (first %g %g)", r.second_eta0, r.second_T0, r.second_zm, r.eta0,
+                  r.T0);
+        else
+            CHECK(r.second_T0 == 0.0 && r.second_zm == 0.0 && r.second_Tm == 0.0, "second_* half-written");
         if (use_prof & 1) {
             double eta, T, z;
             /* a Knudsen top whose base is already Knudsen is all tail: no nodes */

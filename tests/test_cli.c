@@ -192,12 +192,42 @@ static void test_warm_cli(void **state)
     expect_error("solve --preset turbo", "invalid_argument");
 }
 
+/* eta_max, second and --second: a bed near its capacity (N = 1400) reports its other solution as the
+   library does, bit for bit (15 digits); --second never leaves "second" null and costs fewer shots; a
+   dilute bed's "second" is null. */
+static void test_second_cli(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    const char *s;
+    double shots;
+    (void)state;
+    p.N = 1400.0;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+    assert_int_equal(r.second_solution, 1);
+    assert_int_equal(run("solve --N 1400 --bulk"), 0);
+    VB_ASSERT_CLOSE(json_number("eta_max"), r.eta_max, 1e-14, 0, "eta_max as the library's");
+    s = strstr(out, "\"second\":{");
+    if (!s) fail_msg("no second solution object in %s", out);
+    VB_ASSERT_CLOSE(strtod(strstr(s, "\"eta0\":") + 7, NULL), r.second_eta0, 1e-14, 0, "second.eta0");
+    VB_ASSERT_CLOSE(strtod(strstr(s, "\"zm\":") + 5, NULL), r.second_zm, 1e-14, 0, "second.zm");
+    assert_non_null(strstr(out, "\"second_solution\":true"));
+    shots = json_number("n_shots");
+    assert_int_equal(run("solve --N 1400 --bulk --second never"), 0);
+    assert_non_null(strstr(out, "\"second\":null"));
+    assert_true(json_number("n_shots") < shots);
+    assert_int_equal(run("solve --N 700 --bulk"), 0);
+    assert_non_null(strstr(out, "\"second\":null"));
+    expect_error("solve --second sometimes", "invalid_argument");
+    expect_error("solve --second", "invalid_argument");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_solve_json),   cmocka_unit_test(test_solve_options), cmocka_unit_test(test_physical_inputs),
         cmocka_unit_test(test_profile_csv),  cmocka_unit_test(test_ie),            cmocka_unit_test(test_errors),
-        cmocka_unit_test(test_warm_cli),
+        cmocka_unit_test(test_warm_cli),     cmocka_unit_test(test_second_cli),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

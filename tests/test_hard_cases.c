@@ -38,10 +38,12 @@ static void check_all_finite(const vb_result *r, const char *what)
 {
     const double v[] = {r->eta0, r->T0, r->dT0, r->zm, r->Tm, r->N, r->J0, r->ie, r->flux_residual,
                         r->number_residual, r->zc, r->fail_z, r->err_zm, r->err_Tm, r->jac[0][0], r->jac[0][1],
-                        r->jac[1][0], r->jac[1][1]};
+                        r->jac[1][0], r->jac[1][1], r->eta_max, r->second_eta0, r->second_T0, r->second_zm,
+                        r->second_Tm, r->second_eta_max};
     static const char *const names[] = {"eta0", "T0", "dT0", "zm", "Tm", "N", "J0", "ie", "flux_residual",
                                         "number_residual", "zc", "fail_z", "err_zm", "err_Tm", "jac[0][0]", "jac[0][1]",
-                                        "jac[1][0]", "jac[1][1]"};
+                                        "jac[1][0]", "jac[1][1]", "eta_max", "second_eta0", "second_T0", "second_zm",
+                                        "second_Tm", "second_eta_max"};
     size_t i;
     for (i = 0; i < sizeof v / sizeof v[0]; ++i)
         if (!isfinite(v[i])) fail_msg("%s: vb_result.%s = %g (status %s)", what, names[i], v[i], vb_status_name(r->status));
@@ -340,8 +342,9 @@ static void test_dense_capacity_is_the_models(void **state)
 
 /* Near the peak of N there are two solutions. At N = 1520 (default bed) the top flux has two T0* roots for
    each eta0 near 0.161, and each branch meets N = 1520: the hotter at eta0 ~ 0.16143, the cooler and denser
-   at eta0 ~ 0.16182 (both found here from shots alone). The library must return one of them and flag the
-   other (second_solution: "a second, denser solution exists"). */
+   at eta0 ~ 0.16182 (both found here from shots alone). The library must return one of them and report the
+   other (second_solution and second_*), both to 1e-6 relative: 100 x rtol, the reference being good to
+   ~1e-10. */
 static void test_dense_two_solutions_near_peak(void **state)
 {
     vb_params p = vb_params_default();
@@ -366,36 +369,144 @@ static void test_dense_two_solutions_near_peak(void **state)
     check_solution(&p, &r, st, &prof, "N = 1520");
     if (!(fabs(r.eta0 / up.eta0 - 1.0) <= 1e-6 || fabs(r.eta0 / low.eta0 - 1.0) <= 1e-6))
         fail_msg("N = 1520: vb_solve's eta0 = %.9f is neither solution (%.9f, %.9f)", r.eta0, up.eta0, low.eta0);
-    /* Known limitation (README, robustness table): these two solutions lie on the two T0* branches of the
-       inner problem, which merge at the capacity; vb_solve's second_solution flag only covers a peak of
-       N(eta0) along one branch, so it is not raised here. Returned: the looser bed, valid as checked above. */
     VB_ASSERT_CLOSE(r.eta0, up.eta0, 1e-6, 0, "vb_solve returns the looser of the two beds");
+    assert_int_equal(r.second_solution, 1);
+    VB_ASSERT_CLOSE(r.second_eta0, low.eta0, 1e-6, 0, "second_eta0: the denser reference bed");
+    VB_ASSERT_CLOSE(r.second_T0, low.T0, 1e-6, 0, "second_T0: the denser reference bed");
+    VB_ASSERT_CLOSE(r.second_zm, low.zm, 1e-6, 0, "second_zm: the denser reference bed");
+    print_message("  N = 1520: vb_solve reports both, %ld shots\n", r.n_shots);
 }
 
-/* The same branch far from the fold. Past the capacity the branch continues with N falling while its dense
-   layer approaches eta = 1/4; it reaches N = 1400 at eta0 0.156645 (T0* 3.872008, z_m* 3.0826, a layer at
-   eta = 0.24999), in a window of T0* only ~0.25 % wide between two collapse regions. Cold, vb_solve returns the
-   looser bed (eta0 0.155017, z_m* 3.3889, measured at rtol 1e-12); warm-started near the denser one it
-   converges to it, which shows it is a solution to rtol (check_solution: residuals, N, energy balance). The
-   flag is not raised for it (README: open). Tolerances: 1e-6 relative on eta0 and z_m*, 100 x rtol. */
+/* Far from the fold. Past the capacity the curve of inner roots comes back as a colder branch whose dense
+   layer approaches eta = 1/4, where it ends (at N ~ 1393, eta0 ~ 0.15632). It reaches N = 1400 at eta0
+   0.156645 (T0* 3.872008, z_m* 3.0826, a layer at eta = 0.24999), in a window of T0* only ~0.25 % wide between
+   two collapse regions. The reference is found here from shots alone (the lower T0* root, scanned). Cold,
+   vb_solve returns the looser bed (eta0 0.155017, z_m* 3.3889, measured at rtol 1e-12) and reports the denser
+   one; a warm start from the reported one converges to it (check_solution: residuals, N, energy balance).
+   Tolerances: 1e-6 relative (100 x rtol). */
 static void test_dense_second_solution_past_the_fold(void **state)
 {
     vb_params p = vb_params_default();
-    vb_result r;
+    vb_result r, w;
     vb_profile prof;
+    ref low;
     int st;
     (void)state;
     p.N = 1400.0;
+    assert_true(ref_branch_solution(&p, p.N, 0, 0.15640, 0.1580, 3.855, 3.90, &low));
+    VB_ASSERT_CLOSE(low.N, 1400.0, 1e-9, 0, "reference denser bed holds N = 1400");
     st = solve(&p, &r, &prof);
     check_solution(&p, &r, st, &prof, "N = 1400, cold");
     VB_ASSERT_CLOSE(r.eta0, 0.155016866, 1e-6, 0, "cold: the looser bed");
     VB_ASSERT_CLOSE(r.zm, 3.388914, 1e-6, 0, "cold: its z_m*");
-    p.guess_eta0 = 0.1566;
-    p.guess_T0 = 3.873;
-    st = solve(&p, &r, &prof);
-    check_solution(&p, &r, st, &prof, "N = 1400, warm near the denser bed");
-    VB_ASSERT_CLOSE(r.eta0, 0.156644515, 1e-6, 0, "warm: the denser bed");
-    VB_ASSERT_CLOSE(r.zm, 3.082647, 1e-6, 0, "warm: its z_m*, 9 % below the looser bed's");
+    assert_int_equal(r.second_solution, 1);
+    VB_ASSERT_CLOSE(r.second_eta0, low.eta0, 1e-6, 0, "second_eta0 = the reference denser bed");
+    VB_ASSERT_CLOSE(r.second_T0, low.T0, 1e-6, 0, "second_T0 = the reference denser bed");
+    VB_ASSERT_CLOSE(r.second_zm, low.zm, 1e-6, 0, "second_zm = the reference, 9 % below the looser bed's");
+    if (!(r.second_eta_max > 0.2499 && r.second_eta_max < 0.25))
+        fail_msg("second_eta_max = %.6f: the denser bed's layer should be within 1e-4 of 1/4", r.second_eta_max);
+    if (!(r.eta_max > r.eta0 * 1.2))
+        fail_msg("eta_max = %.4f: the looser bed is inverted too (eta_max > 1.2 eta0 = %.4f)", r.eta_max, 1.2 * r.eta0);
+    print_message("  N = 1400: second eta0 %.9f T0 %.9f z_m %.7f (reference %.9f %.9f %.7f), %ld shots\n",
+                  r.second_eta0, r.second_T0, r.second_zm, low.eta0, low.T0, low.zm, r.n_shots);
+    p.guess_eta0 = r.second_eta0;
+    p.guess_T0 = r.second_T0;
+    p.second_check = VB_SECOND_NEVER;
+    st = solve(&p, &w, &prof);
+    check_solution(&p, &w, st, &prof, "N = 1400, warm from the reported denser bed");
+    VB_ASSERT_CLOSE(w.eta0, r.second_eta0, 1e-6, 0, "warm: the denser bed again");
+    VB_ASSERT_CLOSE(w.zm, r.second_zm, 1e-6, 0, "warm: its z_m*");
+    assert_int_equal(w.second_solution, 0); /* not looked for */
+}
+
+/* Where there is one solution. The colder branch starts (at its eta = 1/4 end) at N ~ 1393.07 and N rises
+   along it: at eta0 = 0.15634 its root holds more than 1393 grains (checked here from shots), so N = 1390
+   has only the looser bed, and the search must say so; so must N = 1200, whose search follows the whole
+   curve round the fold (eta_max 0.16 > VB_SECOND_CHECK_ETA). Asked never to look, a solve costs its usual
+   ~26 shots; the search adds 80-130 (printed). */
+static void test_dense_single_solution(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_model m;
+    vb_result r, q;
+    ref end;
+    int st;
+    (void)state;
+    p.rtol = 1e-10;
+    assert_int_equal(vb_model_init(&m, &p), VB_OK);
+    assert_true(ref_branch_root(&m, 0.15634, 0, 3.860, 3.875, 300, &end));
+    if (!(end.N > 1393.0)) fail_msg("colder branch at eta0 0.15634 holds N = %.3f, expected > 1393", end.N);
+    p = vb_params_default();
+    p.N = 1390.0;
+    st = solve(&p, &r, NULL);
+    check_solution(&p, &r, st, NULL, "N = 1390");
+    assert_true(r.eta_max >= VB_SECOND_CHECK_ETA); /* the search ran */
+    assert_int_equal(r.second_solution, 0);
+    VB_ASSERT_CLOSE(r.second_eta0, 0.0, 0, 0, "no second solution: second_* zero");
+    p.second_check = VB_SECOND_NEVER;
+    st = solve(&p, &q, NULL);
+    check_solution(&p, &q, st, NULL, "N = 1390, never look");
+    VB_ASSERT_CLOSE(q.eta0, r.eta0, 0, 0, "the search does not change the answer");
+    print_message("  N = 1390: %ld shots with the search, %ld without\n", r.n_shots, q.n_shots);
+    assert_true(q.n_shots < r.n_shots);
+    p = vb_params_default();
+    p.N = 1200.0;
+    st = solve(&p, &r, NULL);
+    check_solution(&p, &r, st, NULL, "N = 1200");
+    assert_int_equal(r.second_solution, 0);
+    /* a dilute bed: below the gate, no search (the same shots as never) */
+    p.N = 700.0;
+    st = solve(&p, &r, NULL);
+    p.second_check = VB_SECOND_NEVER;
+    assert_int_equal(solve(&p, &q, NULL), VB_OK);
+    check_solution(&p, &r, st, NULL, "N = 700");
+    assert_true(r.eta_max < VB_SECOND_CHECK_ETA);
+    assert_int_equal(r.n_shots, q.n_shots);
+}
+
+/* Two harder second solutions, each checked by a warm start from the reported one (an independent Newton
+   solve that must land on it, to 1e-6) and by its residuals: V* = 2, N = 1925 (the fold is ten times
+   tighter than at V* = 1.142: the continuation's steps fall to ~3e-5 round it), and a Jenkins-law,
+   ideal-gas bed whose two solutions are far apart (eta0 0.092 and 0.123) and whose looser bed has
+   eta_max 0.127, near the search's gate. The profile quadratures check the first; the second's layer comes
+   within 1e-5 of eta = 1/4, where chi(eta) ~ 1/(1 - 4 eta) turns the dense output's ~1e-9 error in eta into
+   ~1e-4 in the dissipation, too much for the energy balance's 1e-7: there residuals and N are checked. */
+static void check_reported_second(vb_params p, int with_profile, const char *what)
+{
+    vb_result r, w;
+    vb_profile prof;
+    int st = solve(&p, &r, NULL);
+    check_solution(&p, &r, st, NULL, what);
+    if (r.second_solution != 1) fail_msg("%s: second_solution %d, expected 1", what, r.second_solution);
+    p.guess_eta0 = r.second_eta0;
+    p.guess_T0 = r.second_T0;
+    p.second_check = VB_SECOND_NEVER;
+    st = solve(&p, &w, with_profile ? &prof : NULL);
+    check_solution(&p, &w, st, with_profile ? &prof : NULL, what);
+    VB_ASSERT_CLOSE(w.eta0, r.second_eta0, 1e-6, 0, "warm from second_*: the same bed");
+    VB_ASSERT_CLOSE(w.zm, r.second_zm, 1e-6, 0, "warm from second_*: its z_m*");
+    VB_ASSERT_CLOSE(w.Tm, r.second_Tm, 1e-6, 0, "warm from second_*: its T_m*");
+    if (!(fabs(w.eta0 / r.eta0 - 1.0) > 1e-3)) fail_msg("%s: the second bed is the first one", what);
+    print_message("  %s: eta0 %.6f and %.6f, z_m %.4f and %.4f, %ld shots\n", what, r.eta0, r.second_eta0, r.zm,
+                  r.second_zm, r.n_shots);
+}
+
+static void test_dense_second_solution_hard(void **state)
+{
+    vb_params p = vb_params_default();
+    (void)state;
+    p.V = 2.0;
+    p.N = 1925.0;
+    check_reported_second(p, 1, "V* = 2, N = 1925");
+    p = vb_params_default();
+    p.N = 148.3;
+    p.V = 2.78;
+    p.R = 4.44;
+    p.e = 0.889;
+    p.e_w = 0.797;
+    p.flux = VB_FLUX_JENKINS;
+    p.eos = VB_EOS_IDEAL;
+    check_reported_second(p, 0, "Jenkins, ideal gas, R* = 4.44, N = 148.3");
 }
 
 /* A narrow cell near its capacity. R* = 2 holds at most about 26.3 grains in this model (the T0* roots merge
@@ -705,6 +816,8 @@ int main(void)
         cmocka_unit_test(test_dense_capacity_is_the_models),
         cmocka_unit_test(test_dense_two_solutions_near_peak),
         cmocka_unit_test(test_dense_second_solution_past_the_fold),
+        cmocka_unit_test(test_dense_single_solution),
+        cmocka_unit_test(test_dense_second_solution_hard),
         cmocka_unit_test(test_slow_newton_band),
         cmocka_unit_test(test_narrow_cell),
         cmocka_unit_test(test_nearly_elastic),

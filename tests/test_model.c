@@ -165,6 +165,12 @@ static void test_model_init_checks(void **state)
     p.flux = (vb_flux_law)7;
     assert_int_equal(vb_model_init(&m, &p), VB_ERR_INVALID_ARGUMENT);
     assert_non_null(vb_params_problem(&p));
+    p = vb_params_default();
+    p.second_check = (vb_second_check)2; /* only auto (0), always (1), never (-1) */
+    assert_int_equal(vb_model_init(&m, &p), VB_ERR_INVALID_ARGUMENT);
+    assert_true(strstr(vb_params_problem(&p), "second_check") != NULL);
+    p.second_check = VB_SECOND_NEVER;
+    assert_int_equal(vb_model_init(&m, &p), VB_OK);
 }
 
 /* The experiment: d = 5 mm, R = 70 mm, 50 Hz, A0 = 1.54 mm gives V* = 1.544, R* = 14 (model-notes). */
