@@ -1,4 +1,4 @@
-/* vibrobed.h - v0.2.0 - steady state of a vibrofluidized granular bed - MIT licence (see end)
+/* vibrobed.h - v0.3.0 - steady state of a vibrofluidized granular bed - MIT licence (see end)
 
    WHAT IT DOES
    ------------
@@ -10,7 +10,8 @@
    on (eta0, T0*) to meet J(z_top) = 0 and 6 R*^2 integral(eta) = N (3.6); optionally a Knudsen cap
    (section 5). Inputs are measurable: N, R* = R/d, V* = V/sqrt(g d), restitutions e (grain-grain), e_w
    (grain-wall), e_b (grain-base). Outputs: eta0, T0*, the profiles eta(z*) and T*(z*), the centre-of-mass
-   height z_m* and the eta-weighted mean temperature T_m*, with error estimates. Also: sweeps and scaling
+   height z_m* and the eta-weighted mean temperature T_m*, with error estimates; near its capacity a bed can
+   have two solutions, and vb_solve reports the other one (second_*). Also: sweeps and scaling
    fits (section 6), the inverse problem (V* for a target z_m*), and a DEM initializer.
 
    API GUIDE (in the order of the declarations below)
@@ -73,14 +74,19 @@
                        reused, Broyden above 20x the shots' tolerance, sweep guesses by the parallelogram rule;
                        status knudsen_gap (-17); I_e* finite for e_b -> 0; profile sampler's u = 1 exact;
                        events probed at 1/3, 2/3 plus a cubic screen for a dip inside one step.
+   0.3.0 (2026-12-12)  second solutions: vb_solve follows the curve of inner roots round its fold
+                       (pseudo-arclength continuation) and reports the bed's other solution (second_*), by
+                       default when eta_max >= VB_SECOND_CHECK_ETA (vb_params.second_check, CLI --second);
+                       vb_result.eta_max; a warm start whose coarse first shot collapses retries at 1e-6 (a
+                       dense solution's narrow band); vb_solve_target checks its answer only.
 */
 #ifndef VIBROBED_H_INCLUDED
 #define VIBROBED_H_INCLUDED
 
 #define VB_VERSION_MAJOR 0
-#define VB_VERSION_MINOR 2
+#define VB_VERSION_MINOR 3
 #define VB_VERSION_PATCH 0
-#define VB_VERSION_STRING "0.2.0"
+#define VB_VERSION_STRING "0.3.0"
 
 #ifndef VB_MAX_STEPS
 #define VB_MAX_STEPS 20000L /* integrator step cap per shot; also the profile capacity that always suffices */
@@ -377,8 +383,9 @@ VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double
    ================================================================================================ */
 /* Near its capacity a bed can have two solutions (README, robustness): the one vb_solve returns and a
    denser one whose inverted layer nears eta = 1/4. Searching for the other one follows the solution curve
-   (100-200 cheap shots), so by default it runs only when the solution has a layer denser than
-   VB_SECOND_CHECK_ETA (0.15; every second solution measured has the looser one's eta_max above 0.18). */
+   (80-130 shots at rtol 1e-5, about 10 times a solve), so by default it runs only when the solution has a
+   layer at least VB_SECOND_CHECK_ETA (0.12) dense: of 177 second solutions found on 573 random beds, the
+   smallest eta_max of the solution returned was 0.128; none was found among 126 beds below 0.12. */
 typedef enum vb_second_check {
     VB_SECOND_AUTO = 0,   /* hydrodynamic top and eta_max >= VB_SECOND_CHECK_ETA */
     VB_SECOND_ALWAYS = 1, /* every solve (dilute beds follow a long curve: may give up at the work cap) */
@@ -522,10 +529,11 @@ typedef struct vb_result {
 } vb_result;
 
 /* Solve the bed. prof may be NULL (bulk numbers only). On error *r holds the counters and status only; the
-   physical fields are zero, and prof->count is 0. */
+   physical fields are zero, and prof->count is 0. A second solution of the same bed, if looked for
+   (p->second_check) and found, is in r->second_* (a warm start from it returns it, with its profile). */
 VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof);
 /* Sweep a grid of beds: out[i*nV + j] is the solve at N[i], V[j] (other fields from base), each warm-started
-   from its solved neighbour (left, else above). Returns VB_OK, or the first failing point's status (every
+   from its solved neighbour (left, else above); base.second_check applies to every point. Returns VB_OK, or the first failing point's status (every
    point's own status is in its result). */
 VB_API int vb_sweep(const vb_params *base, const double *N, int nN, const double *V, int nV, vb_result *out);
 
@@ -3415,9 +3423,6 @@ static int vb__second_search(vb__curve *c, const double x_sol[2], const double (
         }
         c->slope_fresh = 0;
         st = vb__curve_correct(c, zn, n, VB__SECOND_PATH_FTOL, &F, &g);
-#ifdef VB__SECOND_TRACE
-        fprintf(stderr, "k %d h %.3g st %d eta0 %.6f T0 %.6f g %.4g shots %ld\n", k, h, st, exp(zn[0]), exp(zn[1]), g, c->S->n_shots - c->shots0);
-#endif
         if (st == VB_ERR_WORK_LIMIT) return 0;
         if (st != VB_OK) {
             h *= 0.5; /* a step off the band (or round a tight fold): shorter */

@@ -109,6 +109,9 @@ static vb_params case_params(int c)
     p.N = cases[c].N;
     p.R = cases[c].R;
     p.V = cases[c].V;
+    /* like for like with the GSL peer, which finds one solution: the search for a second one (the dense bed
+       would run it) is measured on its own, in print_second */
+    p.second_check = VB_SECOND_NEVER;
     return p;
 }
 
@@ -623,6 +626,7 @@ static void print_sweep(int quick)
     long rw = 0, rc = 0;
     int k, i, j, reps = quick ? 3 : 9;
     vb_params base = vb_params_default();
+    base.second_check = VB_SECOND_NEVER; /* the same work warm or cold: it would only dilute the ratio */
     for (k = 0; k < reps; ++k) {
         t0 = bench_now();
         vb_sweep(&base, N, 4, V, 6, grid);
@@ -648,6 +652,40 @@ static void print_sweep(int quick)
            rc / 24.0);
     printf("  ==> SWEEP: warm / cold = %.2f in time, %.2f in RHS evaluations\n", bench_median(tw, reps) / bench_median(tc, reps),
            (double)rw / rc);
+}
+
+/* The second-solution search (issue 6) on the default bed near its capacity: time and shots of a cold
+   solve with the search (auto) and without (never), and the reported second solution's error against a
+   solve at rtol 1e-12 warm-started from it. */
+static void print_second(double min_total)
+{
+    static const double Ns[] = {1000, 1200, 1390, 1400, 1450, 1500, 1530};
+    int i;
+    printf("\nSecond solutions (issue 6): default bed (V* 1.142, R* 14), rtol 1e-8, cold solves\n");
+    printf("  %6s %8s %10s %10s %7s %7s %6s %12s %10s\n", "N", "eta_max", "t auto us", "t never us", "shots",
+           "shots0", "found", "2nd z_m*", "2nd err");
+    for (i = 0; i < (int)(sizeof Ns / sizeof Ns[0]); ++i) {
+        vb_params p = vb_params_default();
+        vb_result r, ref2;
+        bench_solve a, b;
+        int ra, rb;
+        double ta, tb, err = NAN;
+        p.N = Ns[i];
+        ta = bench_time_solve(vb_solve_fn, &p, &a, min_total, 3, 200, &ra);
+        vb_solve(&p, &r, NULL);
+        p.second_check = VB_SECOND_NEVER;
+        tb = bench_time_solve(vb_solve_fn, &p, &b, min_total, 3, 200, &rb);
+        if (r.second_solution && r.second_eta0 > 0.0) {
+            vb_params q = p;
+            q.rtol = 1e-12;
+            q.guess_eta0 = r.second_eta0;
+            q.guess_T0 = r.second_T0;
+            if (vb_solve(&q, &ref2, NULL) == VB_OK) err = fmax(fabs(r.second_zm / ref2.zm - 1.0), fabs(r.second_Tm / ref2.Tm - 1.0));
+        }
+        printf("  %6.0f %8.4f %10.1f %10.1f %7ld %7ld %6s %12.7f %10.1e\n", p.N, r.eta_max, 1e6 * ta, 1e6 * tb, a.n_shots,
+               b.n_shots, r.second_solution ? "yes" : "no", r.second_solution ? r.second_zm : 0.0, err);
+    }
+    printf("  (2nd err: max relative error of the second bed's z_m*, T_m* against rtol 1e-12; shots0: without the search)\n");
 }
 
 int main(int argc, char **argv)
@@ -683,6 +721,7 @@ int main(int argc, char **argv)
     fclose(f);
     print_checks();
     print_sweep(quick);
+    print_second(min_total);
     printf("\n");
     bench_energy();
     write_plot(dir);
