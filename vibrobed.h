@@ -3288,6 +3288,22 @@ static int vb__curve_eval(vb__curve *c, const double x[2], double *F, double *g)
     return st;
 }
 
+/* d(F, g)/d(x) at x (where F, g are known) by forward differences of 1e-4: inside the narrowest band. */
+static int vb__curve_jacobian(vb__curve *c, const double x[2], double F, double g, double J[2][2])
+{
+    int j;
+    for (j = 0; j < 2; ++j) {
+        double xs[2], Fs, gs;
+        xs[0] = x[0];
+        xs[1] = x[1];
+        xs[j] += 1e-4;
+        if (vb__curve_eval(c, xs, &Fs, &gs) != VB_OK) return 0;
+        J[0][j] = (Fs - F) / 1e-4;
+        J[1][j] = (gs - g) / 1e-4;
+    }
+    return 1;
+}
+
 /* Corrector: move x along the unit normal n to F = 0 (a Newton step with c->gn, then secant steps, which
    also update c->gn). A corrector that does not converge fast is off the band: the step is retried shorter. */
 static int vb__curve_correct(vb__curve *c, double x[2], const double n[2], double ftol, double *F, double *g)
@@ -3376,20 +3392,8 @@ static int vb__second_search(vb__curve *c, const double x_sol[2], const double (
     z[1] = x_sol[1];
     if (vb__curve_eval(c, z, &F, &gz) != VB_OK) return 0;
     zeta_max = c->sh.eta_max;
-    if (jac && jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0] != 0.0) {
-        memcpy(J, jac, sizeof J);
-    } else {
-        int j;
-        for (j = 0; j < 2; ++j) { /* forward differences at the continuation's tolerance */
-            double xs[2], Fs, gs;
-            xs[0] = z[0];
-            xs[1] = z[1];
-            xs[j] += 1e-4;
-            if (vb__curve_eval(c, xs, &Fs, &gs) != VB_OK) return 0;
-            J[0][j] = (Fs - F) / 1e-4;
-            J[1][j] = (gs - gz) / 1e-4;
-        }
-    }
+    if (jac && jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0] != 0.0) memcpy(J, jac, sizeof J);
+    else if (!vb__curve_jacobian(c, z, F, gz, J)) return 0;
     c->gn = sqrt(J[0][0] * J[0][0] + J[0][1] * J[0][1]);
     if (!(c->gn > 0.0) || !vb__finite(c->gn)) return 0;
     n[0] = J[0][0] / c->gn;
@@ -3498,7 +3502,7 @@ static void vb__report_second(vb__solver *S, vb_result *r, const double (*jac)[2
     vb__polish_out po;
     const vb_shot *fin;
     double x[2], J[2][2], F0[2];
-    int j, ok;
+    int ok;
     memset(&c, 0, sizeof c);
     c.S = S;
     x[0] = log(r->eta0);
@@ -3508,16 +3512,8 @@ static void vb__report_second(vb__solver *S, vb_result *r, const double (*jac)[2
     fin = &at;
     x[0] = log(at.eta0);
     x[1] = log(at.T0);
-    ok = vb__polish_F(S->m, &at, F0) == VB_OK; /* c.rtol is VB__SECOND_RTOL now */
-    for (j = 0; j < 2 && ok; ++j) {
-        double xs[2], F = 0.0, g = 0.0;
-        xs[0] = x[0];
-        xs[1] = x[1];
-        xs[j] += 1e-4;
-        ok = vb__curve_eval(&c, xs, &F, &g) == VB_OK;
-        J[0][j] = (F - F0[0]) / 1e-4;
-        J[1][j] = (g - F0[1]) / 1e-4;
-    }
+    /* c.rtol is VB__SECOND_RTOL now, as for the crossing's shot */
+    ok = vb__polish_F(S->m, &at, F0) == VB_OK && vb__curve_jacobian(&c, x, F0[0], F0[1], J);
     memset(&po, 0, sizeof po);
     if (ok && vb__polish(S, at.eta0, at.T0, (const double(*)[2])J, &at, VB__SECOND_RTOL, NULL, &po) == VB_OK &&
         vb__holds_N(S->m, &po.fin))
