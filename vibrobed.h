@@ -2982,6 +2982,7 @@ static int vb__polish_eval(vb__solver *S, const double x[2], double tol, double 
 {
     const vb_model *m = S->m;
     double eta0 = exp(x[0]), T0 = exp(x[1]);
+    sh->outcome = VB_SHOT_FAILED; /* until a shot is made: callers read it */
     if (vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
     if (!(eta0 < VB__ETA_MAX * (1.0 - 1e-6)) || !(T0 < S->T_crit) || !(eta0 > 0.0) || !(T0 > 0.0))
         return VB_ERR_NO_CONVERGENCE;
@@ -3051,8 +3052,19 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
             xs[j] = x[j] + hj;
             st = vb__polish_eval(S, xs, tol0, Fs, &sh, NULL);
             if (st == VB_OK) break;
+            if (tries >= 3 && tol0 > 1e-6 && sh.outcome != VB_SHOT_FAILED && st == VB_ERR_NO_CONVERGENCE) {
+                /* a band too narrow for the coarse shots (a dense solution at its branch's end: measured
+                   collapsing 1e-5 away at 1e-3): the whole polish runs at 1e-6 from here, from this F */
+                tol0 = vb__max(rtol, 1e-6);
+                tol_prev = tol0;
+                st = vb__polish_eval(S, x, tol0, F, &sh, NULL);
+                if (st != VB_OK) return st;
+                j = -1; /* both differences again, at the new tolerance */
+                break;
+            }
             if (tries >= 3) return st;
         }
+        if (j < 0) continue;
         Jm[0][j] = (Fs[0] - F[0]) / hj;
         Jm[1][j] = (Fs[1] - F[1]) / hj;
     }
@@ -3271,8 +3283,7 @@ typedef struct vb__curve {
     vb__solver *S;
     long shots0; /* S->n_shots when the search began */
     vb_shot sh;  /* the last shot */
-    double gn;   /* dF/ds along the normal, from the latest secant or probe */
-    int slope_fresh; /* gn came from this step's corrector */
+    double gn;   /* dF/ds along the normal: from the Jacobian, then the correctors' secants */
     double rtol;     /* the shots' tolerance: VB__SECOND_PATH_RTOL on the way, VB__SECOND_RTOL at the crossing */
 } vb__curve;
 
@@ -3329,7 +3340,6 @@ static int vb__curve_correct(vb__curve *c, double x[2], const double n[2], doubl
         }
         if (F1 == F0 || (it > 0 && fabs(F1) > 0.25 * fabs(F0))) return VB_ERR_NO_CONVERGENCE; /* not converging */
         c->gn = (F1 - F0) / (s1 - s0);
-        c->slope_fresh = 1;
         s2 = s1 - F1 * (s1 - s0) / (F1 - F0);
         s0 = s1;
         F0 = F1;
@@ -3405,7 +3415,7 @@ static int vb__second_search(vb__curve *c, const double x_sol[2], const double (
         t[1] = -t[1];
     }
     for (k = 0; k < 400; ++k) {
-        double zn[2], Fp, gp, xp[2];
+        double zn[2];
         if (nhist == 2) {
             /* the parabola through the last three points (chord-length parameter s, z at s = 0) at s = h:
                it follows a fold's curvature, where the tangent alone steps off the band */
@@ -3425,13 +3435,12 @@ static int vb__second_search(vb__curve *c, const double x_sol[2], const double (
             zn[0] = z[0] + h * t[0];
             zn[1] = z[1] + h * t[1];
         }
-        c->slope_fresh = 0;
         st = vb__curve_correct(c, zn, n, VB__SECOND_PATH_FTOL, &F, &g);
         if (st == VB_ERR_WORK_LIMIT) return 0;
         if (st != VB_OK) {
             h *= 0.5; /* a step off the band (or round a tight fold): shorter */
             /* the curve ends where its layer reaches eta = 1/4; elsewhere a fold can be tighter still */
-            if (h < (zeta_max > 0.996 * VB__ETA_MAX ? VB__SECOND_HMIN : 1e-3 * VB__SECOND_HMIN)) return 0;
+            if (h < (zeta_max > 0.996 * VB__ETA_MAX ? VB__SECOND_HMIN : 1e-2 * VB__SECOND_HMIN)) return 0;
             rejected = 1;
             continue;
         }
@@ -3445,6 +3454,15 @@ static int vb__second_search(vb__curve *c, const double x_sol[2], const double (
             /* the angle the curve turned over this step: steps that keep it near VB__SECOND_TURN follow a
                tight fold without predictors that leave the band */
             turn = acos(vb__max(-1.0, vb__min(1.0, tn0 * t[0] + tn1 * t[1])));
+            if (k > 0 && turn > 0.5 * VB__PI) {
+                /* more than a right angle in one step: either a fold taken too fast, or, where the curve
+                   ends, the corrector falling back onto the path already followed (a retrace would find the
+                   first solution again). Shorter, as for a failed step. */
+                h *= 0.5;
+                if (h < (zeta_max > 0.996 * VB__ETA_MAX ? VB__SECOND_HMIN : 1e-2 * VB__SECOND_HMIN)) return 0;
+                rejected = 1;
+                continue;
+            }
             if (k > 0 && turn > 0.0) h = vb__min(h, len * VB__SECOND_TURN / turn / 1.5);
             t[0] = tn0;
             t[1] = tn1;
@@ -3452,13 +3470,6 @@ static int vb__second_search(vb__curve *c, const double x_sol[2], const double (
         n[0] = -t[1];
         n[1] = t[0];
         if (gz > 0.0 && g <= 0.0) return vb__curve_crossing(c, z, gz, zn, g);
-        if (!c->slope_fresh) { /* the slope across the curve for the next corrector, if this one gave none */
-            xp[0] = zn[0] + 1e-4 * n[0];
-            xp[1] = zn[1] + 1e-4 * n[1];
-            st = vb__curve_eval(c, xp, &Fp, &gp);
-            if (st == VB_ERR_WORK_LIMIT) return 0;
-            if (st == VB_OK && Fp != F) c->gn = (Fp - F) / 1e-4;
-        }
         if (nhist == 2) {
             hist[0][0] = hist[1][0];
             hist[0][1] = hist[1][1];
@@ -3494,7 +3505,7 @@ static int vb__wants_second(const vb_model *m, const vb_result *r)
 
 /* Look for the other solution of r's bed and, if found, fill r->second_*: polished at full tolerance from
    the crossing (with the crossing's own Jacobian: the polish's usual 1e-3 differences would leave the
-   band), else the crossing itself (good to about 1e-6). */
+   band), else (a polish that fails, or rtol >= 1e-6) the crossing itself, good to about 1e-6. */
 static void vb__report_second(vb__solver *S, vb_result *r, const double (*jac)[2])
 {
     vb__curve c;
@@ -3515,11 +3526,15 @@ static void vb__report_second(vb__solver *S, vb_result *r, const double (*jac)[2
     /* c.rtol is VB__SECOND_RTOL now, as for the crossing's shot */
     ok = vb__polish_F(S->m, &at, F0) == VB_OK && vb__curve_jacobian(&c, x, F0[0], F0[1], J);
     memset(&po, 0, sizeof po);
-    if (ok && vb__polish(S, at.eta0, at.T0, (const double(*)[2])J, &at, VB__SECOND_RTOL, NULL, &po) == VB_OK &&
+    /* polished only when the solve's tolerance is finer than the crossing's (a polish at a looser one can
+       leave the band) */
+    if (ok && S->m->p.rtol < VB__SECOND_RTOL &&
+        vb__polish(S, at.eta0, at.T0, (const double(*)[2])J, &at, VB__SECOND_RTOL, NULL, &po) == VB_OK &&
         vb__holds_N(S->m, &po.fin))
         fin = &po.fin;
-    /* the search started on r's own curve point: a crossing that lands back on r is not a second one */
-    if (vb__max(fabs(log(fin->eta0 / r->eta0)), fabs(log(fin->T0 / r->T0))) <= 1e-5) return;
+    /* the search started on r's own curve point: a crossing within r's own accuracy of it is r again */
+    if (vb__max(fabs(log(fin->eta0 / r->eta0)), fabs(log(fin->T0 / r->T0))) <= vb__max(1e-5, 10.0 * S->m->p.rtol))
+        return;
     r->second_solution = 1;
     r->second_eta0 = fin->eta0;
     r->second_T0 = fin->T0;

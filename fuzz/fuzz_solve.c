@@ -217,13 +217,23 @@ static void fuzz_solve_params(reader *rd)
         CHECK(fabs(r.number_residual) <= tol, "number residual %g > %g", r.number_residual, tol);
         CHECK(fabs(r.N / p.N - 1.0) <= tol, "N %g vs %g", r.N, p.N);
         CHECK(r.eta_max >= r.eta0 && r.eta_max < 0.25, "eta_max %g (eta0 %g)", r.eta_max, r.eta0);
-        if (r.second_eta0 != 0.0) /* a reported second solution: a distinct bed in the model's domain */
+        if (r.second_eta0 != 0.0) { /* a reported second solution: a distinct bed in the model's domain, and a
+                                      solution: one shot there at 1e-6 holds both residuals to 1e-4 */
+            vb_params q = p;
+            vb_model mq;
+            vb_shot sq;
+            double sep = fmax(fabs(log(r.second_eta0 / r.eta0)), fabs(log(r.second_T0 / r.T0)));
             CHECK(r.second_solution == 1 && r.second_eta0 > 0.0 && r.second_eta0 < 0.25 && r.second_T0 > 0.0 &&
-                      r.second_zm > 0.0 && r.second_Tm > 0.0 && r.second_eta_max < 0.25 &&
-                      (r.second_eta0 != r.eta0 || r.second_T0 != r.T0),
+                      r.second_zm > 0.0 && r.second_Tm > 0.0 && r.second_eta_max < 0.25 && sep > fmax(1e-5, 10.0 * tol),
                   "second solution eta0 %g T0 %g zm %g (first %g %g)", r.second_eta0, r.second_T0, r.second_zm, r.eta0,
                   r.T0);
-        else
+            q.rtol = 1e-6;
+            q.guess_eta0 = q.guess_T0 = 0.0;
+            CHECK(vb_model_init(&mq, &q) == VB_OK && vb_shoot(&mq, r.second_eta0, r.second_T0, &sq, NULL) == VB_OK &&
+                      sq.outcome == VB_SHOT_REACHED_TOP && fabs(sq.J_end / sq.J0) <= 1e-4 &&
+                      fabs(6.0 * p.R * p.R * sq.y_end[VB_M0] / p.N - 1.0) <= 1e-4,
+                  "second solution is not one: outcome %d J_top/J0 %g", sq.outcome, sq.J_end / sq.J0);
+        } else
             CHECK(r.second_T0 == 0.0 && r.second_zm == 0.0 && r.second_Tm == 0.0, "second_* half-written");
         if (use_prof & 1) {
             double eta, T, z;

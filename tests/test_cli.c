@@ -209,8 +209,12 @@ static void test_second_cli(void **state)
     VB_ASSERT_CLOSE(json_number("eta_max"), r.eta_max, 1e-14, 0, "eta_max as the library's");
     s = strstr(out, "\"second\":{");
     if (!s) fail_msg("no second solution object in %s", out);
-    VB_ASSERT_CLOSE(strtod(strstr(s, "\"eta0\":") + 7, NULL), r.second_eta0, 1e-14, 0, "second.eta0");
-    VB_ASSERT_CLOSE(strtod(strstr(s, "\"zm\":") + 5, NULL), r.second_zm, 1e-14, 0, "second.zm");
+    {
+        const char *k_eta0 = strstr(s, "\"eta0\":"), *k_zm = strstr(s, "\"zm\":");
+        if (!k_eta0 || !k_zm) fail_msg("second: eta0 or zm missing in %s", s);
+        VB_ASSERT_CLOSE(strtod(k_eta0 + 7, NULL), r.second_eta0, 1e-14, 0, "second.eta0");
+        VB_ASSERT_CLOSE(strtod(k_zm + 5, NULL), r.second_zm, 1e-14, 0, "second.zm");
+    }
     assert_non_null(strstr(out, "\"second_solution\":true"));
     shots = json_number("n_shots");
     assert_int_equal(run("solve --N 1400 --bulk --second never"), 0);

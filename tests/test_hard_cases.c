@@ -507,6 +507,52 @@ static void test_dense_second_solution_hard(void **state)
     p.flux = VB_FLUX_JENKINS;
     p.eos = VB_EOS_IDEAL;
     check_reported_second(p, 0, "Jenkins, ideal gas, R* = 4.44, N = 148.3");
+    /* a second at its branch's very end (eta_max 0.2499994): the coarse shots of a warm start collapse 1e-5
+       away from it, so that warm start must switch to finer shots (a review found it fell back to the
+       cold search and returned the first solution) */
+    p = vb_params_default();
+    p.N = 1529.92;
+    p.R = 14.759;
+    p.V = 0.853198;
+    p.e = 0.8914;
+    p.e_w = 0.616;
+    p.e_b = 0.6678;
+    p.input = VB_INPUT_KUMARAN;
+    p.flux = VB_FLUX_JENKINS;
+    check_reported_second(p, 0, "Kumaran, Jenkins, N = 1529.92");
+}
+
+/* No false second. At loose tolerances the search once came back along its own path where the curve ends
+   (V* = 3, N = 2000: eta_max 0.14, a single solution, checked by a scan of T0* by the review that found
+   it) and reported the first solution as a second one, 5e-5 away; and a Knudsen top with "always". */
+static void test_dense_no_false_second(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    int st;
+    (void)state;
+    p.V = 3.0;
+    p.N = 2000.0;
+    p.rtol = 1e-4;
+    st = solve(&p, &r, NULL);
+    check_solution(&p, &r, st, NULL, "V* = 3, N = 2000, rtol 1e-4");
+    assert_true(r.eta_max >= VB_SECOND_CHECK_ETA); /* the search ran */
+    assert_int_equal(r.second_solution, 0);
+    p = vb_params_default();
+    p.N = 157.68;
+    p.R = 5.1916;
+    p.V = 1.47729;
+    p.e = 0.9775;
+    p.e_w = 0.7882;
+    p.e_b = 0.7626;
+    p.flux = VB_FLUX_FOURIER;
+    p.top = VB_TOP_KNUDSEN_V;
+    p.second_check = VB_SECOND_ALWAYS;
+    p.rtol = 1e-3;
+    st = solve(&p, &r, NULL);
+    check_solution(&p, &r, st, NULL, "Knudsen-v, always, rtol 1e-3");
+    if (r.second_solution && fabs(r.second_eta0 / r.eta0 - 1.0) < 1e-2)
+        fail_msg("Knudsen-v: second eta0 %.8f is the first solution (%.8f) again", r.second_eta0, r.eta0);
 }
 
 /* A narrow cell near its capacity. R* = 2 holds at most about 26.3 grains in this model (the T0* roots merge
@@ -818,6 +864,7 @@ int main(void)
         cmocka_unit_test(test_dense_second_solution_past_the_fold),
         cmocka_unit_test(test_dense_single_solution),
         cmocka_unit_test(test_dense_second_solution_hard),
+        cmocka_unit_test(test_dense_no_false_second),
         cmocka_unit_test(test_slow_newton_band),
         cmocka_unit_test(test_narrow_cell),
         cmocka_unit_test(test_nearly_elastic),

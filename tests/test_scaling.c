@@ -116,6 +116,7 @@ static void test_warm_start_from_lower_V(void **state)
     vb_params p = vb_params_default();
     vb_result prev, cold, warm;
     (void)state;
+    p.second_check = VB_SECOND_NEVER; /* eta_max is 0.13-0.15 here: the search would run in both, equally */
     p.V = GV[0];
     assert_int_equal(vb_solve(&p, &prev, NULL), VB_OK);
     p.V = GV[1];
