@@ -384,7 +384,7 @@ VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double
 /* Near its capacity a bed can have two solutions (README, robustness): the one vb_solve returns and a
    denser one whose inverted layer nears eta = 1/4. Searching for the other one follows the solution curve
    (80-130 shots at rtol 1e-5, about 10 times a solve), so by default it runs only when the solution has a
-   layer at least VB_SECOND_CHECK_ETA (0.12) dense: of 177 second solutions found on 573 random beds, the
+   layer at least VB_SECOND_CHECK_ETA (0.12) dense: of 176 second solutions found on 573 random beds, the
    smallest eta_max of the solution returned was 0.128; none was found among 126 beds below 0.12. */
 typedef enum vb_second_check {
     VB_SECOND_AUTO = 0,   /* hydrodynamic top and eta_max >= VB_SECOND_CHECK_ETA */

@@ -26,7 +26,7 @@ typedef struct bed {
     int with_profile;
 } bed;
 
-#define MAX_BEDS 8
+#define MAX_BEDS 9
 static bed beds[MAX_BEDS];
 static int n_beds;
 
@@ -50,6 +50,7 @@ static void make_beds(void)
     p = vb_params_default(); p.N = 10; add_bed("N 10", p, 0);
     p = vb_params_default(); p.N = 5000; add_bed("N 5000 (too_dense)", p, 0);
     p = vb_params_default(); p.flux = VB_FLUX_FOURIER; p.V = 0.74; add_bed("Fourier V* 0.74 (too_dense)", p, 0);
+    p = vb_params_default(); p.N = 1400; add_bed("N 1400 (a second solution)", p, 1);
 }
 
 /* one solve's full output: the result and, if asked, the recorded profile */
@@ -78,7 +79,8 @@ static const char *diff_result(const vb_result *a, const vb_result *b)
     SAME(eta0); SAME(T0); SAME(dT0); SAME(zm); SAME(Tm); SAME(N); SAME(J0); SAME(ie);
     SAME(flux_residual); SAME(number_residual); SAME(n_rhs); SAME(n_rhs_last); SAME(n_shots);
     SAME(n_steps); SAME(n_steps_last); SAME(n_rejected); SAME(n_outer); SAME(second_solution); SAME(has_zc); SAME(zc);
-    SAME(status); SAME(fail_z); SAME(err_zm); SAME(err_Tm); SAME(jac);
+    SAME(status); SAME(fail_z); SAME(err_zm); SAME(err_Tm); SAME(jac); SAME(eta_max); SAME(second_eta0);
+    SAME(second_T0); SAME(second_zm); SAME(second_Tm); SAME(second_eta_max);
 #undef SAME
     return NULL;
 }
@@ -291,6 +293,14 @@ static void test_no_fp_exceptions(void **state)
                     assert_int_equal(vb_profile_eval(&prof, 60.0, &eta, &T), VB_ERR_OUT_OF_DOMAIN);
                 }
             }
+    { /* the second-solution search, through its crossing and polish (the V* 0.74 beds above search and find none) */
+        vb_params p = vb_params_default();
+        vb_result r;
+        ++step;
+        p.N = 1400.0;
+        assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+        assert_int_equal(r.second_solution, 1);
+    }
     for (in = 0; in < 3; ++in) {
         double ie;
         ++step;
