@@ -3299,18 +3299,23 @@ static int vb__curve_eval(vb__curve *c, const double x[2], double *F, double *g)
     return st;
 }
 
-/* d(F, g)/d(x) at x (where F, g are known) by forward differences of 1e-4: inside the narrowest band. */
+/* d(F, g)/d(x) at x (where F, g are known) by one-sided differences of 1e-4, else the other side, else
+   both a hundred times shorter: near its end the colder branch's band is narrower than 1e-4. */
 static int vb__curve_jacobian(vb__curve *c, const double x[2], double F, double g, double J[2][2])
 {
-    int j;
+    int j, tries;
     for (j = 0; j < 2; ++j) {
-        double xs[2], Fs, gs;
-        xs[0] = x[0];
-        xs[1] = x[1];
-        xs[j] += 1e-4;
-        if (vb__curve_eval(c, xs, &Fs, &gs) != VB_OK) return 0;
-        J[0][j] = (Fs - F) / 1e-4;
-        J[1][j] = (gs - g) / 1e-4;
+        double xs[2], Fs = 0.0, gs = 0.0, h = 0.0;
+        for (tries = 0; tries < 4; ++tries) {
+            h = (tries & 1 ? -1e-4 : 1e-4) * (tries >= 2 ? 1e-2 : 1.0);
+            xs[0] = x[0];
+            xs[1] = x[1];
+            xs[j] += h;
+            if (vb__curve_eval(c, xs, &Fs, &gs) == VB_OK) break;
+        }
+        if (tries == 4) return 0;
+        J[0][j] = (Fs - F) / h;
+        J[1][j] = (gs - g) / h;
     }
     return 1;
 }
