@@ -383,7 +383,7 @@ VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double
    ================================================================================================ */
 /* Near its capacity a bed can have two solutions (README, robustness): the one vb_solve returns and a
    denser one whose inverted layer nears eta = 1/4. Searching for the other one follows the solution curve
-   (80-130 shots at rtol 1e-5, about 10 times a solve), so by default it runs only when the solution has a
+   (median 109 shots, mostly at rtol 1e-5: about 10 times a solve), so by default it runs only when the solution has a
    layer at least VB_SECOND_CHECK_ETA (0.12) dense: of 176 second solutions found on 573 random beds, the
    smallest eta_max of the solution returned was 0.128; none was found among 126 beds below 0.12. */
 typedef enum vb_second_check {
@@ -3250,9 +3250,10 @@ static int vb__knudsen_gap(vb__solver *S, double lo, double hi, double margin)
    the curve to the capacity, then falls, so a target N between the branch's end and the capacity is met
    twice (default bed: N in [1393, 1531]). That branch lives in a band of T0* only 0.1-0.8 % wide between
    two collapse regions of the inner problem, invisible to a bracket search in T0* at fixed eta0, so the
-   search follows the curve itself: pseudo-arclength continuation (Keller) with a secant predictor and a
-   corrector along the normal, from the solution towards larger N. It stops where ln(N/N_target) changes
-   sign again (a second solution), where the curve ends (none), or at its work cap (none found).
+   search follows the curve itself: pseudo-arclength continuation (Keller) with a parabolic predictor
+   through the last three points and a secant corrector along the normal, from the solution towards larger
+   N. It stops where ln(N/N_target) changes sign again (a second solution), where the curve ends (none), or
+   at its work cap (none found).
    ------------------------------------------------------------------------------------------------ */
 #ifndef VB_SECOND_CHECK_ETA
 #define VB_SECOND_CHECK_ETA 0.12
@@ -3265,10 +3266,10 @@ static int vb__knudsen_gap(vb__solver *S, double lo, double hi, double margin)
 #define VB__SECOND_PATH_RTOL 1e-5
 #endif
 #ifndef VB__SECOND_PATH_FTOL
-#define VB__SECOND_PATH_FTOL 1e-5 /* on the way there: |F| = 1e-5 is ~4e-6 off the curve in ln T0*, where the
-                                     narrowest band measured is 1e-3 wide */
+#define VB__SECOND_PATH_FTOL 1e-5 /* on the way there: |F| = 1e-5 is ~4e-6 off the curve in ln T0*; bands
+                                     that narrow occur only next to the branch's end */
 #endif
-#define VB__SECOND_MAX_SHOTS 400 /* the search's work cap (a whole curve measured 130-230 shots) */
+#define VB__SECOND_MAX_SHOTS 400 /* the search's work cap (573 random dense beds: median 109, at most 209) */
 #ifndef VB__SECOND_HMIN
 #define VB__SECOND_HMIN 1e-4 /* a step this short failing near eta = 1/4: the curve ends (N known to ~1e-4) */
 #endif
@@ -3290,7 +3291,7 @@ typedef struct vb__curve {
 /* F and g = ln(N/N_target) at x = (ln eta0, ln T0*): VB_OK only for a shot that reached the top. */
 static int vb__curve_eval(vb__curve *c, const double x[2], double *F, double *g)
 {
-    double Fg[2];
+    double Fg[2] = {0.0, 0.0};
     int st;
     if (c->S->n_shots - c->shots0 >= VB__SECOND_MAX_SHOTS) return VB_ERR_WORK_LIMIT;
     st = vb__polish_eval(c->S, x, c->rtol, Fg, &c->sh, NULL);
