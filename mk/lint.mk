@@ -35,7 +35,7 @@ lint-cppcheck: $(LINT_DIR)/vibrobed_impl.c $(LINT_DIR)/cppcheck-suppressions.xml
 	@echo "   cppcheck: no findings"
 
 # each case: the CLI's expected exit code, then its arguments (memcheck errors exit 99)
-LINT_VALGRIND_CASES := "0 solve" "0 profile" "1 solve --N 5000" "0 ie --T 2 --V 1.1" \
+LINT_VALGRIND_CASES := "0 solve" "0 profile" "0 solve --N 1400 --bulk" "1 solve --N 5000" "0 ie --T 2 --V 1.1" \
                        "0 solve --d 0.005 --Rdim 0.07 --freq 50 --amp 0.0015 --rtol 1e-5" "2 solve --bogus"
 
 lint-valgrind: $(BUILD)/vibrobed
