@@ -3441,8 +3441,23 @@ static int vb__second_search(vb__curve *c, const double x_sol[2], const double (
             zn[0] = z[0] + h * t[0];
             zn[1] = z[1] + h * t[1];
         }
+        double tn0 = 0.0, tn1 = 0.0, turn = 0.0;
         st = vb__curve_correct(c, zn, n, VB__SECOND_PATH_FTOL, &F, &g);
         if (st == VB_ERR_WORK_LIMIT) return 0;
+        if (st == VB_OK) {
+            zn_eta_max = c->sh.eta_max; /* the corrector's last shot is the accepted point */
+            tn0 = zn[0] - z[0];
+            tn1 = zn[1] - z[1];
+            len = sqrt(tn0 * tn0 + tn1 * tn1);
+            if (!(len > 0.0)) return 0;
+            tn0 /= len;
+            tn1 /= len;
+            turn = acos(vb__max(-1.0, vb__min(1.0, tn0 * t[0] + tn1 * t[1]))); /* the angle turned over this step */
+            /* more than a right angle in one step: either a fold taken too fast, or, where the curve ends,
+               the corrector falling back onto the path already followed (a retrace would find the first
+               solution again): treated as a failed step */
+            if (k > 0 && turn > 0.5 * VB__PI) st = VB_ERR_NO_CONVERGENCE;
+        }
         if (st != VB_OK) {
             h *= 0.5; /* a step off the band (or round a tight fold): shorter */
             /* the curve ends where its layer reaches eta = 1/4; elsewhere a fold can be tighter still */
@@ -3450,41 +3465,23 @@ static int vb__second_search(vb__curve *c, const double x_sol[2], const double (
             rejected = 1;
             continue;
         }
-        zn_eta_max = c->sh.eta_max; /* the corrector's last shot is the accepted point */
-        {
-            double tn0 = zn[0] - z[0], tn1 = zn[1] - z[1], turn;
-            len = sqrt(tn0 * tn0 + tn1 * tn1);
-            if (!(len > 0.0)) return 0;
-            tn0 /= len;
-            tn1 /= len;
-            /* the angle the curve turned over this step: steps that keep it near VB__SECOND_TURN follow a
-               tight fold without predictors that leave the band */
-            turn = acos(vb__max(-1.0, vb__min(1.0, tn0 * t[0] + tn1 * t[1])));
-            if (k > 0 && turn > 0.5 * VB__PI) {
-                /* more than a right angle in one step: either a fold taken too fast, or, where the curve
-                   ends, the corrector falling back onto the path already followed (a retrace would find the
-                   first solution again). Shorter, as for a failed step. */
-                h *= 0.5;
-                if (h < (zeta_max > 0.996 * VB__ETA_MAX ? VB__SECOND_HMIN : 1e-2 * VB__SECOND_HMIN)) return 0;
-                rejected = 1;
-                continue;
-            }
-            if (k > 0 && turn > 0.0) h = vb__min(h, len * VB__SECOND_TURN / turn / 1.5);
-            t[0] = tn0;
-            t[1] = tn1;
-        }
+        /* steps that keep the turn near VB__SECOND_TURN follow a tight fold without predictors that leave the band */
+        if (k > 0 && turn > 0.0) h = vb__min(h, len * VB__SECOND_TURN / turn / 1.5);
+        t[0] = tn0;
+        t[1] = tn1;
         n[0] = -t[1];
         n[1] = t[0];
         if (gz > 0.0 && g <= 0.0) return vb__curve_crossing(c, z, gz, zn, g);
-        if (nhist == 2) {
+        if (nhist == 2) { /* keep the last two points before z, and the chords between them */
             hist[0][0] = hist[1][0];
             hist[0][1] = hist[1][1];
             lh[0] = lh[1];
+        } else {
+            ++nhist;
         }
-        hist[nhist == 2 ? 1 : nhist][0] = z[0];
-        hist[nhist == 2 ? 1 : nhist][1] = z[1];
-        lh[nhist == 2 ? 1 : nhist] = len;
-        if (nhist < 2) ++nhist;
+        hist[nhist - 1][0] = z[0];
+        hist[nhist - 1][1] = z[1];
+        lh[nhist - 1] = len;
         z[0] = zn[0];
         z[1] = zn[1];
         gz = g;
