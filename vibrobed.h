@@ -124,7 +124,7 @@ extern "C" {
     X(VB_OK, 0, "ok", "success")                                                                            \
     X(VB_ERR_INVALID_ARGUMENT, -1, "invalid_argument",                                                      \
       "an input is out of range or not finite (need N > 0, R* > 0.5, V* > 0, restitutions in (0, 1], "     \
-      "z_top > 0, 1e-13 <= rtol < 0.1)")                                                                         \
+      "z_top = 0 (open cell) or > 0, 1e-13 <= rtol < 0.1)")                                                  \
     X(VB_ERR_NOT_FLUIDIZED, -2, "not_fluidized",                                                            \
       "the base cannot fluidize this bed: its energy input is not positive where the bed needs it (or its "  \
       "peak acceleration does not exceed g)")                                                               \
@@ -152,17 +152,47 @@ extern "C" {
       "the solve reached its work limit (VB_MAX_SHOTS shots or VB_MAX_RHS right-hand sides) unconverged")  \
     X(VB_ERR_KNUDSEN_GAP, -17, "knudsen_gap",                                                               \
       "no solution found: with a Knudsen top, N(eta0) jumps where the Knudsen transition enters the bed (at " \
-      "the base, or at z_top); the search ended at such a jump with N inside it, and found no other branch")
+      "the base, or at z_top); the search ended at such a jump with N inside it, and found no other branch")  \
+    X(VB_ERR_NO_PROFILE, -18, "no_profile",                                                                  \
+      "the profile holds no solution: it was never filled, or the solve that used it failed")
 
 typedef enum vb_status {
 #define VB__STATUS_ENUM(name, value, shortname, message) name = value,
     VB_STATUS_LIST(VB__STATUS_ENUM)
 #undef VB__STATUS_ENUM
-    VB_STATUS_END_ = -18
+#define VB__STATUS_ONE(name, value, shortname, message) -1
+    VB_STATUS_END_ = 0 VB_STATUS_LIST(VB__STATUS_ONE) /* one below the last code: codes run 0, -1, ... */
+#undef VB__STATUS_ONE
 } vb_status;
 
 VB_API const char *vb_status_string(int status); /* readable message; never NULL */
 VB_API const char *vb_status_name(int status);   /* short name such as "too_dense"; never NULL */
+
+/* ================================================================================================
+   WARNINGS: bits of vb_result.warnings. A result with a warning is a solution of the model, but one that
+   depends on something more than its stated error says (each message says what). Bits are frozen.
+   ================================================================================================ */
+#define VB_WARNING_LIST(X)                                                                                  \
+    X(VB_WARN_TOP_TRUNCATION, 1, "top_truncation",                                                          \
+      "the top at z_top holds a share of the bed's weight that changes z_m*, T_m* by more than the rest "     \
+      "of the error budget: the open cell (z_top = VB_ZTOP_OPEN) or the real lid height gives the "          \
+      "physical answer; trunc_zm, trunc_Tm estimate the change and err_zm, err_Tm include it")               \
+    X(VB_WARN_TOP_UNCONVERGED, 2, "top_unconverged",                                                        \
+      "the open cell has no limit here: with Brey's heat flux and e below about 0.67 the temperature rises "  \
+      "so fast high up that the dilute tail's dissipation (or z_m*) does not converge, and the answer "       \
+      "depends on where the bed is cut off; a Knudsen top (section 5 of the paper) or a lid is the "         \
+      "physical cure; err_zm, err_Tm count only what the tail estimate adds")
+
+enum {
+#define VB__WARN_ENUM(name, bit, shortname, message) name = bit,
+    VB_WARNING_LIST(VB__WARN_ENUM)
+#undef VB__WARN_ENUM
+#define VB__WARN_ONE(name, bit, shortname, message) +1
+    VB_WARN_COUNT_ = 0 VB_WARNING_LIST(VB__WARN_ONE) /* number of warning bits */
+#undef VB__WARN_ONE
+};
+VB_API const char *vb_warning_name(int bit);   /* short name of one warning bit ("top_truncation"); NULL if unknown */
+VB_API const char *vb_warning_string(int bit); /* its readable message; NULL if unknown */
 VB_API const char *vb_version(void);             /* VB_VERSION_STRING of the implementation */
 
 /* ================================================================================================
@@ -403,33 +433,48 @@ typedef struct vb_params {
     vb_energy_input input;
     const vb_ie_table *ie_table; /* VB_INPUT_WH_TABLE / VB_INPUT_SINE: a built table, shared read-only */
     vb_eos eos;
-    double z_top;  /* height where J = 0 is imposed; 0 = default 50 */
+    double z_top;  /* the top: VB_ZTOP_OPEN (0, the default) for an open cell (J -> 0 as z* -> infinity,
+                      solved to rtol), else the height where J = 0 is imposed: a lid (see lid), or the
+                      paper's truncation of the open cell at VB_ZTOP_PAPER = 50 */
     double rtol;   /* relative tolerance of the whole solve; 0 = default 1e-8 */
     double guess_eta0, guess_T0; /* warm start: a previous solution's eta0 and T0* (both > 0), or 0 = cold */
     double guess_jac[2][2];      /* optional: that solution's jac (vb_result.jac); all 0 = unknown */
     vb_top top;                  /* upper boundary: hydrodynamic (default) or a Knudsen cap (section 5) */
     vb_second_check second_check; /* look for a second, denser solution: auto (default), always or never */
+    int lid;       /* 1: z_top is a real lid (the weight on it is physics); 0: z_top truncates an open cell,
+                      and what that costs is part of err_zm, err_Tm (see vb_result.trunc_zm) */
 } vb_params;
+
+#define VB_ZTOP_OPEN 0.0   /* vb_params.z_top of an open cell */
+#define VB_ZTOP_PAPER 50.0 /* the paper's "height sufficient to contain all important events" */
 
 /* Named accuracy presets (they set rtol; the work-precision table in README states their errors). */
 typedef enum vb_preset {
     VB_PRESET_DEFAULT = 0, /* rtol 1e-8 */
     VB_PRESET_FAST = 1,    /* rtol 1e-5 */
-    VB_PRESET_PRECISE = 2  /* rtol 1e-11 */
+    VB_PRESET_PRECISE = 2, /* rtol 1e-11 */
+    VB_PRESET_PAPER = 3    /* the paper's model: rtol 1e-8, J = 0 at z_top = 50 (truncation, not a lid) */
 } vb_preset;
 VB_API int vb_params_preset(vb_params *p, vb_preset preset);
 
-/* The paper's experiment: N = 700, R* = 14, V* = 1.142, e = e_b = 0.91, e_w = 0.68, Brey, Warr-Huntley, CS. */
+/* The paper's experiment: N = 700, R* = 14, V* = 1.142, e = e_b = 0.91, e_w = 0.68, Brey, Warr-Huntley, CS,
+   in an open cell (the paper cut it at z_top = 50: VB_PRESET_PAPER). */
 VB_API vb_params vb_params_default(void);
 
 /* Physical inputs (SI or any consistent units): sinusoidal base A0 sin(2 pi f t), mapped to the triangle
    by equal mean-square velocity V^2 = A0^2 omega^2 / 2 as in the paper. g = 0 means 9.81. */
 typedef struct vb_physical {
-    double d, N, R, freq, amp, g;
-    double e, e_w, e_b;
+    double d, N, R, freq, amp, g; /* grain diameter, grains, cell radius, base frequency and amplitude, gravity */
+    double e, e_w, e_b;           /* restitutions: grain-grain, grain-wall, grain-base */
+    double H;                     /* height of the cell's lid above the base; 0 = no lid (open cell) */
 } vb_physical;
-/* Fill p->N, R, V, e, e_w, e_b from ph (other fields of p untouched). VB_ERR_NOT_FLUIDIZED when the peak
-   base acceleration A0 omega^2 does not exceed g: a resting grain then never leaves the base. */
+/* The paper's experiment: d = 5 mm, N = 700, R = 70 mm, 50 Hz, A0 = 1.1385 mm (V* = 1.142), g = 9.81,
+   e = e_b = 0.91, e_w = 0.68, no lid. */
+VB_API vb_physical vb_physical_default(void);
+/* Fill p->N, R, V, e, e_w, e_b from ph, and with a lid (H > 0) p->z_top = H/d - 1 and p->lid = 1: z* = 0
+   is the centre of a grain resting on the base, so a grain touching the lid has its centre at z* = H/d - 1
+   (other fields of p untouched). VB_ERR_NOT_FLUIDIZED when the peak base acceleration A0 omega^2 does not
+   exceed g: a resting grain then never leaves the base. VB_ERR_INVALID_ARGUMENT for a lid at H <= d. */
 VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p);
 
 /* Everything a right-hand side needs, resolved once from vb_params. */
@@ -467,14 +512,17 @@ typedef struct vb_profile {
     vb_profile_node *nodes;
     int capacity;   /* nodes available */
     int count;      /* nodes used by the last solve */
-    double z_top;
+    double z_top;   /* the nodes cover [0, z_top] */
     int needed;     /* after VB_ERR_PROFILE_CAPACITY: nodes the final shot needed */
-    int has_tail;   /* Knudsen top: above z_c the bed is isothermal, eta = eta_c exp(-(z - z_c)/T_c) */
-    double z_c, eta_c, T_c;
+    int has_tail;   /* an analytic tail above z_c (Knudsen top, or the dilute top of an open cell):
+                       T* = T_c (1 + s u), eta = eta_c (1 + s u)^(-(1+s)/s), u = (z - z_c)/T_c, s = tail_slope;
+                       s = 0 (Knudsen): isothermal, eta = eta_c exp(-u) */
+    double z_c, eta_c, T_c, tail_slope;
+    int valid;      /* 1: holds the last successful solve's (or shot's) profile; 0 after init or a failure */
 } vb_profile;
 VB_API void vb_profile_init(vb_profile *prof, vb_profile_node *nodes, int capacity);
-/* eta and T* at z in [0, z_top] (any z >= 0 with a Knudsen tail; either pointer may be NULL).
-   VB_ERR_OUT_OF_DOMAIN outside. */
+/* eta and T* at z in [0, z_top] (any z >= 0 with a tail; either pointer may be NULL). VB_ERR_OUT_OF_DOMAIN
+   outside; VB_ERR_NO_PROFILE when the profile holds no solution (before a solve, or after a failed one). */
 VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double *T);
 
 /* ================================================================================================
@@ -498,6 +546,9 @@ typedef struct vb_shot {
     int has_zc;                 /* Knudsen top: the transition was found (z_end = z_c; J_end = J(z_c) - tail loss) */
     double zc, eta_c, T_c;      /* transition height and the isothermal tail's eta, T* there */
     double eta_max;             /* the largest eta met (at step ends and event probes) */
+    double top_weight;          /* reached a top at z_top: p*(z_top)/p*(0), the share of the weight resting on it */
+    int open_tail;              /* open cell: stopped at z_end where the weight above fell to a tolerance-sized
+                                   share; the dilute tail above is in y_end's moments and J_end (docs/model.md) */
 } vb_shot;
 /* One integration from the base with eta(0) = eta0, T*(0) = T0 and T*'(0) from the base condition, to
    z_top (or an event). prof may be NULL. Too low a T0 collapses (T* -> 0 or eta -> 1/4); above that the top
@@ -526,6 +577,13 @@ typedef struct vb_result {
     /* if second_solution: the other solution (to the tolerance, else to ~1e-6), e.g. for a warm start;
        second_eta_max near 1/4 marks the denser one. All 0 otherwise. */
     double second_eta0, second_T0, second_zm, second_Tm, second_eta_max;
+    /* the top of the bed */
+    double top_weight;        /* share of the bed's weight resting on the top at z_top: p*(z_top)/p*(0) (0 for an
+                                 open cell, and for a Knudsen top whose transition is below z_top) */
+    double z_tail;            /* open cell: the height above which the dilute tail is analytic (0 otherwise) */
+    double trunc_zm, trunc_Tm; /* a truncating top (z_top > 0, lid = 0): estimated change of zm, Tm if the top
+                                  moved to infinity (included in err_zm, err_Tm); 0 for a lid or an open cell */
+    int warnings;             /* VB_WARN_* bits (0: none) */
 } vb_result;
 
 /* Solve the bed. prof may be NULL (bulk numbers only). On error *r holds the counters and status only; the
@@ -609,8 +667,9 @@ typedef double (*vb_uniform01_fn)(void *rng);
 
 /* The height z* whose share of the profile's grains below it is u in [0, 1]: the inverse of
    F(z) = integral_0^z eta / integral eta, exact for the stored dense output (per-node 3-point Gauss is
-   exact for its quartic eta; Newton with bisection inside a node) and for a Knudsen tail (explicit; u = 1
-   gives z_c + 36 T_c there rather than infinity). O(profile nodes) per call. */
+   exact for its quartic eta; Newton with bisection inside a node) and for an analytic tail (explicit; u = 1
+   gives the height of the share 1 - DBL_EPSILON there, z_c + 36 T_c for an isothermal tail, rather than
+   infinity). O(profile nodes) per call. */
 VB_API int vb_profile_sample_height(const vb_profile *prof, double u, double *z);
 
 /* Fill xyz[3M] (x, y, z) and vel[3M] (vx, vy, vz) in the caller's units of d and g (g = 0: 9.81).
@@ -703,6 +762,32 @@ VB_API const char *vb_status_name(int status)
 }
 
 VB_API const char *vb_version(void) { return VB_VERSION_STRING; }
+
+VB_API const char *vb_warning_name(int bit)
+{
+    switch (bit) {
+#define VB__WARN_NAME(name, value, shortname, message) \
+    case value:                                         \
+        return shortname;
+        VB_WARNING_LIST(VB__WARN_NAME)
+#undef VB__WARN_NAME
+    default:
+        return NULL;
+    }
+}
+
+VB_API const char *vb_warning_string(int bit)
+{
+    switch (bit) {
+#define VB__WARN_MSG(name, value, shortname, message) \
+    case value:                                        \
+        return message;
+        VB_WARNING_LIST(VB__WARN_MSG)
+#undef VB__WARN_MSG
+    default:
+        return NULL;
+    }
+}
 
 static double vb__max(double a, double b) { return a > b ? a : b; }
 static double vb__min(double a, double b) { return a < b ? a : b; }
@@ -2145,7 +2230,6 @@ VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double
 #define VB__ETA_MAX 0.25      /* chi(eta) (2.23) is singular here: every solution keeps eta below it */
 #define VB__ETA_COLLAPSE (VB__ETA_MAX * (1.0 - 1e-6))
 
-#define VB__DEFAULT_ZTOP 50.0
 #define VB__DEFAULT_RTOL 1e-8
 
 VB_API vb_params vb_params_default(void)
@@ -2161,9 +2245,25 @@ VB_API vb_params vb_params_default(void)
     p.flux = VB_FLUX_BREY;
     p.input = VB_INPUT_WARR_HUNTLEY;
     p.eos = VB_EOS_CARNAHAN_STARLING;
-    p.z_top = VB__DEFAULT_ZTOP;
+    p.z_top = VB_ZTOP_OPEN;
     p.rtol = VB__DEFAULT_RTOL;
     return p;
+}
+
+VB_API vb_physical vb_physical_default(void)
+{
+    vb_physical ph;
+    memset(&ph, 0, sizeof ph);
+    ph.d = 0.005;
+    ph.N = 700.0;
+    ph.R = 0.07;
+    ph.freq = 50.0;
+    ph.amp = 1.13855e-3; /* V* = A0 omega / sqrt(2 g d) = 1.142 */
+    ph.g = 9.81;
+    ph.e = 0.91;
+    ph.e_w = 0.68;
+    ph.e_b = 0.91;
+    return ph;
 }
 
 VB_API void vb_params_warm_start(vb_params *p, const vb_result *prev)
@@ -2181,6 +2281,11 @@ VB_API int vb_params_preset(vb_params *p, vb_preset preset)
     case VB_PRESET_DEFAULT: p->rtol = 1e-8; return VB_OK;
     case VB_PRESET_FAST: p->rtol = 1e-5; return VB_OK;
     case VB_PRESET_PRECISE: p->rtol = 1e-11; return VB_OK;
+    case VB_PRESET_PAPER:
+        p->rtol = 1e-8;
+        p->z_top = VB_ZTOP_PAPER;
+        p->lid = 0;
+        return VB_OK;
     default: return VB_ERR_INVALID_ARGUMENT;
     }
 }
@@ -2192,7 +2297,7 @@ VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p)
     g = ph->g == 0.0 ? 9.81 : ph->g;
     if (!vb__finite(ph->d) || !vb__finite(ph->R) || !vb__finite(ph->freq) || !vb__finite(ph->amp) ||
         !vb__finite(g) || !(ph->d > 0.0) || !(ph->R > 0.0) || !(ph->freq > 0.0) || !(ph->amp > 0.0) ||
-        !(g > 0.0))
+        !(g > 0.0) || !vb__finite(ph->H) || !(ph->H == 0.0 || ph->H > ph->d))
         return VB_ERR_INVALID_ARGUMENT;
     omega = 2.0 * VB__PI * ph->freq;
     if (!(ph->amp * omega * omega > g)) return VB_ERR_NOT_FLUIDIZED; /* peak acceleration <= g: grains never leave the base */
@@ -2202,6 +2307,10 @@ VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p)
     p->e = ph->e;
     p->e_w = ph->e_w;
     p->e_b = ph->e_b;
+    if (ph->H > 0.0) { /* the highest centre sits d/2 below the lid: z* = (H - d/2)/d - 1/2 */
+        p->z_top = ph->H / ph->d - 1.0;
+        p->lid = 1;
+    }
     return VB_OK;
 }
 
@@ -2209,9 +2318,8 @@ static int vb__restitution_ok(double e) { return vb__finite(e) && e > 0.0 && e <
 
 VB_API const char *vb_params_problem(const vb_params *p)
 {
-    double zt, rt;
+    double rt;
     if (!p) return "no parameters given";
-    zt = p->z_top == 0.0 ? VB__DEFAULT_ZTOP : p->z_top;
     rt = p->rtol == 0.0 ? VB__DEFAULT_RTOL : p->rtol;
     if (!vb__finite(p->N) || !(p->N > 0.0)) return "N must be a finite number > 0";
     if (!vb__finite(p->R) || !(p->R > 0.5)) return "R* must be a finite number > 0.5 (the cell must be wider than a grain)";
@@ -2219,7 +2327,9 @@ VB_API const char *vb_params_problem(const vb_params *p)
     if (!vb__restitution_ok(p->e)) return "e (grain-grain restitution) must lie in (0, 1]";
     if (!vb__restitution_ok(p->e_w)) return "e_w (grain-wall restitution) must lie in (0, 1]";
     if (!vb__restitution_ok(p->e_b)) return "e_b (grain-base restitution) must lie in (0, 1]";
-    if (!vb__finite(zt) || !(zt > 0.0)) return "z_top must be a finite number > 0";
+    if (!vb__finite(p->z_top) || !(p->z_top >= 0.0)) return "z_top must be 0 (VB_ZTOP_OPEN: an open cell) or a finite height > 0";
+    if (p->lid != 0 && p->lid != 1) return "lid must be 0 (z_top truncates an open cell) or 1 (a real lid)";
+    if (p->lid == 1 && p->z_top == VB_ZTOP_OPEN) return "a lid (lid = 1) needs a height z_top > 0";
     if (!vb__finite(rt) || !(rt >= 1e-13) || !(rt < 0.1)) return "rtol must lie in [1e-13, 0.1)";
     if ((int)p->flux < 0 || (int)p->flux > 3) return "unknown heat-flux law";
     if ((int)p->input < 0 || (int)p->input > 4) return "unknown energy input";
@@ -2239,7 +2349,6 @@ VB_API int vb_model_init(vb_model *m, const vb_params *p)
     if (!m || !p) return VB_ERR_INVALID_ARGUMENT;
     memset(m, 0, sizeof *m);
     q = *p;
-    if (q.z_top == 0.0) q.z_top = VB__DEFAULT_ZTOP;
     if (q.rtol == 0.0) q.rtol = VB__DEFAULT_RTOL;
     if (vb_params_problem(&q)) return VB_ERR_INVALID_ARGUMENT;
     m->p = q;
@@ -2335,7 +2444,31 @@ VB_API void vb_profile_init(vb_profile *prof, vb_profile_node *nodes, int capaci
     prof->needed = 0;
     prof->z_top = 0.0;
     prof->has_tail = 0;
-    prof->z_c = prof->eta_c = prof->T_c = 0.0;
+    prof->z_c = prof->eta_c = prof->T_c = prof->tail_slope = 0.0;
+    prof->valid = 0;
+}
+
+/* Forget what a profile holds (a failed solve must not leave the previous bed readable). */
+static void vb__profile_clear(vb_profile *prof)
+{
+    if (!prof) return;
+    prof->count = 0;
+    prof->has_tail = 0;
+    prof->valid = 0;
+}
+
+/* The analytic tail above z_c (see vb_profile): eta and T* at u = (z - z_c)/T_c >= 0. */
+static void vb__tail_eval(const vb_profile *prof, double u, double *eta, double *T)
+{
+    double s = prof->tail_slope;
+    if (s > 0.0) {
+        double l = log1p(s * u);
+        if (eta) *eta = prof->eta_c * exp(-(1.0 + s) / s * l);
+        if (T) *T = prof->T_c * (1.0 + s * u);
+    } else {
+        if (eta) *eta = prof->eta_c * exp(-u);
+        if (T) *T = prof->T_c;
+    }
 }
 
 VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double *T)
@@ -2343,11 +2476,12 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
     int lo, hi, i, comp;
     const vb_profile_node *nd;
     double out[2];
-    if (!prof || (prof->count < 1 && !prof->has_tail) || (prof->count > 0 && !prof->nodes)) return VB_ERR_INVALID_ARGUMENT;
+    if (!prof) return VB_ERR_INVALID_ARGUMENT;
+    if (!prof->valid) return VB_ERR_NO_PROFILE;
+    if ((prof->count < 1 && !prof->has_tail) || (prof->count > 0 && !prof->nodes)) return VB_ERR_INVALID_ARGUMENT;
     if (prof->needed > prof->count) return VB_ERR_PROFILE_CAPACITY; /* a truncated recording is no profile */
-    if (prof->has_tail && vb__finite(z) && z >= prof->z_c) { /* the isothermal Knudsen tail (section 5) */
-        if (eta) *eta = prof->eta_c * exp(-(z - prof->z_c) / prof->T_c);
-        if (T) *T = prof->T_c;
+    if (prof->has_tail && vb__finite(z) && z >= prof->z_c) { /* the analytic tail */
+        vb__tail_eval(prof, (z - prof->z_c) / prof->T_c, eta, T);
         return VB_OK;
     }
     {
@@ -2380,12 +2514,76 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
    ------------------------------------------------------------------------------------------------ */
 #define VB__T_COLLAPSE 1e-2  /* T* below this fraction of T0* counts as a collapsed shot (solutions seen stay
                                 above 0.13 T0*, the Fourier law's dense layer being the lowest) */
+#define VB__OPEN_ZMAX 1e9    /* an open cell's shot ends at its tail long before (VB_MAX_STEPS bounds it too) */
+#define VB__OPEN_ZREF 50.0   /* length scale of a collapsed open-cell shot's residual */
+#define VB__TAIL_SLOPE_MAX 0.5 /* a dilute tail steeper than this (Brey, e below ~0.7) converges too slowly */
+
+/* The compressibility factor Z = p/(eta T) of (2.3) (Carnahan-Starling), 1 for the ideal gas (2.2). */
+static double vb__compressibility(vb_eos eos, double eta)
+{
+    double om = 1.0 - eta;
+    return eos == VB_EOS_IDEAL ? 1.0 : (1.0 + eta * (1.0 + eta * (1.0 - eta))) / (om * om * om);
+}
+
+/* p* = eta T* Z(eta). (2.4) is d(p*)/dz = -eta, so p*(z) is the grains per unit area above z: the share of
+   the weight resting on a top at z_top is p*(z_top)/p*(0), and in an open cell the mass above z is p*(z). */
+static double vb__pressure(const vb_model *m, double eta, double T)
+{
+    return eta * T * vb__compressibility(m->p.eos, eta);
+}
+
+/* The share of the weight above an open cell's shot where the analytic tail takes over. The tail's own
+   error in z_m*, T_m* is about w^2/2 relative (measured on Brey and Jenkins beds), so this keeps it below
+   a tenth of the tolerance; 1e-3 at most, since a coarse shot must still see the bed's shape. */
+static double vb__tail_weight(double rtol) { return vb__min(1e-3, sqrt(0.2 * rtol)); }
+
+/* The slope T*' that the dilute, zero-flux top of an open cell tends to: J* = 0 with eta -> 0 gives
+   (kappa* - mu*) T*' = mu* for Brey (3.5), 0 for the laws without a density-gradient term. */
+static double vb__tail_slope_limit(const vb_model *m) { return m->mu_star / (m->kappa_star - m->mu_star); }
+
+typedef struct vb__dilute_tail {
+    double mass;      /* grains per unit area above z: p* exactly */
+    double z_mean;    /* their mean height */
+    double T_mean;    /* their mean temperature */
+    double loss;      /* the energy they dissipate per unit area and time */
+    int converged;    /* sigma <= VB__TAIL_SLOPE_MAX (else the limit is not an answer) */
+} vb__dilute_tail;
+
+/* The dilute tail above the state y at height z of an open cell (docs/model.md). Above z the bed is dilute
+   and carries almost no flux, so d ln(T*) / d ln(p*) = -sigma is nearly constant: sigma = Z T*' there (Brey:
+   mu* / (kappa* - mu*); otherwise 0). With T* = T*(z) (p/p(z))^(-sigma) and eta dz = -dp:
+     integral T* eta dz = T* p/(1 - sigma),  integral p dz = T* p/(1 - sigma)  (so z_mean = z + that/p),
+     integral Gamma dz = (3/pi^(3/2)) T*^(3/2) p [L(0)/(1 - 3 sigma/2) + (L(eta) - L(0))/(2 - sigma/2)],
+   L the loss bracket of (2.25), whose part above L(0) is proportional to eta ~ p^(1 + sigma). */
+static vb__dilute_tail vb__open_tail(const vb_model *m, double z, const double *y, double sigma)
+{
+    vb__dilute_tail t;
+    double eta = y[VB_ETA], T = y[VB_T], s, L0, L;
+    t.converged = sigma <= VB__TAIL_SLOPE_MAX;
+    s = vb__max(0.0, vb__min(sigma, VB__TAIL_SLOPE_MAX));
+    t.mass = vb__pressure(m, eta, T);
+    t.T_mean = T / (1.0 - s);
+    t.z_mean = z + t.T_mean;
+    L0 = vb__loss_bracket(m, 0.0);
+    L = vb__loss_bracket(m, eta);
+    t.loss = 3.0 / (VB__PI * VB__SQRTPI) * T * sqrt(T) * t.mass * (L0 / (1.0 - 1.5 * s) + (L - L0) / (2.0 - 0.5 * s));
+    return t;
+}
+
+/* sigma = -d ln(T*) / d ln(p*) = Z T*' of a state (see vb__open_tail). */
+static double vb__tail_sigma(const vb_model *m, const double *y)
+{
+    return vb__compressibility(m->p.eos, y[VB_ETA]) * y[VB_DT];
+}
 
 typedef struct vb__shot_ctx {
     const vb_model *m;
     double T_floor;
+    double p_floor;   /* open cell: p* where the analytic tail takes over */
+    int ev_knudsen;   /* index of the Knudsen event, -1 without */
+    int ev_tail;      /* index of the open cell's tail event, -1 without */
     vb_profile *prof;
-    double eta_max; /* the events see every accepted step: they keep the densest eta met */
+    double eta_max;   /* the events see every accepted step: they keep the densest eta met */
 } vb__shot_ctx;
 
 /* The Knudsen criterion of section 5: eta_v = sqrt(pi)/(24 T*) (5.1) or eta_r = sqrt(pi)/(24 R*) (5.2). */
@@ -2395,8 +2593,8 @@ static double vb__knudsen_eta(const vb_model *m, double T)
 }
 
 /* Wall loss of the isothermal tail above z_c: (2/R*) integral gamma_gw dz with eta = eta_c exp(-(z-z_c)/T_c),
-   and integral eta chi dz = T_c (eta_c/2 - ln(1 - 4 eta_c)/8) (model-notes). Grain-grain loss above z_c is
-   neglected: the tail is collisionless by definition. */
+   and integral eta chi dz = T_c (eta_c/2 - ln(1 - 4 eta_c)/8) (docs/model.md). Grain-grain loss above z_c
+   is neglected: the tail is collisionless by definition. */
 static double vb__tail_wall_loss(const vb_model *m, double eta_c, double T_c)
 {
     double chi_int = T_c * (0.5 * eta_c - 0.125 * log1p(-4.0 * eta_c));
@@ -2415,7 +2613,8 @@ static void vb__shot_events(void *user, double z, const double *y, double *g)
     if (y[VB_ETA] > ctx->eta_max) ctx->eta_max = y[VB_ETA];
     g[0] = y[VB_T] - ctx->T_floor;       /* temperature collapse */
     g[1] = VB__ETA_COLLAPSE - y[VB_ETA]; /* packing fraction reaching 1/4 */
-    if (ctx->m->p.top != VB_TOP_HYDRO) g[2] = vb__knudsen_eta(ctx->m, y[VB_T]) - y[VB_ETA]; /* eta falls below it */
+    if (ctx->ev_knudsen >= 0) g[ctx->ev_knudsen] = vb__knudsen_eta(ctx->m, y[VB_T]) - y[VB_ETA]; /* eta falls below it */
+    if (ctx->ev_tail >= 0) g[ctx->ev_tail] = vb__pressure(ctx->m, y[VB_ETA], y[VB_T]) - ctx->p_floor;
 }
 
 static int vb__shot_record(void *user, const vb_dense_step *s, int dim)
@@ -2435,6 +2634,87 @@ static int vb__shot_record(void *user, const vb_dense_step *s, int dim)
     return 0;
 }
 
+/* Record an analytic tail above z_c in the profile. */
+static void vb__profile_set_tail(vb_profile *prof, double z_c, double eta_c, double T_c, double slope)
+{
+    if (!prof) return;
+    prof->has_tail = 1;
+    prof->z_c = z_c;
+    prof->eta_c = eta_c;
+    prof->T_c = T_c;
+    prof->tail_slope = slope;
+}
+
+/* The whole bed in the Knudsen regime (eta0 below the criterion): an isothermal atmosphere fed by the base. */
+static int vb__shoot_all_knudsen(const vb_model *m, const double *y, vb_shot *out, vb_profile *prof)
+{
+    double eta0 = y[VB_ETA], T0 = y[VB_T];
+    out->has_zc = 1;
+    out->zc = 0.0;
+    out->eta_c = eta0;
+    out->eta_max = eta0;
+    out->T_c = T0;
+    out->z_end = 0.0;
+    out->dT0 = 0.0; /* isothermal from the base up */
+    memcpy(out->y_end, y, sizeof out->y_end);
+    out->y_end[VB_M0] = eta0 * T0;
+    out->y_end[VB_M1] = eta0 * T0 * T0;
+    out->y_end[VB_M2] = eta0 * T0 * T0;
+    out->J_end = out->J0 - vb__tail_wall_loss(m, eta0, T0);
+    if (prof) {
+        prof->count = prof->needed = 0;
+        prof->z_top = 0.0;
+        vb__profile_set_tail(prof, 0.0, eta0, T0, 0.0);
+        prof->valid = 1;
+    }
+    out->outcome = VB_SHOT_REACHED_TOP;
+    out->residual = out->J0 != 0.0 ? out->J_end / out->J0 : out->J_end; /* J0 = 0 only for the isothermal bed */
+    out->status = VB_OK;
+    return VB_OK;
+}
+
+/* What a completed integration's end means: a collapse, a Knudsen transition, an open cell's tail or the top. */
+static void vb__shot_finish(const vb_model *m, const vb__shot_ctx *ctx, int event, vb_shot *out, vb_profile *prof)
+{
+    const double *y = out->y_end;
+    double p0 = vb__pressure(m, out->eta0, out->T0);
+    if (event == 0 || event == 1) {
+        /* collapsed: T0 was too low for the base flux. Such shots lie on the side where J(z_top) > 0, so
+           they get a positive residual, larger the earlier they collapsed (see vb__inner_residual). */
+        double zt = m->p.z_top;
+        out->outcome = event == 0 ? VB_SHOT_COLLAPSED_T : VB_SHOT_COLLAPSED_ETA;
+        out->residual = zt > 0.0 ? 1.0 + (zt - out->z_end) / zt : 1.0 + VB__OPEN_ZREF / (VB__OPEN_ZREF + out->z_end);
+        return;
+    }
+    if (event >= 0 && event == ctx->ev_knudsen) {
+        /* Knudsen transition: add the isothermal tail analytically and impose that the flux at z_c feeds
+           exactly the tail's wall loss (section 5) */
+        double eta_c = y[VB_ETA], T_c = y[VB_T], zc = out->z_end, tail = eta_c * T_c;
+        out->has_zc = 1;
+        out->zc = zc;
+        out->eta_c = eta_c;
+        out->T_c = T_c;
+        out->y_end[VB_M0] += tail;
+        out->y_end[VB_M1] += tail * (zc + T_c);
+        out->y_end[VB_M2] += tail * T_c;
+        out->J_end -= vb__tail_wall_loss(m, eta_c, T_c);
+        vb__profile_set_tail(prof, zc, eta_c, T_c, 0.0);
+    } else if (event >= 0 && event == ctx->ev_tail) {
+        /* an open cell: the dilute tail above, whose loss the flux at z_end must feed */
+        vb__dilute_tail t = vb__open_tail(m, out->z_end, y, vb__tail_sigma(m, y));
+        out->open_tail = 1;
+        out->y_end[VB_M0] += t.mass;
+        out->y_end[VB_M1] += t.mass * t.z_mean;
+        out->y_end[VB_M2] += t.mass * t.T_mean;
+        out->J_end -= t.loss;
+        vb__profile_set_tail(prof, out->z_end, y[VB_ETA], y[VB_T], vb__max(0.0, vb__min(y[VB_DT], VB__TAIL_SLOPE_MAX)));
+    } else {
+        out->top_weight = vb__pressure(m, y[VB_ETA], y[VB_T]) / p0; /* the share resting on the top */
+    }
+    out->outcome = VB_SHOT_REACHED_TOP;
+    out->residual = out->J0 != 0.0 ? out->J_end / out->J0 : out->J_end; /* J0 = 0 only for the isothermal bed */
+}
+
 /* One shot at an explicit integration tolerance (the solver climbs a ladder of tolerances). */
 static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_shot *out, vb_profile *prof)
 {
@@ -2442,19 +2722,25 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
     vb_ode_options opt;
     vb_ode_report rep;
     vb__shot_ctx ctx;
-    double y[VB_NSTATE], ztop, ie, J0, p0;
-    int st;
+    double y[VB_NSTATE], zend, ie, J0, p0;
+    int st, open;
     if (!m || !out) return VB_ERR_INVALID_ARGUMENT;
     memset(out, 0, sizeof *out);
     out->eta0 = eta0;
     out->T0 = T0;
     out->outcome = VB_SHOT_FAILED;
     out->residual = NAN; /* until a shot has been made: never mistaken for a root */
+    if (prof) {
+        vb__profile_clear(prof);
+        prof->needed = 0;
+        prof->z_top = 0.0;
+    }
     if (!vb__finite(eta0) || !vb__finite(T0) || !(eta0 > 0.0) || !(eta0 < VB__ETA_MAX) || !(T0 > 0.0)) {
         out->status = VB_ERR_INVALID_ARGUMENT;
         return out->status;
     }
-    ztop = m->p.z_top;
+    open = m->p.z_top == VB_ZTOP_OPEN;
+    zend = open ? VB__OPEN_ZMAX : m->p.z_top;
     ie = vb__energy_input(m->p.input, m->p.ie_table, T0, m->p.V, m->p.e_b);
     J0 = vb_base_flux(eta0, T0, ie);
     p0 = vb_base_gradient(m, eta0, T0, J0);
@@ -2469,53 +2755,26 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
     y[VB_T] = T0;
     y[VB_DT] = p0;
     y[VB_M0] = y[VB_M1] = y[VB_M2] = 0.0;
-    if (m->p.top != VB_TOP_HYDRO && eta0 <= vb__knudsen_eta(m, T0)) {
-        /* the whole bed is in the Knudsen regime: an isothermal atmosphere fed by the base */
-        out->has_zc = 1;
-        out->zc = 0.0;
-        out->eta_c = eta0;
-        out->eta_max = eta0;
-        out->T_c = T0;
-        out->z_end = 0.0;
-        out->dT0 = 0.0; /* isothermal from the base up */
-        memcpy(out->y_end, y, sizeof y);
-        out->y_end[VB_M0] = eta0 * T0;
-        out->y_end[VB_M1] = eta0 * T0 * T0;
-        out->y_end[VB_M2] = eta0 * T0 * T0;
-        out->J_end = J0 - vb__tail_wall_loss(m, eta0, T0);
-        if (prof) {
-            prof->count = prof->needed = 0;
-            prof->z_top = 0.0;
-            prof->has_tail = 1;
-            prof->z_c = 0.0;
-            prof->eta_c = eta0;
-            prof->T_c = T0;
-        }
-        out->outcome = VB_SHOT_REACHED_TOP;
-        out->residual = J0 != 0.0 ? out->J_end / J0 : out->J_end; /* J0 = 0 only for the isothermal bed */
-        out->status = VB_OK;
-        return VB_OK;
-    }
+    if (m->p.top != VB_TOP_HYDRO && eta0 <= vb__knudsen_eta(m, T0)) return vb__shoot_all_knudsen(m, y, out, prof);
 
     ctx.m = m;
     ctx.T_floor = VB__T_COLLAPSE * T0;
     ctx.eta_max = eta0;
     ctx.prof = prof;
-    if (prof) {
-        prof->count = 0;
-        prof->needed = 0;
-        prof->z_top = ztop;
-        prof->has_tail = 0;
-    }
+    ctx.p_floor = open ? vb__tail_weight(rtol) * vb__pressure(m, eta0, T0) : 0.0;
     memset(&prob, 0, sizeof prob);
+    prob.n_events = 2;
+    ctx.ev_knudsen = m->p.top != VB_TOP_HYDRO ? prob.n_events++ : -1;
+    ctx.ev_tail = open ? prob.n_events++ : -1;
+    if (prof) prof->z_top = zend;
     prob.dim = VB_NSTATE;
     prob.rhs = vb__shot_rhs;
     prob.user = &ctx;
-    prob.n_events = m->p.top != VB_TOP_HYDRO ? 3 : 2;
-    prob.event_dir[2] = +1;
     prob.events = vb__shot_events;
     prob.event_dir[0] = -1;
     prob.event_dir[1] = -1;
+    if (ctx.ev_knudsen >= 0) prob.event_dir[ctx.ev_knudsen] = +1;
+    if (ctx.ev_tail >= 0) prob.event_dir[ctx.ev_tail] = -1;
     prob.on_step = prof ? vb__shot_record : NULL;
 
     /* eta falls by many decades: relative control only (tiny atol). The other scales come from the base. */
@@ -2528,7 +2787,7 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
     opt.atol[VB_M1] = 1e-3 * rtol * eta0 * T0 * T0;
     opt.atol[VB_M2] = 1e-3 * rtol * eta0 * T0 * T0;
 
-    st = vb_dopri5(&prob, 0.0, ztop, y, &opt, &rep);
+    st = vb_dopri5(&prob, 0.0, zend, y, &opt, &rep);
     out->n_rhs = rep.n_rhs;
     out->n_steps = rep.n_steps;
     out->n_rejected = rep.n_rejected;
@@ -2537,41 +2796,15 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
     out->eta_max = ctx.eta_max;
     out->status = st;
     if (st != VB_OK) {
-        if (prof) prof->count = 0;
+        vb__profile_clear(prof);
         out->outcome = VB_SHOT_FAILED;
-        out->residual = 1.0 + (ztop - out->z_end) / ztop;
+        out->residual = 1.0 + (zend - out->z_end) / zend;
         return st;
     }
     out->J_end = vb_model_flux(m, y);
-    if (prof && rep.event >= 0) prof->z_top = out->z_end; /* a collapsed shot's profile ends where it stopped */
-    if (rep.event == 0 || rep.event == 1) {
-        /* collapsed: T0 was too low for the base flux. Such shots lie on the side where J(z_top) > 0, so
-           they get a positive residual, larger the earlier they collapsed (see vb__inner_residual). */
-        out->outcome = rep.event == 0 ? VB_SHOT_COLLAPSED_T : VB_SHOT_COLLAPSED_ETA;
-        out->residual = 1.0 + (ztop - out->z_end) / ztop;
-        return VB_OK;
-    }
-    if (rep.event == 2) {
-        /* Knudsen transition: add the isothermal tail analytically (model-notes) and impose that the flux at
-           z_c feeds exactly the tail's wall loss */
-        double eta_c = y[VB_ETA], T_c = y[VB_T], zc = out->z_end, tail = eta_c * T_c;
-        out->has_zc = 1;
-        out->zc = zc;
-        out->eta_c = eta_c;
-        out->T_c = T_c;
-        out->y_end[VB_M0] += tail;
-        out->y_end[VB_M1] += tail * (zc + T_c);
-        out->y_end[VB_M2] += tail * T_c;
-        out->J_end -= vb__tail_wall_loss(m, eta_c, T_c);
-        if (prof) {
-            prof->has_tail = 1;
-            prof->z_c = zc;
-            prof->eta_c = eta_c;
-            prof->T_c = T_c;
-        }
-    }
-    out->outcome = VB_SHOT_REACHED_TOP;
-    out->residual = J0 != 0.0 ? out->J_end / J0 : out->J_end; /* J0 = 0 only for the isothermal bed */
+    if (prof && rep.event >= 0) prof->z_top = out->z_end; /* the nodes end where the shot stopped */
+    vb__shot_finish(m, &ctx, rep.event, out, prof);
+    if (prof) prof->valid = 1;
     return VB_OK;
 }
 
@@ -3153,6 +3386,95 @@ static void vb__fill_result(const vb_model *m, const vb_shot *fin, vb_result *r)
     r->has_zc = fin->has_zc;
     r->zc = fin->has_zc ? fin->zc : 0.0;
     r->eta_max = fin->eta_max;
+    r->top_weight = fin->top_weight;
+    r->z_tail = fin->open_tail ? fin->z_end : 0.0;
+}
+
+/* A shot through z_top seen as the bottom of an open cell: the dilute tail above z_top added (vb__open_tail
+   at the state there) to its moments, its loss to the flux that z_top must pass, its mass to N. */
+typedef struct vb__open_view {
+    double zm, Tm; /* with the tail */
+    double F[2];   /* the open cell's residuals at this shot's (eta0, T0*) */
+} vb__open_view;
+
+static vb__open_view vb__open_view_of(const vb_model *m, const vb_shot *sh)
+{
+    vb__open_view v;
+    vb__dilute_tail t = vb__open_tail(m, sh->z_end, sh->y_end, vb__tail_sigma(m, sh->y_end));
+    double M0 = sh->y_end[VB_M0] + t.mass, J = sh->J_end - t.loss;
+    v.zm = (sh->y_end[VB_M1] + t.mass * t.z_mean) / M0;
+    v.Tm = (sh->y_end[VB_M2] + t.mass * t.T_mean) / M0;
+    v.F[0] = J / (2.0 * sh->J0 - J);
+    v.F[1] = log(6.0 * m->p.R * m->p.R * M0 / m->p.N);
+    return v;
+}
+
+/* The change of z_m*, T_m* if a truncating top moved to infinity, to first order: the open cell's residuals
+   at the truncated solution x (its tail's loss to feed, its mass to hold) give the Newton step dx to the
+   open cell's solution, and zm(x + dx) = zm(x) + grad zm . dx with the tail included. The gradients come
+   from two shots at x + h e_j (1e-6, h = 1e-3: good to ~1e-4). Measured against open-cell solves on 16 beds
+   with up to 10 % of the weight on the top: within 4 % of the true change. 0 when the shots fail. */
+static int vb__truncation(vb__solver *S, const vb_shot *fin, double *dzm, double *dTm)
+{
+    const vb_model *m = S->m;
+    const double h = 1e-3;
+    vb__open_view v = vb__open_view_of(m, fin), vs[2];
+    double J[3][2], det, dx[2];
+    int j, i;
+    *dzm = *dTm = 0.0;
+    for (j = 0; j < 2; ++j) {
+        vb_shot sh;
+        double eta0 = fin->eta0 * (j == 0 ? exp(h) : 1.0), T0 = fin->T0 * (j == 1 ? exp(h) : 1.0);
+        if (vb__out_of_work(S) || !(eta0 < VB__ETA_COLLAPSE)) return 0;
+        vb__shoot(m, vb__max(m->p.rtol, 1e-6), eta0, T0, &sh, NULL);
+        vb__count_shot(S, &sh);
+        if (sh.outcome != VB_SHOT_REACHED_TOP || sh.has_zc) return 0;
+        vs[j] = vb__open_view_of(m, &sh);
+        for (i = 0; i < 2; ++i) J[i][j] = (vs[j].F[i] - v.F[i]) / h;
+    }
+    det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+    if (!(fabs(det) > 0.0) || !vb__finite(det)) return 0;
+    dx[0] = (-v.F[0] * J[1][1] + v.F[1] * J[0][1]) / det;
+    dx[1] = (-v.F[1] * J[0][0] + v.F[0] * J[1][0]) / det;
+    *dzm = v.zm - fin->y_end[VB_M1] / fin->y_end[VB_M0] + ((vs[0].zm - v.zm) * dx[0] + (vs[1].zm - v.zm) * dx[1]) / h;
+    *dTm = v.Tm - fin->y_end[VB_M2] / fin->y_end[VB_M0] + ((vs[0].Tm - v.Tm) * dx[0] + (vs[1].Tm - v.Tm) * dx[1]) / h;
+    return vb__finite(*dzm) && vb__finite(*dTm);
+}
+
+/* What the top does to r (after its numerical errors are set). An open cell's tail adds the uncertainty of
+   its slope (sigma at the hand-over against its dilute limit, in the moments and in the loss the flux must
+   feed) and the measured w^2/2 of its truncation. A truncating top (z_top > 0, not a lid) adds its
+   estimated change towards the open cell (vb__truncation), with a margin that grows with the share of the
+   weight on the top (the estimate is first order in it). Warnings where these exceed the numerical error. */
+static void vb__assess_top(vb__solver *S, const vb_shot *fin, vb_result *r)
+{
+    const vb_model *m = S->m;
+    const double *y = fin->y_end;
+    double M0 = fin->y_end[VB_M0], num_zm = r->err_zm, num_Tm = r->err_Tm;
+    if (fin->open_tail) {
+        vb__dilute_tail t = vb__open_tail(m, fin->z_end, y, vb__tail_sigma(m, y));
+        vb__dilute_tail t8 = vb__open_tail(m, fin->z_end, y, vb__tail_slope_limit(m));
+        double w = vb__tail_weight(m->p.rtol), dloss = fabs(t.loss - t8.loss) / vb__max(fabs(fin->J0), DBL_MIN);
+        r->err_zm += t.mass * fabs(t.z_mean - t8.z_mean) / M0 + (dloss + 0.5 * w * w) * fabs(r->zm);
+        r->err_Tm += t.mass * fabs(t.T_mean - t8.T_mean) / M0 + (dloss + 0.5 * w * w) * fabs(r->Tm);
+        if (!t.converged) {
+            r->warnings |= VB_WARN_TOP_UNCONVERGED;
+            r->err_zm += t.mass * fabs(t.z_mean - r->zm) / M0;
+            r->err_Tm += t.mass * fabs(t.T_mean - r->Tm) / M0;
+        }
+    } else if (m->p.z_top > 0.0 && !m->p.lid && fin->top_weight > 0.0) {
+        double margin = 1.1 + 10.0 * fin->top_weight;
+        if (!vb__truncation(S, fin, &r->trunc_zm, &r->trunc_Tm)) {
+            /* no gradients: the tail's own share, at least */
+            vb__open_view v = vb__open_view_of(m, fin);
+            r->trunc_zm = v.zm - r->zm;
+            r->trunc_Tm = v.Tm - r->Tm;
+            margin *= 3.0;
+        }
+        r->err_zm += margin * fabs(r->trunc_zm);
+        r->err_Tm += margin * fabs(r->trunc_Tm);
+        if (fabs(r->trunc_zm) > num_zm || fabs(r->trunc_Tm) > num_Tm) r->warnings |= VB_WARN_TOP_TRUNCATION;
+    }
 }
 
 /* e = e_w = 1: nothing dissipates inside the bed, so the flux is the same at every height, and the top
@@ -3559,7 +3881,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
     double jump_eta0 = 0.0, jump_T0 = 0.0;
     if (!r) r = &local;
     memset(r, 0, sizeof *r);
-    if (prof) prof->count = 0;
+    vb__profile_clear(prof);
     st = vb_model_init(&m, p);
     if (st != VB_OK) {
         r->status = st;
@@ -3651,6 +3973,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
                Newton change scaled by the step still remaining */
             r->err_zm = 3.0 * m.p.rtol * fabs(r->zm) + po.root_scale * fabs(r->zm - po.prev_zm);
             r->err_Tm = 3.0 * m.p.rtol * fabs(r->Tm) + po.root_scale * fabs(r->Tm - po.prev_Tm);
+            vb__assess_top(&S, fin, r);
         }
     }
     r->n_rhs = S.n_rhs;
@@ -3671,7 +3994,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         r->n_outer = keep.n_outer;
         r->fail_z = keep.fail_z;
         r->status = st;
-        if (prof) prof->count = 0;
+        vb__profile_clear(prof);
     }
     return st;
 }
@@ -4238,8 +4561,9 @@ static int vb__dem_cdf_init(const vb_profile *prof, vb__dem_cdf *cdf)
 {
     int k, i;
     double total = 0.0;
-    if (!prof || (prof->count < 1 && !prof->has_tail) || (prof->count > 0 && !prof->nodes))
-        return VB_ERR_INVALID_ARGUMENT;
+    if (!prof) return VB_ERR_INVALID_ARGUMENT;
+    if (!prof->valid) return VB_ERR_NO_PROFILE;
+    if ((prof->count < 1 && !prof->has_tail) || (prof->count > 0 && !prof->nodes)) return VB_ERR_INVALID_ARGUMENT;
     if (prof->needed > prof->count) return VB_ERR_PROFILE_CAPACITY; /* as vb_profile_eval: no truncated profile */
     cdf->bs = prof->count > 0 ? (prof->count + VB__DEM_BLOCKS - 1) / VB__DEM_BLOCKS : 1;
     cdf->nb = prof->count > 0 ? (prof->count + cdf->bs - 1) / cdf->bs : 0;
@@ -4259,12 +4583,16 @@ static double vb__dem_height(const vb_profile *prof, const vb__dem_cdf *cdf, dou
     double nodes = cdf->cum[cdf->nb], t = u * (nodes + cdf->tail), acc;
     int lo = 0, hi = cdf->nb - 1, i, last = -1;
     if (cdf->nb == 0 || (cdf->tail > 0.0 && t > nodes)) {
-        /* in the tail: share q of eta_c T_c above z_c at z_c - T_c ln(1 - q); q = 1 would be infinitely high */
+        /* in the tail: the share q of its mass eta_c T_c lies below u = (z - z_c)/T_c = -ln(1 - q) (isothermal),
+           or ((1 - q)^(-s) - 1)/s with the slope s (the mass above u is eta_c T_c (1 + s u)^(-1/s));
+           q = 1 would be infinitely high */
         double q = cdf->tail > 0.0 ? (u >= 1.0 ? 1.0 : (t - nodes) / cdf->tail) : 0.0; /* u = 1 exactly: the cap,
                                                                       whatever the rounding of nodes + tail */
+        double s = prof->tail_slope, l;
         if (q > 1.0 - DBL_EPSILON) q = 1.0 - DBL_EPSILON;
         if (q < 0.0) q = 0.0;
-        return prof->z_c - prof->T_c * log(1.0 - q);
+        l = -log1p(-q);
+        return prof->z_c + prof->T_c * (s > 0.0 ? expm1(s * l) / s : l);
     }
     while (lo < hi) { /* last block whose start is <= t */
         int mid = (lo + hi + 1) / 2;
@@ -4420,3 +4748,4 @@ VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, dou
 /* ------------------------------------------------------------------------------------------------
    LICENSE: MIT (see the LICENSE file). Copyright (c) 2026 the vibrobed authors.
    ------------------------------------------------------------------------------------------------ */
+

@@ -35,8 +35,9 @@ static vb_profile_node g_nodes[VB_MAX_STEPS];
 typedef struct cli_options {
     vb_params p;
     int have_R, have_V;
-    double d, Rdim, freq, amp, g;
-    int have_phys;
+    double d, Rdim, freq, amp, g, Hdim;
+    int have_phys, have_ztop;
+    double ztop;
     long repeat;
     double dz;
     double T;     /* ie */
@@ -78,6 +79,18 @@ static int fail(const char *status, const char *message, int code)
     json_string(message);
     printf("}\n");
     return code;
+}
+
+/* The JSON array of a result's warning names, e.g. ["top_truncation"] or []. */
+static void json_warnings(int bits, char *out, size_t size)
+{
+    size_t n = 0;
+    int b;
+    n += (size_t)snprintf(out + n, size - n, "[");
+    for (b = 1; b > 0 && n < size; b <<= 1)
+        if ((bits & b) && vb_warning_name(b))
+            n += (size_t)snprintf(out + n, size - n, "%s\"%s\"", n > 1 ? "," : "", vb_warning_name(b));
+    if (n < size) snprintf(out + n, size - n, "]");
 }
 
 static int fail_status(int st)
@@ -136,7 +149,7 @@ static int attach_table(vb_params *p)
     return 0;
 }
 static const char *const EOS_NAMES[] = {"cs", "ideal"};
-static const char *const PRESET_NAMES[] = {"default", "fast", "precise"};
+static const char *const PRESET_NAMES[] = {"default", "fast", "precise", "paper"};
 static const char *const TOP_NAMES[] = {"hydro", "knudsen-v", "knudsen-r"};
 static const char *const SECOND_NAMES[] = {"auto", "always", "never"}; /* vb_second_check 0, 1, -1 */
 
@@ -204,9 +217,19 @@ static int parse(int argc, char **argv, int mode, cli_options *o)
             if (strcmp(a, "--R") == 0) { if (!parse_double(a, v, &x)) return 2; o->p.R = x; o->have_R = 1; ++i; continue; }
             NUM("--e", o->p.e)
             NUM("--ew", o->p.e_w)
-            NUM("--ztop", o->p.z_top)
+            if (strcmp(a, "--ztop") == 0) {
+                /* auto (or open): the open cell; else a height > 0 */
+                if (v && (strcmp(v, "auto") == 0 || strcmp(v, "open") == 0)) x = VB_ZTOP_OPEN;
+                else if (!parse_double(a, v, &x)) return 2;
+                else if (!(x > 0.0)) return fail("invalid_argument", "option --ztop needs auto (the open cell) or a height > 0", 2);
+                o->ztop = x;
+                o->have_ztop = 1;
+                ++i;
+                continue;
+            }
+            if (strcmp(a, "--lid") == 0) { o->p.lid = 1; continue; }
             if (strcmp(a, "--rtol") == 0) { if (!parse_double(a, v, &x)) return 2; o->p.rtol = x; o->have_rtol = 1; ++i; continue; }
-            if (strcmp(a, "--preset") == 0) { if (!parse_choice(a, v, PRESET_NAMES, 3, &c)) return 2; o->preset = c; ++i; continue; }
+            if (strcmp(a, "--preset") == 0) { if (!parse_choice(a, v, PRESET_NAMES, 4, &c)) return 2; o->preset = c; ++i; continue; }
             if (strcmp(a, "--bulk") == 0) { o->bulk = 1; continue; }
             if (strcmp(a, "--top") == 0) { if (!parse_choice(a, v, TOP_NAMES, 3, &c)) return 2; o->p.top = (vb_top)c; ++i; continue; }
             if (strcmp(a, "--second") == 0) {
@@ -227,6 +250,7 @@ static int parse(int argc, char **argv, int mode, cli_options *o)
             NUM("--freq", o->freq)
             NUM("--amp", o->amp)
             NUM("--g", o->g)
+            NUM("--Hdim", o->Hdim)
             if (strcmp(a, "--repeat") == 0) {
                 if (!parse_double(a, v, &x)) return 2;
                 if (!(x >= 1 && x <= CLI_MAX_REPEAT) || x != (double)(long)x)
@@ -262,13 +286,20 @@ static int parse(int argc, char **argv, int mode, cli_options *o)
         snprintf(msg, sizeof msg, "unknown option '%s' for %s", a, argv[1]);
         return fail("unknown_option", msg, 2);
     }
-    if (!o->have_rtol) vb_params_preset(&o->p, (vb_preset)o->preset); /* an explicit --rtol wins */
+    {
+        double rtol = o->p.rtol; /* explicit --rtol and --ztop win over the preset */
+        vb_params_preset(&o->p, (vb_preset)o->preset);
+        if (o->have_rtol) o->p.rtol = rtol;
+        if (o->have_ztop) o->p.z_top = o->ztop;
+    }
+    if (o->p.lid && o->p.z_top == VB_ZTOP_OPEN)
+        return fail("invalid_argument", "--lid needs a lid height: --ztop Z (or --Hdim H with physical inputs)", 2);
     if (mode != CLI_IE) {
         int st = attach_table(&o->p);
         if (st) return st;
     }
     if (mode == CLI_TARGET || mode == CLI_INIT) return 0; /* they interpret the physical options themselves */
-    o->have_phys = o->d != 0.0 || o->Rdim != 0.0 || o->freq != 0.0 || o->amp != 0.0 || o->g != 0.0;
+    o->have_phys = o->d != 0.0 || o->Rdim != 0.0 || o->freq != 0.0 || o->amp != 0.0 || o->g != 0.0 || o->Hdim != 0.0;
     if (o->have_phys) {
         vb_physical ph;
         int st;
@@ -277,6 +308,10 @@ static int parse(int argc, char **argv, int mode, cli_options *o)
         if (o->d == 0.0 || o->Rdim == 0.0 || o->freq == 0.0 || o->amp == 0.0)
             return fail("invalid_argument", "physical inputs need all of --d --Rdim --freq --amp (and optionally --g)", 2);
         if (o->g != 0.0 && !(o->g > 0.0)) return fail("invalid_argument", "--g must be positive", 2);
+        if (o->Hdim != 0.0 && o->have_ztop)
+            return fail("invalid_argument", "give either --Hdim (the lid's height) or --ztop, not both", 2);
+        if (o->Hdim != 0.0 && !(o->Hdim > o->d && o->Hdim <= DBL_MAX))
+            return fail("invalid_argument", "--Hdim (the lid's height above the base) must exceed the grain diameter --d", 2);
         memset(&ph, 0, sizeof ph);
         ph.d = o->d;
         ph.N = o->p.N;
@@ -287,6 +322,7 @@ static int parse(int argc, char **argv, int mode, cli_options *o)
         ph.e = o->p.e;
         ph.e_w = o->p.e_w;
         ph.e_b = o->p.e_b;
+        ph.H = o->Hdim;
         st = vb_params_from_physical(&ph, &o->p);
         if (st != VB_OK) return fail_status(st);
     }
@@ -333,7 +369,7 @@ static int cmd_solve(int argc, char **argv)
     vb_result r;
     vb_profile prof;
     double t_us = 0.0;
-    char zc[40], second[256];
+    char zc[40], second[256], warn[256], ztop[40];
     int st = parse(argc, argv, 0, &o);
     if (st) return st;
     if (vb_params_problem(&o.p)) return fail("invalid_argument", vb_params_problem(&o.p), 1);
@@ -347,15 +383,20 @@ static int cmd_solve(int argc, char **argv)
                  r.second_eta0, r.second_T0, r.second_zm, r.second_Tm, r.second_eta_max);
     else
         strcpy(second, "null");
+    json_warnings(r.warnings, warn, sizeof warn);
+    if (o.p.z_top == VB_ZTOP_OPEN) strcpy(ztop, "\"open\"");
+    else snprintf(ztop, sizeof ztop, "%.15g", o.p.z_top);
     printf("{\"status\":\"ok\",\"eta0\":%.15g,\"T0\":%.15g,\"dT0\":%.15g,\"zm\":%.15g,\"Tm\":%.15g,\"N\":%.15g,"
            "\"n_rhs\":%ld,\"n_rhs_last\":%ld,\"n_shots\":%ld,\"time_us\":%.1f,\"err_zm\":%.3e,\"err_Tm\":%.3e,"
            "\"flux_residual\":%.3e,\"number_residual\":%.3e,\"n_steps\":%ld,\"n_outer\":%d,\"second_solution\":%s,"
            "\"rtol\":%.3g,\"profile_nodes\":%d,\"jac\":[%.10g,%.10g,%.10g,%.10g],\"zc\":%s,\"eta_max\":%.15g,"
-           "\"second\":%s}\n",
+           "\"second\":%s,\"ztop\":%s,\"lid\":%s,\"top_weight\":%.3e,\"z_tail\":%.6g,\"trunc_zm\":%.3e,"
+           "\"trunc_Tm\":%.3e,\"warnings\":%s}\n",
            r.eta0, r.T0, r.dT0, r.zm, r.Tm, r.N, r.n_rhs, r.n_rhs_last, r.n_shots, t_us, r.err_zm, r.err_Tm,
            r.flux_residual, r.number_residual, r.n_steps, r.n_outer, r.second_solution ? "true" : "false",
            o.p.rtol == 0.0 ? 1e-8 : o.p.rtol, /* the tolerance in force: 0 means the default */
-           o.bulk ? 0 : prof.count, r.jac[0][0], r.jac[0][1], r.jac[1][0], r.jac[1][1], zc, r.eta_max, second);
+           o.bulk ? 0 : prof.count, r.jac[0][0], r.jac[0][1], r.jac[1][0], r.jac[1][1], zc, r.eta_max, second,
+           ztop, o.p.lid ? "true" : "false", r.top_weight, r.z_tail, r.trunc_zm, r.trunc_Tm, warn);
     return 0;
 }
 
@@ -373,7 +414,7 @@ static int cmd_profile(int argc, char **argv)
     st = solve_repeated(&o, &r, &prof, &t_us);
     if (st != VB_OK) return fail_status(st);
     /* to z_top; a Knudsen tail is printed up to z_top as well (it is defined above z_c without limit) */
-    zend = prof.has_tail ? vb__max(o.p.z_top == 0.0 ? 50.0 : o.p.z_top, prof.z_c) : prof.z_top;
+    zend = prof.has_tail ? (o.p.z_top == VB_ZTOP_OPEN ? prof.z_c : vb__max(o.p.z_top, prof.z_c)) : prof.z_top;
     if (!(zend / o.dz <= 1e7)) return fail("invalid_argument", "--dz is too small for this z_top (over 10^7 rows)", 2);
     n = (long)floor(zend / o.dz + 1e-9);
     printf("z,eta,T\n");

@@ -100,7 +100,7 @@ static void test_profile_csv(void **state)
     int n = 0;
     char *line;
     (void)state;
-    assert_int_equal(run("profile --dz 0.5"), 0);
+    assert_int_equal(run("profile --dz 0.5 --ztop 50"), 0);
     assert_true(strncmp(out, "z,eta,T\n", 8) == 0);
     for (line = strchr(out, '\n') + 1; *line; line = strchr(line, '\n') + 1) {
         assert_int_equal(sscanf(line, "%lf,%lf,%lf", &z, &eta, &T), 3);

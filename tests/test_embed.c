@@ -39,7 +39,7 @@ static double rng_bad(void *user) /* returns 1.0, outside [0, 1) */
 static void test_target_recovers_V_from_zm(void **state)
 {
     const double guesses[4] = {0.0, 1.0, 2.5, 0.4};
-    vb_params p = vb_params_default(), op;
+    vb_params p = vb_paper_params(), op;
     vb_result r0, r;
     int i;
     (void)state;
@@ -61,7 +61,7 @@ static void test_target_recovers_V_from_zm(void **state)
 /* T_m* as the target: same criterion (T_m* ~ V*^2, an even better-conditioned inverse). */
 static void test_target_recovers_V_from_Tm(void **state)
 {
-    vb_params p = vb_params_default(), op;
+    vb_params p = vb_paper_params(), op;
     vb_result r0, r;
     (void)state;
     p.V = 1.142;
@@ -76,7 +76,7 @@ static void test_target_recovers_V_from_Tm(void **state)
 static void test_target_controller_loop(void **state)
 {
     const double Ns[5] = {700, 650, 600, 800, 1000};
-    vb_params p = vb_params_default(), op;
+    vb_params p = vb_paper_params(), op;
     vb_result r, f;
     double V = 0.0, V_prev = 0.0;
     int i;
@@ -104,7 +104,7 @@ static void test_target_controller_loop(void **state)
    that bed's z_m* is reachable. A guess below the edge climbs out of it. Above: z_m* saturates. */
 static void test_target_out_of_reach(void **state)
 {
-    vb_params p = vb_params_default(), op, op2;
+    vb_params p = vb_paper_params(), op, op2;
     vb_result r, e, r2;
     (void)state;
     assert_int_equal(vb_solve_target(&p, VB_TARGET_ZM, 1.0, 0.0, &op, &r), VB_ERR_TARGET_OUT_OF_REACH);
@@ -129,7 +129,7 @@ static void test_target_out_of_reach(void **state)
 
 static void test_target_invalid(void **state)
 {
-    vb_params p = vb_params_default(), op;
+    vb_params p = vb_paper_params(), op;
     vb_result r;
     (void)state;
     assert_int_equal(vb_solve_target(NULL, VB_TARGET_ZM, 4.0, 0, &op, &r), VB_ERR_INVALID_ARGUMENT);
@@ -145,7 +145,7 @@ static void test_target_invalid(void **state)
     assert_int_equal(vb_solve_target(&p, VB_TARGET_ZM, 4.0, NAN, &op, &r), VB_ERR_INVALID_ARGUMENT);
     p.N = -1.0;
     assert_int_equal(vb_solve_target(&p, VB_TARGET_ZM, 4.0, 0, &op, &r), VB_ERR_INVALID_ARGUMENT);
-    p = vb_params_default();
+    p = vb_paper_params();
     p.V = -3.0; /* V is the unknown: its value is not checked */
     assert_int_equal(vb_solve_target(&p, VB_TARGET_ZM, 4.0, 0, &op, &r), VB_OK);
 }
@@ -154,7 +154,7 @@ static void test_target_invalid(void **state)
 static void test_amplitude(void **state)
 {
     vb_physical ph;
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     double A;
     (void)state;
     A = vb_amplitude_from_V(1.142, 50.0, 0.005, 9.81);
@@ -204,7 +204,7 @@ static double simpson(const vb_profile *prof, double a, double b, int w_kind)
    its error plus the Newton tolerance, with margin); the ends and bad input. */
 static void test_sample_height_inverts_cdf(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     vb_profile prof;
     double total, z, zprev = -1.0;
@@ -272,7 +272,7 @@ static void check_no_overlap(const double *xyz, int M, double d, double R)
 /* With a Knudsen top the sampler covers the nodes below z_c and the tail above it (explicit inverse). */
 static void test_sample_height_knudsen(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     vb_profile prof;
     double below, total, z;
@@ -317,7 +317,7 @@ static void test_dem_mapping(void **state)
 {
     const double seq[7] = {0.3, 0.25, 0.125, 0.5, 0.0, 0.5, 0.25};
     const double d = 0.004, g = 9.7;
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     vb_profile prof;
     scripted sc;
@@ -351,7 +351,7 @@ static void test_dem_700_no_overlap(void **state)
     static double xyz[3 * M], vel[3 * M], xyz2[3 * M], vel2[3 * M];
     static int work[2 * M];
     const double d = 0.005, g = 9.81;
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     vb_profile prof;
     rng64 rng;
@@ -373,7 +373,7 @@ static void test_dem_dense_bed(void **state)
     enum { M = 700 };
     static double xyz[3 * M], vel[3 * M];
     static int work[2 * M];
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     vb_profile prof;
     rng64 rng;
@@ -400,7 +400,7 @@ static void check_1e5(vb_top top)
     enum { NB = 100 };
     double count[NB], s2[NB], total, chi2 = 0.0, chi2T = 0.0, zlast;
     int nb = 0, i, b, dof = 0, dofT = 0;
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     vb_profile prof;
     rng64 rng;
@@ -491,7 +491,7 @@ static void test_dem_failures(void **state)
     enum { M = 700 };
     static double xyz[3 * M], vel[3 * M];
     static int work[2 * M];
-    vb_params p = vb_params_default(), thin;
+    vb_params p = vb_paper_params(), thin;
     vb_result r;
     vb_profile prof;
     rng64 rng;
@@ -514,9 +514,9 @@ static void test_dem_failures(void **state)
     assert_int_equal(vb_dem_init(&prof, NULL, 1.0, 1.0, M, rng_uniform, &rng, xyz, vel, work), VB_ERR_INVALID_ARGUMENT);
     {
         vb_profile empty;
-        vb_profile_init(&empty, nodes, VB_MAX_STEPS); /* count 0: not solved */
+        vb_profile_init(&empty, nodes, VB_MAX_STEPS); /* not solved: no profile */
         assert_int_equal(vb_dem_init(&empty, &p, 1.0, 1.0, M, rng_uniform, &rng, xyz, vel, work),
-                         VB_ERR_INVALID_ARGUMENT);
+                         VB_ERR_NO_PROFILE);
     }
 }
 

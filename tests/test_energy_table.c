@@ -273,7 +273,7 @@ static void test_table1_with_tables(void **state)
     (void)state;
     assert_int_equal(vb_ie_table_init(&wh, VB_IE_WARR_HUNTLEY, 0.91), VB_OK);
     for (i = 0; i < 3; ++i) {
-        vb_params p = vb_params_default();
+        vb_params p = vb_paper_params();
         vb_result a, b;
         p.V = V[i];
         assert_int_equal(vb_solve(&p, &a, NULL), VB_OK);
@@ -284,7 +284,7 @@ static void test_table1_with_tables(void **state)
         VB_ASSERT_CLOSE(b.Tm, a.Tm, 1e-8, 0, "Table 1, WH table vs exact WH");
     }
     {
-        vb_params p = vb_params_default();
+        vb_params p = vb_paper_params();
         vb_result r;
         p.input = VB_INPUT_WH_TABLE;
         assert_int_equal(vb_solve(&p, &r, NULL), VB_ERR_INVALID_ARGUMENT); /* no table */

@@ -279,7 +279,7 @@ static int ref_branch_solution(const vb_params *p, double N, int upper, double e
    and far above give too_dense. */
 static void test_dense_capacity_bisection(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     double lo = 1000.0, hi = 2000.0;
     int i, st;
@@ -317,7 +317,7 @@ static void test_dense_capacity_bisection(void **state)
    no other root), so N = 1540 is too_dense. */
 static void test_dense_capacity_is_the_models(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     vb_profile prof;
     ref s;
@@ -347,7 +347,7 @@ static void test_dense_capacity_is_the_models(void **state)
    ~1e-10. */
 static void test_dense_two_solutions_near_peak(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     vb_profile prof;
     ref up, low;
@@ -386,7 +386,7 @@ static void test_dense_two_solutions_near_peak(void **state)
    Tolerances: 1e-6 relative (100 x rtol). */
 static void test_dense_second_solution_past_the_fold(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r, w;
     vb_profile prof;
     ref low;
@@ -426,7 +426,7 @@ static void test_dense_second_solution_past_the_fold(void **state)
    ~26 shots; the search adds 80-130 (printed). */
 static void test_dense_single_solution(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_model m;
     vb_result r, q;
     ref end;
@@ -436,7 +436,7 @@ static void test_dense_single_solution(void **state)
     assert_int_equal(vb_model_init(&m, &p), VB_OK);
     assert_true(ref_branch_root(&m, 0.15634, 0, 3.860, 3.875, 300, &end));
     if (!(end.N > 1393.0)) fail_msg("colder branch at eta0 0.15634 holds N = %.3f, expected > 1393", end.N);
-    p = vb_params_default();
+    p = vb_paper_params();
     p.N = 1390.0;
     st = solve(&p, &r, NULL);
     check_solution(&p, &r, st, NULL, "N = 1390");
@@ -449,7 +449,7 @@ static void test_dense_single_solution(void **state)
     VB_ASSERT_CLOSE(q.eta0, r.eta0, 0, 0, "the search does not change the answer");
     print_message("  N = 1390: %ld shots with the search, %ld without\n", r.n_shots, q.n_shots);
     assert_true(q.n_shots < r.n_shots);
-    p = vb_params_default();
+    p = vb_paper_params();
     p.N = 1200.0;
     st = solve(&p, &r, NULL);
     check_solution(&p, &r, st, NULL, "N = 1200");
@@ -493,12 +493,12 @@ static void check_reported_second(vb_params p, int with_profile, const char *wha
 
 static void test_dense_second_solution_hard(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     (void)state;
     p.V = 2.0;
     p.N = 1925.0;
     check_reported_second(p, 1, "V* = 2, N = 1925");
-    p = vb_params_default();
+    p = vb_paper_params();
     p.N = 148.3;
     p.V = 2.78;
     p.R = 4.44;
@@ -510,7 +510,7 @@ static void test_dense_second_solution_hard(void **state)
     /* a second at its branch's very end (eta_max 0.2499994): the coarse shots of a warm start collapse 1e-5
        away from it, so that warm start must switch to finer shots (a review found it fell back to the
        cold search and returned the first solution) */
-    p = vb_params_default();
+    p = vb_paper_params();
     p.N = 1529.92;
     p.R = 14.759;
     p.V = 0.853198;
@@ -527,7 +527,7 @@ static void test_dense_second_solution_hard(void **state)
    it) and reported the first solution as a second one, 5e-5 away; and a Knudsen top with "always". */
 static void test_dense_no_false_second(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     int st;
     (void)state;
@@ -538,7 +538,7 @@ static void test_dense_no_false_second(void **state)
     check_solution(&p, &r, st, NULL, "V* = 3, N = 2000, rtol 1e-4");
     assert_true(r.eta_max >= VB_SECOND_CHECK_ETA); /* the search ran */
     assert_int_equal(r.second_solution, 0);
-    p = vb_params_default();
+    p = vb_paper_params();
     p.N = 157.68;
     p.R = 5.1916;
     p.V = 1.47729;
@@ -560,7 +560,7 @@ static void test_dense_no_false_second(void **state)
    alone). N = 700 is far beyond and too_dense; N = 10 solves easily. */
 static void test_narrow_cell(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     vb_profile prof;
     ref s;
@@ -590,7 +590,7 @@ static void test_narrow_cell(void **state)
    ------------------------------------------------------------------------------------------------ */
 static void test_nearly_elastic(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result a, b;
     (void)state;
     p.e = 0.999;
@@ -599,7 +599,7 @@ static void test_nearly_elastic(void **state)
     expect_solution(&p, &b, "e = 1, e_w = 0.68");
     /* continuous in e: the grain-grain loss at e = 0.999 is 0.2 % of that at e = 0.91 */
     VB_ASSERT_CLOSE(a.zm, b.zm, 0.02, 0, "z_m* at e = 0.999 within 2 % of e = 1");
-    p = vb_params_default();
+    p = vb_paper_params();
     p.e_w = 1.0; /* no wall loss */
     expect_solution(&p, &a, "e_w = 1");
 }
@@ -642,7 +642,7 @@ static double ie_of(vb_energy_input in, double T, double V, double e_b)
 
 static void isothermal_case(vb_energy_input in, const char *name)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     vb_profile prof;
     double Tc, a = 1e-3, b = 1e4, lo, hi, eta0, zt = 50.0, R2, Jscale, s0 = 0, s1 = 0;
@@ -713,7 +713,7 @@ static void test_isothermal_elastic_richman(void **state)
    no_steady_state); e = e_w = e_b = 1 under Warr-Huntley likewise (I_e* > 0 at every T*) */
 static void test_no_loss_anywhere(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     (void)state;
     p.e = p.e_w = 1.0;
     p.input = VB_INPUT_KUMARAN;
@@ -728,7 +728,7 @@ static void test_no_loss_anywhere(void **state)
    ------------------------------------------------------------------------------------------------ */
 static void test_very_dilute(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     (void)state;
     p.N = 10.0;
@@ -739,7 +739,7 @@ static void test_very_dilute(void **state)
 
 static void test_very_hot(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r5, r10;
     (void)state;
     p.V = 5.0;
@@ -756,7 +756,7 @@ static void test_very_hot(void **state)
    are too_dense, 10 grains solve. */
 static void test_weak_base(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     vb_physical ph;
     (void)state;
@@ -775,13 +775,13 @@ static void test_weak_base(void **state)
     ph.amp = 0.05e-3; /* A0 omega^2 = 4.9 m/s^2 < g */
     ph.e = ph.e_b = 0.91;
     ph.e_w = 0.68;
-    p = vb_params_default();
+    p = vb_paper_params();
     assert_int_equal(vb_params_from_physical(&ph, &p), VB_ERR_NOT_FLUIDIZED);
 }
 
 static void test_wide_cell(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r, nowall;
     (void)state;
     p.R = 1000.0;
@@ -798,7 +798,7 @@ static void test_wide_cell(void **state)
 
 static void test_z_top(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r20, r200;
     (void)state;
     p.z_top = 20.0;
@@ -811,7 +811,7 @@ static void test_z_top(void **state)
 
 static void test_tolerances(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result loose, tight;
     (void)state;
     p.rtol = 1e-2;
@@ -834,7 +834,7 @@ static void test_tolerances(void **state)
 static void test_slow_newton_band(void **state)
 {
     static const double rtols[4] = {1.56e-8, 2.07e-8, 2.28e-8, 2.76e-8};
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     vb_profile prof;
     double zm0 = 0.0;

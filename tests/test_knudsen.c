@@ -25,7 +25,7 @@ typedef struct kcase {
 static void solve_case(kcase *c, vb_top top, double V, double N)
 {
     int st;
-    c->p = vb_params_default();
+    c->p = vb_paper_params();
     c->p.top = top;
     c->p.V = V;
     c->p.N = N;
@@ -229,7 +229,7 @@ static void test_radial_under_3_percent(void **state)
     (void)state;
     for (i = 0; i < 2; ++i)
         for (j = 0; j < 3; ++j) {
-            vb_params p = vb_params_default();
+            vb_params p = vb_paper_params();
             vb_result h, r;
             p.N = Ns[i];
             p.V = KV[j];
@@ -326,13 +326,13 @@ static void check_gap_bed(vb_params p, double N_below, double N_gap, double N_ab
 
 static void test_knudsen_gap(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     (void)state;
     p.R = 7.559; p.V = 4.738; p.z_top = 172.3; p.e = 0.9; p.e_w = 0.563; p.e_b = 0.533;
     p.top = VB_TOP_KNUDSEN_R;
     p.flux = VB_FLUX_FOURIER;
     check_gap_bed(p, 80.0, 90.0, 100.0, 1);
-    p = vb_params_default();
+    p = vb_paper_params();
     p.R = 60.69; p.V = 6.27; p.z_top = 33.56; p.e = 0.518; p.e_w = 0.611; p.e_b = 0.672;
     p.top = VB_TOP_KNUDSEN_V;
     p.flux = VB_FLUX_FOURIER;
@@ -347,7 +347,7 @@ static void test_knudsen_gap(void **state)
    knudsen_gap status existed. Tolerances: 1e-4 relative on eta0 and z_c (rtol 1.27e-4). */
 static void test_knudsen_nonmonotone_N(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     (void)state;
     p.N = 183.78496875062348; p.R = 16.742275725704513; p.V = 1.5746218152554674;
@@ -368,7 +368,7 @@ static void test_knudsen_nonmonotone_N(void **state)
    Tolerances: 1e-4 relative (rtol 5.2e-5). */
 static void test_knudsen_newton_from_jump(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     (void)state;
     p.N = 2535.5088362097226; p.R = 39.952995380878008; p.V = 8.2923623080662114;

@@ -8,7 +8,7 @@ static const double PI = 3.14159265358979323846;
 
 static vb_model make_model(vb_flux_law law, vb_eos eos, double e, double ew)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_model m;
     p.flux = law;
     p.eos = eos;
@@ -149,23 +149,31 @@ static void test_rhs_rejects_outside_domain(void **state)
 
 static void test_model_init_checks(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_model m;
     (void)state;
     p.e = 0.1; /* kappa* - mu* < 0: Brey's law has a negative conductivity in the dilute limit */
     assert_int_equal(vb_model_init(&m, &p), VB_ERR_ILL_POSED);
     p.flux = VB_FLUX_JENKINS; /* Jenkins has no mu term: fine at e = 0.1 */
     assert_int_equal(vb_model_init(&m, &p), VB_OK);
-    p = vb_params_default();
+    p = vb_paper_params();
     p.z_top = 0.0;
     p.rtol = 0.0;
     assert_int_equal(vb_model_init(&m, &p), VB_OK);
-    VB_ASSERT_CLOSE(m.p.z_top, 50.0, 0, 0, "0 means the default z_top");
+    VB_ASSERT_CLOSE(m.p.z_top, VB_ZTOP_OPEN, 0, 0, "0 is the open cell, the default");
+    p.z_top = -1.0;
+    assert_int_equal(vb_model_init(&m, &p), VB_ERR_INVALID_ARGUMENT);
+    p.z_top = VB_ZTOP_OPEN;
+    p.lid = 1; /* a lid needs a height */
+    assert_int_equal(vb_model_init(&m, &p), VB_ERR_INVALID_ARGUMENT);
+    assert_true(strstr(vb_params_problem(&p), "lid") != NULL);
+    p.lid = 0;
+    assert_int_equal(vb_model_init(&m, &p), VB_OK);
     VB_ASSERT_CLOSE(m.p.rtol, 1e-8, 0, 0, "0 means the default rtol");
     p.flux = (vb_flux_law)7;
     assert_int_equal(vb_model_init(&m, &p), VB_ERR_INVALID_ARGUMENT);
     assert_non_null(vb_params_problem(&p));
-    p = vb_params_default();
+    p = vb_paper_params();
     p.second_check = (vb_second_check)2; /* only auto (0), always (1), never (-1) */
     assert_int_equal(vb_model_init(&m, &p), VB_ERR_INVALID_ARGUMENT);
     assert_true(strstr(vb_params_problem(&p), "second_check") != NULL);
@@ -177,7 +185,7 @@ static void test_model_init_checks(void **state)
 static void test_physical_front_end(void **state)
 {
     vb_physical ph;
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     double omega = 2.0 * PI * 50.0;
     (void)state;
     memset(&ph, 0, sizeof ph);
@@ -196,7 +204,7 @@ static void test_physical_front_end(void **state)
 /* A shot below the root collapses (positive residual by convention), one above overshoots (negative). */
 static void test_shot_outcomes(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_model m;
     vb_shot lo, hi;
     (void)state;
@@ -218,7 +226,7 @@ static vb_profile_node shot_nodes[VB_MAX_STEPS];
 
 static void test_shot_profile_domain(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_model m;
     vb_shot s;
     vb_profile prof;

@@ -39,7 +39,7 @@ static void fill_synthetic(vb_result *g, const double *N, int nN, const double *
 static void check_sweep_equals_cold(vb_top top)
 {
     static vb_result grid[NN * NV];
-    vb_params base = vb_params_default();
+    vb_params base = vb_paper_params();
     int i, j;
     base.top = top;
     assert_int_equal(vb_sweep(&base, GN, NN, GV, NV, grid), VB_OK);
@@ -84,7 +84,7 @@ static void test_sweep_equals_cold_knudsen(void **state)
 static void test_sweep_cheaper_than_cold(void **state)
 {
     static vb_result grid[NN * NV];
-    vb_params base = vb_params_default();
+    vb_params base = vb_paper_params();
     long warm = 0, cold = 0;
     int i, j;
     (void)state;
@@ -113,7 +113,7 @@ static void test_sweep_cheaper_than_cold(void **state)
    fewer shots than a cold solve (the cold nested start takes 14-25 shots on this grid). */
 static void test_warm_start_from_lower_V(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result prev, cold, warm;
     (void)state;
     p.second_check = VB_SECOND_NEVER; /* eta_max is 0.13-0.15 here: the search would run in both, equally */
@@ -227,7 +227,7 @@ static void test_fit_noisy_standard_errors(void **state)
 static void check_real_fit(double e_w, const double paper[4], const double pm[4])
 {
     static vb_result grid[NN * NV];
-    vb_params base = vb_params_default();
+    vb_params base = vb_paper_params();
     vb_scaling s;
     double ex[4], er[4], lo[4], hi[4];
     int k;
@@ -265,7 +265,7 @@ static void test_fit_real_grid(void **state)
 static void test_no_wall_dissipation(void **state)
 {
     static vb_result w[NN * NV], nw[NN * NV];
-    vb_params base = vb_params_default();
+    vb_params base = vb_paper_params();
     int i, j;
     (void)state;
     assert_int_equal(vb_sweep(&base, GN, NN, GV, NV, w), VB_OK);
@@ -289,7 +289,7 @@ static void test_sweep_partial_failure(void **state)
 {
     static const double Ns[3] = {350.0, 700.0, 5000.0}, Vs[2] = {1.0, 1.3};
     vb_result g[6];
-    vb_params base = vb_params_default();
+    vb_params base = vb_paper_params();
     vb_scaling s;
     int k;
     (void)state;
@@ -306,7 +306,7 @@ static void test_sweep_partial_failure(void **state)
 static void test_bad_arguments(void **state)
 {
     static vb_result g[NN * NV];
-    vb_params base = vb_params_default(), bad = vb_params_default();
+    vb_params base = vb_paper_params(), bad = vb_paper_params();
     vb_scaling s;
     double Nbad[NN] = {0.0, 500.0, 700.0, 1000.0};
     int k;

@@ -15,7 +15,7 @@ static void test_table1(void **state)
     int i;
     (void)state;
     for (i = 0; i < 3; ++i) {
-        vb_params p = vb_params_default();
+        vb_params p = vb_paper_params();
         vb_result r;
         p.V = TABLE1_V[i];
         assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
@@ -28,7 +28,7 @@ static void test_table1(void **state)
    and T_m*: composite Simpson on the dense output with dz = 0.005 (error ~ dz^4 eta'''' ~ 1e-9 relative). */
 static void test_conditions_and_profile_quadrature(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     vb_profile prof;
     double s0 = 0, s1 = 0, s2 = 0, dz = 0.005, eta, T;
@@ -69,7 +69,7 @@ static void test_converged(void **state)
     for (law = 0; law < 4; ++law)
         for (in = 0; in < 3; ++in)
             for (i = 0; i < 3; ++i) {
-                vb_params p = vb_params_default();
+                vb_params p = vb_paper_params();
                 vb_result a, b;
                 int st;
                 if (law != 0 && in != 0) continue;
@@ -95,7 +95,7 @@ static void test_loose_tolerance_same_root(void **state)
     int law;
     (void)state;
     for (law = 0; law < 2; ++law) {
-        vb_params p = vb_params_default();
+        vb_params p = vb_paper_params();
         vb_result a, b;
         p.flux = (vb_flux_law)law;
         p.rtol = 1e-4;
@@ -111,19 +111,19 @@ static void test_loose_tolerance_same_root(void **state)
    both (figure 8); Kumaran's input never extracts energy, so it gives a hotter bed than Warr-Huntley. */
 static void test_trends(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result base, hotter, more, nowall, kum;
     (void)state;
     assert_int_equal(vb_solve(&p, &base, NULL), VB_OK);
     p.V = 1.3;
     assert_int_equal(vb_solve(&p, &hotter, NULL), VB_OK);
-    p = vb_params_default();
+    p = vb_paper_params();
     p.N = 1000;
     assert_int_equal(vb_solve(&p, &more, NULL), VB_OK);
-    p = vb_params_default();
+    p = vb_paper_params();
     p.e_w = 1.0;
     assert_int_equal(vb_solve(&p, &nowall, NULL), VB_OK);
-    p = vb_params_default();
+    p = vb_paper_params();
     p.input = VB_INPUT_KUMARAN;
     assert_int_equal(vb_solve(&p, &kum, NULL), VB_OK);
     assert_true(hotter.zm > base.zm && hotter.Tm > base.Tm);
@@ -144,7 +144,7 @@ static void expect_invalid(vb_params p, int code)
 
 static void test_invalid_inputs(void **state)
 {
-    vb_params d = vb_params_default(), p;
+    vb_params d = vb_paper_params(), p;
     (void)state;
     p = d; p.N = 0; expect_invalid(p, VB_ERR_INVALID_ARGUMENT);
     p = d; p.N = -5; expect_invalid(p, VB_ERR_INVALID_ARGUMENT);
@@ -167,12 +167,12 @@ static void test_invalid_inputs(void **state)
 /* More grains than the model's cell holds: the base layer would need eta = 1/4. A distinct code. */
 static void test_too_dense(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     (void)state;
     p.N = 5000;
     expect_invalid(p, VB_ERR_TOO_DENSE);
-    p = vb_params_default();
+    p = vb_paper_params();
     p.flux = VB_FLUX_FOURIER;
     p.V = 0.74; /* the Fourier law's dense layer reaches eta = 1/4 below N = 700 (README) */
     assert_int_equal(vb_solve(&p, &r, NULL), VB_ERR_TOO_DENSE);
@@ -183,7 +183,7 @@ static void test_too_dense(void **state)
 
 static void test_profile_capacity(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result r;
     vb_profile prof;
     int needed;
@@ -201,7 +201,7 @@ static void test_profile_capacity(void **state)
 /* Bulk-only and profile solves report the same numbers (the profile is only a recording). */
 static void test_bulk_equals_profile_solve(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     vb_result a, b;
     vb_profile prof;
     (void)state;
@@ -233,7 +233,7 @@ static void test_warm_start(void **state)
     int i;
     (void)state;
     for (i = 0; i < 3; ++i) {
-        vb_params p = vb_params_default();
+        vb_params p = vb_paper_params();
         vb_result prev, cold, warm, warm2;
         p.V = 0.99 * TABLE1_V[i];
         assert_int_equal(vb_solve(&p, &prev, NULL), VB_OK);
@@ -255,34 +255,42 @@ static void test_warm_start(void **state)
     }
 }
 
-/* The error estimate bounds the true error against a solve at rtol 1e-12 (whose own error is ~1e-13). */
+/* The error estimate bounds the true error against a solve at rtol 1e-12 (whose own error is ~1e-13), for
+   a lid at the paper's z_top = 50 (integration and root errors only) and for the open cell (where the
+   analytic tail's error adds), and it is not uselessly loose: below 100 rtol. */
 static void test_error_estimate(void **state)
 {
     static const double tols[] = {1e-4, 1e-6, 1e-8};
-    int i, k;
+    int i, k, open;
     (void)state;
-    for (i = 0; i < 3; ++i) {
-        vb_params p = vb_params_default();
-        vb_result ref, r;
-        p.V = TABLE1_V[i];
-        p.rtol = 1e-12;
-        assert_int_equal(vb_solve(&p, &ref, NULL), VB_OK);
-        for (k = 0; k < 3; ++k) {
-            p.rtol = tols[k];
-            assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
-            VB_ASSERT_FINITE(r.err_zm);
-            assert_true(r.err_zm > 0.0 && r.err_Tm > 0.0);
-            if (!(fabs(r.zm - ref.zm) <= r.err_zm) || !(fabs(r.Tm - ref.Tm) <= r.err_Tm))
-                fail_msg("V* %.3f rtol %g: |dzm| %.3g vs est %.3g, |dTm| %.3g vs est %.3g", p.V, tols[k],
-                         fabs(r.zm - ref.zm), r.err_zm, fabs(r.Tm - ref.Tm), r.err_Tm);
-            assert_true(r.err_zm < 100.0 * tols[k] * r.zm); /* and it is not uselessly loose */
+    for (open = 0; open < 2; ++open)
+        for (i = 0; i < 3; ++i) {
+            vb_params p = vb_params_default();
+            vb_result ref, r;
+            if (!open) {
+                p.z_top = VB_ZTOP_PAPER;
+                p.lid = 1;
+            }
+            p.V = TABLE1_V[i];
+            p.rtol = 1e-12;
+            assert_int_equal(vb_solve(&p, &ref, NULL), VB_OK);
+            for (k = 0; k < 3; ++k) {
+                p.rtol = tols[k];
+                assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+                VB_ASSERT_FINITE(r.err_zm);
+                assert_true(r.err_zm > 0.0 && r.err_Tm > 0.0);
+                if (!(fabs(r.zm - ref.zm) <= r.err_zm) || !(fabs(r.Tm - ref.Tm) <= r.err_Tm))
+                    fail_msg("%s V* %.3f rtol %g: |dzm| %.3g vs est %.3g, |dTm| %.3g vs est %.3g", open ? "open" : "lid",
+                             p.V, tols[k], fabs(r.zm - ref.zm), r.err_zm, fabs(r.Tm - ref.Tm), r.err_Tm);
+                assert_true(r.err_zm < 100.0 * tols[k] * r.zm);
+                assert_true(r.err_Tm < 100.0 * tols[k] * r.Tm);
+            }
         }
-    }
 }
 
 static void test_presets(void **state)
 {
-    vb_params p = vb_params_default();
+    vb_params p = vb_paper_params();
     (void)state;
     assert_int_equal(vb_params_preset(&p, VB_PRESET_FAST), VB_OK);
     VB_ASSERT_CLOSE(p.rtol, 1e-5, 0, 0, "fast");

@@ -42,15 +42,15 @@ static void make_beds(void)
 {
     vb_params p;
     n_beds = 0;
-    add_bed("default", vb_params_default(), 1);
-    p = vb_params_default(); p.V = 0.74; add_bed("V* 0.74", p, 0);
-    p = vb_params_default(); p.V = 1.544; add_bed("V* 1.544", p, 1);
-    p = vb_params_default(); p.flux = VB_FLUX_JENKINS; add_bed("Jenkins", p, 0);
-    p = vb_params_default(); p.input = VB_INPUT_RICHMAN; p.rtol = 1e-11; add_bed("Richman rtol 1e-11", p, 1);
-    p = vb_params_default(); p.N = 10; add_bed("N 10", p, 0);
-    p = vb_params_default(); p.N = 5000; add_bed("N 5000 (too_dense)", p, 0);
-    p = vb_params_default(); p.flux = VB_FLUX_FOURIER; p.V = 0.74; add_bed("Fourier V* 0.74 (too_dense)", p, 0);
-    p = vb_params_default(); p.N = 1400; add_bed("N 1400 (a second solution)", p, 1);
+    add_bed("default", vb_paper_params(), 1);
+    p = vb_paper_params(); p.V = 0.74; add_bed("V* 0.74", p, 0);
+    p = vb_paper_params(); p.V = 1.544; add_bed("V* 1.544", p, 1);
+    p = vb_paper_params(); p.flux = VB_FLUX_JENKINS; add_bed("Jenkins", p, 0);
+    p = vb_paper_params(); p.input = VB_INPUT_RICHMAN; p.rtol = 1e-11; add_bed("Richman rtol 1e-11", p, 1);
+    p = vb_paper_params(); p.N = 10; add_bed("N 10", p, 0);
+    p = vb_paper_params(); p.N = 5000; add_bed("N 5000 (too_dense)", p, 0);
+    p = vb_paper_params(); p.flux = VB_FLUX_FOURIER; p.V = 0.74; add_bed("Fourier V* 0.74 (too_dense)", p, 0);
+    p = vb_paper_params(); p.N = 1400; add_bed("N 1400 (a second solution)", p, 1);
 }
 
 /* one solve's full output: the result and, if asked, the recorded profile */
@@ -277,7 +277,7 @@ static void test_no_fp_exceptions(void **state)
     for (i = 0; i < 3; ++i)
         for (law = 0; law < 4; ++law)
             for (in = 0; in < 3; ++in) {
-                vb_params p = vb_params_default();
+                vb_params p = vb_paper_params();
                 vb_result r;
                 vb_profile prof;
                 double eta, T;
@@ -294,7 +294,7 @@ static void test_no_fp_exceptions(void **state)
                 }
             }
     { /* the second-solution search, through its crossing and polish (the V* 0.74 beds above search and find none) */
-        vb_params p = vb_params_default();
+        vb_params p = vb_paper_params();
         vb_result r;
         ++step;
         p.N = 1400.0;

@@ -19,6 +19,15 @@
                      fabs(vb_a_ - vb_e_), vb_tol_, why);                                                        \
     } while (0)
 
+/* The paper's bed with its truncation at z_top = 50 (VB_PRESET_PAPER): most tests check numbers derived
+   there (Table 1, the capacities of the hard cases); tests of the open cell start from vb_params_default(). */
+static inline vb_params vb_paper_params(void)
+{
+    vb_params p = vb_params_default();
+    vb_params_preset(&p, VB_PRESET_PAPER);
+    return p;
+}
+
 #define VB_ASSERT_FINITE(x)                                                                                     \
     do {                                                                                                        \
         double vb_x_ = (double)(x);                                                                             \
