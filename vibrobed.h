@@ -2484,6 +2484,7 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
         vb__tail_eval(prof, (z - prof->z_c) / prof->T_c, eta, T);
         return VB_OK;
     }
+    if (prof->count < 1) return VB_ERR_OUT_OF_DOMAIN; /* all tail: nothing below z_c */
     {
         /* the last node ends at z_top up to the rounding of its z + h */
         double last_end = prof->nodes[prof->count - 1].z + prof->nodes[prof->count - 1].h;
@@ -2514,7 +2515,8 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
    ------------------------------------------------------------------------------------------------ */
 #define VB__T_COLLAPSE 1e-2  /* T* below this fraction of T0* counts as a collapsed shot (solutions seen stay
                                 above 0.13 T0*, the Fourier law's dense layer being the lowest) */
-#define VB__OPEN_ZMAX 1e9    /* an open cell's shot ends at its tail long before (VB_MAX_STEPS bounds it too) */
+#define VB__OPEN_ZMAX 1e6    /* an open cell's shot ends at its tail long before z = this times T0* (a scale
+                                height is ~T*; VB_MAX_STEPS bounds the work too) */
 #define VB__OPEN_ZREF 50.0   /* length scale of a collapsed open-cell shot's residual */
 #define VB__TAIL_SLOPE_MAX 0.5 /* a dilute tail steeper than this (Brey, e below ~0.7) converges too slowly */
 
@@ -2740,7 +2742,7 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
         return out->status;
     }
     open = m->p.z_top == VB_ZTOP_OPEN;
-    zend = open ? VB__OPEN_ZMAX : m->p.z_top;
+    zend = open ? VB__OPEN_ZMAX * vb__min(vb__max(T0, 1.0), 1e300) : m->p.z_top;
     ie = vb__energy_input(m->p.input, m->p.ie_table, T0, m->p.V, m->p.e_b);
     J0 = vb_base_flux(eta0, T0, ie);
     p0 = vb_base_gradient(m, eta0, T0, J0);
@@ -3462,8 +3464,10 @@ static void vb__assess_top(vb__solver *S, const vb_shot *fin, vb_result *r)
             r->err_zm += t.mass * fabs(t.z_mean - r->zm) / M0;
             r->err_Tm += t.mass * fabs(t.T_mean - r->Tm) / M0;
         }
-    } else if (m->p.z_top > 0.0 && !m->p.lid && fin->top_weight > 0.0) {
+    } else if (!m->p.lid && fin->top_weight > 0.0) {
+        /* a truncating top, or an open cell whose shot ended at its range (VB__OPEN_ZMAX) before the tail */
         double margin = 1.1 + 10.0 * fin->top_weight;
+        if (m->p.z_top == VB_ZTOP_OPEN) r->warnings |= VB_WARN_TOP_UNCONVERGED;
         if (!vb__truncation(S, fin, &r->trunc_zm, &r->trunc_Tm)) {
             /* no gradients: the tail's own share, at least */
             vb__open_view v = vb__open_view_of(m, fin);

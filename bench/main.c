@@ -109,8 +109,11 @@ static vb_params case_params(int c)
     p.N = cases[c].N;
     p.R = cases[c].R;
     p.V = cases[c].V;
-    /* like for like with the GSL peer, which finds one solution: the search for a second one (the dense bed
-       would run it) is measured on its own, in print_second */
+    /* like for like with the GSL peer, which solves the paper's model (J = 0 at z_top = 50, as a lid: no
+       truncation estimate) and finds one solution: the search for a second one (the dense bed would run
+       it) is measured on its own, in print_second, and the open cell in print_top */
+    p.z_top = VB_ZTOP_PAPER;
+    p.lid = 1;
     p.second_check = VB_SECOND_NEVER;
     return p;
 }
@@ -688,6 +691,44 @@ static void print_second(double min_total)
     printf("  (2nd err: max relative error of the second bed's z_m*, T_m* against rtol 1e-12; shots0: without the search)\n");
 }
 
+/* The open cell (the default) against the paper's z_top = 50 on the Table 1 beds: cold solves, time and
+   right-hand sides, and the open cell's error against an open-cell solve at rtol 1e-12. "50 (lid)" is the
+   bare solve; "50 (trunc.)" adds the estimate of what the truncation costs (two shots). */
+static void print_top(double min_total)
+{
+    static const double Vs[] = {0.740, 1.142, 1.544};
+    double lr = 0.0, lt = 0.0;
+    int i;
+    printf("\nThe top of the bed: the open cell against J = 0 at z_top = 50, Table 1 beds, rtol 1e-8, cold solves\n");
+    printf("  %6s %12s %12s %12s %9s %9s %9s %10s %10s %9s\n", "V*", "t open us", "t 50 lid us", "t 50 trunc", "RHS open",
+           "RHS 50", "RHS trunc", "open z_m*", "50 z_m*", "open err");
+    for (i = 0; i < 3; ++i) {
+        vb_params p = vb_params_default(), q;
+        vb_result ref_o;
+        bench_solve o, l, t;
+        int ro, rl, rt;
+        double to, tl, tt;
+        p.V = Vs[i];
+        p.second_check = VB_SECOND_NEVER;
+        q = p;
+        q.rtol = 1e-12;
+        vb_solve(&q, &ref_o, NULL);
+        to = bench_time_solve(vb_solve_fn, &p, &o, min_total, 3, 2000, &ro);
+        q = p;
+        q.z_top = VB_ZTOP_PAPER;
+        q.lid = 1;
+        tl = bench_time_solve(vb_solve_fn, &q, &l, min_total, 3, 2000, &rl);
+        q.lid = 0;
+        tt = bench_time_solve(vb_solve_fn, &q, &t, min_total, 3, 2000, &rt);
+        lr += log((double)o.n_rhs / l.n_rhs);
+        lt += log(to / tl);
+        printf("  %6.3f %12.1f %12.1f %12.1f %9ld %9ld %9ld %10.6f %10.6f %9.1e\n", Vs[i], 1e6 * to, 1e6 * tl, 1e6 * tt,
+               o.n_rhs, l.n_rhs, t.n_rhs, o.zm, l.zm, fmax(fabs(o.zm / ref_o.zm - 1.0), fabs(o.Tm / ref_o.Tm - 1.0)));
+    }
+    printf("  ==> TOP: open cell / z_top = 50, geometric mean over the three beds: %.2fx in time, %.2fx in RHS\n",
+           exp(lt / 3.0), exp(lr / 3.0));
+}
+
 int main(int argc, char **argv)
 {
     const char *dir = "build/bench";
@@ -722,6 +763,7 @@ int main(int argc, char **argv)
     print_checks();
     print_sweep(quick);
     print_second(min_total);
+    print_top(min_total);
     printf("\n");
     bench_energy();
     write_plot(dir);

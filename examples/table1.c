@@ -1,11 +1,20 @@
-/* The main demo: the paper's Table 1 (model columns) beside vibrobed's numbers, then the other heat-flux laws
-   and energy inputs for the same three beds. Needs only a C compiler: cc -O2 -I. examples/table1.c -lm */
+/* The main demo: the paper's Table 1 (model columns) beside vibrobed's numbers at the paper's z_top = 50, what
+   that truncation costs against the open cell, then the other heat-flux laws and energy inputs for the same
+   three beds. Needs only a C compiler: cc -O2 -I. examples/table1.c -lm */
 #define _POSIX_C_SOURCE 199309L
 #define VIBROBED_IMPLEMENTATION
 #include "vibrobed.h"
 
 #include <stdio.h>
 #include <time.h>
+
+/* The paper's model: its truncation of the open cell at z_top = 50 (VB_PRESET_PAPER). */
+static vb_params paper(void)
+{
+    vb_params p = vb_params_default();
+    vb_params_preset(&p, VB_PRESET_PAPER);
+    return p;
+}
 
 static double now_ms(void)
 {
@@ -26,7 +35,7 @@ int main(void)
     printf("Brey heat flux, Warr-Huntley input, Carnahan-Starling, rtol 1e-8\n\n");
     printf("  V*     paper z_m*  vibrobed z_m*  diff    paper T_m*  vibrobed T_m*  diff    eta0     T0*     ms\n");
     for (i = 0; i < 3; ++i) {
-        vb_params p = vb_params_default();
+        vb_params p = paper();
         vb_result r;
         double t0, ms;
         int st;
@@ -44,7 +53,23 @@ int main(void)
                100.0 * (r.Tm / paper_Tm[i] - 1.0), r.eta0, r.T0, ms);
     }
 
-    printf("\nOther closures for the same beds (z_m* / T_m*):\n");
+    printf("\nWhat the paper's z_top = 50 costs: the open cell (vibrobed's default, J -> 0 as z* -> infinity)\n");
+    printf("  V*     z_m* at 50  open cell   change   T_m* at 50  open cell   change   weight on the top at 50\n");
+    for (i = 0; i < 3; ++i) {
+        vb_params p = paper();
+        vb_result r50, ro;
+        p.V = V[i];
+        if (vb_solve(&p, &r50, NULL) != VB_OK) continue;
+        p.z_top = VB_ZTOP_OPEN;
+        if (vb_solve(&p, &ro, NULL) != VB_OK) {
+            worst_fail = 1;
+            continue;
+        }
+        printf("  %.3f  %9.4f   %9.4f   %+6.3f%%  %9.4f   %9.4f   %+6.3f%%  %.2e\n", V[i], r50.zm, ro.zm,
+               100.0 * (ro.zm / r50.zm - 1.0), r50.Tm, ro.Tm, 100.0 * (ro.Tm / r50.Tm - 1.0), r50.top_weight);
+    }
+
+    printf("\nOther closures for the same beds at z_top = 50 (z_m* / T_m*):\n");
     printf("  %-32s %-17s %-17s %-17s\n", "heat flux + energy input", "V* = 0.740", "V* = 1.142", "V* = 1.544");
     for (f = 0; f < 4; ++f) {
         for (in = 0; in < 3; ++in) {
@@ -54,7 +79,7 @@ int main(void)
             snprintf(label, sizeof label, "%s + %s", flux_names[f], input_names[in]);
             printf("  %-32s", label);
             for (i = 0; i < 3; ++i) {
-                vb_params p = vb_params_default();
+                vb_params p = paper();
                 vb_result r;
                 int st;
                 p.V = V[i];
@@ -75,11 +100,11 @@ int main(void)
         static vb_ie_table sine;
         double t0 = now_ms();
         if (vb_ie_table_init(&sine, VB_IE_SINE, 0.91) == VB_OK) {
-            printf("\nThe sinusoidal base itself (table built in %.1f s) beside the triangle mapping and the paper:\n",
+            printf("\nThe sinusoidal base itself (table built in %.1f s) beside the triangle mapping and the paper, z_top = 50:\n",
                    (now_ms() - t0) * 1e-3);
             printf("  V*     paper z_m*  triangle  sine      change    paper T_m*  triangle  sine      change\n");
             for (i = 0; i < 3; ++i) {
-                vb_params p = vb_params_default();
+                vb_params p = paper();
                 vb_result tri, sin_r;
                 p.V = V[i];
                 if (vb_solve(&p, &tri, NULL) != VB_OK) continue;

@@ -85,11 +85,13 @@ static int fail(const char *status, const char *message, int code)
 static void json_warnings(int bits, char *out, size_t size)
 {
     size_t n = 0;
-    int b;
+    int k;
     n += (size_t)snprintf(out + n, size - n, "[");
-    for (b = 1; b > 0 && n < size; b <<= 1)
+    for (k = 0; k < 30 && n < size; ++k) {
+        int b = 1 << k;
         if ((bits & b) && vb_warning_name(b))
             n += (size_t)snprintf(out + n, size - n, "%s\"%s\"", n > 1 ? "," : "", vb_warning_name(b));
+    }
     if (n < size) snprintf(out + n, size - n, "]");
 }
 

@@ -89,7 +89,8 @@ static const opt OPTIONS[] = {
     {"--T", V_NUM},       {"--flux", V_FLUX},   {"--input", V_INPUT},   {"--eos", V_EOS},     {"--preset", V_PRESET},
     {"--top", V_TOP},     {"--guess", V_GUESS}, {"--bulk", V_FLAG},     {"--N", V_LIST},      {"--V", V_LIST},
     {"--n", V_NUM},       {"-N", V_NUM},        {"--", V_FLAG},         {"--N=700", V_FLAG},  {"--unknown", V_NUM},
-    {"", V_FLAG},         {"--e", V_FLAG},      {"--rtol", V_FLAG},     {"--second", V_SECOND},
+    {"", V_FLAG},         {"--e", V_FLAG},      {"--rtol", V_FLAG},     {"--second", V_SECOND}, {"--lid", V_FLAG},
+    {"--Hdim", V_NUM},
 };
 
 static const char *const NUMS[] = {"0",     "-0",   "1",     "-1",    "0.5",   "700",    "14",     "1.142", "0.91",
@@ -97,7 +98,7 @@ static const char *const NUMS[] = {"0",     "-0",   "1",     "-1",    "0.5",   "
                                    "abc",   "",     " 1",    "1 ",    "0x10",  "1e",     "2.5e-1", "1e308", "4.9e-324",
                                    "1.0",   "50",   "200",   "0.01",  "5e-3",  "0.07",   "50",     "3e-3",  "0.999"};
 /* z_top below ~2 or huge is a 0.1-0.2 s too_dense / not_fluidized solve (5 s instrumented): kept out */
-static const char *const ZTOPS[] = {"5", "20", "50", "200", "0", "-1", "nan", "inf", "-inf", "abc", "", "1e-300", "2e1"};
+static const char *const ZTOPS[] = {"5", "20", "50", "200", "auto", "open", "0", "-1", "nan", "inf", "-inf", "abc", "", "1e-300", "2e1"};
 static const char *const RTOLS[] = {"1e-3", "1e-2", "1e-4", "0.1", "1e-14", "1e-13", "0", "nan", "-1", "abc", "0.05"};
 static const char *const REPEATS[] = {"1", "2", "3", "0", "-1", "1.5", "100001", "1e9", "nan", "abc", ""};
 static const char *const DZS[] = {"0.25", "1", "0.05", "0", "-1", "inf", "nan", "1e-300", "1e300", "abc", "5"};
@@ -106,7 +107,7 @@ static const char *const LISTS[] = {"350,700", "0.74:1.544:2", "1,2,3", "1:2:65"
 static const char *const FLUXES[] = {"brey", "jenkins", "fourier", "fourier-nog0", "Brey", "", "fourier-"};
 static const char *const INPUTS[] = {"wh", "richman", "kumaran", "WH", "", "x"};
 static const char *const EOSES[] = {"cs", "ideal", "vdw", ""};
-static const char *const PRESETS[] = {"fast", "default", "precise", "slow", ""};
+static const char *const PRESETS[] = {"fast", "default", "precise", "paper", "slow", ""};
 static const char *const TOPS[] = {"hydro", "knudsen-v", "knudsen-r", "knudsen", ""};
 static const char *const SECONDS[] = {"auto", "always", "never", "Never", "1", ""};
 static const char *const GUESSES[] = {"0.09,4.5",  "0.09,4.5,1,0,0,1", "0.3,4",   "0,1",        "nan,nan",

@@ -13,11 +13,12 @@
      - closures evaluated inside their documented domain (0 <= eta < 1/4, T* > 0, restitutions in (0, 1],
        moderate magnitudes) are finite; vb_energy_input_eval is ok exactly for valid arguments (or
        nonfinite when the value overflows), and then finite; V* = 0 gives -4 (1 - e_b^2) T*^2;
-     - vb_profile_eval is ok exactly on [0, z_top], and then in range.
+     - vb_profile_eval is ok exactly on [0, z_top] (and above with a tail), and then in range; after a failed
+       solve it is no_profile; warnings are known bits, top_weight in [0, 1), 0 for an open cell.
 
    Cost: a full solve of an arbitrary bed can take a second (a weak base and a dense bed: 1000+ shots), so
    vb_solve runs only for beds in a box (cheap_bed: rtol >= 1e-4, V* in [0.7, 10], R* in [4, 1000],
-   N in [1, 2 R*^2], z_top in [5, 200], restitutions >= 0.5; laws, inputs, EOS, tops and warm starts
+   N in [1, 2 R*^2], z_top open or in [5, 200], restitutions >= 0.5; laws, inputs, EOS, tops and warm starts
    unrestricted); every other input still goes through vb_params_problem, vb_model_init and one vb_shoot.
 
    e = e_w = 1 (the isothermal bed): J0* vanishes and J_top/J0* is 0/0, so there the flux residual must
@@ -111,7 +112,7 @@ static int all_finite_result(const vb_result *r)
     const double v[] = {r->eta0, r->T0, r->dT0, r->zm, r->Tm, r->N, r->J0, r->ie, r->flux_residual,
                         r->number_residual, r->zc, r->fail_z, r->err_zm, r->err_Tm, r->jac[0][0], r->jac[0][1],
                         r->jac[1][0], r->jac[1][1], r->eta_max, r->second_eta0, r->second_T0, r->second_zm,
-                        r->second_Tm, r->second_eta_max};
+                        r->second_Tm, r->second_eta_max, r->top_weight, r->z_tail, r->trunc_zm, r->trunc_Tm};
     size_t i;
     for (i = 0; i < sizeof v / sizeof v[0]; ++i)
         if (!isfinite(v[i])) return 0;
@@ -139,9 +140,10 @@ static void print_context(void)
    tests/test_hard_cases.c covers them instead. */
 static int cheap_bed(const vb_params *p)
 {
-    double rtol = p->rtol == 0.0 ? 1e-8 : p->rtol, zt = p->z_top == 0.0 ? 50.0 : p->z_top;
+    double rtol = p->rtol == 0.0 ? 1e-8 : p->rtol, zt = p->z_top;
     return rtol >= 1e-4 && p->V >= 0.7 && p->V <= 10.0 && p->R >= 4.0 && p->R <= 1000.0 && p->N >= 1.0 &&
-           p->N <= 2.0 * p->R * p->R && zt >= 5.0 && zt <= 200.0 && p->e >= 0.5 && p->e_w >= 0.5 && p->e_b >= 0.5;
+           p->N <= 2.0 * p->R * p->R && (zt == VB_ZTOP_OPEN || (zt >= 5.0 && zt <= 200.0)) && p->e >= 0.5 &&
+           p->e_w >= 0.5 && p->e_b >= 0.5;
 }
 
 static void fuzz_solve_params(reader *rd)
@@ -160,7 +162,8 @@ static void fuzz_solve_params(reader *rd)
     p.flux = (vb_flux_law)rd_enum(rd, 4);
     p.input = (vb_energy_input)rd_enum(rd, 3);
     p.eos = (vb_eos)rd_enum(rd, 2);
-    p.z_top = rd_double(rd, 5.0, 200.0, 1);
+    p.z_top = rd_u8(rd) & 1 ? VB_ZTOP_OPEN : rd_double(rd, 5.0, 200.0, 1);
+    p.lid = p.z_top > 0.0 ? (int)(rd_u8(rd) & 1) : 0;
     p.top = (vb_top)rd_enum(rd, 3);
     p.rtol = rd_double(rd, 1e-4, 0.05, 1);
     p.second_check = (vb_second_check)(rd_enum(rd, 3) - 1); /* auto, always, never, or one past: invalid */
@@ -217,6 +220,11 @@ static void fuzz_solve_params(reader *rd)
         CHECK(fabs(r.number_residual) <= tol, "number residual %g > %g", r.number_residual, tol);
         CHECK(fabs(r.N / p.N - 1.0) <= tol, "N %g vs %g", r.N, p.N);
         CHECK(r.eta_max >= r.eta0 && r.eta_max < 0.25, "eta_max %g (eta0 %g)", r.eta_max, r.eta0);
+        CHECK((r.warnings & ~(VB_WARN_TOP_TRUNCATION | VB_WARN_TOP_UNCONVERGED)) == 0, "unknown warnings %d", r.warnings);
+        CHECK(r.top_weight >= 0.0 && r.top_weight < 1.0 &&
+                  (p.z_top > 0.0 || r.top_weight == 0.0 || (r.warnings & VB_WARN_TOP_UNCONVERGED)),
+              "top_weight %g", r.top_weight);
+        CHECK(r.err_zm >= 0.0 && r.err_Tm >= 0.0, "error estimates %g %g", r.err_zm, r.err_Tm);
         if (r.second_eta0 != 0.0) { /* a reported second solution: a distinct bed in the model's domain, and a
                                       solution: one shot there at 1e-6 holds both residuals to 1e-4 */
             vb_params q = p;
@@ -251,7 +259,11 @@ static void fuzz_solve_params(reader *rd)
     } else {
         CHECK(r.eta0 == 0.0 && r.T0 == 0.0 && r.zm == 0.0 && r.Tm == 0.0 && r.N == 0.0, "half-written result (%s)",
               vb_status_name(st));
-        if (use_prof & 1) CHECK(prof.count == 0, "profile count %d after %s", prof.count, vb_status_name(st));
+        if (use_prof & 1) {
+            double eta;
+            CHECK(prof.count == 0, "profile count %d after %s", prof.count, vb_status_name(st));
+            CHECK(vb_profile_eval(&prof, 1.0, &eta, NULL) == VB_ERR_NO_PROFILE, "a failed solve's profile evaluates");
+        }
         if (st == VB_ERR_PROFILE_CAPACITY) CHECK((use_prof & 1) && prof.needed > prof.capacity, "capacity status");
     }
     g_cur = NULL;
@@ -363,7 +375,7 @@ static void fuzz_energy_input(reader *rd)
     }
 }
 
-/* a profile recorded once from the default bed, evaluated anywhere */
+/* a profile recorded once from the default bed (an open cell: nodes, then the analytic tail), evaluated anywhere */
 static vb_profile_node p_nodes[VB_MAX_STEPS];
 static vb_profile g_prof;
 static int g_prof_ready;
@@ -386,7 +398,7 @@ static void fuzz_profile_eval(reader *rd)
     st = vb_profile_eval(&pr, z, (rd_u8(rd) & 1) ? &eta : NULL, &T);
     CHECK(st == VB_OK || st == VB_ERR_OUT_OF_DOMAIN || st == VB_ERR_INVALID_ARGUMENT || st == VB_ERR_PROFILE_CAPACITY,
           "profile eval %d", st);
-    ok = isfinite(z) && z >= 0.0 && z <= pr.z_top;
+    ok = isfinite(z) && z >= 0.0 && (z <= pr.z_top || pr.has_tail); /* the default bed: an open cell's tail above */
     if (pr.count == g_prof.count && pr.needed <= pr.count) {
         CHECK((st == VB_OK) == ok, "z %g: %s", z, vb_status_name(st));
         if (st == VB_OK) CHECK(isfinite(T) && T > 0.0 && (eta == -1 || (eta >= 0.0 && eta < 0.25)), "z %g eta %g T %g", z, eta, T);

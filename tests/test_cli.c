@@ -226,12 +226,40 @@ static void test_second_cli(void **state)
     expect_error("solve --second", "invalid_argument");
 }
 
+/* The top: the open cell by default and as --ztop auto; --ztop 50 truncates (warning, estimate); a lid from
+   --Hdim is --ztop H/d - 1 --lid; the warnings array is always printed. */
+static void test_top_cli(void **state)
+{
+    double zm_open, zm_lid;
+    (void)state;
+    assert_int_equal(run("solve --bulk"), 0);
+    assert_non_null(strstr(out, "\"ztop\":\"open\""));
+    assert_non_null(strstr(out, "\"warnings\":[]"));
+    zm_open = json_number("zm");
+    assert_int_equal(run("solve --bulk --ztop auto"), 0);
+    VB_ASSERT_CLOSE(json_number("zm"), zm_open, 0, 0, "auto is the default");
+    assert_int_equal(run("solve --bulk --ztop 50"), 0);
+    assert_non_null(strstr(out, "\"warnings\":[\"top_truncation\"]"));
+    VB_ASSERT_CLOSE(json_number("zm") + json_number("trunc_zm"), zm_open, 1e-4, 0, "the estimate reaches the open cell");
+    assert_int_equal(run("solve --bulk --preset paper"), 0);
+    VB_ASSERT_CLOSE(json_number("zm"), 4.75391438, 1e-8, 0, "the paper preset: Table 1's z_top = 50");
+    assert_int_equal(run("solve --bulk --d 0.005 --Rdim 0.07 --freq 50 --amp 0.0011385 --Hdim 0.2"), 0);
+    assert_non_null(strstr(out, "\"lid\":true"));
+    zm_lid = json_number("zm");
+    assert_int_equal(run("solve --bulk --d 0.005 --Rdim 0.07 --freq 50 --amp 0.0011385 --ztop 39 --lid"), 0);
+    VB_ASSERT_CLOSE(json_number("zm"), zm_lid, 0, 0, "--Hdim H is --ztop H/d - 1 --lid");
+    assert_true(json_number("top_weight") > 0.0);
+    expect_error("solve --ztop 0", "invalid_argument");
+    expect_error("solve --lid", "invalid_argument");
+    expect_error("solve --d 0.005 --Rdim 0.07 --freq 50 --amp 0.0011385 --Hdim 0.004", "invalid_argument");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_solve_json),   cmocka_unit_test(test_solve_options), cmocka_unit_test(test_physical_inputs),
         cmocka_unit_test(test_profile_csv),  cmocka_unit_test(test_ie),            cmocka_unit_test(test_errors),
-        cmocka_unit_test(test_warm_cli),     cmocka_unit_test(test_second_cli),
+        cmocka_unit_test(test_warm_cli),     cmocka_unit_test(test_second_cli),    cmocka_unit_test(test_top_cli),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

@@ -14,14 +14,16 @@ VSTAR="0.74 1.142 1.544"                 # Table 1 / Figures 2-3
 GRID_N="350,500,700,1000"                # Figures 5-8 and Table 2
 GRID_V_FIG="0.74:1.544:9"                # Figures 5-8: a finer V* grid for the curves
 GRID_V_TAB="0.74:1.544:6"                # Table 2 and the Knudsen summary: the grid the issue names
-ZTOP=50                                  # the model's z_top (the CLI default)
+ZTOP=50                                  # the paper's z_top (the CLI's default is the open cell)
 
 json() { sed -n "s/.*\"$2\":\([^,}]*\).*/\1/p" <<<"$1"; } # json LINE KEY -> value
+# the CLI with the paper's truncation at z_top = 50 (an explicit --ztop later on the line wins)
+vbp() { local cmd=$1; shift; "$VB" "$cmd" --ztop "$ZTOP" "$@"; }
 
 # ---- Figures 2-3: profiles, Brey and Jenkins, at the three V* ---------------------------------------------
 for flux in brey jenkins; do
   for V in $VSTAR; do
-    "$VB" profile --flux "$flux" --V "$V" --dz 0.1 >"$OUT/prof_${flux}_${V}.csv"
+    vbp profile --flux "$flux" --V "$V" --dz 0.1 >"$OUT/prof_${flux}_${V}.csv"
   done
 done
 
@@ -29,8 +31,8 @@ done
 echo "top,zc,zm,Tm" >"$OUT/fig4_zc.csv"
 for top in hydro knudsen-v knudsen-r; do
   f="$OUT/fig4_${top}.csv"
-  "$VB" profile --V 1.142 --top "$top" --dz 0.05 >"$f"
-  s=$("$VB" solve --V 1.142 --top "$top" --bulk)
+  vbp profile --V 1.142 --top "$top" --dz 0.05 >"$f"
+  s=$(vbp solve --V 1.142 --top "$top" --bulk)
   zc=$(json "$s" zc)
   echo "$top,$zc,$(json "$s" zm),$(json "$s" Tm)" >>"$OUT/fig4_zc.csv"
   last=$(tail -1 "$f" | cut -d, -f1)
@@ -54,7 +56,7 @@ done
 # ---- Figures 5-8: grids of (N, V*) for each top and without wall dissipation --------------------------------
 scal() { # scal NAME VLIST [options]: the grid as CSV, the exponents as JSON
   local name=$1 vl=$2; shift 2
-  "$VB" scaling --N "$GRID_N" --V "$vl" "$@" >"$OUT/$name.out"
+  vbp scaling --N "$GRID_N" --V "$vl" "$@" >"$OUT/$name.out"
   grep -v '^{' "$OUT/$name.out" >"$OUT/$name.csv"
   grep '^{' "$OUT/$name.out" >"$OUT/$name.json"
   rm -f "$OUT/$name.out"
@@ -145,17 +147,30 @@ paste -d, "$OUT/knudsen_hydro.csv" "$OUT/knudsen_v.csv" "$OUT/knudsen_r.csv" | a
   }' >"$OUT/knudsen.md"
 # how much of that largest change is the hydrodynamic top's z_top: the same bed with J = 0 imposed at 120
 read -r mn mv mc <"$OUT/knudsen_maxr.txt"
-h50=$(json "$("$VB" solve --N "$mn" --V "$mv" --bulk)" zm)
-h120=$(json "$("$VB" solve --N "$mn" --V "$mv" --bulk --ztop 120)" zm)
+h50=$(json "$(vbp solve --N "$mn" --V "$mv" --bulk)" zm)
+h120=$(json "$(vbp solve --N "$mn" --V "$mv" --bulk --ztop 120)" zm)
 awk -v n="$mn" -v v="$mv" -v c="$mc" -v a="$h50" -v b="$h120" 'BEGIN {
   printf "- At N = %s, V* = %s the hydrodynamic z_m* itself rises by %.2f %% when z_top goes from 50 to 120 (the radial\n", n, v, 100 * (b / a - 1)
   printf "  criterion: %+.2f %%): the Knudsen tail runs to infinity, the hydrodynamic bed is cut off at z_top, and in this\n", c
   print "  dilute, hot bed the grains above z* = 50 weigh in z_m*. The change is mostly the cut, not the criterion." }' >>"$OUT/knudsen.md"
 rm -f "$OUT/knudsen_maxr.txt"
 
+# ---- z_top: z_m* and T_m* against the height where J = 0 is imposed, over their open-cell values -----------
+# the paper's beds at V* = 1.142 and 1.544, and 1 mm beads in a 7 cm cell at 50 Hz, 1.5 mm (V* = 3.364, R* = 70)
+echo "bed,ztop,zm,Tm,zm_open,Tm_open,top_weight" >"$OUT/ztop.csv"
+for bed in "paper_1.142:--V 1.142" "paper_1.544:--V 1.544" "beads_1mm:--d 0.001 --Rdim 0.07 --freq 50 --amp 0.0015"; do
+  name=${bed%%:*}; args=${bed#*:}
+  o=$("$VB" solve $args --bulk)
+  zo=$(json "$o" zm); To=$(json "$o" Tm)
+  for zt in 10 15 20 30 50 70 100 150 200 300 500 700 1000 1500 2000 3000 5000; do
+    s=$("$VB" solve $args --bulk --ztop "$zt")
+    echo "$name,$zt,$(json "$s" zm),$(json "$s" Tm),$zo,$To,$(json "$s" top_weight)" >>"$OUT/ztop.csv"
+  done
+done
+
 # ---- the pictures ------------------------------------------------------------------------------------------
 command -v gnuplot >/dev/null 2>&1 || { echo "paper_figures: gnuplot missing (make figures installs gnuplot-nox)" >&2; exit 1; }
-for fig in fig2 fig3 fig4 fig5 fig6 fig7 fig8; do
+for fig in fig2 fig3 fig4 fig5 fig6 fig7 fig8 ztop; do
   gnuplot -e "dir='$OUT'; src='$here'" "$here/$fig.gp"
 done
-echo "paper_figures: wrote fig2-fig8 PNGs, table2.md and knudsen.md in $OUT"
+echo "paper_figures: wrote fig2-fig8 and ztop PNGs, table2.md and knudsen.md in $OUT"
