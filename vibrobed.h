@@ -411,16 +411,25 @@ VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double
 /* ================================================================================================
    THE BED MODEL
    ================================================================================================ */
-/* Near its capacity a bed can have two solutions (README, robustness): the one vb_solve returns and a
-   denser one whose inverted layer nears eta = 1/4. Searching for the other one follows the solution curve
-   (median 109 shots, mostly at rtol 1e-5: about 10 times a solve), so by default it runs only when the solution has a
-   layer at least VB_SECOND_CHECK_ETA (0.12) dense: of 176 second solutions found on 573 random beds, the
-   smallest eta_max of the solution returned was 0.128; none was found among 126 beds below 0.12. */
+/* Near its capacity a bed can have two solutions: the looser one vb_solve returns (see vb_branch) and a
+   denser one whose inverted layer nears eta = 1/4. Looking for the other one means following the curve of
+   solutions past the fold (typically 100-200 shots, mostly at rtol 1e-5: ten solves), so it is asked for.
+   Only dense beds can have one: of 176 second solutions found on 573 random dense beds, the smallest eta_max
+   of the solution returned was 0.128, and none was found among 126 beds below VB_SECOND_CHECK_ETA. */
+#define VB_SECOND_CHECK_ETA 0.12 /* below this densest layer no second solution has been seen */
 typedef enum vb_second_check {
-    VB_SECOND_AUTO = 0,   /* hydrodynamic top and eta_max >= VB_SECOND_CHECK_ETA */
-    VB_SECOND_ALWAYS = 1, /* every solve (dilute beds follow a long curve: may give up at the work cap) */
-    VB_SECOND_NEVER = -1  /* never: the cheapest solve */
+    VB_SECOND_AUTO = 0,   /* no search; one met on the way is reported (a cold start past the fold, climbed
+                             back from), and vb_result.second_possible says eta_max >= VB_SECOND_CHECK_ETA */
+    VB_SECOND_ALWAYS = 1, /* follow the curve past the fold from every solution (dilute beds: a long way) */
+    VB_SECOND_NEVER = -1  /* neither: the cheapest solve */
 } vb_second_check;
+
+/* Which of two solutions vb_solve returns (near its capacity a bed can have two, on either side of the fold
+   of the curve of solutions; docs/model.md section 7). */
+typedef enum vb_branch {
+    VB_BRANCH_LOOSE = 0, /* the looser one (default): the state met first when grains are added to a dilute bed */
+    VB_BRANCH_DENSE = 1  /* the denser one past the fold, whose inverted layer nears eta = 1/4, where it exists */
+} vb_branch;
 
 typedef struct vb_params {
     double N;      /* number of grains (> 0) */
@@ -443,6 +452,7 @@ typedef struct vb_params {
     vb_second_check second_check; /* look for a second, denser solution: auto (default), always or never */
     int lid;       /* 1: z_top is a real lid (the weight on it is physics); 0: z_top truncates an open cell,
                       and what that costs is part of err_zm, err_Tm (see vb_result.trunc_zm) */
+    vb_branch branch; /* which of two solutions to return: the looser (default) or the denser */
 } vb_params;
 
 #define VB_ZTOP_OPEN 0.0   /* vb_params.z_top of an open cell */
@@ -584,6 +594,12 @@ typedef struct vb_result {
     double trunc_zm, trunc_Tm; /* a truncating top (z_top > 0, lid = 0): estimated change of zm, Tm if the top
                                   moved to infinity (included in err_zm, err_Tm); 0 for a lid or an open cell */
     int warnings;             /* VB_WARN_* bits (0: none) */
+    /* the bed's capacity: the most grains any solution of this cell holds, at the fold of the curve of
+       solutions, where a search passed it (always on too_dense, which keeps these; 0 when unknown) */
+    int branch;               /* vb_branch of the solution returned */
+    double N_max, err_N_max, fold_eta0, fold_T0;
+    int second_possible;      /* 1: the bed is dense enough for a second solution (eta_max >= VB_SECOND_CHECK_ETA,
+                                 hydrodynamic top) but none was looked for (second_check = VB_SECOND_AUTO) */
 } vb_result;
 
 /* Solve the bed. prof may be NULL (bulk numbers only). On error *r holds the counters and status only; the
@@ -2843,6 +2859,10 @@ typedef struct vb__solver {
        are such points): eta0, N and the Knudsen regime of the inner root found there */
     double orec_eta[2], orec_N[2];
     int orec_regime[2];
+    /* the inner root with the most grains below the target: where curve following starts when the nested
+       search fails (eta0 = 0: none yet) */
+    double best_eta0, best_T0, best_N;
+    double first_eta0, first_T0, first_N; /* and the one with the fewest grains */
 } vb__solver;
 
 /* T* at which the energy input changes sign (WH and Richman with e_b < 1), else HUGE_VAL. */
@@ -3042,6 +3062,16 @@ static double vb__outer_residual(void *user, double eta0, int *fail)
         S->orec_eta[k] = eta0;
         S->orec_N[k] = Nm;
         S->orec_regime[k] = vb__knudsen_regime(&S->root_shot);
+        if (!k && Nm > S->best_N) {
+            S->best_eta0 = eta0;
+            S->best_T0 = S->root_shot.T0;
+            S->best_N = Nm;
+        }
+        if (!(S->first_eta0 > 0.0) || Nm < S->first_N) {
+            S->first_eta0 = eta0;
+            S->first_T0 = S->root_shot.T0;
+            S->first_N = Nm;
+        }
     }
     return log(vb__shot_N(m, &S->root_shot) / m->p.N);
 }
@@ -3570,56 +3600,41 @@ static int vb__knudsen_gap(vb__solver *S, double lo, double hi, double margin)
 }
 
 /* ------------------------------------------------------------------------------------------------
-   A second solution. The inner roots form a curve F(ln eta0, ln T0*) = 0 in the plane of the two unknowns
-   (F: the flux residual). On a dense bed the curve folds: past its largest eta0 it comes back as a second
-   branch, colder, with an inverted layer that approaches eta = 1/4, where the branch ends. N rises along
-   the curve to the capacity, then falls, so a target N between the branch's end and the capacity is met
-   twice (default bed: N in [1393, 1531]). That branch lives in a band of T0* only 0.1-0.8 % wide between
-   two collapse regions of the inner problem, invisible to a bracket search in T0* at fixed eta0, so the
-   search follows the curve itself: pseudo-arclength continuation (Keller) with a parabolic predictor
-   through the last three points and a secant corrector along the normal, from the solution towards larger
-   N. It stops where ln(N/N_target) changes sign again (a second solution), where the curve ends (none), or
-   at its work cap (none found).
+   Curve following. The inner roots form a curve F(x) = 0 in the plane x = (ln eta0, ln T0*) (F: the flux
+   residual), which does not depend on N; g(x) = ln(N(x)/N_target) along it. From a dilute bed N rises along
+   the curve to the cell's capacity N_max, where the curve folds; past the fold it comes back as a colder,
+   denser branch whose inverted layer approaches eta = 1/4, where it ends. A target between that end and the
+   capacity is met twice; above the capacity never. The denser branch lives in a band of T0* only 0.1-0.8 %
+   wide between two collapse regions of the inner problem, invisible to a bracket search at fixed eta0, so it
+   takes following the curve itself: pseudo-arclength continuation (Keller) with a parabolic predictor
+   through the last three points and a secant corrector along the normal, towards larger N, to where g
+   changes sign (a solution), N passes its maximum (the fold: the capacity), the curve ends, or the
+   search's work cap. The sign of det d(F, g)/dx changes at every fold of N along the curve, so it tells a
+   solution's branch locally: positive before the first fold (docs/model.md section 7).
    ------------------------------------------------------------------------------------------------ */
-#ifndef VB_SECOND_CHECK_ETA
-#define VB_SECOND_CHECK_ETA 0.12
-#endif
-#ifndef VB__SECOND_RTOL
-#define VB__SECOND_RTOL 1e-6     /* the continuation's shots (at 1e-4 the corrector was measured to leave the band) */
-#endif
-#define VB__SECOND_FTOL 2e-7     /* the crossing's |F| target: a 1e-6 shot's F is good to about 1e-7 */
-#ifndef VB__SECOND_PATH_RTOL
-#define VB__SECOND_PATH_RTOL 1e-5
-#endif
-#ifndef VB__SECOND_PATH_FTOL
-#define VB__SECOND_PATH_FTOL 1e-5 /* on the way there: |F| = 1e-5 is ~4e-6 off the curve in ln T0*; bands
-                                     that narrow occur only next to the branch's end */
-#endif
-#define VB__SECOND_MAX_SHOTS 400 /* the search's work cap (573 random dense beds: median 109, at most 209) */
-#ifndef VB__SECOND_HMIN
-#define VB__SECOND_HMIN 1e-4 /* a step this short failing near eta = 1/4: the curve ends (N known to ~1e-4) */
-#endif
-#ifndef VB__SECOND_TURN
-#define VB__SECOND_TURN 0.6 /* the angle (radians) a step may turn the tangent by */
-#endif
-#ifndef VB__SECOND_HMAX
-#define VB__SECOND_HMAX 0.02     /* the largest arclength step in (ln eta0, ln T0*) */
-#endif
+#define VB__CURVE_RTOL 1e-6        /* shots at a crossing (at 1e-4 the corrector was measured to leave the band) */
+#define VB__CURVE_FTOL 2e-7        /* the crossing's |F| target: a 1e-6 shot's F is good to about 1e-7 */
+#define VB__CURVE_PATH_RTOL 1e-5   /* shots on the way */
+#define VB__CURVE_PATH_FTOL 1e-5   /* |F| on the way: ~4e-6 off the curve in ln T0*, inside every band seen */
+#define VB__CURVE_MAX_SHOTS 400    /* one search's work cap (573 random dense beds: median 109, at most 209) */
+#define VB__CURVE_HMIN 1e-4        /* a step this short failing near eta = 1/4: the curve ends */
+#define VB__CURVE_TURN 0.6         /* the angle (radians) a step may turn the tangent by */
+#define VB__CURVE_HMAX 0.02        /* the largest arclength step in (ln eta0, ln T0*) */
 
 typedef struct vb__curve {
     vb__solver *S;
     long shots0; /* S->n_shots when the search began */
     vb_shot sh;  /* the last shot */
     double gn;   /* dF/ds along the normal: from the Jacobian, then the correctors' secants */
-    double rtol;     /* the shots' tolerance: VB__SECOND_PATH_RTOL on the way, VB__SECOND_RTOL at the crossing */
+    double rtol; /* the shots' tolerance */
 } vb__curve;
 
-/* F and g = ln(N/N_target) at x = (ln eta0, ln T0*): VB_OK only for a shot that reached the top. */
+/* F and g = ln(N/N_target) at x: VB_OK only for a shot that reached the top. */
 static int vb__curve_eval(vb__curve *c, const double x[2], double *F, double *g)
 {
     double Fg[2] = {0.0, 0.0};
     int st;
-    if (c->S->n_shots - c->shots0 >= VB__SECOND_MAX_SHOTS) return VB_ERR_WORK_LIMIT;
+    if (c->S->n_shots - c->shots0 >= VB__CURVE_MAX_SHOTS) return VB_ERR_WORK_LIMIT;
     st = vb__polish_eval(c->S, x, c->rtol, Fg, &c->sh, NULL);
     *F = Fg[0];
     *g = Fg[1];
@@ -3627,7 +3642,7 @@ static int vb__curve_eval(vb__curve *c, const double x[2], double *F, double *g)
 }
 
 /* d(F, g)/d(x) at x (where F, g are known) by one-sided differences of 1e-4, else the other side, else
-   both a hundred times shorter: near its end the colder branch's band is narrower than 1e-4. */
+   both a hundred times shorter: near its end the denser branch's band is narrower than 1e-4. */
 static int vb__curve_jacobian(vb__curve *c, const double x[2], double F, double g, double J[2][2])
 {
     int j, tries;
@@ -3680,11 +3695,12 @@ static int vb__curve_correct(vb__curve *c, double x[2], const double n[2], doubl
     return VB_ERR_NO_CONVERGENCE;
 }
 
-/* The point between curve points a (g > 0) and b (g <= 0) where g = 0: Illinois on the chord's parameter,
-   each chord point corrected onto the curve. Leaves c->sh at the best point found; 1 if |g| <= 1e-7. */
+/* The point between curve points a and b (g of opposite signs) where g = 0: Illinois on the chord's
+   parameter, each chord point corrected onto the curve at VB__CURVE_RTOL. Leaves c->sh at the best point
+   found; 1 if |g| <= 1e-7. */
 static int vb__curve_crossing(vb__curve *c, const double a[2], double ga, const double b[2], double gb)
 {
-    double d[2], n[2], len, la = 0.0, lb = 1.0, best = HUGE_VAL;
+    double d[2], n[2], len, la = 0.0, lb = 1.0, best = HUGE_VAL, sgn = ga > 0.0 ? 1.0 : -1.0;
     vb_shot keep;
     int k, side = 0;
     d[0] = b[0] - a[0];
@@ -3693,18 +3709,21 @@ static int vb__curve_crossing(vb__curve *c, const double a[2], double ga, const 
     n[0] = -d[1] / len;
     n[1] = d[0] / len;
     memset(&keep, 0, sizeof keep);
-    c->rtol = VB__SECOND_RTOL;
+    c->rtol = VB__CURVE_RTOL;
+    ga *= sgn; /* now ga > 0 >= gb */
+    gb *= sgn;
     for (k = 0; k < 16; ++k) {
         double lam = (la * gb - lb * ga) / (gb - ga), x[2], F, g;
         if (!(lam > la && lam < lb)) lam = 0.5 * (la + lb);
         x[0] = a[0] + lam * d[0];
         x[1] = a[1] + lam * d[1];
-        if (vb__curve_correct(c, x, n, VB__SECOND_FTOL, &F, &g) != VB_OK) break;
+        if (vb__curve_correct(c, x, n, VB__CURVE_FTOL, &F, &g) != VB_OK) break;
         if (fabs(g) < best) {
             best = fabs(g);
             keep = c->sh;
         }
         if (fabs(g) <= 1e-7) break;
+        g *= sgn;
         if (g > 0.0) {
             la = lam;
             ga = g;
@@ -3722,22 +3741,45 @@ static int vb__curve_crossing(vb__curve *c, const double a[2], double ga, const 
     return best <= 1e-7;
 }
 
-/* Follow the curve from the solution x_sol (jac: the solution's d(F, g)/d(x), or NULL) towards larger N.
-   1 if a second crossing of the target was found: then c->sh is a shot there (|g| <= 1e-7, |F| small). */
-static int vb__second_search(vb__curve *c, const double x_sol[2], const double (*jac)[2])
+typedef struct vb__follow_out {
+    int crossed;                 /* c->sh is a shot at a crossing of g = 0 */
+    int folded;                  /* N passed a maximum along the way: */
+    double fold_pts[3][2];       /* the three curve points around it (the middle one the highest) */
+    double fold_g[3];
+    double g_end;                /* g at the last point reached */
+    double det0;                 /* det d(F, g)/dx at the start: > 0 on the looser branch */
+} vb__follow_out;
+
+/* Follow the curve from x0 (a point on it: F ~ 0; jac: d(F, g)/dx there, or NULL) towards larger N, to the
+   first crossing of g = 0 (not counting x0 itself when from_solution), or to the first fold when
+   stop_at_fold. VB_OK when it stopped there; VB_ERR_NO_CONVERGENCE when the curve ended (its layer at
+   eta = 1/4), the follower lost it, or (loose_start) x0 is past a fold; VB_ERR_WORK_LIMIT at the cap. */
+static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], int from_solution, int stop_at_fold,
+                      int loose_start, vb__follow_out *out)
 {
-    double z[2], t[2], n[2], J[2][2], F, g, gz, h = 5e-3, len, hist[2][2], lh[2], zeta_max, zn_eta_max;
-    int k, st, rejected = 0, nhist = 0;
+    double z[2], t[2], n[2], J[2][2], F, g, gz, h = 5e-3, len, hist[2][2], lh[2], ghist[2], zeta_max, zn_eta_max;
+    int k, st, rejected = 0, nhist = 0, armed;
+    memset(out, 0, sizeof *out);
     c->shots0 = c->S->n_shots;
-    c->rtol = VB__SECOND_PATH_RTOL;
-    z[0] = x_sol[0];
-    z[1] = x_sol[1];
-    if (vb__curve_eval(c, z, &F, &gz) != VB_OK) return 0;
+    c->rtol = VB__CURVE_PATH_RTOL;
+    z[0] = x0[0];
+    z[1] = x0[1];
+    if (vb__curve_eval(c, z, &F, &gz) != VB_OK) return VB_ERR_NO_CONVERGENCE;
     zeta_max = c->sh.eta_max;
+    armed = !from_solution; /* from a solution, the first step leaves it: no crossing there */
     if (jac && jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0] != 0.0) memcpy(J, jac, sizeof J);
-    else if (!vb__curve_jacobian(c, z, F, gz, J)) return 0;
+    else if (!vb__curve_jacobian(c, z, F, gz, J)) return VB_ERR_NO_CONVERGENCE;
+    out->det0 = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+    if (loose_start && !(out->det0 > 0.0)) return VB_ERR_NO_CONVERGENCE;
     c->gn = sqrt(J[0][0] * J[0][0] + J[0][1] * J[0][1]);
-    if (!(c->gn > 0.0) || !vb__finite(c->gn)) return 0;
+    if (!(c->gn > 0.0) || !vb__finite(c->gn)) return VB_ERR_NO_CONVERGENCE;
+    if (!(fabs(F) <= VB__CURVE_PATH_FTOL)) { /* a point from a coarser search: onto the curve first */
+        double nn[2];
+        nn[0] = J[0][0] / c->gn;
+        nn[1] = J[0][1] / c->gn;
+        st = vb__curve_correct(c, z, nn, VB__CURVE_PATH_FTOL, &F, &gz);
+        if (st != VB_OK) return st;
+    }
     n[0] = J[0][0] / c->gn;
     n[1] = J[0][1] / c->gn;
     t[0] = -n[1]; /* the tangent: orthogonal to grad F, oriented so that N grows */
@@ -3746,8 +3788,8 @@ static int vb__second_search(vb__curve *c, const double x_sol[2], const double (
         t[0] = -t[0];
         t[1] = -t[1];
     }
-    for (k = 0; k < 400; ++k) {
-        double zn[2];
+    for (k = 0; k < VB__CURVE_MAX_SHOTS; ++k) {
+        double zn[2], tn0 = 0.0, tn1 = 0.0, turn = 0.0;
         if (nhist == 2) {
             /* the parabola through the last three points (chord-length parameter s, z at s = 0) at s = h:
                it follows a fold's curvature, where the tangent alone steps off the band */
@@ -3767,56 +3809,194 @@ static int vb__second_search(vb__curve *c, const double x_sol[2], const double (
             zn[0] = z[0] + h * t[0];
             zn[1] = z[1] + h * t[1];
         }
-        double tn0 = 0.0, tn1 = 0.0, turn = 0.0;
-        st = vb__curve_correct(c, zn, n, VB__SECOND_PATH_FTOL, &F, &g);
-        if (st == VB_ERR_WORK_LIMIT) return 0;
+        st = vb__curve_correct(c, zn, n, VB__CURVE_PATH_FTOL, &F, &g);
+        if (st == VB_ERR_WORK_LIMIT) return st;
         if (st == VB_OK) {
             zn_eta_max = c->sh.eta_max; /* the corrector's last shot is the accepted point */
             tn0 = zn[0] - z[0];
             tn1 = zn[1] - z[1];
             len = sqrt(tn0 * tn0 + tn1 * tn1);
-            if (!(len > 0.0)) return 0;
+            if (!(len > 0.0)) return VB_ERR_NO_CONVERGENCE;
             tn0 /= len;
             tn1 /= len;
             turn = acos(vb__max(-1.0, vb__min(1.0, tn0 * t[0] + tn1 * t[1]))); /* the angle turned over this step */
             /* more than a right angle in one step: either a fold taken too fast, or, where the curve ends,
-               the corrector falling back onto the path already followed (a retrace would find the first
-               solution again): treated as a failed step */
+               the corrector falling back onto the path already followed: a failed step */
             if (k > 0 && turn > 0.5 * VB__PI) st = VB_ERR_NO_CONVERGENCE;
         }
         if (st != VB_OK) {
             h *= 0.5; /* a step off the band (or round a tight fold): shorter */
             /* the curve ends where its layer reaches eta = 1/4; elsewhere a fold can be tighter still */
-            if (h < (zeta_max > 0.996 * VB__ETA_MAX ? VB__SECOND_HMIN : 1e-2 * VB__SECOND_HMIN)) return 0;
+            if (h < (zeta_max > 0.996 * VB__ETA_MAX ? VB__CURVE_HMIN : 1e-2 * VB__CURVE_HMIN)) {
+                out->g_end = gz;
+                return VB_ERR_NO_CONVERGENCE;
+            }
             rejected = 1;
             continue;
         }
-        /* steps that keep the turn near VB__SECOND_TURN follow a tight fold without predictors that leave the band */
-        if (k > 0 && turn > 0.0) h = vb__min(h, len * VB__SECOND_TURN / turn / 1.5);
+        /* steps that keep the turn near VB__CURVE_TURN follow a tight fold without leaving the band */
+        if (k > 0 && turn > 0.0) h = vb__min(h, len * VB__CURVE_TURN / turn / 1.5);
         t[0] = tn0;
         t[1] = tn1;
         n[0] = -t[1];
         n[1] = t[0];
-        if (gz > 0.0 && g <= 0.0) return vb__curve_crossing(c, z, gz, zn, g);
+        if (armed && (gz > 0.0) != (g > 0.0)) {
+            out->crossed = vb__curve_crossing(c, z, gz, zn, g);
+            return out->crossed ? VB_OK : VB_ERR_NO_CONVERGENCE;
+        }
+        armed = 1;
+        if (nhist == 2 && !out->folded && ghist[1] >= ghist[0] && gz >= ghist[1] && g < gz) {
+            /* N has passed its maximum, at z or between its neighbours */
+            out->folded = 1;
+            memcpy(out->fold_pts[0], hist[1], sizeof hist[1]);
+            memcpy(out->fold_pts[1], z, sizeof z);
+            memcpy(out->fold_pts[2], zn, sizeof zn);
+            out->fold_g[0] = ghist[1];
+            out->fold_g[1] = gz;
+            out->fold_g[2] = g;
+            if (stop_at_fold) {
+                out->g_end = g;
+                return VB_OK;
+            }
+        }
         if (nhist == 2) { /* keep the last two points before z, and the chords between them */
-            hist[0][0] = hist[1][0];
-            hist[0][1] = hist[1][1];
+            memcpy(hist[0], hist[1], sizeof hist[1]);
             lh[0] = lh[1];
+            ghist[0] = ghist[1];
         } else {
             ++nhist;
         }
-        hist[nhist - 1][0] = z[0];
-        hist[nhist - 1][1] = z[1];
+        memcpy(hist[nhist - 1], z, sizeof z);
         lh[nhist - 1] = len;
-        z[0] = zn[0];
-        z[1] = zn[1];
+        ghist[nhist - 1] = gz;
+        memcpy(z, zn, sizeof z);
         gz = g;
         zeta_max = zn_eta_max;
-        if (!rejected) h = vb__min(1.5 * h, VB__SECOND_HMAX); /* no growth right after a failed step */
+        if (!rejected) h = vb__min(1.5 * h, VB__CURVE_HMAX); /* no growth right after a failed step */
         rejected = 0;
     }
-    return 0;
+    return VB_ERR_WORK_LIMIT;
 }
+
+/* The fold from the follower's three points around it: the parabola in the chord coordinate through them
+   (points at the path's tolerance, ~1e-6 in g; spacing <= VB__CURVE_HMAX), its vertex's N and the
+   middle point's (eta0, T0*); *err the vertex's rise over the highest point, an upper bound of its error. */
+static void vb__fold_estimate(const vb__curve *c, const vb__follow_out *fo, double *N_max, double *err, double *eta0,
+                              double *T0)
+{
+    double d[2], len, s1, g0 = fo->fold_g[0], g1 = fo->fold_g[1], g2 = fo->fold_g[2], a, b, smax, gmax;
+    d[0] = fo->fold_pts[2][0] - fo->fold_pts[0][0];
+    d[1] = fo->fold_pts[2][1] - fo->fold_pts[0][1];
+    len = sqrt(d[0] * d[0] + d[1] * d[1]);
+    s1 = len > 0.0 ? ((fo->fold_pts[1][0] - fo->fold_pts[0][0]) * d[0] + (fo->fold_pts[1][1] - fo->fold_pts[0][1]) * d[1]) / len : 0.0;
+    gmax = g1;
+    if (len > 0.0 && s1 > 0.0 && s1 < len) { /* g = g0 + a s + b s (s - s1) through (0, g0), (s1, g1), (len, g2) */
+        a = (g1 - g0) / s1;
+        b = ((g2 - g0) / len - a) / (len - s1);
+        if (b < 0.0) {
+            smax = 0.5 * (s1 - a / b);
+            if (smax > 0.0 && smax < len) gmax = vb__max(g1, g0 + a * smax + b * smax * (smax - s1));
+        }
+    }
+    *N_max = c->S->m->p.N * exp(gmax);
+    *err = c->S->m->p.N * (exp(gmax) - exp(g1)) + 1e-5 * *N_max; /* and the shots' own error */
+    *eta0 = exp(fo->fold_pts[1][0]);
+    *T0 = exp(fo->fold_pts[1][1]);
+}
+
+/* The fold's maximum of g along the curve, to the shots' tolerance tol: a parabolic and golden-section
+   search over sigma on the chord through the outer fold points, each point corrected onto the curve along
+   the chord's normal. Fills N_max and the fold's (eta0, T0*); 1 on success. */
+static int vb__fold_refine(vb__curve *c, const vb__follow_out *fo, double tol, double *N_max, double *eta0, double *T0)
+{
+    const double gr = 0.3819660112501051;
+    double d[2], n[2], len, a, b, xv, wv, vv, fx, fw, fv, e = 0.0, step = 0.0, xbest[2], gbest;
+    int it;
+    d[0] = fo->fold_pts[2][0] - fo->fold_pts[0][0];
+    d[1] = fo->fold_pts[2][1] - fo->fold_pts[0][1];
+    len = sqrt(d[0] * d[0] + d[1] * d[1]);
+    if (!(len > 0.0)) return 0;
+    d[0] /= len;
+    d[1] /= len;
+    n[0] = -d[1];
+    n[1] = d[0];
+    c->rtol = tol;
+    c->shots0 = c->S->n_shots;
+    /* -g on [0, len] (Brent's minimizer in his own words: parabolic steps where they behave, golden ones
+       where they do not), starting from the middle point's projection */
+#define VB__FOLD_AT(sig, out_g, out_x)                                                                   \
+    do {                                                                                                  \
+        double F_, xq_[2];                                                                                \
+        xq_[0] = fo->fold_pts[0][0] + (sig)*d[0];                                                          \
+        xq_[1] = fo->fold_pts[0][1] + (sig)*d[1];                                                          \
+        if (vb__curve_correct(c, xq_, n, vb__max(0.1 * tol, 1e-12), &F_, &(out_g)) != VB_OK) return 0;   \
+        (out_g) = -(out_g);                                                                               \
+        (out_x)[0] = xq_[0];                                                                              \
+        (out_x)[1] = xq_[1];                                                                              \
+    } while (0)
+    a = 0.0;
+    b = len;
+    xv = wv = vv = (fo->fold_pts[1][0] - fo->fold_pts[0][0]) * d[0] + (fo->fold_pts[1][1] - fo->fold_pts[0][1]) * d[1];
+    VB__FOLD_AT(xv, fx, xbest);
+    gbest = fx;
+    fw = fv = fx;
+    for (it = 0; it < 30; ++it) {
+        double m = 0.5 * (a + b), tl = 1e-6 * len + 1e-9, u, fu, xu[2];
+        if (fabs(xv - m) <= 2.0 * tl - 0.5 * (b - a)) break;
+        if (fabs(e) > tl) {
+            double r = (xv - wv) * (fx - fv), q = (xv - vv) * (fx - fw), p = (xv - vv) * q - (xv - wv) * r;
+            q = 2.0 * (q - r);
+            if (q > 0.0) p = -p; else q = -q;
+            if (fabs(p) < fabs(0.5 * q * e) && p > q * (a - xv) && p < q * (b - xv)) {
+                e = step;
+                step = p / q;
+            } else {
+                e = (xv < m ? b : a) - xv;
+                step = gr * e;
+            }
+        } else {
+            e = (xv < m ? b : a) - xv;
+            step = gr * e;
+        }
+        u = xv + (fabs(step) >= tl ? step : (step > 0.0 ? tl : -tl));
+        VB__FOLD_AT(u, fu, xu);
+        if (fu <= fx) {
+            if (u < xv) b = xv; else a = xv;
+            vv = wv; fv = fw; wv = xv; fw = fx; xv = u; fx = fu;
+            xbest[0] = xu[0];
+            xbest[1] = xu[1];
+            gbest = fu;
+        } else {
+            if (u < xv) a = u; else b = u;
+            if (fu <= fw || wv == xv) { vv = wv; fv = fw; wv = u; fw = fu; }
+            else if (fu <= fv || vv == xv || vv == wv) { vv = u; fv = fu; }
+        }
+    }
+#undef VB__FOLD_AT
+    *N_max = c->S->m->p.N * exp(-gbest);
+    *eta0 = exp(xbest[0]);
+    *T0 = exp(xbest[1]);
+    return vb__finite(*N_max);
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Solver strategies. vb_solve tries them in order (warm, coarse + polish, the branch, curve following,
+   the full nested search); each fills the drive's solution or says why not; vb__finish validates and
+   writes the result.
+   ------------------------------------------------------------------------------------------------ */
+typedef struct vb__drive {
+    vb_model m;
+    vb__solver S;
+    vb_profile *prof;
+    vb__polish_out sol;   /* the solution: its final shot, the previous iterate's bulk numbers, its Jacobian */
+    int polished;         /* sol.jac is the solution's Jacobian */
+    int iso;              /* e = e_w = 1: nothing dissipates inside the bed */
+    int have_second, searched_other;
+    vb_shot second;       /* the other solution's shot */
+    int have_fold;
+    double N_max, err_N_max, fold_eta0, fold_T0;
+    int branch;           /* vb_branch of sol */
+} vb__drive;
 
 /* 1 if a final shot reached the top and holds N to the tolerance. */
 static int vb__holds_N(const vb_model *m, const vb_shot *fin)
@@ -3825,182 +4005,436 @@ static int vb__holds_N(const vb_model *m, const vb_shot *fin)
            fabs(vb__shot_N(m, fin) / m->p.N - 1.0) <= vb__max(m->p.rtol, 1e-10);
 }
 
-/* Whether vb_solve looks for a second solution after finding r (see vb_second_check). */
-static int vb__wants_second(const vb_model *m, const vb_result *r)
+/* The branch of a solution from its Jacobian: det > 0 before the first fold (the looser branch). */
+static int vb__branch_of(const double (*J)[2])
 {
-    if (m->p.second_check == VB_SECOND_ALWAYS) return 1;
-    return m->p.second_check == VB_SECOND_AUTO && m->p.top == VB_TOP_HYDRO && r->eta_max >= VB_SECOND_CHECK_ETA;
+    return J[0][0] * J[1][1] - J[0][1] * J[1][0] < 0.0 ? VB_BRANCH_DENSE : VB_BRANCH_LOOSE;
 }
 
-/* Look for the other solution of r's bed and, if found, fill r->second_*: polished at full tolerance from
-   the crossing (with the crossing's own Jacobian: the polish's usual 1e-3 differences would leave the
-   band), else (a polish that fails, or rtol >= 1e-6) the crossing itself, good to about 1e-6. */
-static void vb__report_second(vb__solver *S, vb_result *r, const double (*jac)[2])
+#define VB__BRANCH_CHECK_ETA 0.15 /* a layer this dense: the branch is checked with a fresh Jacobian */
+
+/* The solution's Jacobian by central differences (h = 1e-5 in ln eta0 and ln T0*, shots at 1e-8 or finer):
+   near a fold the curve also turns back in eta0, F changes fast with T0* across a narrow band, and the
+   polish's Broyden-updated Jacobian can have the wrong sign of det there (seen: -21 against +4 to -23 from
+   one-sided differences of 1e-3 to 1e-5). 1 on success, with J. */
+static int vb__central_jacobian(vb__drive *D, double J[2][2])
 {
-    vb__curve c;
-    vb_shot at;
-    vb__polish_out po;
-    const vb_shot *fin;
+    const double h = 1e-5;
+    double x[2], xs[2], Fp[2], Fm[2];
+    vb_shot sh;
+    int j, i;
+    x[0] = log(D->sol.fin.eta0);
+    x[1] = log(D->sol.fin.T0);
+    for (j = 0; j < 2; ++j) {
+        memcpy(xs, x, sizeof xs);
+        xs[j] = x[j] + h;
+        if (vb__polish_eval(&D->S, xs, vb__min(D->m.p.rtol, 1e-8), Fp, &sh, NULL) != VB_OK) return 0;
+        xs[j] = x[j] - h;
+        if (vb__polish_eval(&D->S, xs, vb__min(D->m.p.rtol, 1e-8), Fm, &sh, NULL) != VB_OK) return 0;
+        for (i = 0; i < 2; ++i) J[i][j] = (Fp[i] - Fm[i]) / (2.0 * h);
+    }
+    return 1;
+}
+
+/* Polish a crossing shot (c->sh, at VB__CURVE_RTOL) at full tolerance, with its own Jacobian (the usual
+   1e-3 differences would leave a narrow band): into *out; VB_OK when it holds N. A solve at a tolerance
+   no finer than the crossing's keeps the crossing itself. */
+static int vb__polish_crossing(vb__drive *D, vb__curve *c, vb_profile *prof, vb__polish_out *out)
+{
+    vb__solver *S = &D->S;
+    vb_shot at = c->sh;
     double x[2], J[2][2], F0[2];
-    int ok;
-    memset(&c, 0, sizeof c);
-    c.S = S;
-    x[0] = log(r->eta0);
-    x[1] = log(r->T0);
-    if (!vb__second_search(&c, x, jac)) return;
-    at = c.sh;
-    fin = &at;
+    memset(out, 0, sizeof *out);
     x[0] = log(at.eta0);
     x[1] = log(at.T0);
-    /* c.rtol is VB__SECOND_RTOL now, as for the crossing's shot */
-    ok = vb__polish_F(S->m, &at, F0) == VB_OK && vb__curve_jacobian(&c, x, F0[0], F0[1], J);
-    memset(&po, 0, sizeof po);
-    /* polished only when the solve's tolerance is finer than the crossing's (a polish at a looser one can
-       leave the band) */
-    if (ok && S->m->p.rtol < VB__SECOND_RTOL &&
-        vb__polish(S, at.eta0, at.T0, (const double(*)[2])J, &at, VB__SECOND_RTOL, NULL, &po) == VB_OK &&
-        vb__holds_N(S->m, &po.fin))
-        fin = &po.fin;
-    /* the search started on r's own curve point: a crossing within r's own accuracy of it is r again */
-    if (vb__max(fabs(log(fin->eta0 / r->eta0)), fabs(log(fin->T0 / r->T0))) <= vb__max(1e-5, 10.0 * S->m->p.rtol))
-        return;
-    r->second_solution = 1;
-    r->second_eta0 = fin->eta0;
-    r->second_T0 = fin->T0;
-    r->second_zm = fin->y_end[VB_M1] / fin->y_end[VB_M0];
-    r->second_Tm = fin->y_end[VB_M2] / fin->y_end[VB_M0];
-    r->second_eta_max = fin->eta_max;
+    c->rtol = VB__CURVE_RTOL;
+    if (vb__polish_F(&D->m, &at, F0) != VB_OK || !vb__curve_jacobian(c, x, F0[0], F0[1], J)) return VB_ERR_NO_CONVERGENCE;
+    if (D->m.p.rtol < VB__CURVE_RTOL) {
+        int st = vb__polish(S, at.eta0, at.T0, (const double(*)[2])J, &at, VB__CURVE_RTOL, prof, out);
+        if (st != VB_OK) return st;
+        return vb__holds_N(&D->m, &out->fin) ? VB_OK : VB_ERR_NO_CONVERGENCE;
+    }
+    /* the crossing is the answer: shot again with the profile when one is wanted */
+    if (prof) {
+        vb__shoot(&D->m, D->m.p.rtol, at.eta0, at.T0, &at, prof);
+        vb__count_shot(S, &at);
+    }
+    out->fin = at;
+    out->prev_zm = at.y_end[VB_M1] / at.y_end[VB_M0];
+    out->prev_Tm = at.y_end[VB_M2] / at.y_end[VB_M0];
+    memcpy(out->jac, J, sizeof J);
+    out->root_scale = 0.0;
+    return vb__holds_N(&D->m, &at) ? VB_OK : VB_ERR_NO_CONVERGENCE;
 }
 
-/* Solve. Warm start: Newton polish from the caller's guess. Cold start: a coarse nested solve (shots at
-   rtol 1e-3, loose root tolerances) puts Newton in its basin, then the polish at full tolerance. Either
-   failing, the nested solve at full tolerance decides (it also classifies too_dense / not_fluidized). */
+/* Warm start: Newton from the caller's guess (with its Jacobian if given). */
+static int vb__strategy_warm(vb__drive *D)
+{
+    const vb_params *p = &D->m.p;
+    int st;
+    if (!(p->guess_eta0 > 0.0 && p->guess_T0 > 0.0 && vb__finite(p->guess_eta0) && vb__finite(p->guess_T0)))
+        return VB_ERR_NO_CONVERGENCE;
+    st = vb__polish(&D->S, p->guess_eta0, p->guess_T0, (const double(*)[2])p->guess_jac, NULL, 0.0, D->prof, &D->sol);
+    D->polished = st == VB_OK;
+    return st;
+}
+
+/* Cold start: the paper's nested scheme with cheap shots (rtol 1e-3) and loose root tolerances puts Newton
+   in its basin; then the polish at full tolerance. An outer "root" whose N is far off is a jump in N(eta0)
+   (a Knudsen transition entering the bed): *jump gets it, and the caller searches fully first. */
+static int vb__strategy_coarse(vb__drive *D, double *jump_eta0, double *jump_T0)
+{
+    vb__solver *S = &D->S;
+    vb_model mc = D->m;
+    int st, second = 0;
+    *jump_eta0 = *jump_T0 = 0.0;
+    if (!(D->m.p.rtol < 1e-3)) return VB_ERR_NO_CONVERGENCE; /* already that coarse: the full search does it */
+    mc.p.rtol = 1e-3;
+    S->m = &mc;
+    S->inner_ftol = 1e-2;
+    S->inner_xtol = 1e-4;
+    S->retry_cold = 1;
+    S->outer_ftol = 3e-3;
+    S->accept_flux = 5e-2;
+    st = vb__nested(S, &second);
+    S->m = &D->m;
+    S->retry_cold = 0;
+    if (st == VB_OK && fabs(log(vb__shot_N(&D->m, &S->root_shot) / D->m.p.N)) > 1e-2) {
+        *jump_eta0 = S->root_shot.eta0;
+        *jump_T0 = S->root_shot.T0;
+        return VB_ERR_NO_CONVERGENCE;
+    }
+    if (st != VB_OK) return st;
+    st = vb__polish(S, S->root_shot.eta0, S->root_shot.T0, NULL, &S->root_shot, 0.0, D->prof, &D->sol);
+    D->polished = st == VB_OK;
+    return st;
+}
+
+/* The other solution of a solved bed, by following the curve from it towards larger N, past the fold (whose
+   capacity is kept) to where N comes back down to the target: polished into *out (its profile into prof). */
+static int vb__strategy_other(vb__drive *D, vb_profile *prof, vb__polish_out *out)
+{
+    vb__curve c;
+    vb__follow_out fo;
+    double x[2];
+    int st;
+    memset(&c, 0, sizeof c);
+    c.S = &D->S;
+    D->searched_other = 1;
+    x[0] = log(D->sol.fin.eta0);
+    x[1] = log(D->sol.fin.T0);
+    st = vb__follow(&c, x, D->polished ? (const double(*)[2])D->sol.jac : NULL, 1, 0, 0, &fo);
+    if (fo.folded && !D->have_fold) { /* passed on the way: its estimate, not refined */
+        vb__fold_estimate(&c, &fo, &D->N_max, &D->err_N_max, &D->fold_eta0, &D->fold_T0);
+        D->have_fold = 1;
+    }
+    if (st != VB_OK || !fo.crossed) return st == VB_OK ? VB_ERR_NO_CONVERGENCE : st;
+    st = vb__polish_crossing(D, &c, prof, out);
+    if (st != VB_OK) return st;
+    /* the search started on the solution's own curve point: a crossing within its accuracy is itself again */
+    if (vb__max(fabs(log(out->fin.eta0 / D->sol.fin.eta0)), fabs(log(out->fin.T0 / D->sol.fin.T0))) <=
+        vb__max(1e-5, 10.0 * D->m.p.rtol))
+        return VB_ERR_NO_CONVERGENCE;
+    return VB_OK;
+}
+
+/* An inner root at eta0 with the coarse phase's settings (a start for curve following): VB_OK with *T0. */
+static int vb__inner_point(vb__drive *D, double eta0, double *T0)
+{
+    vb__solver *S = &D->S;
+    vb_model mc = D->m;
+    int st;
+    mc.p.rtol = vb__max(D->m.p.rtol, 1e-3);
+    S->m = &mc;
+    S->inner_ftol = 1e-2;
+    S->inner_xtol = 1e-4;
+    S->accept_flux = 5e-2;
+    S->retry_cold = 1;
+    S->eta0 = eta0;
+    S->T_guess = 0.0;
+    st = vb__solve_inner(S);
+    S->m = &D->m;
+    S->retry_cold = 0;
+    *T0 = S->root_shot.T0;
+    return st;
+}
+
+/* The looser solution by construction: follow the curve from a point on its looser branch (det > 0) with
+   fewer grains than the target up to the first crossing; or, if N turns first, the fold: too_dense, with
+   the capacity. Starts tried in turn: the nested search's inner root nearest the target from below, its
+   one with the fewest grains, then ever more dilute inner roots (eta0 / 8 each). */
+static int vb__strategy_climb(vb__drive *D)
+{
+    vb__solver *S = &D->S;
+    double starts[8][2];
+    int n = 0, k, st = VB_ERR_NO_CONVERGENCE;
+    if (D->m.p.top != VB_TOP_HYDRO || D->iso) return VB_ERR_NO_CONVERGENCE;
+    if (S->best_eta0 > 0.0) { starts[n][0] = S->best_eta0; starts[n++][1] = S->best_T0; }
+    if (S->first_eta0 > 0.0 && S->first_N < D->m.p.N && S->first_eta0 != S->best_eta0) {
+        starts[n][0] = S->first_eta0;
+        starts[n++][1] = S->first_T0;
+    }
+    for (k = 0; k < 8; ++k) {
+        vb__curve c;
+        vb__follow_out fo;
+        double x[2];
+        if (k >= n) { /* a more dilute start */
+            double eta0 = (n > 0 ? starts[n - 1][0] : 0.05) / 8.0, T0;
+            if (!(eta0 > 1e-12) || vb__inner_point(D, eta0, &T0) != VB_OK) break;
+            starts[n][0] = eta0;
+            starts[n++][1] = T0;
+        }
+        memset(&c, 0, sizeof c);
+        c.S = S;
+        x[0] = log(starts[k][0]);
+        x[1] = log(starts[k][1]);
+        st = vb__follow(&c, x, NULL, 0, 1, 1, &fo);
+        if (st == VB_ERR_WORK_LIMIT || vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
+        if (st != VB_OK && fo.det0 > 0.0) return VB_ERR_NO_CONVERGENCE; /* a looser start that lost the curve */
+        if (st != VB_OK) continue;                                        /* a start past a fold: more dilute */
+        if (fo.crossed) {
+            st = vb__polish_crossing(D, &c, D->prof, &D->sol);
+            D->polished = st == VB_OK;
+            D->branch = VB_BRANCH_LOOSE;
+            return st;
+        }
+        {
+            vb__curve cf = c;
+            if (!vb__fold_refine(&cf, &fo, vb__max(D->m.p.rtol, 1e-10), &D->N_max, &D->fold_eta0, &D->fold_T0))
+                return VB_ERR_NO_CONVERGENCE;
+            D->err_N_max = 10.0 * vb__max(D->m.p.rtol, 1e-10) * D->N_max;
+            D->have_fold = 1;
+            return D->N_max < D->m.p.N ? VB_ERR_TOO_DENSE : VB_ERR_NO_CONVERGENCE;
+        }
+    }
+    return st == VB_OK ? VB_ERR_NO_CONVERGENCE : st;
+}
+
+/* The branch asked for: a solution on the other one (det of its Jacobian) is exchanged for its partner
+   across the fold, and kept as the second solution. No partner: the solution stays, with its branch. */
+static int vb__strategy_branch(vb__drive *D)
+{
+    vb__polish_out other;
+    int have;
+    D->branch = D->polished ? vb__branch_of((const double(*)[2])D->sol.jac) : VB_BRANCH_LOOSE;
+    if (D->iso || D->m.p.top != VB_TOP_HYDRO) return VB_OK;
+    if (D->sol.fin.eta_max >= VB__BRANCH_CHECK_ETA || !D->polished) {
+        double J[2][2];
+        if (vb__central_jacobian(D, J)) {
+            memcpy(D->sol.jac, J, sizeof J);
+            D->polished = 1;
+            D->branch = vb__branch_of((const double(*)[2])J);
+        }
+    }
+    if (D->branch == (int)D->m.p.branch) return VB_OK;
+    if (D->branch == VB_BRANCH_DENSE) { /* the looser one: climbed to from a dilute bed, not round the fold */
+        vb__drive keep = *D;
+        if (vb__strategy_climb(D) == VB_OK && vb__holds_N(&D->m, &D->sol.fin) &&
+            vb__max(fabs(log(D->sol.fin.eta0 / keep.sol.fin.eta0)), fabs(log(D->sol.fin.T0 / keep.sol.fin.T0))) >
+                vb__max(1e-5, 10.0 * D->m.p.rtol)) {
+            D->second = keep.sol.fin;
+            D->have_second = 1;
+            return VB_OK;
+        }
+        keep.S = D->S; /* the work is counted; the solution stays the denser one */
+        keep.have_fold = D->have_fold;
+        keep.N_max = D->N_max;
+        keep.err_N_max = D->err_N_max;
+        keep.fold_eta0 = D->fold_eta0;
+        keep.fold_T0 = D->fold_T0;
+        *D = keep;
+        have = 0;
+    } else {
+        have = vb__strategy_other(D, D->prof, &other) == VB_OK && vb__holds_N(&D->m, &other.fin);
+    }
+    if (!have) {
+        /* the profile the failed search may have overwritten is the solution's: shot again */
+        if (D->prof) {
+            vb_shot fin;
+            vb__shoot(&D->m, D->m.p.rtol, D->sol.fin.eta0, D->sol.fin.T0, &fin, D->prof);
+            vb__count_shot(&D->S, &fin);
+        }
+        return VB_OK;
+    }
+    D->second = D->sol.fin;
+    D->have_second = 1;
+    D->sol = other;
+    D->polished = 1;
+    D->branch = vb__branch_of((const double(*)[2])other.jac);
+    return VB_OK;
+}
+
+/* The safety net: the paper's nested scheme at full tolerance (it also tells too_dense and not_fluidized
+   apart); with a Knudsen top, Newton from the coarse search's jump if that fails too. */
+static int vb__strategy_nested(vb__drive *D, double jump_eta0, double jump_T0)
+{
+    vb__solver *S = &D->S;
+    const vb_model *m = &D->m;
+    int st, second = 0;
+    S->m = m;
+    S->inner_ftol = 1e-3 * m->p.rtol;
+    S->inner_xtol = vb__max(1e-14, 1e-2 * m->p.rtol); /* ends a jump sooner; a continuous root stops on ftol */
+    S->outer_ftol = 1e-2 * m->p.rtol;
+    S->accept_flux = vb__max(m->p.rtol, 1e-10);
+    st = vb__nested(S, &second);
+    D->polished = 0;
+    if (st == VB_OK) {
+        vb__shoot(m, m->p.rtol, S->root_shot.eta0, S->root_shot.T0, &D->sol.fin, D->prof);
+        vb__count_shot(S, &D->sol.fin);
+        D->sol.prev_zm = S->root_shot.y_end[VB_M1] / S->root_shot.y_end[VB_M0];
+        D->sol.prev_Tm = S->root_shot.y_end[VB_M2] / S->root_shot.y_end[VB_M0];
+        D->sol.root_scale = 1.0;
+    }
+    if (jump_eta0 > 0.0 && !(st == VB_OK && vb__holds_N(m, &D->sol.fin))) {
+        vb__polish_out pj;
+        memset(&pj, 0, sizeof pj);
+        if (vb__polish(S, jump_eta0, jump_T0, NULL, NULL, 0.0, D->prof, &pj) == VB_OK) {
+            D->sol = pj;
+            D->polished = 1;
+            return VB_OK;
+        }
+    }
+    if (st == VB_OK && !vb__holds_N(m, &D->sol.fin)) {
+        st = VB_ERR_NO_CONVERGENCE; /* the outer root must be a root, not a jump in N(eta0) */
+        if (vb__knudsen_gap(S, S->outer_a, S->outer_b, 0.0)) st = VB_ERR_KNUDSEN_GAP;
+    }
+    return st;
+}
+
+/* e = e_w = 1: nothing dissipates inside the bed (vb__solve_isothermal). */
+static int vb__strategy_isothermal(vb__drive *D)
+{
+    int st = vb__solve_isothermal(&D->S, D->prof, &D->sol.fin);
+    if (st == VB_OK) {
+        D->sol.prev_zm = D->sol.fin.y_end[VB_M1] / D->sol.fin.y_end[VB_M0];
+        D->sol.prev_Tm = D->sol.fin.y_end[VB_M2] / D->sol.fin.y_end[VB_M0];
+    }
+    return st;
+}
+
+/* A certificate without shots: every inner root has T0* < T_crit (J0 > 0) and eta0 < 1/4, so the pressure at
+   the base, which holds the bed's whole weight (lid or not), is below (1/4) Z(1/4) T_crit, and a bed of N
+   grains needs N <= 6 R*^2 p*(0). */
+static int vb__exceeds_bound(const vb__drive *D)
+{
+    const vb_model *m = &D->m;
+    double bound = 6.0 * m->p.R * m->p.R * vb__pressure(m, VB__ETA_MAX, D->S.T_crit);
+    return vb__finite(D->S.T_crit) && m->p.N > bound;
+}
+
+/* Whether a bed can have a second solution: dense enough (of 176 second solutions found on 573 random dense
+   beds, the smallest eta_max of the solution returned was 0.128; none among 126 beds below 0.12), and a
+   hydrodynamic top (a Knudsen top's curve has jumps). */
+static int vb__second_possible(const vb__drive *D)
+{
+    return !D->iso && D->m.p.top == VB_TOP_HYDRO && D->sol.fin.eta_max >= VB_SECOND_CHECK_ETA;
+}
+
+/* The statuses vb_solve returns (see vb_status and README); the integrator's and the root finders' own
+   are what a strategy failed with, not what the bed is. */
+static int vb__public_status(int st)
+{
+    switch (st) {
+    case VB_OK: case VB_ERR_INVALID_ARGUMENT: case VB_ERR_NOT_FLUIDIZED: case VB_ERR_TOO_DENSE:
+    case VB_ERR_NO_CONVERGENCE: case VB_ERR_PROFILE_CAPACITY: case VB_ERR_ILL_POSED: case VB_ERR_NO_STEADY_STATE:
+    case VB_ERR_WORK_LIMIT: case VB_ERR_KNUDSEN_GAP:
+        return st;
+    default:
+        return VB_ERR_NO_CONVERGENCE;
+    }
+}
+
+/* The one place that writes the result: the solution validated (N held, the profile complete), its error
+   estimate, the top's assessment, the other solution if asked for; on failure the status, the counters and
+   a capacity if one was found, nothing else, and a profile that does not evaluate. */
+static int vb__finish(vb__drive *D, int st, vb_result *r)
+{
+    const vb_model *m = &D->m;
+    vb__solver *S = &D->S;
+    vb_profile *prof = D->prof;
+    memset(r, 0, sizeof *r);
+    if (st == VB_OK && !vb__holds_N(m, &D->sol.fin)) st = VB_ERR_NO_CONVERGENCE;
+    if (st == VB_OK && prof && prof->needed > prof->capacity) st = VB_ERR_PROFILE_CAPACITY;
+    if (st == VB_OK) {
+        const vb_shot *fin = &D->sol.fin;
+        vb__fill_result(m, fin, r);
+        if (D->polished) memcpy(r->jac, D->sol.jac, sizeof r->jac);
+        r->branch = D->branch;
+        /* error estimate: the integration error allowed at rtol (measured global errors of z_m*, T_m* are
+           0.05-0.5 rtol) plus the root's (residuals up to rtol move them by up to ~2 rtol), then the last
+           Newton change scaled by the step still remaining */
+        r->err_zm = 3.0 * m->p.rtol * fabs(r->zm) + D->sol.root_scale * fabs(r->zm - D->sol.prev_zm);
+        r->err_Tm = 3.0 * m->p.rtol * fabs(r->Tm) + D->sol.root_scale * fabs(r->Tm - D->sol.prev_Tm);
+        vb__assess_top(S, fin, r);
+        if (!D->have_second && !D->searched_other && !D->iso &&
+            (m->p.second_check == VB_SECOND_ALWAYS || m->p.branch == VB_BRANCH_DENSE)) {
+            vb__polish_out other;
+            if (vb__strategy_other(D, NULL, &other) == VB_OK && vb__holds_N(m, &other.fin)) {
+                D->second = other.fin;
+                D->have_second = 1;
+            }
+        }
+        r->second_possible = !D->searched_other && m->p.second_check == VB_SECOND_AUTO && vb__second_possible(D);
+        if (D->have_second && m->p.second_check != VB_SECOND_NEVER) {
+            const vb_shot *s2 = &D->second;
+            r->second_solution = 1;
+            r->second_eta0 = s2->eta0;
+            r->second_T0 = s2->T0;
+            r->second_zm = s2->y_end[VB_M1] / s2->y_end[VB_M0];
+            r->second_Tm = s2->y_end[VB_M2] / s2->y_end[VB_M0];
+            r->second_eta_max = s2->eta_max;
+        }
+    }
+    st = vb__public_status(st);
+    if (D->have_fold && (st == VB_OK || st == VB_ERR_TOO_DENSE)) {
+        r->N_max = D->N_max;
+        r->err_N_max = D->err_N_max;
+        r->fold_eta0 = D->fold_eta0;
+        r->fold_T0 = D->fold_T0;
+    }
+    r->n_rhs = S->n_rhs;
+    r->n_shots = S->n_shots;
+    r->n_steps = S->n_steps;
+    r->n_rejected = S->n_rejected;
+    r->n_outer = S->n_outer;
+    r->fail_z = st == VB_OK ? 0.0 : S->fail_z;
+    r->status = st;
+    if (st != VB_OK) vb__profile_clear(prof);
+    return st;
+}
+
+/* Solve the bed: the strategies in order, then vb__finish. */
 VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
 {
-    vb_model m, mc;
-    vb__solver S;
+    vb__drive D;
     vb_result local;
-    vb__polish_out po;
-    int st, second = 0, polished = 0, iso, coarse_final = 0, have_jump = 0;
     double jump_eta0 = 0.0, jump_T0 = 0.0;
+    int st;
     if (!r) r = &local;
-    memset(r, 0, sizeof *r);
+    memset(&D, 0, sizeof D);
     vb__profile_clear(prof);
-    st = vb_model_init(&m, p);
+    D.prof = prof;
+    st = vb_model_init(&D.m, p);
     if (st != VB_OK) {
+        memset(r, 0, sizeof *r);
         r->status = st;
         return st;
     }
-    memset(&S, 0, sizeof S);
-    memset(&po, 0, sizeof po);
-    S.m = &m;
-    S.T_crit = vb__critical_temperature(&m);
-    iso = m.gg_coeff == 0.0 && m.gw_coeff == 0.0;
-
-    st = VB_ERR_NO_CONVERGENCE;
-    if (iso) {
-        st = vb__solve_isothermal(&S, prof, &po.fin);
-        if (st == VB_OK) {
-            po.prev_zm = po.fin.y_end[VB_M1] / po.fin.y_end[VB_M0];
-            po.prev_Tm = po.fin.y_end[VB_M2] / po.fin.y_end[VB_M0];
-        }
-    } else if (m.p.guess_eta0 > 0.0 && m.p.guess_T0 > 0.0 && vb__finite(m.p.guess_eta0) && vb__finite(m.p.guess_T0))
-        st = vb__polish(&S, m.p.guess_eta0, m.p.guess_T0, (const double(*)[2])m.p.guess_jac, NULL, 0.0, prof, &po);
-    if (!iso && st != VB_OK && m.p.rtol < 1e-3) {
-        mc = m;
-        mc.p.rtol = 1e-3;
-        S.m = &mc;
-        S.inner_ftol = 1e-2;
-        S.inner_xtol = 1e-4;
-        S.retry_cold = 1;
-        S.outer_ftol = 3e-3;
-        S.accept_flux = 5e-2;
-        st = vb__nested(&S, &second);
-        S.m = &m;
-        S.retry_cold = 0;
-        /* the coarse phase's too_dense stands when N is well above every bed it could solve (its N is good to
-           ~1e-3); only a bed near its capacity is worth the full-tolerance confirmation */
-        if (st == VB_ERR_TOO_DENSE && S.N_max_seen > 0.0 && m.p.N > 1.02 * S.N_max_seen) coarse_final = 1;
-        /* an outer "root" whose N is far off is a jump in N(eta0) (a Knudsen transition entering the bed):
-           Newton from there would land on whichever solution is nearest, so the full search goes first, and
-           Newton from the jump only if that search fails */
-        if (st == VB_OK && fabs(log(vb__shot_N(&m, &S.root_shot) / m.p.N)) > 1e-2) {
-            have_jump = 1;
-            jump_eta0 = S.root_shot.eta0;
-            jump_T0 = S.root_shot.T0;
-            st = VB_ERR_NO_CONVERGENCE;
-        }
-        if (st == VB_OK) st = vb__polish(&S, S.root_shot.eta0, S.root_shot.T0, NULL, &S.root_shot, 0.0, prof, &po);
-    }
-    if (st == VB_OK || iso || st == VB_ERR_WORK_LIMIT || coarse_final) {
-        polished = st == VB_OK && !iso;
+    D.S.m = &D.m;
+    D.S.T_crit = vb__critical_temperature(&D.m);
+    D.iso = D.m.gg_coeff == 0.0 && D.m.gw_coeff == 0.0;
+    if (D.iso) {
+        st = vb__strategy_isothermal(&D);
+    } else if (vb__exceeds_bound(&D)) {
+        st = VB_ERR_TOO_DENSE;
     } else {
-        /* the safety net: the paper's nested scheme at full tolerance */
-        S.m = &m;
-        S.inner_ftol = 1e-3 * m.p.rtol;
-        S.inner_xtol = vb__max(1e-14, 1e-2 * m.p.rtol); /* ends a jump sooner; a continuous root stops on ftol */
-        S.outer_ftol = 1e-2 * m.p.rtol;
-        S.accept_flux = vb__max(m.p.rtol, 1e-10);
-        second = 0;
-        st = vb__nested(&S, &second);
-        if (st == VB_OK) {
-            vb__shoot(&m, m.p.rtol, S.root_shot.eta0, S.root_shot.T0, &po.fin, prof);
-            vb__count_shot(&S, &po.fin);
-            po.prev_zm = S.root_shot.y_end[VB_M1] / S.root_shot.y_end[VB_M0];
-            po.prev_Tm = S.root_shot.y_end[VB_M2] / S.root_shot.y_end[VB_M0];
-        }
-        if (have_jump && !(st == VB_OK && vb__holds_N(&m, &po.fin))) {
-            vb__polish_out pj;
-            memset(&pj, 0, sizeof pj);
-            if (vb__polish(&S, jump_eta0, jump_T0, NULL, NULL, 0.0, prof, &pj) == VB_OK) {
-                po = pj;
-                st = VB_OK;
-                polished = 1;
-                second = 0;
-            }
-        }
+        st = vb__strategy_warm(&D);
+        if (st != VB_OK && st != VB_ERR_WORK_LIMIT) st = vb__strategy_coarse(&D, &jump_eta0, &jump_T0);
+        if (st != VB_OK && st != VB_ERR_WORK_LIMIT) st = vb__strategy_climb(&D);
+        if (st != VB_OK && st != VB_ERR_WORK_LIMIT && st != VB_ERR_TOO_DENSE) st = vb__strategy_nested(&D, jump_eta0, jump_T0);
+        if (st == VB_OK) st = vb__strategy_branch(&D);
     }
-    if (st == VB_OK) {
-        const vb_shot *fin = &po.fin;
-        if (!vb__holds_N(&m, fin)) {
-            st = VB_ERR_NO_CONVERGENCE; /* the outer root must be a root, not a jump in N(eta0) */
-            if (!polished && !iso && vb__knudsen_gap(&S, S.outer_a, S.outer_b, 0.0)) st = VB_ERR_KNUDSEN_GAP;
-        } else if (prof && prof->needed > prof->capacity) {
-            st = VB_ERR_PROFILE_CAPACITY;
-        } else {
-            vb__fill_result(&m, fin, r);
-            r->second_solution = second;
-            if (polished) memcpy(r->jac, po.jac, sizeof r->jac);
-            if (!iso && vb__wants_second(&m, r)) vb__report_second(&S, r, polished ? (const double(*)[2])po.jac : NULL);
-            /* error estimate: the integration error allowed at rtol (measured global errors of z_m*, T_m* are
-               0.05-0.5 rtol) plus the root's (residuals up to rtol move them by up to ~2 rtol), then the last
-               Newton change scaled by the step still remaining */
-            r->err_zm = 3.0 * m.p.rtol * fabs(r->zm) + po.root_scale * fabs(r->zm - po.prev_zm);
-            r->err_Tm = 3.0 * m.p.rtol * fabs(r->Tm) + po.root_scale * fabs(r->Tm - po.prev_Tm);
-            vb__assess_top(&S, fin, r);
-        }
-    }
-    r->n_rhs = S.n_rhs;
-    r->n_shots = S.n_shots;
-    r->n_steps = S.n_steps;
-    r->n_rejected = S.n_rejected;
-    r->n_outer = S.n_outer;
-    r->fail_z = S.fail_z;
-    r->status = st;
-    if (st != VB_OK) {
-        /* never a half-written result: keep the counters and the status only */
-        vb_result keep = *r;
-        memset(r, 0, sizeof *r);
-        r->n_rhs = keep.n_rhs;
-        r->n_shots = keep.n_shots;
-        r->n_steps = keep.n_steps;
-        r->n_rejected = keep.n_rejected;
-        r->n_outer = keep.n_outer;
-        r->fail_z = keep.fail_z;
-        r->status = st;
-        vb__profile_clear(prof);
-    }
-    return st;
+    return vb__finish(&D, st, r);
 }
 
 

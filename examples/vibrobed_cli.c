@@ -100,6 +100,20 @@ static int fail_status(int st)
     return fail(vb_status_name(st), vb_status_string(st), 1);
 }
 
+/* A failed solve: its status line, with the capacity when the solve found one (too_dense). */
+static int fail_result(const vb_result *r)
+{
+    if (r->N_max > 0.0) {
+        printf("{\"status\":");
+        json_string(vb_status_name(r->status));
+        printf(",\"error\":");
+        json_string(vb_status_string(r->status));
+        printf(",\"N_max\":%.15g,\"fold\":{\"eta0\":%.15g,\"T0\":%.15g}}\n", r->N_max, r->fold_eta0, r->fold_T0);
+        return 1;
+    }
+    return fail_status(r->status);
+}
+
 static int parse_double(const char *opt, const char *text, double *out)
 {
     char *end;
@@ -154,6 +168,7 @@ static const char *const EOS_NAMES[] = {"cs", "ideal"};
 static const char *const PRESET_NAMES[] = {"default", "fast", "precise", "paper"};
 static const char *const TOP_NAMES[] = {"hydro", "knudsen-v", "knudsen-r"};
 static const char *const SECOND_NAMES[] = {"auto", "always", "never"}; /* vb_second_check 0, 1, -1 */
+static const char *const BRANCH_NAMES[] = {"loose", "dense"};
 
 /* --guess ETA0,T0 or ETA0,T0,J00,J01,J10,J11 (the "jac" of a previous solve's JSON) */
 static int parse_guess(const char *text, vb_params *p)
@@ -240,6 +255,7 @@ static int parse(int argc, char **argv, int mode, cli_options *o)
                 ++i;
                 continue;
             }
+            if (strcmp(a, "--branch") == 0) { if (!parse_choice(a, v, BRANCH_NAMES, 2, &c)) return 2; o->p.branch = (vb_branch)c; ++i; continue; }
             if (strcmp(a, "--guess") == 0) {
                 if (!parse_guess(v, &o->p))
                     return fail("invalid_argument", "option --guess needs ETA0,T0 (0 < ETA0 < 1/4, T0 > 0) or ETA0,T0,J00,J01,J10,J11", 2);
@@ -371,13 +387,13 @@ static int cmd_solve(int argc, char **argv)
     vb_result r;
     vb_profile prof;
     double t_us = 0.0;
-    char zc[40], second[256], warn[256], ztop[40];
+    char zc[40], second[256], warn[256], ztop[40], nmax[40];
     int st = parse(argc, argv, 0, &o);
     if (st) return st;
     if (vb_params_problem(&o.p)) return fail("invalid_argument", vb_params_problem(&o.p), 1);
     vb_profile_init(&prof, g_nodes, (int)(sizeof g_nodes / sizeof g_nodes[0]));
     st = solve_repeated(&o, &r, o.bulk ? NULL : &prof, &t_us);
-    if (st != VB_OK) return fail_status(st);
+    if (st != VB_OK) return fail_result(&r);
     if (r.has_zc) snprintf(zc, sizeof zc, "%.15g", r.zc);
     else strcpy(zc, "null");
     if (r.second_solution && r.second_eta0 > 0.0)
@@ -386,6 +402,8 @@ static int cmd_solve(int argc, char **argv)
     else
         strcpy(second, "null");
     json_warnings(r.warnings, warn, sizeof warn);
+    if (r.N_max > 0.0) snprintf(nmax, sizeof nmax, "%.15g", r.N_max);
+    else strcpy(nmax, "null");
     if (o.p.z_top == VB_ZTOP_OPEN) strcpy(ztop, "\"open\"");
     else snprintf(ztop, sizeof ztop, "%.15g", o.p.z_top);
     printf("{\"status\":\"ok\",\"eta0\":%.15g,\"T0\":%.15g,\"dT0\":%.15g,\"zm\":%.15g,\"Tm\":%.15g,\"N\":%.15g,"
@@ -393,12 +411,13 @@ static int cmd_solve(int argc, char **argv)
            "\"flux_residual\":%.3e,\"number_residual\":%.3e,\"n_steps\":%ld,\"n_outer\":%d,\"second_solution\":%s,"
            "\"rtol\":%.3g,\"profile_nodes\":%d,\"jac\":[%.10g,%.10g,%.10g,%.10g],\"zc\":%s,\"eta_max\":%.15g,"
            "\"second\":%s,\"ztop\":%s,\"lid\":%s,\"top_weight\":%.3e,\"z_tail\":%.6g,\"trunc_zm\":%.3e,"
-           "\"trunc_Tm\":%.3e,\"warnings\":%s}\n",
+           "\"trunc_Tm\":%.3e,\"warnings\":%s,\"branch\":\"%s\",\"N_max\":%s,\"second_possible\":%s}\n",
            r.eta0, r.T0, r.dT0, r.zm, r.Tm, r.N, r.n_rhs, r.n_rhs_last, r.n_shots, t_us, r.err_zm, r.err_Tm,
            r.flux_residual, r.number_residual, r.n_steps, r.n_outer, r.second_solution ? "true" : "false",
            o.p.rtol == 0.0 ? 1e-8 : o.p.rtol, /* the tolerance in force: 0 means the default */
            o.bulk ? 0 : prof.count, r.jac[0][0], r.jac[0][1], r.jac[1][0], r.jac[1][1], zc, r.eta_max, second,
-           ztop, o.p.lid ? "true" : "false", r.top_weight, r.z_tail, r.trunc_zm, r.trunc_Tm, warn);
+           ztop, o.p.lid ? "true" : "false", r.top_weight, r.z_tail, r.trunc_zm, r.trunc_Tm, warn,
+           r.branch == VB_BRANCH_DENSE ? "dense" : "loose", nmax, r.second_possible ? "true" : "false");
     return 0;
 }
 

@@ -203,9 +203,10 @@ static void test_second_cli(void **state)
     double shots;
     (void)state;
     p.N = 1400.0;
+    p.second_check = VB_SECOND_ALWAYS;
     assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
     assert_int_equal(r.second_solution, 1);
-    assert_int_equal(run("solve --N 1400 --bulk"), 0);
+    assert_int_equal(run("solve --N 1400 --bulk --second always"), 0);
     VB_ASSERT_CLOSE(json_number("eta_max"), r.eta_max, 1e-14, 0, "eta_max as the library's");
     s = strstr(out, "\"second\":{");
     if (!s) fail_msg("no second solution object in %s", out);
@@ -217,6 +218,9 @@ static void test_second_cli(void **state)
     }
     assert_non_null(strstr(out, "\"second_solution\":true"));
     shots = json_number("n_shots");
+    assert_int_equal(run("solve --N 1400 --bulk"), 0); /* the default does not look */
+    assert_non_null(strstr(out, "\"second\":null"));
+    assert_non_null(strstr(out, "\"second_possible\":true"));
     assert_int_equal(run("solve --N 1400 --bulk --second never"), 0);
     assert_non_null(strstr(out, "\"second\":null"));
     assert_true(json_number("n_shots") < shots);

@@ -354,6 +354,7 @@ static void test_dense_two_solutions_near_peak(void **state)
     int st;
     (void)state;
     p.N = 1520.0;
+    p.second_check = VB_SECOND_ALWAYS;
     assert_true(ref_branch_solution(&p, p.N, 1, 0.1605, 0.1621, 3.9, 4.1, &up));
     assert_true(ref_branch_solution(&p, p.N, 0, 0.1605, 0.1621, 3.9, 4.1, &low));
     assert_true(fabs(up.res) <= 1e-9 && fabs(low.res) <= 1e-9);
@@ -393,6 +394,7 @@ static void test_dense_second_solution_past_the_fold(void **state)
     int st;
     (void)state;
     p.N = 1400.0;
+    p.second_check = VB_SECOND_ALWAYS;
     assert_true(ref_branch_solution(&p, p.N, 0, 0.15640, 0.1580, 3.855, 3.90, &low));
     VB_ASSERT_CLOSE(low.N, 1400.0, 1e-9, 0, "reference denser bed holds N = 1400");
     st = solve(&p, &r, &prof);
@@ -412,11 +414,18 @@ static void test_dense_second_solution_past_the_fold(void **state)
     p.guess_eta0 = r.second_eta0;
     p.guess_T0 = r.second_T0;
     p.second_check = VB_SECOND_NEVER;
-    st = solve(&p, &w, &prof);
+    st = solve(&p, &w, &prof); /* the looser bed is the answer, whatever the start */
     check_solution(&p, &w, st, &prof, "N = 1400, warm from the reported denser bed");
-    VB_ASSERT_CLOSE(w.eta0, r.second_eta0, 1e-6, 0, "warm: the denser bed again");
-    VB_ASSERT_CLOSE(w.zm, r.second_zm, 1e-6, 0, "warm: its z_m*");
-    assert_int_equal(w.second_solution, 0); /* not looked for */
+    VB_ASSERT_CLOSE(w.eta0, r.eta0, 1e-6, 0, "warm from the denser bed: the looser one is returned");
+    assert_int_equal(w.branch, VB_BRANCH_LOOSE);
+    p.branch = VB_BRANCH_DENSE; /* asked for: the denser one, with its profile, and the other looked for */
+    p.second_check = VB_SECOND_ALWAYS;
+    st = solve(&p, &w, &prof);
+    check_solution(&p, &w, st, &prof, "N = 1400, the denser bed asked for");
+    VB_ASSERT_CLOSE(w.eta0, r.second_eta0, 1e-6, 0, "branch dense: the denser bed");
+    VB_ASSERT_CLOSE(w.zm, r.second_zm, 1e-6, 0, "branch dense: its z_m*");
+    assert_int_equal(w.branch, VB_BRANCH_DENSE);
+    VB_ASSERT_CLOSE(w.second_eta0, r.eta0, 1e-6, 0, "branch dense: the looser bed is the second");
 }
 
 /* Where there is one solution. The colder branch starts (at its eta = 1/4 end) at N ~ 1393.07 and N rises
@@ -438,9 +447,10 @@ static void test_dense_single_solution(void **state)
     if (!(end.N > 1393.0)) fail_msg("colder branch at eta0 0.15634 holds N = %.3f, expected > 1393", end.N);
     p = vb_paper_params();
     p.N = 1390.0;
+    p.second_check = VB_SECOND_ALWAYS;
     st = solve(&p, &r, NULL);
     check_solution(&p, &r, st, NULL, "N = 1390");
-    assert_true(r.eta_max >= VB_SECOND_CHECK_ETA); /* the search ran */
+    assert_true(r.eta_max >= VB_SECOND_CHECK_ETA); /* dense enough to have one */
     assert_int_equal(r.second_solution, 0);
     VB_ASSERT_CLOSE(r.second_eta0, 0.0, 0, 0, "no second solution: second_* zero");
     p.second_check = VB_SECOND_NEVER;
@@ -451,10 +461,20 @@ static void test_dense_single_solution(void **state)
     assert_true(q.n_shots < r.n_shots);
     p = vb_paper_params();
     p.N = 1200.0;
+    p.second_check = VB_SECOND_ALWAYS;
     st = solve(&p, &r, NULL);
     check_solution(&p, &r, st, NULL, "N = 1200");
     assert_int_equal(r.second_solution, 0);
-    /* a dilute bed: below the gate, no search (the same shots as never) */
+    /* the default looks for none: the same shots as never, and second_possible says the bed is dense */
+    p.second_check = VB_SECOND_AUTO;
+    st = solve(&p, &r, NULL);
+    p.second_check = VB_SECOND_NEVER;
+    assert_int_equal(solve(&p, &q, NULL), VB_OK);
+    assert_int_equal(r.n_shots, q.n_shots);
+    assert_int_equal(r.second_possible, 1);
+    assert_int_equal(q.second_possible, 0);
+    /* a dilute bed: nothing possible */
+    p.second_check = VB_SECOND_AUTO;
     p.N = 700.0;
     st = solve(&p, &r, NULL);
     p.second_check = VB_SECOND_NEVER;
@@ -475,12 +495,15 @@ static void check_reported_second(vb_params p, int with_profile, const char *wha
 {
     vb_result r, w;
     vb_profile prof;
-    int st = solve(&p, &r, NULL);
+    int st;
+    p.second_check = VB_SECOND_ALWAYS;
+    st = solve(&p, &r, NULL);
     check_solution(&p, &r, st, NULL, what);
     if (r.second_solution != 1) fail_msg("%s: second_solution %d, expected 1", what, r.second_solution);
     p.guess_eta0 = r.second_eta0;
     p.guess_T0 = r.second_T0;
     p.second_check = VB_SECOND_NEVER;
+    p.branch = VB_BRANCH_DENSE;
     st = solve(&p, &w, with_profile ? &prof : NULL);
     check_solution(&p, &w, st, with_profile ? &prof : NULL, what);
     VB_ASSERT_CLOSE(w.eta0, r.second_eta0, 1e-6, 0, "warm from second_*: the same bed");

@@ -293,11 +293,12 @@ static void test_no_fp_exceptions(void **state)
                     assert_int_equal(vb_profile_eval(&prof, 60.0, &eta, &T), VB_ERR_OUT_OF_DOMAIN);
                 }
             }
-    { /* the second-solution search, through its crossing and polish (the V* 0.74 beds above search and find none) */
+    { /* the second-solution search, through its crossing and polish */
         vb_params p = vb_paper_params();
         vb_result r;
         ++step;
         p.N = 1400.0;
+        p.second_check = VB_SECOND_ALWAYS;
         assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
         assert_int_equal(r.second_solution, 1);
     }
