@@ -123,8 +123,7 @@ extern "C" {
 #define VB_STATUS_LIST(X)                                                                                   \
     X(VB_OK, 0, "ok", "success")                                                                            \
     X(VB_ERR_INVALID_ARGUMENT, -1, "invalid_argument",                                                      \
-      "an input is out of range or not finite (need N > 0, R* > 0.5, V* > 0, restitutions in (0, 1], "     \
-      "z_top = 0 (open cell) or > 0, 1e-13 <= rtol < 0.1)")                                                  \
+      "an input is out of range or not finite (vb_params_problem names the field and its range)")           \
     X(VB_ERR_NOT_FLUIDIZED, -2, "not_fluidized",                                                            \
       "the base cannot fluidize this bed: its energy input is not positive where the bed needs it (or its "  \
       "peak acceleration does not exceed g)")                                                               \
@@ -807,12 +806,15 @@ VB_API const char *vb_warning_string(int bit)
 
 static double vb__max(double a, double b) { return a > b ? a : b; }
 static double vb__min(double a, double b) { return a < b ? a : b; }
-/* False for NaN and +-inf, without raising a floating-point exception (x - x would, for infinity). */
-#if defined(__GNUC__) || defined(__clang__)
-static int vb__finite(double x) { return __builtin_isfinite(x); }
-#else
-static int vb__finite(double x) { return isfinite(x); }
-#endif
+/* False for NaN and +-inf, from the exponent bits: no floating-point exception (x - x would raise one for
+   infinity), and no help from the compiler, which under -ffast-math (-ffinite-math-only) may assume every
+   double finite and fold isfinite() to 1. */
+static int vb__finite(double x)
+{
+    uint64_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    return ((bits >> 52) & 0x7ff) != 0x7ff;
+}
 
 /* ------------------------------------------------------------------------------------------------
    Closures (section 2)
@@ -2247,6 +2249,9 @@ VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double
 #define VB__ETA_COLLAPSE (VB__ETA_MAX * (1.0 - 1e-6))
 
 #define VB__DEFAULT_RTOL 1e-8
+#define VB__V_MAX 1e4 /* V* above this is a base faster than sound in glass for any bead; T* ~ V*^2 would
+                         reach 1e8 and its powers the top of the double range in the tails */
+#define VB__R_MAX 1e9 /* R*: the wall loss ~ 1/R* is gone long before */
 
 VB_API vb_params vb_params_default(void)
 {
@@ -2309,7 +2314,8 @@ VB_API int vb_params_preset(vb_params *p, vb_preset preset)
 VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p)
 {
     double g, omega;
-    if (!ph || !p) return VB_ERR_INVALID_ARGUMENT;
+    if (!ph || !p || !vb__finite(ph->g)) return VB_ERR_INVALID_ARGUMENT; /* finite first: under -ffast-math a
+                                                                          NaN can compare equal to 0 */
     g = ph->g == 0.0 ? 9.81 : ph->g;
     if (!vb__finite(ph->d) || !vb__finite(ph->R) || !vb__finite(ph->freq) || !vb__finite(ph->amp) ||
         !vb__finite(g) || !(ph->d > 0.0) || !(ph->R > 0.0) || !(ph->freq > 0.0) || !(ph->amp > 0.0) ||
@@ -2336,10 +2342,13 @@ VB_API const char *vb_params_problem(const vb_params *p)
 {
     double rt;
     if (!p) return "no parameters given";
+    if (!vb__finite(p->rtol)) return "rtol must be 0 (the default, 1e-8) or lie in [1e-13, 0.1)"; /* before the
+                                                                   test for 0: a NaN can compare equal to 0 under -ffast-math */
     rt = p->rtol == 0.0 ? VB__DEFAULT_RTOL : p->rtol;
     if (!vb__finite(p->N) || !(p->N > 0.0)) return "N must be a finite number > 0";
-    if (!vb__finite(p->R) || !(p->R > 0.5)) return "R* must be a finite number > 0.5 (the cell must be wider than a grain)";
-    if (!vb__finite(p->V) || !(p->V > 0.0)) return "V* must be a finite number > 0";
+    if (!vb__finite(p->R) || !(p->R > 0.5) || !(p->R <= VB__R_MAX))
+        return "R* must be a finite number in (0.5, 1e9] (the cell must be wider than a grain)";
+    if (!vb__finite(p->V) || !(p->V > 0.0) || !(p->V <= VB__V_MAX)) return "V* must be a finite number in (0, 1e4]";
     if (!vb__restitution_ok(p->e)) return "e (grain-grain restitution) must lie in (0, 1]";
     if (!vb__restitution_ok(p->e_w)) return "e_w (grain-wall restitution) must lie in (0, 1]";
     if (!vb__restitution_ok(p->e_b)) return "e_b (grain-base restitution) must lie in (0, 1]";
@@ -2364,9 +2373,9 @@ VB_API int vb_model_init(vb_model *m, const vb_params *p)
     vb_params q;
     if (!m || !p) return VB_ERR_INVALID_ARGUMENT;
     memset(m, 0, sizeof *m);
+    if (vb_params_problem(p)) return VB_ERR_INVALID_ARGUMENT;
     q = *p;
     if (q.rtol == 0.0) q.rtol = VB__DEFAULT_RTOL;
-    if (vb_params_problem(&q)) return VB_ERR_INVALID_ARGUMENT;
     m->p = q;
     if (q.flux == VB_FLUX_BREY) {
         m->kappa_star = vb_brey_kappa_star(q.e);
@@ -4916,6 +4925,7 @@ fail:
 
 VB_API double vb_amplitude_from_V(double V, double freq, double d, double g)
 {
+    if (!vb__finite(g)) return NAN; /* before the test for 0 (see vb_params_from_physical) */
     if (g == 0.0) g = 9.81; /* as vb_physical */
     if (!(V > 0.0) || !(freq > 0.0) || !(d > 0.0) || !(g > 0.0) || V > DBL_MAX || freq > DBL_MAX || d > DBL_MAX ||
         g > DBL_MAX)
@@ -5157,6 +5167,7 @@ VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, dou
     double Rc;
     int st, k, *head = NULL, *next = NULL;
     long i;
+    if (!vb__finite(g)) return VB_ERR_INVALID_ARGUMENT; /* before the test for 0 (see vb_params_from_physical) */
     if (g == 0.0) g = 9.81; /* as vb_physical */
     if (!p || !uniform01 || !xyz || !vel || M < 1 || !(d > 0.0) || !(d <= DBL_MAX) || !(g > 0.0) ||
         !(g <= DBL_MAX) || vb_params_problem(p))
