@@ -2448,6 +2448,42 @@ VB__INLINE int vb__rhs(const vb_model *m, double z, const double *y, double *dyd
 
 VB_API int vb_rhs(const vb_model *m, double z, const double *y, double *dydz) { return vb__rhs(m, z, y, dydz); }
 
+/* The same system with the flux bracket A = k T' - mu psi = -J* / (c sqrt(T*)) in place of T' (state slot
+   VB_DT): the shots integrate this form. From dB/dz = Gamma/c with B = sqrt(T) A,
+       A' = Gamma/(c sqrt(T)) - A T'/(2T),   T' = (A + mu psi)/k.
+   A carries the flux itself, so the top condition J = 0 is read with the integrator's relative accuracy
+   even where J is a tiny difference of k T' and mu psi (Brey's dilute tail: T' -> mu* / (kappa* - mu*) while
+   J -> 0), and it needs neither dk nor dpsi. */
+VB__INLINE int vb__rhs_flux(const vb_model *m, double z, const double *y, double *dydz)
+{
+    double eta = y[VB_ETA], T = y[VB_T], A = y[VB_DT];
+    double k, dk, inv_T, p, deta, gam_c;
+    vb_eos_terms et;
+    if (!(T > 0.0) || !(eta >= 0.0) || !(eta < VB__ETA_MAX) || !vb__finite(A) || !vb__finite(T)) return VB_ERR_NONFINITE;
+    et = vb__eos_terms(m->p.eos, eta);
+    vb__conductivity(m->p.flux, m->kappa_star, m->mu_star, &et, eta, &k, &dk);
+    inv_T = 1.0 / T;
+    p = (A + m->mu_star * et.psi) / k;
+    deta = -eta * inv_T * (et.psi + et.phi * p);
+    gam_c = 3.0 / (VB__PI * VB__SQRTPI) / m->flux_coeff * eta * T * vb__loss_bracket(m, eta);
+    dydz[VB_ETA] = deta;
+    dydz[VB_T] = p;
+    dydz[VB_DT] = gam_c - 0.5 * A * p * inv_T;
+    dydz[VB_M0] = eta;
+    dydz[VB_M1] = z * eta;
+    dydz[VB_M2] = T * eta;
+    return 0;
+}
+
+/* T*' of a state in the flux form (A in slot VB_DT). */
+static double vb__slope_of(const vb_model *m, const double *y)
+{
+    double k, dk;
+    vb_eos_terms et = vb__eos_terms(m->p.eos, y[VB_ETA]);
+    vb__conductivity(m->p.flux, m->kappa_star, m->mu_star, &et, y[VB_ETA], &k, &dk);
+    return (y[VB_DT] + m->mu_star * et.psi) / k;
+}
+
 /* (3.3)/(3.4): -c sqrt(T0) [k T0' - mu psi] = J0 (the printed (3.4) has lost this minus sign). */
 VB_API double vb_base_gradient(const vb_model *m, double eta0, double T0, double J0)
 {
@@ -2630,7 +2666,7 @@ static double vb__tail_wall_loss(const vb_model *m, double eta_c, double T_c)
 
 static int vb__shot_rhs(void *user, double z, const double *y, double *f)
 {
-    return vb__rhs(((const vb__shot_ctx *)user)->m, z, y, f);
+    return vb__rhs_flux(((const vb__shot_ctx *)user)->m, z, y, f);
 }
 
 static void vb__shot_events(void *user, double z, const double *y, double *g)
@@ -2749,7 +2785,7 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
     vb_ode_options opt;
     vb_ode_report rep;
     vb__shot_ctx ctx;
-    double y[VB_NSTATE], zend, ie, J0, p0;
+    double y[VB_NSTATE], zend, ie, J0, p0, A0;
     int st, open;
     if (!m || !out) return VB_ERR_INVALID_ARGUMENT;
     memset(out, 0, sizeof *out);
@@ -2783,6 +2819,8 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
     y[VB_DT] = p0;
     y[VB_M0] = y[VB_M1] = y[VB_M2] = 0.0;
     if (m->p.top != VB_TOP_HYDRO && eta0 <= vb__knudsen_eta(m, T0)) return vb__shoot_all_knudsen(m, y, out, prof);
+    A0 = -J0 / (m->flux_coeff * sqrt(T0)); /* the shot integrates the flux form (vb__rhs_flux) */
+    y[VB_DT] = A0;
 
     ctx.m = m;
     ctx.T_floor = VB__T_COLLAPSE * T0;
@@ -2809,7 +2847,7 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
     opt.rtol = rtol;
     opt.atol[VB_ETA] = 1e-280;
     opt.atol[VB_T] = 1e-3 * rtol * T0;
-    opt.atol[VB_DT] = 1e-3 * rtol * (fabs(p0) + m->mu_star + 1e-3);
+    opt.atol[VB_DT] = 1e-3 * rtol * vb__max(fabs(A0), DBL_MIN); /* J to 1e-3 rtol of the base's flux */
     opt.atol[VB_M0] = 1e-3 * rtol * eta0 * T0;
     opt.atol[VB_M1] = 1e-3 * rtol * eta0 * T0 * T0;
     opt.atol[VB_M2] = 1e-3 * rtol * eta0 * T0 * T0;
@@ -2820,6 +2858,7 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
     out->n_rejected = rep.n_rejected;
     out->z_end = rep.t;
     memcpy(out->y_end, y, sizeof y);
+    out->y_end[VB_DT] = vb__slope_of(m, y); /* y_end holds T*' (see vb_shot) */
     out->eta_max = ctx.eta_max;
     out->status = st;
     if (st != VB_OK) {
@@ -2828,7 +2867,7 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
         out->residual = 1.0 + (zend - out->z_end) / zend;
         return st;
     }
-    out->J_end = vb_model_flux(m, y);
+    out->J_end = -m->flux_coeff * sqrt(y[VB_T]) * y[VB_DT]; /* from A itself: no cancellation */
     if (prof && rep.event >= 0) prof->z_top = out->z_end; /* the nodes end where the shot stopped */
     vb__shot_finish(m, &ctx, rep.event, out, prof);
     if (prof) prof->valid = 1;
