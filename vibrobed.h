@@ -2914,44 +2914,38 @@ typedef struct vb__solver {
 } vb__solver;
 
 /* T* at which the energy input changes sign (WH and Richman with e_b < 1), else HUGE_VAL. */
+/* G(theta) = I_e*(theta, 1) of Warr-Huntley, in ln theta, for Brent. */
+static double vb__wh_G_ln(void *user, double lt, int *fail)
+{
+    (void)fail;
+    return vb_ie_warr_huntley(exp(lt), 1.0, *(const double *)user);
+}
+
+/* T* at which the energy input changes sign (WH and Richman with e_b < 1), else HUGE_VAL. I_e*(T, V) =
+   V^4 G(T/V^2) (docs/model.md), so T_crit = theta_crit V^2 with theta_crit the root of G at V = 1 (no
+   underflow for a weak base): Brent in ln theta between 1e-6 (slow arrivals always meet the rising base:
+   G > 0) and the first doubling of Richman's (1 + e_b)/(1 - e_b) where G < 0, to 1e-13. */
 static double vb__critical_temperature(const vb_model *m)
 {
-    double V = m->p.V, e = m->p.e_b, lo, hi, flo, fhi;
+    double V2 = m->p.V * m->p.V, e = m->p.e_b, lo = log(1e-6), hi, flo, fhi;
+    vb_root rt;
     int i;
     if (m->p.input == VB_INPUT_KUMARAN || e >= 1.0) return HUGE_VAL;
-    if (m->p.input == VB_INPUT_RICHMAN) return (1.0 + e) * V * V / (1.0 - e);
-    if (m->p.input == VB_INPUT_WH_TABLE || m->p.input == VB_INPUT_SINE) return vb_ie_table_critical_T(m->p.ie_table, V);
-    lo = 1e-6 * V * V; /* I_e* > 0 for slow arrivals: they always meet the rising base */
-    hi = (1.0 + e) * V * V / (1.0 - e);
-    flo = vb_ie_warr_huntley(lo, V, e);
-    fhi = vb_ie_warr_huntley(hi, V, e);
+    if (m->p.input == VB_INPUT_RICHMAN) return (1.0 + e) * V2 / (1.0 - e);
+    if (m->p.input == VB_INPUT_WH_TABLE || m->p.input == VB_INPUT_SINE) return vb_ie_table_critical_T(m->p.ie_table, m->p.V);
+    hi = log((1.0 + e) / (1.0 - e));
+    flo = vb_ie_warr_huntley(exp(lo), 1.0, e);
+    fhi = vb_ie_warr_huntley(exp(hi), 1.0, e);
     for (i = 0; i < 200 && !(fhi < 0.0); ++i) {
         lo = hi;
         flo = fhi;
-        hi *= 2.0;
-        fhi = vb_ie_warr_huntley(hi, V, e);
+        hi += log(2.0);
+        fhi = vb_ie_warr_huntley(exp(hi), 1.0, e);
     }
     if (!(fhi < 0.0) || !(flo > 0.0)) return HUGE_VAL;
-    {
-        /* Illinois regula falsi on I_e*(T): a smooth, single sign change, so no callback plumbing is needed */
-        double a = lo, b = hi, fa = flo, fb = fhi;
-        for (i = 0; i < 200 && (b - a) > 1e-15 * b; ++i) {
-            double c = b - fb * (b - a) / (fb - fa), fc;
-            if (!(c > a && c < b)) c = 0.5 * (a + b); /* keep inside the bracket */
-            fc = vb_ie_warr_huntley(c, V, e);
-            if (fc == 0.0) return c;
-            if (vb__same_sign(fc, fb)) {
-                b = c;
-                fb = fc;
-                fa *= 0.5;
-            } else {
-                a = c;
-                fa = fc;
-                fb *= 0.5;
-            }
-        }
-        return a; /* the side where I_e* is still positive */
-    }
+    if (vb_brent(vb__wh_G_ln, &e, lo, hi, &flo, &fhi, 1e-13, 0.0, 100, &rt) != VB_OK) return HUGE_VAL;
+    /* the side where I_e* is still positive */
+    return exp(rt.fa > 0.0 ? rt.a : (rt.fb > 0.0 ? rt.b : rt.x)) * V2;
 }
 
 /* Bounded work: every residual evaluation asks first (the final recorded shot may add one more). */
@@ -3796,6 +3790,8 @@ typedef struct vb__follow_out {
     double fold_g[3];
     double g_end;                /* g at the last point reached */
     double det0;                 /* det d(F, g)/dx at the start: > 0 on the looser branch */
+    int ended;                   /* the curve ended: its densest layer at the collapse threshold near 1/4 */
+    double g_max, x_max[2];      /* the highest point reached */
 } vb__follow_out;
 
 /* Follow the curve from x0 (a point on it: F ~ 0; jac: d(F, g)/dx there, or NULL) towards larger N, to the
@@ -3813,6 +3809,8 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
     z[0] = x0[0];
     z[1] = x0[1];
     if (vb__curve_eval(c, z, &F, &gz) != VB_OK) return VB_ERR_NO_CONVERGENCE;
+    out->g_max = gz;
+    memcpy(out->x_max, z, sizeof z);
     zeta_max = c->sh.eta_max;
     armed = !from_solution; /* from a solution, the first step leaves it: no crossing there */
     if (jac && jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0] != 0.0) memcpy(J, jac, sizeof J);
@@ -3877,6 +3875,7 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
             /* the curve ends where its layer reaches eta = 1/4; elsewhere a fold can be tighter still */
             if (h < (zeta_max > 0.996 * VB__ETA_MAX ? VB__CURVE_HMIN : 1e-2 * VB__CURVE_HMIN)) {
                 out->g_end = gz;
+                out->ended = zeta_max > 0.996 * VB__ETA_MAX;
                 return VB_ERR_NO_CONVERGENCE;
             }
             rejected = 1;
@@ -3893,6 +3892,10 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
             return out->crossed ? VB_OK : VB_ERR_NO_CONVERGENCE;
         }
         armed = 1;
+        if (g > out->g_max) {
+            out->g_max = g;
+            memcpy(out->x_max, zn, sizeof zn);
+        }
         if (nhist == 2 && !out->folded && ghist[1] >= ghist[0] && gz >= ghist[1] && g < gz) {
             /* N has passed its maximum, at z or between its neighbours */
             out->folded = 1;
@@ -4238,8 +4241,16 @@ static int vb__strategy_climb(vb__drive *D)
         x[1] = log(starts[k][1]);
         st = vb__follow(&c, x, NULL, 0, 1, 1, &fo);
         if (st == VB_ERR_WORK_LIMIT || vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
-        if (st != VB_OK && fo.det0 > 0.0) return VB_ERR_NO_CONVERGENCE; /* a looser start that lost the curve */
-        if (st != VB_OK) continue;                                        /* a start past a fold: more dilute */
+        if (st != VB_OK && fo.ended && fo.g_max < 0.0) {
+            /* the looser branch ends, its layer at eta = 1/4, before it holds N grains: the most it holds */
+            D->N_max = D->m.p.N * exp(fo.g_max);
+            D->err_N_max = 1e-5 * D->N_max + D->N_max * (exp(fo.g_max - fo.g_end) - 1.0);
+            D->fold_eta0 = exp(fo.x_max[0]);
+            D->fold_T0 = exp(fo.x_max[1]);
+            D->have_fold = 1;
+            return VB_ERR_TOO_DENSE;
+        }
+        if (st != VB_OK) continue; /* a start past a fold, or one that lost the curve: the next one */
         if (fo.crossed) {
             st = vb__polish_crossing(D, &c, D->prof, &D->sol);
             D->polished = st == VB_OK;
@@ -4363,12 +4374,13 @@ static int vb__strategy_isothermal(vb__drive *D)
 /* A certificate without shots: every inner root has T0* < T_crit (J0 > 0) and eta0 < 1/4, so the pressure at
    the base, which holds the bed's whole weight (lid or not), is below (1/4) Z(1/4) T_crit, and a bed of N
    grains needs N <= 6 R*^2 p*(0). */
-static int vb__exceeds_bound(const vb__drive *D)
+static double vb__content_bound(const vb__drive *D)
 {
     const vb_model *m = &D->m;
-    double bound = 6.0 * m->p.R * m->p.R * vb__pressure(m, VB__ETA_MAX, D->S.T_crit);
-    return vb__finite(D->S.T_crit) && m->p.N > bound;
+    return 6.0 * m->p.R * m->p.R * vb__pressure(m, VB__ETA_MAX, D->S.T_crit);
 }
+
+static int vb__exceeds_bound(const vb__drive *D) { return vb__finite(D->S.T_crit) && D->m.p.N > vb__content_bound(D); }
 
 /* Whether a bed can have a second solution: dense enough (of 176 second solutions found on 573 random dense
    beds, the smallest eta_max of the solution returned was 0.128; none among 126 beds below 0.12), and a
@@ -4474,7 +4486,9 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
     if (D.iso) {
         st = vb__strategy_isothermal(&D);
     } else if (vb__exceeds_bound(&D)) {
-        st = VB_ERR_TOO_DENSE;
+        st = VB_ERR_TOO_DENSE; /* the capacity is at most the bound: reported as N_max with that as its error */
+        D.N_max = D.err_N_max = vb__content_bound(&D);
+        D.have_fold = D.N_max > 0.0;
     } else {
         st = vb__strategy_warm(&D);
         if (st != VB_OK && st != VB_ERR_WORK_LIMIT) st = vb__strategy_coarse(&D, &jump_eta0, &jump_T0);

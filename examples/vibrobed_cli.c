@@ -108,7 +108,9 @@ static int fail_result(const vb_result *r)
         json_string(vb_status_name(r->status));
         printf(",\"error\":");
         json_string(vb_status_string(r->status));
-        printf(",\"N_max\":%.15g,\"fold\":{\"eta0\":%.15g,\"T0\":%.15g}}\n", r->N_max, r->fold_eta0, r->fold_T0);
+        printf(",\"N_max\":%.15g,\"err_N_max\":%.3e", r->N_max, r->err_N_max);
+        if (r->fold_eta0 > 0.0) printf(",\"fold\":{\"eta0\":%.15g,\"T0\":%.15g}", r->fold_eta0, r->fold_T0);
+        printf("}\n");
         return 1;
     }
     return fail_status(r->status);
@@ -387,7 +389,7 @@ static int cmd_solve(int argc, char **argv)
     vb_result r;
     vb_profile prof;
     double t_us = 0.0;
-    char zc[40], second[256], warn[256], ztop[40], nmax[40];
+    char zc[40], second[256], warn[256], ztop[40], nmax[80];
     int st = parse(argc, argv, 0, &o);
     if (st) return st;
     if (vb_params_problem(&o.p)) return fail("invalid_argument", vb_params_problem(&o.p), 1);
@@ -402,7 +404,7 @@ static int cmd_solve(int argc, char **argv)
     else
         strcpy(second, "null");
     json_warnings(r.warnings, warn, sizeof warn);
-    if (r.N_max > 0.0) snprintf(nmax, sizeof nmax, "%.15g", r.N_max);
+    if (r.N_max > 0.0) snprintf(nmax, sizeof nmax, "%.15g,\"err_N_max\":%.3e", r.N_max, r.err_N_max);
     else strcpy(nmax, "null");
     if (o.p.z_top == VB_ZTOP_OPEN) strcpy(ztop, "\"open\"");
     else snprintf(ztop, sizeof ztop, "%.15g", o.p.z_top);
