@@ -2911,6 +2911,7 @@ typedef struct vb__solver {
        search fails (eta0 = 0: none yet) */
     double best_eta0, best_T0, best_N;
     double first_eta0, first_T0, first_N; /* and the one with the fewest grains */
+    long shot_budget;   /* a phase's own cap on n_shots (0: none): the coarse search hands over to curve following */
 } vb__solver;
 
 /* T* at which the energy input changes sign (WH and Richman with e_b < 1), else HUGE_VAL. */
@@ -2949,7 +2950,10 @@ static double vb__critical_temperature(const vb_model *m)
 }
 
 /* Bounded work: every residual evaluation asks first (the final recorded shot may add one more). */
-static int vb__out_of_work(const vb__solver *S) { return S->n_shots >= VB_MAX_SHOTS || S->n_rhs >= VB_MAX_RHS; }
+static int vb__out_of_work(const vb__solver *S)
+{
+    return S->n_shots >= VB_MAX_SHOTS || S->n_rhs >= VB_MAX_RHS || (S->shot_budget > 0 && S->n_shots >= S->shot_budget);
+}
 
 /* The grains a shot's bed holds: N = 6 R*^2 integral eta dz (the number condition of section 3). */
 static double vb__shot_N(const vb_model *m, const vb_shot *sh) { return 6.0 * m->p.R * m->p.R * sh->y_end[VB_M0]; }
@@ -3171,7 +3175,8 @@ static int vb__outer_bracket(vb__solver *S, double x, double xmax, double *a, do
         if (fail == VB_ERR_NO_CONVERGENCE || fail == VB_ERR_NO_SIGN_CHANGE) {
             /* no inner root at xn: bisect for the edge of the region that has one */
             double good = x, fgood = fx, bad = xn;
-            for (k = 0; k < 60 && bad - good > 1e-9 * bad; ++k) {
+            /* to a tenth of the outer tolerance: the coarse phase only needs to know the edge is there */
+            for (k = 0; k < 60 && bad - good > vb__max(1e-9, 0.1 * S->outer_ftol) * bad; ++k) {
                 double mid = 0.5 * (good + bad), fm;
                 fail = 0;
                 fm = vb__outer_residual(S, mid, &fail);
@@ -3206,7 +3211,7 @@ static int vb__outer_bracket(vb__solver *S, double x, double xmax, double *a, do
             fail = 0;
             f1 = vb__outer_residual(S, c1, &fail);
             if (!fail) f2 = vb__outer_residual(S, c2, &fail); else f2 = 0.0;
-            for (k = 0; k < 60 && !fail && hi - lo > 1e-7 * hi; ++k) {
+            for (k = 0; k < 60 && !fail && hi - lo > vb__max(1e-7, 0.1 * S->outer_ftol) * hi; ++k) {
                 if (f1 >= 0.0 || f2 >= 0.0) break;
                 if (f1 > f2) { hi = c2; c2 = c1; f2 = f1; c1 = hi - gr * (hi - lo); f1 = vb__outer_residual(S, c1, &fail); }
                 else { lo = c1; c1 = c2; f1 = f2; c2 = lo + gr * (hi - lo); f2 = vb__outer_residual(S, c2, &fail); }
@@ -3313,7 +3318,7 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
     double x[2], F[2], Jm[2][2], xn[2], Fn[2];
     vb_shot sh;
     double lin = 1e-3; /* linear contraction per step: the Jacobian's relative error (finite differences) */
-    int k, j, st, have_jac = 0, stalls = 0;
+    int k, j, st, have_jac = 0, stalls = 0, refreshed = 0;
     x[0] = log(eta0);
     x[1] = log(T0);
     if (first && first->outcome == VB_SHOT_REACHED_TOP && first->eta0 == eta0 && first->T0 == T0) {
@@ -3419,7 +3424,26 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
         /* stalled at full tolerance: two full-tolerance steps in a row that did not halve |F| (one alone is
            only slow progress, e.g. a poor Jacobian that Broyden is still correcting) */
         stalls = k > 3 && tol == rtol && tol_prev == rtol && vb__maxabs2(Fn) > 0.5 * f ? stalls + 1 : 0;
-        if (stalls >= 2) return VB_ERR_NO_CONVERGENCE;
+        if (stalls >= 2) {
+            /* a Jacobian Broyden cannot mend (steps too small to see above the noise, as in a narrow band of
+               T0*): once, fresh forward differences at the new point, short (1e-6) and at full tolerance */
+            double xs[2], Fs[2];
+            if (refreshed) return VB_ERR_NO_CONVERGENCE;
+            refreshed = 1;
+            for (j = 0; j < 2; ++j) {
+                xs[0] = xn[0];
+                xs[1] = xn[1];
+                xs[j] += 1e-6;
+                if (vb__polish_eval(S, xs, rtol, Fs, &sh, NULL) != VB_OK) return VB_ERR_NO_CONVERGENCE;
+                Jm[0][j] = (Fs[0] - Fn[0]) / 1e-6;
+                Jm[1][j] = (Fs[1] - Fn[1]) / 1e-6;
+            }
+            stalls = 0;
+            x[0] = xn[0]; x[1] = xn[1];
+            F[0] = Fn[0]; F[1] = Fn[1];
+            tol_prev = tol;
+            continue;
+        }
         /* Broyden: J += ((Fn - F) - J dx) dx^T / |dx|^2, only when the change in F stands above the shots'
            noise: twenty times their tolerances (a shot's F is good to 0.03-0.1 of its tolerance, so the change
            is known to about 0.5 %); a small step between noisy shots would corrupt J. Measured against 100x:
@@ -3791,6 +3815,7 @@ typedef struct vb__follow_out {
     double g_end;                /* g at the last point reached */
     double det0;                 /* det d(F, g)/dx at the start: > 0 on the looser branch */
     int ended;                   /* the curve ended: its densest layer at the collapse threshold near 1/4 */
+    int stuck;                   /* the steps fell to their floor (ended, or a turn too sharp to follow) */
     double g_max, x_max[2];      /* the highest point reached */
 } vb__follow_out;
 
@@ -3876,6 +3901,7 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
             if (h < (zeta_max > 0.996 * VB__ETA_MAX ? VB__CURVE_HMIN : 1e-2 * VB__CURVE_HMIN)) {
                 out->g_end = gz;
                 out->ended = zeta_max > 0.996 * VB__ETA_MAX;
+                out->stuck = 1;
                 return VB_ERR_NO_CONVERGENCE;
             }
             rejected = 1;
@@ -3887,15 +3913,15 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
         t[1] = tn1;
         n[0] = -t[1];
         n[1] = t[0];
+        if (g > out->g_max) {
+            out->g_max = g;
+            memcpy(out->x_max, zn, sizeof zn);
+        }
         if (armed && (gz > 0.0) != (g > 0.0)) {
             out->crossed = vb__curve_crossing(c, z, gz, zn, g);
             return out->crossed ? VB_OK : VB_ERR_NO_CONVERGENCE;
         }
         armed = 1;
-        if (g > out->g_max) {
-            out->g_max = g;
-            memcpy(out->x_max, zn, sizeof zn);
-        }
         if (nhist == 2 && !out->folded && ghist[1] >= ghist[0] && gz >= ghist[1] && g < gz) {
             /* N has passed its maximum, at z or between its neighbours */
             out->folded = 1;
@@ -4130,6 +4156,8 @@ static int vb__strategy_warm(vb__drive *D)
     return st;
 }
 
+#define VB__COARSE_SHOTS 150 /* the coarse nested search's budget */
+
 /* Cold start: the paper's nested scheme with cheap shots (rtol 1e-3) and loose root tolerances puts Newton
    in its basin; then the polish at full tolerance. An outer "root" whose N is far off is a jump in N(eta0)
    (a Knudsen transition entering the bed): *jump gets it, and the caller searches fully first. */
@@ -4147,9 +4175,12 @@ static int vb__strategy_coarse(vb__drive *D, double *jump_eta0, double *jump_T0)
     S->retry_cold = 1;
     S->outer_ftol = 3e-3;
     S->accept_flux = 5e-2;
+    S->shot_budget = S->n_shots + VB__COARSE_SHOTS; /* ordinary beds take 10-50: beyond, following is cheaper */
     st = vb__nested(S, &second);
+    S->shot_budget = 0;
     S->m = &D->m;
     S->retry_cold = 0;
+    if (st == VB_ERR_WORK_LIMIT && !vb__out_of_work(S)) st = VB_ERR_NO_CONVERGENCE; /* its own budget */
     if (st == VB_OK && fabs(log(vb__shot_N(&D->m, &S->root_shot) / D->m.p.N)) > 1e-2) {
         *jump_eta0 = S->root_shot.eta0;
         *jump_T0 = S->root_shot.T0;
@@ -4241,8 +4272,10 @@ static int vb__strategy_climb(vb__drive *D)
         x[1] = log(starts[k][1]);
         st = vb__follow(&c, x, NULL, 0, 1, 1, &fo);
         if (st == VB_ERR_WORK_LIMIT || vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
-        if (st != VB_OK && fo.ended && fo.g_max < 0.0) {
-            /* the looser branch ends, its layer at eta = 1/4, before it holds N grains: the most it holds */
+        if (st != VB_OK && fo.stuck && fo.det0 > 0.0 && fo.g_max < 0.0) {
+            /* the looser branch ends (its layer at eta = 1/4), or turns more sharply than the steps can follow
+               (a fold at that end: seen within 1e-5 of it), before it holds N grains: the most it holds, good to
+               the path's 1e-5 and the last steps' length */
             D->N_max = D->m.p.N * exp(fo.g_max);
             D->err_N_max = 1e-5 * D->N_max + D->N_max * (exp(fo.g_max - fo.g_end) - 1.0);
             D->fold_eta0 = exp(fo.x_max[0]);
@@ -4263,7 +4296,19 @@ static int vb__strategy_climb(vb__drive *D)
                 return VB_ERR_NO_CONVERGENCE;
             D->err_N_max = 10.0 * vb__max(D->m.p.rtol, 1e-10) * D->N_max;
             D->have_fold = 1;
-            return D->N_max < D->m.p.N ? VB_ERR_TOO_DENSE : VB_ERR_NO_CONVERGENCE;
+            if (D->N_max < D->m.p.N) return VB_ERR_TOO_DENSE;
+            /* the fold, refined, holds more than N: the target lies between the path's last point below it and
+               the fold (within the path's 1e-5 of the top) */
+            {
+                double xf[2], gf = log(D->N_max / D->m.p.N);
+                xf[0] = log(D->fold_eta0);
+                xf[1] = log(D->fold_T0);
+                if (!vb__curve_crossing(&cf, fo.fold_pts[0], fo.fold_g[0], xf, gf)) return VB_ERR_NO_CONVERGENCE;
+                st = vb__polish_crossing(D, &cf, D->prof, &D->sol);
+                D->polished = st == VB_OK;
+                D->branch = VB_BRANCH_LOOSE;
+                return st;
+            }
         }
     }
     return st == VB_OK ? VB_ERR_NO_CONVERGENCE : st;

@@ -92,8 +92,11 @@ static void profile_quadrature(const vb_model *m, const vb_profile *prof, quad *
     memset(y, 0, sizeof y);
     q->eta_min = q->T_min = HUGE_VAL;
     VB_ASSERT_CLOSE(prof->nodes[0].z, 0.0, 0, 0, "the profile starts at the base");
-    VB_ASSERT_CLOSE(prof->nodes[prof->count - 1].z + prof->nodes[prof->count - 1].h, prof->z_top, 1e-12, 0,
-                    "the profile ends at z_top");
+    /* the nodes reach z_top; a shot that ended at an event (the open cell's tail) records its last whole step */
+    if (!(prof->nodes[prof->count - 1].z < prof->z_top &&
+          prof->nodes[prof->count - 1].z + prof->nodes[prof->count - 1].h >= prof->z_top * (1.0 - 1e-12)))
+        fail_msg("the profile's last node [%.17g, %.17g] does not reach z_top %.17g", prof->nodes[prof->count - 1].z,
+                 prof->nodes[prof->count - 1].z + prof->nodes[prof->count - 1].h, prof->z_top);
     for (i = 0; i < prof->count; ++i) {
         double z0 = prof->nodes[i].z, z1 = fmin(z0 + prof->nodes[i].h, prof->z_top), dz = (z1 - z0) / 8.0;
         double s[4] = {0, 0, 0, 0};
@@ -118,6 +121,27 @@ static void profile_quadrature(const vb_model *m, const vb_profile *prof, quad *
         q->G += s[3] * dz / 3.0;
         if (i + 1 < prof->count)
             VB_ASSERT_CLOSE(prof->nodes[i + 1].z, z0 + prof->nodes[i].h, 1e-12, 0, "profile steps are contiguous");
+    }
+    if (m->p.z_top == VB_ZTOP_OPEN && m->p.top == VB_TOP_HYDRO) {
+        /* an open cell's analytic tail above z_c, from the profile itself: z = z_c + T_c (e^v - 1), Simpson
+           in v on [0, ln(1e6)] (its remaining mass there is below 1e-20 of the tail's) */
+        const int n = 4000;
+        double vmax = log(1e6), hv = vmax / n, s[4] = {0, 0, 0, 0};
+        for (k = 0; k <= n; ++k) {
+            double v = k * hv, z = prof->z_c + prof->T_c * expm1(v), jac = prof->T_c * exp(v);
+            double w = (k == 0 || k == n) ? 1.0 : (k % 2 ? 4.0 : 2.0), eta, T;
+            assert_int_equal(vb_profile_eval(prof, z, &eta, &T), VB_OK);
+            y[VB_ETA] = eta;
+            y[VB_T] = T;
+            s[0] += w * jac * eta;
+            s[1] += w * jac * z * eta;
+            s[2] += w * jac * T * eta;
+            s[3] += w * jac * vb_model_dissipation(m, y);
+        }
+        q->M0 += s[0] * hv / 3.0;
+        q->M1 += s[1] * hv / 3.0;
+        q->M2 += s[2] * hv / 3.0;
+        q->G += s[3] * hv / 3.0;
     }
 }
 
@@ -145,7 +169,11 @@ static void check_solution(const vb_params *p, const vb_result *r, int st, const
         int est;
         assert_int_equal(vb_model_init(&m, p), VB_OK);
         assert_true(prof->count > 0 && prof->count <= prof->capacity);
-        VB_ASSERT_CLOSE(prof->z_top, m.p.z_top, 0, 0, "a solution's profile spans [0, z_top]");
+        if (m.p.z_top == VB_ZTOP_OPEN) { /* an open cell: nodes to where the tail takes over, the tail above */
+            assert_true(prof->has_tail && prof->tail_slope >= 0.0);
+            VB_ASSERT_CLOSE(prof->z_top, r->z_tail, 0, 0, "an open cell's profile: nodes span [0, z_tail]");
+        } else
+            VB_ASSERT_CLOSE(prof->z_top, m.p.z_top, 0, 0, "a solution's profile spans [0, z_top]");
         assert_int_equal(vb_profile_eval(prof, 0.0, &eta, &T), VB_OK);
         VB_ASSERT_CLOSE(eta, r->eta0, 1e-15, 0, "profile starts at eta0");
         VB_ASSERT_CLOSE(T, r->T0, 1e-15, 0, "profile starts at T0");
@@ -878,10 +906,191 @@ static void test_slow_newton_band(void **state)
     }
 }
 
+/* ------------------------------------------------------------------------------------------------
+   The edges of the domain: beds where 0.3.0 missed a solution, returned the denser one, or took long to
+   refuse; capacities against bisection; extreme inputs get documented statuses.
+   ------------------------------------------------------------------------------------------------ */
+/* The small Fourier cell of the audit: R* 10, e 0.9, e_w 0.7, e_b 0.95, V* 1.2 (capacity ~437.3). */
+static vb_params fourier_cell(double N)
+{
+    vb_params p = vb_params_default();
+    p.flux = VB_FLUX_FOURIER;
+    p.R = 10.0;
+    p.e = 0.9;
+    p.e_w = 0.7;
+    p.e_b = 0.95;
+    p.V = 1.2;
+    p.N = N;
+    return p;
+}
+
+/* det d(F, ln N)/d(ln eta0, ln T0*) at a solution by central differences of shots at rtol 1e-12 (h 1e-6),
+   independently of the solver's own Jacobian: > 0 on the looser branch. */
+static double branch_det(const vb_params *p, const vb_result *r)
+{
+    vb_params q = *p;
+    vb_model m;
+    double x[2], Fp[2][2], Fm[2][2];
+    int j, k;
+    q.rtol = 1e-12;
+    assert_int_equal(vb_model_init(&m, &q), VB_OK);
+    x[0] = log(r->eta0);
+    x[1] = log(r->T0);
+    for (j = 0; j < 2; ++j)
+        for (k = 0; k < 2; ++k) {
+            vb_shot sh;
+            double xs[2], h = k ? -1e-6 : 1e-6;
+            xs[0] = x[0];
+            xs[1] = x[1];
+            xs[j] += h;
+            assert_int_equal(vb_shoot(&m, exp(xs[0]), exp(xs[1]), &sh, NULL), VB_OK);
+            if (sh.outcome != VB_SHOT_REACHED_TOP) fail_msg("branch_det: a shot 1e-6 from the solution collapsed");
+            (k ? Fm : Fp)[j][0] = sh.J_end / (2.0 * sh.J0 - sh.J_end);
+            (k ? Fm : Fp)[j][1] = log(6.0 * q.R * q.R * sh.y_end[VB_M0] / q.N);
+        }
+    return (Fp[0][0] - Fm[0][0]) * (Fp[1][1] - Fm[1][1]) - (Fp[1][0] - Fm[1][0]) * (Fp[0][1] - Fm[0][1]);
+}
+
+/* Fourier's law on the default bed at N = 840.81: 0.3.0 said no_convergence at z_top = 50, though a solution
+   exists below the capacity (693 grains at V* 0.74; here V* 1.142). Now found, on the looser branch. */
+static void test_edge_fourier_found(void **state)
+{
+    int k;
+    (void)state;
+    for (k = 0; k < 2; ++k) {
+        vb_params p = k ? vb_paper_params() : vb_params_default();
+        vb_result r;
+        p.flux = VB_FLUX_FOURIER;
+        p.N = 840.81;
+        expect_solution(&p, &r, k ? "Fourier N = 840.81, z_top = 50" : "Fourier N = 840.81, open cell");
+        assert_int_equal(r.branch, VB_BRANCH_LOOSE);
+        assert_true(branch_det(&p, &r) > 0.0);
+    }
+}
+
+/* The small Fourier cell at N = 437, just below its capacity: two solutions. 0.3.0 returned the denser one
+   (eta0 0.0740366, det < 0) and said nothing of the looser. Now the looser is returned (its determinant is
+   positive: checked here independently); a second solution, if the search gets round the fold to it, is the
+   denser one. */
+static void test_edge_looser_of_two(void **state)
+{
+    int k;
+    (void)state;
+    for (k = 0; k < 2; ++k) {
+        vb_params p = fourier_cell(437.0);
+        vb_result r;
+        if (k) p.z_top = VB_ZTOP_PAPER;
+        p.second_check = VB_SECOND_ALWAYS;
+        expect_solution(&p, &r, k ? "Fourier cell N = 437, z_top = 50" : "Fourier cell N = 437, open");
+        assert_int_equal(r.branch, VB_BRANCH_LOOSE);
+        if (!(branch_det(&p, &r) > 0.0)) fail_msg("N = 437 (%s): the returned bed is past the fold", k ? "50" : "open");
+        if (r.second_solution) {
+            if (!(r.second_eta_max > r.eta_max)) fail_msg("the second solution should be the denser one");
+            print_message("  Fourier cell N = 437 (%s): eta0 %.7f (eta_max %.4f), second %.7f (%.4f), %ld shots\n",
+                          k ? "z_top 50" : "open", r.eta0, r.eta_max, r.second_eta0, r.second_eta_max, r.n_shots);
+        }
+        /* the search may not get round this fold: the curve turns there within 1e-6 (see the refusals below) */
+    }
+}
+
+/* Just above that cell's capacity (437.43: the curve turns there more sharply than a step of 1e-6 can follow,
+   next to its layer's collapse) 0.3.0 ended in work_limit (N 437.4-462) or took up to 1235 shots to say
+   too_dense. Now each refusal finds the capacity (N_max, the same for all, to its error) in a few solves'
+   worth of shots, and N = 437.4 solves. */
+static void test_edge_quick_certified_refusals(void **state)
+{
+    static const double Ns[] = {437.5, 440.0, 450.0, 462.0, 600.0};
+    double cap = 0.0;
+    int i;
+    (void)state;
+    for (i = 0; i < 5; ++i) {
+        vb_params p = fourier_cell(Ns[i]);
+        vb_result r;
+        int st = solve(&p, &r, NULL);
+        check_error(&r, st, VB_ERR_TOO_DENSE, "Fourier cell above its capacity");
+        if (!(r.N_max > 400.0 && r.N_max < Ns[i])) fail_msg("N = %g: N_max %g", Ns[i], r.N_max);
+        if (!(r.fold_eta0 > 0.0 && r.fold_eta0 < 0.25 && r.fold_T0 > 0.0)) fail_msg("N = %g: no fold state", Ns[i]);
+        if (i == 0) cap = r.N_max;
+        VB_ASSERT_CLOSE(r.N_max, cap, 0, r.err_N_max + 1e-6 * cap, "one capacity, whatever N above it");
+        if (!(r.n_shots <= 400)) fail_msg("N = %g: %ld shots for a refusal", Ns[i], r.n_shots);
+        print_message("  Fourier cell N = %g: too_dense, N_max %.6f +- %.1e, %ld shots\n", Ns[i], r.N_max, r.err_N_max, r.n_shots);
+    }
+    {
+        vb_params p = fourier_cell(437.4);
+        vb_result r;
+        expect_solution(&p, &r, "Fourier cell 7e-5 below its capacity");
+        assert_true(r.N < cap);
+    }
+}
+
+/* The default bed's capacity: too_dense carries N_max, which bisection on N (solve / too_dense) brackets. */
+static void test_edge_capacity_against_bisection(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    double lo = 1500.0, hi = 1600.0, cap;
+    int i, st;
+    (void)state;
+    p.N = hi;
+    st = solve(&p, &r, NULL);
+    check_error(&r, st, VB_ERR_TOO_DENSE, "N = 1600");
+    cap = r.N_max;
+    for (i = 0; i < 20; ++i) {
+        p.N = 0.5 * (lo + hi);
+        st = solve(&p, &r, NULL);
+        if (st == VB_OK) lo = p.N;
+        else if (st == VB_ERR_TOO_DENSE) hi = p.N;
+        else fail_msg("N = %.10g: status %s, expected ok or too_dense", p.N, vb_status_name(st));
+    }
+    print_message("  capacity: N_max %.7f, bisection [%.7f, %.7f]\n", cap, lo, hi);
+    if (!(cap >= lo * (1.0 - 1e-7) && cap <= hi * (1.0 + 1e-7))) fail_msg("N_max %.9g outside [%.9g, %.9g]", cap, lo, hi);
+}
+
+/* Extreme but valid inputs end in a documented status (an answer or a verdict), never an internal one, and
+   the range check and the solver agree: what vb_params_problem passes is solved or refused for a reason. */
+static void test_edge_extreme_inputs(void **state)
+{
+    static const double V[] = {1e-100, 1e-170, 1e-3, 0.05, 300.0, 1e4};
+    static const double N[] = {1e-10, 1e-6, 1e6};
+    static const double R[] = {0.6, 1e5, 1e9};
+    int i;
+    (void)state;
+    for (i = 0; i < 12; ++i) {
+        vb_params p = vb_params_default();
+        vb_result r;
+        int st;
+        if (i < 6) p.V = V[i];
+        else if (i < 9) p.N = N[i - 6];
+        else p.R = R[i - 9];
+        assert_null(vb_params_problem(&p));
+        st = solve(&p, &r, NULL);
+        if (!(st == VB_OK || st == VB_ERR_TOO_DENSE || st == VB_ERR_NOT_FLUIDIZED || st == VB_ERR_NO_CONVERGENCE ||
+              st == VB_ERR_WORK_LIMIT))
+            fail_msg("V* %g N %g R* %g: status %s", p.V, p.N, p.R, vb_status_name(st));
+        if (st == VB_OK) check_solution(&p, &r, st, NULL, "an extreme bed");
+        else check_error(&r, st, st, "an extreme bed");
+        print_message("  V* %g N %g R* %g: %s, %ld shots\n", p.V, p.N, p.R, vb_status_name(st), r.n_shots);
+    }
+    {
+        vb_params p = vb_params_default();
+        const char *why;
+        p.V = 1e154; /* beyond the range: named, with a range the input does not meet */
+        why = vb_params_problem(&p);
+        assert_non_null(why);
+        assert_non_null(strstr(why, "V*"));
+        assert_non_null(strstr(why, "1e4"));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_dense_capacity_bisection),
+        cmocka_unit_test(test_edge_fourier_found),
+        cmocka_unit_test(test_edge_looser_of_two),
+        cmocka_unit_test(test_edge_quick_certified_refusals),
+        cmocka_unit_test(test_edge_capacity_against_bisection),
+        cmocka_unit_test(test_edge_extreme_inputs),
         cmocka_unit_test(test_dense_capacity_is_the_models),
         cmocka_unit_test(test_dense_two_solutions_near_peak),
         cmocka_unit_test(test_dense_second_solution_past_the_fold),
