@@ -413,9 +413,9 @@ VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double
 /* Near its capacity a bed can have two solutions: the looser one vb_solve returns (see vb_branch) and a
    denser one whose inverted layer nears eta = 1/4. Looking for the other one means following the curve of
    solutions past the fold (typically 100-200 shots, mostly at rtol 1e-5: ten solves), so it is asked for.
-   Only dense beds can have one: of 176 second solutions found on 573 random dense beds, the smallest eta_max
-   of the solution returned was 0.128, and none was found among 126 beds below VB_SECOND_CHECK_ETA. */
-#define VB_SECOND_CHECK_ETA 0.12 /* below this densest layer no second solution has been seen */
+   Only dense beds can have one: of 279 second solutions found on 1173 random dense beds (two samples), the
+   smallest eta_max of the solution returned was 0.1136, and none was found below VB_SECOND_CHECK_ETA. */
+#define VB_SECOND_CHECK_ETA 0.11 /* below this densest layer no second solution has been seen */
 typedef enum vb_second_check {
     VB_SECOND_AUTO = 0,   /* no search; one met on the way is reported (a cold start past the fold, climbed
                              back from), and vb_result.second_possible says eta_max >= VB_SECOND_CHECK_ETA */
@@ -3693,6 +3693,7 @@ typedef struct vb__curve {
     vb_shot sh;  /* the last shot */
     double gn;   /* dF/ds along the normal: from the Jacobian, then the correctors' secants */
     double rtol; /* the shots' tolerance */
+    int fine;    /* follow with finer shots and shorter steps (a retry where the path got stuck) */
 } vb__curve;
 
 /* F and g = ln(N/N_target) at x: VB_OK only for a shot that reached the top. */
@@ -3728,35 +3729,49 @@ static int vb__curve_jacobian(vb__curve *c, const double x[2], double F, double 
     return 1;
 }
 
-/* Corrector: move x along the unit normal n to F = 0 (a Newton step with c->gn, then secant steps, which
-   also update c->gn). A corrector that does not converge fast is off the band: the step is retried shorter. */
+/* Corrector: move x along the unit normal n to F = 0: Newton with c->gn, then secants (which update c->gn),
+   kept inside the bracket the points found so far make. A shot that collapses is too cold for the base
+   flux, the side where F > 0 (vb__inner_residual): it brackets too, so a band narrower than a secant's
+   overshoot is still entered. Not converged in 10 shots, or more than 0.05 off the predictor: off the curve
+   (the step is retried shorter). */
 static int vb__curve_correct(vb__curve *c, double x[2], const double n[2], double ftol, double *F, double *g)
 {
-    double s0 = 0.0, s1, F0, xs[2];
-    int it, st = vb__curve_eval(c, x, &F0, g);
-    if (st != VB_OK) return st;
-    *F = F0;
-    if (fabs(F0) <= ftol) return VB_OK;
-    s1 = -F0 / c->gn;
-    for (it = 0; it < 6; ++it) {
-        double F1, s2;
-        if (!(fabs(s1) <= 0.05)) return VB_ERR_NO_CONVERGENCE; /* so far off the predictor: not this curve */
-        xs[0] = x[0] + s1 * n[0];
-        xs[1] = x[1] + s1 * n[1];
-        st = vb__curve_eval(c, xs, &F1, g);
-        if (st != VB_OK) return st;
-        if (fabs(F1) <= ftol) {
+    double s = 0.0, sp = 0.0, sn = 0.0, s_last = 0.0, F_last = 0.0, xs[2], Fs;
+    int it, st, have_p = 0, have_n = 0, have_last = 0;
+    for (it = 0; it < 10; ++it) {
+        int collapsed;
+        double s_next;
+        xs[0] = x[0] + s * n[0];
+        xs[1] = x[1] + s * n[1];
+        st = vb__curve_eval(c, xs, &Fs, g);
+        collapsed = st == VB_ERR_NO_CONVERGENCE &&
+                    (c->sh.outcome == VB_SHOT_COLLAPSED_T || c->sh.outcome == VB_SHOT_COLLAPSED_ETA);
+        if (st != VB_OK && !collapsed) return st;
+        if (!collapsed && fabs(Fs) <= ftol) {
             x[0] = xs[0];
             x[1] = xs[1];
-            *F = F1;
+            *F = Fs;
             return VB_OK;
         }
-        if (F1 == F0 || (it > 0 && fabs(F1) > 0.25 * fabs(F0))) return VB_ERR_NO_CONVERGENCE; /* not converging */
-        c->gn = (F1 - F0) / (s1 - s0);
-        s2 = s1 - F1 * (s1 - s0) / (F1 - F0);
-        s0 = s1;
-        F0 = F1;
-        s1 = s2;
+        if (collapsed || Fs > 0.0) { sp = s; have_p = 1; } else { sn = s; have_n = 1; }
+        if (collapsed) {
+            /* towards decreasing F, half the way back to the last point that reached the top, or a first
+               guess of 1e-4 */
+            double back = have_last ? 0.5 * (s_last - s) : (c->gn > 0.0 ? -1e-4 : 1e-4);
+            s_next = s + back;
+        } else {
+            if (have_last && Fs != F_last) c->gn = (Fs - F_last) / (s - s_last);
+            s_next = s - Fs / c->gn;
+            s_last = s;
+            F_last = Fs;
+            have_last = 1;
+        }
+        if (have_p && have_n) { /* inside the bracket, else its midpoint */
+            double lo = vb__min(sp, sn), hi = vb__max(sp, sn);
+            if (!(s_next > lo && s_next < hi)) s_next = 0.5 * (lo + hi);
+        }
+        if (!(fabs(s_next) <= 0.05) || s_next == s) return VB_ERR_NO_CONVERGENCE; /* not this curve */
+        s = s_next;
     }
     return VB_ERR_NO_CONVERGENCE;
 }
@@ -3816,6 +3831,7 @@ typedef struct vb__follow_out {
     double det0;                 /* det d(F, g)/dx at the start: > 0 on the looser branch */
     int ended;                   /* the curve ended: its densest layer at the collapse threshold near 1/4 */
     int stuck;                   /* the steps fell to their floor (ended, or a turn too sharp to follow) */
+    int started;                 /* the start was put on the curve (g_max, x_max hold a point) */
     double g_max, x_max[2];      /* the highest point reached */
 } vb__follow_out;
 
@@ -3826,14 +3842,26 @@ typedef struct vb__follow_out {
 static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], int from_solution, int stop_at_fold,
                       int loose_start, vb__follow_out *out)
 {
-    double z[2], t[2], n[2], J[2][2], F, g, gz, h = 5e-3, len, hist[2][2], lh[2], ghist[2], zeta_max, zn_eta_max;
+    /* a fine retry: shots and |F| a hundred times tighter, steps a quarter as long */
+    const double path_rtol = c->fine ? 1e-2 * VB__CURVE_PATH_RTOL : VB__CURVE_PATH_RTOL;
+    const double path_ftol = c->fine ? 1e-2 * VB__CURVE_PATH_FTOL : VB__CURVE_PATH_FTOL;
+    const double hmax = c->fine ? 0.25 * VB__CURVE_HMAX : VB__CURVE_HMAX;
+    double z[2], t[2], n[2], J[2][2], F, g, gz, h = c->fine ? 1e-3 : 5e-3, len, hist[2][2], lh[2], ghist[2];
+    double zeta_max, zn_eta_max;
     int k, st, rejected = 0, nhist = 0, armed;
     memset(out, 0, sizeof *out);
     c->shots0 = c->S->n_shots;
-    c->rtol = VB__CURVE_PATH_RTOL;
+    c->rtol = path_rtol;
     z[0] = x0[0];
     z[1] = x0[1];
-    if (vb__curve_eval(c, z, &F, &gz) != VB_OK) return VB_ERR_NO_CONVERGENCE;
+    if (vb__curve_eval(c, z, &F, &gz) != VB_OK) {
+        /* a start from a coarser search that collapses at this tolerance: too cold by a little (a narrow
+           band); onto the curve along ln T0* first (F falls as T0* rises) */
+        double nT[2] = {0.0, 1.0};
+        c->gn = -1.0;
+        if (vb__curve_correct(c, z, nT, path_ftol, &F, &gz) != VB_OK) return VB_ERR_NO_CONVERGENCE;
+    }
+    out->started = 1;
     out->g_max = gz;
     memcpy(out->x_max, z, sizeof z);
     zeta_max = c->sh.eta_max;
@@ -3844,11 +3872,11 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
     if (loose_start && !(out->det0 > 0.0)) return VB_ERR_NO_CONVERGENCE;
     c->gn = sqrt(J[0][0] * J[0][0] + J[0][1] * J[0][1]);
     if (!(c->gn > 0.0) || !vb__finite(c->gn)) return VB_ERR_NO_CONVERGENCE;
-    if (!(fabs(F) <= VB__CURVE_PATH_FTOL)) { /* a point from a coarser search: onto the curve first */
+    if (!(fabs(F) <= path_ftol)) { /* a point from a coarser search: onto the curve first */
         double nn[2];
         nn[0] = J[0][0] / c->gn;
         nn[1] = J[0][1] / c->gn;
-        st = vb__curve_correct(c, z, nn, VB__CURVE_PATH_FTOL, &F, &gz);
+        st = vb__curve_correct(c, z, nn, path_ftol, &F, &gz);
         if (st != VB_OK) return st;
     }
     n[0] = J[0][0] / c->gn;
@@ -3880,7 +3908,7 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
             zn[0] = z[0] + h * t[0];
             zn[1] = z[1] + h * t[1];
         }
-        st = vb__curve_correct(c, zn, n, VB__CURVE_PATH_FTOL, &F, &g);
+        st = vb__curve_correct(c, zn, n, path_ftol, &F, &g);
         if (st == VB_ERR_WORK_LIMIT) return st;
         if (st == VB_OK) {
             zn_eta_max = c->sh.eta_max; /* the corrector's last shot is the accepted point */
@@ -3949,7 +3977,7 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
         memcpy(z, zn, sizeof z);
         gz = g;
         zeta_max = zn_eta_max;
-        if (!rejected) h = vb__min(1.5 * h, VB__CURVE_HMAX); /* no growth right after a failed step */
+        if (!rejected) h = vb__min(1.5 * h, hmax); /* no growth right after a failed step */
         rejected = 0;
     }
     return VB_ERR_WORK_LIMIT;
@@ -3976,7 +4004,9 @@ static void vb__fold_estimate(const vb__curve *c, const vb__follow_out *fo, doub
         }
     }
     *N_max = c->S->m->p.N * exp(gmax);
-    *err = c->S->m->p.N * (exp(gmax) - exp(g1)) + 1e-5 * *N_max; /* and the shots' own error */
+    /* a fold sharper than the points' spacing hides its top between them: as much as the middle point
+       rises over the lower of its neighbours, and the shots' own error */
+    *err = c->S->m->p.N * (exp(gmax) - exp(vb__min(g0, g2))) + 1e-5 * *N_max;
     *eta0 = exp(fo->fold_pts[1][0]);
     *T0 = exp(fo->fold_pts[1][1]);
 }
@@ -3997,7 +4027,7 @@ static int vb__fold_refine(vb__curve *c, const vb__follow_out *fo, double tol, d
     d[1] /= len;
     n[0] = -d[1];
     n[1] = d[0];
-    c->rtol = tol;
+    c->rtol = 0.1 * tol; /* shots ten times finer than |F| must be: their own noise stays below it */
     c->shots0 = c->S->n_shots;
     /* -g on [0, len] (Brent's minimizer in his own words: parabolic steps where they behave, golden ones
        where they do not), starting from the middle point's projection */
@@ -4006,7 +4036,7 @@ static int vb__fold_refine(vb__curve *c, const vb__follow_out *fo, double tol, d
         double F_, xq_[2];                                                                                \
         xq_[0] = fo->fold_pts[0][0] + (sig)*d[0];                                                          \
         xq_[1] = fo->fold_pts[0][1] + (sig)*d[1];                                                          \
-        if (vb__curve_correct(c, xq_, n, vb__max(0.1 * tol, 1e-12), &F_, &(out_g)) != VB_OK) return 0;   \
+        if (vb__curve_correct(c, xq_, n, tol, &F_, &(out_g)) != VB_OK) return 0;                        \
         (out_g) = -(out_g);                                                                               \
         (out_x)[0] = xq_[0];                                                                              \
         (out_x)[1] = xq_[1];                                                                              \
@@ -4156,7 +4186,7 @@ static int vb__strategy_warm(vb__drive *D)
     return st;
 }
 
-#define VB__COARSE_SHOTS 150 /* the coarse nested search's budget */
+#define VB__COARSE_SHOTS 80 /* the coarse nested search's budget */
 
 /* Cold start: the paper's nested scheme with cheap shots (rtol 1e-3) and loose root tolerances puts Newton
    in its basin; then the polish at full tolerance. An outer "root" whose N is far off is a jump in N(eta0)
@@ -4273,15 +4303,36 @@ static int vb__strategy_climb(vb__drive *D)
         st = vb__follow(&c, x, NULL, 0, 1, 1, &fo);
         if (st == VB_ERR_WORK_LIMIT || vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
         if (st != VB_OK && fo.stuck && fo.det0 > 0.0 && fo.g_max < 0.0) {
-            /* the looser branch ends (its layer at eta = 1/4), or turns more sharply than the steps can follow
-               (a fold at that end: seen within 1e-5 of it), before it holds N grains: the most it holds, good to
-               the path's 1e-5 and the last steps' length */
-            D->N_max = D->m.p.N * exp(fo.g_max);
-            D->err_N_max = 1e-5 * D->N_max + D->N_max * (exp(fo.g_max - fo.g_end) - 1.0);
-            D->fold_eta0 = exp(fo.x_max[0]);
-            D->fold_T0 = exp(fo.x_max[1]);
-            D->have_fold = 1;
-            return VB_ERR_TOO_DENSE;
+            /* stuck below the target. Where the densest layer is at the collapse threshold the curve ends;
+               elsewhere again from the highest point, finer: it turns there if a second, finer path stops
+               within 1e-5 of the first (a band too narrow for the path's shots lets the finer one through) */
+            double g_first = fo.g_max, g_end_first = fo.g_end, x_first[2];
+            int ended = fo.ended;
+            memcpy(x_first, fo.x_max, sizeof x_first);
+            if (!ended) {
+                c.fine = 1;
+                memcpy(x, fo.x_max, sizeof x);
+                st = vb__follow(&c, x, NULL, 0, 1, 0, &fo);
+                if (st == VB_ERR_WORK_LIMIT || vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
+            }
+            if (ended || (st != VB_OK && !(fo.started && fo.g_max > g_first + 1e-5))) {
+                if (ended || !fo.started || fo.g_max <= g_first) { /* the most either path reached */
+                    fo.g_max = g_first;
+                    memcpy(fo.x_max, x_first, sizeof x_first);
+                }
+                fo.g_end = fo.started && !ended ? vb__min(fo.g_end, g_end_first) : g_end_first;
+                /* the looser branch ends (its layer at eta = 1/4), or turns more sharply than the steps can
+                   follow (a fold at that end), before it holds N grains: the most it holds. Its error: the
+                   last steps' fall, and 3e-4 (on 600 random dense beds the true capacity, from solutions
+                   found beyond, was up to 1.5e-4 higher) */
+                D->N_max = D->m.p.N * exp(fo.g_max);
+                D->err_N_max = 3e-4 * D->N_max + D->N_max * (exp(fo.g_max - fo.g_end) - 1.0);
+                D->fold_eta0 = exp(fo.x_max[0]);
+                D->fold_T0 = exp(fo.x_max[1]);
+                D->have_fold = 1;
+                return VB_ERR_TOO_DENSE;
+            }
+            c.fine = 0;
         }
         if (st != VB_OK) continue; /* a start past a fold, or one that lost the curve: the next one */
         if (fo.crossed) {
@@ -4292,10 +4343,15 @@ static int vb__strategy_climb(vb__drive *D)
         }
         {
             vb__curve cf = c;
-            if (!vb__fold_refine(&cf, &fo, vb__max(D->m.p.rtol, 1e-10), &D->N_max, &D->fold_eta0, &D->fold_T0))
-                return VB_ERR_NO_CONVERGENCE;
-            D->err_N_max = 10.0 * vb__max(D->m.p.rtol, 1e-10) * D->N_max;
             D->have_fold = 1;
+            if (vb__fold_refine(&cf, &fo, vb__max(D->m.p.rtol, 1e-10), &D->N_max, &D->fold_eta0, &D->fold_T0)) {
+                D->err_N_max = 10.0 * vb__max(D->m.p.rtol, 1e-10) * D->N_max;
+            } else {
+                /* the refinement's correctors failed (a band narrower than its steps): the path's own estimate */
+                vb__fold_estimate(&c, &fo, &D->N_max, &D->err_N_max, &D->fold_eta0, &D->fold_T0);
+                if (D->N_max + D->err_N_max < D->m.p.N) return VB_ERR_TOO_DENSE;
+                return VB_ERR_NO_CONVERGENCE;
+            }
             if (D->N_max < D->m.p.N) return VB_ERR_TOO_DENSE;
             /* the fold, refined, holds more than N: the target lies between the path's last point below it and
                the fold (within the path's 1e-5 of the top) */
@@ -4427,9 +4483,8 @@ static double vb__content_bound(const vb__drive *D)
 
 static int vb__exceeds_bound(const vb__drive *D) { return vb__finite(D->S.T_crit) && D->m.p.N > vb__content_bound(D); }
 
-/* Whether a bed can have a second solution: dense enough (of 176 second solutions found on 573 random dense
-   beds, the smallest eta_max of the solution returned was 0.128; none among 126 beds below 0.12), and a
-   hydrodynamic top (a Knudsen top's curve has jumps). */
+/* Whether a bed can have a second solution: dense enough (VB_SECOND_CHECK_ETA), and a hydrodynamic top (a
+   Knudsen top's curve has jumps). */
 static int vb__second_possible(const vb__drive *D)
 {
     return !D->iso && D->m.p.top == VB_TOP_HYDRO && D->sol.fin.eta_max >= VB_SECOND_CHECK_ETA;
