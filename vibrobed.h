@@ -564,6 +564,12 @@ typedef struct vb_shot {
    flux J*(z_top) falls through zero as T0 rises, towards -infinity where I_e* vanishes. */
 VB_API int vb_shoot(const vb_model *m, double eta0, double T0, vb_shot *out, vb_profile *prof);
 
+/* The work a solve (or a search of solves) did: right-hand-side evaluations, shots, accepted and rejected
+   integrator steps. */
+typedef struct vb_counts {
+    long n_rhs, n_shots, n_steps, n_rejected;
+} vb_counts;
+
 typedef struct vb_result {
     double eta0, T0, dT0;     /* base packing fraction, temperature, temperature gradient */
     double zm, Tm;            /* centre-of-mass height z_m* and eta-weighted mean temperature T_m* */
@@ -572,9 +578,9 @@ typedef struct vb_result {
     double ie;                /* I_e* at T0 */
     double flux_residual;     /* J*(z_top)/J0* of the final shot */
     double number_residual;   /* N_model/N - 1 */
-    long n_rhs, n_rhs_last;   /* RHS evaluations: all shots, the final shot */
-    long n_shots, n_steps, n_steps_last, n_rejected;
-    int n_outer;              /* outer (eta0) iterations */
+    vb_counts work;           /* all the solve's work (its searches for a second solution included) */
+    long n_rhs_last, n_steps_last; /* the final shot's RHS evaluations and steps */
+    int n_outer;              /* outer (eta0) iterations of the nested searches */
     int second_solution;      /* 1 if the model has a second solution for this bed (see second_*) */
     int has_zc;               /* Knudsen top: 1 if the transition height zc was found */
     double zc;                /* transition height z_c* (Knudsen tops), else 0 */
@@ -2892,7 +2898,7 @@ typedef struct vb__solver {
     double eta_guess_T; /* eta0 at which T_guess was found */
     vb_shot shot;       /* last shot */
     vb_shot root_shot;  /* shot at the last accepted inner root */
-    long n_rhs, n_shots, n_steps, n_rejected;
+    vb_counts work;
     int n_outer;
     int inner_status;
     double fail_z;
@@ -2952,18 +2958,26 @@ static double vb__critical_temperature(const vb_model *m)
 /* Bounded work: every residual evaluation asks first (the final recorded shot may add one more). */
 static int vb__out_of_work(const vb__solver *S)
 {
-    return S->n_shots >= VB_MAX_SHOTS || S->n_rhs >= VB_MAX_RHS || (S->shot_budget > 0 && S->n_shots >= S->shot_budget);
+    return S->work.n_shots >= VB_MAX_SHOTS || S->work.n_rhs >= VB_MAX_RHS || (S->shot_budget > 0 && S->work.n_shots >= S->shot_budget);
 }
 
 /* The grains a shot's bed holds: N = 6 R*^2 integral eta dz (the number condition of section 3). */
 static double vb__shot_N(const vb_model *m, const vb_shot *sh) { return 6.0 * m->p.R * m->p.R * sh->y_end[VB_M0]; }
 
+static void vb__counts_add(vb_counts *a, const vb_counts *b)
+{
+    a->n_rhs += b->n_rhs;
+    a->n_shots += b->n_shots;
+    a->n_steps += b->n_steps;
+    a->n_rejected += b->n_rejected;
+}
+
 static void vb__count_shot(vb__solver *S, const vb_shot *sh)
 {
-    S->n_rhs += sh->n_rhs;
-    S->n_steps += sh->n_steps;
-    S->n_rejected += sh->n_rejected;
-    ++S->n_shots;
+    S->work.n_rhs += sh->n_rhs;
+    S->work.n_steps += sh->n_steps;
+    S->work.n_rejected += sh->n_rejected;
+    ++S->work.n_shots;
 }
 
 /* Inner residual in x = ln T0. For a shot that reaches z_top, J_top = J0 - D with D > 0 the dissipation,
@@ -3701,7 +3715,7 @@ static int vb__curve_eval(vb__curve *c, const double x[2], double *F, double *g)
 {
     double Fg[2] = {0.0, 0.0};
     int st;
-    if (c->S->n_shots - c->shots0 >= VB__CURVE_MAX_SHOTS) return VB_ERR_WORK_LIMIT;
+    if (c->S->work.n_shots - c->shots0 >= VB__CURVE_MAX_SHOTS) return VB_ERR_WORK_LIMIT;
     st = vb__polish_eval(c->S, x, c->rtol, Fg, &c->sh, NULL);
     *F = Fg[0];
     *g = Fg[1];
@@ -3850,7 +3864,7 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
     double zeta_max, zn_eta_max;
     int k, st, rejected = 0, nhist = 0, armed;
     memset(out, 0, sizeof *out);
-    c->shots0 = c->S->n_shots;
+    c->shots0 = c->S->work.n_shots;
     c->rtol = path_rtol;
     z[0] = x0[0];
     z[1] = x0[1];
@@ -4028,7 +4042,7 @@ static int vb__fold_refine(vb__curve *c, const vb__follow_out *fo, double tol, d
     n[0] = -d[1];
     n[1] = d[0];
     c->rtol = 0.1 * tol; /* shots ten times finer than |F| must be: their own noise stays below it */
-    c->shots0 = c->S->n_shots;
+    c->shots0 = c->S->work.n_shots;
     /* -g on [0, len] (Brent's minimizer in his own words: parabolic steps where they behave, golden ones
        where they do not), starting from the middle point's projection */
 #define VB__FOLD_AT(sig, out_g, out_x)                                                                   \
@@ -4205,7 +4219,7 @@ static int vb__strategy_coarse(vb__drive *D, double *jump_eta0, double *jump_T0)
     S->retry_cold = 1;
     S->outer_ftol = 3e-3;
     S->accept_flux = 5e-2;
-    S->shot_budget = S->n_shots + VB__COARSE_SHOTS; /* ordinary beds take 10-50: beyond, following is cheaper */
+    S->shot_budget = S->work.n_shots + VB__COARSE_SHOTS; /* ordinary beds take 10-50: beyond, following is cheaper */
     st = vb__nested(S, &second);
     S->shot_budget = 0;
     S->m = &D->m;
@@ -4552,10 +4566,7 @@ static int vb__finish(vb__drive *D, int st, vb_result *r)
         r->fold_eta0 = D->fold_eta0;
         r->fold_T0 = D->fold_T0;
     }
-    r->n_rhs = S->n_rhs;
-    r->n_shots = S->n_shots;
-    r->n_steps = S->n_steps;
-    r->n_rejected = S->n_rejected;
+    r->work = S->work;
     r->n_outer = S->n_outer;
     r->fail_z = st == VB_OK ? 0.0 : S->fail_z;
     r->status = st;
@@ -4798,7 +4809,7 @@ typedef struct vb__target_ctx {
     vb_result last;       /* the last successful solve (warm start, and the answer if Brent ends on it) */
     double last_x;
     int have_last;
-    long n_rhs, n_shots, n_steps, n_rejected; /* totals over all solves */
+    vb_counts work; /* totals over all solves */
     vb_second_check second_check;             /* the caller's: applied to the answer alone */
 } vb__target_ctx;
 
@@ -4819,10 +4830,7 @@ static int vb__target_eval(vb__target_ctx *c, double x, double *f)
     c->q.V = exp(x);
     if (c->q.guess_eta0 >= VB__TARGET_WARM_ETA_MAX) c->q.guess_eta0 = c->q.guess_T0 = 0.0; /* cold */
     st = vb_solve(&c->q, &r, NULL);
-    c->n_rhs += r.n_rhs;
-    c->n_shots += r.n_shots;
-    c->n_steps += r.n_steps;
-    c->n_rejected += r.n_rejected;
+    vb__counts_add(&c->work, &r.work);
     if (st != VB_OK) return st;
     val = c->what == VB_TARGET_TM ? r.Tm : r.zm;
     if (!(val > 0.0) || val != val || val > DBL_MAX) return VB_ERR_NONFINITE;
@@ -4852,10 +4860,7 @@ static void vb__target_second(vb__target_ctx *c)
         c->last.second_Tm = r.second_Tm;
         c->last.second_eta_max = r.second_eta_max;
     }
-    c->n_rhs += r.n_rhs;
-    c->n_shots += r.n_shots;
-    c->n_steps += r.n_steps;
-    c->n_rejected += r.n_rejected;
+    vb__counts_add(&c->work, &r.work);
 }
 
 static double vb__target_fn(void *user, double x, int *fail)
@@ -5056,10 +5061,7 @@ VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double targe
     vb__target_second(&c);
     /* the answer is the last successful solve */
     *out = c.last;
-    out->n_rhs = c.n_rhs;
-    out->n_shots = c.n_shots;
-    out->n_steps = c.n_steps;
-    out->n_rejected = c.n_rejected;
+    out->work = c.work;
     *out_params = *p;
     out_params->V = exp(c.last_x);
     out_params->guess_eta0 = c.last.eta0;
@@ -5068,10 +5070,7 @@ VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double targe
 
 fail:
     memset(out, 0, sizeof *out);
-    out->n_rhs = c.n_rhs;
-    out->n_shots = c.n_shots;
-    out->n_steps = c.n_steps;
-    out->n_rejected = c.n_rejected;
+    out->work = c.work;
     out->status = st;
     return st;
 }

@@ -128,9 +128,9 @@ static void from_result(const vb_result *r, int st, bench_solve *out)
     out->T0 = r->T0;
     out->err_zm = r->err_zm;
     out->err_Tm = r->err_Tm;
-    out->n_rhs = r->n_rhs;
+    out->n_rhs = r->work.n_rhs;
     out->n_rhs_last = r->n_rhs_last;
-    out->n_shots = r->n_shots;
+    out->n_shots = r->work.n_shots;
     out->n_outer = r->n_outer;
     memcpy(out->jac, r->jac, sizeof out->jac);
 }
@@ -635,7 +635,7 @@ static void print_sweep(int quick)
         vb_sweep(&base, N, 4, V, 6, grid);
         tw[k] = bench_now() - t0;
         if (k == 0)
-            for (i = 0; i < 24; ++i) rw += grid[i].n_rhs;
+            for (i = 0; i < 24; ++i) rw += grid[i].work.n_rhs;
         t0 = bench_now();
         for (i = 0; i < 4; ++i)
             for (j = 0; j < 6; ++j) {
@@ -644,7 +644,7 @@ static void print_sweep(int quick)
                 p.N = N[i];
                 p.V = V[j];
                 vb_solve(&p, &r, NULL);
-                if (k == 0) rc += r.n_rhs;
+                if (k == 0) rc += r.work.n_rhs;
             }
         tc[k] = bench_now() - t0;
     }

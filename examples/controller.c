@@ -40,7 +40,7 @@ int main(void)
         p.guess_eta0 = next.guess_eta0; /* ... and from this solution */
         p.guess_T0 = next.guess_T0;
         printf("%5.0f  %.6f  %.5f  %.8f  %.5f  %5ld  %7.2f\n", p.N, V, 1e3 * vb_amplitude_from_V(V, freq, d, g), r.zm,
-               r.Tm, r.n_shots, ms);
+               r.Tm, r.work.n_shots, ms);
     }
     return 0;
 }

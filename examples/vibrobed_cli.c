@@ -414,8 +414,8 @@ static int cmd_solve(int argc, char **argv)
            "\"rtol\":%.3g,\"profile_nodes\":%d,\"jac\":[%.10g,%.10g,%.10g,%.10g],\"zc\":%s,\"eta_max\":%.15g,"
            "\"second\":%s,\"ztop\":%s,\"lid\":%s,\"top_weight\":%.3e,\"z_tail\":%.6g,\"trunc_zm\":%.3e,"
            "\"trunc_Tm\":%.3e,\"warnings\":%s,\"branch\":\"%s\",\"N_max\":%s,\"second_possible\":%s}\n",
-           r.eta0, r.T0, r.dT0, r.zm, r.Tm, r.N, r.n_rhs, r.n_rhs_last, r.n_shots, t_us, r.err_zm, r.err_Tm,
-           r.flux_residual, r.number_residual, r.n_steps, r.n_outer, r.second_solution ? "true" : "false",
+           r.eta0, r.T0, r.dT0, r.zm, r.Tm, r.N, r.work.n_rhs, r.n_rhs_last, r.work.n_shots, t_us, r.err_zm, r.err_Tm,
+           r.flux_residual, r.number_residual, r.work.n_steps, r.n_outer, r.second_solution ? "true" : "false",
            o.p.rtol == 0.0 ? 1e-8 : o.p.rtol, /* the tolerance in force: 0 means the default */
            o.bulk ? 0 : prof.count, r.jac[0][0], r.jac[0][1], r.jac[1][0], r.jac[1][1], zc, r.eta_max, second,
            ztop, o.p.lid ? "true" : "false", r.top_weight, r.z_tail, r.trunc_zm, r.trunc_Tm, warn,
@@ -584,8 +584,8 @@ static void print_solution_keys(const vb_result *r, double t_us)
     printf("\"eta0\":%.15g,\"T0\":%.15g,\"dT0\":%.15g,\"zm\":%.15g,\"Tm\":%.15g,\"N\":%.15g,"
            "\"n_rhs\":%ld,\"n_rhs_last\":%ld,\"n_shots\":%ld,\"time_us\":%.1f,"
            "\"flux_residual\":%.3e,\"number_residual\":%.3e,\"n_steps\":%ld,\"n_outer\":%d,\"second_solution\":%s}\n",
-           r->eta0, r->T0, r->dT0, r->zm, r->Tm, r->N, r->n_rhs, r->n_rhs_last, r->n_shots, t_us, r->flux_residual,
-           r->number_residual, r->n_steps, r->n_outer, r->second_solution ? "true" : "false");
+           r->eta0, r->T0, r->dT0, r->zm, r->Tm, r->N, r->work.n_rhs, r->n_rhs_last, r->work.n_shots, t_us, r->flux_residual,
+           r->number_residual, r->work.n_steps, r->n_outer, r->second_solution ? "true" : "false");
 }
 
 /* target: the V* (and, with --freq and --d, the amplitude) that gives --zm or --Tm. --V is the start guess.

@@ -208,8 +208,8 @@ static void fuzz_solve_params(reader *rd)
     CHECK(valid_status(st), "vb_solve status %d", st);
     CHECK(st == r.status, "returned %d, r.status %d", st, r.status);
     CHECK(st != VB_ERR_INVALID_ARGUMENT, "valid params gave invalid_argument");
-    CHECK(r.n_shots >= 0 && r.n_shots <= CAP_SHOTS, "n_shots %ld (status %s)", r.n_shots, vb_status_name(st));
-    CHECK(r.n_rhs >= 0 && r.n_rhs <= CAP_RHS, "n_rhs %ld (status %s)", r.n_rhs, vb_status_name(st));
+    CHECK(r.work.n_shots >= 0 && r.work.n_shots <= CAP_SHOTS, "n_shots %ld (status %s)", r.work.n_shots, vb_status_name(st));
+    CHECK(r.work.n_rhs >= 0 && r.work.n_rhs <= CAP_RHS, "n_rhs %ld (status %s)", r.work.n_rhs, vb_status_name(st));
     CHECK(all_finite_result(&r), "a returned double is not finite (status %s)", vb_status_name(st));
     if (st == VB_OK) {
         double tol = fmax(p.rtol == 0.0 ? 1e-8 : p.rtol, 1e-10);

@@ -59,7 +59,7 @@ static void test_solve_json(void **state)
     assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
     VB_ASSERT_CLOSE(json_number("zm"), r.zm, 1e-14, 0, "CLI prints the library's z_m* with 15 digits");
     VB_ASSERT_CLOSE(json_number("Tm"), r.Tm, 1e-14, 0, "CLI prints the library's T_m* with 15 digits");
-    VB_ASSERT_CLOSE(json_number("n_rhs"), (double)r.n_rhs, 0, 0, "same counters");
+    VB_ASSERT_CLOSE(json_number("n_rhs"), (double)r.work.n_rhs, 0, 0, "same counters");
 }
 
 static void test_solve_options(void **state)

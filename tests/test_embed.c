@@ -53,7 +53,7 @@ static void test_target_recovers_V_from_zm(void **state)
         VB_ASSERT_CLOSE(r.zm, r0.zm, 1e-8, 0, "the answer's z_m* is the target to the solve tolerance");
         assert_int_equal(r.status, VB_OK);
         assert_true(op.guess_eta0 == r.eta0 && op.guess_T0 == r.T0);
-        assert_true(r.n_shots > r0.n_shots); /* counters add up over the several solves */
+        assert_true(r.work.n_shots > r0.work.n_shots); /* counters add up over the several solves */
         assert_true(op.N == p.N && op.R == p.R && op.e == p.e);
     }
 }
@@ -109,7 +109,7 @@ static void test_target_out_of_reach(void **state)
     (void)state;
     assert_int_equal(vb_solve_target(&p, VB_TARGET_ZM, 1.0, 0.0, &op, &r), VB_ERR_TARGET_OUT_OF_REACH);
     assert_int_equal(r.status, VB_ERR_TARGET_OUT_OF_REACH);
-    assert_true(r.zm == 0.0 && r.n_shots > 0); /* no half-written result; the work is counted */
+    assert_true(r.zm == 0.0 && r.work.n_shots > 0); /* no half-written result; the work is counted */
     assert_true(op.V > 0.2 && op.V < 0.3);     /* measured: too_dense at V* = 0.2, fluidized at 0.3 */
     assert_int_equal(vb_solve(&op, &e, NULL), VB_OK);
     assert_true(e.zm > 1.0 && e.zm < 1.5);

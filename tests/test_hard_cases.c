@@ -51,11 +51,11 @@ static void check_all_finite(const vb_result *r, const char *what)
 
 static void check_work(const vb_result *r, const char *what)
 {
-    if (!(r->n_shots >= 0 && r->n_shots <= CAP_SHOTS))
-        fail_msg("%s: n_shots = %ld exceeds the cap %ld (status %s)", what, r->n_shots, CAP_SHOTS,
+    if (!(r->work.n_shots >= 0 && r->work.n_shots <= CAP_SHOTS))
+        fail_msg("%s: n_shots = %ld exceeds the cap %ld (status %s)", what, r->work.n_shots, CAP_SHOTS,
                  vb_status_name(r->status));
-    if (!(r->n_rhs >= 0 && r->n_rhs <= CAP_RHS))
-        fail_msg("%s: n_rhs = %ld exceeds the cap %ld (status %s)", what, r->n_rhs, CAP_RHS,
+    if (!(r->work.n_rhs >= 0 && r->work.n_rhs <= CAP_RHS))
+        fail_msg("%s: n_rhs = %ld exceeds the cap %ld (status %s)", what, r->work.n_rhs, CAP_RHS,
                  vb_status_name(r->status));
     if (!(r->n_steps_last >= 0 && r->n_steps_last <= VB_MAX_STEPS))
         fail_msg("%s: n_steps_last = %ld exceeds VB_MAX_STEPS", what, r->n_steps_last);
@@ -328,7 +328,7 @@ static void test_dense_capacity_bisection(void **state)
     p.N = lo;
     expect_solution(&p, &r, "N just below the capacity");
     print_message("  N = %.7f: eta0 %.6f T0 %.6f z_m %.6f second_solution %d, %ld shots\n", lo, r.eta0, r.T0, r.zm,
-                  r.second_solution, r.n_shots);
+                  r.second_solution, r.work.n_shots);
     p.N = hi;
     expect_error(&p, VB_ERR_TOO_DENSE, "N just above the capacity");
     p.N = 1.001 * hi;
@@ -403,7 +403,7 @@ static void test_dense_two_solutions_near_peak(void **state)
     VB_ASSERT_CLOSE(r.second_eta0, low.eta0, 1e-6, 0, "second_eta0: the denser reference bed");
     VB_ASSERT_CLOSE(r.second_T0, low.T0, 1e-6, 0, "second_T0: the denser reference bed");
     VB_ASSERT_CLOSE(r.second_zm, low.zm, 1e-6, 0, "second_zm: the denser reference bed");
-    print_message("  N = 1520: vb_solve reports both, %ld shots\n", r.n_shots);
+    print_message("  N = 1520: vb_solve reports both, %ld shots\n", r.work.n_shots);
 }
 
 /* Far from the fold. Past the capacity the curve of inner roots comes back as a colder branch whose dense
@@ -438,7 +438,7 @@ static void test_dense_second_solution_past_the_fold(void **state)
     if (!(r.eta_max > r.eta0 * 1.2))
         fail_msg("eta_max = %.4f: the looser bed is inverted too (eta_max > 1.2 eta0 = %.4f)", r.eta_max, 1.2 * r.eta0);
     print_message("  N = 1400: second eta0 %.9f T0 %.9f z_m %.7f (reference %.9f %.9f %.7f), %ld shots\n",
-                  r.second_eta0, r.second_T0, r.second_zm, low.eta0, low.T0, low.zm, r.n_shots);
+                  r.second_eta0, r.second_T0, r.second_zm, low.eta0, low.T0, low.zm, r.work.n_shots);
     p.guess_eta0 = r.second_eta0;
     p.guess_T0 = r.second_T0;
     p.second_check = VB_SECOND_NEVER;
@@ -485,8 +485,8 @@ static void test_dense_single_solution(void **state)
     st = solve(&p, &q, NULL);
     check_solution(&p, &q, st, NULL, "N = 1390, never look");
     VB_ASSERT_CLOSE(q.eta0, r.eta0, 0, 0, "the search does not change the answer");
-    print_message("  N = 1390: %ld shots with the search, %ld without\n", r.n_shots, q.n_shots);
-    assert_true(q.n_shots < r.n_shots);
+    print_message("  N = 1390: %ld shots with the search, %ld without\n", r.work.n_shots, q.work.n_shots);
+    assert_true(q.work.n_shots < r.work.n_shots);
     p = vb_paper_params();
     p.N = 1200.0;
     p.second_check = VB_SECOND_ALWAYS;
@@ -498,7 +498,7 @@ static void test_dense_single_solution(void **state)
     st = solve(&p, &r, NULL);
     p.second_check = VB_SECOND_NEVER;
     assert_int_equal(solve(&p, &q, NULL), VB_OK);
-    assert_int_equal(r.n_shots, q.n_shots);
+    assert_int_equal(r.work.n_shots, q.work.n_shots);
     assert_int_equal(r.second_possible, 1);
     assert_int_equal(q.second_possible, 0);
     /* a dilute bed: nothing possible */
@@ -509,7 +509,7 @@ static void test_dense_single_solution(void **state)
     assert_int_equal(solve(&p, &q, NULL), VB_OK);
     check_solution(&p, &r, st, NULL, "N = 700");
     assert_true(r.eta_max < VB_SECOND_CHECK_ETA);
-    assert_int_equal(r.n_shots, q.n_shots);
+    assert_int_equal(r.work.n_shots, q.work.n_shots);
 }
 
 /* Two harder second solutions, each checked by a warm start from the reported one (an independent Newton
@@ -539,7 +539,7 @@ static void check_reported_second(vb_params p, int with_profile, const char *wha
     VB_ASSERT_CLOSE(w.Tm, r.second_Tm, 1e-6, 0, "warm from second_*: its T_m*");
     if (!(fabs(w.eta0 / r.eta0 - 1.0) > 1e-3)) fail_msg("%s: the second bed is the first one", what);
     print_message("  %s: eta0 %.6f and %.6f, z_m %.4f and %.4f, %ld shots\n", what, r.eta0, r.second_eta0, r.zm,
-                  r.second_zm, r.n_shots);
+                  r.second_zm, r.work.n_shots);
 }
 
 static void test_dense_second_solution_hard(void **state)
@@ -726,7 +726,7 @@ static void isothermal_case(vb_energy_input in, const char *name)
     if (st != VB_OK)
         fail_msg("e = e_w = 1, %s (N 700, R* 14, V* 1.142, e_b 0.91): vb_solve says %s (%ld shots); the model's answer "
                  "is the isothermal bed T* = %.9f, eta0 = %.9f, z_m* = %.7f",
-                 name, vb_status_name(st), r.n_shots, Tc, eta0, s1 / s0);
+                 name, vb_status_name(st), r.work.n_shots, Tc, eta0, s1 / s0);
     check_all_finite(&r, name);
     check_work(&r, name);
     VB_ASSERT_CLOSE(r.T0, Tc, 1e-7, 0, "T0* = T_c where I_e* = 0 (10 rtol)");
@@ -987,7 +987,7 @@ static void test_edge_looser_of_two(void **state)
         if (r.second_solution) {
             if (!(r.second_eta_max > r.eta_max)) fail_msg("the second solution should be the denser one");
             print_message("  Fourier cell N = 437 (%s): eta0 %.7f (eta_max %.4f), second %.7f (%.4f), %ld shots\n",
-                          k ? "z_top 50" : "open", r.eta0, r.eta_max, r.second_eta0, r.second_eta_max, r.n_shots);
+                          k ? "z_top 50" : "open", r.eta0, r.eta_max, r.second_eta0, r.second_eta_max, r.work.n_shots);
         }
         /* the search may not get round this fold: the curve turns there within 1e-6 (see the refusals below) */
     }
@@ -1012,9 +1012,9 @@ static void test_edge_quick_certified_refusals(void **state)
         if (!(r.fold_eta0 > 0.0 && r.fold_eta0 < 0.25 && r.fold_T0 > 0.0)) fail_msg("N = %g: no fold state", Ns[i]);
         if (i == 0) cap = r.N_max;
         VB_ASSERT_CLOSE(r.N_max, cap, 0, r.err_N_max + 1e-6 * cap, "one capacity, whatever N above it");
-        if (!(r.n_shots <= 500)) fail_msg("N = %g: %ld shots for a refusal", Ns[i], r.n_shots); /* ~15 solves' shots,
+        if (!(r.work.n_shots <= 500)) fail_msg("N = %g: %ld shots for a refusal", Ns[i], r.work.n_shots); /* ~15 solves' shots,
                                                              mostly at 1e-5: a few solves' time */
-        print_message("  Fourier cell N = %g: too_dense, N_max %.6f +- %.1e, %ld shots\n", Ns[i], r.N_max, r.err_N_max, r.n_shots);
+        print_message("  Fourier cell N = %g: too_dense, N_max %.6f +- %.1e, %ld shots\n", Ns[i], r.N_max, r.err_N_max, r.work.n_shots);
     }
     {
         vb_params p = fourier_cell(437.4);
@@ -1072,7 +1072,7 @@ static void test_edge_extreme_inputs(void **state)
             fail_msg("V* %g N %g R* %g: status %s", p.V, p.N, p.R, vb_status_name(st));
         if (st == VB_OK) check_solution(&p, &r, st, NULL, "an extreme bed");
         else check_error(&r, st, st, "an extreme bed");
-        print_message("  V* %g N %g R* %g: %s, %ld shots\n", p.V, p.N, p.R, vb_status_name(st), r.n_shots);
+        print_message("  V* %g N %g R* %g: %s, %ld shots\n", p.V, p.N, p.R, vb_status_name(st), r.work.n_shots);
     }
     {
         vb_params p = vb_params_default();

@@ -99,8 +99,8 @@ static void test_sweep_cheaper_than_cold(void **state)
             p.N = GN[i];
             p.V = GV[j];
             assert_int_equal(vb_solve(&p, &c, NULL), VB_OK);
-            warm += grid[i * NV + j].n_rhs;
-            cold += c.n_rhs;
+            warm += grid[i * NV + j].work.n_rhs;
+            cold += c.work.n_rhs;
         }
     print_message("sweep 4x6 (hydro): %ld RHS warm, %ld cold, %.0f vs %.0f per solve (ratio %.3f)\n", warm, cold,
                   warm / (double)(NN * NV), cold / (double)(NN * NV), warm / (double)cold);
@@ -124,9 +124,9 @@ static void test_warm_start_from_lower_V(void **state)
     vb_params_warm_start(&p, &prev);
     assert_int_equal(vb_solve(&p, &warm, NULL), VB_OK);
     VB_ASSERT_CLOSE(warm.zm, cold.zm, 10.0 * p.rtol, 0, "same bed, 10 rtol");
-    if (!(warm.n_shots < cold.n_shots))
+    if (!(warm.work.n_shots < cold.work.n_shots))
         fail_msg("warm start from V* = %.4f to %.4f (N = 700): %ld shots, %ld RHS; cold: %ld shots, %ld RHS", GV[0], GV[1],
-                 warm.n_shots, warm.n_rhs, cold.n_shots, cold.n_rhs);
+                 warm.work.n_shots, warm.work.n_rhs, cold.work.n_shots, cold.work.n_rhs);
 }
 
 /* Exact power laws come back exactly: exponents to 1e-12 (round-off of a 3x3 normal-equation solve on

@@ -58,7 +58,7 @@ static void test_conditions_and_profile_quadrature(void **state)
     assert_int_equal(vb_profile_eval(&prof, 50.01, &eta, &T), VB_ERR_OUT_OF_DOMAIN);
     assert_int_equal(vb_profile_eval(&prof, -0.01, &eta, &T), VB_ERR_OUT_OF_DOMAIN);
     assert_int_equal(vb_profile_eval(&prof, NAN, &eta, &T), VB_ERR_OUT_OF_DOMAIN);
-    assert_true(r.n_rhs_last > 0 && r.n_rhs > r.n_rhs_last && r.n_shots > 2);
+    assert_true(r.n_rhs_last > 0 && r.work.n_rhs > r.n_rhs_last && r.work.n_shots > 2);
 }
 
 /* rtol 1e-8 and 1e-10 agree to 1e-6 relative on z_m* and T_m*, for every law and input that solves. */
@@ -244,7 +244,7 @@ static void test_warm_start(void **state)
         VB_ASSERT_CLOSE(warm.zm, cold.zm, 2e-7, 0, "warm and cold agree within the rtol-1e-8 solve error");
         VB_ASSERT_CLOSE(warm.Tm, cold.Tm, 2e-7, 0, "warm and cold agree within the rtol-1e-8 solve error");
         assert_true(fabs(warm.flux_residual) <= p.rtol && fabs(warm.number_residual) <= p.rtol);
-        assert_true(warm.n_rhs < cold.n_rhs);
+        assert_true(warm.work.n_rhs < cold.work.n_rhs);
         p.guess_jac[0][0] = p.guess_jac[0][1] = p.guess_jac[1][0] = p.guess_jac[1][1] = 0.0; /* eta0, T0 only */
         assert_int_equal(vb_solve(&p, &warm2, NULL), VB_OK);
         VB_ASSERT_CLOSE(warm2.zm, cold.zm, 2e-7, 0, "guess without Jacobian: same bed");

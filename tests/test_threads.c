@@ -77,10 +77,12 @@ static const char *diff_result(const vb_result *a, const vb_result *b)
 {
 #define SAME(f) if (memcmp(&a->f, &b->f, sizeof a->f) != 0) return #f
     SAME(eta0); SAME(T0); SAME(dT0); SAME(zm); SAME(Tm); SAME(N); SAME(J0); SAME(ie);
-    SAME(flux_residual); SAME(number_residual); SAME(n_rhs); SAME(n_rhs_last); SAME(n_shots);
-    SAME(n_steps); SAME(n_steps_last); SAME(n_rejected); SAME(n_outer); SAME(second_solution); SAME(has_zc); SAME(zc);
+    SAME(flux_residual); SAME(number_residual); SAME(work.n_rhs); SAME(n_rhs_last); SAME(work.n_shots);
+    SAME(work.n_steps); SAME(n_steps_last); SAME(work.n_rejected); SAME(n_outer); SAME(second_solution); SAME(has_zc); SAME(zc);
     SAME(status); SAME(fail_z); SAME(err_zm); SAME(err_Tm); SAME(jac); SAME(eta_max); SAME(second_eta0);
-    SAME(second_T0); SAME(second_zm); SAME(second_Tm); SAME(second_eta_max);
+    SAME(second_T0); SAME(second_zm); SAME(second_Tm); SAME(second_eta_max); SAME(top_weight); SAME(z_tail);
+    SAME(trunc_zm); SAME(trunc_Tm); SAME(warnings); SAME(branch); SAME(N_max); SAME(err_N_max); SAME(fold_eta0);
+    SAME(fold_T0); SAME(second_possible);
 #undef SAME
     return NULL;
 }
