@@ -1,356 +1,798 @@
-/* vibrobed command-line front end: solve, profile and ie, for scripts.
+/* vibrobed command-line front end: `vibrobed --help` lists the commands, `vibrobed CMD --help` their options,
+   and `vibrobed help --man` prints the same text as the manual page (man/vibrobed.1).
 
-     build/vibrobed solve   [--N 700] [--R 14] [--V 1.142] [--e 0.91] [--ew 0.68] [--eb 0.91]
-                            [--flux brey|jenkins|fourier|fourier-nog0] [--input wh|richman|kumaran]
-                            [--eos cs|ideal] [--ztop 50] [--rtol 1e-8] [--repeat K]
-                            [--preset fast|default|precise] [--guess ETA0,T0[,J00,J01,J10,J11]] [--bulk]
-                            [--top hydro|knudsen-v|knudsen-r] [--second auto|always|never]
-                            [--d D --Rdim R --freq F --amp A0 [--g 9.81]]   (physical inputs instead of --R --V)
-     build/vibrobed profile [same options] [--dz 0.25]          CSV: z,eta,T
-     build/vibrobed ie --T 2 --V 1.1 [--eb 0.91] [--input wh|richman|kumaran]
-     build/vibrobed target --zm Z | --Tm T [model options] [--V guess] [--Rdim R --d D] [--freq F --d D [--g G]]
-     build/vibrobed init --out FILE --d D --rho RHO [model options] [--M count] [--seed S]   (LAMMPS data file)
-     build/vibrobed scaling [--N 350,500,700,1000] [--V 0.74:1.544:6] [model options]   CSV grid + JSON exponents
-
-   solve's "second" is null, or the model's other solution for the same bed ({"eta0","T0","zm","Tm","eta_max"}):
-   near its capacity a bed can have two (--second: when to look; auto = when eta_max >= 0.12).
-   Output is one JSON line (solve, ie) or CSV (profile). Any failure: a non-zero exit status and
-   {"status":"<code name>","error":"<message>"} on stdout. Option names and JSON keys are a stable contract. */
-#define _POSIX_C_SOURCE 199309L
+   The file is laid out as: text and JSON output (UTF-8 safe, finite numbers only), errors and exit codes,
+   the option table, the parser, the bed built from the options, the commands, the command table, help.
+   Every command writes its results to stdout and nothing else; an error is one JSON line on stderr.
+   Option names and JSON keys are a stable contract: later versions only add. */
+#define _POSIX_C_SOURCE 200809L
 #define VIBROBED_IMPLEMENTATION
 #include "vibrobed.h"
 
+#include <errno.h>
 #include <float.h>
+#include <math.h>
+#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
+
+#define CLI_MAX_REPEAT 100000 /* --repeat: the median of the times is taken from a fixed array */
+#define CLI_MAX_GRID 64       /* scaling: values per axis */
+#define CLI_MAX_M 10000000    /* init --M: 10 million grains, ~560 MB of coordinates, velocities and grid */
+#define CLI_MAX_ROWS 1e7      /* profile: rows */
+#define CLI_PI 3.14159265358979323846
 
 /* the profile buffer: a shot never takes more than VB_MAX_STEPS steps, so this always suffices */
 static vb_profile_node g_nodes[VB_MAX_STEPS];
 
-#define CLI_MAX_REPEAT 100000
+/* ================================================================================================
+   TEXT: messages are cut on UTF-8 boundaries; JSON strings are valid UTF-8 with control bytes escaped.
+   ================================================================================================ */
 
-typedef struct cli_options {
-    vb_params p;
-    int have_R, have_V;
-    double d, Rdim, freq, amp, g, Hdim;
-    int have_phys, have_ztop;
-    double ztop;
-    long repeat;
-    double dz;
-    double T;     /* ie */
-    int have_T;
-    int bulk;     /* solve: do not record the profile */
-    int have_rtol, preset;
-    double zm_target, Tm_target; /* target: --zm / --Tm */
-    int have_zm, have_Tm;
-    const char *out;              /* init: --out, --rho, --M, --seed */
-    double rho, M, seed;
-    int have_M, have_seed;
-} cli_options;
-
-/* what parse() accepts: solve/profile options, ie's, and target's and init's on top of solve's */
-enum { CLI_SOLVE = 0, CLI_IE = 1, CLI_TARGET = 2, CLI_INIT = 3 };
-
-static void json_string(const char *s)
+/* Length of the valid UTF-8 sequence at s (1-4), or 0 when s does not start one (overlong forms,
+   surrogates and code points above U+10FFFF are invalid too). */
+static int utf8_len(const unsigned char *s)
 {
-    putchar('"');
-    for (; *s; ++s) {
-        unsigned char ch = (unsigned char)*s;
-        if (ch == '"' || ch == '\\') {
-            putchar('\\');
-            putchar(ch);
-        } else if (ch < 0x20) {
-            printf("\\u%04x", ch); /* control characters (an argument may hold a newline) */
+    int n, k;
+    if (s[0] < 0x80) return 1;
+    if (s[0] >= 0xC2 && s[0] <= 0xDF) n = 2;
+    else if (s[0] >= 0xE0 && s[0] <= 0xEF) n = 3;
+    else if (s[0] >= 0xF0 && s[0] <= 0xF4) n = 4;
+    else return 0;
+    for (k = 1; k < n; ++k)
+        if ((s[k] & 0xC0) != 0x80) return 0; /* also stops at the terminating NUL */
+    if (n == 3 && s[0] == 0xE0 && s[1] < 0xA0) return 0; /* overlong */
+    if (n == 3 && s[0] == 0xED && s[1] >= 0xA0) return 0; /* UTF-16 surrogates */
+    if (n == 4 && s[0] == 0xF0 && s[1] < 0x90) return 0; /* overlong */
+    if (n == 4 && s[0] == 0xF4 && s[1] >= 0x90) return 0; /* above U+10FFFF */
+    return n;
+}
+
+/* The largest length <= n at which s can be cut without splitting a multi-byte character. */
+static size_t utf8_cut(const char *s, size_t n)
+{
+    size_t k = n;
+    while (k > 0 && ((unsigned char)s[k - 1] & 0xC0) == 0x80 && n - k < 3) --k; /* back to a lead byte */
+    if (k > 0 && ((unsigned char)s[k - 1] & 0xC0) == 0xC0) {
+        unsigned char lead = (unsigned char)s[k - 1];
+        size_t len = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : 2;
+        if (k - 1 + len > n) return k - 1; /* the last character is incomplete: drop it */
+    }
+    return n;
+}
+
+/* printf into buf; a message too long for it is cut on a character boundary and ends in "...". */
+static void msgf(char *buf, size_t size, const char *fmt, ...)
+{
+    va_list ap;
+    int n;
+    va_start(ap, fmt);
+    n = vsnprintf(buf, size, fmt, ap);
+    va_end(ap);
+    if (n >= 0 && (size_t)n >= size && size > 4) strcpy(buf + utf8_cut(buf, size - 4), "...");
+}
+
+/* A user's text as quoted in a message: at most 60 bytes (cut on a character boundary, then "..."), so that
+   the message's own words survive. Four rotating buffers: one message can quote up to four texts. */
+static const char *shown(const char *s)
+{
+    static char buf[4][72];
+    static int next;
+    char *b = buf[next++ % 4];
+    size_t n = strlen(s);
+    if (n <= 60) return s;
+    n = utf8_cut(s, 60);
+    memcpy(b, s, n);
+    strcpy(b + n, "...");
+    return b;
+}
+
+/* ================================================================================================
+   JSON OUTPUT. A line is built in a buffer and written only when complete, so a command that fails
+   half-way prints nothing on stdout; a number that is not finite is printed as null and makes the line
+   unprintable for a result (cli_emit refuses it). A long output (profile --format json) streams instead.
+   ================================================================================================ */
+#define CLI_JSON_CAP (1 << 16)
+static struct {
+    char buf[CLI_JSON_CAP];
+    size_t n;
+    FILE *stream;          /* non-NULL: flush there whenever the buffer fills */
+    int overflow;          /* the buffer filled without a stream (a bug: reported, never printed cut) */
+    int depth;
+    int used[16];          /* an element was written at this depth: the next needs a comma */
+    const char *nonfinite; /* the first key whose value was not finite */
+} J;
+
+static void j_reset(void)
+{
+    J.n = 0;
+    J.stream = NULL;
+    J.overflow = 0;
+    J.depth = 0;
+    memset(J.used, 0, sizeof J.used);
+    J.nonfinite = NULL;
+}
+
+static void j_flush(void)
+{
+    if (J.stream && J.n) fwrite(J.buf, 1, J.n, J.stream);
+    J.n = 0;
+}
+
+static void j_put(const char *s, size_t len)
+{
+    if (J.n + len > sizeof J.buf && J.stream) j_flush();
+    if (J.n + len > sizeof J.buf) {
+        J.overflow = 1;
+        return;
+    }
+    memcpy(J.buf + J.n, s, len);
+    J.n += len;
+}
+
+static void j_fmt(const char *fmt, ...)
+{
+    char tmp[512];
+    va_list ap;
+    int n;
+    va_start(ap, fmt);
+    n = vsnprintf(tmp, sizeof tmp, fmt, ap);
+    va_end(ap);
+    if (n < 0) return;
+    j_put(tmp, (size_t)n < sizeof tmp ? (size_t)n : sizeof tmp - 1);
+}
+
+/* A JSON string: valid UTF-8 copied, invalid bytes replaced by U+FFFD, control characters (C0, DEL, C1)
+   escaped, so that an argument holding a newline or a terminal escape stays one harmless line. */
+static void j_string(const char *s)
+{
+    const unsigned char *u = (const unsigned char *)s;
+    j_put("\"", 1);
+    while (*u) {
+        int n = utf8_len(u);
+        unsigned cp = n == 2 ? ((u[0] & 0x1Fu) << 6) | (u[1] & 0x3Fu) : *u;
+        if (n == 0) {
+            j_put("\\ufffd", 6);
+            n = 1;
+        } else if (*u == '"' || *u == '\\') {
+            j_put("\\", 1);
+            j_put((const char *)u, 1);
+        } else if (*u < 0x20 || *u == 0x7F || (n == 2 && cp >= 0x80 && cp < 0xA0)) {
+            j_fmt("\\u%04x", cp);
         } else {
-            putchar(ch);
+            j_put((const char *)u, (size_t)n);
         }
+        u += n;
     }
-    putchar('"');
+    j_put("\"", 1);
 }
 
-static int fail(const char *status, const char *message, int code)
+/* The separator and key of the next element (key NULL inside an array). */
+static void j_key(const char *key)
 {
-    printf("{\"status\":");
-    json_string(status);
-    printf(",\"error\":");
-    json_string(message);
-    printf("}\n");
-    return code;
+    if (J.used[J.depth]) j_put(",", 1);
+    J.used[J.depth] = 1;
+    if (key) {
+        j_string(key);
+        j_put(":", 1);
+    }
 }
 
-/* The JSON array of a result's warning names, e.g. ["top_truncation"] or []. */
-static void json_warnings(int bits, char *out, size_t size)
+static void j_open(const char *key, char bracket)
 {
-    size_t n = 0;
-    int k;
-    n += (size_t)snprintf(out + n, size - n, "[");
-    for (k = 0; k < 30 && n < size; ++k) {
-        int b = 1 << k;
-        if ((bits & b) && vb_warning_name(b))
-            n += (size_t)snprintf(out + n, size - n, "%s\"%s\"", n > 1 ? "," : "", vb_warning_name(b));
+    if (J.depth > 0) j_key(key);
+    j_put(&bracket, 1);
+    if (J.depth < 15) ++J.depth;
+    J.used[J.depth] = 0;
+}
+
+static void j_close(char bracket)
+{
+    j_put(&bracket, 1);
+    if (J.depth > 0) --J.depth;
+}
+
+static void j_num(const char *key, double v, const char *fmt)
+{
+    j_key(key);
+    if (isfinite(v)) {
+        j_fmt(fmt, v);
+    } else {
+        j_put("null", 4);
+        if (!J.nonfinite) J.nonfinite = key ? key : "an array element";
     }
-    if (n < size) snprintf(out + n, size - n, "]");
+}
+
+static void j_long(const char *key, long v)
+{
+    j_key(key);
+    j_fmt("%ld", v);
+}
+
+static void j_bool(const char *key, int v)
+{
+    j_key(key);
+    j_fmt("%s", v ? "true" : "false");
+}
+
+static void j_null(const char *key)
+{
+    j_key(key);
+    j_put("null", 4);
+}
+
+static void j_str(const char *key, const char *s)
+{
+    j_key(key);
+    j_string(s);
+}
+
+/* ================================================================================================
+   ERRORS AND EXIT CODES. The exit code follows from the status, whichever check caught the problem:
+   0 ok, 1 a valid bed without a solution (the model's outcome), 2 invalid input, 3 an I/O error.
+   ================================================================================================ */
+static int exit_code(const char *status)
+{
+    if (strcmp(status, "ok") == 0) return 0;
+    if (strcmp(status, "usage") == 0 || strcmp(status, "unknown_option") == 0 ||
+        strcmp(status, "invalid_argument") == 0)
+        return 2;
+    if (strcmp(status, "io_error") == 0 || strcmp(status, "out_of_memory") == 0) return 3;
+    return 1;
+}
+
+/* Write the finished error object to stderr; returns the exit code. */
+static int emit_error(const char *status)
+{
+    j_close('}');
+    j_put("\n", 1);
+    J.stream = NULL;
+    fwrite(J.buf, 1, J.n, stderr);
+    j_reset();
+    return exit_code(status);
+}
+
+static int fail(const char *status, const char *message)
+{
+    j_reset();
+    j_open(NULL, '{');
+    j_str("status", status);
+    j_str("error", message);
+    return emit_error(status);
+}
+
+/* fail() with a formatted message */
+static int failf(const char *status, const char *fmt, ...)
+{
+    char msg[512];
+    va_list ap;
+    int n;
+    va_start(ap, fmt);
+    n = vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    if (n >= 0 && (size_t)n >= sizeof msg) strcpy(msg + utf8_cut(msg, sizeof msg - 4), "...");
+    return fail(status, msg);
 }
 
 static int fail_status(int st)
 {
-    return fail(vb_status_name(st), vb_status_string(st), 1);
+    return fail(vb_status_name(st), vb_status_string(st));
 }
 
-/* A failed solve: its status line, with the capacity when the solve found one (too_dense). */
+/* A failed solve: its status line, with the capacity and the fold when the solve found them (too_dense). */
 static int fail_result(const vb_result *r)
 {
+    const char *status = vb_status_name(r->status);
+    j_reset();
+    j_open(NULL, '{');
+    j_str("status", status);
+    j_str("error", vb_status_string(r->status));
     if (r->N_max > 0.0) {
-        printf("{\"status\":");
-        json_string(vb_status_name(r->status));
-        printf(",\"error\":");
-        json_string(vb_status_string(r->status));
-        printf(",\"N_max\":%.15g,\"err_N_max\":%.3e", r->N_max, r->err_N_max);
-        if (r->fold_eta0 > 0.0) printf(",\"fold\":{\"eta0\":%.15g,\"T0\":%.15g}", r->fold_eta0, r->fold_T0);
-        printf("}\n");
-        return 1;
+        j_num("N_max", r->N_max, "%.15g");
+        j_num("err_N_max", r->err_N_max, "%.3e");
+        if (r->fold_eta0 > 0.0) {
+            j_open("fold", '{');
+            j_num("eta0", r->fold_eta0, "%.15g");
+            j_num("T0", r->fold_T0, "%.15g");
+            j_close('}');
+        }
     }
-    return fail_status(r->status);
+    return emit_error(status);
 }
 
-static int parse_double(const char *opt, const char *text, double *out)
+/* 0 if what J holds may be printed; else the error (exit 2): a number that is not finite means the inputs
+   were beyond what the output can state. */
+static int j_check(void)
 {
-    char *end;
-    char msg[256];
-    double v;
-    if (!text) {
-        snprintf(msg, sizeof msg, "option %s needs a value", opt);
-        fail("invalid_argument", msg, 2);
-        return 0;
-    }
-    v = strtod(text, &end);
-    if (end == text || *end != '\0') {
-        snprintf(msg, sizeof msg, "option %s: '%s' is not a number", opt, text);
-        fail("invalid_argument", msg, 2);
-        return 0;
-    }
-    *out = v;
-    return 1;
+    char key[64];
+    if (J.overflow) return fail("io_error", "internal error: the output line is too long");
+    if (!J.nonfinite) return 0;
+    msgf(key, sizeof key, "%s", J.nonfinite);
+    return failf("invalid_argument", "the inputs give a non-finite result (%s overflows): they are out of range", key);
 }
 
-static int parse_choice(const char *opt, const char *text, const char *const *names, int n, int *out)
+/* Close the result object and check it; 0 when J holds a printable line. */
+static int j_end(void)
 {
-    char msg[256];
-    int i;
-    if (text)
-        for (i = 0; i < n; ++i)
-            if (strcmp(text, names[i]) == 0) {
-                *out = i;
-                return 1;
-            }
-    snprintf(msg, sizeof msg, "option %s: '%s' is not one of the accepted values", opt, text ? text : "(missing)");
-    fail("invalid_argument", msg, 2);
+    j_close('}');
+    j_put("\n", 1);
+    return j_check();
+}
+
+/* Print the finished result line on stdout (or refuse it, see j_check). */
+static int emit_result(void)
+{
+    int st = j_end();
+    if (st) return st;
+    fwrite(J.buf, 1, J.n, stdout);
+    j_reset();
     return 0;
 }
 
-static const char *const FLUX_NAMES[] = {"brey", "jenkins", "fourier", "fourier-nog0"};
-static const char *const INPUT_NAMES[] = {"wh", "richman", "kumaran", "wh-table", "sine"};
+/* ================================================================================================
+   THE OPTIONS. One table drives the parser, `CMD --help` and the manual page. An option belongs to the
+   commands named in its cmds; the same name may mean different things for different commands (scaling's
+   --N is a list), so the first entry for the command wins. Entries without help are accepted for
+   compatibility (earlier versions took them there) and have no effect.
+   ================================================================================================ */
+typedef enum { K_NUM, K_FLAG, K_CHOICE, K_TEXT } opt_kind;
 
-/* --input wh-table | sine: the tabulated inputs need a table for the run's e_b, built once (the sine's takes
-   a second or two: it is the exact sinusoidal base, evaluated ~1500 times) and shared read-only. */
+enum { /* where a parsed value goes in cli_args */
+    S_N, S_R, S_V, S_E, S_EW, S_EB, S_FLUX, S_INPUT, S_EOS, S_TOP, S_ZTOP, S_LID, S_RTOL, S_PRESET, S_SECOND,
+    S_BRANCH, S_GUESS, S_REPEAT, S_BULK, S_D, S_RDIM, S_FREQ, S_AMP, S_G, S_HDIM, S_DZ, S_FORMAT, S_NOHEADER,
+    S_T, S_ZM, S_TM, S_OUT, S_FORCE, S_RHO, S_M, S_SEED, S_NLIST, S_VLIST, S_CSV, S_FIT, S_IGNORED, S_COUNT
+};
+
+#define F_POS 1  /* the number must be > 0 */
+#define F_INT 2  /* an integer in [lo, hi] */
+#define F_AUTO 4 /* "auto" (or "open") is accepted too, as VB_ZTOP_OPEN */
+
+typedef struct cli_option {
+    const char *name;
+    const char *cmds; /* the commands that take it, space-separated */
+    opt_kind kind;
+    int slot, flags;
+    double lo, hi;                 /* F_INT */
+    const char *metavar, *deflt;   /* deflt NULL: no default (see help) */
+    const char *help;              /* NULL: accepted, not listed, no effect */
+    const char *const *choices;    /* K_CHOICE: NULL-terminated; the index is the value */
+} cli_option;
+
+static const char *const FLUX_NAMES[] = {"brey", "jenkins", "fourier", "fourier-nog0", NULL};
+static const char *const INPUT_NAMES[] = {"wh", "richman", "kumaran", "wh-table", "sine", NULL};
+static const char *const EOS_NAMES[] = {"cs", "ideal", NULL};
+static const char *const TOP_NAMES[] = {"hydro", "knudsen-v", "knudsen-r", NULL};
+static const char *const PRESET_NAMES[] = {"default", "fast", "precise", "paper", NULL};
+static const char *const SECOND_NAMES[] = {"auto", "always", "never", NULL}; /* vb_second_check 0, 1, -1 */
+static const char *const BRANCH_NAMES[] = {"loose", "dense", NULL};
+static const char *const FORMAT_NAMES[] = {"csv", "json", NULL};
+
+#define O_NUM(n, c, s, f, m, d, h) {n, c, K_NUM, s, f, 0, 0, m, d, h, NULL}
+#define O_INT(n, c, s, lo, hi, m, d, h) {n, c, K_NUM, s, F_INT, lo, hi, m, d, h, NULL}
+#define O_FLAG(n, c, s, h) {n, c, K_FLAG, s, 0, 0, 0, NULL, NULL, h, NULL}
+#define O_CHOICE(n, c, s, names, m, d, h) {n, c, K_CHOICE, s, 0, 0, 0, m, d, h, names}
+#define O_TEXT(n, c, s, m, d, h) {n, c, K_TEXT, s, 0, 0, 0, m, d, h, NULL}
+
+#define MODEL "solve profile target init scaling" /* the commands that solve a bed */
+
+static const cli_option OPTIONS[] = {
+    O_NUM("--N", "solve profile target init", S_N, 0, "N", "700", "number of grains in the cell"),
+    O_TEXT("--N", "scaling", S_NLIST, "LIST", "350,500,700,1000",
+           "the grid's numbers of grains: a list a,b,c or a range start:stop:count (at most 64 values)"),
+    O_NUM("--R", MODEL, S_R, 0, "R*", "14", "cell radius in grain diameters, R* = R/d, in (0.5, 1e9]"),
+    O_NUM("--V", "solve profile init", S_V, 0, "V*", "1.142",
+          "base velocity V* = V/sqrt(g d), V the base's rms velocity (a sinusoid A0 sin(2 pi f t) has "
+          "V = A0 omega/sqrt 2), in (0, 1e4]"),
+    O_NUM("--V", "target", S_V, F_POS, "V*", "1", "where the search for V* starts (e.g. the previous answer)"),
+    O_NUM("--V", "ie", S_V, 0, "V*", NULL, "base velocity V* = V/sqrt(g d), >= 0 (required)"),
+    O_TEXT("--V", "scaling", S_VLIST, "LIST", "0.74:1.544:6",
+           "the grid's base velocities V*: a list a,b,c or a range start:stop:count (at most 64 values)"),
+    O_NUM("--T", "ie", S_T, 0, "T*", NULL, "base temperature T* = T/(g d), > 0 (required)"),
+    O_NUM("--zm", "target", S_ZM, F_POS, "Z", NULL, "the target centre-of-mass height z_m* (one of --zm, --Tm)"),
+    O_NUM("--Tm", "target", S_TM, F_POS, "T", NULL, "the target mean temperature T_m* (one of --zm, --Tm)"),
+    O_NUM("--e", MODEL, S_E, 0, "E", "0.91", "grain-grain restitution coefficient, in (0, 1]"),
+    O_NUM("--ew", MODEL, S_EW, 0, "E", "0.68", "grain-wall restitution coefficient, in (0, 1]"),
+    O_NUM("--eb", MODEL " ie", S_EB, 0, "E", "0.91", "grain-base restitution coefficient, in (0, 1]"),
+    O_CHOICE("--flux", MODEL, S_FLUX, FLUX_NAMES, "LAW", "brey",
+             "heat-flux law: Brey's (the paper's), Jenkins', Fourier with the Enskog collision rate, or "
+             "Fourier with the dilute rate"),
+    O_CHOICE("--input", MODEL " ie", S_INPUT, INPUT_NAMES, "LAW", "wh",
+             "energy input at the base: Warr-Huntley's triangular base (exact), Richman's, Kumaran's, "
+             "Warr-Huntley tabulated, or the exact sinusoidal base, tabulated (1-3 s to build)"),
+    O_CHOICE("--eos", MODEL, S_EOS, EOS_NAMES, "EOS", "cs", "equation of state: Carnahan-Starling or ideal gas"),
+    O_CHOICE("--top", MODEL, S_TOP, TOP_NAMES, "TOP", "hydro",
+             "upper boundary: hydrodynamic, or a Knudsen layer above eta_v = sqrt(pi)/(24 T*) or "
+             "eta_r = sqrt(pi)/(24 R*)"),
+    O_NUM("--ztop", MODEL, S_ZTOP, F_POS | F_AUTO, "Z", "auto",
+          "the top: auto (or open) for an open cell, or the height z* where J = 0 is imposed, in grain "
+          "diameters (a truncation of the open cell unless --lid)"),
+    O_FLAG("--lid", MODEL, S_LID, "the top at --ztop is a real lid: the weight resting on it is physics"),
+    O_NUM("--rtol", MODEL, S_RTOL, 0, "TOL", "1e-8", "relative tolerance of the solve, in [1e-13, 0.1)"),
+    O_CHOICE("--preset", MODEL, S_PRESET, PRESET_NAMES, "NAME", "default",
+             "accuracy: rtol 1e-8, 1e-5 or 1e-11; paper: rtol 1e-8 and J = 0 at z* = 50 (an explicit --rtol "
+             "or --ztop wins)"),
+    O_CHOICE("--second", MODEL, S_SECOND, SECOND_NAMES, "WHEN", "auto",
+             "when to look for a second, denser solution: auto (report one met on the way; second_possible "
+             "says when a search could find one), always, or never (the cheapest solve)"),
+    O_CHOICE("--branch", MODEL, S_BRANCH, BRANCH_NAMES, "WHICH", "loose",
+             "which of two solutions to return near the bed's capacity"),
+    O_TEXT("--guess", MODEL, S_GUESS, "ETA0,T0[,J00,J01,J10,J11]", NULL,
+           "warm start from a previous solve's eta0 and T0 (0 < ETA0 < 1/4, T0 > 0), optionally with its "
+           "four jac numbers"),
+    O_INT("--repeat", "solve profile target", S_REPEAT, 1, CLI_MAX_REPEAT, "K", "1",
+          "solve K times (1 to 100000); time_us is the median wall time"),
+    O_FLAG("--bulk", "solve", S_BULK, "bulk numbers only: do not record the profile (profile_nodes 0)"),
+    O_NUM("--d", "solve profile", S_D, F_POS, "D", NULL,
+          "grain diameter [m]: physical inputs, with --Rdim, --freq and --amp, instead of --R and --V"),
+    O_NUM("--d", "target scaling", S_D, F_POS, "D", NULL,
+          "grain diameter [m], for --Rdim, --Hdim and (target) --freq"),
+    O_NUM("--d", "init", S_D, F_POS, "D", NULL, "grain diameter [m] (required)"),
+    O_NUM("--Rdim", MODEL, S_RDIM, F_POS, "R", NULL, "cell radius [m] (R* = R/d)"),
+    O_NUM("--freq", "solve profile init", S_FREQ, F_POS, "F", NULL, "base frequency [Hz]"),
+    O_NUM("--freq", "target", S_FREQ, F_POS, "F", NULL,
+          "base frequency [Hz]: report the amplitude A0 of the answer (amp, with --d)"),
+    O_NUM("--amp", "solve profile init", S_AMP, F_POS, "A0", NULL, "base amplitude [m]: the base moves as A0 sin(2 pi f t)"),
+    O_NUM("--amp", "target", S_AMP, F_POS, NULL, NULL, NULL), /* refused with a message: target finds it */
+    O_NUM("--g", "solve profile target init", S_G, F_POS, "G", "9.81", "gravity [m/s^2] (physical inputs)"),
+    O_NUM("--Hdim", MODEL, S_HDIM, F_POS, "H", NULL,
+          "height of a lid above the base [m], > d: the same as --ztop H/d-1 --lid (not with --ztop)"),
+    O_NUM("--dz", "profile", S_DZ, F_POS, "DZ", "0.25", "height step of the rows, in grain diameters"),
+    O_CHOICE("--format", "profile", S_FORMAT, FORMAT_NAMES, "FMT", "csv",
+             "csv: '# ' comment lines (the bed, units, bulk results), then z,eta,T rows; json: one JSON object "
+             "with solve's keys and arrays z, eta, T"),
+    O_FLAG("--no-header", "profile", S_NOHEADER, "csv without the comment lines: the z,eta,T header and rows"),
+    O_TEXT("--out", "init", S_OUT, "FILE", NULL, "the LAMMPS data file to write (required)"),
+    O_NUM("--rho", "init", S_RHO, F_POS, "RHO", NULL, "grain density [kg/m^3] (required)"),
+    O_INT("--M", "init", S_M, 1, CLI_MAX_M, "M", "N", "grains to place (1 to 10^7; default: N rounded)"),
+    O_INT("--seed", "init", S_SEED, 0, 9007199254740992.0, "S", "1", "random seed (0 to 2^53)"),
+    O_TEXT("--csv", "scaling", S_CSV, "FILE", NULL, "write the grid CSV to FILE instead of stdout (- is stdout, the default)"),
+    O_TEXT("--fit-json", "scaling", S_FIT, "FILE", NULL,
+           "write the fit's JSON line to FILE (- is stdout); default: stdout when --csv names a file, "
+           "else not written"),
+    O_FLAG("--force", "init scaling", S_FORCE, "replace an existing output file"),
+    /* accepted where earlier versions took them, without effect */
+    O_NUM("--dz", "solve target init scaling", S_IGNORED, 0, NULL, NULL, NULL),
+    O_NUM("--repeat", "init scaling", S_IGNORED, 0, NULL, NULL, NULL),
+    O_FLAG("--bulk", "profile target init scaling", S_IGNORED, NULL),
+};
+#define N_OPTIONS ((int)(sizeof OPTIONS / sizeof OPTIONS[0]))
+
+typedef struct cli_args {
+    const char *cmd;
+    int given[S_COUNT];
+    double num[S_COUNT];
+    int choice[S_COUNT];
+    const char *text[S_COUNT];
+} cli_args;
+
+/* Is word one of the space-separated words of list? */
+static int has_word(const char *list, const char *word)
+{
+    size_t n = strlen(word);
+    const char *s = list;
+    while ((s = strstr(s, word)) != NULL) {
+        if ((s == list || s[-1] == ' ') && (s[n] == ' ' || s[n] == '\0')) return 1;
+        s += n;
+    }
+    return 0;
+}
+
+static const cli_option *find_option(const char *cmd, const char *name, size_t len)
+{
+    int i;
+    for (i = 0; i < N_OPTIONS; ++i)
+        if (strlen(OPTIONS[i].name) == len && strncmp(OPTIONS[i].name, name, len) == 0 && has_word(OPTIONS[i].cmds, cmd))
+            return &OPTIONS[i];
+    return NULL;
+}
+
+/* "a, b, c" from a NULL-terminated list */
+static void join_names(const char *const *names, char *out, size_t size)
+{
+    size_t n = 0;
+    int i;
+    out[0] = '\0';
+    for (i = 0; names[i] && n < size; ++i) n += (size_t)snprintf(out + n, size - n, "%s%s", i ? ", " : "", names[i]);
+}
+
+/* ================================================================================================
+   THE PARSER: --opt value or --opt=value; every number finite and fully used; choices by name.
+   ================================================================================================ */
+static int parse_number(const cli_option *o, const char *text, double *out)
+{
+    char *end;
+    double x;
+    if (o->flags & F_AUTO && (strcmp(text, "auto") == 0 || strcmp(text, "open") == 0)) {
+        *out = VB_ZTOP_OPEN;
+        return 0;
+    }
+    errno = 0;
+    x = strtod(text, &end);
+    if (end == text || *end != '\0')
+        return failf("invalid_argument", "option %s: '%s' is not a number", o->name, shown(text));
+    if (!isfinite(x) || (errno == ERANGE && fabs(x) > 1.0))
+        return failf("invalid_argument", "option %s: '%s' is not a finite number", o->name, shown(text));
+    if ((o->flags & F_POS) && !(x > 0.0)) {
+        if (o->flags & F_AUTO)
+            return failf("invalid_argument", "option %s needs auto (the open cell) or a height > 0", o->name);
+        return failf("invalid_argument", "option %s: '%s' must be > 0", o->name, shown(text));
+    }
+    if ((o->flags & F_INT) && !(x >= o->lo && x <= o->hi && x == floor(x)))
+        return failf("invalid_argument", "option %s needs an integer from %.0f to %.0f", o->name, o->lo, o->hi);
+    *out = x;
+    return 0;
+}
+
+static int parse_choice(const cli_option *o, const char *text, int *out)
+{
+    char names[160];
+    int i;
+    for (i = 0; o->choices[i]; ++i)
+        if (strcmp(text, o->choices[i]) == 0) {
+            *out = i;
+            return 0;
+        }
+    join_names(o->choices, names, sizeof names);
+    return failf("invalid_argument", "%s %s: accepted values are %s", o->name, shown(text), names);
+}
+
+/* Parse argv[1..] of the command argv[0] into a; 0, or the exit code (the error line is printed). */
+static int parse_args(int argc, char **argv, cli_args *a)
+{
+    int i;
+    memset(a, 0, sizeof *a);
+    a->cmd = argv[0];
+    for (i = 1; i < argc; ++i) {
+        const char *arg = argv[i], *eq = strchr(arg, '='), *val;
+        size_t len = eq ? (size_t)(eq - arg) : strlen(arg);
+        const cli_option *o = strncmp(arg, "--", 2) == 0 ? find_option(a->cmd, arg, len) : NULL;
+        int st = 0;
+        if (!o) {
+            if (strncmp(arg, "--", 2) != 0)
+                return failf("unknown_option", "unexpected argument '%s' for %s (options start with --; see vibrobed %s --help)",
+                             shown(arg), a->cmd, a->cmd);
+            return failf("unknown_option", "unknown option '%s' for %s (see vibrobed %s --help)", shown(arg), a->cmd, a->cmd);
+        }
+        if (o->kind == K_FLAG) {
+            if (eq) return failf("invalid_argument", "option %s takes no value", o->name);
+            a->given[o->slot] = 1;
+            continue;
+        }
+        if (eq) {
+            val = eq + 1;
+        } else if (i + 1 < argc && !(o->kind == K_TEXT && strncmp(argv[i + 1], "--", 2) == 0 && argv[i + 1][2])) {
+            val = argv[++i]; /* a file name or list that looks like an option is taken only after '=' */
+        } else if (o->kind == K_CHOICE) {
+            char names[160];
+            join_names(o->choices, names, sizeof names);
+            return failf("invalid_argument", "option %s needs a value: one of %s", o->name, names);
+        } else {
+            return failf("invalid_argument", "option %s needs a value", o->name);
+        }
+        if (o->kind == K_NUM) st = parse_number(o, val, &a->num[o->slot]);
+        else if (o->kind == K_CHOICE) st = parse_choice(o, val, &a->choice[o->slot]);
+        else a->text[o->slot] = val;
+        if (st) return st;
+        a->given[o->slot] = 1;
+    }
+    return 0;
+}
+
+/* --guess ETA0,T0 or ETA0,T0,J00,J01,J10,J11 (the "jac" of a previous solve's JSON) */
+static int parse_guess(const char *text, vb_params *p)
+{
+    double v[6];
+    int n = 0, k;
+    const char *s = text;
+    char *end = NULL;
+    while (n < 6) {
+        v[n] = strtod(s, &end);
+        if (end == s || !isfinite(v[n])) return 0;
+        ++n;
+        if (*end == '\0') break;
+        if (*end != ',') return 0;
+        s = end + 1;
+    }
+    if (*end != '\0' || (n != 2 && n != 6) || !(v[0] > 0.0 && v[0] < 0.25) || !(v[1] > 0.0)) return 0;
+    p->guess_eta0 = v[0];
+    p->guess_T0 = v[1];
+    for (k = 0; n == 6 && k < 4; ++k) p->guess_jac[k / 2][k % 2] = v[2 + k];
+    return 1;
+}
+
+/* A list "a,b,c" or a range "start:stop:count" (evenly spaced) of positive finite numbers: the count, or 0. */
+static int parse_list(const char *text, double *out)
+{
+    char *end;
+    int n = 0, i;
+    if (strchr(text, ':')) {
+        double a, b, k;
+        a = strtod(text, &end);
+        if (end == text || *end != ':') return 0;
+        b = strtod(end + 1, &end);
+        if (*end != ':') return 0;
+        k = strtod(end + 1, &end);
+        if (*end != '\0' || !(k >= 1 && k <= CLI_MAX_GRID) || k != floor(k)) return 0;
+        for (n = 0; n < (int)k; ++n) out[n] = k == 1 ? a : a + (b - a) * n / (k - 1);
+    } else {
+        for (;;) {
+            if (n >= CLI_MAX_GRID) return 0;
+            out[n++] = strtod(text, &end);
+            if (end == text) return 0;
+            if (*end == '\0') break;
+            if (*end != ',') return 0;
+            text = end + 1;
+        }
+    }
+    for (i = 0; i < n; ++i)
+        if (!isfinite(out[i]) || !(out[i] > 0.0)) return 0;
+    return n;
+}
+
+/* ================================================================================================
+   THE BED: vb_params from the options, with the SI inputs kept for the "physical" object.
+   ================================================================================================ */
+typedef struct cli_phys {
+    int have;      /* --d given: lengths can be stated in metres */
+    int have_base; /* the base's frequency and amplitude are known */
+    double d, R, freq, amp, g, H; /* H: a lid's height above the base (0: none) */
+} cli_phys;
+
+typedef struct cli_bed {
+    vb_params p;
+    cli_phys ph;
+    long repeat;
+} cli_bed;
+
+/* --input wh-table | sine need a table for the run's e_b, built once (the sine's takes a second or two:
+   it is the exact sinusoidal base, evaluated ~1500 times) and shared read-only. */
 static vb_ie_table g_table;
 static int attach_table(vb_params *p)
 {
     if (p->input != VB_INPUT_WH_TABLE && p->input != VB_INPUT_SINE) return 0;
     if (!(p->e_b > 0.0 && p->e_b <= 1.0)) return 0; /* reported by the parameter check */
     if (vb_ie_table_init(&g_table, p->input == VB_INPUT_SINE ? VB_IE_SINE : VB_IE_WARR_HUNTLEY, p->e_b) != VB_OK)
-        return fail("invalid_argument", "cannot build the energy-input table for this e_b", 1);
+        return fail("invalid_argument", "cannot build the energy-input table for this e_b");
     p->ie_table = &g_table;
     return 0;
 }
-static const char *const EOS_NAMES[] = {"cs", "ideal"};
-static const char *const PRESET_NAMES[] = {"default", "fast", "precise", "paper"};
-static const char *const TOP_NAMES[] = {"hydro", "knudsen-v", "knudsen-r"};
-static const char *const SECOND_NAMES[] = {"auto", "always", "never"}; /* vb_second_check 0, 1, -1 */
-static const char *const BRANCH_NAMES[] = {"loose", "dense"};
 
-/* --guess ETA0,T0 or ETA0,T0,J00,J01,J10,J11 (the "jac" of a previous solve's JSON) */
-static int parse_guess(const char *text, vb_params *p)
+/* The options that set vb_params fields directly (the defaults are vb_params_default()'s). */
+static int model_params(const cli_args *a, vb_params *p)
 {
-    double v[6];
-    int n = 0;
-    const char *s = text;
-    char *end;
-    if (!text) return 0;
-    while (n < 6) {
-        v[n] = strtod(s, &end);
-        if (end == s) return 0;
-        ++n;
-        if (*end == '\0') break;
-        if (*end != ',') return 0;
-        s = end + 1;
-    }
-    if (*end != '\0' || (n != 2 && n != 6) || !(v[0] > 0.0 && v[0] < 0.25) || !(v[1] > 0.0) || v[1] != v[1]) return 0;
-    p->guess_eta0 = v[0];
-    p->guess_T0 = v[1];
-    if (n == 6) {
-        p->guess_jac[0][0] = v[2];
-        p->guess_jac[0][1] = v[3];
-        p->guess_jac[1][0] = v[4];
-        p->guess_jac[1][1] = v[5];
-    }
-    return 1;
-}
-
-/* An integer option in [lo, hi] (given as a number). */
-static int parse_count(const char *opt, const char *text, double lo, double hi, double *out)
-{
-    char msg[256];
-    double x;
-    if (!parse_double(opt, text, &x)) return 0;
-    if (!(x >= lo && x <= hi) || x != floor(x)) {
-        snprintf(msg, sizeof msg, "option %s needs an integer from %.0f to %.0f", opt, lo, hi);
-        fail("invalid_argument", msg, 2);
-        return 0;
-    }
-    *out = x;
-    return 1;
-}
-
-/* Parse argv[2..] for a mode (CLI_*); returns 0 on success, else the exit code (the error line is already
-   printed). target and init get the raw physical options (--d --Rdim --freq --amp --g) and check them. */
-static int parse(int argc, char **argv, int mode, cli_options *o)
-{
-    int i;
-    memset(o, 0, sizeof *o);
-    o->p = vb_params_default();
-    o->repeat = 1;
-    o->dz = 0.25;
-    for (i = 2; i < argc; ++i) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        double x = 0.0;
-        int c = 0;
-        char msg[256];
-#define NUM(name, field) \
-    if (strcmp(a, name) == 0) { if (!parse_double(a, v, &x)) return 2; field = x; ++i; continue; }
-        if (mode != CLI_IE) {
-            NUM("--N", o->p.N)
-            if (strcmp(a, "--R") == 0) { if (!parse_double(a, v, &x)) return 2; o->p.R = x; o->have_R = 1; ++i; continue; }
-            NUM("--e", o->p.e)
-            NUM("--ew", o->p.e_w)
-            if (strcmp(a, "--ztop") == 0) {
-                /* auto (or open): the open cell; else a height > 0 */
-                if (v && (strcmp(v, "auto") == 0 || strcmp(v, "open") == 0)) x = VB_ZTOP_OPEN;
-                else if (!parse_double(a, v, &x)) return 2;
-                else if (!(x > 0.0)) return fail("invalid_argument", "option --ztop needs auto (the open cell) or a height > 0", 2);
-                o->ztop = x;
-                o->have_ztop = 1;
-                ++i;
-                continue;
-            }
-            if (strcmp(a, "--lid") == 0) { o->p.lid = 1; continue; }
-            if (strcmp(a, "--rtol") == 0) { if (!parse_double(a, v, &x)) return 2; o->p.rtol = x; o->have_rtol = 1; ++i; continue; }
-            if (strcmp(a, "--preset") == 0) { if (!parse_choice(a, v, PRESET_NAMES, 4, &c)) return 2; o->preset = c; ++i; continue; }
-            if (strcmp(a, "--bulk") == 0) { o->bulk = 1; continue; }
-            if (strcmp(a, "--top") == 0) { if (!parse_choice(a, v, TOP_NAMES, 3, &c)) return 2; o->p.top = (vb_top)c; ++i; continue; }
-            if (strcmp(a, "--second") == 0) {
-                if (!parse_choice(a, v, SECOND_NAMES, 3, &c)) return 2;
-                o->p.second_check = c == 2 ? VB_SECOND_NEVER : (vb_second_check)c;
-                ++i;
-                continue;
-            }
-            if (strcmp(a, "--branch") == 0) { if (!parse_choice(a, v, BRANCH_NAMES, 2, &c)) return 2; o->p.branch = (vb_branch)c; ++i; continue; }
-            if (strcmp(a, "--guess") == 0) {
-                if (!parse_guess(v, &o->p))
-                    return fail("invalid_argument", "option --guess needs ETA0,T0 (0 < ETA0 < 1/4, T0 > 0) or ETA0,T0,J00,J01,J10,J11", 2);
-                ++i;
-                continue;
-            }
-            NUM("--dz", o->dz)
-            NUM("--d", o->d)
-            NUM("--Rdim", o->Rdim)
-            NUM("--freq", o->freq)
-            NUM("--amp", o->amp)
-            NUM("--g", o->g)
-            NUM("--Hdim", o->Hdim)
-            if (strcmp(a, "--repeat") == 0) {
-                if (!parse_double(a, v, &x)) return 2;
-                if (!(x >= 1 && x <= CLI_MAX_REPEAT) || x != (double)(long)x)
-                    return fail("invalid_argument", "option --repeat needs an integer from 1 to 100000", 2);
-                o->repeat = (long)x;
-                ++i;
-                continue;
-            }
-            if (strcmp(a, "--flux") == 0) { if (!parse_choice(a, v, FLUX_NAMES, 4, &c)) return 2; o->p.flux = (vb_flux_law)c; ++i; continue; }
-            if (strcmp(a, "--eos") == 0) { if (!parse_choice(a, v, EOS_NAMES, 2, &c)) return 2; o->p.eos = (vb_eos)c; ++i; continue; }
-            if (mode == CLI_TARGET) {
-                if (strcmp(a, "--zm") == 0) { if (!parse_double(a, v, &x)) return 2; o->zm_target = x; o->have_zm = 1; ++i; continue; }
-                if (strcmp(a, "--Tm") == 0) { if (!parse_double(a, v, &x)) return 2; o->Tm_target = x; o->have_Tm = 1; ++i; continue; }
-            }
-            if (mode == CLI_INIT) {
-                if (strcmp(a, "--out") == 0) {
-                    if (!v) return fail("invalid_argument", "option --out needs a value", 2);
-                    o->out = v;
-                    ++i;
-                    continue;
-                }
-                NUM("--rho", o->rho)
-                if (strcmp(a, "--M") == 0) { if (!parse_count(a, v, 1, 1e7, &o->M)) return 2; o->have_M = 1; ++i; continue; }
-                if (strcmp(a, "--seed") == 0) { if (!parse_count(a, v, 0, 9007199254740992.0, &o->seed)) return 2; o->have_seed = 1; ++i; continue; }
-            }
-        } else {
-            if (strcmp(a, "--T") == 0) { if (!parse_double(a, v, &x)) return 2; o->T = x; o->have_T = 1; ++i; continue; }
-        }
-        if (strcmp(a, "--V") == 0) { if (!parse_double(a, v, &x)) return 2; o->p.V = x; o->have_V = 1; ++i; continue; }
-        NUM("--eb", o->p.e_b)
-        if (strcmp(a, "--input") == 0) { if (!parse_choice(a, v, INPUT_NAMES, 5, &c)) return 2; o->p.input = (vb_energy_input)c; ++i; continue; }
-#undef NUM
-        snprintf(msg, sizeof msg, "unknown option '%s' for %s", a, argv[1]);
-        return fail("unknown_option", msg, 2);
-    }
-    {
-        double rtol = o->p.rtol; /* explicit --rtol and --ztop win over the preset */
-        vb_params_preset(&o->p, (vb_preset)o->preset);
-        if (o->have_rtol) o->p.rtol = rtol;
-        if (o->have_ztop) o->p.z_top = o->ztop;
-    }
-    if (o->p.lid && o->p.z_top == VB_ZTOP_OPEN)
-        return fail("invalid_argument", "--lid needs a lid height: --ztop Z (or --Hdim H with physical inputs)", 2);
-    if (mode != CLI_IE) {
-        int st = attach_table(&o->p);
-        if (st) return st;
-    }
-    if (mode == CLI_TARGET || mode == CLI_INIT) return 0; /* they interpret the physical options themselves */
-    o->have_phys = o->d != 0.0 || o->Rdim != 0.0 || o->freq != 0.0 || o->amp != 0.0 || o->g != 0.0 || o->Hdim != 0.0;
-    if (o->have_phys) {
-        vb_physical ph;
-        int st;
-        if (o->have_R || o->have_V)
-            return fail("invalid_argument", "give either --R/--V or the physical --d --Rdim --freq --amp [--g], not both", 2);
-        if (o->d == 0.0 || o->Rdim == 0.0 || o->freq == 0.0 || o->amp == 0.0)
-            return fail("invalid_argument", "physical inputs need all of --d --Rdim --freq --amp (and optionally --g)", 2);
-        if (o->g != 0.0 && !(o->g > 0.0)) return fail("invalid_argument", "--g must be positive", 2);
-        if (o->Hdim != 0.0 && o->have_ztop)
-            return fail("invalid_argument", "give either --Hdim (the lid's height) or --ztop, not both", 2);
-        if (o->Hdim != 0.0 && !(o->Hdim > o->d && o->Hdim <= DBL_MAX))
-            return fail("invalid_argument", "--Hdim (the lid's height above the base) must exceed the grain diameter --d", 2);
-        memset(&ph, 0, sizeof ph);
-        ph.d = o->d;
-        ph.N = o->p.N;
-        ph.R = o->Rdim;
-        ph.freq = o->freq;
-        ph.amp = o->amp;
-        ph.g = o->g;
-        ph.e = o->p.e;
-        ph.e_w = o->p.e_w;
-        ph.e_b = o->p.e_b;
-        ph.H = o->Hdim;
-        st = vb_params_from_physical(&ph, &o->p);
-        if (st != VB_OK) return fail_status(st);
-    }
-    if (!(o->dz > 0.0) || !(o->dz <= DBL_MAX)) /* NaN and inf fail one of the two */
-        return fail("invalid_argument", "--dz must be a positive, finite number", 2);
+    static const vb_second_check second[] = {VB_SECOND_AUTO, VB_SECOND_ALWAYS, VB_SECOND_NEVER};
+    *p = vb_params_default();
+    if (a->given[S_N]) p->N = a->num[S_N];
+    if (a->given[S_R]) p->R = a->num[S_R];
+    if (a->given[S_V]) p->V = a->num[S_V];
+    if (a->given[S_E]) p->e = a->num[S_E];
+    if (a->given[S_EW]) p->e_w = a->num[S_EW];
+    if (a->given[S_EB]) p->e_b = a->num[S_EB];
+    p->flux = (vb_flux_law)a->choice[S_FLUX];
+    p->input = (vb_energy_input)a->choice[S_INPUT];
+    p->eos = (vb_eos)a->choice[S_EOS];
+    p->top = (vb_top)a->choice[S_TOP];
+    p->second_check = second[a->choice[S_SECOND]];
+    p->branch = (vb_branch)a->choice[S_BRANCH];
+    p->lid = a->given[S_LID];
+    if (a->given[S_GUESS] && !parse_guess(a->text[S_GUESS], p))
+        return fail("invalid_argument", "option --guess needs ETA0,T0 (0 < ETA0 < 1/4, T0 > 0) or ETA0,T0,J00,J01,J10,J11");
+    vb_params_preset(p, (vb_preset)a->choice[S_PRESET]); /* explicit --rtol and --ztop win over the preset */
+    if (a->given[S_RTOL]) p->rtol = a->num[S_RTOL];
+    if (a->given[S_ZTOP]) p->z_top = a->num[S_ZTOP];
     return 0;
 }
 
+/* Numbers derived from the SI inputs that would overflow or vanish are refused here, before any solve:
+   g d, omega and A0 omega^2 must be finite and positive. */
+static int phys_check(const cli_phys *ph)
+{
+    double omega = 2.0 * CLI_PI * ph->freq;
+    if (!(ph->g * ph->d > 0.0 && isfinite(ph->g * ph->d)))
+        return failf("invalid_argument", "--g %g and --d %g: g d is not a finite positive number", ph->g, ph->d);
+    if (ph->have_base && !(isfinite(omega * omega * ph->amp) && omega * ph->amp > 0.0))
+        return failf("invalid_argument", "--freq %g and --amp %g: the base's peak acceleration A0 omega^2 overflows or vanishes",
+                     ph->freq, ph->amp);
+    return 0;
+}
+
+/* solve, profile, init: --d --Rdim --freq --amp [--g] [--Hdim] give R*, V* (and a lid) through
+   vb_params_from_physical, with vb_physical_default()'s gravity. */
+static int phys_base(const cli_args *a, cli_bed *b)
+{
+    vb_physical ph = vb_physical_default();
+    int st;
+    if (a->given[S_R] || a->given[S_V])
+        return fail("invalid_argument", "give either --R/--V or the physical --d --Rdim --freq --amp [--g], not both");
+    if (!a->given[S_D] || !a->given[S_RDIM] || !a->given[S_FREQ] || !a->given[S_AMP])
+        return fail("invalid_argument", "physical inputs need all of --d --Rdim --freq --amp (and optionally --g, --Hdim)");
+    ph.d = b->ph.d;
+    ph.R = b->ph.R = a->num[S_RDIM];
+    ph.freq = b->ph.freq = a->num[S_FREQ];
+    ph.amp = b->ph.amp = a->num[S_AMP];
+    ph.g = b->ph.g;
+    ph.H = b->ph.H;
+    ph.N = b->p.N;
+    ph.e = b->p.e;
+    ph.e_w = b->p.e_w;
+    ph.e_b = b->p.e_b;
+    b->ph.have_base = 1;
+    if ((st = phys_check(&b->ph)) != 0) return st;
+    st = vb_params_from_physical(&ph, &b->p);
+    if (st == VB_ERR_NOT_FLUIDIZED) {
+        double omega = 2.0 * CLI_PI * ph.freq;
+        return failf("not_fluidized", "the base's peak acceleration A0 omega^2 = %.4g g does not exceed g: a resting "
+                     "grain never leaves it", ph.amp * omega * omega / ph.g);
+    }
+    return st == VB_OK ? 0 : fail_status(st);
+}
+
+/* The SI options of every command: the grain diameter, gravity, a lid (--Hdim), the cell (--Rdim), the base
+   (solve, profile, init). Target's base amplitude is its answer (see cmd_target). */
+static int phys_inputs(const cli_args *a, cli_bed *b)
+{
+    int full = has_word("solve profile init", a->cmd), init = strcmp(a->cmd, "init") == 0;
+    cli_phys *ph = &b->ph;
+    ph->have = a->given[S_D];
+    ph->d = a->num[S_D];
+    ph->g = a->given[S_G] ? a->num[S_G] : vb_physical_default().g;
+    if (!ph->have) {
+        if (init) return fail("invalid_argument", "init needs --d (the grain diameter), positive");
+        if (!(a->given[S_RDIM] || a->given[S_FREQ] || a->given[S_AMP] || a->given[S_G] || a->given[S_HDIM])) return 0;
+        if (full) return fail("invalid_argument", "physical inputs need all of --d --Rdim --freq --amp (and optionally --g, --Hdim)");
+        return fail("invalid_argument", "--Rdim, --freq, --g and --Hdim need --d (the grain diameter)");
+    }
+    if (a->given[S_HDIM]) {
+        if (a->given[S_ZTOP]) return fail("invalid_argument", "give either --Hdim (the lid's height) or --ztop, not both");
+        if (!(a->num[S_HDIM] > ph->d))
+            return fail("invalid_argument", "--Hdim (the lid's height above the base) must exceed the grain diameter --d");
+        ph->H = a->num[S_HDIM];
+        b->p.z_top = ph->H / ph->d - 1.0; /* as vb_params_from_physical: a centre touching the lid */
+        b->p.lid = 1;
+    }
+    /* solve and profile take the base in SI units or not at all (--d alone is a mistake); init may */
+    if (full && (!init || a->given[S_RDIM] || a->given[S_FREQ] || a->given[S_AMP])) return phys_base(a, b);
+    if (a->given[S_RDIM]) {
+        if (a->given[S_R]) return fail("invalid_argument", "give either --R or --Rdim with --d, not both");
+        ph->R = a->num[S_RDIM];
+        b->p.R = ph->R / ph->d;
+    }
+    return phys_check(ph);
+}
+
+/* Everything a solving command needs; V_free: V* is not an input (target's answer, scaling's grid). */
+static int build_bed(const cli_args *a, cli_bed *b, int V_free)
+{
+    vb_params chk;
+    const char *why;
+    int st;
+    memset(b, 0, sizeof *b);
+    b->repeat = a->given[S_REPEAT] ? (long)a->num[S_REPEAT] : 1;
+    if ((st = model_params(a, &b->p)) != 0) return st;
+    if ((st = phys_inputs(a, b)) != 0) return st;
+    if (!b->ph.R && b->ph.have) b->ph.R = b->p.R * b->ph.d;
+    if (b->p.lid && b->p.z_top == VB_ZTOP_OPEN)
+        return fail("invalid_argument", "--lid needs a lid height: --ztop Z (or --Hdim H with --d)");
+    if ((st = attach_table(&b->p)) != 0) return st;
+    chk = b->p;
+    if (V_free) chk.V = 1.0;
+    if ((why = vb_params_problem(&chk)) != NULL) {
+        if (b->ph.have)
+            return failf("invalid_argument", "%s (the physical inputs give R* = %g, V* = %g, z_top = %g)", why, chk.R,
+                         chk.V, chk.z_top);
+        return fail("invalid_argument", why);
+    }
+    return 0;
+}
+
+/* ================================================================================================
+   RESULTS
+   ================================================================================================ */
 static double now_us(void)
 {
     struct timespec ts;
@@ -358,210 +800,426 @@ static double now_us(void)
     return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
 }
 
-static int cmp_double(const void *a, const void *b)
+static int cmp_double(const void *x, const void *y)
 {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
+    double u = *(const double *)x, v = *(const double *)y;
+    return (u > v) - (u < v);
+}
+
+static double median(double *t, long n)
+{
+    qsort(t, (size_t)n, sizeof t[0], cmp_double);
+    return (n % 2) ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
 }
 
 /* Solve K times; the median wall time per solve goes to *time_us. Times live in a fixed array. */
-static int solve_repeated(const cli_options *o, vb_result *r, vb_profile *prof, double *time_us)
+static int solve_repeated(const cli_bed *b, vb_result *r, vb_profile *prof, double *time_us)
 {
     static double times[CLI_MAX_REPEAT];
     long k;
     int st = VB_OK;
-    for (k = 0; k < o->repeat; ++k) {
+    for (k = 0; k < b->repeat; ++k) {
         double t0 = now_us();
-        st = vb_solve(&o->p, r, prof);
+        st = vb_solve(&b->p, r, prof);
         times[k] = now_us() - t0;
         if (st != VB_OK) break;
     }
-    if (st == VB_OK) {
-        qsort(times, (size_t)o->repeat, sizeof times[0], cmp_double);
-        *time_us = (o->repeat % 2) ? times[o->repeat / 2] : 0.5 * (times[o->repeat / 2 - 1] + times[o->repeat / 2]);
-    }
+    if (st == VB_OK) *time_us = median(times, b->repeat);
     return st;
 }
 
+static void j_warnings(int bits)
+{
+    int k;
+    j_open("warnings", '[');
+    for (k = 0; k < 30; ++k)
+        if ((bits & (1 << k)) && vb_warning_name(1 << k)) j_str(NULL, vb_warning_name(1 << k));
+    j_close(']');
+}
+
+/* The solve's keys, in their historical order, after "status" (and a command's own keys). */
+static void j_solution(const vb_params *p, const vb_result *r, double t_us, int profile_nodes)
+{
+    j_num("eta0", r->eta0, "%.15g");
+    j_num("T0", r->T0, "%.15g");
+    j_num("dT0", r->dT0, "%.15g");
+    j_num("zm", r->zm, "%.15g");
+    j_num("Tm", r->Tm, "%.15g");
+    j_num("N", r->N, "%.15g");
+    j_long("n_rhs", r->work.n_rhs);
+    j_long("n_rhs_last", r->n_rhs_last);
+    j_long("n_shots", r->work.n_shots);
+    j_num("time_us", t_us, "%.1f");
+    j_num("err_zm", r->err_zm, "%.3e");
+    j_num("err_Tm", r->err_Tm, "%.3e");
+    j_num("flux_residual", r->flux_residual, "%.3e");
+    j_num("number_residual", r->number_residual, "%.3e");
+    j_long("n_steps", r->work.n_steps);
+    j_long("n_outer", r->n_outer);
+    j_bool("second_solution", r->second_solution);
+    j_num("rtol", p->rtol == 0.0 ? 1e-8 : p->rtol, "%.3g"); /* the tolerance in force: 0 means the default */
+    j_long("profile_nodes", profile_nodes);
+    j_open("jac", '[');
+    j_num(NULL, r->jac[0][0], "%.10g");
+    j_num(NULL, r->jac[0][1], "%.10g");
+    j_num(NULL, r->jac[1][0], "%.10g");
+    j_num(NULL, r->jac[1][1], "%.10g");
+    j_close(']');
+    if (r->has_zc) j_num("zc", r->zc, "%.15g");
+    else j_null("zc");
+    j_num("eta_max", r->eta_max, "%.15g");
+    if (r->second_solution && r->second_eta0 > 0.0) {
+        j_open("second", '{');
+        j_num("eta0", r->second_eta0, "%.15g");
+        j_num("T0", r->second_T0, "%.15g");
+        j_num("zm", r->second_zm, "%.15g");
+        j_num("Tm", r->second_Tm, "%.15g");
+        j_num("eta_max", r->second_eta_max, "%.15g");
+        j_close('}');
+    } else {
+        j_null("second");
+    }
+    if (p->z_top == VB_ZTOP_OPEN) j_str("ztop", "open");
+    else j_num("ztop", p->z_top, "%.15g");
+    j_bool("lid", p->lid);
+    j_num("top_weight", r->top_weight, "%.3e");
+    j_num("z_tail", r->z_tail, "%.6g");
+    j_num("trunc_zm", r->trunc_zm, "%.3e");
+    j_num("trunc_Tm", r->trunc_Tm, "%.3e");
+    j_warnings(r->warnings);
+    j_str("branch", r->branch == VB_BRANCH_DENSE ? "dense" : "loose");
+    if (r->N_max > 0.0) {
+        j_num("N_max", r->N_max, "%.15g");
+        j_num("err_N_max", r->err_N_max, "%.3e");
+    } else {
+        j_null("N_max");
+    }
+    j_bool("second_possible", r->second_possible);
+}
+
+/* The results in SI units (after the dimensionless keys; the key names carry their units, and none repeats
+   a top-level key, so a line can be searched for "zm": safely). z* = 0 is the centre of a grain resting on
+   the base: zm_m = z_m* d is measured from there, zm_base_m = (z_m* + 1/2) d from the base plane. */
+static void j_physical(const cli_phys *ph, const vb_params *p, const vb_result *r)
+{
+    double omega = 2.0 * CLI_PI * ph->freq, gd = ph->g * ph->d;
+    if (!ph->have) return;
+    j_open("physical", '{');
+    j_num("d_m", ph->d, "%.15g");
+    j_num("R_m", ph->R, "%.15g");
+    j_num("g_m_s2", ph->g, "%.15g");
+    if (p->lid) j_num("H_m", ph->H > 0.0 ? ph->H : (p->z_top + 1.0) * ph->d, "%.15g");
+    if (ph->have_base) {
+        j_num("freq_Hz", ph->freq, "%.15g");
+        j_num("amp_m", ph->amp, "%.15g");
+        j_num("omega_rad_s", omega, "%.15g");
+        j_num("V_m_s", ph->amp * omega / sqrt(2.0), "%.15g");
+        j_num("v_peak_m_s", ph->amp * omega, "%.15g");
+        j_num("Gamma", ph->amp * omega * omega / ph->g, "%.15g");
+    }
+    if (r) {
+        j_num("zm_m", r->zm * ph->d, "%.15g");
+        j_num("zm_base_m", (r->zm + 0.5) * ph->d, "%.15g");
+        j_num("err_zm_m", r->err_zm * ph->d, "%.3e");
+        j_num("Tm_m2_s2", r->Tm * gd, "%.15g");
+        j_num("err_Tm_m2_s2", r->err_Tm * gd, "%.3e");
+        j_num("T0_m2_s2", r->T0 * gd, "%.15g");
+    }
+    j_close('}');
+}
+
+/* The derived dimensionless inputs: V* and R* (the top is "ztop" among the solution's keys). */
+static void j_inputs(const vb_params *p, int with_V)
+{
+    if (with_V) j_num("V", p->V, "%.15g");
+    j_num("R", p->R, "%.15g");
+}
+
+/* ================================================================================================
+   THE COMMANDS. Each gets argv[0] = its name and the options after it, and returns the exit code.
+   ================================================================================================ */
 static int cmd_solve(int argc, char **argv)
 {
-    cli_options o;
+    cli_args a;
+    cli_bed b;
     vb_result r;
     vb_profile prof;
     double t_us = 0.0;
-    char zc[40], second[256], warn[256], ztop[40], nmax[80];
-    int st = parse(argc, argv, 0, &o);
-    if (st) return st;
-    if (vb_params_problem(&o.p)) return fail("invalid_argument", vb_params_problem(&o.p), 1);
+    int st;
+    if ((st = parse_args(argc, argv, &a)) != 0 || (st = build_bed(&a, &b, 0)) != 0) return st;
     vb_profile_init(&prof, g_nodes, (int)(sizeof g_nodes / sizeof g_nodes[0]));
-    st = solve_repeated(&o, &r, o.bulk ? NULL : &prof, &t_us);
-    if (st != VB_OK) return fail_result(&r);
-    if (r.has_zc) snprintf(zc, sizeof zc, "%.15g", r.zc);
-    else strcpy(zc, "null");
-    if (r.second_solution && r.second_eta0 > 0.0)
-        snprintf(second, sizeof second, "{\"eta0\":%.15g,\"T0\":%.15g,\"zm\":%.15g,\"Tm\":%.15g,\"eta_max\":%.15g}",
-                 r.second_eta0, r.second_T0, r.second_zm, r.second_Tm, r.second_eta_max);
-    else
-        strcpy(second, "null");
-    json_warnings(r.warnings, warn, sizeof warn);
-    if (r.N_max > 0.0) snprintf(nmax, sizeof nmax, "%.15g,\"err_N_max\":%.3e", r.N_max, r.err_N_max);
-    else strcpy(nmax, "null");
-    if (o.p.z_top == VB_ZTOP_OPEN) strcpy(ztop, "\"open\"");
-    else snprintf(ztop, sizeof ztop, "%.15g", o.p.z_top);
-    printf("{\"status\":\"ok\",\"eta0\":%.15g,\"T0\":%.15g,\"dT0\":%.15g,\"zm\":%.15g,\"Tm\":%.15g,\"N\":%.15g,"
-           "\"n_rhs\":%ld,\"n_rhs_last\":%ld,\"n_shots\":%ld,\"time_us\":%.1f,\"err_zm\":%.3e,\"err_Tm\":%.3e,"
-           "\"flux_residual\":%.3e,\"number_residual\":%.3e,\"n_steps\":%ld,\"n_outer\":%d,\"second_solution\":%s,"
-           "\"rtol\":%.3g,\"profile_nodes\":%d,\"jac\":[%.10g,%.10g,%.10g,%.10g],\"zc\":%s,\"eta_max\":%.15g,"
-           "\"second\":%s,\"ztop\":%s,\"lid\":%s,\"top_weight\":%.3e,\"z_tail\":%.6g,\"trunc_zm\":%.3e,"
-           "\"trunc_Tm\":%.3e,\"warnings\":%s,\"branch\":\"%s\",\"N_max\":%s,\"second_possible\":%s}\n",
-           r.eta0, r.T0, r.dT0, r.zm, r.Tm, r.N, r.work.n_rhs, r.n_rhs_last, r.work.n_shots, t_us, r.err_zm, r.err_Tm,
-           r.flux_residual, r.number_residual, r.work.n_steps, r.n_outer, r.second_solution ? "true" : "false",
-           o.p.rtol == 0.0 ? 1e-8 : o.p.rtol, /* the tolerance in force: 0 means the default */
-           o.bulk ? 0 : prof.count, r.jac[0][0], r.jac[0][1], r.jac[1][0], r.jac[1][1], zc, r.eta_max, second,
-           ztop, o.p.lid ? "true" : "false", r.top_weight, r.z_tail, r.trunc_zm, r.trunc_Tm, warn,
-           r.branch == VB_BRANCH_DENSE ? "dense" : "loose", nmax, r.second_possible ? "true" : "false");
+    if (solve_repeated(&b, &r, a.given[S_BULK] ? NULL : &prof, &t_us) != VB_OK) return fail_result(&r);
+    j_reset();
+    j_open(NULL, '{');
+    j_str("status", "ok");
+    j_solution(&b.p, &r, t_us, a.given[S_BULK] ? 0 : prof.count);
+    j_inputs(&b.p, 1);
+    j_physical(&b.ph, &b.p, &r);
+    return emit_result();
+}
+
+/* profile: the rows run every dz from 0 to the profile's end: z_top; for an open cell where its analytic
+   tail starts; for a Knudsen tail up to z_top as well (it is defined above z_c without limit). */
+static double profile_end(const vb_params *p, const vb_profile *prof)
+{
+    if (!prof->has_tail) return prof->z_top;
+    return p->z_top == VB_ZTOP_OPEN ? prof->z_c : vb__max(p->z_top, prof->z_c);
+}
+
+/* The '# ' lines before profile's CSV: the bed, the units and the bulk results. */
+static void profile_header(const cli_bed *b, const vb_result *r, double dz, double zend)
+{
+    const vb_params *p = &b->p;
+    char top[40];
+    int k, any = 0;
+    if (p->z_top == VB_ZTOP_OPEN) strcpy(top, "open");
+    else snprintf(top, sizeof top, "%.15g%s", p->z_top, p->lid ? " (lid)" : " (truncation)");
+    printf("# vibrobed %s profile: packing fraction eta and granular temperature T* against height z*\n", vb_version());
+    printf("# units: z* = z/d (z* = 0 is the centre of a grain resting on the base: (z* + 1/2) d above the base "
+           "plane), T* = T/(g d), eta dimensionless\n");
+    printf("# bed: N %.15g, R* %.15g, V* %.15g, e %.15g, e_w %.15g, e_b %.15g\n", p->N, p->R, p->V, p->e, p->e_w, p->e_b);
+    printf("# model: flux %s, input %s, eos %s, top %s, ztop %s, rtol %.3g\n", FLUX_NAMES[p->flux], INPUT_NAMES[p->input],
+           EOS_NAMES[p->eos], TOP_NAMES[p->top], top, p->rtol == 0.0 ? 1e-8 : p->rtol);
+    if (b->ph.have) {
+        printf("# physical: d %.15g m, R %.15g m, g %.15g m/s^2", b->ph.d, b->ph.R, b->ph.g);
+        if (b->ph.have_base) printf(", freq %.15g Hz, amp %.15g m", b->ph.freq, b->ph.amp);
+        printf(", z_m %.15g m above the base plane, T_m %.15g m^2/s^2\n", (r->zm + 0.5) * b->ph.d, r->Tm * b->ph.g * b->ph.d);
+    }
+    printf("# result: eta0 %.15g, T0* %.15g, z_m* %.15g (+- %.3e), T_m* %.15g (+- %.3e), N %.15g, eta_max %.15g, "
+           "top_weight %.3e, warnings ", r->eta0, r->T0, r->zm, r->err_zm, r->Tm, r->err_Tm, r->N, r->eta_max, r->top_weight);
+    for (k = 0; k < 30; ++k)
+        if ((r->warnings & (1 << k)) && vb_warning_name(1 << k)) printf("%s%s", any++ ? "," : "", vb_warning_name(1 << k));
+    printf("%s\n", any ? "" : "none");
+    printf("# rows: z* from 0 to %.15g every %.15g\n", zend, dz);
+}
+
+/* One pass over the rows: checks (out == NULL) that every value is finite, or prints one column of the
+   JSON arrays (col 0 z, 1 eta, 2 T) or (col < 0) the CSV rows. Returns 0, or 1 for a non-finite value. */
+static int profile_rows(const vb_profile *prof, double dz, double zend, long n, int col, int print)
+{
+    long i;
+    for (i = 0; i <= n; ++i) {
+        double z = i * dz, v[3];
+        if (z > zend) z = zend;
+        v[0] = z;
+        if (vb_profile_eval(prof, z, &v[1], &v[2]) != VB_OK || !isfinite(v[1]) || !isfinite(v[2])) return 1;
+        if (!print) continue;
+        if (col < 0) printf("%.6g,%.10g,%.10g\n", v[0], v[1], v[2]);
+        else j_num(NULL, v[col], "%.10g");
+    }
     return 0;
 }
 
 static int cmd_profile(int argc, char **argv)
 {
-    cli_options o;
+    static const char *const cols[] = {"z", "eta", "T"};
+    cli_args a;
+    cli_bed b;
     vb_result r;
     vb_profile prof;
-    double t_us = 0.0, z, zend;
-    long i, n;
-    int st = parse(argc, argv, 0, &o);
-    if (st) return st;
-    if (vb_params_problem(&o.p)) return fail("invalid_argument", vb_params_problem(&o.p), 1);
+    double t_us = 0.0, dz, zend;
+    long n;
+    int st, c;
+    if ((st = parse_args(argc, argv, &a)) != 0 || (st = build_bed(&a, &b, 0)) != 0) return st;
+    dz = a.given[S_DZ] ? a.num[S_DZ] : 0.25;
+    if (a.given[S_NOHEADER] && a.choice[S_FORMAT] == 1) return fail("invalid_argument", "--no-header is for --format csv");
     vb_profile_init(&prof, g_nodes, (int)(sizeof g_nodes / sizeof g_nodes[0]));
-    st = solve_repeated(&o, &r, &prof, &t_us);
-    if (st != VB_OK) return fail_status(st);
-    /* to z_top; a Knudsen tail is printed up to z_top as well (it is defined above z_c without limit) */
-    zend = prof.has_tail ? (o.p.z_top == VB_ZTOP_OPEN ? prof.z_c : vb__max(o.p.z_top, prof.z_c)) : prof.z_top;
-    if (!(zend / o.dz <= 1e7)) return fail("invalid_argument", "--dz is too small for this z_top (over 10^7 rows)", 2);
-    n = (long)floor(zend / o.dz + 1e-9);
-    printf("z,eta,T\n");
-    for (i = 0; i <= n; ++i) {
-        double eta, T;
-        z = i * o.dz;
-        if (z > zend) z = zend;
-        if (vb_profile_eval(&prof, z, &eta, &T) != VB_OK) break;
-        printf("%.6g,%.10g,%.10g\n", z, eta, T);
+    if (solve_repeated(&b, &r, &prof, &t_us) != VB_OK) return fail_result(&r);
+    zend = profile_end(&b.p, &prof);
+    if (!(zend / dz <= CLI_MAX_ROWS)) return fail("invalid_argument", "--dz is too small for this z_top (over 10^7 rows)");
+    n = (long)floor(zend / dz + 1e-9);
+    if (profile_rows(&prof, dz, zend, n, 0, 0)) return fail("nonfinite", "the profile holds a non-finite value");
+    if (a.choice[S_FORMAT] == 0) {
+        if (!a.given[S_NOHEADER]) profile_header(&b, &r, dz, zend);
+        printf("z,eta,T\n");
+        profile_rows(&prof, dz, zend, n, -1, 1);
+        return 0;
     }
+    j_reset();
+    j_open(NULL, '{');
+    j_str("status", "ok");
+    j_solution(&b.p, &r, t_us, prof.count);
+    j_inputs(&b.p, 1);
+    j_physical(&b.ph, &b.p, &r);
+    j_num("dz", dz, "%.15g");
+    j_long("n_rows", n + 1);
+    if ((st = j_check()) != 0) return st;
+    J.stream = stdout;                                   /* the arrays can be long: stream them */
+    for (c = 0; c < 3; ++c) {
+        j_open(cols[c], '[');
+        profile_rows(&prof, dz, zend, n, c, 1);
+        j_close(']');
+    }
+    j_close('}');
+    j_put("\n", 1);
+    j_flush();
+    j_reset();
     return 0;
 }
 
 static int cmd_ie(int argc, char **argv)
 {
-    cli_options o;
-    double ie;
-    int st = parse(argc, argv, 1, &o);
-    if (st) return st;
-    if (!o.have_T || !o.have_V) return fail("invalid_argument", "ie needs --T and --V", 2);
-    if (o.p.input == VB_INPUT_WH_TABLE || o.p.input == VB_INPUT_SINE) {
+    cli_args a;
+    vb_params p = vb_params_default();
+    double ie, T, V;
+    int st;
+    if ((st = parse_args(argc, argv, &a)) != 0) return st;
+    if (!a.given[S_T] || !a.given[S_V]) return fail("invalid_argument", "ie needs --T and --V");
+    T = a.num[S_T];
+    V = a.num[S_V];
+    if (a.given[S_EB]) p.e_b = a.num[S_EB];
+    p.input = (vb_energy_input)a.choice[S_INPUT];
+    if (p.input == VB_INPUT_WH_TABLE || p.input == VB_INPUT_SINE) {
         /* the tables: the same domain checks as vb_energy_input_eval, then a lookup */
-        st = vb_energy_input_eval(VB_INPUT_WARR_HUNTLEY, o.T, o.p.V, o.p.e_b, &ie);
+        st = vb_energy_input_eval(VB_INPUT_WARR_HUNTLEY, T, V, p.e_b, &ie);
         if (st != VB_OK) return fail_status(st);
-        if ((st = attach_table(&o.p)) != 0) return st;
-        ie = vb_ie_table_eval(o.p.ie_table, o.T, o.p.V);
+        if ((st = attach_table(&p)) != 0) return st;
+        ie = vb_ie_table_eval(p.ie_table, T, V);
     } else {
-        st = vb_energy_input_eval(o.p.input, o.T, o.p.V, o.p.e_b, &ie);
+        st = vb_energy_input_eval(p.input, T, V, p.e_b, &ie);
         if (st != VB_OK) return fail_status(st);
     }
-    printf("{\"status\":\"ok\",\"input\":\"%s\",\"T\":%.15g,\"V\":%.15g,\"eb\":%.15g,\"ie\":%.17g}\n",
-           INPUT_NAMES[o.p.input], o.T, o.p.V, o.p.e_b, ie);
+    j_reset();
+    j_open(NULL, '{');
+    j_str("status", "ok");
+    j_str("input", INPUT_NAMES[p.input]);
+    j_num("T", T, "%.15g");
+    j_num("V", V, "%.15g");
+    j_num("eb", p.e_b, "%.15g");
+    j_num("ie", ie, "%.17g");
+    return emit_result();
+}
+
+/* target: the V* (and, with --freq and --d, the amplitude) that gives --zm or --Tm. --V is the start guess.
+   Counters (n_rhs, n_shots, n_steps) add up all solves made; time_us is the median over --repeat. */
+static int cmd_target(int argc, char **argv)
+{
+    static double times[CLI_MAX_REPEAT];
+    cli_args a;
+    cli_bed b;
+    vb_params op;
+    vb_result r;
+    double value, omega;
+    long k;
+    int st, zm;
+    if ((st = parse_args(argc, argv, &a)) != 0) return st;
+    zm = a.given[S_ZM];
+    if (zm == a.given[S_TM]) return fail("invalid_argument", "target needs exactly one of --zm and --Tm");
+    if (a.given[S_AMP]) return fail("invalid_argument", "target finds the amplitude: give --freq and --d, not --amp");
+    if (a.given[S_FREQ] && !a.given[S_D]) return fail("invalid_argument", "the amplitude needs --freq and --d, both positive");
+    if ((st = build_bed(&a, &b, 1)) != 0) return st;
+    value = zm ? a.num[S_ZM] : a.num[S_TM];
+    omega = 2.0 * CLI_PI * a.num[S_FREQ];
+    if (a.given[S_FREQ]) {
+        /* the answer lies in [VB_TARGET_V_MIN, VB_TARGET_V_MAX]: its amplitude and acceleration must be
+           printable for every V* there, so inputs that overflow are refused before the search */
+        double lo = vb_amplitude_from_V(VB_TARGET_V_MIN, a.num[S_FREQ], b.ph.d, b.ph.g);
+        double hi = vb_amplitude_from_V(VB_TARGET_V_MAX, a.num[S_FREQ], b.ph.d, b.ph.g);
+        if (!(lo > 0.0) || !isfinite(hi * omega * omega) || !isfinite(omega * hi))
+            return failf("invalid_argument", "--freq %g and --d %g: the base amplitude A0 (or A0 omega^2) for V* in "
+                         "[%g, %g] overflows or vanishes", a.num[S_FREQ], b.ph.d, VB_TARGET_V_MIN, VB_TARGET_V_MAX);
+    }
+    op = b.p;
+    for (k = 0; k < b.repeat; ++k) {
+        double t0 = now_us();
+        st = vb_solve_target(&b.p, zm ? VB_TARGET_ZM : VB_TARGET_TM, value, a.given[S_V] ? b.p.V : 0.0, &op, &r);
+        times[k] = now_us() - t0;
+        if (st != VB_OK) break;
+    }
+    if (st == VB_ERR_TARGET_OUT_OF_REACH)
+        return failf(vb_status_name(st), "%s (nearest reachable: V* = %.6g)", vb_status_string(st), op.V);
+    if (st != VB_OK) return fail_result(&r);
+    if (a.given[S_FREQ]) {
+        b.ph.freq = a.num[S_FREQ];
+        b.ph.amp = vb_amplitude_from_V(op.V, b.ph.freq, b.ph.d, b.ph.g);
+        b.ph.have_base = 1;
+        /* as solve's physical inputs: a sinusoid whose peak acceleration is below g never lifts a grain */
+        if (!(b.ph.amp * omega * omega > b.ph.g))
+            return failf("not_fluidized", "V* = %.6g needs amplitude %.6g at %g Hz, whose peak acceleration A0 omega^2 "
+                         "= %.4g g does not exceed g: a sinusoidal base cannot fluidize the bed there",
+                         op.V, b.ph.amp, b.ph.freq, b.ph.amp * omega * omega / b.ph.g);
+    }
+    j_reset();
+    j_open(NULL, '{');
+    j_str("status", "ok");
+    j_str("target", zm ? "zm" : "Tm");
+    j_num("value", value, "%.15g");
+    j_num("V", op.V, "%.15g");
+    if (a.given[S_FREQ]) j_num("amp", b.ph.amp, "%.15g");
+    j_solution(&op, &r, median(times, b.repeat), 0);
+    j_inputs(&op, 0);
+    j_physical(&b.ph, &op, &r);
+    return emit_result();
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Output files (init --out, scaling --csv/--fit-json): written under a temporary name in the same directory
+   and renamed into place, so a reader never sees half a file and a failed write leaves the old one. An
+   existing file (or symbolic link) is replaced only with --force; a link is replaced, never followed.
+   ------------------------------------------------------------------------------------------------ */
+typedef struct cli_file {
+    const char *path;
+    char tmp[4096];
+    FILE *f;
+} cli_file;
+
+static int file_open(cli_file *cf, const char *path, int force)
+{
+    struct stat st;
+    const char *slash = strrchr(path, '/');
+    int dirlen = slash ? (int)(slash - path) : 1, fd;
+    mode_t mask;
+    cf->path = path;
+    cf->f = NULL;
+    if (!path[0]) return fail("invalid_argument", "an output file needs a name");
+    if (lstat(path, &st) == 0) {
+        if (S_ISDIR(st.st_mode)) return failf("invalid_argument", "'%s' is a directory", shown(path));
+        if (!force) return failf("invalid_argument", "'%s' exists: give --force to replace it", shown(path));
+    }
+    if (slash && slash[1] == '\0') return failf("invalid_argument", "'%s' names a directory", shown(path));
+    if (strlen(path) + 16 > sizeof cf->tmp) return failf("invalid_argument", "the file name '%s' is too long", shown(path));
+    snprintf(cf->tmp, sizeof cf->tmp, "%.*s/.%s.XXXXXX", dirlen, slash ? path : ".", slash ? slash + 1 : path);
+    fd = mkstemp(cf->tmp);
+    if (fd < 0) return failf("io_error", "cannot create a file beside '%s': %s", shown(path), strerror(errno));
+    mask = umask(0); /* mkstemp makes the file 0600; give it the permissions fopen would */
+    umask(mask);
+    if (fchmod(fd, 0666 & ~mask) != 0 || (cf->f = fdopen(fd, "w")) == NULL) {
+        int e = errno;
+        close(fd);
+        unlink(cf->tmp);
+        return failf("io_error", "cannot write beside '%s': %s", shown(path), strerror(e));
+    }
     return 0;
 }
 
-/* A list "a,b,c" or a range "start:stop:count" (evenly spaced). Returns the count, 0 on a bad list. */
-#define CLI_MAX_GRID 64
-static int parse_list(const char *text, double *out)
+/* Finish the file and put it in place: link() where no file may be replaced (it fails if one appeared
+   meanwhile), rename() with --force (it replaces a file or a link, not what a link points to). */
+static int file_commit(cli_file *cf, int force)
 {
-    char *end;
-    int n = 0;
-    if (!text) return 0;
-    if (strchr(text, ':')) {
-        double a, b, k;
-        a = strtod(text, &end);
-        if (*end != ':') return 0;
-        b = strtod(end + 1, &end);
-        if (*end != ':') return 0;
-        k = strtod(end + 1, &end);
-        if (*end != '\0' || !(k >= 1 && k <= CLI_MAX_GRID) || k != (double)(int)k || !(a == a) || !(b == b)) return 0;
-        for (n = 0; n < (int)k; ++n) out[n] = k == 1 ? a : a + (b - a) * n / (k - 1);
-        return n;
+    int werr = fflush(cf->f) != 0 || ferror(cf->f) || fsync(fileno(cf->f)) != 0, e = errno;
+    if (fclose(cf->f) != 0 && !werr) werr = 1, e = errno;
+    cf->f = NULL;
+    if (werr) {
+        unlink(cf->tmp);
+        return failf("io_error", "error writing '%s': %s (the old file, if any, is untouched)", shown(cf->path), strerror(e));
     }
-    for (;;) {
-        if (n >= CLI_MAX_GRID) return 0;
-        out[n++] = strtod(text, &end);
-        if (end == text) return 0;
-        if (*end == '\0') return n;
-        if (*end != ',') return 0;
-        text = end + 1;
+    if (!force && link(cf->tmp, cf->path) == 0) {
+        unlink(cf->tmp);
+        return 0;
     }
-}
-
-/* scaling: a grid of (N, V*) solved with warm starts, printed as CSV, then the log-log exponents as JSON. */
-static int cmd_scaling(int argc, char **argv)
-{
-    static vb_result grid[CLI_MAX_GRID * CLI_MAX_GRID];
-    static char *rest[256];
-    double Ns[CLI_MAX_GRID] = {350, 500, 700, 1000}, Vs[CLI_MAX_GRID];
-    int nN = 4, nV, i, j, k = 0, st;
-    cli_options o;
-    vb_scaling sc;
-    nV = parse_list("0.74:1.544:6", Vs);
-    if (argc > 250) return fail("invalid_argument", "too many arguments", 2);
-    for (i = 0; i < argc; ++i) { /* take out --N and --V lists, hand the rest to the common parser */
-        if ((strcmp(argv[i], "--N") == 0 || strcmp(argv[i], "--V") == 0) && i >= 2) {
-            int isN = argv[i][2] == 'N', n = parse_list(i + 1 < argc ? argv[i + 1] : NULL, isN ? Ns : Vs);
-            if (n < 1) return fail("invalid_argument", "--N and --V take a list a,b,c or a range start:stop:count (at most 64 values)", 2);
-            if (isN) nN = n; else nV = n;
-            ++i;
-            continue;
-        }
-        rest[k++] = argv[i];
+    if (!force && errno == EEXIST) {
+        unlink(cf->tmp);
+        return failf("invalid_argument", "'%s' exists: give --force to replace it", shown(cf->path));
     }
-    st = parse(k, rest, 0, &o);
-    if (st) return st;
-    for (i = 0; i < nN; ++i)
-        for (j = 0; j < nV; ++j)
-            if (!(Ns[i] > 0.0) || !(Vs[j] > 0.0)) return fail("invalid_argument", "grid values must be positive", 2);
-    o.p.N = Ns[0];
-    o.p.V = Vs[0];
-    if (vb_params_problem(&o.p)) return fail("invalid_argument", vb_params_problem(&o.p), 1);
-    vb_sweep(&o.p, Ns, nN, Vs, nV, grid);
-    printf("N,V,status,zm,Tm,eta0,T0,zc\n");
-    for (i = 0; i < nN; ++i)
-        for (j = 0; j < nV; ++j) {
-            const vb_result *r = &grid[i * nV + j];
-            if (r->status == VB_OK)
-            {
-                char zc[40] = "";
-                if (r->has_zc) snprintf(zc, sizeof zc, "%.10g", r->zc);
-                printf("%.10g,%.10g,ok,%.10g,%.10g,%.10g,%.10g,%s\n", Ns[i], Vs[j], r->zm, r->Tm, r->eta0, r->T0, zc);
-            }
-            else
-                printf("%.10g,%.10g,%s,,,,,\n", Ns[i], Vs[j], vb_status_name(r->status));
-        }
-    st = vb_scaling_fit(Ns, nN, Vs, nV, grid, &sc);
-    if (st != VB_OK) return fail("invalid_argument", "the grid needs at least two N and two V* values that solve", 1);
-    printf("{\"status\":\"ok\",\"zm_N\":%.6g,\"zm_V\":%.6g,\"Tm_N\":%.6g,\"Tm_V\":%.6g,"
-           "\"err_zm_N\":%.3g,\"err_zm_V\":%.3g,\"err_Tm_N\":%.3g,\"err_Tm_V\":%.3g,"
-           "\"zm_N_range\":[%.4g,%.4g],\"zm_V_range\":[%.4g,%.4g],\"Tm_N_range\":[%.4g,%.4g],\"Tm_V_range\":[%.4g,%.4g],"
-           "\"n_points\":%d}\n",
-           sc.zm_N, sc.zm_V, sc.Tm_N, sc.Tm_V, sc.err_zm_N, sc.err_zm_V, sc.err_Tm_N, sc.err_Tm_V, sc.zm_N_lo, sc.zm_N_hi,
-           sc.zm_V_lo, sc.zm_V_hi, sc.Tm_N_lo, sc.Tm_N_hi, sc.Tm_V_lo, sc.Tm_V_hi, sc.n_points);
+    if (rename(cf->tmp, cf->path) != 0) { /* --force, or a file system without hard links */
+        e = errno;
+        unlink(cf->tmp);
+        return failf("io_error", "cannot move the new file to '%s': %s", shown(cf->path), strerror(e));
+    }
     return 0;
 }
 
-/* The embedding commands: `target` (the inverse problem) and `init` (a LAMMPS data file in the steady state).
-
-     build/vibrobed target --zm Z | --Tm T  [model options] [--V guess] [--Rdim R --d D] [--freq F --d D [--g G]]
-         one JSON line: "target", "value", "V", "amp" (with --freq and --d), then the solve's keys
-     build/vibrobed init --out FILE --d D --rho RHO [model options] [--Rdim R --freq F --amp A0] [--g G]
-                         [--M count (default N)] [--seed S (default 1)]
-         writes a LAMMPS data file (atom_style sphere; z from the base), prints one JSON line */
+/* The embedding command init (a LAMMPS data file in the steady state) and its random numbers. */
 
 /* splitmix64 (Steele, Lea & Flood 2014) for --seed: small, well mixed, and reproducible everywhere. */
 typedef struct cli_rng {
@@ -578,222 +1236,586 @@ static double cli_uniform(void *user)
     return (double)(z >> 11) * (1.0 / 9007199254740992.0); /* 53 bits: [0, 1) */
 }
 
-/* The solve's keys, as cmd_solve prints them (after "status" and the command's own keys). */
-static void print_solution_keys(const vb_result *r, double t_us)
-{
-    printf("\"eta0\":%.15g,\"T0\":%.15g,\"dT0\":%.15g,\"zm\":%.15g,\"Tm\":%.15g,\"N\":%.15g,"
-           "\"n_rhs\":%ld,\"n_rhs_last\":%ld,\"n_shots\":%ld,\"time_us\":%.1f,"
-           "\"flux_residual\":%.3e,\"number_residual\":%.3e,\"n_steps\":%ld,\"n_outer\":%d,\"second_solution\":%s}\n",
-           r->eta0, r->T0, r->dT0, r->zm, r->Tm, r->N, r->work.n_rhs, r->n_rhs_last, r->work.n_shots, t_us, r->flux_residual,
-           r->number_residual, r->work.n_steps, r->n_outer, r->second_solution ? "true" : "false");
-}
-
-/* target: the V* (and, with --freq and --d, the amplitude) that gives --zm or --Tm. --V is the start guess.
-   Counters (n_rhs, n_shots, n_steps) add up all solves made; time_us is the median over --repeat. */
-static int cmd_target(int argc, char **argv)
-{
-    static double times[CLI_MAX_REPEAT];
-    cli_options o;
-    vb_params op, chk;
-    vb_result r;
-    vb_target_kind what;
-    double value, amp = 0.0, t_us = 0.0, g;
-    long k;
-    int st = parse(argc, argv, CLI_TARGET, &o);
-    if (st) return st;
-    if (o.have_zm == o.have_Tm) return fail("invalid_argument", "target needs exactly one of --zm and --Tm", 2);
-    if (o.amp != 0.0) return fail("invalid_argument", "target finds the amplitude: give --freq and --d, not --amp", 2);
-    if (o.Rdim != 0.0) { /* the physical cell radius, with --d */
-        if (o.have_R) return fail("invalid_argument", "give either --R or --Rdim with --d, not both", 2);
-        if (!(o.d > 0.0) || !(o.Rdim > 0.0)) return fail("invalid_argument", "--Rdim needs --d, both positive", 2);
-        o.p.R = o.Rdim / o.d;
-    }
-    if (o.freq != 0.0 && !(o.d > 0.0 && o.freq > 0.0))
-        return fail("invalid_argument", "the amplitude needs --freq and --d, both positive", 2);
-    if (o.g != 0.0 && !(o.g > 0.0)) return fail("invalid_argument", "--g must be positive", 2);
-    g = o.g != 0.0 ? o.g : 9.81;
-    what = o.have_zm ? VB_TARGET_ZM : VB_TARGET_TM;
-    value = o.have_zm ? o.zm_target : o.Tm_target;
-    if (!(value > 0.0) || value != value || value > 1e300)
-        return fail("invalid_argument", o.have_zm ? "--zm must be positive" : "--Tm must be positive", 2);
-    if (o.have_V && !(o.p.V > 0.0)) return fail("invalid_argument", "--V (the start guess) must be positive", 2);
-    chk = o.p;
-    chk.V = 1.0; /* V* is the unknown */
-    if (vb_params_problem(&chk)) return fail("invalid_argument", vb_params_problem(&chk), 1);
-    for (k = 0; k < o.repeat; ++k) {
-        double t0 = now_us();
-        st = vb_solve_target(&o.p, what, value, o.have_V ? o.p.V : 0.0, &op, &r);
-        times[k] = now_us() - t0;
-        if (st != VB_OK) break;
-    }
-    if (st == VB_ERR_TARGET_OUT_OF_REACH) {
-        char msg[512];
-        snprintf(msg, sizeof msg, "%s (nearest reachable: V* = %.6g)", vb_status_string(st), op.V);
-        return fail(vb_status_name(st), msg, 1);
-    }
-    if (st != VB_OK) return fail_status(st);
-    qsort(times, (size_t)o.repeat, sizeof times[0], cmp_double);
-    t_us = (o.repeat % 2) ? times[o.repeat / 2] : 0.5 * (times[o.repeat / 2 - 1] + times[o.repeat / 2]);
-    if (o.freq != 0.0) {
-        double omega = 2.0 * 3.14159265358979323846 * o.freq;
-        amp = vb_amplitude_from_V(op.V, o.freq, o.d, g);
-        /* as solve's physical inputs: a sinusoid whose peak acceleration is below g never lifts a grain */
-        if (!(amp * omega * omega > g)) {
-            char msg[512];
-            snprintf(msg, sizeof msg,
-                     "V* = %.6g needs amplitude %.6g at %g Hz, whose peak acceleration A0 omega^2 = %.4g g does not "
-                     "exceed g: a sinusoidal base cannot fluidize the bed there",
-                     op.V, amp, o.freq, amp * omega * omega / g);
-            return fail("not_fluidized", msg, 1);
-        }
-    }
-    printf("{\"status\":\"ok\",\"target\":\"%s\",\"value\":%.15g,\"V\":%.15g,", o.have_zm ? "zm" : "Tm", value, op.V);
-    if (o.freq != 0.0) printf("\"amp\":%.15g,", amp);
-    print_solution_keys(&r, t_us);
-    return 0;
-}
-
-#define CLI_MAX_M 10000000 /* --M: 10 million particles, ~500 MB of coordinates, velocities and grid */
-
 /* Write the LAMMPS data file (read_data with atom_style sphere): Atoms "id type diameter density x y z",
    Velocities "id vx vy vz wx wy wz" (no spin). Box: the cell's square [-R, R]^2, z from the base (0) to
-   (z_top + 1) d or higher, above every sphere (a Knudsen tail has no top). Returns 0, or 1 on a write error. */
-static int write_lammps(FILE *f, const cli_options *o, const vb_result *r, const vb_profile *prof, double g, int M,
-                        uint64_t seed, const double *xyz, const double *vel)
+   (z_top + 1) d or higher, above every sphere (a Knudsen tail has no top). */
+static void write_lammps(FILE *f, const cli_bed *b, double rho, const vb_result *r, const vb_profile *prof, int M,
+                         uint64_t seed, const double *xyz, const double *vel)
 {
-    double R = o->p.R * o->d, zhi = (prof->z_top + 1.0) * o->d;
+    const vb_params *p = &b->p;
+    double d = b->ph.d, R = p->R * d, zhi = (prof->z_top + 1.0) * d;
     int i;
     for (i = 0; i < M; ++i)
-        if (xyz[3 * i + 2] + o->d > zhi) zhi = xyz[3 * i + 2] + o->d;
+        if (xyz[3 * i + 2] + d > zhi) zhi = xyz[3 * i + 2] + d;
     fprintf(f,
             "LAMMPS data file: vibrobed %s init, N %.15g R* %.15g V* %.15g e %g e_w %g e_b %g (z_m* %.6g T_m* %.6g); "
             "d %.15g rho %.15g g %.15g seed %llu\n\n",
-            vb_version(), o->p.N, o->p.R, o->p.V, o->p.e, o->p.e_w, o->p.e_b, r->zm, r->Tm, o->d, o->rho, g,
-            (unsigned long long)seed);
+            vb_version(), p->N, p->R, p->V, p->e, p->e_w, p->e_b, r->zm, r->Tm, d, rho, b->ph.g, (unsigned long long)seed);
     fprintf(f, "%d atoms\n1 atom types\n\n", M);
     fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n0 %.17g zlo zhi\n\n", -R, R, -R, R, zhi);
     fprintf(f, "Atoms # sphere\n\n");
     for (i = 0; i < M; ++i)
-        fprintf(f, "%d 1 %.17g %.17g %.17g %.17g %.17g\n", i + 1, o->d, o->rho, xyz[3 * i], xyz[3 * i + 1],
-                xyz[3 * i + 2]);
+        fprintf(f, "%d 1 %.17g %.17g %.17g %.17g %.17g\n", i + 1, d, rho, xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
     fprintf(f, "\nVelocities\n\n");
-    for (i = 0; i < M; ++i)
-        fprintf(f, "%d %.17g %.17g %.17g 0 0 0\n", i + 1, vel[3 * i], vel[3 * i + 1], vel[3 * i + 2]);
-    return ferror(f) ? 1 : 0;
+    for (i = 0; i < M; ++i) fprintf(f, "%d %.17g %.17g %.17g 0 0 0\n", i + 1, vel[3 * i], vel[3 * i + 1], vel[3 * i + 2]);
+}
+
+/* Place the grains; 0 and the arrays (the caller frees them), or the exit code. */
+static int init_place(const cli_bed *b, const vb_profile *prof, int M, uint64_t seed, double **xyz, double **vel)
+{
+    cli_rng rng;
+    int *work, st, i;
+    *xyz = (double *)malloc(sizeof(double) * 3 * (size_t)M);
+    *vel = (double *)malloc(sizeof(double) * 3 * (size_t)M);
+    work = (int *)malloc(sizeof(int) * 2 * (size_t)M);
+    if (!*xyz || !*vel || !work) {
+        free(work);
+        return failf("out_of_memory", "not enough memory for --M %d particles", M);
+    }
+    rng.s = seed;
+    st = vb_dem_init(prof, &b->p, b->ph.d, b->ph.g, M, cli_uniform, &rng, *xyz, *vel, work);
+    free(work);
+    if (st != VB_OK) return fail_status(st);
+    /* huge SI inputs: a coordinate, velocity or box size that overflows is not written */
+    for (i = 0; i < 3 * M; ++i)
+        if (!isfinite((*xyz)[i] + b->ph.d) || !isfinite((*vel)[i])) break; /* + d: the box's top */
+    if (i < 3 * M || !isfinite((prof->z_top + 1.0) * b->ph.d) || !isfinite(b->p.R * b->ph.d))
+        return fail("invalid_argument", "the bed's coordinates or velocities overflow in these units (--d, --g)");
+    return 0;
 }
 
 /* init: solve the bed, place --M particles in its steady state (vb_dem_init), write them for LAMMPS. */
 static int cmd_init(int argc, char **argv)
 {
-    cli_options o;
+    cli_args a;
+    cli_bed b;
     vb_result r;
     vb_profile prof;
-    cli_rng rng;
-    double *xyz = NULL, *vel = NULL, g, zsum = 0.0, v2sum = 0.0;
-    int *work = NULL, M, st, i, werr;
-    FILE *f;
-    char msg[512];
-    st = parse(argc, argv, CLI_INIT, &o);
-    if (st) return st;
-    if (!o.have_seed) o.seed = 1.0;
-    if (!o.out || !o.out[0]) return fail("invalid_argument", "init needs --out FILE", 2);
-    if (!(o.d > 0.0)) return fail("invalid_argument", "init needs --d (the grain diameter), positive", 2);
-    if (!(o.rho > 0.0)) return fail("invalid_argument", "init needs --rho (the grain density), positive", 2);
-    if (o.g != 0.0 && !(o.g > 0.0)) return fail("invalid_argument", "--g must be positive", 2);
-    g = o.g != 0.0 ? o.g : 9.81;
-    if (o.Rdim != 0.0 || o.freq != 0.0 || o.amp != 0.0) { /* physical inputs, as solve's */
-        vb_physical ph;
-        if (o.have_R || o.have_V)
-            return fail("invalid_argument", "give either --R/--V or the physical --Rdim --freq --amp, not both", 2);
-        if (o.Rdim == 0.0 || o.freq == 0.0 || o.amp == 0.0)
-            return fail("invalid_argument", "physical inputs need all of --Rdim --freq --amp (with --d)", 2);
-        memset(&ph, 0, sizeof ph);
-        ph.d = o.d;
-        ph.N = o.p.N;
-        ph.R = o.Rdim;
-        ph.freq = o.freq;
-        ph.amp = o.amp;
-        ph.g = o.g;
-        ph.e = o.p.e;
-        ph.e_w = o.p.e_w;
-        ph.e_b = o.p.e_b;
-        st = vb_params_from_physical(&ph, &o.p);
-        if (st != VB_OK) return fail_status(st);
-    }
-    if (vb_params_problem(&o.p)) return fail("invalid_argument", vb_params_problem(&o.p), 1);
-    if (o.have_M) {
-        M = (int)o.M;
-    } else {
-        if (!(o.p.N >= 1.0 && o.p.N <= CLI_MAX_M)) return fail("invalid_argument", "N is not a usable --M: give --M", 2);
-        M = (int)floor(o.p.N + 0.5);
-    }
+    cli_file cf;
+    double *xyz = NULL, *vel = NULL, zsum = 0.0, v2sum = 0.0, seed;
+    int M, st, i;
+    if ((st = parse_args(argc, argv, &a)) != 0) return st;
+    if (!a.given[S_OUT]) return fail("invalid_argument", "init needs --out FILE");
+    if (!a.given[S_RHO]) return fail("invalid_argument", "init needs --rho (the grain density), positive");
+    if ((st = build_bed(&a, &b, 0)) != 0) return st;
+    seed = a.given[S_SEED] ? a.num[S_SEED] : 1.0;
+    if (a.given[S_M]) M = (int)a.num[S_M];
+    else if (b.p.N >= 1.0 && b.p.N <= CLI_MAX_M) M = (int)floor(b.p.N + 0.5);
+    else return fail("invalid_argument", "N is not a usable --M: give --M");
+    if (!a.given[S_FORCE] && access(a.text[S_OUT], F_OK) == 0) /* early, before the solve; checked again at the end */
+        return failf("invalid_argument", "'%s' exists: give --force to replace it", shown(a.text[S_OUT]));
     vb_profile_init(&prof, g_nodes, (int)(sizeof g_nodes / sizeof g_nodes[0]));
-    st = vb_solve(&o.p, &r, &prof);
-    if (st != VB_OK) return fail_status(st);
-    xyz = (double *)malloc(sizeof(double) * 3 * (size_t)M);
-    vel = (double *)malloc(sizeof(double) * 3 * (size_t)M);
-    work = (int *)malloc(sizeof(int) * 2 * (size_t)M);
-    if (!xyz || !vel || !work) {
-        free(xyz);
-        free(vel);
-        free(work);
-        snprintf(msg, sizeof msg, "not enough memory for --M %d particles", M);
-        return fail("invalid_argument", msg, 1);
+    if (vb_solve(&b.p, &r, &prof) != VB_OK) return fail_result(&r);
+    st = init_place(&b, &prof, M, (uint64_t)seed, &xyz, &vel);
+    if (st == 0 && (st = file_open(&cf, a.text[S_OUT], a.given[S_FORCE])) == 0) {
+        write_lammps(cf.f, &b, a.num[S_RHO], &r, &prof, M, (uint64_t)seed, xyz, vel);
+        st = file_commit(&cf, a.given[S_FORCE]);
     }
-    rng.s = (uint64_t)o.seed;
-    st = vb_dem_init(&prof, &o.p, o.d, g, M, cli_uniform, &rng, xyz, vel, work);
-    free(work);
-    if (st != VB_OK) {
-        free(xyz);
-        free(vel);
-        return fail_status(st);
+    if (st == 0) { /* the sample's own z_m* and T_m* beside the model's: a quick check that the file is the steady state */
+        for (i = 0; i < M; ++i) {
+            zsum += xyz[3 * i + 2] / b.ph.d - 0.5;
+            v2sum += (vel[3 * i] * vel[3 * i] + vel[3 * i + 1] * vel[3 * i + 1] + vel[3 * i + 2] * vel[3 * i + 2]) /
+                     (b.ph.g * b.ph.d);
+        }
+        j_reset();
+        j_open(NULL, '{');
+        j_str("status", "ok");
+        j_str("out", a.text[S_OUT]);
+        j_long("M", M);
+        j_num("seed", seed, "%.0f");
+        j_num("d", b.ph.d, "%.15g");
+        j_num("rho", a.num[S_RHO], "%.15g");
+        j_num("g", b.ph.g, "%.15g");
+        j_num("V", b.p.V, "%.15g");
+        j_num("zm", r.zm, "%.15g");
+        j_num("Tm", r.Tm, "%.15g");
+        j_num("zm_sample", zsum / M, "%.6g");
+        j_num("Tm_sample", v2sum / (3.0 * M), "%.6g");
+        j_inputs(&b.p, 0);
+        if (b.p.z_top == VB_ZTOP_OPEN) j_str("ztop", "open");
+        else j_num("ztop", b.p.z_top, "%.15g");
+        j_physical(&b.ph, &b.p, &r);
+        st = emit_result();
     }
-    f = fopen(o.out, "w");
-    if (!f) {
-        free(xyz);
-        free(vel);
-        snprintf(msg, sizeof msg, "cannot open '%s' for writing", o.out);
-        return fail("io_error", msg, 1);
-    }
-    werr = write_lammps(f, &o, &r, &prof, g, M, (uint64_t)o.seed, xyz, vel);
-    if (fclose(f) != 0) werr = 1;
-    if (werr) {
-        free(xyz);
-        free(vel);
-        snprintf(msg, sizeof msg, "error writing '%s'", o.out);
-        return fail("io_error", msg, 1);
-    }
-    /* the sample's own z_m* and T_m* beside the model's: a quick check that the file is the steady state */
-    for (i = 0; i < M; ++i) {
-        zsum += xyz[3 * i + 2] / o.d - 0.5;
-        v2sum += (vel[3 * i] * vel[3 * i] + vel[3 * i + 1] * vel[3 * i + 1] + vel[3 * i + 2] * vel[3 * i + 2]) / (g * o.d);
-    }
-    printf("{\"status\":\"ok\",\"out\":");
-    json_string(o.out);
-    printf(",\"M\":%d,\"seed\":%.0f,\"d\":%.15g,\"rho\":%.15g,\"g\":%.15g,\"V\":%.15g,\"zm\":%.15g,\"Tm\":%.15g,"
-           "\"zm_sample\":%.6g,\"Tm_sample\":%.6g}\n",
-           M, o.seed, o.d, o.rho, g, o.p.V, r.zm, r.Tm, zsum / M, v2sum / (3.0 * M));
     free(xyz);
     free(vel);
+    return st;
+}
+
+/* ------------------------------------------------------------------------------------------------
+   scaling: a grid of (N, V*) solved with warm starts; the grid as CSV, the log-log fit as JSON, each in a
+   stream of its own.
+   ------------------------------------------------------------------------------------------------ */
+
+/* Point (i, j) of the grid, warm-started as vb_sweep does (the parallelogram of three solved neighbours,
+   the secant along the row, the left neighbour, the one above), solved one at a time so that progress can
+   be shown: vb_sweep has no callback. */
+static void sweep_point(const vb_params *base, const double *N, const double *V, int nV, int i, int j, vb_result *g)
+{
+    vb_params p = *base;
+    const vb_result *left = j > 0 && g[i * nV + j - 1].status == VB_OK ? &g[i * nV + j - 1] : NULL;
+    const vb_result *left2 = j > 1 && g[i * nV + j - 2].status == VB_OK ? &g[i * nV + j - 2] : NULL;
+    const vb_result *up = i > 0 && g[(i - 1) * nV + j].status == VB_OK ? &g[(i - 1) * nV + j] : NULL;
+    const vb_result *diag = i > 0 && j > 0 && g[(i - 1) * nV + j - 1].status == VB_OK ? &g[(i - 1) * nV + j - 1] : NULL;
+    const vb_result *nb = NULL;
+    double sc_eta = 1.0, sc_T = 1.0;
+    p.N = N[i];
+    p.V = V[j];
+    if (left && up && diag) {
+        nb = left;
+        sc_eta = up->eta0 / diag->eta0;
+        sc_T = up->T0 / diag->T0;
+    } else if (left && left2 && V[j - 1] != V[j - 2]) {
+        double s = log(V[j] / V[j - 1]) / log(V[j - 1] / V[j - 2]);
+        nb = left;
+        sc_eta = pow(left->eta0 / left2->eta0, s);
+        sc_T = pow(left->T0 / left2->T0, s);
+    } else if (left) {
+        nb = left;
+        sc_T = pow(V[j] / V[j - 1], 1.75);
+        sc_eta = pow(V[j] / V[j - 1], -1.3);
+    } else if (up) {
+        nb = up;
+        sc_eta = N[i] / N[i - 1];
+        sc_T = pow(N[i] / N[i - 1], -0.5);
+    }
+    if (nb) {
+        vb_params_warm_start(&p, nb);
+        p.guess_T0 *= sc_T;
+        p.guess_eta0 = vb__min(p.guess_eta0 * sc_eta, 0.24);
+    }
+    vb_solve(&p, &g[i * nV + j], NULL);
+}
+
+static void scaling_csv(FILE *f, const double *Ns, int nN, const double *Vs, int nV, const vb_result *grid)
+{
+    int i, j;
+    fprintf(f, "N,V,status,zm,Tm,eta0,T0,zc\n");
+    for (i = 0; i < nN; ++i)
+        for (j = 0; j < nV; ++j) {
+            const vb_result *r = &grid[i * nV + j];
+            if (r->status != VB_OK) {
+                fprintf(f, "%.10g,%.10g,%s,,,,,\n", Ns[i], Vs[j], vb_status_name(r->status));
+                continue;
+            }
+            fprintf(f, "%.10g,%.10g,ok,%.10g,%.10g,%.10g,%.10g,", Ns[i], Vs[j], r->zm, r->Tm, r->eta0, r->T0);
+            if (r->has_zc) fprintf(f, "%.10g", r->zc);
+            fprintf(f, "\n");
+        }
+}
+
+static void scaling_fit_json(const vb_scaling *sc)
+{
+    const double ranges[4][2] = {{sc->zm_N_lo, sc->zm_N_hi}, {sc->zm_V_lo, sc->zm_V_hi}, {sc->Tm_N_lo, sc->Tm_N_hi},
+                                 {sc->Tm_V_lo, sc->Tm_V_hi}};
+    static const char *const names[4] = {"zm_N_range", "zm_V_range", "Tm_N_range", "Tm_V_range"};
+    int k;
+    j_reset();
+    j_open(NULL, '{');
+    j_str("status", "ok");
+    j_num("zm_N", sc->zm_N, "%.6g");
+    j_num("zm_V", sc->zm_V, "%.6g");
+    j_num("Tm_N", sc->Tm_N, "%.6g");
+    j_num("Tm_V", sc->Tm_V, "%.6g");
+    j_num("err_zm_N", sc->err_zm_N, "%.3g");
+    j_num("err_zm_V", sc->err_zm_V, "%.3g");
+    j_num("err_Tm_N", sc->err_Tm_N, "%.3g");
+    j_num("err_Tm_V", sc->err_Tm_V, "%.3g");
+    for (k = 0; k < 4; ++k) {
+        j_open(names[k], '[');
+        j_num(NULL, ranges[k][0], "%.4g");
+        j_num(NULL, ranges[k][1], "%.4g");
+        j_close(']');
+    }
+    j_long("n_points", sc->n_points);
+}
+
+/* The grid to a file (atomically, see file_open). */
+static int scaling_csv_file(const char *path, int force, const double *Ns, int nN, const double *Vs, int nV,
+                            const vb_result *grid)
+{
+    cli_file cf;
+    int st;
+    if ((st = file_open(&cf, path, force)) != 0) return st;
+    scaling_csv(cf.f, Ns, nN, Vs, nV, grid);
+    return file_commit(&cf, force);
+}
+
+static int text_file(const char *path, int force, const char *text)
+{
+    cli_file cf;
+    int st;
+    if ((st = file_open(&cf, path, force)) != 0) return st;
+    fputs(text, cf.f);
+    return file_commit(&cf, force);
+}
+
+static int cmd_scaling(int argc, char **argv)
+{
+    static vb_result grid[CLI_MAX_GRID * CLI_MAX_GRID];
+    static char fitline[CLI_JSON_CAP];
+    double Ns[CLI_MAX_GRID], Vs[CLI_MAX_GRID], t0 = now_us();
+    int nN, nV, i, j, st, tty, ok = 0, force;
+    const char *csv, *fit;
+    cli_args a;
+    cli_bed b;
+    vb_scaling sc;
+    if ((st = parse_args(argc, argv, &a)) != 0) return st;
+    nN = parse_list(a.given[S_NLIST] ? a.text[S_NLIST] : "350,500,700,1000", Ns);
+    nV = parse_list(a.given[S_VLIST] ? a.text[S_VLIST] : "0.74:1.544:6", Vs);
+    if (nN < 1 || nV < 1)
+        return fail("invalid_argument", "--N and --V take a list a,b,c or a range start:stop:count of positive numbers (at most 64 values)");
+    csv = a.given[S_CSV] ? a.text[S_CSV] : "-";
+    fit = a.given[S_FIT] ? a.text[S_FIT] : strcmp(csv, "-") != 0 ? "-" : NULL;
+    force = a.given[S_FORCE];
+    if (fit && strcmp(fit, "-") == 0 && strcmp(csv, "-") == 0)
+        return fail("invalid_argument", "the grid and the fit cannot both go to stdout: give --csv FILE or --fit-json FILE");
+    if (fit && strcmp(fit, csv) == 0) return fail("invalid_argument", "--csv and --fit-json name the same file");
+    if (fit && (nN < 2 || nV < 2)) return fail("invalid_argument", "the fit needs at least two N and two V* values");
+    if ((st = build_bed(&a, &b, 1)) != 0) return st;
+    tty = isatty(STDERR_FILENO);
+    for (i = 0; i < nN; ++i)
+        for (j = 0; j < nV; ++j) {
+            if (tty) fprintf(stderr, "\rscaling: bed %d of %d (N %.6g, V* %.6g)\033[K", i * nV + j + 1, nN * nV, Ns[i], Vs[j]);
+            sweep_point(&b.p, Ns, Vs, nV, i, j, grid);
+            ok += grid[i * nV + j].status == VB_OK;
+        }
+    if (tty) fprintf(stderr, "\rscaling: %d of %d beds solved in %.1f s\033[K\n", ok, nN * nV, (now_us() - t0) * 1e-6);
+    if (fit) {
+        if (vb_scaling_fit(Ns, nN, Vs, nV, grid, &sc) != VB_OK)
+            return failf("no_fit", "the fit needs at least two N and two V* values that solve (%d of %d beds solved)", ok, nN * nV);
+        scaling_fit_json(&sc);
+        if ((st = j_end()) != 0) return st;
+        memcpy(fitline, J.buf, J.n);
+        fitline[J.n] = '\0';
+        j_reset();
+    }
+    /* files first, stdout last: when a file cannot be written, stdout stays empty */
+    if (strcmp(csv, "-") != 0 && (st = scaling_csv_file(csv, force, Ns, nN, Vs, nV, grid)) != 0) return st;
+    if (fit && strcmp(fit, "-") != 0 && (st = text_file(fit, force, fitline)) != 0) return st;
+    if (strcmp(csv, "-") == 0) scaling_csv(stdout, Ns, nN, Vs, nV, grid);
+    if (fit && strcmp(fit, "-") == 0) fputs(fitline, stdout);
     return 0;
 }
 
-int main(int argc, char **argv)
+/* ================================================================================================
+   THE COMMAND TABLE. A command is one line here: its name, its function, its synopsis, a one-line summary
+   and a description; options name their commands in the option table.
+   ================================================================================================ */
+typedef struct cli_command {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *synopsis, *summary, *description;
+} cli_command;
+
+static const cli_command COMMANDS[] = {
+    {"solve", cmd_solve, "[options]", "solve one bed: one JSON line",
+     "Solve the steady state of one bed and print one JSON line: status; the base state eta0, T0, dT0; the "
+     "centre-of-mass height zm (z_m*) and mean temperature Tm (T_m*) with their error estimates err_zm, err_Tm; N "
+     "recomputed; the work n_rhs, n_rhs_last, n_shots, n_steps, n_outer and time_us (the median wall time over "
+     "--repeat); flux_residual, number_residual; rtol in force; profile_nodes; jac (for --guess); zc (Knudsen "
+     "transition height, or null); eta_max (the densest layer); second (the bed's other solution "
+     "{eta0,T0,zm,Tm,eta_max}, or null) and second_solution, second_possible; the top: ztop (\"open\" or the "
+     "height), lid, top_weight, z_tail, trunc_zm, trunc_Tm, warnings (an array of short codes: top_truncation, "
+     "top_unconverged); branch; N_max (the bed's capacity where known, else null) with err_N_max; the inputs "
+     "V (V*) and R (R*). With physical inputs, a \"physical\" object gives the results in SI units: d_m, R_m, "
+     "g_m_s2, H_m (a lid), freq_Hz, amp_m, omega_rad_s, V_m_s (the base's rms velocity A0 omega/sqrt 2), "
+     "v_peak_m_s (A0 omega), Gamma (the peak acceleration A0 omega^2/g), zm_m (z_m* d: above the centre of a "
+     "grain resting on the base), zm_base_m ((z_m* + 1/2) d: above the base plane), err_zm_m, Tm_m2_s2 "
+     "(T_m* g d), err_Tm_m2_s2, T0_m2_s2."},
+    {"profile", cmd_profile, "[options]", "solve one bed: eta and T* against height (CSV or JSON)",
+     "Solve one bed and print its packing fraction eta and granular temperature T* every --dz from z* = 0 to "
+     "the top (for an open cell: to where the analytic dilute tail takes over, z_tail). The CSV starts with "
+     "'# ' comment lines (the bed's parameters, the units, the bulk results), then the header z,eta,T and the "
+     "rows. --format json prints one JSON object instead: solve's keys, dz, n_rows and the arrays z, eta, T."},
+    {"ie", cmd_ie, "--T T* --V V* [options]", "the base's energy input I_e* at one (T*, V*)",
+     "Print the energy input I_e* of the base at base temperature T* and base velocity V* as one JSON line: "
+     "status, input, T, V, eb, ie."},
+    {"target", cmd_target, "--zm Z | --Tm T [options]", "the base velocity V* (and amplitude) for a target z_m* or T_m*",
+     "Find the base velocity V* that gives a target z_m* (--zm) or T_m* (--Tm), the other inputs fixed, and "
+     "print one JSON line: status, target (zm or Tm), value, V (the answer), amp (with --freq and --d: the base "
+     "amplitude A0 in m), then solve's keys at that V* (the counters add up all the solves made) and, with --d, "
+     "the physical object. A target out of reach exits 1 with target_out_of_reach and the nearest reachable V*."},
+    {"init", cmd_init, "--out FILE --d D --rho RHO [options]", "a LAMMPS data file of grains in the bed's steady state",
+     "Solve one bed, place --M grains in its steady state (heights drawn from eta(z*), horizontal positions "
+     "uniform, no overlaps, Maxwellian velocities at the local T*) and write a LAMMPS data file (atom_style "
+     "sphere, SI units, z from the base plane) to --out. The file is written under a temporary name in the same "
+     "directory and renamed into place: a failed write leaves an old file untouched. An existing FILE is "
+     "replaced only with --force; a symbolic link at FILE is replaced, never followed. Prints one JSON line: "
+     "status, out, M, seed, d, rho, g, V, zm, Tm, the sample's own zm_sample and Tm_sample, R, ztop and the "
+     "physical object. Physical base inputs (--Rdim --freq --amp) may replace --R and --V."},
+    {"scaling", cmd_scaling, "[--N LIST] [--V LIST] [options]", "a grid of (N, V*) as CSV and its scaling exponents as JSON",
+     "Solve every bed of the grid --N x --V (each warm-started from solved neighbours) and fit ln y = a + "
+     "b ln N + c ln V* to z_m* and T_m*. The grid goes to stdout as CSV (N,V,status,zm,Tm,eta0,T0,zc; a bed "
+     "without a solution has its status and empty fields), or to --csv FILE. The fit is one JSON line (status, "
+     "zm_N, zm_V, Tm_N, Tm_V, their standard errors err_zm_N ..., the ranges of local slopes zm_N_range ... and "
+     "n_points) written to --fit-json FILE, or to stdout when the grid goes to a file: the two never share a "
+     "stream. While it runs, a progress line goes to stderr when stderr is a terminal."},
+};
+#define N_COMMANDS ((int)(sizeof COMMANDS / sizeof COMMANDS[0]))
+
+/* ================================================================================================
+   HELP: the same text as --help (plain, wrapped) and as the manual page (help --man, roff).
+   ================================================================================================ */
+static const char HELP_INTRO[] =
+    "vibrobed predicts the steady state of a vibrofluidized granular bed - N spheres in a cylinder on a vibrating "
+    "base - with the hydrodynamic model of Martin, Huntley and Wildman (J. Fluid Mech. 535, 2005): profiles of "
+    "packing fraction eta and granular temperature T*, the centre-of-mass height z_m* and the mean temperature T_m*.";
+static const char HELP_UNITS[] =
+    "Units: inputs and outputs are dimensionless unless a name says otherwise: lengths in grain diameters d (z* = 0 "
+    "is the centre of a grain resting on the base, so a height z* is (z* + 1/2) d above the base plane), "
+    "temperatures T* = T/(g d), velocities V* = V/sqrt(g d). Physical inputs (--d, --Rdim, --freq, --amp, --g, "
+    "--Hdim) are in SI units (m, Hz, m/s^2); with them the JSON also holds the derived dimensionless inputs (V, R, "
+    "ztop) and a \"physical\" object with results in SI units, each key ending in its unit (zm_m, Tm_m2_s2, ...).";
+static const char HELP_CONVENTIONS[] =
+    "Options: --opt value or --opt=value; the last of a repeated option wins; numbers must be finite. Results go "
+    "to stdout and only there, and every number in them is finite (inputs whose results would overflow are "
+    "refused). "
+    "An error prints one JSON line on stderr, {\"status\":\"<name>\",\"error\":\"<message>\"} (with N_max, "
+    "err_N_max and fold when a solve found the bed's capacity), and nothing on stdout.";
+static const char *const HELP_EXIT[][2] = {
+    {"0", "success"},
+    {"1", "a valid bed without a solution: too_dense, not_fluidized, no_convergence, target_out_of_reach, ..."},
+    {"2", "invalid input: usage, unknown_option, invalid_argument"},
+    {"3", "an output could not be written: io_error (or out_of_memory)"},
+};
+static const char *const HELP_EXAMPLES[] = {
+    "vibrobed solve --N 700 --V 1.142",
+    "vibrobed solve --d 0.005 --Rdim 0.07 --freq 50 --amp 0.0011385",
+    "vibrobed profile --V 1.544 --dz 0.5 > profile.csv",
+    "vibrobed target --zm 4.75 --freq 50 --d 0.005",
+    "vibrobed init --out bed.data --d 0.005 --rho 2500",
+    "vibrobed scaling --N 350,700 --V 0.74:1.544:4 --csv grid.csv > fit.json",
+};
+
+/* Print text wrapped to 79 columns; the first line continues at column col, the others start at indent. */
+static void wrap(const char *text, int indent, int col)
 {
-    if (argc < 2) return fail("usage", "usage: vibrobed solve|profile|ie|target|init [options] (see README.md)", 2);
-    if (strcmp(argv[1], "solve") == 0) return cmd_solve(argc, argv);
-    if (strcmp(argv[1], "profile") == 0) return cmd_profile(argc, argv);
-    if (strcmp(argv[1], "ie") == 0) return cmd_ie(argc, argv);
-    if (strcmp(argv[1], "target") == 0) return cmd_target(argc, argv);
-    if (strcmp(argv[1], "init") == 0) return cmd_init(argc, argv);
-    if (strcmp(argv[1], "scaling") == 0) return cmd_scaling(argc, argv);
+    const char *s = text;
+    while (*s) {
+        const char *w = s;
+        int len;
+        while (*w && *w != ' ') ++w;
+        len = (int)(w - s);
+        if (col > indent && col + 1 + len > 79) {
+            printf("\n%*s", indent, "");
+            col = indent;
+        } else if (col > indent) {
+            putchar(' ');
+            ++col;
+        }
+        printf("%.*s", len, s);
+        col += len;
+        s = *w ? w + 1 : w;
+    }
+    putchar('\n');
+}
+
+/* The option's value in help: its metavar (a choice's values are listed in its text). */
+static void option_value(const cli_option *o, char *out, size_t size)
+{
+    snprintf(out, size, "%s", o->kind == K_FLAG ? "" : o->metavar);
+}
+
+/* The option's help with its default (and accepted values) appended. */
+static void option_text(const cli_option *o, char *out, size_t size)
+{
+    char names[160];
+    if (o->kind == K_CHOICE) {
+        join_names(o->choices, names, sizeof names);
+        snprintf(out, size, "%s (accepted values: %s; default %s)", o->help, names, o->deflt);
+    } else if (o->deflt) {
+        snprintf(out, size, "%s (default %s)", o->help, o->deflt);
+    } else {
+        snprintf(out, size, "%s", o->help);
+    }
+}
+
+static void help_command(const cli_command *c)
+{
+    int i;
+    printf("Usage: vibrobed %s %s\n\n", c->name, c->synopsis);
+    wrap(c->description, 0, 0);
+    printf("\nOptions:\n");
+    for (i = 0; i < N_OPTIONS; ++i) {
+        const cli_option *o = &OPTIONS[i];
+        char val[160], text[1024];
+        int col;
+        if (!o->help || !has_word(o->cmds, c->name)) continue;
+        option_value(o, val, sizeof val);
+        option_text(o, text, sizeof text);
+        col = printf("  %s%s%s", o->name, val[0] ? " " : "", val);
+        if (col > 24) {
+            printf("\n%*s", 26, "");
+            col = 26;
+        } else {
+            printf("%*s", 26 - col, "");
+            col = 26;
+        }
+        wrap(text, 26, col);
+    }
+    printf("  --help, -h%*sprint this help and exit\n\n", 14, "");
+    wrap("Exit status: 0 on success, 1 for a bed without a solution, 2 for invalid input, 3 for an output error "
+         "(see vibrobed --help).", 0, 0);
+}
+
+static void help_main(void)
+{
+    int i;
+    printf("vibrobed %s: the steady state of a vibrofluidized granular bed\n\n", vb_version());
+    printf("Usage: vibrobed COMMAND [options]\n");
+    printf("       vibrobed COMMAND --help       the options of one command\n");
+    printf("       vibrobed --help | -h | help   this summary (help --man: the manual page, as roff)\n");
+    printf("       vibrobed --version            the version, as JSON\n\n");
+    wrap(HELP_INTRO, 0, 0);
+    printf("\nCommands:\n");
+    for (i = 0; i < N_COMMANDS; ++i) printf("  %-10s%s\n", COMMANDS[i].name, COMMANDS[i].summary);
+    printf("\n");
+    wrap(HELP_UNITS, 0, 0);
+    printf("\n");
+    wrap(HELP_CONVENTIONS, 0, 0);
+    printf("\nExit status:\n");
+    for (i = 0; i < (int)(sizeof HELP_EXIT / sizeof HELP_EXIT[0]); ++i) wrap(HELP_EXIT[i][1], 5, printf("  %s  ", HELP_EXIT[i][0]));
+    printf("\nExamples:\n");
+    for (i = 0; i < (int)(sizeof HELP_EXAMPLES / sizeof HELP_EXAMPLES[0]); ++i) printf("  %s\n", HELP_EXAMPLES[i]);
+}
+
+/* Text for roff: backslashes and hyphens escaped (a "-" in roff may become a typographic hyphen, which
+   breaks copying options), a leading '.' or '\'' protected. */
+static void roff(const char *s)
+{
+    if (*s == '.' || *s == '\'') printf("\\&");
+    for (; *s; ++s) {
+        if (*s == '\\') printf("\\e");
+        else if (*s == '-') printf("\\-");
+        else putchar(*s);
+    }
+}
+
+static void man_command(const cli_command *c)
+{
+    int i;
+    printf(".SS ");
+    roff(c->name);
+    printf("\n.B vibrobed ");
+    roff(c->name);
+    printf("\n");
+    roff(c->synopsis);
+    printf("\n.PP\n");
+    roff(c->description);
+    printf("\n");
+    for (i = 0; i < N_OPTIONS; ++i) {
+        const cli_option *o = &OPTIONS[i];
+        char val[160], text[1024];
+        if (!o->help || !has_word(o->cmds, c->name)) continue;
+        option_value(o, val, sizeof val);
+        option_text(o, text, sizeof text);
+        printf(".TP\n\\fB");
+        roff(o->name);
+        printf("\\fR");
+        if (val[0]) {
+            printf(" \\fI");
+            roff(val);
+            printf("\\fR");
+        }
+        printf("\n");
+        roff(text);
+        printf("\n");
+    }
+}
+
+static void man_page(void)
+{
+    int i;
+    printf(".\\\" The manual of vibrobed, generated by `vibrobed help --man` from the text of --help (make man).\n");
+    printf(".TH VIBROBED 1 \"\" \"vibrobed %s\" \"User Commands\"\n", vb_version());
+    printf(".\\\" no hyphenation or justification: the text is full of option names and JSON keys\n.nh\n.ad l\n");
+    printf(".SH NAME\nvibrobed \\- the steady state of a vibrofluidized granular bed\n.SH SYNOPSIS\n");
+    for (i = 0; i < N_COMMANDS; ++i) {
+        printf(".B vibrobed %s\n", COMMANDS[i].name);
+        roff(COMMANDS[i].synopsis);
+        printf("\n.br\n");
+    }
+    printf(".B vibrobed\n\\fICOMMAND\\fR \\fB\\-\\-help\\fR\n.br\n.B vibrobed \\-\\-help\n.br\n.B vibrobed \\-\\-version\n");
+    printf(".SH DESCRIPTION\n");
+    roff(HELP_INTRO);
+    printf("\n.PP\n");
+    roff(HELP_UNITS);
+    printf("\n.PP\n");
+    roff(HELP_CONVENTIONS);
+    printf("\n.SH COMMANDS\n");
+    for (i = 0; i < N_COMMANDS; ++i) man_command(&COMMANDS[i]);
+    printf(".SH EXIT STATUS\n");
+    for (i = 0; i < (int)(sizeof HELP_EXIT / sizeof HELP_EXIT[0]); ++i) {
+        printf(".TP\n%s\n", HELP_EXIT[i][0]);
+        roff(HELP_EXIT[i][1]);
+        printf("\n");
+    }
+    printf(".SH EXAMPLES\n");
+    for (i = 0; i < (int)(sizeof HELP_EXAMPLES / sizeof HELP_EXAMPLES[0]); ++i) {
+        printf(".PP\n");
+        roff(HELP_EXAMPLES[i]);
+        printf("\n");
+    }
+    printf(".SH SEE ALSO\nThe library's header vibrobed.h and its README.md.\n");
+}
+
+static const cli_command *find_command(const char *name)
+{
+    int i;
+    for (i = 0; i < N_COMMANDS; ++i)
+        if (strcmp(COMMANDS[i].name, name) == 0) return &COMMANDS[i];
+    return NULL;
+}
+
+static int is_help(const char *s)
+{
+    return strcmp(s, "--help") == 0 || strcmp(s, "-h") == 0;
+}
+
+/* Help, the version, or a command. */
+static int dispatch(int argc, char **argv)
+{
+    const cli_command *c;
+    int i;
+    if (argc < 2) return fail("usage", "usage: vibrobed COMMAND [options]; vibrobed --help lists the commands");
+    if (is_help(argv[1]) || strcmp(argv[1], "help") == 0) {
+        if (argc > 2 && strcmp(argv[1], "help") == 0 && strcmp(argv[2], "--man") == 0) man_page();
+        else if (argc > 2 && strcmp(argv[1], "help") == 0 && (c = find_command(argv[2])) != NULL) help_command(c);
+        else if (argc > 2 && strcmp(argv[1], "help") == 0)
+            return failf("unknown_option", "help: unknown command '%s'", shown(argv[2]));
+        else help_main();
+        return 0;
+    }
     if (strcmp(argv[1], "--version") == 0) {
         printf("{\"status\":\"ok\",\"version\":\"%s\"}\n", vb_version());
         return 0;
     }
-    {
-        char msg[256];
-        snprintf(msg, sizeof msg, "unknown command '%s': use solve, profile, ie, target or init", argv[1]);
-        return fail("unknown_option", msg, 2);
+    if ((c = find_command(argv[1])) == NULL) {
+        char names[256];
+        size_t n = 0;
+        for (i = 0; i < N_COMMANDS; ++i) n += (size_t)snprintf(names + n, sizeof names - n, "%s, ", COMMANDS[i].name);
+        return failf("unknown_option", "unknown command '%s': the commands are %shelp", shown(argv[1]), names);
     }
+    for (i = 2; i < argc; ++i)
+        if (is_help(argv[i])) {
+            help_command(c);
+            return 0;
+        }
+    return c->run(argc - 1, argv + 1);
+}
+
+int main(int argc, char **argv)
+{
+    int rc;
+    clearerr(stdout); /* main may run more than once in a process (the fuzz target) */
+    j_reset();
+    rc = dispatch(argc, argv);
+    /* an output that could not be written (a full disk, /dev/full, a closed pipe) is an error too */
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        int e = errno;
+        clearerr(stdout);
+        if (rc == 0) rc = failf("io_error", "error writing the output: %s", strerror(e ? e : EIO));
+    }
+    return rc;
 }

@@ -56,10 +56,7 @@ done
 # ---- Figures 5-8: grids of (N, V*) for each top and without wall dissipation --------------------------------
 scal() { # scal NAME VLIST [options]: the grid as CSV, the exponents as JSON
   local name=$1 vl=$2; shift 2
-  vbp scaling --N "$GRID_N" --V "$vl" "$@" >"$OUT/$name.out"
-  grep -v '^{' "$OUT/$name.out" >"$OUT/$name.csv"
-  grep '^{' "$OUT/$name.out" >"$OUT/$name.json"
-  rm -f "$OUT/$name.out"
+  vbp scaling --N "$GRID_N" --V "$vl" "$@" --csv "$OUT/$name.csv" --force >"$OUT/$name.json"
 }
 for top in hydro knudsen-v knudsen-r; do scal "grid_$top" "$GRID_V_FIG" --top "$top"; done
 scal grid_ew1 "$GRID_V_FIG" --ew 1
