@@ -41,6 +41,7 @@ test check: $(BUILD)/vibrobed
 	@$(MAKE) --no-print-directory $(TESTS) $(BUILD)/packaging
 	@set -e; for t in $(TESTS); do echo "== $$t"; VB_CLI=./$(BUILD)/vibrobed ./$$t; done
 	@./tests/alloc-check.sh ./$(BUILD)/vibrobed
+	@./tests/cli-test.sh ./$(BUILD)/vibrobed
 	@for c in $(CC) clang; do command -v $$c >/dev/null 2>&1 || continue; \
 	  $$c $(WARN) -O2 -ffast-math -I. -o $(BUILD)/fastmath_$$c tests/fastmath/fastmath.c -lm && \
 	  ./$(BUILD)/fastmath_$$c || exit 1; done

@@ -26,7 +26,7 @@ VB_VERSION_MAJOR := $(word 1,$(subst ., ,$(VB_VERSION)))
 VB_VERSION_MINOR := $(word 2,$(subst ., ,$(VB_VERSION)))
 PKG_DIR    := $(BUILD)/pkg
 
-.PHONY: install uninstall install-test vb-pkg-files FORCE
+.PHONY: install uninstall install-test vb-pkg-files man FORCE
 
 # The generated files depend on the header (version) and on the install paths, recorded in a stamp that is
 # rewritten only when they change, so `make install PREFIX=/a` then `PREFIX=/b` regenerates.
@@ -103,5 +103,10 @@ uninstall:
 
 install-test:
 	bash tests/install-test.sh
+
+# The manual page is the CLI's own help as roff, committed so that it installs without a build; make test
+# (tests/cli-test.sh) fails when it differs from what the CLI prints.
+man: $(BUILD)/vibrobed
+	./$(BUILD)/vibrobed help --man > man/vibrobed.1.new && mv man/vibrobed.1.new man/vibrobed.1
 
 FORCE:
