@@ -1,10 +1,13 @@
-# Install and packaging (issue 7): make install / make uninstall / make install-test.
+# Install and packaging: make install / make uninstall / make install-test / make man.
 #
-#   make install   [PREFIX=/usr/local] [DESTDIR=]   header, pkg-config file and CMake package
+#   make install   [PREFIX=/usr/local] [DESTDIR=]   header, pkg-config file, CMake package, the CLI and its manual
 #   make uninstall [PREFIX=/usr/local] [DESTDIR=]   removes exactly what install put there
 #   make install-test                               installs into a temporary prefix and builds against it
+#   make man                                        rewrites man/vibrobed.1 from the CLI's help (vibrobed help --man)
 #
 # Installed layout (under $(DESTDIR)$(PREFIX)):
+#   bin/vibrobed                                     the CLI (build/vibrobed)
+#   share/man/man1/vibrobed.1                        its manual page
 #   include/vibrobed.h
 #   lib/pkgconfig/vibrobed.pc                        Cflags: -I${includedir}  Libs: -lm
 #   lib/cmake/vibrobed/vibrobedConfig.cmake          find_package(vibrobed) -> INTERFACE target vibrobed::vibrobed
@@ -19,6 +22,8 @@ INCLUDEDIR ?= $(PREFIX)/include
 LIBDIR     ?= $(PREFIX)/lib
 PKGCONFIGDIR ?= $(LIBDIR)/pkgconfig
 CMAKEDIR   ?= $(LIBDIR)/cmake/vibrobed
+BINDIR     ?= $(PREFIX)/bin
+MANDIR     ?= $(PREFIX)/share/man
 INSTALL    ?= install
 
 VB_VERSION := $(shell sed -n 's/^\#define VB_VERSION_STRING "\([^"]*\)".*/\1/p' vibrobed.h)
@@ -87,18 +92,21 @@ $(PKG_DIR)/vibrobedConfigVersion.cmake: vibrobed.h $(PKG_DIR)/paths.stamp
 
 vb-pkg-files: $(PKG_DIR)/vibrobed.pc $(PKG_DIR)/vibrobedConfig.cmake $(PKG_DIR)/vibrobedConfigVersion.cmake
 
-install: vb-pkg-files
-	$(INSTALL) -d '$(DESTDIR)$(INCLUDEDIR)' '$(DESTDIR)$(PKGCONFIGDIR)' '$(DESTDIR)$(CMAKEDIR)'
+install: vb-pkg-files $(BUILD)/vibrobed
+	$(INSTALL) -d '$(DESTDIR)$(INCLUDEDIR)' '$(DESTDIR)$(PKGCONFIGDIR)' '$(DESTDIR)$(CMAKEDIR)' \
+	  '$(DESTDIR)$(BINDIR)' '$(DESTDIR)$(MANDIR)/man1'
 	$(INSTALL) -m 644 vibrobed.h '$(DESTDIR)$(INCLUDEDIR)/vibrobed.h'
 	$(INSTALL) -m 644 $(PKG_DIR)/vibrobed.pc '$(DESTDIR)$(PKGCONFIGDIR)/vibrobed.pc'
 	$(INSTALL) -m 644 $(PKG_DIR)/vibrobedConfig.cmake $(PKG_DIR)/vibrobedConfigVersion.cmake '$(DESTDIR)$(CMAKEDIR)/'
+	$(INSTALL) -m 755 $(BUILD)/vibrobed '$(DESTDIR)$(BINDIR)/vibrobed'
+	$(INSTALL) -m 644 man/vibrobed.1 '$(DESTDIR)$(MANDIR)/man1/vibrobed.1'
 
 # Removes the files and the package's own directory lib/cmake/vibrobed (if empty); shared directories such as
-# include/ and lib/pkgconfig/ stay, as other packages may use them.
+# include/, bin/ and lib/pkgconfig/ stay, as other packages may use them.
 uninstall:
 	rm -f '$(DESTDIR)$(INCLUDEDIR)/vibrobed.h' '$(DESTDIR)$(PKGCONFIGDIR)/vibrobed.pc' \
 	  '$(DESTDIR)$(CMAKEDIR)/vibrobedConfig.cmake' '$(DESTDIR)$(CMAKEDIR)/vibrobedConfigVersion.cmake' \
-	  '$(DESTDIR)$(CMAKEDIR)/vibrobedTargets.cmake'
+	  '$(DESTDIR)$(CMAKEDIR)/vibrobedTargets.cmake' '$(DESTDIR)$(BINDIR)/vibrobed' '$(DESTDIR)$(MANDIR)/man1/vibrobed.1'
 	@if [ -d '$(DESTDIR)$(CMAKEDIR)' ]; then rmdir '$(DESTDIR)$(CMAKEDIR)' 2>/dev/null || true; fi
 
 install-test:

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Install test (issue 7): install into temporary prefixes and build examples/installed_example.c against them,
+# Install test: install into temporary prefixes and build examples/installed_example.c against them,
 # the way a user would:
 #   1. make install PREFIX=tmp; pkg-config --cflags --libs vibrobed         (PKG_CONFIG_PATH into the prefix)
+#      and the CLI: bin/vibrobed --version, share/man/man1/vibrobed.1 (rendered by man -l when man is there)
 #   2. the same prefix through CMake's find_package(vibrobed REQUIRED)    (CMAKE_PREFIX_PATH = the prefix)
 #   3. add_subdirectory(<this repo>) from a project in a temporary directory
 #   4. cmake --install of this repo's CMakeLists.txt into another prefix, found both ways again
@@ -106,6 +107,28 @@ else
   bad "make install PREFIX=$prefix did not install the four files" "$work/install.log"
 fi
 
+# --- 1b. the CLI and its manual page from the same install ------------------------------------------------------
+if [ -x "$prefix/bin/vibrobed" ]; then
+  vout=$("$prefix/bin/vibrobed" --version 2>&1)
+  if [ "$vout" = "{\"status\":\"ok\",\"version\":\"$version\"}" ]; then
+    ok "make install PREFIX=tmp: bin/vibrobed --version prints $version"
+  else
+    bad "bin/vibrobed --version printed '$vout'"
+  fi
+else
+  bad "make install did not install an executable bin/vibrobed"
+fi
+page="$prefix/share/man/man1/vibrobed.1"
+if ! [ -f "$page" ] || ! cmp -s man/vibrobed.1 "$page"; then
+  bad "make install did not install man/vibrobed.1 as share/man/man1/vibrobed.1"
+elif ! command -v man >/dev/null 2>&1; then
+  ok "share/man/man1/vibrobed.1 installed (man is not installed here: not rendered)"
+elif MANWIDTH=80 man -l "$page" >"$work/man.txt" 2>"$work/man.err" && grep -q "vibrobed solve" "$work/man.txt"; then
+  ok "share/man/man1/vibrobed.1 installed; man -l renders it"
+else
+  bad "man -l could not render the installed page" "$work/man.err"
+fi
+
 # --- 2. the same prefix through find_package -------------------------------------------------------------------
 write_find_project "$work/find" "$version"
 if ! cmake_build "$work/find" -DCMAKE_PREFIX_PATH="$prefix"; then
@@ -162,7 +185,8 @@ fi
 stage="$work/stage"
 if ! make -s --no-print-directory install DESTDIR="$stage" PREFIX=/opt/vibrobed >"$work/stage.log" 2>&1; then
   bad "make install DESTDIR=... failed" "$work/stage.log"
-elif ! [ -f "$stage/opt/vibrobed/include/vibrobed.h" ] || ! grep -qx 'prefix=/opt/vibrobed' "$stage/opt/vibrobed/lib/pkgconfig/vibrobed.pc"; then
+elif ! [ -f "$stage/opt/vibrobed/include/vibrobed.h" ] || ! grep -qx 'prefix=/opt/vibrobed' "$stage/opt/vibrobed/lib/pkgconfig/vibrobed.pc" ||
+  ! [ -x "$stage/opt/vibrobed/bin/vibrobed" ] || ! [ -f "$stage/opt/vibrobed/share/man/man1/vibrobed.1" ]; then
   bad "DESTDIR install: wrong layout or .pc prefix"
 else
   # a staged tree, once moved into place, is found by CMake (the config locates the header relative to itself)
