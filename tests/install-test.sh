@@ -181,7 +181,7 @@ else
   fi
 fi
 
-# --- 5. DESTDIR staging and uninstall ---------------------------------------------------------------------------
+# --- 5. a DESTDIR install and uninstall ---------------------------------------------------------------------------
 stage="$work/stage"
 if ! make -s --no-print-directory install DESTDIR="$stage" PREFIX=/opt/vibrobed >"$work/stage.log" 2>&1; then
   bad "make install DESTDIR=... failed" "$work/stage.log"
