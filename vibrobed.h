@@ -338,6 +338,23 @@ VB_API double vb_ie_table_G(const vb_ie_table *t, double theta);
 VB_API double vb_ie_table_critical_T(const vb_ie_table *t, double V);
 
 /* ================================================================================================
+   BRENT'S METHOD (own implementation of Brent's zeroin idea)
+   ================================================================================================ */
+/* Scalar function: return its value; set *fail to a vb_status (non-zero) if it cannot be evaluated. */
+typedef double (*vb_scalar_fn)(void *user, double x, int *fail);
+typedef struct vb_root {
+    int status;         /* VB_OK, VB_ERR_NO_SIGN_CHANGE, VB_ERR_NONFINITE, VB_ERR_MAX_ITERATIONS, or f's */
+    double x, fx;       /* best estimate and its value */
+    double a, fa, b, fb; /* final bracket (for no-sign-change: the endpoints given) */
+    int iterations;     /* function evaluations made by the root finder */
+} vb_root;
+/* Find x in [a, b] with f(x) = 0. fa, fb: known end values, or NULL to evaluate them. Stops when the
+   bracket is below 4 eps |x| + xtol, when |f| <= ftol, or once max_iter evaluations (counting those of the
+   end points) have been made. */
+VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double *fa, const double *fb,
+                    double xtol, double ftol, int max_iter, vb_root *out);
+
+/* ================================================================================================
    DORMAND-PRINCE 5(4) INTEGRATOR (Hairer's DOPRI5 scheme, own code). Fixed-size state, no allocation.
    ================================================================================================ */
 #define VB_ODE_MAX_DIM 8
@@ -389,23 +406,6 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
                      vb_ode_report *rep);
 /* Evaluate a dense-output step at t (any t, meaningful within [step->t, step->t + step->h]). */
 VB_API double vb_dense_eval(const vb_dense_step *step, int component, double t);
-
-/* ================================================================================================
-   BRENT'S METHOD (own implementation of Brent's zeroin idea)
-   ================================================================================================ */
-/* Scalar function: return its value; set *fail to a vb_status (non-zero) if it cannot be evaluated. */
-typedef double (*vb_scalar_fn)(void *user, double x, int *fail);
-typedef struct vb_root {
-    int status;         /* VB_OK, VB_ERR_NO_SIGN_CHANGE, VB_ERR_NONFINITE, VB_ERR_MAX_ITERATIONS, or f's */
-    double x, fx;       /* best estimate and its value */
-    double a, fa, b, fb; /* final bracket (for no-sign-change: the endpoints given) */
-    int iterations;     /* function evaluations made by the root finder */
-} vb_root;
-/* Find x in [a, b] with f(x) = 0. fa, fb: known end values, or NULL to evaluate them. Stops when the
-   bracket is below 4 eps |x| + xtol, when |f| <= ftol, or once max_iter evaluations (counting those of the
-   end points) have been made. */
-VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double *fa, const double *fb,
-                    double xtol, double ftol, int max_iter, vb_root *out);
 
 /* ================================================================================================
    THE BED MODEL
@@ -485,6 +485,16 @@ VB_API vb_physical vb_physical_default(void);
    (other fields of p untouched). VB_ERR_NOT_FLUIDIZED when the peak base acceleration A0 omega^2 does not
    exceed g: a resting grain then never leaves the base. VB_ERR_INVALID_ARGUMENT for a lid at H <= d. */
 VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p);
+/* The amplitude A0 of a sinusoidal base A0 sin(2 pi f t) with the same mean-square velocity as the
+   triangle of V*: A0 = sqrt(2) V* sqrt(g d) / (2 pi f) (the inverse of vb_params_from_physical's map).
+   g = 0 means 9.81. NaN unless V > 0, freq > 0, d > 0, g >= 0 (all finite). Whether that base can
+   fluidize the bed at all is A0 (2 pi f)^2 > g, as vb_params_from_physical checks. */
+VB_API double vb_amplitude_from_V(double V, double freq, double d, double g);
+
+/* Warm-start p from a previous solution of a nearby bed: copies its eta0, T0* and Jacobian. A solve from
+   such a start costs about 2-3 shots (see README); guess_eta0/guess_T0 alone work too, a little dearer. */
+struct vb_result; /* below, with vb_solve */
+VB_API void vb_params_warm_start(vb_params *p, const struct vb_result *prev);
 
 /* Everything a right-hand side needs, resolved once from vb_params. */
 typedef struct vb_model {
@@ -616,25 +626,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof);
    point's own status is in its result). */
 VB_API int vb_sweep(const vb_params *base, const double *N, int nN, const double *V, int nV, vb_result *out);
 
-/* Log-log least-squares fit of z_m* and T_m* against N and V* over a solved grid: ln y = a + b ln N + c ln V.
-   Exponents with their standard errors, and the range of local slopes between grid neighbours. */
-typedef struct vb_scaling {
-    double zm_N, zm_V, Tm_N, Tm_V;                 /* exponents */
-    double err_zm_N, err_zm_V, err_Tm_N, err_Tm_V; /* standard errors of the fit */
-    double zm_N_lo, zm_N_hi, zm_V_lo, zm_V_hi;     /* local slopes: smallest and largest */
-    double Tm_N_lo, Tm_N_hi, Tm_V_lo, Tm_V_hi;
-    int n_points;                                  /* grid points used (status ok) */
-} vb_scaling;
-VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, const vb_result *grid, vb_scaling *out);
-
-/* Warm-start p from a previous solution of a nearby bed: copies its eta0, T0* and Jacobian. A solve from
-   such a start costs about 2-3 shots (see README); guess_eta0/guess_T0 alone work too, a little dearer. */
-VB_API void vb_params_warm_start(vb_params *p, const vb_result *prev);
-
 /* ================================================================================================
-   EMBEDDING: THE INVERSE PROBLEM (V* for a target z_m* or T_m*)
-   ================================================================================================ */
-/* ------------------------------------------------------------------------------------------------
    THE INVERSE PROBLEM: the base velocity V* that gives a target z_m* (or T_m*), other parameters fixed.
    Both increase with V* (the paper's figure 5), so the answer is unique where it exists (on the branch
    vb_solve finds cold; near the dense end a second, denser solution exists too). z_m* saturates (near
@@ -670,15 +662,23 @@ typedef enum vb_target_kind {
 VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double target, double V_guess,
                            vb_params *out_params, vb_result *out);
 
-/* The amplitude A0 of a sinusoidal base A0 sin(2 pi f t) with the same mean-square velocity as the
-   triangle of V*: A0 = sqrt(2) V* sqrt(g d) / (2 pi f) (the inverse of vb_params_from_physical's map).
-   g = 0 means 9.81. NaN unless V > 0, freq > 0, d > 0, g >= 0 (all finite). Whether that base can
-   fluidize the bed at all is A0 (2 pi f)^2 > g, as vb_params_from_physical checks. */
-VB_API double vb_amplitude_from_V(double V, double freq, double d, double g);
+/* ================================================================================================
+   STATISTICS OVER SOLVED GRIDS (section 6)
+   ================================================================================================ */
+/* Log-log least-squares fit of z_m* and T_m* against N and V* over a solved grid: ln y = a + b ln N + c ln V.
+   Exponents with their standard errors, and the range of local slopes between grid neighbours. */
+typedef struct vb_scaling {
+    double zm_N, zm_V, Tm_N, Tm_V;                 /* exponents */
+    double err_zm_N, err_zm_V, err_Tm_N, err_Tm_V; /* standard errors of the fit */
+    double zm_N_lo, zm_N_hi, zm_V_lo, zm_V_hi;     /* local slopes: smallest and largest */
+    double Tm_N_lo, Tm_N_hi, Tm_V_lo, Tm_V_hi;
+    int n_points;                                  /* grid points used (status ok) */
+} vb_scaling;
+VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, const vb_result *grid, vb_scaling *out);
 
-/* ------------------------------------------------------------------------------------------------
+/* ================================================================================================
    DEM INITIALIZER: M spheres of diameter d placed in the solved bed's steady state.
-   ------------------------------------------------------------------------------------------------ */
+   ================================================================================================ */
 /* A uniform random number generator supplied by the caller: return a value in [0, 1). */
 typedef double (*vb_uniform01_fn)(void *rng);
 
@@ -1090,32 +1090,6 @@ VB_API double vb_ie_richman(double T, double V, double e_b)
 }
 
 VB_API double vb_ie_kumaran(double T, double V) { return 16.0 * T * V * V; }
-
-static double vb__energy_input(vb_energy_input input, const vb_ie_table *tab, double T, double V, double e_b)
-{
-    switch (input) {
-    case VB_INPUT_WH_TABLE:
-    case VB_INPUT_SINE: return vb_ie_table_eval(tab, T, V);
-    case VB_INPUT_RICHMAN: return vb_ie_richman(T, V, e_b);
-    case VB_INPUT_KUMARAN: return vb_ie_kumaran(T, V);
-    default: return vb_ie_warr_huntley(T, V, e_b);
-    }
-}
-
-VB_API int vb_energy_input_eval(vb_energy_input input, double T, double V, double e_b, double *ie)
-{
-    if (ie) *ie = 0.0;
-    if (!ie || !vb__finite(T) || !vb__finite(V) || !vb__finite(e_b) || !(T > 0.0) || !(V >= 0.0) ||
-        !(e_b > 0.0) || !(e_b <= 1.0) || (int)input < 0 || (int)input > 2)
-        return VB_ERR_INVALID_ARGUMENT;
-    *ie = vb__energy_input(input, NULL, T, V, e_b);
-    return vb__finite(*ie) ? VB_OK : VB_ERR_NONFINITE;
-}
-
-VB_API double vb_base_flux(double eta0, double T0, double ie)
-{
-    return 3.0 * eta0 * vb_chi(eta0) * ie / (2.0 * VB__PI * sqrt(2.0 * VB__PI) * sqrt(T0));
-}
 
 /* ------------------------------------------------------------------------------------------------
    Energy input: the sinusoidal base, and tables of I_e*
@@ -1686,6 +1660,156 @@ VB_API double vb_ie_table_critical_T(const vb_ie_table *t, double V)
 
 
 /* ------------------------------------------------------------------------------------------------
+   Energy input: one dispatcher over the closed forms and the tables
+   ------------------------------------------------------------------------------------------------ */
+static double vb__energy_input(vb_energy_input input, const vb_ie_table *tab, double T, double V, double e_b)
+{
+    switch (input) {
+    case VB_INPUT_WH_TABLE:
+    case VB_INPUT_SINE: return vb_ie_table_eval(tab, T, V);
+    case VB_INPUT_RICHMAN: return vb_ie_richman(T, V, e_b);
+    case VB_INPUT_KUMARAN: return vb_ie_kumaran(T, V);
+    default: return vb_ie_warr_huntley(T, V, e_b);
+    }
+}
+
+VB_API int vb_energy_input_eval(vb_energy_input input, double T, double V, double e_b, double *ie)
+{
+    if (ie) *ie = 0.0;
+    if (!ie || !vb__finite(T) || !vb__finite(V) || !vb__finite(e_b) || !(T > 0.0) || !(V >= 0.0) ||
+        !(e_b > 0.0) || !(e_b <= 1.0) || (int)input < 0 || (int)input > 2)
+        return VB_ERR_INVALID_ARGUMENT;
+    *ie = vb__energy_input(input, NULL, T, V, e_b);
+    return vb__finite(*ie) ? VB_OK : VB_ERR_NONFINITE;
+}
+
+VB_API double vb_base_flux(double eta0, double T0, double ie)
+{
+    return 3.0 * eta0 * vb_chi(eta0) * ie / (2.0 * VB__PI * sqrt(2.0 * VB__PI) * sqrt(T0));
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Root finding: Brent's method (inverse quadratic interpolation, secant, bisection safeguard)
+   ------------------------------------------------------------------------------------------------ */
+static int vb__same_sign(double x, double y) { return (signbit(x) != 0) == (signbit(y) != 0); }
+
+VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double *fa_in, const double *fb_in,
+                    double xtol, double ftol, int max_iter, vb_root *out)
+{
+    double fa, fb, fc, c, d, e;
+    int fail = 0, it = 0;
+    vb_root local;
+    if (!out) out = &local;
+    memset(out, 0, sizeof *out);
+    out->a = a;
+    out->b = b;
+    if (!f || !vb__finite(a) || !vb__finite(b) || max_iter < 1) {
+        out->status = VB_ERR_INVALID_ARGUMENT;
+        return out->status;
+    }
+    fa = fa_in ? *fa_in : f(user, a, &fail);
+    if (!fa_in) ++it;
+    if (!fail) {
+        fb = fb_in ? *fb_in : f(user, b, &fail);
+        if (!fb_in) ++it;
+    } else {
+        fb = 0.0;
+    }
+    out->fa = fa;
+    out->fb = fb;
+    out->iterations = it;
+    if (fail) {
+        out->status = fail;
+        return fail;
+    }
+    if (!vb__finite(fa) || !vb__finite(fb)) {
+        out->status = VB_ERR_NONFINITE;
+        return out->status;
+    }
+    if (fa == 0.0 || fb == 0.0) {
+        out->x = fa == 0.0 ? a : b;
+        out->fx = 0.0;
+        out->status = VB_OK;
+        return VB_OK;
+    }
+    if (vb__same_sign(fa, fb)) {
+        out->x = fabs(fa) < fabs(fb) ? a : b;
+        out->fx = fabs(fa) < fabs(fb) ? fa : fb;
+        out->status = VB_ERR_NO_SIGN_CHANGE;
+        return out->status;
+    }
+    c = a;
+    fc = fa;
+    d = e = b - a;
+    for (;;) {
+        double tol, m;
+        if (vb__same_sign(fb, fc)) { /* keep the root between b and c */
+            c = a;
+            fc = fa;
+            d = e = b - a;
+        }
+        if (fabs(fc) < fabs(fb)) { /* b is the best estimate so far */
+            a = b; b = c; c = a;
+            fa = fb; fb = fc; fc = fa;
+        }
+        tol = 2.0 * DBL_EPSILON * fabs(b) + 0.5 * xtol;
+        m = 0.5 * (c - b);
+        if (fabs(m) <= tol || fb == 0.0 || fabs(fb) <= ftol) {
+            out->status = VB_OK;
+            break;
+        }
+        if (it >= max_iter) {
+            out->status = VB_ERR_MAX_ITERATIONS;
+            break;
+        }
+        if (fabs(e) >= tol && fabs(fa) > fabs(fb)) {
+            double p, q, r, s = fb / fa;
+            if (a == c) { /* secant */
+                p = 2.0 * m * s;
+                q = 1.0 - s;
+            } else {      /* inverse quadratic interpolation */
+                q = fa / fc;
+                r = fb / fc;
+                p = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0));
+                q = (q - 1.0) * (r - 1.0) * (s - 1.0);
+            }
+            if (p > 0.0) q = -q; else p = -p;
+            if (2.0 * p < vb__min(3.0 * m * q - fabs(tol * q), fabs(e * q))) {
+                e = d;
+                d = p / q;
+            } else { /* interpolation would leave the bracket or converge too slowly */
+                d = m;
+                e = m;
+            }
+        } else {
+            d = m;
+            e = m;
+        }
+        a = b;
+        fa = fb;
+        b += fabs(d) > tol ? d : (m > 0.0 ? tol : -tol);
+        fb = f(user, b, &fail);
+        ++it;
+        if (fail) {
+            out->status = fail;
+            break;
+        }
+        if (!vb__finite(fb)) {
+            out->status = VB_ERR_NONFINITE;
+            break;
+        }
+    }
+    out->x = b;
+    out->fx = fb;
+    out->a = vb__min(b, c);
+    out->b = vb__max(b, c);
+    out->fa = b < c ? fb : fc;
+    out->fb = b < c ? fc : fb;
+    out->iterations = it;
+    return out->status;
+}
+
+/* ------------------------------------------------------------------------------------------------
    Integrator: Dormand-Prince 5(4) with PI step control, FSAL, 4th-order dense output, terminal events
    ------------------------------------------------------------------------------------------------ */
 /* Butcher tableau of Dormand & Prince (1980); b = last row of a (FSAL). */
@@ -1943,31 +2067,105 @@ static int vb__dp_stages(const vb_ode_problem *prob, double t, double h, const d
 #undef VB__A
 }
 
+/* The first step: an explicit Euler probe of the second derivative (the idea of Hairer's HINIT) sizes a step
+   whose local error is about the tolerance. k0 = f(t, y); k1 is scratch. */
+static double vb__dopri5_first_step(const vb_ode_problem *prob, const vb_ode_options *opt, double t, const double *y,
+                                    const double *k0, double *k1, double hmax, long *n_rhs)
+{
+    double sk[VB_ODE_MAX_DIM], ys[VB_ODE_MAX_DIM], d[VB_ODE_MAX_DIM], dny, dnf, d2, h, h1;
+    int n = prob->dim, i;
+    for (i = 0; i < n; ++i) sk[i] = opt->atol[i] + opt->rtol * fabs(y[i]);
+    dny = vb__rms_norm(n, y, sk);
+    dnf = vb__rms_norm(n, k0, sk);
+    h = (dny <= 1e-5 || dnf <= 1e-5) ? 1e-6 : 0.01 * dny / dnf;
+    h = vb__min(h, hmax);
+    for (i = 0; i < n; ++i) ys[i] = y[i] + h * k0[i];
+    if (vb__eval_rhs(prob, t + h, ys, k1, n_rhs)) return h * 0.01;
+    for (i = 0; i < n; ++i) d[i] = (k1[i] - k0[i]) / h;
+    d2 = vb__max(vb__rms_norm(n, d, sk), dnf);
+    h1 = d2 <= 1e-15 ? vb__max(1e-6, h * 1e-3) : pow(0.01 / d2, 0.2);
+    return vb__min(vb__min(100.0 * h, h1), hmax);
+}
+
+/* The scaled RMS error of a step from its stages (vb__dp_e written out: its second weight is zero), or
+   HUGE_VAL when y1 or the second stage (weight 0 in both y1 and the error) is not finite. */
+static double vb__dopri5_error(int n, double h, double k[7][VB_ODE_MAX_DIM], const double *yc, const double *y1,
+                               const vb_ode_options *opt)
+{
+    double errv[VB_ODE_MAX_DIM], sk[VB_ODE_MAX_DIM], err;
+    int i;
+    for (i = 0; i < n; ++i) {
+        double acc = vb__dp_e[0] * k[0][i] + vb__dp_e[2] * k[2][i] + vb__dp_e[3] * k[3][i] + vb__dp_e[4] * k[4][i] +
+                     vb__dp_e[5] * k[5][i] + vb__dp_e[6] * k[6][i];
+        errv[i] = h * acc;
+        sk[i] = opt->atol[i] + opt->rtol * vb__max(fabs(yc[i]), fabs(y1[i]));
+    }
+    err = vb__rms_norm(n, errv, sk);
+    for (i = 0; i < n && vb__finite(err); ++i)
+        if (!vb__finite(y1[i]) || !vb__finite(k[1][i])) err = HUGE_VAL;
+    return err;
+}
+
+/* An accepted step's dense output into st: Hairer's five coefficients (the fifth only when events or an
+   on_step callback read it). */
+static void vb__dopri5_dense(int n, double t, double h, const double *yc, const double *y1,
+                             double k[7][VB_ODE_MAX_DIM], int full, vb_dense_step *st)
+{
+    int i, j;
+    st->t = t;
+    st->h = h;
+    memcpy(st->c[0], yc, sizeof st->c[0]);
+    for (i = 0; i < n; ++i) {
+        double dy = y1[i] - yc[i], bspl = h * k[0][i] - dy;
+        st->c[1][i] = dy;
+        st->c[2][i] = bspl;
+        st->c[3][i] = dy - h * k[6][i] - bspl;
+        if (full) {
+            double acc = 0.0;
+            for (j = 0; j < 7; ++j) acc += vb__dp_d[j] * k[j][i];
+            st->c[4][i] = h * acc;
+        } else {
+            st->c[4][i] = 0.0;
+        }
+    }
+}
+
+/* Arguments and the starting state: VB_OK, or the status to return (rep filled). */
+static int vb__ode_check(const vb_ode_problem *prob, double t0, double t1, const double *y, const vb_ode_options *opt,
+                         vb_ode_report *rep)
+{
+    int i;
+    memset(rep, 0, sizeof *rep);
+    rep->event = -1;
+    rep->t = t0;
+    rep->status = VB_ERR_INVALID_ARGUMENT;
+    if (!prob || !opt || !y || prob->dim < 1 || prob->dim > VB_ODE_MAX_DIM || prob->n_events < 0 ||
+        prob->n_events > VB_ODE_MAX_EVENTS || (prob->n_events > 0 && !prob->events) || !prob->rhs ||
+        !(t1 > t0) || !vb__finite(t0) || !vb__finite(t1) || !(opt->rtol > 0.0))
+        return rep->status;
+    for (i = 0; i < prob->dim; ++i) {
+        if (!(opt->atol[i] >= 0.0) || !vb__finite(opt->atol[i])) return rep->status;
+        if (!vb__finite(y[i])) return rep->status = VB_ERR_NONFINITE;
+    }
+    return rep->status = VB_OK;
+}
+
 VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y, const vb_ode_options *opt,
                      vb_ode_report *rep)
 {
     const double safe = 0.9, beta = 0.04, expo1 = 0.2 - 0.04 * 0.75, facc1 = 5.0, facc2 = 0.1;
     /* the state lives in yc, padded with zeros to VB_ODE_MAX_DIM, and goes back to y at the end: copies of
        a fixed size compile to a few vector moves, where copies of n elements became memcpy calls */
-    double k[7][VB_ODE_MAX_DIM], ys[VB_ODE_MAX_DIM], y1[VB_ODE_MAX_DIM], sk[VB_ODE_MAX_DIM], yc[VB_ODE_MAX_DIM];
-    double errv[VB_ODE_MAX_DIM], gstart[VB_ODE_MAX_EVENTS], gend[VB_ODE_MAX_EVENTS];
-    double t = t0, h, hmax, facold = 1e-4, rtol;
+    double k[7][VB_ODE_MAX_DIM], ys[VB_ODE_MAX_DIM], y1[VB_ODE_MAX_DIM], yc[VB_ODE_MAX_DIM];
+    double gstart[VB_ODE_MAX_EVENTS], gend[VB_ODE_MAX_EVENTS];
+    double t = t0, h, hmax, facold = 1e-4;
     long max_steps;
-    int n, i, j, reject = 0, n_shrink = 0, last = 0;
+    int n, reject = 0, n_shrink = 0, last = 0;
     vb_dense_step st;
     vb_ode_report local;
     if (!rep) rep = &local;
-    memset(rep, 0, sizeof *rep);
-    rep->event = -1;
-    rep->t = t0;
-    if (!prob || !opt || !y || prob->dim < 1 || prob->dim > VB_ODE_MAX_DIM || prob->n_events < 0 ||
-        prob->n_events > VB_ODE_MAX_EVENTS || (prob->n_events > 0 && !prob->events) || !prob->rhs ||
-        !(t1 > t0) || !vb__finite(t0) || !vb__finite(t1) || !(opt->rtol > 0.0)) {
-        rep->status = VB_ERR_INVALID_ARGUMENT;
-        return rep->status;
-    }
+    if (vb__ode_check(prob, t0, t1, y, opt, rep) != VB_OK) return rep->status;
     n = prob->dim;
-    rtol = opt->rtol;
     memset(k, 0, sizeof k);
     memset(gstart, 0, sizeof gstart);
     memset(gend, 0, sizeof gend);
@@ -1976,44 +2174,12 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
     memcpy(yc, y, (size_t)n * sizeof *y);
     hmax = opt->hmax > 0.0 ? opt->hmax : t1 - t0;
     max_steps = opt->max_steps > 0 ? opt->max_steps : VB_MAX_STEPS;
-    for (i = 0; i < n; ++i) {
-        if (!(opt->atol[i] >= 0.0) || !vb__finite(opt->atol[i])) {
-            rep->status = VB_ERR_INVALID_ARGUMENT;
-            return rep->status;
-        }
-        if (!vb__finite(y[i])) {
-            rep->status = VB_ERR_NONFINITE;
-            return rep->status;
-        }
-    }
-    if (vb__eval_rhs(prob, t, yc, k[0], &rep->n_rhs)) {
-        rep->status = VB_ERR_NONFINITE;
-        return rep->status;
-    }
+    if (vb__eval_rhs(prob, t, yc, k[0], &rep->n_rhs)) return rep->status = VB_ERR_NONFINITE;
     if (prob->n_events > 0) prob->events(prob->user, t, yc, gstart);
-
-    /* initial step: an explicit Euler probe of the second derivative (the idea of Hairer's HINIT) */
-    h = opt->h0;
-    if (!(h > 0.0)) {
-        double dny, dnf, d2, h1;
-        for (i = 0; i < n; ++i) sk[i] = opt->atol[i] + rtol * fabs(yc[i]);
-        dny = vb__rms_norm(n, yc, sk);
-        dnf = vb__rms_norm(n, k[0], sk);
-        h = (dny <= 1e-5 || dnf <= 1e-5) ? 1e-6 : 0.01 * dny / dnf;
-        h = vb__min(h, hmax);
-        for (i = 0; i < n; ++i) ys[i] = yc[i] + h * k[0][i];
-        if (vb__eval_rhs(prob, t + h, ys, k[1], &rep->n_rhs)) {
-            h *= 0.01;
-        } else {
-            for (i = 0; i < n; ++i) errv[i] = (k[1][i] - k[0][i]) / h;
-            d2 = vb__max(vb__rms_norm(n, errv, sk), dnf);
-            h1 = d2 <= 1e-15 ? vb__max(1e-6, h * 1e-3) : pow(0.01 / d2, 0.2);
-            h = vb__min(vb__min(100.0 * h, h1), hmax);
-        }
-    }
+    h = opt->h0 > 0.0 ? opt->h0 : vb__dopri5_first_step(prob, opt, t, yc, k[0], k[1], hmax, &rep->n_rhs);
 
     for (;;) {
-        double err;
+        double err, fac11, fac, hnew;
         if (rep->n_steps + rep->n_rejected >= max_steps) {
             rep->status = VB_ERR_TOO_MANY_STEPS;
             break;
@@ -2026,20 +2192,7 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
             h = t1 - t;
             last = 1;
         }
-        if (!vb__dp_stages(prob, t, h, yc, k, ys, y1, &rep->n_rhs)) {
-            for (i = 0; i < n; ++i) {
-                /* vb__dp_e written out: its second weight is zero */
-                double acc = vb__dp_e[0] * k[0][i] + vb__dp_e[2] * k[2][i] + vb__dp_e[3] * k[3][i] +
-                             vb__dp_e[4] * k[4][i] + vb__dp_e[5] * k[5][i] + vb__dp_e[6] * k[6][i];
-                errv[i] = h * acc;
-                sk[i] = opt->atol[i] + rtol * vb__max(fabs(yc[i]), fabs(y1[i]));
-            }
-            err = vb__rms_norm(n, errv, sk);
-            for (i = 0; i < n && vb__finite(err); ++i) /* the second stage has weight 0 in y1 and err: checked */
-                if (!vb__finite(y1[i]) || !vb__finite(k[1][i])) err = HUGE_VAL;
-        } else {
-            err = HUGE_VAL;
-        }
+        err = vb__dp_stages(prob, t, h, yc, k, ys, y1, &rep->n_rhs) ? HUGE_VAL : vb__dopri5_error(n, h, k, yc, y1, opt);
         rep->h = h;
         rep->err = err;
         if (!vb__finite(err)) {
@@ -2051,201 +2204,62 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
             last = 0;
             continue;
         }
+        /* Hairer's PI controller: h_new = h / (err^expo1 / facold^beta / safe), clamped */
+        fac11 = vb__pow_rough(vb__max(err, 1e-300), expo1);
+        fac = vb__max(facc2, vb__min(facc1, fac11 / vb__pow_rough(facold, beta) / safe));
+        hnew = h / fac;
+        if (err > 1.0) { /* rejected: shorter, from the error alone */
+            ++rep->n_rejected;
+            reject = 1;
+            last = 0;
+            h = h / vb__min(facc1, fac11 / safe);
+            continue;
+        }
         {
-            /* Hairer's PI controller: h_new = h / (err^expo1 / facold^beta / safe), clamped */
-            double fac11 = vb__pow_rough(vb__max(err, 1e-300), expo1);
-            double fac = fac11 / vb__pow_rough(facold, beta);
-            double hnew;
-            fac = vb__max(facc2, vb__min(facc1, fac / safe));
-            hnew = h / fac;
-            if (err <= 1.0) {
-                int ev = -1, probe = prob->n_events > 0;
-                double te = t + h;
-                facold = vb__max(err, 1e-4);
-                ++rep->n_steps;
-                n_shrink = 0;
-                st.t = t;
-                st.h = h;
-                memcpy(st.c[0], yc, sizeof yc);
-                for (i = 0; i < n; ++i) {
-                    double dy = y1[i] - yc[i], bspl = h * k[0][i] - dy;
-                    st.c[1][i] = dy;
-                    st.c[2][i] = bspl;
-                    st.c[3][i] = dy - h * k[6][i] - bspl;
-                    if (probe || prob->on_step) { /* the fifth coefficient only when dense output is used */
-                        double acc = 0.0;
-                        for (j = 0; j < 7; ++j) acc += vb__dp_d[j] * k[j][i];
-                        st.c[4][i] = h * acc;
-                    } else {
-                        st.c[4][i] = 0.0;
-                    }
+            int ev = -1, probe = prob->n_events > 0;
+            double te = t + h;
+            facold = vb__max(err, 1e-4);
+            ++rep->n_steps;
+            n_shrink = 0;
+            vb__dopri5_dense(n, t, h, yc, y1, k, probe || prob->on_step, &st);
+            if (probe) {
+                prob->events(prob->user, t + h, y1, gend);
+                ev = vb__locate_event(prob, &st, gstart, gend, opt->rtol * 1e-2, &te);
+            }
+            if (prob->on_step) {
+                int cb = prob->on_step(prob->user, &st, n);
+                if (cb != 0) {
+                    rep->status = cb;
+                    rep->t = t + h;
+                    memcpy(y, y1, (size_t)n * sizeof *y);
+                    return cb;
                 }
-                if (probe) {
-                    prob->events(prob->user, t + h, y1, gend);
-                    ev = vb__locate_event(prob, &st, gstart, gend, rtol * 1e-2, &te);
-                }
-                if (prob->on_step) {
-                    int cb = prob->on_step(prob->user, &st, n);
-                    if (cb != 0) {
-                        rep->status = cb;
-                        rep->t = t + h;
-                        memcpy(y, y1, (size_t)n * sizeof *y);
-                        return cb;
-                    }
-                }
-                if (ev >= 0) {
-                    vb__dense_all(&st, n, te, y);
-                    rep->t = te;
-                    rep->event = ev;
-                    rep->status = VB_OK;
-                    return VB_OK;
-                }
-                memcpy(yc, y1, sizeof yc);
-                memcpy(k[0], k[6], sizeof k[0]);
-                t = last ? t1 : t + h;
-                rep->t = t;
-                memcpy(gstart, gend, sizeof gstart);
-                if (last) {
-                    memcpy(y, yc, (size_t)n * sizeof *y);
-                    rep->status = VB_OK;
-                    return VB_OK;
-                }
-                if (reject) hnew = vb__min(hnew, h); /* no growth right after a rejection */
-                reject = 0;
-                h = vb__min(hnew, hmax);
-            } else {
-                hnew = h / vb__min(facc1, fac11 / safe);
-                ++rep->n_rejected;
-                reject = 1;
-                last = 0;
-                h = hnew;
+            }
+            if (ev >= 0) {
+                vb__dense_all(&st, n, te, y);
+                rep->t = te;
+                rep->event = ev;
+                rep->status = VB_OK;
+                return VB_OK;
             }
         }
+        memcpy(yc, y1, sizeof yc);
+        memcpy(k[0], k[6], sizeof k[0]);
+        t = last ? t1 : t + h;
+        rep->t = t;
+        memcpy(gstart, gend, sizeof gstart);
+        if (last) {
+            memcpy(y, yc, (size_t)n * sizeof *y);
+            rep->status = VB_OK;
+            return VB_OK;
+        }
+        if (reject) hnew = vb__min(hnew, h); /* no growth right after a rejection */
+        reject = 0;
+        h = vb__min(hnew, hmax);
     }
     rep->t = t;
     memcpy(y, yc, (size_t)n * sizeof *y); /* the last accepted state */
     return rep->status;
-}
-
-/* ------------------------------------------------------------------------------------------------
-   Root finding: Brent's method (inverse quadratic interpolation, secant, bisection safeguard)
-   ------------------------------------------------------------------------------------------------ */
-static int vb__same_sign(double x, double y) { return (signbit(x) != 0) == (signbit(y) != 0); }
-
-VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double *fa_in, const double *fb_in,
-                    double xtol, double ftol, int max_iter, vb_root *out)
-{
-    double fa, fb, fc, c, d, e;
-    int fail = 0, it = 0;
-    vb_root local;
-    if (!out) out = &local;
-    memset(out, 0, sizeof *out);
-    out->a = a;
-    out->b = b;
-    if (!f || !vb__finite(a) || !vb__finite(b) || max_iter < 1) {
-        out->status = VB_ERR_INVALID_ARGUMENT;
-        return out->status;
-    }
-    fa = fa_in ? *fa_in : f(user, a, &fail);
-    if (!fa_in) ++it;
-    if (!fail) {
-        fb = fb_in ? *fb_in : f(user, b, &fail);
-        if (!fb_in) ++it;
-    } else {
-        fb = 0.0;
-    }
-    out->fa = fa;
-    out->fb = fb;
-    out->iterations = it;
-    if (fail) {
-        out->status = fail;
-        return fail;
-    }
-    if (!vb__finite(fa) || !vb__finite(fb)) {
-        out->status = VB_ERR_NONFINITE;
-        return out->status;
-    }
-    if (fa == 0.0 || fb == 0.0) {
-        out->x = fa == 0.0 ? a : b;
-        out->fx = 0.0;
-        out->status = VB_OK;
-        return VB_OK;
-    }
-    if (vb__same_sign(fa, fb)) {
-        out->x = fabs(fa) < fabs(fb) ? a : b;
-        out->fx = fabs(fa) < fabs(fb) ? fa : fb;
-        out->status = VB_ERR_NO_SIGN_CHANGE;
-        return out->status;
-    }
-    c = a;
-    fc = fa;
-    d = e = b - a;
-    for (;;) {
-        double tol, m;
-        if (vb__same_sign(fb, fc)) { /* keep the root between b and c */
-            c = a;
-            fc = fa;
-            d = e = b - a;
-        }
-        if (fabs(fc) < fabs(fb)) { /* b is the best estimate so far */
-            a = b; b = c; c = a;
-            fa = fb; fb = fc; fc = fa;
-        }
-        tol = 2.0 * DBL_EPSILON * fabs(b) + 0.5 * xtol;
-        m = 0.5 * (c - b);
-        if (fabs(m) <= tol || fb == 0.0 || fabs(fb) <= ftol) {
-            out->status = VB_OK;
-            break;
-        }
-        if (it >= max_iter) {
-            out->status = VB_ERR_MAX_ITERATIONS;
-            break;
-        }
-        if (fabs(e) >= tol && fabs(fa) > fabs(fb)) {
-            double p, q, r, s = fb / fa;
-            if (a == c) { /* secant */
-                p = 2.0 * m * s;
-                q = 1.0 - s;
-            } else {      /* inverse quadratic interpolation */
-                q = fa / fc;
-                r = fb / fc;
-                p = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0));
-                q = (q - 1.0) * (r - 1.0) * (s - 1.0);
-            }
-            if (p > 0.0) q = -q; else p = -p;
-            if (2.0 * p < vb__min(3.0 * m * q - fabs(tol * q), fabs(e * q))) {
-                e = d;
-                d = p / q;
-            } else { /* interpolation would leave the bracket or converge too slowly */
-                d = m;
-                e = m;
-            }
-        } else {
-            d = m;
-            e = m;
-        }
-        a = b;
-        fa = fb;
-        b += fabs(d) > tol ? d : (m > 0.0 ? tol : -tol);
-        fb = f(user, b, &fail);
-        ++it;
-        if (fail) {
-            out->status = fail;
-            break;
-        }
-        if (!vb__finite(fb)) {
-            out->status = VB_ERR_NONFINITE;
-            break;
-        }
-    }
-    out->x = b;
-    out->fx = fb;
-    out->a = vb__min(b, c);
-    out->b = vb__max(b, c);
-    out->fa = b < c ? fb : fc;
-    out->fb = b < c ? fc : fb;
-    out->iterations = it;
-    return out->status;
 }
 
 /* ------------------------------------------------------------------------------------------------
@@ -2340,6 +2354,17 @@ VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p)
         p->lid = 1;
     }
     return VB_OK;
+}
+
+VB_API double vb_amplitude_from_V(double V, double freq, double d, double g)
+{
+    if (!vb__finite(g)) return NAN; /* before the test for 0 (see vb_params_from_physical) */
+    if (g == 0.0) g = 9.81; /* as vb_physical */
+    if (!(V > 0.0) || !(freq > 0.0) || !(d > 0.0) || !(g > 0.0) || V > DBL_MAX || freq > DBL_MAX || d > DBL_MAX ||
+        g > DBL_MAX)
+        return NAN;
+    /* V^2 = A0^2 omega^2 / 2 (vb_params_from_physical), V = V* sqrt(g d), omega = 2 pi f */
+    return sqrt(2.0) * V * sqrt(g * d) / (2.0 * 3.14159265358979323846 * freq);
 }
 
 static int vb__restitution_ok(double e) { return vb__finite(e) && e > 0.0 && e <= 1.0; }
@@ -3039,21 +3064,6 @@ static double vb__isothermal_T0(const vb_model *m, double eta0)
     return 2.0 * m->p.V / (pow(2.0, 0.75) * sqrt(vb__max(loss, 1e-12)));
 }
 
-static int vb__solve_inner_from(vb__solver *S);
-
-/* Solve the inner problem at S->eta0. On success S->root_shot reached z_top with |J_top/J0| small. A warm
-   bracket that fails (beds with several inner branches, e.g. narrow cells) is retried from cold. */
-static int vb__solve_inner(vb__solver *S)
-{
-    int st = vb__solve_inner_from(S);
-    if (st != VB_OK && S->T_guess > 0.0 && S->retry_cold) {
-        double keep = S->T_guess;
-        S->T_guess = 0.0;
-        st = vb__solve_inner_from(S);
-        if (st != VB_OK) S->T_guess = keep;
-    }
-    return st;
-}
 
 static int vb__solve_inner_from(vb__solver *S)
 {
@@ -3096,6 +3106,20 @@ static int vb__solve_inner_from(vb__solver *S)
     S->T_guess = S->shot.T0;
     S->eta_guess_T = S->eta0;
     return VB_OK;
+}
+
+/* Solve the inner problem at S->eta0. On success S->root_shot reached z_top with |J_top/J0| small. A warm
+   bracket that fails (beds with several inner branches, e.g. narrow cells) is retried from cold. */
+static int vb__solve_inner(vb__solver *S)
+{
+    int st = vb__solve_inner_from(S);
+    if (st != VB_OK && S->T_guess > 0.0 && S->retry_cold) {
+        double keep = S->T_guess;
+        S->T_guess = 0.0;
+        st = vb__solve_inner_from(S);
+        if (st != VB_OK) S->T_guess = keep;
+    }
+    return st;
 }
 
 /* The Knudsen regime of a shot: 0 all tail (z_c = 0), 1 a layer and a tail, 2 no transition below z_top. */
@@ -3285,9 +3309,6 @@ static int vb__nested(vb__solver *S, int *second)
    (about |F|^2 after a Newton step), so only the last one or two shots run at the full rtol; the last shot,
    when converged, is the answer (and the recorded profile). prev_* receive the previous iterate's bulk
    numbers, for the error estimate. Returns VB_ERR_NO_CONVERGENCE when Newton leaves the basin. */
-#ifndef VB__USE_NEIGHBOUR_JAC
-#define VB__USE_NEIGHBOUR_JAC 1
-#endif
 typedef struct vb__polish_out {
     vb_shot fin;
     double prev_zm, prev_Tm; /* bulk numbers of the shot before the final one */
@@ -3320,6 +3341,114 @@ static int vb__polish_eval(vb__solver *S, const double x[2], double tol, double 
 
 static double vb__maxabs2(const double v[2]) { return vb__max(fabs(v[0]), fabs(v[1])); }
 
+/* Column j of the Jacobian by a forward difference of length h at tolerance tol. */
+static int vb__polish_column(vb__solver *S, const double x[2], const double F[2], int j, double h, double tol,
+                             double Jm[2][2], vb_shot *sh)
+{
+    double xs[2], Fs[2];
+    int st;
+    xs[0] = x[0];
+    xs[1] = x[1];
+    xs[j] += h;
+    st = vb__polish_eval(S, xs, tol, Fs, sh, NULL);
+    if (st != VB_OK) return st;
+    Jm[0][j] = (Fs[0] - F[0]) / h;
+    Jm[1][j] = (Fs[1] - F[1]) / h;
+    return VB_OK;
+}
+
+/* The first shot: the coarse phase's root shot if given, else one at *tol0; a guess that collapses is
+   retried finer (a narrow band of T0*) or warmed up (too cold). */
+static int vb__polish_start(vb__solver *S, double eta0, double T0, const vb_shot *first, double x[2], double *tol0,
+                            double F[2], vb_shot *sh)
+{
+    int k, st;
+    if (first && first->outcome == VB_SHOT_REACHED_TOP && first->eta0 == eta0 && first->T0 == T0) {
+        *sh = *first; /* at tol0 already: not shot again */
+        return vb__polish_F(S->m, sh, F);
+    }
+    st = vb__polish_eval(S, x, *tol0, F, sh, NULL);
+    /* a guess in a narrow band of T0* (a dense solution near eta = 1/4) can collapse at a coarse tolerance
+       and reach the top at a finer one: then the whole polish runs finer */
+    if (st != VB_OK && sh->outcome != VB_SHOT_REACHED_TOP && sh->outcome != VB_SHOT_FAILED && *tol0 > 1e-6) {
+        double keep = *tol0;
+        *tol0 = vb__max(S->m->p.rtol, 1e-6);
+        st = vb__polish_eval(S, x, *tol0, F, sh, NULL);
+        if (st != VB_OK) *tol0 = keep; /* just too cold: warmed up below at the cheap tolerance */
+    }
+    for (k = 0; st != VB_OK && sh->outcome != VB_SHOT_REACHED_TOP && sh->outcome != VB_SHOT_FAILED && k < 6; ++k) {
+        /* a guess from a weaker-driven neighbour is too cold and collapses: warm it up (growing steps) */
+        x[1] += 0.05 * (1 << k);
+        st = vb__polish_eval(S, x, *tol0, F, sh, NULL);
+    }
+    return st;
+}
+
+/* The starting Jacobian by forward differences of cheap shots (h = 1e-3 in ln eta0*, ln T0*); backward
+   if forward leaves the basin, then both a hundred times shorter (a narrow band). A band too narrow for
+   the coarse shots (a dense solution at its branch's end: measured collapsing 1e-5 away at 1e-3) moves
+   the whole polish to 1e-6 (*tol0) and recomputes F there. */
+static int vb__polish_jacobian(vb__solver *S, const double x[2], double F[2], double *tol0, double Jm[2][2],
+                               vb_shot *sh)
+{
+    const double h = 1e-3;
+    int j, tries, st;
+    for (j = 0; j < 2; ++j) {
+        for (tries = 0;; ++tries) {
+            double hj = (tries & 1 ? -h : h) * (tries >= 2 ? 1e-2 : 1.0);
+            st = vb__polish_column(S, x, F, j, hj, *tol0, Jm, sh);
+            if (st == VB_OK) break;
+            if (tries >= 3 && *tol0 > 1e-6 && sh->outcome != VB_SHOT_FAILED && st == VB_ERR_NO_CONVERGENCE) {
+                *tol0 = vb__max(S->m->p.rtol, 1e-6);
+                st = vb__polish_eval(S, x, *tol0, F, sh, NULL);
+                if (st != VB_OK) return st;
+                j = -1; /* both differences again, at the new tolerance */
+                break;
+            }
+            if (tries >= 3) return st;
+        }
+    }
+    return VB_OK;
+}
+
+/* The tolerance the next Newton shot needs, from the residual f = |F|, the Jacobian's relative error lin
+   and the last shot's tolerance. Its residual will be about pred = max(f^2, lin f) (Newton's quadratic
+   term, and the linear one of an approximate Jacobian), and no better than the last shot's noise
+   (measured: a shot's F is good to 0.03-0.1 of its tolerance). If pred is within rtol, this shot is the
+   answer and runs at rtol. If only the next step should land within rtol, this shot need only resolve F
+   to about rtol: 3 rtol does (a measured 5-10 % cheaper than rtol, and the step after it then lands in one
+   full-tolerance shot instead of two). Otherwise a shot ten times finer than the residual it must resolve. */
+static double vb__polish_tol(double f, double lin, double tol_prev, double tol0, double rtol)
+{
+    double pred = vb__max(vb__max(f * f, lin * f), 0.1 * tol_prev); /* F itself is only this good */
+    double pred2 = vb__max(pred * pred, lin * pred), tol;
+    if (pred <= 0.5 * rtol) tol = rtol;                      /* this shot should be the answer */
+    else if (pred2 <= rtol) tol = vb__min(tol0, 3.0 * rtol); /* the next one should be */
+    else tol = vb__min(tol0, vb__max(rtol, 0.1 * pred));
+    return tol < 2.0 * rtol ? rtol : tol;
+}
+
+/* Broyden's update J += ((Fn - F) - J dx) dx^T / |dx|^2, only when the change in F stands above the shots'
+   noise: twenty times their tolerances (a shot's F is good to 0.03-0.1 of its tolerance, so the change is
+   known to about 0.5 %); a small step between noisy shots would corrupt J. Measured against 100x:
+   warm-started sweeps 10 % cheaper, cold solves at rtol 1e-8 3 % dearer. */
+static void vb__broyden(double Jm[2][2], const double dx[2], const double F[2], const double Fn[2], double noise)
+{
+    double dd = dx[0] * dx[0] + dx[1] * dx[1];
+    if (dd > 0.0 && vb__max(fabs(Fn[0] - F[0]), fabs(Fn[1] - F[1])) > 20.0 * noise) {
+        double r0 = Fn[0] - F[0] - (Jm[0][0] * dx[0] + Jm[0][1] * dx[1]);
+        double r1 = Fn[1] - F[1] - (Jm[1][0] * dx[0] + Jm[1][1] * dx[1]);
+        Jm[0][0] += r0 * dx[0] / dd; Jm[0][1] += r0 * dx[1] / dd;
+        Jm[1][0] += r1 * dx[0] / dd; Jm[1][1] += r1 * dx[1] / dd;
+    }
+}
+
+static void vb__polish_prev(const vb_shot *sh, vb__polish_out *out)
+{
+    out->prev_zm = sh->y_end[VB_M1] / sh->y_end[VB_M0];
+    out->prev_Tm = sh->y_end[VB_M2] / sh->y_end[VB_M0];
+}
+
 static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)[2], const vb_shot *first,
                       double tol_start, vb_profile *prof, vb__polish_out *out)
 {
@@ -3327,96 +3456,34 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
        few 1e-4 (their errors are correlated: same step sequence), which is all Newton needs. tol_start > 0
        replaces the 1e-3 (a solution in a narrow band of T0*, like the denser one near a bed's capacity,
        needs finer shots to stay in it). */
-    const double rtol = S->m->p.rtol, h = 1e-3;
+    const double rtol = S->m->p.rtol;
     double tol0 = vb__max(rtol, tol_start > 0.0 ? tol_start : 1e-3), tol_prev;
     double x[2], F[2], Jm[2][2], xn[2], Fn[2];
     vb_shot sh;
     double lin = 1e-3; /* linear contraction per step: the Jacobian's relative error (finite differences) */
-    int k, j, st, have_jac = 0, stalls = 0, refreshed = 0;
+    int k, j, st, stalls = 0, refreshed = 0;
     x[0] = log(eta0);
     x[1] = log(T0);
-    if (first && first->outcome == VB_SHOT_REACHED_TOP && first->eta0 == eta0 && first->T0 == T0) {
-        sh = *first; /* the coarse phase's root shot, at tol0 already: not shot again */
-        st = vb__polish_F(S->m, &sh, F);
-    } else {
-        st = vb__polish_eval(S, x, tol0, F, &sh, NULL);
-        /* a guess in a narrow band of T0* (a dense solution near eta = 1/4) can collapse at a coarse
-           tolerance and reach the top at a finer one: then the whole polish runs finer */
-        if (st != VB_OK && sh.outcome != VB_SHOT_REACHED_TOP && sh.outcome != VB_SHOT_FAILED && tol0 > 1e-6) {
-            double keep = tol0;
-            tol0 = vb__max(rtol, 1e-6);
-            st = vb__polish_eval(S, x, tol0, F, &sh, NULL);
-            if (st != VB_OK) tol0 = keep; /* just too cold: warmed up below at the cheap tolerance */
-        }
+    st = vb__polish_start(S, eta0, T0, first, x, &tol0, F, &sh);
+    if (st != VB_OK) return st;
+    vb__polish_prev(&sh, out);
+    if (jac && vb__finite(jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0]) &&
+        jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0] != 0.0) {
+        memcpy(Jm, jac, sizeof Jm); /* a nearby solution's Jacobian: no finite differences needed */
+        lin = 1e-2;                 /* off by about the change in the bed */
+    } else if ((st = vb__polish_jacobian(S, x, F, &tol0, Jm, &sh)) != VB_OK) {
+        return st;
     }
     tol_prev = tol0;
-    for (k = 0; st != VB_OK && sh.outcome != VB_SHOT_REACHED_TOP && sh.outcome != VB_SHOT_FAILED && k < 6; ++k) {
-        /* a guess from a weaker-driven neighbour is too cold and collapses: warm it up (growing steps) */
-        x[1] += 0.05 * (1 << k);
-        st = vb__polish_eval(S, x, tol0, F, &sh, NULL);
-    }
-    if (st != VB_OK) return st;
-    out->prev_zm = sh.y_end[VB_M1] / sh.y_end[VB_M0];
-    out->prev_Tm = sh.y_end[VB_M2] / sh.y_end[VB_M0];
-    if (jac && VB__USE_NEIGHBOUR_JAC) {
-        double det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
-        if (vb__finite(det) && det != 0.0) {
-            memcpy(Jm, jac, sizeof Jm); /* a nearby solution's Jacobian: no finite differences needed */
-            have_jac = 1;
-            lin = 1e-2; /* a neighbour's Jacobian is off by about the change in the bed */
-        }
-    }
-    for (j = 0; j < 2 && !have_jac; ++j) {
-        /* forward differences of cheap shots; backward if forward leaves the basin, then both a hundred
-           times shorter (a narrow band) */
-        double xs[2], Fs[2], hj = h;
-        int tries;
-        xs[0] = x[0];
-        xs[1] = x[1];
-        for (tries = 0;; ++tries) {
-            hj = (tries & 1 ? -h : h) * (tries >= 2 ? 1e-2 : 1.0);
-            xs[j] = x[j] + hj;
-            st = vb__polish_eval(S, xs, tol0, Fs, &sh, NULL);
-            if (st == VB_OK) break;
-            if (tries >= 3 && tol0 > 1e-6 && sh.outcome != VB_SHOT_FAILED && st == VB_ERR_NO_CONVERGENCE) {
-                /* a band too narrow for the coarse shots (a dense solution at its branch's end: measured
-                   collapsing 1e-5 away at 1e-3): the whole polish runs at 1e-6 from here, from this F */
-                tol0 = vb__max(rtol, 1e-6);
-                tol_prev = tol0;
-                st = vb__polish_eval(S, x, tol0, F, &sh, NULL);
-                if (st != VB_OK) return st;
-                j = -1; /* both differences again, at the new tolerance */
-                break;
-            }
-            if (tries >= 3) return st;
-        }
-        if (j < 0) continue;
-        Jm[0][j] = (Fs[0] - F[0]) / hj;
-        Jm[1][j] = (Fs[1] - F[1]) / hj;
-    }
     for (k = 0; k < 40; ++k) {
-        double det = Jm[0][0] * Jm[1][1] - Jm[0][1] * Jm[1][0], dx[2], step, f = vb__maxabs2(F), tol, dd;
+        double det = Jm[0][0] * Jm[1][1] - Jm[0][1] * Jm[1][0], dx[2], step, f = vb__maxabs2(F), tol;
         int tries;
         if (!(fabs(det) > 0.0) || !vb__finite(det)) return VB_ERR_NO_CONVERGENCE;
         dx[0] = (-F[0] * Jm[1][1] + F[1] * Jm[0][1]) / det;
         dx[1] = (-F[1] * Jm[0][0] + F[0] * Jm[1][0]) / det;
-        step = vb__max(fabs(dx[0]), fabs(dx[1]));
+        step = vb__maxabs2(dx);
         if (step > 0.2) { dx[0] *= 0.2 / step; dx[1] *= 0.2 / step; } /* stay near the basin */
-        /* the tolerance this shot needs. Its residual will be about pred = max(|F|^2, lin |F|) (Newton's
-           quadratic term, and the linear one of an approximate Jacobian), and no better than the last
-           shot's noise (measured: a shot's F is good to 0.03-0.1 of its tolerance). If pred is within
-           rtol, this shot is the answer and runs at rtol. If only the next step should land within rtol,
-           this shot need only resolve F to about rtol: 3 rtol does (a measured 5-10 % cheaper than rtol,
-           and the step after it then lands in one full-tolerance shot instead of two). Otherwise a shot
-           ten times finer than the residual it must resolve. */
-        {
-            double pred = vb__max(vb__max(f * f, lin * f), 0.1 * tol_prev); /* F itself is only this good */
-            double pred2 = vb__max(pred * pred, lin * pred);
-            if (pred <= 0.5 * rtol) tol = rtol;                              /* this shot should be the answer */
-            else if (pred2 <= rtol) tol = vb__min(tol0, 3.0 * rtol);         /* the next one should be */
-            else tol = vb__min(tol0, vb__max(rtol, 0.1 * pred));
-            if (tol < 2.0 * rtol) tol = rtol;
-        }
+        tol = vb__polish_tol(f, lin, tol_prev, tol0, rtol);
         for (tries = 0;; ++tries) {
             xn[0] = x[0] + dx[0];
             xn[1] = x[1] + dx[1];
@@ -3428,10 +3495,11 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
         }
         out->iterations = k + 1;
         if (tol == rtol && fabs(sh.J_end / sh.J0) <= rtol && fabs(Fn[1]) <= rtol) {
-            double rem0 = (-Fn[0] * Jm[1][1] + Fn[1] * Jm[0][1]) / det, rem1 = (-Fn[1] * Jm[0][0] + Fn[0] * Jm[1][0]) / det;
-            double last = vb__max(fabs(dx[0]), fabs(dx[1]));
+            double rem[2], last = vb__maxabs2(dx);
+            rem[0] = (-Fn[0] * Jm[1][1] + Fn[1] * Jm[0][1]) / det;
+            rem[1] = (-Fn[1] * Jm[0][0] + Fn[0] * Jm[1][0]) / det;
             out->fin = sh;
-            out->root_scale = last > 0.0 ? vb__max(fabs(rem0), fabs(rem1)) / last : 0.0;
+            out->root_scale = last > 0.0 ? vb__maxabs2(rem) / last : 0.0;
             memcpy(out->jac, Jm, sizeof Jm);
             return VB_OK;
         }
@@ -3441,36 +3509,15 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
         if (stalls >= 2) {
             /* a Jacobian Broyden cannot mend (steps too small to see above the noise, as in a narrow band of
                T0*): once, fresh forward differences at the new point, short (1e-6) and at full tolerance */
-            double xs[2], Fs[2];
             if (refreshed) return VB_ERR_NO_CONVERGENCE;
             refreshed = 1;
-            for (j = 0; j < 2; ++j) {
-                xs[0] = xn[0];
-                xs[1] = xn[1];
-                xs[j] += 1e-6;
-                if (vb__polish_eval(S, xs, rtol, Fs, &sh, NULL) != VB_OK) return VB_ERR_NO_CONVERGENCE;
-                Jm[0][j] = (Fs[0] - Fn[0]) / 1e-6;
-                Jm[1][j] = (Fs[1] - Fn[1]) / 1e-6;
-            }
+            for (j = 0; j < 2; ++j)
+                if (vb__polish_column(S, xn, Fn, j, 1e-6, rtol, Jm, &sh) != VB_OK) return VB_ERR_NO_CONVERGENCE;
             stalls = 0;
-            x[0] = xn[0]; x[1] = xn[1];
-            F[0] = Fn[0]; F[1] = Fn[1];
-            tol_prev = tol;
-            continue;
+        } else {
+            vb__broyden(Jm, dx, F, Fn, vb__max(tol, tol_prev));
+            vb__polish_prev(&sh, out);
         }
-        /* Broyden: J += ((Fn - F) - J dx) dx^T / |dx|^2, only when the change in F stands above the shots'
-           noise: twenty times their tolerances (a shot's F is good to 0.03-0.1 of its tolerance, so the change
-           is known to about 0.5 %); a small step between noisy shots would corrupt J. Measured against 100x:
-           warm-started sweeps 10 % cheaper, cold solves at rtol 1e-8 3 % dearer. */
-        dd = dx[0] * dx[0] + dx[1] * dx[1];
-        if (dd > 0.0 && vb__max(fabs(Fn[0] - F[0]), fabs(Fn[1] - F[1])) > 20.0 * vb__max(tol, tol_prev)) {
-            double r0 = Fn[0] - F[0] - (Jm[0][0] * dx[0] + Jm[0][1] * dx[1]);
-            double r1 = Fn[1] - F[1] - (Jm[1][0] * dx[0] + Jm[1][1] * dx[1]);
-            Jm[0][0] += r0 * dx[0] / dd; Jm[0][1] += r0 * dx[1] / dd;
-            Jm[1][0] += r1 * dx[0] / dd; Jm[1][1] += r1 * dx[1] / dd;
-        }
-        out->prev_zm = sh.y_end[VB_M1] / sh.y_end[VB_M0];
-        out->prev_Tm = sh.y_end[VB_M2] / sh.y_end[VB_M0];
         x[0] = xn[0]; x[1] = xn[1];
         F[0] = Fn[0]; F[1] = Fn[1];
         tol_prev = tol;
@@ -4666,6 +4713,336 @@ VB_API int vb_sweep(const vb_params *base, const double *N, int nN, const double
     return first;
 }
 
+/* ------------------------------------------------------------------------------------------------
+   Embedding. Inverse problem: Brent on x = ln V* with residual ln(value(V*)/target). In ln V* both z_m* and T_m* are
+   close to power laws (the paper's table 2: z_m* ~ V*^1.3, T_m* ~ V*^2), so the residual is nearly linear
+   there and Brent converges in a few solves; it is also bounded away from the singular V* -> 0.
+   ------------------------------------------------------------------------------------------------ */
+#define VB__TARGET_MAX_ITER 200  /* Brent evaluations */
+/* Warm starts only from beds with eta0 below this. Near the dense end (eta0 -> 1/4, V* ~ 0.24-0.3 for the
+   default bed) the model has a second, denser solution close to the first, and a warm-started solve can
+   converge to it (measured: at V* = 0.3, warm from V* = 0.2786 gives eta0 0.2385, z_m* 1.375, where the
+   cold solve gives eta0 0.2348, z_m* 1.497); the inverse problem needs the branch on which z_m* rises
+   with V*, which is the one vb_solve finds cold. Below 0.2 the two are far apart. */
+#define VB__TARGET_WARM_ETA_MAX 0.2
+
+typedef struct vb__target_ctx {
+    vb_params q;          /* working copy: V and the warm start change with every solve */
+    vb_target_kind what;
+    double ln_target;
+    vb_result last;       /* the last successful solve (warm start, and the answer if Brent ends on it) */
+    double last_x;
+    int have_last;
+    vb_counts work; /* totals over all solves */
+    vb_second_check second_check;             /* the caller's: applied to the answer alone */
+} vb__target_ctx;
+
+/* One solve at V* = exp(x), warm-started from the previous success; *f = ln(value/target). */
+static int vb__target_eval(vb__target_ctx *c, double x, double *f)
+{
+    vb_result r;
+    double val;
+    int st;
+    memset(&r, 0, sizeof r);
+    if (c->have_last) { /* the previous solution is the nearest known one: start the shooting there, carried
+                           along the typical scaling T0 ~ V^1.75, eta0 ~ V^-1.3 (as vb_sweep does) */
+        double ratio = exp(x) / c->q.V;
+        vb_params_warm_start(&c->q, &c->last);
+        c->q.guess_T0 *= pow(ratio, 1.75);
+        c->q.guess_eta0 = vb__min(c->q.guess_eta0 * pow(ratio, -1.3), 0.24);
+    }
+    c->q.V = exp(x);
+    if (c->q.guess_eta0 >= VB__TARGET_WARM_ETA_MAX) c->q.guess_eta0 = c->q.guess_T0 = 0.0; /* cold */
+    st = vb_solve(&c->q, &r, NULL);
+    vb__counts_add(&c->work, &r.work);
+    if (st != VB_OK) return st;
+    val = c->what == VB_TARGET_TM ? r.Tm : r.zm;
+    if (!(val > 0.0) || val != val || val > DBL_MAX) return VB_ERR_NONFINITE;
+    *f = log(val) - c->ln_target;
+    c->last = r;
+    c->last_x = x;
+    c->have_last = 1;
+    return VB_OK;
+}
+
+/* The second-solution search for the answer (c->last), as the caller's second_check asks: a warm solve
+   there (it lands on the answer itself: same bed, same start) with the search on. */
+static void vb__target_second(vb__target_ctx *c)
+{
+    vb_params q = c->q;
+    vb_result r;
+    if (c->second_check == VB_SECOND_NEVER || !c->have_last) return;
+    q.V = exp(c->last_x);
+    vb_params_warm_start(&q, &c->last);
+    q.second_check = c->second_check;
+    memset(&r, 0, sizeof r);
+    if (vb_solve(&q, &r, NULL) == VB_OK && fabs(r.eta0 / c->last.eta0 - 1.0) <= 1e-6) {
+        c->last.second_solution = r.second_solution;
+        c->last.second_eta0 = r.second_eta0;
+        c->last.second_T0 = r.second_T0;
+        c->last.second_zm = r.second_zm;
+        c->last.second_Tm = r.second_Tm;
+        c->last.second_eta_max = r.second_eta_max;
+    }
+    vb__counts_add(&c->work, &r.work);
+}
+
+static double vb__target_fn(void *user, double x, int *fail)
+{
+    double f = 0.0;
+    int st = vb__target_eval((vb__target_ctx *)user, x, &f);
+    if (st != VB_OK) {
+        *fail = st;
+        return 0.0;
+    }
+    return f;
+}
+
+/* The statuses by which vb_solve says that V* is below the fluidization edge (a solve that runs out of work
+   there is one of the near-edge beds the model cannot settle: counted as below). */
+static int vb__target_below_edge(int st)
+{
+    return st == VB_ERR_TOO_DENSE || st == VB_ERR_NOT_FLUIDIZED || st == VB_ERR_WORK_LIMIT;
+}
+
+/* The next step of the bracket search, |dx|: at most double the last one (a geometric expansion), and
+   less when the secant through the last two points predicts the crossing nearer: 1.5 times the predicted
+   distance plus 0.01, to land just beyond it. Blind doubling from V* = 1 down to the target 1.45 (near the
+   edge) probed V* = 0.125, 0.18, 0.23, each too_dense at ~0.3 s; the secant lands beside the root. */
+static double vb__target_step(double step, int have_prev, double x_prev, double f_prev, double x, double f)
+{
+    double s = 2.0 * step;
+    if (have_prev && x != x_prev) {
+        double slope = (f - f_prev) / (x - x_prev), pred;
+        if (slope > 0.0 && slope <= DBL_MAX) {
+            pred = 1.5 * fabs(f) / slope + 0.01;
+            if (pred < s) s = pred;
+        }
+    }
+    return s;
+}
+
+/* The bracket search's state: a below the target (or no fluidized bed there: EDGE), b above it. */
+enum { VB__WALK_UP, VB__WALK_DOWN, VB__WALK_EDGE, VB__WALK_BRACKETED, VB__WALK_EXACT, VB__WALK_OUT_OF_REACH };
+typedef struct vb__target_walk {
+    double a, b, fa, fb; /* ln V* and value - target at the bracket's ends */
+    double step;         /* the last step in ln V* */
+    int phase;           /* VB__WALK_* */
+} vb__target_walk;
+
+/* The first solve, at x0, decides which way to walk. Below the edge already: climb until the bed
+   fluidizes (none in the whole range: vb_solve's status says why). */
+static int vb__target_first(vb__target_ctx *c, double x0, double x_max, vb__target_walk *w)
+{
+    double x = x0, f = 0.0;
+    int st = vb__target_eval(c, x0, &f);
+    if (vb__target_below_edge(st)) {
+        while (vb__target_below_edge(st)) {
+            w->a = x; /* the last V* without a fluidized bed */
+            if (x >= x_max) return st;
+            x = x + w->step > x_max ? x_max : x + w->step;
+            w->step *= 2.0;
+            st = vb__target_eval(c, x, &f);
+        }
+        if (st != VB_OK) return st;
+        if (f > 0.0) { /* fluidized at x but already above the target: the edge decides */
+            w->b = x;
+            w->fb = f;
+            w->phase = VB__WALK_EDGE;
+            return VB_OK;
+        }
+    } else if (st != VB_OK) {
+        return st;
+    }
+    if (f < 0.0) {
+        w->a = x;
+        w->fa = f;
+        w->phase = VB__WALK_UP;
+    } else if (f > 0.0) {
+        w->b = x;
+        w->fb = f;
+        w->phase = VB__WALK_DOWN;
+    } else {
+        w->phase = VB__WALK_EXACT;
+    }
+    return VB_OK;
+}
+
+/* value(a) < target: walk up (vb__target_step) until it is exceeded. */
+static int vb__target_walk_up(vb__target_ctx *c, double x_max, vb__target_walk *w)
+{
+    while (w->phase == VB__WALK_UP) {
+        double x, f = 0.0;
+        int st;
+        if (w->a >= x_max) {
+            w->phase = VB__WALK_OUT_OF_REACH;
+            break;
+        }
+        x = w->a + w->step > x_max ? x_max : w->a + w->step;
+        st = vb__target_eval(c, x, &f);
+        if (st != VB_OK) return st;
+        if (f >= 0.0) {
+            w->b = x;
+            w->fb = f;
+            w->phase = f > 0.0 ? VB__WALK_BRACKETED : VB__WALK_EXACT;
+        } else {
+            w->step = vb__target_step(w->step, 1, w->a, w->fa, x, f);
+            w->a = x;
+            w->fa = f;
+        }
+    }
+    return VB_OK;
+}
+
+/* value(b) > target: walk down until it falls below, or the bed stops fluidizing (EDGE). */
+static int vb__target_walk_down(vb__target_ctx *c, double x_min, vb__target_walk *w)
+{
+    while (w->phase == VB__WALK_DOWN) {
+        double x, f = 0.0;
+        int st;
+        if (w->b <= x_min) {
+            w->phase = VB__WALK_OUT_OF_REACH;
+            break;
+        }
+        x = w->b - w->step < x_min ? x_min : w->b - w->step;
+        st = vb__target_eval(c, x, &f);
+        if (vb__target_below_edge(st)) {
+            w->a = x;
+            w->phase = VB__WALK_EDGE;
+        } else if (st != VB_OK) {
+            return st;
+        } else if (f <= 0.0) {
+            w->a = x;
+            w->fa = f;
+            w->phase = f < 0.0 ? VB__WALK_BRACKETED : VB__WALK_EXACT;
+        } else {
+            w->step = vb__target_step(w->step, 1, w->b, w->fb, x, f);
+            w->b = x;
+            w->fb = f;
+        }
+    }
+    return VB_OK;
+}
+
+/* a: no fluidized bed, b: fluidized with value > target. The smallest value a fluidized bed has is at the
+   edge (values increase with V*), so bisect towards it until a fluidized V* undershoots the target (a
+   bracket), or the edge is resolved and the target is below every fluidized bed. Here a no_convergence
+   also counts as beyond the edge: vb_solve gives it in thin bands at the edge (default bed: near
+   V* = 0.2386-0.2389, where solves interleave ok / too_dense / no_convergence on a 1e-5 scale), which is
+   also why the edge is resolved only to VB_TARGET_EDGE_TOL. */
+static int vb__target_walk_edge(vb__target_ctx *c, vb__target_walk *w)
+{
+    while (w->phase == VB__WALK_EDGE) {
+        double x, f = 0.0;
+        int st;
+        if (w->b - w->a <= VB_TARGET_EDGE_TOL) {
+            w->phase = VB__WALK_OUT_OF_REACH;
+            break;
+        }
+        x = 0.5 * (w->a + w->b);
+        st = vb__target_eval(c, x, &f);
+        if (vb__target_below_edge(st) || st == VB_ERR_NO_CONVERGENCE) {
+            w->a = x;
+        } else if (st != VB_OK) {
+            return st;
+        } else if (f > 0.0) {
+            w->b = x;
+            w->fb = f;
+        } else {
+            w->a = x;
+            w->fa = f;
+            w->phase = f < 0.0 ? VB__WALK_BRACKETED : VB__WALK_EXACT;
+        }
+    }
+    return VB_OK;
+}
+
+/* The answer's parameters: p with the V* found and the solution as the next call's guess. */
+static void vb__target_params(const vb_params *p, const vb__target_ctx *c, vb_params *out_params)
+{
+    *out_params = *p;
+    out_params->V = exp(c->last_x);
+    out_params->guess_eta0 = c->last.eta0;
+    out_params->guess_T0 = c->last.T0;
+}
+
+VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double target, double V_guess,
+                           vb_params *out_params, vb_result *out)
+{
+    vb__target_ctx c;
+    vb__target_walk w;
+    vb_root root;
+    double x_min = log(VB_TARGET_V_MIN), x_max = log(VB_TARGET_V_MAX), x0, f = 0.0, xtol;
+    int st;
+    if (!out) return VB_ERR_INVALID_ARGUMENT;
+    memset(out, 0, sizeof *out);
+    memset(&c, 0, sizeof c);
+    memset(&w, 0, sizeof w);
+    if (!p || !out_params || (what != VB_TARGET_ZM && what != VB_TARGET_TM) || !(target > 0.0) ||
+        !(target <= DBL_MAX) || !(V_guess >= 0.0) || !(V_guess <= DBL_MAX)) {
+        st = VB_ERR_INVALID_ARGUMENT;
+        goto fail;
+    }
+    *out_params = *p;
+    c.q = *p;
+    c.q.V = 1.0; /* p->V is not an input: validate the rest */
+    c.second_check = p->second_check;
+    if (vb_params_problem(&c.q)) {
+        st = VB_ERR_INVALID_ARGUMENT;
+        goto fail;
+    }
+    c.what = what;
+    c.ln_target = log(target);
+    c.q.second_check = VB_SECOND_NEVER; /* the search's solves: only the answer is checked (at the end) */
+    /* Brent's tolerance in ln V*: the solve's own relative accuracy (z_m*, T_m* are good to about rtol,
+       and d ln z_m* / d ln V* is of order 1), so a tighter one would only chase the solver's noise. */
+    xtol = p->rtol > 0.0 ? p->rtol : 1e-8;
+
+    /* A guess is probably close (a control loop's previous answer): small first steps; cold: factor 2. */
+    if (V_guess > 0.0) {
+        x0 = log(V_guess);
+        x0 = x0 < x_min ? x_min : (x0 > x_max ? x_max : x0);
+        w.step = 0.05;
+    } else {
+        x0 = 0.0;
+        w.step = log(2.0);
+    }
+    st = vb__target_first(&c, x0, x_max, &w);
+    if (st == VB_OK) st = vb__target_walk_up(&c, x_max, &w);
+    if (st == VB_OK) st = vb__target_walk_down(&c, x_min, &w);
+    if (st == VB_OK) st = vb__target_walk_edge(&c, &w);
+    if (st != VB_OK) goto fail;
+    if (w.phase == VB__WALK_OUT_OF_REACH) {
+        /* the last success is the reachable end nearest the target: b (edge), or a range end */
+        st = VB_ERR_TARGET_OUT_OF_REACH;
+        vb__target_params(p, &c, out_params);
+        goto fail;
+    }
+    if (w.phase == VB__WALK_BRACKETED) {
+        st = vb_brent(vb__target_fn, &c, w.a, w.b, &w.fa, &w.fb, xtol, 0.0, VB__TARGET_MAX_ITER, &root);
+        if (st != VB_OK) goto fail;
+        if (!(c.have_last && c.last_x == root.x)) { /* Brent's best point was not its last evaluation */
+            st = vb__target_eval(&c, root.x, &f);
+            if (st != VB_OK) goto fail;
+        }
+    }
+    vb__target_second(&c);
+    /* the answer is the last successful solve */
+    *out = c.last;
+    out->work = c.work;
+    vb__target_params(p, &c, out_params);
+    return VB_OK;
+
+fail:
+    memset(out, 0, sizeof *out);
+    out->work = c.work;
+    out->status = st;
+    return st;
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Statistics over solved grids: the scaling laws of section 6 (log-log fits of z_m*, T_m* against N, V*)
+   ------------------------------------------------------------------------------------------------ */
 /* Solve the 3x3 normal equations A x = b by Gaussian elimination with partial pivoting; inverse diag too. */
 static int vb__solve3(double A[3][3], double b[3], double x[3], double inv_diag[3])
 {
@@ -4787,303 +5164,6 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
             }
         }
     return VB_OK;
-}
-
-/* ------------------------------------------------------------------------------------------------
-   Embedding. Inverse problem: Brent on x = ln V* with residual ln(value(V*)/target). In ln V* both z_m* and T_m* are
-   close to power laws (the paper's table 2: z_m* ~ V*^1.3, T_m* ~ V*^2), so the residual is nearly linear
-   there and Brent converges in a few solves; it is also bounded away from the singular V* -> 0.
-   ------------------------------------------------------------------------------------------------ */
-#define VB__TARGET_MAX_ITER 200  /* Brent evaluations */
-/* Warm starts only from beds with eta0 below this. Near the dense end (eta0 -> 1/4, V* ~ 0.24-0.3 for the
-   default bed) the model has a second, denser solution close to the first, and a warm-started solve can
-   converge to it (measured: at V* = 0.3, warm from V* = 0.2786 gives eta0 0.2385, z_m* 1.375, where the
-   cold solve gives eta0 0.2348, z_m* 1.497); the inverse problem needs the branch on which z_m* rises
-   with V*, which is the one vb_solve finds cold. Below 0.2 the two are far apart. */
-#define VB__TARGET_WARM_ETA_MAX 0.2
-
-typedef struct vb__target_ctx {
-    vb_params q;          /* working copy: V and the warm start change with every solve */
-    vb_target_kind what;
-    double ln_target;
-    vb_result last;       /* the last successful solve (warm start, and the answer if Brent ends on it) */
-    double last_x;
-    int have_last;
-    vb_counts work; /* totals over all solves */
-    vb_second_check second_check;             /* the caller's: applied to the answer alone */
-} vb__target_ctx;
-
-/* One solve at V* = exp(x), warm-started from the previous success; *f = ln(value/target). */
-static int vb__target_eval(vb__target_ctx *c, double x, double *f)
-{
-    vb_result r;
-    double val;
-    int st;
-    memset(&r, 0, sizeof r);
-    if (c->have_last) { /* the previous solution is the nearest known one: start the shooting there, carried
-                           along the typical scaling T0 ~ V^1.75, eta0 ~ V^-1.3 (as vb_sweep does) */
-        double ratio = exp(x) / c->q.V;
-        vb_params_warm_start(&c->q, &c->last);
-        c->q.guess_T0 *= pow(ratio, 1.75);
-        c->q.guess_eta0 = vb__min(c->q.guess_eta0 * pow(ratio, -1.3), 0.24);
-    }
-    c->q.V = exp(x);
-    if (c->q.guess_eta0 >= VB__TARGET_WARM_ETA_MAX) c->q.guess_eta0 = c->q.guess_T0 = 0.0; /* cold */
-    st = vb_solve(&c->q, &r, NULL);
-    vb__counts_add(&c->work, &r.work);
-    if (st != VB_OK) return st;
-    val = c->what == VB_TARGET_TM ? r.Tm : r.zm;
-    if (!(val > 0.0) || val != val || val > DBL_MAX) return VB_ERR_NONFINITE;
-    *f = log(val) - c->ln_target;
-    c->last = r;
-    c->last_x = x;
-    c->have_last = 1;
-    return VB_OK;
-}
-
-/* The second-solution search for the answer (c->last), as the caller's second_check asks: a warm solve
-   there (it lands on the answer itself: same bed, same start) with the search on. */
-static void vb__target_second(vb__target_ctx *c)
-{
-    vb_params q = c->q;
-    vb_result r;
-    if (c->second_check == VB_SECOND_NEVER || !c->have_last) return;
-    q.V = exp(c->last_x);
-    vb_params_warm_start(&q, &c->last);
-    q.second_check = c->second_check;
-    memset(&r, 0, sizeof r);
-    if (vb_solve(&q, &r, NULL) == VB_OK && fabs(r.eta0 / c->last.eta0 - 1.0) <= 1e-6) {
-        c->last.second_solution = r.second_solution;
-        c->last.second_eta0 = r.second_eta0;
-        c->last.second_T0 = r.second_T0;
-        c->last.second_zm = r.second_zm;
-        c->last.second_Tm = r.second_Tm;
-        c->last.second_eta_max = r.second_eta_max;
-    }
-    vb__counts_add(&c->work, &r.work);
-}
-
-static double vb__target_fn(void *user, double x, int *fail)
-{
-    double f = 0.0;
-    int st = vb__target_eval((vb__target_ctx *)user, x, &f);
-    if (st != VB_OK) {
-        *fail = st;
-        return 0.0;
-    }
-    return f;
-}
-
-/* The statuses by which vb_solve says that V* is below the fluidization edge (a solve that runs out of work
-   there is one of the near-edge beds the model cannot settle: counted as below). */
-static int vb__target_below_edge(int st)
-{
-    return st == VB_ERR_TOO_DENSE || st == VB_ERR_NOT_FLUIDIZED || st == VB_ERR_WORK_LIMIT;
-}
-
-/* The next step of the bracket search, |dx|: at most double the last one (a geometric expansion), and
-   less when the secant through the last two points predicts the crossing nearer: 1.5 times the predicted
-   distance plus 0.01, to land just beyond it. Blind doubling from V* = 1 down to the target 1.45 (near the
-   edge) probed V* = 0.125, 0.18, 0.23, each too_dense at ~0.3 s; the secant lands beside the root. */
-static double vb__target_step(double step, int have_prev, double x_prev, double f_prev, double x, double f)
-{
-    double s = 2.0 * step;
-    if (have_prev && x != x_prev) {
-        double slope = (f - f_prev) / (x - x_prev), pred;
-        if (slope > 0.0 && slope <= DBL_MAX) {
-            pred = 1.5 * fabs(f) / slope + 0.01;
-            if (pred < s) s = pred;
-        }
-    }
-    return s;
-}
-
-VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double target, double V_guess,
-                           vb_params *out_params, vb_result *out)
-{
-    enum { UP, DOWN, EDGE, BRACKETED, EXACT, OUT_OF_REACH };
-    vb__target_ctx c;
-    vb_root root;
-    double x_min = log(VB_TARGET_V_MIN), x_max = log(VB_TARGET_V_MAX);
-    double x, x0, step, a = 0.0, b = 0.0, fa = 0.0, fb = 0.0, f = 0.0, xtol;
-    int st, phase;
-    if (!out) return VB_ERR_INVALID_ARGUMENT;
-    memset(out, 0, sizeof *out);
-    memset(&c, 0, sizeof c);
-    if (!p || !out_params || (what != VB_TARGET_ZM && what != VB_TARGET_TM) || !(target > 0.0) ||
-        !(target <= DBL_MAX) || !(V_guess >= 0.0) || !(V_guess <= DBL_MAX)) {
-        st = VB_ERR_INVALID_ARGUMENT;
-        goto fail;
-    }
-    *out_params = *p;
-    c.q = *p;
-    c.q.V = 1.0; /* p->V is not an input: validate the rest */
-    c.second_check = p->second_check;
-    if (vb_params_problem(&c.q)) {
-        st = VB_ERR_INVALID_ARGUMENT;
-        goto fail;
-    }
-    c.what = what;
-    c.ln_target = log(target);
-    c.q.second_check = VB_SECOND_NEVER; /* the search's solves: only the answer is checked (at the end) */
-    /* Brent's tolerance in ln V*: the solve's own relative accuracy (z_m*, T_m* are good to about rtol,
-       and d ln z_m* / d ln V* is of order 1), so a tighter one would only chase the solver's noise. */
-    xtol = p->rtol > 0.0 ? p->rtol : 1e-8;
-
-    /* A guess is probably close (a control loop's previous answer): small first steps; cold: factor 2. */
-    if (V_guess > 0.0) {
-        x0 = log(V_guess);
-        x0 = x0 < x_min ? x_min : (x0 > x_max ? x_max : x0);
-        step = 0.05;
-    } else {
-        x0 = 0.0;
-        step = log(2.0);
-    }
-    st = vb__target_eval(&c, x0, &f);
-    if (vb__target_below_edge(st)) {
-        /* below the edge already: climb until the bed fluidizes */
-        a = x = x0;
-        while (vb__target_below_edge(st)) {
-            a = x; /* the last V* without a fluidized bed */
-            if (x >= x_max) goto fail; /* none in the whole range: vb_solve's status says why */
-            x = x + step > x_max ? x_max : x + step;
-            step *= 2.0;
-            st = vb__target_eval(&c, x, &f);
-        }
-        if (st != VB_OK) goto fail;
-        if (f > 0.0) { /* fluidized at x but already above the target: the edge decides */
-            b = x;
-            fb = f;
-            phase = EDGE;
-        } else {
-            a = x;
-            fa = f;
-            phase = f < 0.0 ? UP : EXACT;
-        }
-    } else if (st != VB_OK) {
-        goto fail;
-    } else if (f < 0.0) {
-        a = x0;
-        fa = f;
-        phase = UP;
-    } else if (f > 0.0) {
-        b = x0;
-        fb = f;
-        phase = DOWN;
-    } else {
-        phase = EXACT;
-    }
-
-    /* value(a) < target: walk up (vb__target_step) until it is exceeded */
-    while (phase == UP) {
-        if (a >= x_max) {
-            phase = OUT_OF_REACH;
-            break;
-        }
-        x = a + step > x_max ? x_max : a + step;
-        st = vb__target_eval(&c, x, &f);
-        if (st != VB_OK) goto fail;
-        if (f >= 0.0) {
-            b = x;
-            fb = f;
-            phase = f > 0.0 ? BRACKETED : EXACT;
-        } else {
-            step = vb__target_step(step, 1, a, fa, x, f);
-            a = x;
-            fa = f;
-        }
-    }
-    /* value(b) > target: walk down until it falls below, or the bed stops fluidizing */
-    while (phase == DOWN) {
-        if (b <= x_min) {
-            phase = OUT_OF_REACH;
-            break;
-        }
-        x = b - step < x_min ? x_min : b - step;
-        st = vb__target_eval(&c, x, &f);
-        if (vb__target_below_edge(st)) {
-            a = x;
-            phase = EDGE;
-        } else if (st != VB_OK) {
-            goto fail;
-        } else if (f <= 0.0) {
-            a = x;
-            fa = f;
-            phase = f < 0.0 ? BRACKETED : EXACT;
-        } else {
-            step = vb__target_step(step, 1, b, fb, x, f);
-            b = x;
-            fb = f;
-        }
-    }
-    /* a: no fluidized bed, b: fluidized with value > target. The smallest value a fluidized bed has is at
-       the edge (values increase with V*), so bisect towards it until a fluidized V* undershoots the target
-       (a bracket), or the edge is resolved and the target is below every fluidized bed. Here a
-       no_convergence also counts as beyond the edge: vb_solve gives it in thin bands at the edge (default
-       bed: near V* = 0.2386-0.2389, where solves interleave ok / too_dense / no_convergence on a 1e-5
-       scale), which is also why the edge is resolved only to VB_TARGET_EDGE_TOL. */
-    while (phase == EDGE) {
-        if (b - a <= VB_TARGET_EDGE_TOL) {
-            phase = OUT_OF_REACH;
-            break;
-        }
-        x = 0.5 * (a + b);
-        st = vb__target_eval(&c, x, &f);
-        if (vb__target_below_edge(st) || st == VB_ERR_NO_CONVERGENCE) {
-            a = x;
-        } else if (st != VB_OK) {
-            goto fail;
-        } else if (f > 0.0) {
-            b = x;
-            fb = f;
-        } else {
-            a = x;
-            fa = f;
-            phase = f < 0.0 ? BRACKETED : EXACT;
-        }
-    }
-    if (phase == OUT_OF_REACH) {
-        /* the last success is the reachable end nearest the target: b (edge), or a range end */
-        st = VB_ERR_TARGET_OUT_OF_REACH;
-        out_params->V = exp(c.last_x);
-        out_params->guess_eta0 = c.last.eta0;
-        out_params->guess_T0 = c.last.T0;
-        goto fail;
-    }
-    if (phase == BRACKETED) {
-        st = vb_brent(vb__target_fn, &c, a, b, &fa, &fb, xtol, 0.0, VB__TARGET_MAX_ITER, &root);
-        if (st != VB_OK) goto fail;
-        if (!(c.have_last && c.last_x == root.x)) { /* Brent's best point was not its last evaluation */
-            st = vb__target_eval(&c, root.x, &f);
-            if (st != VB_OK) goto fail;
-        }
-    }
-    vb__target_second(&c);
-    /* the answer is the last successful solve */
-    *out = c.last;
-    out->work = c.work;
-    *out_params = *p;
-    out_params->V = exp(c.last_x);
-    out_params->guess_eta0 = c.last.eta0;
-    out_params->guess_T0 = c.last.T0;
-    return VB_OK;
-
-fail:
-    memset(out, 0, sizeof *out);
-    out->work = c.work;
-    out->status = st;
-    return st;
-}
-
-VB_API double vb_amplitude_from_V(double V, double freq, double d, double g)
-{
-    if (!vb__finite(g)) return NAN; /* before the test for 0 (see vb_params_from_physical) */
-    if (g == 0.0) g = 9.81; /* as vb_physical */
-    if (!(V > 0.0) || !(freq > 0.0) || !(d > 0.0) || !(g > 0.0) || V > DBL_MAX || freq > DBL_MAX || d > DBL_MAX ||
-        g > DBL_MAX)
-        return NAN;
-    /* V^2 = A0^2 omega^2 / 2 (vb_params_from_physical), V = V* sqrt(g d), omega = 2 pi f */
-    return sqrt(2.0) * V * sqrt(g * d) / (2.0 * 3.14159265358979323846 * freq);
 }
 
 /* ------------------------------------------------------------------------------------------------
