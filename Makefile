@@ -42,8 +42,14 @@ test check: $(BUILD)/vibrobed
 	@set -e; for t in $(TESTS); do echo "== $$t"; VB_CLI=./$(BUILD)/vibrobed ./$$t; done
 	@./tests/alloc-check.sh ./$(BUILD)/vibrobed
 	@for c in $(CC) clang; do command -v $$c >/dev/null 2>&1 || continue; \
-	  $$c $(WARN) -O2 -ffast-math -I. -o $(BUILD)/fastmath_$$c tests/fastmath/fastmath.c -lm && \
+	  $$c $(WARN) -Wdouble-promotion -O2 -ffast-math -I. -o $(BUILD)/fastmath_$$c tests/fastmath/fastmath.c -lm && \
 	  ./$(BUILD)/fastmath_$$c || exit 1; done
+	@$(CC) $(WARN) -Wdouble-promotion -O2 -I. -o $(BUILD)/cutout_full tests/cutout/cutout.c -lm
+	@$(CC) $(WARN) -Wdouble-promotion -O2 -DVB_NO_SINE -DVB_NO_DEM -DVB_NO_STATS -I. -o $(BUILD)/cutout_cut tests/cutout/cutout.c -lm
+	@./$(BUILD)/cutout_full > $(BUILD)/cutout_full.txt && ./$(BUILD)/cutout_cut > $(BUILD)/cutout_cut.txt && \
+	  cmp -s $(BUILD)/cutout_full.txt $(BUILD)/cutout_cut.txt && \
+	  echo "cutout: VB_NO_SINE VB_NO_DEM VB_NO_STATS build gives the same results" || \
+	  { echo "cutout: the cut build differs"; diff $(BUILD)/cutout_full.txt $(BUILD)/cutout_cut.txt; exit 1; }
 	@echo "all test programs passed"
 
 # The same tests under AddressSanitizer and UBSan.

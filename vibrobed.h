@@ -153,7 +153,9 @@ extern "C" {
       "no solution found: with a Knudsen top, N(eta0) jumps where the Knudsen transition enters the bed (at " \
       "the base, or at z_top); the search ended at such a jump with N inside it, and found no other branch")  \
     X(VB_ERR_NO_PROFILE, -18, "no_profile",                                                                  \
-      "the profile holds no solution: it was never filled, or the solve that used it failed")
+      "the profile holds no solution: it was never filled, or the solve that used it failed")                 \
+    X(VB_ERR_COMPILED_OUT, -19, "compiled_out",                                                                \
+      "the feature was compiled out of this build (VB_NO_SINE: the sinusoidal base)")
 
 typedef enum vb_status {
 #define VB__STATUS_ENUM(name, value, shortname, message) name = value,
@@ -201,7 +203,8 @@ typedef enum vb_flux_law {
     VB_FLUX_BREY = 0,     /* (2.9)-(2.17): J = -kappa dT/dz - mu d eta/dz (the paper's choice) */
     VB_FLUX_JENKINS = 1,  /* (2.18): Fourier with excluded-volume conductivity */
     VB_FLUX_FOURIER = 2,  /* (2.8) Kay-Nedderman with the Enskog collision rate including g0 */
-    VB_FLUX_FOURIER_NOG0 = 3 /* (2.8) with the dilute collision rate (g0 = 1) */
+    VB_FLUX_FOURIER_NOG0 = 3, /* (2.8) with the dilute collision rate (g0 = 1) */
+    VB_FLUX_COUNT             /* the number of laws (not a law) */
 } vb_flux_law;
 
 typedef enum vb_energy_input {
@@ -209,18 +212,21 @@ typedef enum vb_energy_input {
     VB_INPUT_RICHMAN = 1,      /* flat frictionless Gaussian-velocity boundary */
     VB_INPUT_KUMARAN = 2,      /* 16 T* V*^2: no base restitution, never extracts energy */
     VB_INPUT_WH_TABLE = 3,     /* Warr-Huntley from vb_params.ie_table (kind VB_IE_WARR_HUNTLEY, same e_b) */
-    VB_INPUT_SINE = 4          /* the sinusoidal base from vb_params.ie_table (kind VB_IE_SINE, same e_b) */
+    VB_INPUT_SINE = 4,         /* the sinusoidal base from vb_params.ie_table (kind VB_IE_SINE, same e_b) */
+    VB_INPUT_COUNT             /* the number of inputs (not an input) */
 } vb_energy_input;
 
 typedef enum vb_top {
     VB_TOP_HYDRO = 0,     /* J = 0 imposed at z_top (the paper's basic model) */
     VB_TOP_KNUDSEN_V = 1, /* section 5: Knudsen above eta < eta_v = sqrt(pi)/(24 T*) (5.1) */
-    VB_TOP_KNUDSEN_R = 2  /* section 5: Knudsen above eta < eta_r = sqrt(pi)/(24 R*) (5.2) */
+    VB_TOP_KNUDSEN_R = 2, /* section 5: Knudsen above eta < eta_r = sqrt(pi)/(24 R*) (5.2) */
+    VB_TOP_COUNT          /* the number of boundaries (not a boundary) */
 } vb_top;
 
 typedef enum vb_eos {
     VB_EOS_CARNAHAN_STARLING = 0, /* (2.3) */
-    VB_EOS_IDEAL = 1              /* (2.2) */
+    VB_EOS_IDEAL = 1,             /* (2.2) */
+    VB_EOS_COUNT                  /* the number of equations of state (not one) */
 } vb_eos;
 
 /* ================================================================================================
@@ -281,8 +287,10 @@ VB_API double vb_base_flux(double eta0, double T0, double ie); /* J0* of (3.1) *
    phase weighted by the approach speed, no gravity during the encounter, every repeated impact followed;
    a chain that collapses onto the accelerating base rides it and leaves where the base starts to
    decelerate, with the base's peak velocity A0 omega). V is the rms velocity A0 omega/sqrt(2), as for
-   --V everywhere. Derivation: docs/sine_base.md.
+   --V everywhere. Derivation: docs/sine_base.md. Cut out by VB_NO_SINE (tables of kind VB_IE_SINE are then
+   refused with VB_ERR_COMPILED_OUT).
    ------------------------------------------------------------------------------------------------ */
+#ifndef VB_NO_SINE
 /* Final upward speed of a grain that arrives at speed c and first meets the base at base phase `phase`
    (base position A0 sin(phase)); *n_impacts (may be NULL) gets the number of impacts, -1 for a collapse. */
 VB_API double vb_sine_exit_speed(double c, double V, double e_b, double phase, int *n_impacts);
@@ -292,6 +300,7 @@ VB_API double vb_sine_delta_v2(double c, double V, double e_b);
 /* I_e* of the sinusoidal base by the fixed rule of VB_SINE_RULE (about 1500 calls of vb_sine_delta_v2:
    seconds). Use a vb_ie_table of kind VB_IE_SINE for anything repeated. */
 VB_API double vb_ie_sine(double T, double V, double e_b);
+#endif /* VB_NO_SINE */
 
 /* ------------------------------------------------------------------------------------------------
    TABULATED ENERGY INPUT. G(theta) = I_e*(theta V^2, V) / V^4 for one e_b, as piecewise Chebyshev series
@@ -427,7 +436,8 @@ typedef enum vb_second_check {
    of the curve of solutions; docs/model.md section 7). */
 typedef enum vb_branch {
     VB_BRANCH_LOOSE = 0, /* the looser one (default): the state met first when grains are added to a dilute bed */
-    VB_BRANCH_DENSE = 1  /* the denser one past the fold, whose inverted layer nears eta = 1/4, where it exists */
+    VB_BRANCH_DENSE = 1, /* the denser one past the fold, whose inverted layer nears eta = 1/4, where it exists */
+    VB_BRANCH_COUNT      /* the number of branches (not a branch) */
 } vb_branch;
 
 typedef struct vb_params {
@@ -663,8 +673,9 @@ VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double targe
                            vb_params *out_params, vb_result *out);
 
 /* ================================================================================================
-   STATISTICS OVER SOLVED GRIDS (section 6)
+   STATISTICS OVER SOLVED GRIDS (section 6). Cut out by VB_NO_STATS.
    ================================================================================================ */
+#ifndef VB_NO_STATS
 /* Log-log least-squares fit of z_m* and T_m* against N and V* over a solved grid: ln y = a + b ln N + c ln V.
    Exponents with their standard errors, and the range of local slopes between grid neighbours. */
 typedef struct vb_scaling {
@@ -675,10 +686,12 @@ typedef struct vb_scaling {
     int n_points;                                  /* grid points used (status ok) */
 } vb_scaling;
 VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, const vb_result *grid, vb_scaling *out);
+#endif /* VB_NO_STATS */
 
 /* ================================================================================================
-   DEM INITIALIZER: M spheres of diameter d placed in the solved bed's steady state.
+   DEM INITIALIZER: M spheres of diameter d placed in the solved bed's steady state. Cut out by VB_NO_DEM.
    ================================================================================================ */
+#ifndef VB_NO_DEM
 /* A uniform random number generator supplied by the caller: return a value in [0, 1). */
 typedef double (*vb_uniform01_fn)(void *rng);
 
@@ -711,6 +724,7 @@ VB_API int vb_profile_sample_height(const vb_profile *prof, double u, double *z)
    Writing a file (e.g. LAMMPS data) is left to the caller: the library does no I/O. */
 VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, double g, int M,
                        vb_uniform01_fn uniform01, void *rng, double *xyz, double *vel, int *work);
+#endif /* VB_NO_DEM */
 
 #ifdef __cplusplus
 }
@@ -742,6 +756,7 @@ extern "C" {
 #define VB__PI 3.14159265358979323846
 #define VB__SQRT2 1.41421356237309504880
 #define VB__SQRTPI 1.77245385090551602730
+#define VB__NAN ((double)NAN) /* NAN is a float constant: converted explicitly, not promoted */
 
 /* Small helpers on the integrator's per-stage path: inlined, since a call per closure costs as much as
    the closure (measured: the shot's right-hand side with and without). */
@@ -1092,9 +1107,9 @@ VB_API double vb_ie_richman(double T, double V, double e_b)
 VB_API double vb_ie_kumaran(double T, double V) { return 16.0 * T * V * V; }
 
 /* ------------------------------------------------------------------------------------------------
-   Energy input: the sinusoidal base, and tables of I_e*
+   Energy input: the sinusoidal base (cut out by VB_NO_SINE)
    ------------------------------------------------------------------------------------------------ */
-
+#ifndef VB_NO_SINE
 #define VB__TWOPI (2.0 * VB__PI)
 #define VB__HALFPI (0.5 * VB__PI)
 
@@ -1512,9 +1527,10 @@ VB_API double vb_ie_sine(double T, double V, double e_b)
     vb__sine_rule_init(&R, e_b);
     return U2 * U2 * vb__sine_Ghat(&R, T / U2, NULL);
 }
+#endif /* VB_NO_SINE */
 
 /* ------------------------------------------------------------------------------------------------
-   The table
+   Energy input: tables of I_e*
    ------------------------------------------------------------------------------------------------ */
 /* The smooth scale sigma(theta) > 0 carrying G's asymptotes (see the declarations). */
 static double vb__ie_sigma(int kind, double e, double th)
@@ -1553,14 +1569,27 @@ static double vb__ie_table_inside(const vb_ie_table *t, double th)
 typedef struct vb__ie_exact {
     int kind;
     double e;
+#ifndef VB_NO_SINE
     const vb__sine_rule *R;
     const double *D;
+#endif
 } vb__ie_exact;
 
 static double vb__ie_exact_G(const vb__ie_exact *X, double th)
 {
+#ifndef VB_NO_SINE
     if (X->kind == VB_IE_SINE) return 4.0 * vb__sine_Ghat(X->R, 0.5 * th, X->D); /* G(th) = 4 Ghat(th/2) */
+#endif
     return vb_ie_warr_huntley(th, 1.0, X->e);
+}
+
+/* I_e* outside a table's domain: the exact evaluation of its kind. */
+static double vb__ie_table_exact(const vb_ie_table *t, double T, double V)
+{
+#ifndef VB_NO_SINE
+    if (t->kind == VB_IE_SINE) return vb_ie_sine(T, V, t->e_b);
+#endif
+    return vb_ie_warr_huntley(T, V, t->e_b);
 }
 
 static int vb__ie_table_fill(vb_ie_table *t, const vb__ie_exact *X)
@@ -1611,11 +1640,15 @@ VB_API int vb_ie_table_init(vb_ie_table *t, vb_ie_kind kind, double e_b)
     vb__ie_exact X;
     if (!t || !vb__finite(e_b) || !(e_b > 0.0) || !(e_b <= 1.0) || (kind != VB_IE_WARR_HUNTLEY && kind != VB_IE_SINE))
         return VB_ERR_INVALID_ARGUMENT;
+#ifdef VB_NO_SINE
+    if (kind == VB_IE_SINE) return VB_ERR_COMPILED_OUT;
+#endif
     memset(t, 0, sizeof *t);
     t->kind = (int)kind;
     t->e_b = e_b;
     X.kind = (int)kind;
     X.e = e_b;
+#ifndef VB_NO_SINE
     X.R = NULL;
     X.D = NULL;
     if (kind == VB_IE_SINE) {
@@ -1633,6 +1666,7 @@ VB_API int vb_ie_table_init(vb_ie_table *t, vb_ie_kind kind, double e_b)
         X.D = D;
         return vb__ie_table_fill(t, &X);
     }
+#endif
     return vb__ie_table_fill(t, &X);
 }
 
@@ -1640,7 +1674,7 @@ VB_API double vb_ie_table_G(const vb_ie_table *t, double theta)
 {
     if (theta >= VB_IE_TABLE_THETA_LO && theta <= VB_IE_TABLE_THETA_HI) return vb__ie_table_inside(t, theta);
     /* outside: the exact evaluation */
-    return t->kind == VB_IE_SINE ? vb_ie_sine(theta, 1.0, t->e_b) : vb_ie_warr_huntley(theta, 1.0, t->e_b);
+    return vb__ie_table_exact(t, theta, 1.0);
 }
 
 VB_API double vb_ie_table_eval(const vb_ie_table *t, double T, double V)
@@ -1650,7 +1684,7 @@ VB_API double vb_ie_table_eval(const vb_ie_table *t, double T, double V)
         th = T / V2;
         if (th >= VB_IE_TABLE_THETA_LO && th <= VB_IE_TABLE_THETA_HI) return V2 * V2 * vb__ie_table_inside(t, th);
     }
-    return t->kind == VB_IE_SINE ? vb_ie_sine(T, V, t->e_b) : vb_ie_warr_huntley(T, V, t->e_b);
+    return vb__ie_table_exact(t, T, V);
 }
 
 VB_API double vb_ie_table_critical_T(const vb_ie_table *t, double V)
@@ -1677,7 +1711,7 @@ VB_API int vb_energy_input_eval(vb_energy_input input, double T, double V, doubl
 {
     if (ie) *ie = 0.0;
     if (!ie || !vb__finite(T) || !vb__finite(V) || !vb__finite(e_b) || !(T > 0.0) || !(V >= 0.0) ||
-        !(e_b > 0.0) || !(e_b <= 1.0) || (int)input < 0 || (int)input > 2)
+        !(e_b > 0.0) || !(e_b <= 1.0) || (int)input < 0 || (int)input > VB_INPUT_KUMARAN) /* the analytic laws */
         return VB_ERR_INVALID_ARGUMENT;
     *ie = vb__energy_input(input, NULL, T, V, e_b);
     return vb__finite(*ie) ? VB_OK : VB_ERR_NONFINITE;
@@ -1868,19 +1902,25 @@ VB__INLINE double vb__pow_rough(double x, double a)
     return r * scale;
 }
 
+/* The dense-output quartic in Hairer's nested form, at theta in [0, 1] of the step (the one evaluator of
+   steps and profile nodes). */
+VB__INLINE double vb__quartic(double c0, double c1, double c2, double c3, double c4, double th)
+{
+    double th1 = 1.0 - th;
+    return c0 + th * (c1 + th1 * (c2 + th * (c3 + th1 * c4)));
+}
+
 /* All components of a step's dense output at t (theta computed once). */
 VB__INLINE void vb__dense_all(const vb_dense_step *s, int n, double t, double *y)
 {
-    double th = (t - s->t) / s->h, th1 = 1.0 - th;
+    double th = (t - s->t) / s->h;
     int i;
-    for (i = 0; i < n; ++i)
-        y[i] = s->c[0][i] + th * (s->c[1][i] + th1 * (s->c[2][i] + th * (s->c[3][i] + th1 * s->c[4][i])));
+    for (i = 0; i < n; ++i) y[i] = vb__quartic(s->c[0][i], s->c[1][i], s->c[2][i], s->c[3][i], s->c[4][i], th);
 }
 
 VB_API double vb_dense_eval(const vb_dense_step *s, int i, double t)
 {
-    double th = (t - s->t) / s->h, th1 = 1.0 - th;
-    return s->c[0][i] + th * (s->c[1][i] + th1 * (s->c[2][i] + th * (s->c[3][i] + th1 * s->c[4][i])));
+    return vb__quartic(s->c[0][i], s->c[1][i], s->c[2][i], s->c[3][i], s->c[4][i], (t - s->t) / s->h);
 }
 
 /* Brent on an event function along the dense output of one step. */
@@ -2358,11 +2398,11 @@ VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p)
 
 VB_API double vb_amplitude_from_V(double V, double freq, double d, double g)
 {
-    if (!vb__finite(g)) return NAN; /* before the test for 0 (see vb_params_from_physical) */
+    if (!vb__finite(g)) return VB__NAN; /* before the test for 0 (see vb_params_from_physical) */
     if (g == 0.0) g = 9.81; /* as vb_physical */
     if (!(V > 0.0) || !(freq > 0.0) || !(d > 0.0) || !(g > 0.0) || V > DBL_MAX || freq > DBL_MAX || d > DBL_MAX ||
         g > DBL_MAX)
-        return NAN;
+        return VB__NAN;
     /* V^2 = A0^2 omega^2 / 2 (vb_params_from_physical), V = V* sqrt(g d), omega = 2 pi f */
     return sqrt(2.0) * V * sqrt(g * d) / (2.0 * 3.14159265358979323846 * freq);
 }
@@ -2387,15 +2427,17 @@ VB_API const char *vb_params_problem(const vb_params *p)
     if (p->lid != 0 && p->lid != 1) return "lid must be 0 (z_top truncates an open cell) or 1 (a real lid)";
     if (p->lid == 1 && p->z_top == VB_ZTOP_OPEN) return "a lid (lid = 1) needs a height z_top > 0";
     if (!vb__finite(rt) || !(rt >= 1e-13) || !(rt < 0.1)) return "rtol must lie in [1e-13, 0.1)";
-    if ((int)p->flux < 0 || (int)p->flux > 3) return "unknown heat-flux law";
-    if ((int)p->input < 0 || (int)p->input > 4) return "unknown energy input";
+    if ((int)p->flux < 0 || (int)p->flux >= VB_FLUX_COUNT) return "unknown heat-flux law";
+    if ((int)p->input < 0 || (int)p->input >= VB_INPUT_COUNT) return "unknown energy input";
     if ((p->input == VB_INPUT_WH_TABLE || p->input == VB_INPUT_SINE) &&
         (!p->ie_table || p->ie_table->kind != (p->input == VB_INPUT_SINE ? VB_IE_SINE : VB_IE_WARR_HUNTLEY) ||
          p->ie_table->e_b != p->e_b))
         return "input wh-table/sine needs ie_table built for that kind and the same e_b";
-    if ((int)p->eos < 0 || (int)p->eos > 1) return "unknown equation of state";
-    if ((int)p->top < 0 || (int)p->top > 2) return "unknown upper boundary (top)";
-    if ((int)p->second_check < -1 || (int)p->second_check > 1) return "second_check must be auto (0), always (1) or never (-1)";
+    if ((int)p->eos < 0 || (int)p->eos >= VB_EOS_COUNT) return "unknown equation of state";
+    if ((int)p->top < 0 || (int)p->top >= VB_TOP_COUNT) return "unknown upper boundary (top)";
+    if ((int)p->second_check < VB_SECOND_NEVER || (int)p->second_check > VB_SECOND_ALWAYS)
+        return "second_check must be auto (0), always (1) or never (-1)";
+    if ((int)p->branch < 0 || (int)p->branch >= VB_BRANCH_COUNT) return "branch must be loose (0) or dense (1)";
     return NULL;
 }
 
@@ -2565,7 +2607,7 @@ static void vb__tail_eval(const vb_profile *prof, double u, double *eta, double 
 
 VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double *T)
 {
-    int lo, hi, i, comp;
+    int lo, hi, i;
     const vb_profile_node *nd;
     double out[2];
     if (!prof) return VB_ERR_INVALID_ARGUMENT;
@@ -2590,11 +2632,8 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
         if (prof->nodes[mid].z <= z) lo = mid; else hi = mid - 1;
     }
     nd = &prof->nodes[lo];
-    for (comp = 0; comp < 2; ++comp) {
-        double th = (z - nd->z) / nd->h, th1 = 1.0 - th;
-        i = comp;
-        out[comp] = nd->c[0][i] + th * (nd->c[1][i] + th1 * (nd->c[2][i] + th * (nd->c[3][i] + th1 * nd->c[4][i])));
-    }
+    for (i = 0; i < 2; ++i)
+        out[i] = vb__quartic(nd->c[0][i], nd->c[1][i], nd->c[2][i], nd->c[3][i], nd->c[4][i], (z - nd->z) / nd->h);
     /* the quartic interpolant can overshoot between nodes by about the tolerance; keep it in the model's
        domain (0 <= eta < 1/4, T* > 0) so that a loose solve never reports an unphysical point */
     if (eta) *eta = vb__max(0.0, vb__min(out[0], VB__ETA_COLLAPSE));
@@ -2823,7 +2862,7 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
     out->eta0 = eta0;
     out->T0 = T0;
     out->outcome = VB_SHOT_FAILED;
-    out->residual = NAN; /* until a shot has been made: never mistaken for a root */
+    out->residual = VB__NAN; /* until a shot has been made: never mistaken for a root */
     if (prof) {
         vb__profile_clear(prof);
         prof->needed = 0;
@@ -3277,7 +3316,7 @@ static int vb__outer_bracket(vb__solver *S, double x, double xmax, double *a, do
 static int vb__nested(vb__solver *S, int *second)
 {
     const vb_model *m = S->m;
-    double eta_hi = VB__ETA_MAX * (1.0 - 1e-6), eta_guess = 0.05, a = 0, b = 0, fa = 0, fb = 0;
+    double eta_hi = VB__ETA_COLLAPSE, eta_guess = 0.05, a = 0, b = 0, fa = 0, fb = 0;
     vb_root rt;
     int st, i;
     memset(&rt, 0, sizeof rt);
@@ -3331,7 +3370,7 @@ static int vb__polish_eval(vb__solver *S, const double x[2], double tol, double 
     double eta0 = exp(x[0]), T0 = exp(x[1]);
     sh->outcome = VB_SHOT_FAILED; /* until a shot is made: callers read it */
     if (vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
-    if (!(eta0 < VB__ETA_MAX * (1.0 - 1e-6)) || !(T0 < S->T_crit) || !(eta0 > 0.0) || !(T0 > 0.0))
+    if (!(eta0 < VB__ETA_COLLAPSE) || !(T0 < S->T_crit) || !(eta0 > 0.0) || !(T0 > 0.0))
         return VB_ERR_NO_CONVERGENCE;
     vb__shoot(m, tol, eta0, T0, sh, prof);
     vb__count_shot(S, sh);
@@ -3674,7 +3713,7 @@ static int vb__solve_isothermal(vb__solver *S, vb_profile *prof, vb_shot *fin)
     memset(&c, 0, sizeof c);
     c.S = S;
     c.T0 = S->T_crit;
-    st = vb_brent(vb__iso_residual, &c, log(1e-12), log(VB__ETA_MAX * (1.0 - 1e-6)), NULL, NULL, 1e-15,
+    st = vb_brent(vb__iso_residual, &c, log(1e-12), log(VB__ETA_COLLAPSE), NULL, NULL, 1e-15,
                   1e-2 * m->p.rtol, 200, &rt);
     if (st == VB_ERR_NO_SIGN_CHANGE) return rt.fb < 0.0 ? VB_ERR_TOO_DENSE : VB_ERR_NO_CONVERGENCE;
     if (st != VB_OK) return st;
@@ -4657,10 +4696,26 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
     return vb__finish(&D, st, r);
 }
 
-
 /* ------------------------------------------------------------------------------------------------
    Sweeps and scaling laws (section 6)
    ------------------------------------------------------------------------------------------------ */
+/* The factors that carry a solution from V* to ratio V*: T0* ~ V*^1.75, eta0* ~ V*^-1.3, the typical scaling
+   of the paper's table 2, so a warm start begins near the new bed. */
+static void vb__warm_scale_V(double ratio, double *sc_eta, double *sc_T)
+{
+    *sc_T = pow(ratio, 1.75);
+    *sc_eta = pow(ratio, -1.3);
+}
+
+/* p warm-started from the neighbour nb, scaled towards the new bed; eta0* kept below 0.24 (a guess beyond
+   the dense end's solutions collapses before the shooting can move it). */
+static void vb__warm_from(vb_params *p, const vb_result *nb, double sc_eta, double sc_T)
+{
+    vb_params_warm_start(p, nb);
+    p->guess_T0 *= sc_T;
+    p->guess_eta0 = vb__min(p->guess_eta0 * sc_eta, 0.24);
+}
+
 VB_API int vb_sweep(const vb_params *base, const double *N, int nN, const double *V, int nV, vb_result *out)
 {
     int i, j, first = VB_OK;
@@ -4692,20 +4747,13 @@ VB_API int vb_sweep(const vb_params *base, const double *N, int nN, const double
                 sc_T = pow(left->T0 / left2->T0, s);
             } else if (left) {
                 nb = left;
-                /* carry the neighbour along the typical scaling T0 ~ V^1.75, eta0 ~ V^-1.3 (Table 2 and the
-                   measured grids), so the warm start begins near the new bed */
-                sc_T = pow(V[j] / V[j - 1], 1.75);
-                sc_eta = pow(V[j] / V[j - 1], -1.3);
+                vb__warm_scale_V(V[j] / V[j - 1], &sc_eta, &sc_T);
             } else if (up) {
                 nb = up;
                 sc_eta = N[i] / N[i - 1]; /* more grains: a denser, cooler base, eta0 ~ N, T0 ~ N^-1/2 */
                 sc_T = pow(N[i] / N[i - 1], -0.5);
             }
-            if (nb) {
-                vb_params_warm_start(&p, nb);
-                p.guess_T0 *= sc_T;
-                p.guess_eta0 = vb__min(p.guess_eta0 * sc_eta, 0.24);
-            }
+            if (nb) vb__warm_from(&p, nb, sc_eta, sc_T);
             st = vb_solve(&p, &out[i * nV + j], NULL);
             if (st != VB_OK && first == VB_OK) first = st;
         }
@@ -4744,12 +4792,10 @@ static int vb__target_eval(vb__target_ctx *c, double x, double *f)
     double val;
     int st;
     memset(&r, 0, sizeof r);
-    if (c->have_last) { /* the previous solution is the nearest known one: start the shooting there, carried
-                           along the typical scaling T0 ~ V^1.75, eta0 ~ V^-1.3 (as vb_sweep does) */
-        double ratio = exp(x) / c->q.V;
-        vb_params_warm_start(&c->q, &c->last);
-        c->q.guess_T0 *= pow(ratio, 1.75);
-        c->q.guess_eta0 = vb__min(c->q.guess_eta0 * pow(ratio, -1.3), 0.24);
+    if (c->have_last) { /* the previous solution is the nearest known one: start the shooting there */
+        double sc_eta, sc_T;
+        vb__warm_scale_V(exp(x) / c->q.V, &sc_eta, &sc_T);
+        vb__warm_from(&c->q, &c->last, sc_eta, sc_T);
     }
     c->q.V = exp(x);
     if (c->q.guess_eta0 >= VB__TARGET_WARM_ETA_MAX) c->q.guess_eta0 = c->q.guess_T0 = 0.0; /* cold */
@@ -5043,6 +5089,7 @@ fail:
 /* ------------------------------------------------------------------------------------------------
    Statistics over solved grids: the scaling laws of section 6 (log-log fits of z_m*, T_m* against N, V*)
    ------------------------------------------------------------------------------------------------ */
+#ifndef VB_NO_STATS
 /* Solve the 3x3 normal equations A x = b by Gaussian elimination with partial pivoting; inverse diag too. */
 static int vb__solve3(double A[3][3], double b[3], double x[3], double inv_diag[3])
 {
@@ -5165,13 +5212,15 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
         }
     return VB_OK;
 }
+#endif /* VB_NO_STATS */
 
 /* ------------------------------------------------------------------------------------------------
-   Heights: the inverse CDF of eta over the profile. Each dense-output node holds a quartic in z for eta,
+   DEM initializer (cut out by VB_NO_DEM). Heights: the inverse CDF of eta over the profile. Each dense-output node holds a quartic in z for eta,
    so 3-point Gauss-Legendre (exact to degree 5) integrates a node, or part of one, exactly. A Knudsen
    tail (has_tail: eta = eta_c exp(-(z - z_c)/T_c) above z_c, section 5) has mass eta_c T_c and an
    explicit inverse.
    ------------------------------------------------------------------------------------------------ */
+#ifndef VB_NO_DEM
 #define VB__DEM_BLOCKS 64 /* cumulative sums kept for this many blocks of nodes (stack: 65 doubles) */
 
 typedef struct vb__dem_cdf {
@@ -5420,6 +5469,7 @@ VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, dou
     for (i = 0; i < 3L * k; ++i) xyz[i] *= d;
     return st;
 }
+#endif /* VB_NO_DEM */
 
 #ifdef __cplusplus
 }

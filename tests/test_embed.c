@@ -521,17 +521,6 @@ static void test_dem_failures(void **state)
 }
 
 /* The new codes have names and messages (in the integrated header; the staged file has numbers only). */
-static void test_status_codes(void **state)
-{
-    (void)state;
-    assert_int_not_equal(VB_ERR_TARGET_OUT_OF_REACH, VB_ERR_PLACEMENT_FAILED);
-    assert_true(VB_ERR_TARGET_OUT_OF_REACH < 0 && VB_ERR_PLACEMENT_FAILED < 0);
-    assert_string_equal(vb_status_name(VB_ERR_TARGET_OUT_OF_REACH), "target_out_of_reach");
-    assert_string_equal(vb_status_name(VB_ERR_PLACEMENT_FAILED), "placement_failed");
-    assert_true(strstr(vb_status_string(VB_ERR_TARGET_OUT_OF_REACH), "fluidized") != NULL);
-    assert_true(VB_STATUS_END_ < VB_ERR_PLACEMENT_FAILED);
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -549,7 +538,6 @@ int main(void)
         cmocka_unit_test(test_dem_1e5_profile_and_temperature),
         cmocka_unit_test(test_dem_1e5_knudsen_tail),
         cmocka_unit_test(test_dem_failures),
-        cmocka_unit_test(test_status_codes),
     };
     return cmocka_run_group_tests_name("embed", tests, NULL, NULL);
 }

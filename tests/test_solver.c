@@ -212,17 +212,47 @@ static void test_bulk_equals_profile_solve(void **state)
     VB_ASSERT_CLOSE(a.Tm, b.Tm, 0, 0, "identical arithmetic with or without a profile");
 }
 
+/* The status and warning lists are walked as the header defines them (VB_STATUS_LIST, VB_WARNING_LIST):
+   codes run 0, -1, ... without a gap up to VB_STATUS_END_, and every one has its own short name (the CLI's
+   "status", so lower case and underscores only) and its own message. A code added without a name or
+   message, a duplicate, or a gap in the numbering fails here. */
+#define VB_TEST_STATUS_ROW(name, value, shortname, message) {name, value, shortname, message},
+#define VB_TEST_WARN_ROW(name, value, shortname, message) {name, value, shortname, message},
+typedef struct { int code, value; const char *name, *message; } status_row;
+
 static void test_status_strings(void **state)
 {
-    int s;
+    static const status_row status[] = {VB_STATUS_LIST(VB_TEST_STATUS_ROW)};
+    static const status_row warn[] = {VB_WARNING_LIST(VB_TEST_WARN_ROW)};
+    int n = (int)(sizeof status / sizeof status[0]), nw = (int)(sizeof warn / sizeof warn[0]), i, j;
+    const char *c;
     (void)state;
-    for (s = 0; s > VB_STATUS_END_; --s) {
-        assert_non_null(vb_status_string(s));
-        assert_string_not_equal(vb_status_name(s), "unknown");
+    assert_int_equal(VB_STATUS_END_, -n);
+    for (i = 0; i < n; ++i) {
+        assert_int_equal(status[i].code, -i); /* the list is in order, no gaps */
+        assert_string_equal(vb_status_name(-i), status[i].name);
+        assert_string_equal(vb_status_string(-i), status[i].message);
+        assert_true(strlen(status[i].message) >= 7); /* "success" is the shortest */
+        for (c = status[i].name; *c; ++c) assert_true((*c >= 'a' && *c <= 'z') || *c == '_');
+        for (j = 0; j < i; ++j) {
+            assert_string_not_equal(status[i].name, status[j].name);
+            assert_string_not_equal(status[i].message, status[j].message);
+        }
     }
-    assert_string_equal(vb_status_name(VB_ERR_TOO_DENSE), "too_dense");
-    assert_string_equal(vb_status_name(VB_ERR_NOT_FLUIDIZED), "not_fluidized");
+    /* outside the list */
+    assert_string_equal(vb_status_name(VB_STATUS_END_), "unknown");
+    assert_string_equal(vb_status_string(1), "unknown status code");
     assert_string_equal(vb_status_string(12345), "unknown status code");
+    /* warnings: one bit each, 1, 2, 4, ..., VB_WARN_COUNT_ of them */
+    assert_int_equal(VB_WARN_COUNT_, nw);
+    for (i = 0; i < nw; ++i) {
+        assert_int_equal(warn[i].code, 1 << i);
+        assert_string_equal(vb_warning_name(1 << i), warn[i].name);
+        assert_string_equal(vb_warning_string(1 << i), warn[i].message);
+        for (j = 0; j < i; ++j) assert_string_not_equal(warn[i].name, warn[j].name);
+    }
+    assert_null(vb_warning_name(1 << nw));
+    assert_null(vb_warning_string(3)); /* one bit at a time */
     assert_string_equal(vb_version(), VB_VERSION_STRING);
 }
 
