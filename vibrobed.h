@@ -1,29 +1,38 @@
-/* vibrobed.h - v0.3.0 - steady state of a vibrofluidized granular bed - MIT licence (see end)
+/* vibrobed.h - v0.4.0 - steady state of a vibrofluidized granular bed - MIT licence (full text at the end)
 
    WHAT IT DOES
    ------------
    A cylinder of radius R holds N spheres of diameter d on a base vibrating vertically. vibrobed solves the
-   one-dimensional hydrodynamic model of the paper in shared/paper ("Hydrodynamic model for a vibrofluidized
-   granular bed"): Carnahan-Starling force balance (2.4), energy balance (2.25) with the Brey (2.9), Jenkins
-   (2.18) or Fourier (2.8) heat flux, grain-grain (2.21) and grain-wall (2.22) dissipation, Warr-Huntley,
-   Richman or Kumaran energy input at the base (3.1) (or the exact sinusoidal base, tabulated), and shooting
-   on (eta0, T0*) to meet J(z_top) = 0 and 6 R*^2 integral(eta) = N (3.6); optionally a Knudsen cap
-   (section 5). Inputs are measurable: N, R* = R/d, V* = V/sqrt(g d), restitutions e (grain-grain), e_w
+   one-dimensional hydrodynamic model of Martin, Huntley & Wildman, "Hydrodynamic model for a vibrofluidized
+   granular bed", J. Fluid Mech. 535, 325-345 (2005): Carnahan-Starling force balance (2.4), energy balance
+   (2.25) with the Brey (2.9), Jenkins (2.18) or Fourier (2.8) heat flux, grain-grain (2.21) and grain-wall
+   (2.22) dissipation, Warr-Huntley, Richman or Kumaran energy input at the base (3.1) (or the exact
+   sinusoidal base, tabulated), and shooting on (eta0, T0*) to meet J* -> 0 at the top and
+   6 R*^2 integral(eta) = N (3.6); optionally a Knudsen cap (section 5). The top is an open cell by default
+   (J* -> 0 as z* -> infinity, with an analytic dilute tail); a lid or the paper's cut at z_top = 50 on
+   request. Inputs are measurable: N, R* = R/d, V* = V/sqrt(g d), restitutions e (grain-grain), e_w
    (grain-wall), e_b (grain-base). Outputs: eta0, T0*, the profiles eta(z*) and T*(z*), the centre-of-mass
-   height z_m* and the eta-weighted mean temperature T_m*, with error estimates; near its capacity a bed can
-   have two solutions, and vb_solve reports the other one (second_*). Also: sweeps and scaling
-   fits (section 6), the inverse problem (V* for a target z_m*), and a DEM initializer.
+   height z_m* and the eta-weighted mean temperature T_m*, each with an error estimate; a bed beyond its
+   capacity is refused (too_dense) with the most grains its cell holds (N_max). Equation numbers in the
+   comments are the paper's; docs/model.md derives what the code uses.
 
-   API GUIDE (in the order of the declarations below)
+   API GUIDE: the declarations below, and the implementation sections after them, come in this order
    ---------
-       status codes ........ vb_status_string, vb_status_name
-       closures ............ vb_eos_force_balance, vb_g0, vb_chi, vb_brey_*, vb_jenkins_bracket, vb_gamma_*
-       energy input ........ vb_ie_warr_huntley, vb_ie_richman, vb_ie_kumaran, vb_ie_sine, vb_ie_table_*
-       integrator, roots ... vb_dopri5, vb_dense_eval, vb_brent
-       the model ........... vb_params(_default, _preset, _from_physical), vb_model_init, vb_rhs
-       profiles ............ vb_profile_init, vb_profile_eval
-       solving ............. vb_shoot, vb_solve, vb_params_warm_start, vb_sweep, vb_scaling_fit
-       embedding ........... vb_solve_target, vb_amplitude_from_V, vb_profile_sample_height, vb_dem_init
+       status codes, warnings   vb_status_string, vb_status_name, vb_warning_name, vb_warning_string
+       model choices            vb_flux_law, vb_energy_input, vb_top, vb_eos
+       closures (section 2)     vb_eos_force_balance, vb_g0, vb_chi, vb_brey_*, vb_jenkins_bracket, vb_gamma_*
+       energy input (3)         vb_ie_warr_huntley, vb_ie_richman, vb_ie_kumaran, vb_energy_input_eval
+         sinusoidal base        vb_sine_exit_speed, vb_sine_delta_v2, vb_ie_sine             (VB_NO_SINE)
+         tables                 vb_ie_table_init, vb_ie_table_eval, vb_ie_table_G, vb_ie_table_critical_T
+       root finding             vb_brent
+       integrator               vb_dopri5, vb_dense_eval
+       the bed model            vb_params (_default, _preset, _from_physical, _warm_start, _problem),
+                                vb_model_init, vb_rhs, vb_model_flux, vb_base_gradient
+       profiles                 vb_profile_init, vb_profile_eval
+       shooting and solving     vb_shoot, vb_solve (strategies: warm, coarse, climb, nested, branch), vb_sweep
+       inverse problem          vb_solve_target
+       statistics (section 6)   vb_scaling_fit                                               (VB_NO_STATS)
+       DEM initializer          vb_profile_sample_height, vb_dem_init                         (VB_NO_DEM)
 
    HOW TO INCLUDE
    --------------
@@ -33,12 +42,12 @@
 
    EXAMPLE
    -------
-       vb_params p = vb_params_default();          // the paper's experiment, V* = 1.142
+       vb_params p = vb_params_default();          // the paper's experiment, V* = 1.142, open cell
        vb_result r;
        p.V = 1.544;
        int st = vb_solve(&p, &r, NULL);            // NULL: bulk numbers only, no profile storage
        if (st != VB_OK) { fprintf(stderr, "%s\n", vb_status_string(st)); return 1; }
-       printf("z_m* = %.4f  T_m* = %.4f\n", r.zm, r.Tm);
+       printf("z_m* = %.4f +- %.1e  T_m* = %.4f\n", r.zm, r.err_zm, r.Tm);
        // profiles: static vb_profile_node buf[VB_MAX_STEPS]; vb_profile prof; vb_profile_init(&prof, buf, VB_MAX_STEPS);
        // vb_solve(&p, &r, &prof); vb_profile_eval(&prof, 3.0, &eta, &T);
 
@@ -48,16 +57,14 @@
    caller-owned array of vb_profile_node. There is no global or static mutable state, so concurrent solves on
    different result/profile objects are safe.
 
-   CONFIGURATION MACROS (define before the implementation include)
-   --------------------
-       VIBROBED_STATIC        make every function static (private copy per translation unit)
+   CONFIGURATION MACROS (define before the first include; the configuration block checks their ranges)
+       VIBROBED_STATIC        make every function static (a private copy per translation unit)
        VB_ASSERT(x)           internal consistency checks (default: assert from <assert.h>)
        VB_MAX_STEPS           integrator step cap per shot, and a profile capacity that always suffices (20000)
        VB_MAX_SHOTS           shots per solve before VB_ERR_WORK_LIMIT (1500)
        VB_MAX_RHS             right-hand-side evaluations per solve before VB_ERR_WORK_LIMIT (5000000)
        VB_DEM_MAX_TRIES       placement attempts per particle in vb_dem_init (100000)
-       VB_TARGET_EDGE_TOL     resolution in ln V* of the fluidization edge in vb_solve_target (1e-3)
-       VB_SECOND_CHECK_ETA    eta_max from which vb_solve looks for a second solution by default (0.12)
+       VB_NO_SINE, VB_NO_STATS, VB_NO_DEM   leave out the sinusoidal base, the statistics, the DEM initializer
 
    DIMENSIONLESS UNITS
    -------------------
@@ -66,28 +73,22 @@
 
    VERSION HISTORY
    ---------------
-   0.1.0 (2026-12-12)  first release: closures, exact Warr-Huntley and sinusoidal bases, tables, DOPRI5,
-                       coarse-nested + Newton shooting, Knudsen tops, sweeps and scaling, inverse problem,
-                       DEM initializer, CLI.
-   0.2.0 (2026-12-12)  faster shots (DOPRI5 copies, controller and event screen; a latency-shaped RHS): a
-                       shot step 323 -> 228 ns; the polish's penultimate shot at 3 rtol, the coarse root shot
-                       reused, Broyden above 20x the shots' tolerance, sweep guesses by the parallelogram rule;
-                       status knudsen_gap (-17); I_e* finite for e_b -> 0; profile sampler's u = 1 exact;
-                       events probed at 1/3, 2/3 plus a cubic screen for a dip inside one step.
-   0.3.0 (2026-12-12)  second solutions: vb_solve follows the curve of inner roots round its fold
-                       (pseudo-arclength continuation) and reports the bed's other solution (second_*), by
-                       default when eta_max >= VB_SECOND_CHECK_ETA (vb_params.second_check, CLI --second);
-                       vb_result.eta_max; a warm start whose coarse first shot collapses retries at 1e-6 (a
-                       dense solution's narrow band); vb_solve_target checks its answer only.
+   0.4.0 (2026-12-17)  open cell by default with its error; certified refusals with N_max; vb_counts; cut-outs
+   0.3.0 (2026-12-12)  second solutions: curve following round the fold of the solution curve
+   0.2.0 (2026-12-12)  faster shots; status knudsen_gap
+   0.1.0 (2026-12-12)  first release: the paper's model, energy inputs and tables, DOPRI5 shooting, CLI
 */
 #ifndef VIBROBED_H_INCLUDED
 #define VIBROBED_H_INCLUDED
 
 #define VB_VERSION_MAJOR 0
-#define VB_VERSION_MINOR 3
+#define VB_VERSION_MINOR 4
 #define VB_VERSION_PATCH 0
-#define VB_VERSION_STRING "0.3.0"
+#define VB_VERSION_STRING "0.4.0"
 
+/* ================================================================================================
+   CONFIGURATION: each may be defined before the first include; the ranges are checked here.
+   ================================================================================================ */
 #ifndef VB_MAX_STEPS
 #define VB_MAX_STEPS 20000L /* integrator step cap per shot; also the profile capacity that always suffices */
 #endif
@@ -95,10 +96,22 @@
 #define VB_MAX_SHOTS 1500L /* shots per solve before VB_ERR_WORK_LIMIT (ordinary beds take 5-30) */
 #endif
 #ifndef VB_MAX_RHS
-#define VB_MAX_RHS 5000000L /* right-hand-side evaluations per solve before VB_ERR_WORK_LIMIT (~0.3 s) */
+#define VB_MAX_RHS 5000000L /* right-hand-side evaluations per solve before VB_ERR_WORK_LIMIT */
 #endif
-#if VB_MAX_STEPS <= 0
-#error "VB_MAX_STEPS must be positive"
+#ifndef VB_DEM_MAX_TRIES
+#define VB_DEM_MAX_TRIES 100000L /* horizontal positions tried per particle before VB_ERR_PLACEMENT_FAILED */
+#endif
+#if VB_MAX_STEPS < 100 || VB_MAX_STEPS > 100000000
+#error "VB_MAX_STEPS must lie in [100, 1e8] (a profile holds up to VB_MAX_STEPS nodes, counted in an int)"
+#endif
+#if VB_MAX_SHOTS < 1 || VB_MAX_SHOTS > 2000000000
+#error "VB_MAX_SHOTS must lie in [1, 2e9]"
+#endif
+#if VB_MAX_RHS < 1 || VB_MAX_RHS > 2000000000
+#error "VB_MAX_RHS must lie in [1, 2e9] (counted in a long, 32 bits on some platforms)"
+#endif
+#if VB_DEM_MAX_TRIES < 1 || VB_DEM_MAX_TRIES > 2000000000
+#error "VB_DEM_MAX_TRIES must lie in [1, 2e9]"
 #endif
 
 #ifdef VIBROBED_STATIC
@@ -651,10 +664,6 @@ typedef enum vb_target_kind {
 
 #define VB_TARGET_V_MIN 1e-3 /* the V* range searched */
 #define VB_TARGET_V_MAX 1e3
-#ifndef VB_TARGET_EDGE_TOL
-#define VB_TARGET_EDGE_TOL 1e-3 /* how closely (in ln V*) the fluidization edge is resolved before a target
-                                   below it is declared out of reach (z_m* there varies by ~0.05 %) */
-#endif
 
 /* Find V* with zm (or Tm) = target for p's other fields (p->V is ignored). V_guess: a start (e.g. the
    previous answer of a control loop; clamped into the range), 0 = none (start at V* = 1). Each solve is
@@ -664,7 +673,7 @@ typedef enum vb_target_kind {
    n_rhs, n_shots, n_steps, n_rejected count all solves made; *out_params = *p with V the answer and
    guess_eta0/guess_T0 its eta0/T0* (pass it back as p next time for a warm start). On error *out holds
    the status and the counters only; on VB_ERR_TARGET_OUT_OF_REACH, *out_params is the reachable bed
-   nearest the target (V* at the fluidization edge, to VB_TARGET_EDGE_TOL in ln V*, or at a range end),
+   nearest the target (V* at the fluidization edge, to 1e-3 in ln V*, or at a range end),
    with its warm start (a cold vb_solve may fail that close to the edge); else *out_params = *p. Other
    errors are vb_solve's, passed on. Cost: 5-10 solves (about 1 ms each for the default bed, warm); a
    target near or below the edge takes 10-15 solves there, of which too_dense / no_convergence ones cost
@@ -694,10 +703,6 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
 #ifndef VB_NO_DEM
 /* A uniform random number generator supplied by the caller: return a value in [0, 1). */
 typedef double (*vb_uniform01_fn)(void *rng);
-
-#ifndef VB_DEM_MAX_TRIES
-#define VB_DEM_MAX_TRIES 100000 /* horizontal positions tried per particle before VB_ERR_PLACEMENT_FAILED */
-#endif
 
 /* The height z* whose share of the profile's grains below it is u in [0, 1]: the inverse of
    F(z) = integral_0^z eta / integral eta, exact for the stored dense output (per-node 3-point Gauss is
@@ -759,7 +764,7 @@ extern "C" {
 #define VB__NAN ((double)NAN) /* NAN is a float constant: converted explicitly, not promoted */
 
 /* Small helpers on the integrator's per-stage path: inlined, since a call per closure costs as much as
-   the closure (measured: the shot's right-hand side with and without). */
+   the closure. */
 #if defined(__GNUC__) || defined(__clang__)
 #define VB__INLINE static __inline__ __attribute__((always_inline))
 #elif defined(_MSC_VER)
@@ -3425,8 +3430,8 @@ static int vb__polish_start(vb__solver *S, double eta0, double T0, const vb_shot
 
 /* The starting Jacobian by forward differences of cheap shots (h = 1e-3 in ln eta0*, ln T0*); backward
    if forward leaves the basin, then both a hundred times shorter (a narrow band). A band too narrow for
-   the coarse shots (a dense solution at its branch's end: measured collapsing 1e-5 away at 1e-3) moves
-   the whole polish to 1e-6 (*tol0) and recomputes F there. */
+   the coarse shots (a dense solution at its branch's end, where a 1e-3 shot collapses a step of 1e-5 away)
+   moves the whole polish to 1e-6 (*tol0) and recomputes F there. */
 static int vb__polish_jacobian(vb__solver *S, const double x[2], double F[2], double *tol0, double Jm[2][2],
                                vb_shot *sh)
 {
@@ -3452,11 +3457,10 @@ static int vb__polish_jacobian(vb__solver *S, const double x[2], double F[2], do
 
 /* The tolerance the next Newton shot needs, from the residual f = |F|, the Jacobian's relative error lin
    and the last shot's tolerance. Its residual will be about pred = max(f^2, lin f) (Newton's quadratic
-   term, and the linear one of an approximate Jacobian), and no better than the last shot's noise
-   (measured: a shot's F is good to 0.03-0.1 of its tolerance). If pred is within rtol, this shot is the
-   answer and runs at rtol. If only the next step should land within rtol, this shot need only resolve F
-   to about rtol: 3 rtol does (a measured 5-10 % cheaper than rtol, and the step after it then lands in one
-   full-tolerance shot instead of two). Otherwise a shot ten times finer than the residual it must resolve. */
+   term, and the linear one of an approximate Jacobian), and no better than the last shot's noise (a
+   shot's F is good to 0.03-0.1 of its tolerance). If pred is within rtol, this shot is the answer and runs
+   at rtol. If only the next step should land within rtol, this shot need only resolve F to about rtol:
+   3 rtol does, and is cheaper. Otherwise a shot ten times finer than the residual it must resolve. */
 static double vb__polish_tol(double f, double lin, double tol_prev, double tol0, double rtol)
 {
     double pred = vb__max(vb__max(f * f, lin * f), 0.1 * tol_prev); /* F itself is only this good */
@@ -3469,8 +3473,7 @@ static double vb__polish_tol(double f, double lin, double tol_prev, double tol0,
 
 /* Broyden's update J += ((Fn - F) - J dx) dx^T / |dx|^2, only when the change in F stands above the shots'
    noise: twenty times their tolerances (a shot's F is good to 0.03-0.1 of its tolerance, so the change is
-   known to about 0.5 %); a small step between noisy shots would corrupt J. Measured against 100x:
-   warm-started sweeps 10 % cheaper, cold solves at rtol 1e-8 3 % dearer. */
+   known to about 0.5 %); a small step between noisy shots would corrupt J. */
 static void vb__broyden(double Jm[2][2], const double dx[2], const double F[2], const double Fn[2], double noise)
 {
     double dd = dx[0] * dx[0] + dx[1] * dx[1];
@@ -3610,8 +3613,8 @@ static vb__open_view vb__open_view_of(const vb_model *m, const vb_shot *sh)
 /* The change of z_m*, T_m* if a truncating top moved to infinity, to first order: the open cell's residuals
    at the truncated solution x (its tail's loss to feed, its mass to hold) give the Newton step dx to the
    open cell's solution, and zm(x + dx) = zm(x) + grad zm . dx with the tail included. The gradients come
-   from two shots at x + h e_j (1e-6, h = 1e-3: good to ~1e-4). Measured against open-cell solves on 16 beds
-   with up to 10 % of the weight on the top: within 4 % of the true change. 0 when the shots fail. */
+   from two shots at x + h e_j (1e-6, h = 1e-3: good to ~1e-4). First order in the weight on the top
+   (docs/model.md gives its accuracy against open-cell solves). 0 when the shots fail. */
 static int vb__truncation(vb__solver *S, const vb_shot *fin, double *dzm, double *dTm)
 {
     const vb_model *m = S->m;
@@ -3778,7 +3781,7 @@ static int vb__knudsen_gap(vb__solver *S, double lo, double hi, double margin)
    search's work cap. The sign of det d(F, g)/dx changes at every fold of N along the curve, so it tells a
    solution's branch locally: positive before the first fold (docs/model.md section 7).
    ------------------------------------------------------------------------------------------------ */
-#define VB__CURVE_RTOL 1e-6        /* shots at a crossing (at 1e-4 the corrector was measured to leave the band) */
+#define VB__CURVE_RTOL 1e-6        /* shots at a crossing (coarser ones let the corrector leave a narrow band) */
 #define VB__CURVE_FTOL 2e-7        /* the crossing's |F| target: a 1e-6 shot's F is good to about 1e-7 */
 #define VB__CURVE_PATH_RTOL 1e-5   /* shots on the way */
 #define VB__CURVE_PATH_FTOL 1e-5   /* |F| on the way: ~4e-6 off the curve in ln T0*, inside every band seen */
@@ -4767,11 +4770,12 @@ VB_API int vb_sweep(const vb_params *base, const double *N, int nN, const double
    there and Brent converges in a few solves; it is also bounded away from the singular V* -> 0.
    ------------------------------------------------------------------------------------------------ */
 #define VB__TARGET_MAX_ITER 200  /* Brent evaluations */
+#define VB__TARGET_EDGE_TOL 1e-3 /* how closely (in ln V*) the fluidization edge is resolved before a target
+                                    below it is out of reach (z_m* there varies by ~0.05 %) */
 /* Warm starts only from beds with eta0 below this. Near the dense end (eta0 -> 1/4, V* ~ 0.24-0.3 for the
-   default bed) the model has a second, denser solution close to the first, and a warm-started solve can
-   converge to it (measured: at V* = 0.3, warm from V* = 0.2786 gives eta0 0.2385, z_m* 1.375, where the
-   cold solve gives eta0 0.2348, z_m* 1.497); the inverse problem needs the branch on which z_m* rises
-   with V*, which is the one vb_solve finds cold. Below 0.2 the two are far apart. */
+   default bed) the model has a second, denser solution close to the first, and a warm start from a
+   neighbour can land on it; the inverse problem needs the branch on which z_m* rises with V*, which is the
+   one vb_solve finds cold. Below 0.2 the two are far apart. */
 #define VB__TARGET_WARM_ETA_MAX 0.2
 
 typedef struct vb__target_ctx {
@@ -4853,8 +4857,8 @@ static int vb__target_below_edge(int st)
 
 /* The next step of the bracket search, |dx|: at most double the last one (a geometric expansion), and
    less when the secant through the last two points predicts the crossing nearer: 1.5 times the predicted
-   distance plus 0.01, to land just beyond it. Blind doubling from V* = 1 down to the target 1.45 (near the
-   edge) probed V* = 0.125, 0.18, 0.23, each too_dense at ~0.3 s; the secant lands beside the root. */
+   distance plus 0.01, to land just beyond it: blind doubling towards a target near the fluidization edge
+   would overshoot into beds that are too dense, the dearest solves there are. */
 static double vb__target_step(double step, int have_prev, double x_prev, double f_prev, double x, double f)
 {
     double s = 2.0 * step;
@@ -4975,13 +4979,13 @@ static int vb__target_walk_down(vb__target_ctx *c, double x_min, vb__target_walk
    bracket), or the edge is resolved and the target is below every fluidized bed. Here a no_convergence
    also counts as beyond the edge: vb_solve gives it in thin bands at the edge (default bed: near
    V* = 0.2386-0.2389, where solves interleave ok / too_dense / no_convergence on a 1e-5 scale), which is
-   also why the edge is resolved only to VB_TARGET_EDGE_TOL. */
+   also why the edge is resolved only to VB__TARGET_EDGE_TOL. */
 static int vb__target_walk_edge(vb__target_ctx *c, vb__target_walk *w)
 {
     while (w->phase == VB__WALK_EDGE) {
         double x, f = 0.0;
         int st;
-        if (w->b - w->a <= VB_TARGET_EDGE_TOL) {
+        if (w->b - w->a <= VB__TARGET_EDGE_TOL) {
             w->phase = VB__WALK_OUT_OF_REACH;
             break;
         }
@@ -5477,6 +5481,22 @@ VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, dou
 #endif /* VIBROBED_IMPLEMENTATION */
 
 /* ------------------------------------------------------------------------------------------------
-   LICENSE: MIT (see the LICENSE file). Copyright (c) 2026 the vibrobed authors.
-   ------------------------------------------------------------------------------------------------ */
+   LICENCE
+   ------------------------------------------------------------------------------------------------
+   MIT License
 
+   Copyright (c) 2026 the vibrobed authors
+
+   Permission is hereby granted, free of charge, to any person obtaining a copy of this software and associated
+   documentation files (the "Software"), to deal in the Software without restriction, including without limitation the
+   rights to use, copy, modify, merge, publish, distribute, sublicense, and/or sell copies of the Software, and to permit
+   persons to whom the Software is furnished to do so, subject to the following conditions:
+
+   The above copyright notice and this permission notice shall be included in all copies or substantial portions of the
+   Software.
+
+   THE SOFTWARE IS PROVIDED "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR IMPLIED, INCLUDING BUT NOT LIMITED TO THE
+   WARRANTIES OF MERCHANTABILITY, FITNESS FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL THE AUTHORS OR
+   COPYRIGHT HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER LIABILITY, WHETHER IN AN ACTION OF CONTRACT, TORT OR
+   OTHERWISE, ARISING FROM, OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN THE SOFTWARE.
+*/
