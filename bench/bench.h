@@ -6,11 +6,10 @@
 #include "vibrobed.h"
 #include <stdio.h>
 
-/* ---- timing (bench/main.c) ---- */
+/* ---- timing (bench/timing.c) ---- */
 double bench_now(void);              /* seconds, CLOCK_MONOTONIC */
 extern volatile double bench_sink;   /* results are folded into this so nothing is optimised away */
 double bench_median(double *v, int n); /* sorts v */
-void bench_energy(void);              /* issue 3: energy-input evaluations, tables, solves */
 
 /* ---- one solve, by any method ---- */
 typedef struct bench_solve {
@@ -25,11 +24,13 @@ typedef struct bench_solve {
 /* Run solve(ctx, out) until at least min_total seconds have been spent and min_reps made (at most max_reps);
    return the median wall time of one call in seconds, *reps the number of calls. *out holds the last result. */
 typedef void (*bench_solve_fn)(void *ctx, bench_solve *out);
+#define BENCH_MAX_REPS 2000
 double bench_time_solve(bench_solve_fn solve, void *ctx, bench_solve *out, double min_total, int min_reps,
                         int max_reps, int *reps);
 
-/* ---- microbenchmarks (bench/micro.c) ---- */
+/* ---- microbenchmarks (bench/micro.c) and the energy input (bench/energy.c) ---- */
 void bench_micro(FILE *csv, int quick);
+void bench_energy(void); /* energy-input evaluations, tables, solves with each input */
 
 /* ---- the GSL peer (bench/gsl_peer.c) ---- */
 enum { PEER_RKF45 = 0, PEER_RK8PD = 1, PEER_N = 2 };

@@ -1,4 +1,4 @@
-/* Energy-input micro-benchmark for issue 3: ns per exact Warr-Huntley evaluation, per WH table lookup, per
+/* Energy-input micro-benchmark: ns per exact Warr-Huntley evaluation, per WH table lookup, per
    sine table lookup (and Richman for scale), the tables' build times and size, and one exact sine
    evaluation. Inputs cycle through 4096 log-spaced (T*, V*) pairs over the solver's range (V* in [0.05, 20],
    T0* in [1e-9, 1] T_crit), so nothing is loop-invariant; results fold into a volatile sink. Each figure is

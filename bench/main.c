@@ -20,49 +20,6 @@
 #include <string.h>
 #include <time.h>
 
-volatile double bench_sink;
-
-double bench_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y ? 1 : 0;
-}
-
-double bench_median(double *v, int n)
-{
-    if (n < 1) return NAN;
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-#define MAX_REPS 2000
-double bench_time_solve(bench_solve_fn solve, void *ctx, bench_solve *out, double min_total, int min_reps,
-                        int max_reps, int *reps)
-{
-    static double t[MAX_REPS];
-    double total = 0.0;
-    int n = 0;
-    if (max_reps > MAX_REPS) max_reps = MAX_REPS;
-    while (n < max_reps && (n < min_reps || total < min_total)) {
-        double t0 = bench_now();
-        solve(ctx, out);
-        t[n] = bench_now() - t0;
-        total += t[n];
-        ++n;
-        if (out->status != VB_OK) break;
-        if (n == 1 && t[0] >= 3.0 * min_total) break; /* one slow solve is its own median */
-    }
-    *reps = n;
-    return bench_median(t, n);
-}
-
 /* ---------------------------------------------------------------------------------------------- */
 typedef struct bench_case {
     const char *name;
@@ -265,7 +222,7 @@ static void run_vibrobed(double min_total)
             w->icase = c;
             w->rtol = pow(10.0, -k);
             p.rtol = w->rtol;
-            w->t = bench_time_solve(vb_solve_fn, &p, &w->s, min_total, 5, MAX_REPS, &w->reps);
+            w->t = bench_time_solve(vb_solve_fn, &p, &w->s, min_total, 5, BENCH_MAX_REPS, &w->reps);
             measure_errors(w);
             /* warm start from the same bed with V* 1 % lower, solved at the same rtol */
             pb = p;
@@ -279,7 +236,7 @@ static void run_vibrobed(double min_total)
                 p.guess_T0 = base.T0;
                 memcpy(p.guess_jac, base.jac, sizeof p.guess_jac);
                 w->has_warm = 1;
-                w->tw = bench_time_solve(vb_solve_fn, &p, &w->w, min_total, 5, MAX_REPS, &w->wreps);
+                w->tw = bench_time_solve(vb_solve_fn, &p, &w->w, min_total, 5, BENCH_MAX_REPS, &w->wreps);
                 tmp = *w;
                 tmp.s = w->w;
                 measure_errors(&tmp);
@@ -288,7 +245,7 @@ static void run_vibrobed(double min_total)
                 /* from eta0, T0* alone */
                 pg = p;
                 memset(pg.guess_jac, 0, sizeof pg.guess_jac);
-                w->tg = bench_time_solve(vb_solve_fn, &pg, &w->g, min_total, 5, MAX_REPS, &w->greps);
+                w->tg = bench_time_solve(vb_solve_fn, &pg, &w->g, min_total, 5, BENCH_MAX_REPS, &w->greps);
                 tmp = *w;
                 tmp.s = w->g;
                 measure_errors(&tmp);
@@ -318,7 +275,7 @@ static void run_peer(double min_total)
                 w->icase = c;
                 w->rtol = pow(10.0, -k);
                 pc.tol = w->rtol;
-                w->t = bench_time_solve(peer_solve_fn, &pc, &w->s, min_total, 5, MAX_REPS, &w->reps);
+                w->t = bench_time_solve(peer_solve_fn, &pc, &w->s, min_total, 5, BENCH_MAX_REPS, &w->reps);
                 measure_errors(w);
             }
             peer_free(pc.P);
@@ -509,11 +466,11 @@ static void print_ratio(FILE *csv)
     }
     printf("\n  ==> KEY: at equal error 1e-6, GSL peer (faster stepper) / vibrobed time = %.1fx for the V* = 1.142 bed"
            " (cheapest-setting ratio %.1fx);\n      over the %d beds: geometric mean %.1fx, range %.1fx - %.1fx"
-           " (issue target: >= 20x).\n",
+           ".\n",
            key, keyc, n_ok, n_ok ? exp(logsum / n_ok) : NAN, rmin, rmax);
 }
 
-/* The issue's "done when" numbers, and how often the error estimate bounds the true error. */
+/* How often the error estimate bounds the true error, and the cheapest setting at 1e-6 per bed. */
 static void print_checks(void)
 {
     int i, c, n = 0, nb = 0, nw = 0, nwb = 0, nz = 0, nT = 0;
@@ -530,11 +487,11 @@ static void print_checks(void)
         }
     }
     printf("\n  ==> ERROR ESTIMATE: bounds the true error for both z_m* and T_m* in %d of %d (case, rtol) points"
-           " = %.1f %% (z_m* alone %d, T_m* alone %d; warm solves %d of %d); issue target >= 95 %%.\n",
+           " = %.1f %% (z_m* alone %d, T_m* alone %d; warm solves %d of %d).\n",
            nb, n, n ? 100.0 * nb / n : 0.0, nz, nT, nwb, nw);
     printf("      (the reference is itself a solve: at rtol near it the 'true error' is partly the reference's.)\n");
-    printf("\nAt 1e-6 error, cheapest vibrobed setting per Table 1 bed (issue: cold n_rhs <= 10 n_rhs_last,"
-           " warm <= 3):\n");
+    printf("\nAt 1e-6 error, cheapest vibrobed setting per Table 1 bed (n_rhs in units of the final shot's"
+           " n_rhs_last):\n");
     for (c = 0; c < 3 && c < N_CASES; ++c) {
         const wp_row *b = NULL;
         for (i = 0; i < n_rows; ++i) {
@@ -648,7 +605,7 @@ static void print_sweep(int quick)
             }
         tc[k] = bench_now() - t0;
     }
-    printf("\nSweep (issue 4): N = 350,500,700,1000 x V* = 0.74:1.544:6 (24 beds), median of %d runs\n", reps);
+    printf("\nSweep: N = 350,500,700,1000 x V* = 0.74:1.544:6 (24 beds), median of %d runs\n", reps);
     printf("  warm-started vb_sweep : %8.1f us per solve, %6.0f RHS per solve\n", bench_median(tw, reps) / 24 * 1e6,
            rw / 24.0);
     printf("  independent cold      : %8.1f us per solve, %6.0f RHS per solve\n", bench_median(tc, reps) / 24 * 1e6,
@@ -657,15 +614,15 @@ static void print_sweep(int quick)
            (double)rw / rc);
 }
 
-/* The second-solution search (issue 6) on the default bed near its capacity: time and shots of a cold
-   solve with the search (auto) and without (never), and the reported second solution's error against a
-   solve at rtol 1e-12 warm-started from it. */
+/* The second-solution search on the default bed near its capacity: time and shots of a cold solve with
+   the search (second_check always) and without (never), and the reported second solution's error against
+   a solve at rtol 1e-12 warm-started from it. */
 static void print_second(double min_total)
 {
     static const double Ns[] = {1000, 1200, 1390, 1400, 1450, 1500, 1530};
     int i;
-    printf("\nSecond solutions (issue 6): default bed (V* 1.142, R* 14), rtol 1e-8, cold solves\n");
-    printf("  %6s %8s %10s %10s %7s %7s %6s %12s %10s\n", "N", "eta_max", "t auto us", "t never us", "shots",
+    printf("\nSecond solutions: default bed (V* 1.142, R* 14), rtol 1e-8, cold solves\n");
+    printf("  %6s %8s %10s %10s %7s %7s %6s %12s %10s\n", "N", "eta_max", "t always us", "t never us", "shots",
            "shots0", "found", "2nd z_m*", "2nd err");
     for (i = 0; i < (int)(sizeof Ns / sizeof Ns[0]); ++i) {
         vb_params p = vb_params_default();
@@ -674,6 +631,7 @@ static void print_second(double min_total)
         int ra, rb;
         double ta, tb, err = NAN;
         p.N = Ns[i];
+        p.second_check = VB_SECOND_ALWAYS;
         ta = bench_time_solve(vb_solve_fn, &p, &a, min_total, 3, 200, &ra);
         vb_solve(&p, &r, NULL);
         p.second_check = VB_SECOND_NEVER;
