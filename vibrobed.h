@@ -2987,6 +2987,7 @@ typedef struct vb__solver {
     double best_eta0, best_T0, best_N;
     double first_eta0, first_T0, first_N; /* and the one with the fewest grains */
     long shot_budget;   /* a phase's own cap on n_shots (0: none): the coarse search hands over to curve following */
+    int polish_strict;  /* the polish gives up at the first sign of a poor start (a guess with a fallback) */
 } vb__solver;
 
 /* T* at which the energy input changes sign (WH and Richman with e_b < 1), else HUGE_VAL. */
@@ -3359,6 +3360,7 @@ typedef struct vb__polish_out {
     double root_scale;       /* |remaining Newton step| / |last step|: how much of the last change is left */
     double jac[2][2];
     int iterations;
+    int verified;            /* the guess itself met the tolerance: jac is the one given with it, or all 0 */
 } vb__polish_out;
 
 /* F of a shot that reached the top. */
@@ -3414,13 +3416,16 @@ static int vb__polish_start(vb__solver *S, double eta0, double T0, const vb_shot
     st = vb__polish_eval(S, x, *tol0, F, sh, NULL);
     /* a guess in a narrow band of T0* (a dense solution near eta = 1/4) can collapse at a coarse tolerance
        and reach the top at a finer one: then the whole polish runs finer */
-    if (st != VB_OK && sh->outcome != VB_SHOT_REACHED_TOP && sh->outcome != VB_SHOT_FAILED && *tol0 > 1e-6) {
+    if (st != VB_OK && sh->outcome != VB_SHOT_REACHED_TOP && sh->outcome != VB_SHOT_FAILED && *tol0 > 1e-6 &&
+        !S->polish_strict) {
         double keep = *tol0;
         *tol0 = vb__max(S->m->p.rtol, 1e-6);
         st = vb__polish_eval(S, x, *tol0, F, sh, NULL);
         if (st != VB_OK) *tol0 = keep; /* just too cold: warmed up below at the cheap tolerance */
     }
-    for (k = 0; st != VB_OK && sh->outcome != VB_SHOT_REACHED_TOP && sh->outcome != VB_SHOT_FAILED && k < 6; ++k) {
+    for (k = 0; st != VB_OK && sh->outcome != VB_SHOT_REACHED_TOP && sh->outcome != VB_SHOT_FAILED &&
+                k < (S->polish_strict ? 3 : 6);
+         ++k) {
         /* a guess from a weaker-driven neighbour is too cold and collapses: warm it up (growing steps) */
         x[1] += 0.05 * (1 << k);
         st = vb__polish_eval(S, x, *tol0, F, sh, NULL);
@@ -3491,8 +3496,30 @@ static void vb__polish_prev(const vb_shot *sh, vb__polish_out *out)
     out->prev_Tm = sh->y_end[VB_M2] / sh->y_end[VB_M0];
 }
 
+/* A guess whose cheap shot lands within that shot's noise (0.03-0.1 of its tolerance) may be a solution
+   already (a re-solve, a controller holding still): one shot at full tolerance verifies it. If it meets the
+   tolerance it is the answer; if not, its residual is the first Newton step's, so it is not wasted. */
+#define VB__VERIFY_NOISE 0.3 /* |F| of the cheap shot, in units of its tolerance, below which a guess is verified */
+
+static int vb__polish_verify(vb__solver *S, const double x[2], const double (*jac)[2], vb_profile *prof,
+                             double Fv[2], vb_shot *v, vb__polish_out *out)
+{
+    const double rtol = S->m->p.rtol;
+    int st = vb__polish_eval(S, x, rtol, Fv, v, prof);
+    if (st != VB_OK) return st;
+    if (!(fabs(v->J_end / v->J0) <= rtol && fabs(Fv[1]) <= rtol)) return VB_ERR_NO_CONVERGENCE;
+    out->fin = *v;
+    vb__polish_prev(v, out); /* no Newton change left to estimate: the error is the tolerance's */
+    out->root_scale = 0.0;
+    if (jac) memcpy(out->jac, jac, sizeof out->jac);
+    else memset(out->jac, 0, sizeof out->jac);
+    out->iterations = 0;
+    out->verified = 1;
+    return VB_OK;
+}
+
 static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)[2], const vb_shot *first,
-                      double tol_start, vb_profile *prof, vb__polish_out *out)
+                      double tol_start, int verify, vb_profile *prof, vb__polish_out *out)
 {
     /* cheap shots at rtol 1e-3 cost a fifth of a 1e-8 shot, and their finite differences are accurate to a
        few 1e-4 (their errors are correlated: same step sequence), which is all Newton needs. tol_start > 0
@@ -3503,12 +3530,21 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
     double x[2], F[2], Jm[2][2], xn[2], Fn[2];
     vb_shot sh;
     double lin = 1e-3; /* linear contraction per step: the Jacobian's relative error (finite differences) */
-    int k, j, st, stalls = 0, refreshed = 0;
+    double Fv[2];
+    vb_shot v;
+    int k, j, st, stalls = 0, refreshed = 0, have_full = 0, grew = 0;
     x[0] = log(eta0);
     x[1] = log(T0);
+    out->verified = 0;
     st = vb__polish_start(S, eta0, T0, first, x, &tol0, F, &sh);
     if (st != VB_OK) return st;
     vb__polish_prev(&sh, out);
+    if (verify && tol0 > rtol && vb__maxabs2(F) <= VB__VERIFY_NOISE * tol0) {
+        st = vb__polish_verify(S, x, jac, prof, Fv, &v, out);
+        if (st == VB_OK) return VB_OK;
+        if (vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
+        have_full = v.outcome == VB_SHOT_REACHED_TOP && vb__finite(Fv[0]) && vb__finite(Fv[1]);
+    }
     if (jac && vb__finite(jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0]) &&
         jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0] != 0.0) {
         memcpy(Jm, jac, sizeof Jm); /* a nearby solution's Jacobian: no finite differences needed */
@@ -3517,6 +3553,12 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
         return st;
     }
     tol_prev = tol0;
+    if (have_full) { /* the verifying shot's residual: Newton starts from the full-tolerance F */
+        F[0] = Fv[0];
+        F[1] = Fv[1];
+        tol_prev = rtol;
+        vb__polish_prev(&v, out);
+    }
     for (k = 0; k < 40; ++k) {
         double det = Jm[0][0] * Jm[1][1] - Jm[0][1] * Jm[1][0], dx[2], step, f = vb__maxabs2(F), tol;
         int tries;
@@ -3531,11 +3573,13 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
             xn[1] = x[1] + dx[1];
             st = vb__polish_eval(S, xn, tol, Fn, &sh, tol == rtol ? prof : NULL);
             if (st == VB_OK) break;
-            if (tries >= 6) return st;
+            if (tries >= (S->polish_strict ? 1 : 6)) return st;
             dx[0] *= 0.5; /* collapsed or out of range: a shorter step */
             dx[1] *= 0.5;
         }
         out->iterations = k + 1;
+        grew = vb__maxabs2(Fn) < f ? 0 : grew + 1;
+        if (S->polish_strict && grew >= 2) return VB_ERR_NO_CONVERGENCE; /* twice no progress: a poor start */
         if (tol == rtol && fabs(sh.J_end / sh.J0) <= rtol && fabs(Fn[1]) <= rtol) {
             double rem[2], last = vb__maxabs2(dx);
             rem[0] = (-Fn[0] * Jm[1][1] + Fn[1] * Jm[0][1]) / det;
@@ -4260,7 +4304,7 @@ static int vb__polish_crossing(vb__drive *D, vb__curve *c, vb_profile *prof, vb_
     c->rtol = VB__CURVE_RTOL;
     if (vb__polish_F(&D->m, &at, F0) != VB_OK || !vb__curve_jacobian(c, x, F0[0], F0[1], J)) return VB_ERR_NO_CONVERGENCE;
     if (D->m.p.rtol < VB__CURVE_RTOL) {
-        int st = vb__polish(S, at.eta0, at.T0, (const double(*)[2])J, &at, VB__CURVE_RTOL, prof, out);
+        int st = vb__polish(S, at.eta0, at.T0, (const double(*)[2])J, &at, VB__CURVE_RTOL, 0, prof, out);
         if (st != VB_OK) return st;
         return vb__holds_N(&D->m, &out->fin) ? VB_OK : VB_ERR_NO_CONVERGENCE;
     }
@@ -4284,7 +4328,106 @@ static int vb__strategy_warm(vb__drive *D)
     int st;
     if (!(p->guess_eta0 > 0.0 && p->guess_T0 > 0.0 && vb__finite(p->guess_eta0) && vb__finite(p->guess_T0)))
         return VB_ERR_NO_CONVERGENCE;
-    st = vb__polish(&D->S, p->guess_eta0, p->guess_T0, (const double(*)[2])p->guess_jac, NULL, 0.0, D->prof, &D->sol);
+    {
+        const double(*jac)[2] = (const double(*)[2])p->guess_jac;
+        int have_jac = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0] != 0.0 && vb__finite(jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0]);
+        st = vb__polish(&D->S, p->guess_eta0, p->guess_T0, have_jac ? jac : NULL, NULL, 0.0, 1, D->prof, &D->sol);
+        /* a verified guess has the Jacobian given with it, if any */
+        D->polished = st == VB_OK && (!D->sol.verified || have_jac);
+    }
+    return st;
+}
+
+/* A cold start from an isothermal atmosphere. At temperature T an isothermal bed obeys d(eta Z T)/dz = -eta,
+   so dz = -T d(eta Z)/eta and its dissipation (2.25) per unit area is
+       D = (3/pi^(3/2)) T^(5/2) I(eta0),   I(eta0) = integral_0^eta0 bracket(eta) d(eta Z)/d eta  d eta,
+   with bracket the loss bracket of (2.25) (vb__loss_bracket; d(eta Z)/d eta = 1/psi). The base must feed
+   it: J0*(eta0, T) = D gives I_e*(T)/T^3 = 2 sqrt(2) I(eta0)/(eta0 chi(eta0)), one root in T. The mass above
+   the base is p*(0) = eta0 T Z(eta0) exactly (any profile, open cell), so N = 6 R*^2 eta0 T Z(eta0) fixes
+   eta0. On the Table 1 beds this lands within 10-40 % of the solution, on its hot side (cheap shots). */
+static double vb__atmosphere_integral(const vb_model *m, double eta0)
+{
+    /* Simpson on 16 panels: the guess needs a few per cent */
+    double h = eta0 / 16.0, s = 0.0;
+    int i;
+    for (i = 0; i <= 16; ++i) {
+        double eta = i * h, w = (i == 0 || i == 16) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+        s += w * vb__loss_bracket(m, eta) / vb__eos_terms(m->p.eos, eta).psi;
+    }
+    return s * h / 3.0;
+}
+
+typedef struct vb__atmosphere {
+    const vb_model *m;
+    double eta0, rhs; /* rhs = ln(2 sqrt(2) I(eta0) / (eta0 chi(eta0))) */
+    double T_hi;      /* the energy input is positive below this */
+} vb__atmosphere;
+
+static double vb__atmosphere_T_residual(void *user, double x, int *fail)
+{
+    const vb__atmosphere *a = (const vb__atmosphere *)user;
+    double T = exp(x), ie = vb__energy_input(a->m->p.input, a->m->p.ie_table, T, a->m->p.V, a->m->p.e_b);
+    if (!(ie > 0.0)) return -HUGE_VAL; /* above the critical temperature: the base takes energy out */
+    (void)fail;
+    return log(ie) - 3.0 * x - a->rhs;
+}
+
+/* The atmosphere's T0 at eta0; 0 when there is none. */
+static double vb__atmosphere_T0(vb__atmosphere *a, double eta0)
+{
+    vb_root rt;
+    double I = vb__atmosphere_integral(a->m, eta0), lo = log(1e-9 * vb__max(a->m->p.V * a->m->p.V, 1e-12));
+    double hi = log(a->T_hi);
+    a->eta0 = eta0;
+    if (!(I > 0.0)) return 0.0;
+    a->rhs = log(2.0 * VB__SQRT2 * I / (eta0 * vb_chi(eta0)));
+    if (vb_brent(vb__atmosphere_T_residual, a, lo, hi, NULL, NULL, 1e-4, 0.0, 100, &rt) != VB_OK) return 0.0;
+    return exp(rt.x);
+}
+
+static double vb__atmosphere_mass_residual(void *user, double x, int *fail)
+{
+    vb__atmosphere *a = (vb__atmosphere *)user;
+    double eta0 = exp(x), T = vb__atmosphere_T0(a, eta0);
+    if (!(T > 0.0)) {
+        *fail = VB_ERR_NO_CONVERGENCE;
+        return 0.0;
+    }
+    return log(6.0 * a->m->p.R * a->m->p.R * vb__pressure(a->m, eta0, T) / a->m->p.N);
+}
+
+/* The guess (eta0, T0) of the atmosphere for the bed; 0 when it has none (no root below eta = 1/4). */
+static int vb__atmosphere_guess(const vb__solver *S, double *eta0, double *T0)
+{
+    vb__atmosphere a;
+    vb_root rt;
+    a.m = S->m;
+    a.T_hi = vb__finite(S->T_crit) ? S->T_crit * (1.0 - 1e-9) : 1e6 * vb__max(S->m->p.V * S->m->p.V, 1.0);
+    a.eta0 = a.rhs = 0.0;
+    if (vb_brent(vb__atmosphere_mass_residual, &a, log(1e-12), log(0.24), NULL, NULL, 1e-4, 0.0, 100, &rt) != VB_OK)
+        return 0;
+    *eta0 = exp(rt.x);
+    *T0 = vb__atmosphere_T0(&a, *eta0);
+    return *T0 > 0.0;
+}
+
+#define VB__GUESS_SHOTS 12 /* the atmosphere start's budget: beyond, the coarse search is surer */
+
+/* Cold start, first try: Newton from the atmosphere's guess (ordinary beds: 5-9 shots, no collapsed ones).
+   Hydrodynamic tops only (a Knudsen cap changes the mass above the base). */
+static int vb__strategy_guess(vb__drive *D)
+{
+    vb__solver *S = &D->S;
+    double eta0, T0;
+    int st;
+    if (D->m.p.top != VB_TOP_HYDRO || !vb__atmosphere_guess(S, &eta0, &T0)) return VB_ERR_NO_CONVERGENCE;
+    S->shot_budget = S->work.n_shots + VB__GUESS_SHOTS;
+    S->polish_strict = 1;
+    st = vb__polish(S, eta0, T0, NULL, NULL, 0.0, 0, D->prof, &D->sol);
+    S->polish_strict = 0;
+    S->shot_budget = 0;
+    if (st == VB_ERR_WORK_LIMIT && !vb__out_of_work(S)) st = VB_ERR_NO_CONVERGENCE; /* its own budget */
+    if (st == VB_OK && !vb__holds_N(&D->m, &D->sol.fin)) st = VB_ERR_NO_CONVERGENCE;
     D->polished = st == VB_OK;
     return st;
 }
@@ -4320,7 +4463,7 @@ static int vb__strategy_coarse(vb__drive *D, double *jump_eta0, double *jump_T0)
         return VB_ERR_NO_CONVERGENCE;
     }
     if (st != VB_OK) return st;
-    st = vb__polish(S, S->root_shot.eta0, S->root_shot.T0, NULL, &S->root_shot, 0.0, D->prof, &D->sol);
+    st = vb__polish(S, S->root_shot.eta0, S->root_shot.T0, NULL, &S->root_shot, 0.0, 0, D->prof, &D->sol);
     D->polished = st == VB_OK;
     return st;
 }
@@ -4481,7 +4624,7 @@ static int vb__strategy_branch(vb__drive *D)
     int have;
     D->branch = D->polished ? vb__branch_of((const double(*)[2])D->sol.jac) : VB_BRANCH_LOOSE;
     if (D->iso || D->m.p.top != VB_TOP_HYDRO) return VB_OK;
-    if (D->sol.fin.eta_max >= VB__BRANCH_CHECK_ETA || !D->polished) {
+    if (D->sol.fin.eta_max >= VB__BRANCH_CHECK_ETA || (!D->polished && !D->sol.verified)) {
         double J[2][2];
         if (vb__central_jacobian(D, J)) {
             memcpy(D->sol.jac, J, sizeof J);
@@ -4551,7 +4694,7 @@ static int vb__strategy_nested(vb__drive *D, double jump_eta0, double jump_T0)
     if (jump_eta0 > 0.0 && !(st == VB_OK && vb__holds_N(m, &D->sol.fin))) {
         vb__polish_out pj;
         memset(&pj, 0, sizeof pj);
-        if (vb__polish(S, jump_eta0, jump_T0, NULL, NULL, 0.0, D->prof, &pj) == VB_OK) {
+        if (vb__polish(S, jump_eta0, jump_T0, NULL, NULL, 0.0, 0, D->prof, &pj) == VB_OK) {
             D->sol = pj;
             D->polished = 1;
             return VB_OK;
@@ -4691,6 +4834,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         D.have_fold = D.N_max > 0.0;
     } else {
         st = vb__strategy_warm(&D);
+        if (st != VB_OK && st != VB_ERR_WORK_LIMIT) st = vb__strategy_guess(&D);
         if (st != VB_OK && st != VB_ERR_WORK_LIMIT) st = vb__strategy_coarse(&D, &jump_eta0, &jump_T0);
         if (st != VB_OK && st != VB_ERR_WORK_LIMIT) st = vb__strategy_climb(&D);
         if (st != VB_OK && st != VB_ERR_WORK_LIMIT && st != VB_ERR_TOO_DENSE) st = vb__strategy_nested(&D, jump_eta0, jump_T0);

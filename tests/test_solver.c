@@ -331,6 +331,47 @@ static void test_presets(void **state)
     assert_int_equal(vb_params_preset(&p, (vb_preset)9), VB_ERR_INVALID_ARGUMENT);
 }
 
+/* Re-solving from a solution verifies it: one cheap shot finds it within its noise, one shot at full
+   tolerance confirms it (2 shots, the numbers of the first solve within its error). A guess off by 1e-4 is
+   not a solution at rtol 1e-8: it fails the verification and Newton runs from it to the same bed. */
+static void test_verify_first(void **state)
+{
+    int i;
+    (void)state;
+    for (i = 0; i < 3; ++i) {
+        vb_params p = vb_params_default();
+        vb_result a, b, c;
+        p.V = TABLE1_V[i];
+        assert_int_equal(vb_solve(&p, &a, NULL), VB_OK);
+        p.guess_eta0 = a.eta0;
+        p.guess_T0 = a.T0;
+        assert_int_equal(vb_solve(&p, &b, NULL), VB_OK);
+        assert_int_equal(b.work.n_shots, 2);
+        VB_ASSERT_CLOSE(b.zm, a.zm, 0, a.err_zm, "the same solution, within the first solve's error");
+        VB_ASSERT_CLOSE(b.Tm, a.Tm, 0, a.err_Tm, "the same solution, within the first solve's error");
+        p.guess_T0 = a.T0 * (1.0 + 1e-4);
+        assert_int_equal(vb_solve(&p, &c, NULL), VB_OK);
+        assert_true(c.work.n_shots > 2);
+        VB_ASSERT_CLOSE(c.zm, a.zm, 0, a.err_zm + c.err_zm, "Newton from a near guess: the same bed");
+    }
+}
+
+/* A cold solve starts from the isothermal atmosphere's (eta0, T0): on the Table 1 beds it lands within
+   10-40 % of the solution, on its hot side, so Newton needs no collapsed shots and no nested search: at
+   most 10 shots (the nested search alone took 12-14). Counts, not times: deterministic. */
+static void test_cold_start_from_atmosphere(void **state)
+{
+    int i;
+    (void)state;
+    for (i = 0; i < 3; ++i) {
+        vb_params p = vb_params_default();
+        vb_result r;
+        p.V = TABLE1_V[i];
+        assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+        if (r.work.n_shots > 10) fail_msg("V* = %g: %ld shots for a cold solve", p.V, r.work.n_shots);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -345,6 +386,8 @@ int main(void)
         cmocka_unit_test(test_bulk_equals_profile_solve),
         cmocka_unit_test(test_status_strings),
         cmocka_unit_test(test_warm_start),
+        cmocka_unit_test(test_verify_first),
+        cmocka_unit_test(test_cold_start_from_atmosphere),
         cmocka_unit_test(test_error_estimate),
         cmocka_unit_test(test_presets),
     };
