@@ -1,29 +1,38 @@
-/* vibrobed.h - v0.3.0 - steady state of a vibrofluidized granular bed - MIT licence (see end)
+/* vibrobed.h - v0.4.0 - steady state of a vibrofluidized granular bed - MIT licence (full text at the end)
 
    WHAT IT DOES
    ------------
    A cylinder of radius R holds N spheres of diameter d on a base vibrating vertically. vibrobed solves the
-   one-dimensional hydrodynamic model of the paper in shared/paper ("Hydrodynamic model for a vibrofluidized
-   granular bed"): Carnahan-Starling force balance (2.4), energy balance (2.25) with the Brey (2.9), Jenkins
-   (2.18) or Fourier (2.8) heat flux, grain-grain (2.21) and grain-wall (2.22) dissipation, Warr-Huntley,
-   Richman or Kumaran energy input at the base (3.1) (or the exact sinusoidal base, tabulated), and shooting
-   on (eta0, T0*) to meet J(z_top) = 0 and 6 R*^2 integral(eta) = N (3.6); optionally a Knudsen cap
-   (section 5). Inputs are measurable: N, R* = R/d, V* = V/sqrt(g d), restitutions e (grain-grain), e_w
+   one-dimensional hydrodynamic model of Martin, Huntley & Wildman, "Hydrodynamic model for a vibrofluidized
+   granular bed", J. Fluid Mech. 535, 325-345 (2005): Carnahan-Starling force balance (2.4), energy balance
+   (2.25) with the Brey (2.9), Jenkins (2.18) or Fourier (2.8) heat flux, grain-grain (2.21) and grain-wall
+   (2.22) dissipation, Warr-Huntley, Richman or Kumaran energy input at the base (3.1) (or the exact
+   sinusoidal base, tabulated), and shooting on (eta0, T0*) to meet J* -> 0 at the top and
+   6 R*^2 integral(eta) = N (3.6); optionally a Knudsen cap (section 5). The top is an open cell by default
+   (J* -> 0 as z* -> infinity, with an analytic dilute tail); a lid or the paper's cut at z_top = 50 on
+   request. Inputs are measurable: N, R* = R/d, V* = V/sqrt(g d), restitutions e (grain-grain), e_w
    (grain-wall), e_b (grain-base). Outputs: eta0, T0*, the profiles eta(z*) and T*(z*), the centre-of-mass
-   height z_m* and the eta-weighted mean temperature T_m*, with error estimates; near its capacity a bed can
-   have two solutions, and vb_solve reports the other one (second_*). Also: sweeps and scaling
-   fits (section 6), the inverse problem (V* for a target z_m*), and a DEM initializer.
+   height z_m* and the eta-weighted mean temperature T_m*, each with an error estimate; a bed beyond its
+   capacity is refused (too_dense) with the most grains its cell holds (N_max). Equation numbers in the
+   comments are the paper's; docs/model.md derives what the code uses.
 
-   API GUIDE (in the order of the declarations below)
+   API GUIDE: the declarations below, and the implementation sections after them, come in this order
    ---------
-       status codes ........ vb_status_string, vb_status_name
-       closures ............ vb_eos_force_balance, vb_g0, vb_chi, vb_brey_*, vb_jenkins_bracket, vb_gamma_*
-       energy input ........ vb_ie_warr_huntley, vb_ie_richman, vb_ie_kumaran, vb_ie_sine, vb_ie_table_*
-       integrator, roots ... vb_dopri5, vb_dense_eval, vb_brent
-       the model ........... vb_params(_default, _preset, _from_physical), vb_model_init, vb_rhs
-       profiles ............ vb_profile_init, vb_profile_eval
-       solving ............. vb_shoot, vb_solve, vb_params_warm_start, vb_sweep, vb_scaling_fit
-       embedding ........... vb_solve_target, vb_amplitude_from_V, vb_profile_sample_height, vb_dem_init
+       status codes, warnings   vb_status_string, vb_status_name, vb_warning_name, vb_warning_string
+       model choices            vb_flux_law, vb_energy_input, vb_top, vb_eos
+       closures (section 2)     vb_eos_force_balance, vb_g0, vb_chi, vb_brey_*, vb_jenkins_bracket, vb_gamma_*
+       energy input (3)         vb_ie_warr_huntley, vb_ie_richman, vb_ie_kumaran, vb_energy_input_eval
+         sinusoidal base        vb_sine_exit_speed, vb_sine_delta_v2, vb_ie_sine             (VB_NO_SINE)
+         tables                 vb_ie_table_init, vb_ie_table_eval, vb_ie_table_G, vb_ie_table_critical_T
+       root finding             vb_brent
+       integrator               vb_dopri5, vb_dense_eval
+       the bed model            vb_params (_default, _preset, _from_physical, _warm_start, _problem),
+                                vb_model_init, vb_rhs, vb_model_flux, vb_base_gradient
+       profiles                 vb_profile_init, vb_profile_eval
+       shooting and solving     vb_shoot, vb_solve (strategies: warm, coarse, climb, nested, branch), vb_sweep
+       inverse problem          vb_solve_target
+       statistics (section 6)   vb_scaling_fit                                               (VB_NO_STATS)
+       DEM initializer          vb_profile_sample_height, vb_dem_init                         (VB_NO_DEM)
 
    HOW TO INCLUDE
    --------------
@@ -33,12 +42,12 @@
 
    EXAMPLE
    -------
-       vb_params p = vb_params_default();          // the paper's experiment, V* = 1.142
+       vb_params p = vb_params_default();          // the paper's experiment, V* = 1.142, open cell
        vb_result r;
        p.V = 1.544;
        int st = vb_solve(&p, &r, NULL);            // NULL: bulk numbers only, no profile storage
        if (st != VB_OK) { fprintf(stderr, "%s\n", vb_status_string(st)); return 1; }
-       printf("z_m* = %.4f  T_m* = %.4f\n", r.zm, r.Tm);
+       printf("z_m* = %.4f +- %.1e  T_m* = %.4f\n", r.zm, r.err_zm, r.Tm);
        // profiles: static vb_profile_node buf[VB_MAX_STEPS]; vb_profile prof; vb_profile_init(&prof, buf, VB_MAX_STEPS);
        // vb_solve(&p, &r, &prof); vb_profile_eval(&prof, 3.0, &eta, &T);
 
@@ -48,16 +57,14 @@
    caller-owned array of vb_profile_node. There is no global or static mutable state, so concurrent solves on
    different result/profile objects are safe.
 
-   CONFIGURATION MACROS (define before the implementation include)
-   --------------------
-       VIBROBED_STATIC        make every function static (private copy per translation unit)
+   CONFIGURATION MACROS (define before the first include; the configuration block checks their ranges)
+       VIBROBED_STATIC        make every function static (a private copy per translation unit)
        VB_ASSERT(x)           internal consistency checks (default: assert from <assert.h>)
        VB_MAX_STEPS           integrator step cap per shot, and a profile capacity that always suffices (20000)
        VB_MAX_SHOTS           shots per solve before VB_ERR_WORK_LIMIT (1500)
        VB_MAX_RHS             right-hand-side evaluations per solve before VB_ERR_WORK_LIMIT (5000000)
        VB_DEM_MAX_TRIES       placement attempts per particle in vb_dem_init (100000)
-       VB_TARGET_EDGE_TOL     resolution in ln V* of the fluidization edge in vb_solve_target (1e-3)
-       VB_SECOND_CHECK_ETA    eta_max from which vb_solve looks for a second solution by default (0.12)
+       VB_NO_SINE, VB_NO_STATS, VB_NO_DEM   leave out the sinusoidal base, the statistics, the DEM initializer
 
    DIMENSIONLESS UNITS
    -------------------
@@ -66,28 +73,22 @@
 
    VERSION HISTORY
    ---------------
-   0.1.0 (2026-12-12)  first release: closures, exact Warr-Huntley and sinusoidal bases, tables, DOPRI5,
-                       coarse-nested + Newton shooting, Knudsen tops, sweeps and scaling, inverse problem,
-                       DEM initializer, CLI.
-   0.2.0 (2026-12-12)  faster shots (DOPRI5 copies, controller and event screen; a latency-shaped RHS): a
-                       shot step 323 -> 228 ns; the polish's penultimate shot at 3 rtol, the coarse root shot
-                       reused, Broyden above 20x the shots' tolerance, sweep guesses by the parallelogram rule;
-                       status knudsen_gap (-17); I_e* finite for e_b -> 0; profile sampler's u = 1 exact;
-                       events probed at 1/3, 2/3 plus a cubic screen for a dip inside one step.
-   0.3.0 (2026-12-12)  second solutions: vb_solve follows the curve of inner roots round its fold
-                       (pseudo-arclength continuation) and reports the bed's other solution (second_*), by
-                       default when eta_max >= VB_SECOND_CHECK_ETA (vb_params.second_check, CLI --second);
-                       vb_result.eta_max; a warm start whose coarse first shot collapses retries at 1e-6 (a
-                       dense solution's narrow band); vb_solve_target checks its answer only.
+   0.4.0 (2026-12-17)  open cell by default with its error; certified refusals with N_max; vb_counts; cut-outs
+   0.3.0 (2026-12-12)  second solutions: curve following round the fold of the solution curve
+   0.2.0 (2026-12-12)  faster shots; status knudsen_gap
+   0.1.0 (2026-12-12)  first release: the paper's model, energy inputs and tables, DOPRI5 shooting, CLI
 */
 #ifndef VIBROBED_H_INCLUDED
 #define VIBROBED_H_INCLUDED
 
 #define VB_VERSION_MAJOR 0
-#define VB_VERSION_MINOR 3
+#define VB_VERSION_MINOR 4
 #define VB_VERSION_PATCH 0
-#define VB_VERSION_STRING "0.3.0"
+#define VB_VERSION_STRING "0.4.0"
 
+/* ================================================================================================
+   CONFIGURATION: each may be defined before the first include; the ranges are checked here.
+   ================================================================================================ */
 #ifndef VB_MAX_STEPS
 #define VB_MAX_STEPS 20000L /* integrator step cap per shot; also the profile capacity that always suffices */
 #endif
@@ -95,10 +96,22 @@
 #define VB_MAX_SHOTS 1500L /* shots per solve before VB_ERR_WORK_LIMIT (ordinary beds take 5-30) */
 #endif
 #ifndef VB_MAX_RHS
-#define VB_MAX_RHS 5000000L /* right-hand-side evaluations per solve before VB_ERR_WORK_LIMIT (~0.3 s) */
+#define VB_MAX_RHS 5000000L /* right-hand-side evaluations per solve before VB_ERR_WORK_LIMIT */
 #endif
-#if VB_MAX_STEPS <= 0
-#error "VB_MAX_STEPS must be positive"
+#ifndef VB_DEM_MAX_TRIES
+#define VB_DEM_MAX_TRIES 100000L /* horizontal positions tried per particle before VB_ERR_PLACEMENT_FAILED */
+#endif
+#if VB_MAX_STEPS < 100 || VB_MAX_STEPS > 100000000
+#error "VB_MAX_STEPS must lie in [100, 1e8] (a profile holds up to VB_MAX_STEPS nodes, counted in an int)"
+#endif
+#if VB_MAX_SHOTS < 1 || VB_MAX_SHOTS > 2000000000
+#error "VB_MAX_SHOTS must lie in [1, 2e9]"
+#endif
+#if VB_MAX_RHS < 1 || VB_MAX_RHS > 2000000000
+#error "VB_MAX_RHS must lie in [1, 2e9] (counted in a long, 32 bits on some platforms)"
+#endif
+#if VB_DEM_MAX_TRIES < 1 || VB_DEM_MAX_TRIES > 2000000000
+#error "VB_DEM_MAX_TRIES must lie in [1, 2e9]"
 #endif
 
 #ifdef VIBROBED_STATIC
@@ -153,7 +166,9 @@ extern "C" {
       "no solution found: with a Knudsen top, N(eta0) jumps where the Knudsen transition enters the bed (at " \
       "the base, or at z_top); the search ended at such a jump with N inside it, and found no other branch")  \
     X(VB_ERR_NO_PROFILE, -18, "no_profile",                                                                  \
-      "the profile holds no solution: it was never filled, or the solve that used it failed")
+      "the profile holds no solution: it was never filled, or the solve that used it failed")                 \
+    X(VB_ERR_COMPILED_OUT, -19, "compiled_out",                                                                \
+      "the feature was compiled out of this build (VB_NO_SINE: the sinusoidal base)")
 
 typedef enum vb_status {
 #define VB__STATUS_ENUM(name, value, shortname, message) name = value,
@@ -201,7 +216,8 @@ typedef enum vb_flux_law {
     VB_FLUX_BREY = 0,     /* (2.9)-(2.17): J = -kappa dT/dz - mu d eta/dz (the paper's choice) */
     VB_FLUX_JENKINS = 1,  /* (2.18): Fourier with excluded-volume conductivity */
     VB_FLUX_FOURIER = 2,  /* (2.8) Kay-Nedderman with the Enskog collision rate including g0 */
-    VB_FLUX_FOURIER_NOG0 = 3 /* (2.8) with the dilute collision rate (g0 = 1) */
+    VB_FLUX_FOURIER_NOG0 = 3, /* (2.8) with the dilute collision rate (g0 = 1) */
+    VB_FLUX_COUNT             /* the number of laws (not a law) */
 } vb_flux_law;
 
 typedef enum vb_energy_input {
@@ -209,18 +225,21 @@ typedef enum vb_energy_input {
     VB_INPUT_RICHMAN = 1,      /* flat frictionless Gaussian-velocity boundary */
     VB_INPUT_KUMARAN = 2,      /* 16 T* V*^2: no base restitution, never extracts energy */
     VB_INPUT_WH_TABLE = 3,     /* Warr-Huntley from vb_params.ie_table (kind VB_IE_WARR_HUNTLEY, same e_b) */
-    VB_INPUT_SINE = 4          /* the sinusoidal base from vb_params.ie_table (kind VB_IE_SINE, same e_b) */
+    VB_INPUT_SINE = 4,         /* the sinusoidal base from vb_params.ie_table (kind VB_IE_SINE, same e_b) */
+    VB_INPUT_COUNT             /* the number of inputs (not an input) */
 } vb_energy_input;
 
 typedef enum vb_top {
     VB_TOP_HYDRO = 0,     /* J = 0 imposed at z_top (the paper's basic model) */
     VB_TOP_KNUDSEN_V = 1, /* section 5: Knudsen above eta < eta_v = sqrt(pi)/(24 T*) (5.1) */
-    VB_TOP_KNUDSEN_R = 2  /* section 5: Knudsen above eta < eta_r = sqrt(pi)/(24 R*) (5.2) */
+    VB_TOP_KNUDSEN_R = 2, /* section 5: Knudsen above eta < eta_r = sqrt(pi)/(24 R*) (5.2) */
+    VB_TOP_COUNT          /* the number of boundaries (not a boundary) */
 } vb_top;
 
 typedef enum vb_eos {
     VB_EOS_CARNAHAN_STARLING = 0, /* (2.3) */
-    VB_EOS_IDEAL = 1              /* (2.2) */
+    VB_EOS_IDEAL = 1,             /* (2.2) */
+    VB_EOS_COUNT                  /* the number of equations of state (not one) */
 } vb_eos;
 
 /* ================================================================================================
@@ -281,8 +300,10 @@ VB_API double vb_base_flux(double eta0, double T0, double ie); /* J0* of (3.1) *
    phase weighted by the approach speed, no gravity during the encounter, every repeated impact followed;
    a chain that collapses onto the accelerating base rides it and leaves where the base starts to
    decelerate, with the base's peak velocity A0 omega). V is the rms velocity A0 omega/sqrt(2), as for
-   --V everywhere. Derivation: docs/sine_base.md.
+   --V everywhere. Derivation: docs/sine_base.md. Cut out by VB_NO_SINE (tables of kind VB_IE_SINE are then
+   refused with VB_ERR_COMPILED_OUT).
    ------------------------------------------------------------------------------------------------ */
+#ifndef VB_NO_SINE
 /* Final upward speed of a grain that arrives at speed c and first meets the base at base phase `phase`
    (base position A0 sin(phase)); *n_impacts (may be NULL) gets the number of impacts, -1 for a collapse. */
 VB_API double vb_sine_exit_speed(double c, double V, double e_b, double phase, int *n_impacts);
@@ -292,6 +313,7 @@ VB_API double vb_sine_delta_v2(double c, double V, double e_b);
 /* I_e* of the sinusoidal base by the fixed rule of VB_SINE_RULE (about 1500 calls of vb_sine_delta_v2:
    seconds). Use a vb_ie_table of kind VB_IE_SINE for anything repeated. */
 VB_API double vb_ie_sine(double T, double V, double e_b);
+#endif /* VB_NO_SINE */
 
 /* ------------------------------------------------------------------------------------------------
    TABULATED ENERGY INPUT. G(theta) = I_e*(theta V^2, V) / V^4 for one e_b, as piecewise Chebyshev series
@@ -336,6 +358,23 @@ VB_API double vb_ie_table_eval(const vb_ie_table *t, double T, double V);
 VB_API double vb_ie_table_G(const vb_ie_table *t, double theta);
 /* T* where the tabulated input changes sign at base velocity V: theta_crit V^2 (HUGE_VAL if none). */
 VB_API double vb_ie_table_critical_T(const vb_ie_table *t, double V);
+
+/* ================================================================================================
+   BRENT'S METHOD (own implementation of Brent's zeroin idea)
+   ================================================================================================ */
+/* Scalar function: return its value; set *fail to a vb_status (non-zero) if it cannot be evaluated. */
+typedef double (*vb_scalar_fn)(void *user, double x, int *fail);
+typedef struct vb_root {
+    int status;         /* VB_OK, VB_ERR_NO_SIGN_CHANGE, VB_ERR_NONFINITE, VB_ERR_MAX_ITERATIONS, or f's */
+    double x, fx;       /* best estimate and its value */
+    double a, fa, b, fb; /* final bracket (for no-sign-change: the endpoints given) */
+    int iterations;     /* function evaluations made by the root finder */
+} vb_root;
+/* Find x in [a, b] with f(x) = 0. fa, fb: known end values, or NULL to evaluate them. Stops when the
+   bracket is below 4 eps |x| + xtol, when |f| <= ftol, or once max_iter evaluations (counting those of the
+   end points) have been made. */
+VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double *fa, const double *fb,
+                    double xtol, double ftol, int max_iter, vb_root *out);
 
 /* ================================================================================================
    DORMAND-PRINCE 5(4) INTEGRATOR (Hairer's DOPRI5 scheme, own code). Fixed-size state, no allocation.
@@ -391,23 +430,6 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
 VB_API double vb_dense_eval(const vb_dense_step *step, int component, double t);
 
 /* ================================================================================================
-   BRENT'S METHOD (own implementation of Brent's zeroin idea)
-   ================================================================================================ */
-/* Scalar function: return its value; set *fail to a vb_status (non-zero) if it cannot be evaluated. */
-typedef double (*vb_scalar_fn)(void *user, double x, int *fail);
-typedef struct vb_root {
-    int status;         /* VB_OK, VB_ERR_NO_SIGN_CHANGE, VB_ERR_NONFINITE, VB_ERR_MAX_ITERATIONS, or f's */
-    double x, fx;       /* best estimate and its value */
-    double a, fa, b, fb; /* final bracket (for no-sign-change: the endpoints given) */
-    int iterations;     /* function evaluations made by the root finder */
-} vb_root;
-/* Find x in [a, b] with f(x) = 0. fa, fb: known end values, or NULL to evaluate them. Stops when the
-   bracket is below 4 eps |x| + xtol, when |f| <= ftol, or once max_iter evaluations (counting those of the
-   end points) have been made. */
-VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double *fa, const double *fb,
-                    double xtol, double ftol, int max_iter, vb_root *out);
-
-/* ================================================================================================
    THE BED MODEL
    ================================================================================================ */
 /* Near its capacity a bed can have two solutions: the looser one vb_solve returns (see vb_branch) and a
@@ -427,7 +449,8 @@ typedef enum vb_second_check {
    of the curve of solutions; docs/model.md section 7). */
 typedef enum vb_branch {
     VB_BRANCH_LOOSE = 0, /* the looser one (default): the state met first when grains are added to a dilute bed */
-    VB_BRANCH_DENSE = 1  /* the denser one past the fold, whose inverted layer nears eta = 1/4, where it exists */
+    VB_BRANCH_DENSE = 1, /* the denser one past the fold, whose inverted layer nears eta = 1/4, where it exists */
+    VB_BRANCH_COUNT      /* the number of branches (not a branch) */
 } vb_branch;
 
 typedef struct vb_params {
@@ -485,6 +508,16 @@ VB_API vb_physical vb_physical_default(void);
    (other fields of p untouched). VB_ERR_NOT_FLUIDIZED when the peak base acceleration A0 omega^2 does not
    exceed g: a resting grain then never leaves the base. VB_ERR_INVALID_ARGUMENT for a lid at H <= d. */
 VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p);
+/* The amplitude A0 of a sinusoidal base A0 sin(2 pi f t) with the same mean-square velocity as the
+   triangle of V*: A0 = sqrt(2) V* sqrt(g d) / (2 pi f) (the inverse of vb_params_from_physical's map).
+   g = 0 means 9.81. NaN unless V > 0, freq > 0, d > 0, g >= 0 (all finite). Whether that base can
+   fluidize the bed at all is A0 (2 pi f)^2 > g, as vb_params_from_physical checks. */
+VB_API double vb_amplitude_from_V(double V, double freq, double d, double g);
+
+/* Warm-start p from a previous solution of a nearby bed: copies its eta0, T0* and Jacobian. A solve from
+   such a start costs about 2-3 shots (see README); guess_eta0/guess_T0 alone work too, a little dearer. */
+struct vb_result; /* below, with vb_solve */
+VB_API void vb_params_warm_start(vb_params *p, const struct vb_result *prev);
 
 /* Everything a right-hand side needs, resolved once from vb_params. */
 typedef struct vb_model {
@@ -616,25 +649,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof);
    point's own status is in its result). */
 VB_API int vb_sweep(const vb_params *base, const double *N, int nN, const double *V, int nV, vb_result *out);
 
-/* Log-log least-squares fit of z_m* and T_m* against N and V* over a solved grid: ln y = a + b ln N + c ln V.
-   Exponents with their standard errors, and the range of local slopes between grid neighbours. */
-typedef struct vb_scaling {
-    double zm_N, zm_V, Tm_N, Tm_V;                 /* exponents */
-    double err_zm_N, err_zm_V, err_Tm_N, err_Tm_V; /* standard errors of the fit */
-    double zm_N_lo, zm_N_hi, zm_V_lo, zm_V_hi;     /* local slopes: smallest and largest */
-    double Tm_N_lo, Tm_N_hi, Tm_V_lo, Tm_V_hi;
-    int n_points;                                  /* grid points used (status ok) */
-} vb_scaling;
-VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, const vb_result *grid, vb_scaling *out);
-
-/* Warm-start p from a previous solution of a nearby bed: copies its eta0, T0* and Jacobian. A solve from
-   such a start costs about 2-3 shots (see README); guess_eta0/guess_T0 alone work too, a little dearer. */
-VB_API void vb_params_warm_start(vb_params *p, const vb_result *prev);
-
 /* ================================================================================================
-   EMBEDDING: THE INVERSE PROBLEM (V* for a target z_m* or T_m*)
-   ================================================================================================ */
-/* ------------------------------------------------------------------------------------------------
    THE INVERSE PROBLEM: the base velocity V* that gives a target z_m* (or T_m*), other parameters fixed.
    Both increase with V* (the paper's figure 5), so the answer is unique where it exists (on the branch
    vb_solve finds cold; near the dense end a second, denser solution exists too). z_m* saturates (near
@@ -649,10 +664,6 @@ typedef enum vb_target_kind {
 
 #define VB_TARGET_V_MIN 1e-3 /* the V* range searched */
 #define VB_TARGET_V_MAX 1e3
-#ifndef VB_TARGET_EDGE_TOL
-#define VB_TARGET_EDGE_TOL 1e-3 /* how closely (in ln V*) the fluidization edge is resolved before a target
-                                   below it is declared out of reach (z_m* there varies by ~0.05 %) */
-#endif
 
 /* Find V* with zm (or Tm) = target for p's other fields (p->V is ignored). V_guess: a start (e.g. the
    previous answer of a control loop; clamped into the range), 0 = none (start at V* = 1). Each solve is
@@ -662,7 +673,7 @@ typedef enum vb_target_kind {
    n_rhs, n_shots, n_steps, n_rejected count all solves made; *out_params = *p with V the answer and
    guess_eta0/guess_T0 its eta0/T0* (pass it back as p next time for a warm start). On error *out holds
    the status and the counters only; on VB_ERR_TARGET_OUT_OF_REACH, *out_params is the reachable bed
-   nearest the target (V* at the fluidization edge, to VB_TARGET_EDGE_TOL in ln V*, or at a range end),
+   nearest the target (V* at the fluidization edge, to 1e-3 in ln V*, or at a range end),
    with its warm start (a cold vb_solve may fail that close to the edge); else *out_params = *p. Other
    errors are vb_solve's, passed on. Cost: 5-10 solves (about 1 ms each for the default bed, warm); a
    target near or below the edge takes 10-15 solves there, of which too_dense / no_convergence ones cost
@@ -670,21 +681,28 @@ typedef enum vb_target_kind {
 VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double target, double V_guess,
                            vb_params *out_params, vb_result *out);
 
-/* The amplitude A0 of a sinusoidal base A0 sin(2 pi f t) with the same mean-square velocity as the
-   triangle of V*: A0 = sqrt(2) V* sqrt(g d) / (2 pi f) (the inverse of vb_params_from_physical's map).
-   g = 0 means 9.81. NaN unless V > 0, freq > 0, d > 0, g >= 0 (all finite). Whether that base can
-   fluidize the bed at all is A0 (2 pi f)^2 > g, as vb_params_from_physical checks. */
-VB_API double vb_amplitude_from_V(double V, double freq, double d, double g);
+/* ================================================================================================
+   STATISTICS OVER SOLVED GRIDS (section 6). Cut out by VB_NO_STATS.
+   ================================================================================================ */
+#ifndef VB_NO_STATS
+/* Log-log least-squares fit of z_m* and T_m* against N and V* over a solved grid: ln y = a + b ln N + c ln V.
+   Exponents with their standard errors, and the range of local slopes between grid neighbours. */
+typedef struct vb_scaling {
+    double zm_N, zm_V, Tm_N, Tm_V;                 /* exponents */
+    double err_zm_N, err_zm_V, err_Tm_N, err_Tm_V; /* standard errors of the fit */
+    double zm_N_lo, zm_N_hi, zm_V_lo, zm_V_hi;     /* local slopes: smallest and largest */
+    double Tm_N_lo, Tm_N_hi, Tm_V_lo, Tm_V_hi;
+    int n_points;                                  /* grid points used (status ok) */
+} vb_scaling;
+VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, const vb_result *grid, vb_scaling *out);
+#endif /* VB_NO_STATS */
 
-/* ------------------------------------------------------------------------------------------------
-   DEM INITIALIZER: M spheres of diameter d placed in the solved bed's steady state.
-   ------------------------------------------------------------------------------------------------ */
+/* ================================================================================================
+   DEM INITIALIZER: M spheres of diameter d placed in the solved bed's steady state. Cut out by VB_NO_DEM.
+   ================================================================================================ */
+#ifndef VB_NO_DEM
 /* A uniform random number generator supplied by the caller: return a value in [0, 1). */
 typedef double (*vb_uniform01_fn)(void *rng);
-
-#ifndef VB_DEM_MAX_TRIES
-#define VB_DEM_MAX_TRIES 100000 /* horizontal positions tried per particle before VB_ERR_PLACEMENT_FAILED */
-#endif
 
 /* The height z* whose share of the profile's grains below it is u in [0, 1]: the inverse of
    F(z) = integral_0^z eta / integral eta, exact for the stored dense output (per-node 3-point Gauss is
@@ -711,6 +729,7 @@ VB_API int vb_profile_sample_height(const vb_profile *prof, double u, double *z)
    Writing a file (e.g. LAMMPS data) is left to the caller: the library does no I/O. */
 VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, double g, int M,
                        vb_uniform01_fn uniform01, void *rng, double *xyz, double *vel, int *work);
+#endif /* VB_NO_DEM */
 
 #ifdef __cplusplus
 }
@@ -742,9 +761,10 @@ extern "C" {
 #define VB__PI 3.14159265358979323846
 #define VB__SQRT2 1.41421356237309504880
 #define VB__SQRTPI 1.77245385090551602730
+#define VB__NAN ((double)NAN) /* NAN is a float constant: converted explicitly, not promoted */
 
 /* Small helpers on the integrator's per-stage path: inlined, since a call per closure costs as much as
-   the closure (measured: the shot's right-hand side with and without). */
+   the closure. */
 #if defined(__GNUC__) || defined(__clang__)
 #define VB__INLINE static __inline__ __attribute__((always_inline))
 #elif defined(_MSC_VER)
@@ -1091,36 +1111,10 @@ VB_API double vb_ie_richman(double T, double V, double e_b)
 
 VB_API double vb_ie_kumaran(double T, double V) { return 16.0 * T * V * V; }
 
-static double vb__energy_input(vb_energy_input input, const vb_ie_table *tab, double T, double V, double e_b)
-{
-    switch (input) {
-    case VB_INPUT_WH_TABLE:
-    case VB_INPUT_SINE: return vb_ie_table_eval(tab, T, V);
-    case VB_INPUT_RICHMAN: return vb_ie_richman(T, V, e_b);
-    case VB_INPUT_KUMARAN: return vb_ie_kumaran(T, V);
-    default: return vb_ie_warr_huntley(T, V, e_b);
-    }
-}
-
-VB_API int vb_energy_input_eval(vb_energy_input input, double T, double V, double e_b, double *ie)
-{
-    if (ie) *ie = 0.0;
-    if (!ie || !vb__finite(T) || !vb__finite(V) || !vb__finite(e_b) || !(T > 0.0) || !(V >= 0.0) ||
-        !(e_b > 0.0) || !(e_b <= 1.0) || (int)input < 0 || (int)input > 2)
-        return VB_ERR_INVALID_ARGUMENT;
-    *ie = vb__energy_input(input, NULL, T, V, e_b);
-    return vb__finite(*ie) ? VB_OK : VB_ERR_NONFINITE;
-}
-
-VB_API double vb_base_flux(double eta0, double T0, double ie)
-{
-    return 3.0 * eta0 * vb_chi(eta0) * ie / (2.0 * VB__PI * sqrt(2.0 * VB__PI) * sqrt(T0));
-}
-
 /* ------------------------------------------------------------------------------------------------
-   Energy input: the sinusoidal base, and tables of I_e*
+   Energy input: the sinusoidal base (cut out by VB_NO_SINE)
    ------------------------------------------------------------------------------------------------ */
-
+#ifndef VB_NO_SINE
 #define VB__TWOPI (2.0 * VB__PI)
 #define VB__HALFPI (0.5 * VB__PI)
 
@@ -1538,9 +1532,10 @@ VB_API double vb_ie_sine(double T, double V, double e_b)
     vb__sine_rule_init(&R, e_b);
     return U2 * U2 * vb__sine_Ghat(&R, T / U2, NULL);
 }
+#endif /* VB_NO_SINE */
 
 /* ------------------------------------------------------------------------------------------------
-   The table
+   Energy input: tables of I_e*
    ------------------------------------------------------------------------------------------------ */
 /* The smooth scale sigma(theta) > 0 carrying G's asymptotes (see the declarations). */
 static double vb__ie_sigma(int kind, double e, double th)
@@ -1579,14 +1574,27 @@ static double vb__ie_table_inside(const vb_ie_table *t, double th)
 typedef struct vb__ie_exact {
     int kind;
     double e;
+#ifndef VB_NO_SINE
     const vb__sine_rule *R;
     const double *D;
+#endif
 } vb__ie_exact;
 
 static double vb__ie_exact_G(const vb__ie_exact *X, double th)
 {
+#ifndef VB_NO_SINE
     if (X->kind == VB_IE_SINE) return 4.0 * vb__sine_Ghat(X->R, 0.5 * th, X->D); /* G(th) = 4 Ghat(th/2) */
+#endif
     return vb_ie_warr_huntley(th, 1.0, X->e);
+}
+
+/* I_e* outside a table's domain: the exact evaluation of its kind. */
+static double vb__ie_table_exact(const vb_ie_table *t, double T, double V)
+{
+#ifndef VB_NO_SINE
+    if (t->kind == VB_IE_SINE) return vb_ie_sine(T, V, t->e_b);
+#endif
+    return vb_ie_warr_huntley(T, V, t->e_b);
 }
 
 static int vb__ie_table_fill(vb_ie_table *t, const vb__ie_exact *X)
@@ -1637,11 +1645,15 @@ VB_API int vb_ie_table_init(vb_ie_table *t, vb_ie_kind kind, double e_b)
     vb__ie_exact X;
     if (!t || !vb__finite(e_b) || !(e_b > 0.0) || !(e_b <= 1.0) || (kind != VB_IE_WARR_HUNTLEY && kind != VB_IE_SINE))
         return VB_ERR_INVALID_ARGUMENT;
+#ifdef VB_NO_SINE
+    if (kind == VB_IE_SINE) return VB_ERR_COMPILED_OUT;
+#endif
     memset(t, 0, sizeof *t);
     t->kind = (int)kind;
     t->e_b = e_b;
     X.kind = (int)kind;
     X.e = e_b;
+#ifndef VB_NO_SINE
     X.R = NULL;
     X.D = NULL;
     if (kind == VB_IE_SINE) {
@@ -1659,6 +1671,7 @@ VB_API int vb_ie_table_init(vb_ie_table *t, vb_ie_kind kind, double e_b)
         X.D = D;
         return vb__ie_table_fill(t, &X);
     }
+#endif
     return vb__ie_table_fill(t, &X);
 }
 
@@ -1666,7 +1679,7 @@ VB_API double vb_ie_table_G(const vb_ie_table *t, double theta)
 {
     if (theta >= VB_IE_TABLE_THETA_LO && theta <= VB_IE_TABLE_THETA_HI) return vb__ie_table_inside(t, theta);
     /* outside: the exact evaluation */
-    return t->kind == VB_IE_SINE ? vb_ie_sine(theta, 1.0, t->e_b) : vb_ie_warr_huntley(theta, 1.0, t->e_b);
+    return vb__ie_table_exact(t, theta, 1.0);
 }
 
 VB_API double vb_ie_table_eval(const vb_ie_table *t, double T, double V)
@@ -1676,7 +1689,7 @@ VB_API double vb_ie_table_eval(const vb_ie_table *t, double T, double V)
         th = T / V2;
         if (th >= VB_IE_TABLE_THETA_LO && th <= VB_IE_TABLE_THETA_HI) return V2 * V2 * vb__ie_table_inside(t, th);
     }
-    return t->kind == VB_IE_SINE ? vb_ie_sine(T, V, t->e_b) : vb_ie_warr_huntley(T, V, t->e_b);
+    return vb__ie_table_exact(t, T, V);
 }
 
 VB_API double vb_ie_table_critical_T(const vb_ie_table *t, double V)
@@ -1684,6 +1697,156 @@ VB_API double vb_ie_table_critical_T(const vb_ie_table *t, double V)
     return vb__finite(t->theta_crit) ? t->theta_crit * V * V : HUGE_VAL;
 }
 
+
+/* ------------------------------------------------------------------------------------------------
+   Energy input: one dispatcher over the closed forms and the tables
+   ------------------------------------------------------------------------------------------------ */
+static double vb__energy_input(vb_energy_input input, const vb_ie_table *tab, double T, double V, double e_b)
+{
+    switch (input) {
+    case VB_INPUT_WH_TABLE:
+    case VB_INPUT_SINE: return vb_ie_table_eval(tab, T, V);
+    case VB_INPUT_RICHMAN: return vb_ie_richman(T, V, e_b);
+    case VB_INPUT_KUMARAN: return vb_ie_kumaran(T, V);
+    default: return vb_ie_warr_huntley(T, V, e_b);
+    }
+}
+
+VB_API int vb_energy_input_eval(vb_energy_input input, double T, double V, double e_b, double *ie)
+{
+    if (ie) *ie = 0.0;
+    if (!ie || !vb__finite(T) || !vb__finite(V) || !vb__finite(e_b) || !(T > 0.0) || !(V >= 0.0) ||
+        !(e_b > 0.0) || !(e_b <= 1.0) || (int)input < 0 || (int)input > VB_INPUT_KUMARAN) /* the analytic laws */
+        return VB_ERR_INVALID_ARGUMENT;
+    *ie = vb__energy_input(input, NULL, T, V, e_b);
+    return vb__finite(*ie) ? VB_OK : VB_ERR_NONFINITE;
+}
+
+VB_API double vb_base_flux(double eta0, double T0, double ie)
+{
+    return 3.0 * eta0 * vb_chi(eta0) * ie / (2.0 * VB__PI * sqrt(2.0 * VB__PI) * sqrt(T0));
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Root finding: Brent's method (inverse quadratic interpolation, secant, bisection safeguard)
+   ------------------------------------------------------------------------------------------------ */
+static int vb__same_sign(double x, double y) { return (signbit(x) != 0) == (signbit(y) != 0); }
+
+VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double *fa_in, const double *fb_in,
+                    double xtol, double ftol, int max_iter, vb_root *out)
+{
+    double fa, fb, fc, c, d, e;
+    int fail = 0, it = 0;
+    vb_root local;
+    if (!out) out = &local;
+    memset(out, 0, sizeof *out);
+    out->a = a;
+    out->b = b;
+    if (!f || !vb__finite(a) || !vb__finite(b) || max_iter < 1) {
+        out->status = VB_ERR_INVALID_ARGUMENT;
+        return out->status;
+    }
+    fa = fa_in ? *fa_in : f(user, a, &fail);
+    if (!fa_in) ++it;
+    if (!fail) {
+        fb = fb_in ? *fb_in : f(user, b, &fail);
+        if (!fb_in) ++it;
+    } else {
+        fb = 0.0;
+    }
+    out->fa = fa;
+    out->fb = fb;
+    out->iterations = it;
+    if (fail) {
+        out->status = fail;
+        return fail;
+    }
+    if (!vb__finite(fa) || !vb__finite(fb)) {
+        out->status = VB_ERR_NONFINITE;
+        return out->status;
+    }
+    if (fa == 0.0 || fb == 0.0) {
+        out->x = fa == 0.0 ? a : b;
+        out->fx = 0.0;
+        out->status = VB_OK;
+        return VB_OK;
+    }
+    if (vb__same_sign(fa, fb)) {
+        out->x = fabs(fa) < fabs(fb) ? a : b;
+        out->fx = fabs(fa) < fabs(fb) ? fa : fb;
+        out->status = VB_ERR_NO_SIGN_CHANGE;
+        return out->status;
+    }
+    c = a;
+    fc = fa;
+    d = e = b - a;
+    for (;;) {
+        double tol, m;
+        if (vb__same_sign(fb, fc)) { /* keep the root between b and c */
+            c = a;
+            fc = fa;
+            d = e = b - a;
+        }
+        if (fabs(fc) < fabs(fb)) { /* b is the best estimate so far */
+            a = b; b = c; c = a;
+            fa = fb; fb = fc; fc = fa;
+        }
+        tol = 2.0 * DBL_EPSILON * fabs(b) + 0.5 * xtol;
+        m = 0.5 * (c - b);
+        if (fabs(m) <= tol || fb == 0.0 || fabs(fb) <= ftol) {
+            out->status = VB_OK;
+            break;
+        }
+        if (it >= max_iter) {
+            out->status = VB_ERR_MAX_ITERATIONS;
+            break;
+        }
+        if (fabs(e) >= tol && fabs(fa) > fabs(fb)) {
+            double p, q, r, s = fb / fa;
+            if (a == c) { /* secant */
+                p = 2.0 * m * s;
+                q = 1.0 - s;
+            } else {      /* inverse quadratic interpolation */
+                q = fa / fc;
+                r = fb / fc;
+                p = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0));
+                q = (q - 1.0) * (r - 1.0) * (s - 1.0);
+            }
+            if (p > 0.0) q = -q; else p = -p;
+            if (2.0 * p < vb__min(3.0 * m * q - fabs(tol * q), fabs(e * q))) {
+                e = d;
+                d = p / q;
+            } else { /* interpolation would leave the bracket or converge too slowly */
+                d = m;
+                e = m;
+            }
+        } else {
+            d = m;
+            e = m;
+        }
+        a = b;
+        fa = fb;
+        b += fabs(d) > tol ? d : (m > 0.0 ? tol : -tol);
+        fb = f(user, b, &fail);
+        ++it;
+        if (fail) {
+            out->status = fail;
+            break;
+        }
+        if (!vb__finite(fb)) {
+            out->status = VB_ERR_NONFINITE;
+            break;
+        }
+    }
+    out->x = b;
+    out->fx = fb;
+    out->a = vb__min(b, c);
+    out->b = vb__max(b, c);
+    out->fa = b < c ? fb : fc;
+    out->fb = b < c ? fc : fb;
+    out->iterations = it;
+    return out->status;
+}
 
 /* ------------------------------------------------------------------------------------------------
    Integrator: Dormand-Prince 5(4) with PI step control, FSAL, 4th-order dense output, terminal events
@@ -1744,19 +1907,25 @@ VB__INLINE double vb__pow_rough(double x, double a)
     return r * scale;
 }
 
+/* The dense-output quartic in Hairer's nested form, at theta in [0, 1] of the step (the one evaluator of
+   steps and profile nodes). */
+VB__INLINE double vb__quartic(double c0, double c1, double c2, double c3, double c4, double th)
+{
+    double th1 = 1.0 - th;
+    return c0 + th * (c1 + th1 * (c2 + th * (c3 + th1 * c4)));
+}
+
 /* All components of a step's dense output at t (theta computed once). */
 VB__INLINE void vb__dense_all(const vb_dense_step *s, int n, double t, double *y)
 {
-    double th = (t - s->t) / s->h, th1 = 1.0 - th;
+    double th = (t - s->t) / s->h;
     int i;
-    for (i = 0; i < n; ++i)
-        y[i] = s->c[0][i] + th * (s->c[1][i] + th1 * (s->c[2][i] + th * (s->c[3][i] + th1 * s->c[4][i])));
+    for (i = 0; i < n; ++i) y[i] = vb__quartic(s->c[0][i], s->c[1][i], s->c[2][i], s->c[3][i], s->c[4][i], th);
 }
 
 VB_API double vb_dense_eval(const vb_dense_step *s, int i, double t)
 {
-    double th = (t - s->t) / s->h, th1 = 1.0 - th;
-    return s->c[0][i] + th * (s->c[1][i] + th1 * (s->c[2][i] + th * (s->c[3][i] + th1 * s->c[4][i])));
+    return vb__quartic(s->c[0][i], s->c[1][i], s->c[2][i], s->c[3][i], s->c[4][i], (t - s->t) / s->h);
 }
 
 /* Brent on an event function along the dense output of one step. */
@@ -1943,31 +2112,105 @@ static int vb__dp_stages(const vb_ode_problem *prob, double t, double h, const d
 #undef VB__A
 }
 
+/* The first step: an explicit Euler probe of the second derivative (the idea of Hairer's HINIT) sizes a step
+   whose local error is about the tolerance. k0 = f(t, y); k1 is scratch. */
+static double vb__dopri5_first_step(const vb_ode_problem *prob, const vb_ode_options *opt, double t, const double *y,
+                                    const double *k0, double *k1, double hmax, long *n_rhs)
+{
+    double sk[VB_ODE_MAX_DIM], ys[VB_ODE_MAX_DIM], d[VB_ODE_MAX_DIM], dny, dnf, d2, h, h1;
+    int n = prob->dim, i;
+    for (i = 0; i < n; ++i) sk[i] = opt->atol[i] + opt->rtol * fabs(y[i]);
+    dny = vb__rms_norm(n, y, sk);
+    dnf = vb__rms_norm(n, k0, sk);
+    h = (dny <= 1e-5 || dnf <= 1e-5) ? 1e-6 : 0.01 * dny / dnf;
+    h = vb__min(h, hmax);
+    for (i = 0; i < n; ++i) ys[i] = y[i] + h * k0[i];
+    if (vb__eval_rhs(prob, t + h, ys, k1, n_rhs)) return h * 0.01;
+    for (i = 0; i < n; ++i) d[i] = (k1[i] - k0[i]) / h;
+    d2 = vb__max(vb__rms_norm(n, d, sk), dnf);
+    h1 = d2 <= 1e-15 ? vb__max(1e-6, h * 1e-3) : pow(0.01 / d2, 0.2);
+    return vb__min(vb__min(100.0 * h, h1), hmax);
+}
+
+/* The scaled RMS error of a step from its stages (vb__dp_e written out: its second weight is zero), or
+   HUGE_VAL when y1 or the second stage (weight 0 in both y1 and the error) is not finite. */
+static double vb__dopri5_error(int n, double h, double k[7][VB_ODE_MAX_DIM], const double *yc, const double *y1,
+                               const vb_ode_options *opt)
+{
+    double errv[VB_ODE_MAX_DIM], sk[VB_ODE_MAX_DIM], err;
+    int i;
+    for (i = 0; i < n; ++i) {
+        double acc = vb__dp_e[0] * k[0][i] + vb__dp_e[2] * k[2][i] + vb__dp_e[3] * k[3][i] + vb__dp_e[4] * k[4][i] +
+                     vb__dp_e[5] * k[5][i] + vb__dp_e[6] * k[6][i];
+        errv[i] = h * acc;
+        sk[i] = opt->atol[i] + opt->rtol * vb__max(fabs(yc[i]), fabs(y1[i]));
+    }
+    err = vb__rms_norm(n, errv, sk);
+    for (i = 0; i < n && vb__finite(err); ++i)
+        if (!vb__finite(y1[i]) || !vb__finite(k[1][i])) err = HUGE_VAL;
+    return err;
+}
+
+/* An accepted step's dense output into st: Hairer's five coefficients (the fifth only when events or an
+   on_step callback read it). */
+static void vb__dopri5_dense(int n, double t, double h, const double *yc, const double *y1,
+                             double k[7][VB_ODE_MAX_DIM], int full, vb_dense_step *st)
+{
+    int i, j;
+    st->t = t;
+    st->h = h;
+    memcpy(st->c[0], yc, sizeof st->c[0]);
+    for (i = 0; i < n; ++i) {
+        double dy = y1[i] - yc[i], bspl = h * k[0][i] - dy;
+        st->c[1][i] = dy;
+        st->c[2][i] = bspl;
+        st->c[3][i] = dy - h * k[6][i] - bspl;
+        if (full) {
+            double acc = 0.0;
+            for (j = 0; j < 7; ++j) acc += vb__dp_d[j] * k[j][i];
+            st->c[4][i] = h * acc;
+        } else {
+            st->c[4][i] = 0.0;
+        }
+    }
+}
+
+/* Arguments and the starting state: VB_OK, or the status to return (rep filled). */
+static int vb__ode_check(const vb_ode_problem *prob, double t0, double t1, const double *y, const vb_ode_options *opt,
+                         vb_ode_report *rep)
+{
+    int i;
+    memset(rep, 0, sizeof *rep);
+    rep->event = -1;
+    rep->t = t0;
+    rep->status = VB_ERR_INVALID_ARGUMENT;
+    if (!prob || !opt || !y || prob->dim < 1 || prob->dim > VB_ODE_MAX_DIM || prob->n_events < 0 ||
+        prob->n_events > VB_ODE_MAX_EVENTS || (prob->n_events > 0 && !prob->events) || !prob->rhs ||
+        !(t1 > t0) || !vb__finite(t0) || !vb__finite(t1) || !(opt->rtol > 0.0))
+        return rep->status;
+    for (i = 0; i < prob->dim; ++i) {
+        if (!(opt->atol[i] >= 0.0) || !vb__finite(opt->atol[i])) return rep->status;
+        if (!vb__finite(y[i])) return rep->status = VB_ERR_NONFINITE;
+    }
+    return rep->status = VB_OK;
+}
+
 VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y, const vb_ode_options *opt,
                      vb_ode_report *rep)
 {
     const double safe = 0.9, beta = 0.04, expo1 = 0.2 - 0.04 * 0.75, facc1 = 5.0, facc2 = 0.1;
     /* the state lives in yc, padded with zeros to VB_ODE_MAX_DIM, and goes back to y at the end: copies of
        a fixed size compile to a few vector moves, where copies of n elements became memcpy calls */
-    double k[7][VB_ODE_MAX_DIM], ys[VB_ODE_MAX_DIM], y1[VB_ODE_MAX_DIM], sk[VB_ODE_MAX_DIM], yc[VB_ODE_MAX_DIM];
-    double errv[VB_ODE_MAX_DIM], gstart[VB_ODE_MAX_EVENTS], gend[VB_ODE_MAX_EVENTS];
-    double t = t0, h, hmax, facold = 1e-4, rtol;
+    double k[7][VB_ODE_MAX_DIM], ys[VB_ODE_MAX_DIM], y1[VB_ODE_MAX_DIM], yc[VB_ODE_MAX_DIM];
+    double gstart[VB_ODE_MAX_EVENTS], gend[VB_ODE_MAX_EVENTS];
+    double t = t0, h, hmax, facold = 1e-4;
     long max_steps;
-    int n, i, j, reject = 0, n_shrink = 0, last = 0;
+    int n, reject = 0, n_shrink = 0, last = 0;
     vb_dense_step st;
     vb_ode_report local;
     if (!rep) rep = &local;
-    memset(rep, 0, sizeof *rep);
-    rep->event = -1;
-    rep->t = t0;
-    if (!prob || !opt || !y || prob->dim < 1 || prob->dim > VB_ODE_MAX_DIM || prob->n_events < 0 ||
-        prob->n_events > VB_ODE_MAX_EVENTS || (prob->n_events > 0 && !prob->events) || !prob->rhs ||
-        !(t1 > t0) || !vb__finite(t0) || !vb__finite(t1) || !(opt->rtol > 0.0)) {
-        rep->status = VB_ERR_INVALID_ARGUMENT;
-        return rep->status;
-    }
+    if (vb__ode_check(prob, t0, t1, y, opt, rep) != VB_OK) return rep->status;
     n = prob->dim;
-    rtol = opt->rtol;
     memset(k, 0, sizeof k);
     memset(gstart, 0, sizeof gstart);
     memset(gend, 0, sizeof gend);
@@ -1976,44 +2219,12 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
     memcpy(yc, y, (size_t)n * sizeof *y);
     hmax = opt->hmax > 0.0 ? opt->hmax : t1 - t0;
     max_steps = opt->max_steps > 0 ? opt->max_steps : VB_MAX_STEPS;
-    for (i = 0; i < n; ++i) {
-        if (!(opt->atol[i] >= 0.0) || !vb__finite(opt->atol[i])) {
-            rep->status = VB_ERR_INVALID_ARGUMENT;
-            return rep->status;
-        }
-        if (!vb__finite(y[i])) {
-            rep->status = VB_ERR_NONFINITE;
-            return rep->status;
-        }
-    }
-    if (vb__eval_rhs(prob, t, yc, k[0], &rep->n_rhs)) {
-        rep->status = VB_ERR_NONFINITE;
-        return rep->status;
-    }
+    if (vb__eval_rhs(prob, t, yc, k[0], &rep->n_rhs)) return rep->status = VB_ERR_NONFINITE;
     if (prob->n_events > 0) prob->events(prob->user, t, yc, gstart);
-
-    /* initial step: an explicit Euler probe of the second derivative (the idea of Hairer's HINIT) */
-    h = opt->h0;
-    if (!(h > 0.0)) {
-        double dny, dnf, d2, h1;
-        for (i = 0; i < n; ++i) sk[i] = opt->atol[i] + rtol * fabs(yc[i]);
-        dny = vb__rms_norm(n, yc, sk);
-        dnf = vb__rms_norm(n, k[0], sk);
-        h = (dny <= 1e-5 || dnf <= 1e-5) ? 1e-6 : 0.01 * dny / dnf;
-        h = vb__min(h, hmax);
-        for (i = 0; i < n; ++i) ys[i] = yc[i] + h * k[0][i];
-        if (vb__eval_rhs(prob, t + h, ys, k[1], &rep->n_rhs)) {
-            h *= 0.01;
-        } else {
-            for (i = 0; i < n; ++i) errv[i] = (k[1][i] - k[0][i]) / h;
-            d2 = vb__max(vb__rms_norm(n, errv, sk), dnf);
-            h1 = d2 <= 1e-15 ? vb__max(1e-6, h * 1e-3) : pow(0.01 / d2, 0.2);
-            h = vb__min(vb__min(100.0 * h, h1), hmax);
-        }
-    }
+    h = opt->h0 > 0.0 ? opt->h0 : vb__dopri5_first_step(prob, opt, t, yc, k[0], k[1], hmax, &rep->n_rhs);
 
     for (;;) {
-        double err;
+        double err, fac11, fac, hnew;
         if (rep->n_steps + rep->n_rejected >= max_steps) {
             rep->status = VB_ERR_TOO_MANY_STEPS;
             break;
@@ -2026,20 +2237,7 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
             h = t1 - t;
             last = 1;
         }
-        if (!vb__dp_stages(prob, t, h, yc, k, ys, y1, &rep->n_rhs)) {
-            for (i = 0; i < n; ++i) {
-                /* vb__dp_e written out: its second weight is zero */
-                double acc = vb__dp_e[0] * k[0][i] + vb__dp_e[2] * k[2][i] + vb__dp_e[3] * k[3][i] +
-                             vb__dp_e[4] * k[4][i] + vb__dp_e[5] * k[5][i] + vb__dp_e[6] * k[6][i];
-                errv[i] = h * acc;
-                sk[i] = opt->atol[i] + rtol * vb__max(fabs(yc[i]), fabs(y1[i]));
-            }
-            err = vb__rms_norm(n, errv, sk);
-            for (i = 0; i < n && vb__finite(err); ++i) /* the second stage has weight 0 in y1 and err: checked */
-                if (!vb__finite(y1[i]) || !vb__finite(k[1][i])) err = HUGE_VAL;
-        } else {
-            err = HUGE_VAL;
-        }
+        err = vb__dp_stages(prob, t, h, yc, k, ys, y1, &rep->n_rhs) ? HUGE_VAL : vb__dopri5_error(n, h, k, yc, y1, opt);
         rep->h = h;
         rep->err = err;
         if (!vb__finite(err)) {
@@ -2051,201 +2249,62 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
             last = 0;
             continue;
         }
+        /* Hairer's PI controller: h_new = h / (err^expo1 / facold^beta / safe), clamped */
+        fac11 = vb__pow_rough(vb__max(err, 1e-300), expo1);
+        fac = vb__max(facc2, vb__min(facc1, fac11 / vb__pow_rough(facold, beta) / safe));
+        hnew = h / fac;
+        if (err > 1.0) { /* rejected: shorter, from the error alone */
+            ++rep->n_rejected;
+            reject = 1;
+            last = 0;
+            h = h / vb__min(facc1, fac11 / safe);
+            continue;
+        }
         {
-            /* Hairer's PI controller: h_new = h / (err^expo1 / facold^beta / safe), clamped */
-            double fac11 = vb__pow_rough(vb__max(err, 1e-300), expo1);
-            double fac = fac11 / vb__pow_rough(facold, beta);
-            double hnew;
-            fac = vb__max(facc2, vb__min(facc1, fac / safe));
-            hnew = h / fac;
-            if (err <= 1.0) {
-                int ev = -1, probe = prob->n_events > 0;
-                double te = t + h;
-                facold = vb__max(err, 1e-4);
-                ++rep->n_steps;
-                n_shrink = 0;
-                st.t = t;
-                st.h = h;
-                memcpy(st.c[0], yc, sizeof yc);
-                for (i = 0; i < n; ++i) {
-                    double dy = y1[i] - yc[i], bspl = h * k[0][i] - dy;
-                    st.c[1][i] = dy;
-                    st.c[2][i] = bspl;
-                    st.c[3][i] = dy - h * k[6][i] - bspl;
-                    if (probe || prob->on_step) { /* the fifth coefficient only when dense output is used */
-                        double acc = 0.0;
-                        for (j = 0; j < 7; ++j) acc += vb__dp_d[j] * k[j][i];
-                        st.c[4][i] = h * acc;
-                    } else {
-                        st.c[4][i] = 0.0;
-                    }
+            int ev = -1, probe = prob->n_events > 0;
+            double te = t + h;
+            facold = vb__max(err, 1e-4);
+            ++rep->n_steps;
+            n_shrink = 0;
+            vb__dopri5_dense(n, t, h, yc, y1, k, probe || prob->on_step, &st);
+            if (probe) {
+                prob->events(prob->user, t + h, y1, gend);
+                ev = vb__locate_event(prob, &st, gstart, gend, opt->rtol * 1e-2, &te);
+            }
+            if (prob->on_step) {
+                int cb = prob->on_step(prob->user, &st, n);
+                if (cb != 0) {
+                    rep->status = cb;
+                    rep->t = t + h;
+                    memcpy(y, y1, (size_t)n * sizeof *y);
+                    return cb;
                 }
-                if (probe) {
-                    prob->events(prob->user, t + h, y1, gend);
-                    ev = vb__locate_event(prob, &st, gstart, gend, rtol * 1e-2, &te);
-                }
-                if (prob->on_step) {
-                    int cb = prob->on_step(prob->user, &st, n);
-                    if (cb != 0) {
-                        rep->status = cb;
-                        rep->t = t + h;
-                        memcpy(y, y1, (size_t)n * sizeof *y);
-                        return cb;
-                    }
-                }
-                if (ev >= 0) {
-                    vb__dense_all(&st, n, te, y);
-                    rep->t = te;
-                    rep->event = ev;
-                    rep->status = VB_OK;
-                    return VB_OK;
-                }
-                memcpy(yc, y1, sizeof yc);
-                memcpy(k[0], k[6], sizeof k[0]);
-                t = last ? t1 : t + h;
-                rep->t = t;
-                memcpy(gstart, gend, sizeof gstart);
-                if (last) {
-                    memcpy(y, yc, (size_t)n * sizeof *y);
-                    rep->status = VB_OK;
-                    return VB_OK;
-                }
-                if (reject) hnew = vb__min(hnew, h); /* no growth right after a rejection */
-                reject = 0;
-                h = vb__min(hnew, hmax);
-            } else {
-                hnew = h / vb__min(facc1, fac11 / safe);
-                ++rep->n_rejected;
-                reject = 1;
-                last = 0;
-                h = hnew;
+            }
+            if (ev >= 0) {
+                vb__dense_all(&st, n, te, y);
+                rep->t = te;
+                rep->event = ev;
+                rep->status = VB_OK;
+                return VB_OK;
             }
         }
+        memcpy(yc, y1, sizeof yc);
+        memcpy(k[0], k[6], sizeof k[0]);
+        t = last ? t1 : t + h;
+        rep->t = t;
+        memcpy(gstart, gend, sizeof gstart);
+        if (last) {
+            memcpy(y, yc, (size_t)n * sizeof *y);
+            rep->status = VB_OK;
+            return VB_OK;
+        }
+        if (reject) hnew = vb__min(hnew, h); /* no growth right after a rejection */
+        reject = 0;
+        h = vb__min(hnew, hmax);
     }
     rep->t = t;
     memcpy(y, yc, (size_t)n * sizeof *y); /* the last accepted state */
     return rep->status;
-}
-
-/* ------------------------------------------------------------------------------------------------
-   Root finding: Brent's method (inverse quadratic interpolation, secant, bisection safeguard)
-   ------------------------------------------------------------------------------------------------ */
-static int vb__same_sign(double x, double y) { return (signbit(x) != 0) == (signbit(y) != 0); }
-
-VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double *fa_in, const double *fb_in,
-                    double xtol, double ftol, int max_iter, vb_root *out)
-{
-    double fa, fb, fc, c, d, e;
-    int fail = 0, it = 0;
-    vb_root local;
-    if (!out) out = &local;
-    memset(out, 0, sizeof *out);
-    out->a = a;
-    out->b = b;
-    if (!f || !vb__finite(a) || !vb__finite(b) || max_iter < 1) {
-        out->status = VB_ERR_INVALID_ARGUMENT;
-        return out->status;
-    }
-    fa = fa_in ? *fa_in : f(user, a, &fail);
-    if (!fa_in) ++it;
-    if (!fail) {
-        fb = fb_in ? *fb_in : f(user, b, &fail);
-        if (!fb_in) ++it;
-    } else {
-        fb = 0.0;
-    }
-    out->fa = fa;
-    out->fb = fb;
-    out->iterations = it;
-    if (fail) {
-        out->status = fail;
-        return fail;
-    }
-    if (!vb__finite(fa) || !vb__finite(fb)) {
-        out->status = VB_ERR_NONFINITE;
-        return out->status;
-    }
-    if (fa == 0.0 || fb == 0.0) {
-        out->x = fa == 0.0 ? a : b;
-        out->fx = 0.0;
-        out->status = VB_OK;
-        return VB_OK;
-    }
-    if (vb__same_sign(fa, fb)) {
-        out->x = fabs(fa) < fabs(fb) ? a : b;
-        out->fx = fabs(fa) < fabs(fb) ? fa : fb;
-        out->status = VB_ERR_NO_SIGN_CHANGE;
-        return out->status;
-    }
-    c = a;
-    fc = fa;
-    d = e = b - a;
-    for (;;) {
-        double tol, m;
-        if (vb__same_sign(fb, fc)) { /* keep the root between b and c */
-            c = a;
-            fc = fa;
-            d = e = b - a;
-        }
-        if (fabs(fc) < fabs(fb)) { /* b is the best estimate so far */
-            a = b; b = c; c = a;
-            fa = fb; fb = fc; fc = fa;
-        }
-        tol = 2.0 * DBL_EPSILON * fabs(b) + 0.5 * xtol;
-        m = 0.5 * (c - b);
-        if (fabs(m) <= tol || fb == 0.0 || fabs(fb) <= ftol) {
-            out->status = VB_OK;
-            break;
-        }
-        if (it >= max_iter) {
-            out->status = VB_ERR_MAX_ITERATIONS;
-            break;
-        }
-        if (fabs(e) >= tol && fabs(fa) > fabs(fb)) {
-            double p, q, r, s = fb / fa;
-            if (a == c) { /* secant */
-                p = 2.0 * m * s;
-                q = 1.0 - s;
-            } else {      /* inverse quadratic interpolation */
-                q = fa / fc;
-                r = fb / fc;
-                p = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0));
-                q = (q - 1.0) * (r - 1.0) * (s - 1.0);
-            }
-            if (p > 0.0) q = -q; else p = -p;
-            if (2.0 * p < vb__min(3.0 * m * q - fabs(tol * q), fabs(e * q))) {
-                e = d;
-                d = p / q;
-            } else { /* interpolation would leave the bracket or converge too slowly */
-                d = m;
-                e = m;
-            }
-        } else {
-            d = m;
-            e = m;
-        }
-        a = b;
-        fa = fb;
-        b += fabs(d) > tol ? d : (m > 0.0 ? tol : -tol);
-        fb = f(user, b, &fail);
-        ++it;
-        if (fail) {
-            out->status = fail;
-            break;
-        }
-        if (!vb__finite(fb)) {
-            out->status = VB_ERR_NONFINITE;
-            break;
-        }
-    }
-    out->x = b;
-    out->fx = fb;
-    out->a = vb__min(b, c);
-    out->b = vb__max(b, c);
-    out->fa = b < c ? fb : fc;
-    out->fb = b < c ? fc : fb;
-    out->iterations = it;
-    return out->status;
 }
 
 /* ------------------------------------------------------------------------------------------------
@@ -2342,6 +2401,17 @@ VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p)
     return VB_OK;
 }
 
+VB_API double vb_amplitude_from_V(double V, double freq, double d, double g)
+{
+    if (!vb__finite(g)) return VB__NAN; /* before the test for 0 (see vb_params_from_physical) */
+    if (g == 0.0) g = 9.81; /* as vb_physical */
+    if (!(V > 0.0) || !(freq > 0.0) || !(d > 0.0) || !(g > 0.0) || V > DBL_MAX || freq > DBL_MAX || d > DBL_MAX ||
+        g > DBL_MAX)
+        return VB__NAN;
+    /* V^2 = A0^2 omega^2 / 2 (vb_params_from_physical), V = V* sqrt(g d), omega = 2 pi f */
+    return sqrt(2.0) * V * sqrt(g * d) / (2.0 * 3.14159265358979323846 * freq);
+}
+
 static int vb__restitution_ok(double e) { return vb__finite(e) && e > 0.0 && e <= 1.0; }
 
 VB_API const char *vb_params_problem(const vb_params *p)
@@ -2362,15 +2432,17 @@ VB_API const char *vb_params_problem(const vb_params *p)
     if (p->lid != 0 && p->lid != 1) return "lid must be 0 (z_top truncates an open cell) or 1 (a real lid)";
     if (p->lid == 1 && p->z_top == VB_ZTOP_OPEN) return "a lid (lid = 1) needs a height z_top > 0";
     if (!vb__finite(rt) || !(rt >= 1e-13) || !(rt < 0.1)) return "rtol must lie in [1e-13, 0.1)";
-    if ((int)p->flux < 0 || (int)p->flux > 3) return "unknown heat-flux law";
-    if ((int)p->input < 0 || (int)p->input > 4) return "unknown energy input";
+    if ((int)p->flux < 0 || (int)p->flux >= VB_FLUX_COUNT) return "unknown heat-flux law";
+    if ((int)p->input < 0 || (int)p->input >= VB_INPUT_COUNT) return "unknown energy input";
     if ((p->input == VB_INPUT_WH_TABLE || p->input == VB_INPUT_SINE) &&
         (!p->ie_table || p->ie_table->kind != (p->input == VB_INPUT_SINE ? VB_IE_SINE : VB_IE_WARR_HUNTLEY) ||
          p->ie_table->e_b != p->e_b))
         return "input wh-table/sine needs ie_table built for that kind and the same e_b";
-    if ((int)p->eos < 0 || (int)p->eos > 1) return "unknown equation of state";
-    if ((int)p->top < 0 || (int)p->top > 2) return "unknown upper boundary (top)";
-    if ((int)p->second_check < -1 || (int)p->second_check > 1) return "second_check must be auto (0), always (1) or never (-1)";
+    if ((int)p->eos < 0 || (int)p->eos >= VB_EOS_COUNT) return "unknown equation of state";
+    if ((int)p->top < 0 || (int)p->top >= VB_TOP_COUNT) return "unknown upper boundary (top)";
+    if ((int)p->second_check < VB_SECOND_NEVER || (int)p->second_check > VB_SECOND_ALWAYS)
+        return "second_check must be auto (0), always (1) or never (-1)";
+    if ((int)p->branch < 0 || (int)p->branch >= VB_BRANCH_COUNT) return "branch must be loose (0) or dense (1)";
     return NULL;
 }
 
@@ -2540,7 +2612,7 @@ static void vb__tail_eval(const vb_profile *prof, double u, double *eta, double 
 
 VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double *T)
 {
-    int lo, hi, i, comp;
+    int lo, hi, i;
     const vb_profile_node *nd;
     double out[2];
     if (!prof) return VB_ERR_INVALID_ARGUMENT;
@@ -2565,11 +2637,8 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
         if (prof->nodes[mid].z <= z) lo = mid; else hi = mid - 1;
     }
     nd = &prof->nodes[lo];
-    for (comp = 0; comp < 2; ++comp) {
-        double th = (z - nd->z) / nd->h, th1 = 1.0 - th;
-        i = comp;
-        out[comp] = nd->c[0][i] + th * (nd->c[1][i] + th1 * (nd->c[2][i] + th * (nd->c[3][i] + th1 * nd->c[4][i])));
-    }
+    for (i = 0; i < 2; ++i)
+        out[i] = vb__quartic(nd->c[0][i], nd->c[1][i], nd->c[2][i], nd->c[3][i], nd->c[4][i], (z - nd->z) / nd->h);
     /* the quartic interpolant can overshoot between nodes by about the tolerance; keep it in the model's
        domain (0 <= eta < 1/4, T* > 0) so that a loose solve never reports an unphysical point */
     if (eta) *eta = vb__max(0.0, vb__min(out[0], VB__ETA_COLLAPSE));
@@ -2798,7 +2867,7 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
     out->eta0 = eta0;
     out->T0 = T0;
     out->outcome = VB_SHOT_FAILED;
-    out->residual = NAN; /* until a shot has been made: never mistaken for a root */
+    out->residual = VB__NAN; /* until a shot has been made: never mistaken for a root */
     if (prof) {
         vb__profile_clear(prof);
         prof->needed = 0;
@@ -2918,6 +2987,7 @@ typedef struct vb__solver {
     double best_eta0, best_T0, best_N;
     double first_eta0, first_T0, first_N; /* and the one with the fewest grains */
     long shot_budget;   /* a phase's own cap on n_shots (0: none): the coarse search hands over to curve following */
+    int polish_strict;  /* the polish gives up at the first sign of a poor start (a guess with a fallback) */
 } vb__solver;
 
 /* T* at which the energy input changes sign (WH and Richman with e_b < 1), else HUGE_VAL. */
@@ -3039,21 +3109,6 @@ static double vb__isothermal_T0(const vb_model *m, double eta0)
     return 2.0 * m->p.V / (pow(2.0, 0.75) * sqrt(vb__max(loss, 1e-12)));
 }
 
-static int vb__solve_inner_from(vb__solver *S);
-
-/* Solve the inner problem at S->eta0. On success S->root_shot reached z_top with |J_top/J0| small. A warm
-   bracket that fails (beds with several inner branches, e.g. narrow cells) is retried from cold. */
-static int vb__solve_inner(vb__solver *S)
-{
-    int st = vb__solve_inner_from(S);
-    if (st != VB_OK && S->T_guess > 0.0 && S->retry_cold) {
-        double keep = S->T_guess;
-        S->T_guess = 0.0;
-        st = vb__solve_inner_from(S);
-        if (st != VB_OK) S->T_guess = keep;
-    }
-    return st;
-}
 
 static int vb__solve_inner_from(vb__solver *S)
 {
@@ -3096,6 +3151,20 @@ static int vb__solve_inner_from(vb__solver *S)
     S->T_guess = S->shot.T0;
     S->eta_guess_T = S->eta0;
     return VB_OK;
+}
+
+/* Solve the inner problem at S->eta0. On success S->root_shot reached z_top with |J_top/J0| small. A warm
+   bracket that fails (beds with several inner branches, e.g. narrow cells) is retried from cold. */
+static int vb__solve_inner(vb__solver *S)
+{
+    int st = vb__solve_inner_from(S);
+    if (st != VB_OK && S->T_guess > 0.0 && S->retry_cold) {
+        double keep = S->T_guess;
+        S->T_guess = 0.0;
+        st = vb__solve_inner_from(S);
+        if (st != VB_OK) S->T_guess = keep;
+    }
+    return st;
 }
 
 /* The Knudsen regime of a shot: 0 all tail (z_c = 0), 1 a layer and a tail, 2 no transition below z_top. */
@@ -3253,7 +3322,7 @@ static int vb__outer_bracket(vb__solver *S, double x, double xmax, double *a, do
 static int vb__nested(vb__solver *S, int *second)
 {
     const vb_model *m = S->m;
-    double eta_hi = VB__ETA_MAX * (1.0 - 1e-6), eta_guess = 0.05, a = 0, b = 0, fa = 0, fb = 0;
+    double eta_hi = VB__ETA_COLLAPSE, eta_guess = 0.05, a = 0, b = 0, fa = 0, fb = 0;
     vb_root rt;
     int st, i;
     memset(&rt, 0, sizeof rt);
@@ -3285,15 +3354,13 @@ static int vb__nested(vb__solver *S, int *second)
    (about |F|^2 after a Newton step), so only the last one or two shots run at the full rtol; the last shot,
    when converged, is the answer (and the recorded profile). prev_* receive the previous iterate's bulk
    numbers, for the error estimate. Returns VB_ERR_NO_CONVERGENCE when Newton leaves the basin. */
-#ifndef VB__USE_NEIGHBOUR_JAC
-#define VB__USE_NEIGHBOUR_JAC 1
-#endif
 typedef struct vb__polish_out {
     vb_shot fin;
     double prev_zm, prev_Tm; /* bulk numbers of the shot before the final one */
     double root_scale;       /* |remaining Newton step| / |last step|: how much of the last change is left */
     double jac[2][2];
     int iterations;
+    int verified;            /* the guess itself met the tolerance: jac is the one given with it, or all 0 */
 } vb__polish_out;
 
 /* F of a shot that reached the top. */
@@ -3310,7 +3377,7 @@ static int vb__polish_eval(vb__solver *S, const double x[2], double tol, double 
     double eta0 = exp(x[0]), T0 = exp(x[1]);
     sh->outcome = VB_SHOT_FAILED; /* until a shot is made: callers read it */
     if (vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
-    if (!(eta0 < VB__ETA_MAX * (1.0 - 1e-6)) || !(T0 < S->T_crit) || !(eta0 > 0.0) || !(T0 > 0.0))
+    if (!(eta0 < VB__ETA_COLLAPSE) || !(T0 < S->T_crit) || !(eta0 > 0.0) || !(T0 > 0.0))
         return VB_ERR_NO_CONVERGENCE;
     vb__shoot(m, tol, eta0, T0, sh, prof);
     vb__count_shot(S, sh);
@@ -3320,118 +3387,205 @@ static int vb__polish_eval(vb__solver *S, const double x[2], double tol, double 
 
 static double vb__maxabs2(const double v[2]) { return vb__max(fabs(v[0]), fabs(v[1])); }
 
-static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)[2], const vb_shot *first,
-                      double tol_start, vb_profile *prof, vb__polish_out *out)
+/* Column j of the Jacobian by a forward difference of length h at tolerance tol. */
+static int vb__polish_column(vb__solver *S, const double x[2], const double F[2], int j, double h, double tol,
+                             double Jm[2][2], vb_shot *sh)
 {
-    /* cheap shots at rtol 1e-3 cost a fifth of a 1e-8 shot, and their finite differences are accurate to a
-       few 1e-4 (their errors are correlated: same step sequence), which is all Newton needs. tol_start > 0
-       replaces the 1e-3 (a solution in a narrow band of T0*, like the denser one near a bed's capacity,
-       needs finer shots to stay in it). */
-    const double rtol = S->m->p.rtol, h = 1e-3;
-    double tol0 = vb__max(rtol, tol_start > 0.0 ? tol_start : 1e-3), tol_prev;
-    double x[2], F[2], Jm[2][2], xn[2], Fn[2];
-    vb_shot sh;
-    double lin = 1e-3; /* linear contraction per step: the Jacobian's relative error (finite differences) */
-    int k, j, st, have_jac = 0, stalls = 0, refreshed = 0;
-    x[0] = log(eta0);
-    x[1] = log(T0);
+    double xs[2], Fs[2];
+    int st;
+    xs[0] = x[0];
+    xs[1] = x[1];
+    xs[j] += h;
+    st = vb__polish_eval(S, xs, tol, Fs, sh, NULL);
+    if (st != VB_OK) return st;
+    Jm[0][j] = (Fs[0] - F[0]) / h;
+    Jm[1][j] = (Fs[1] - F[1]) / h;
+    return VB_OK;
+}
+
+/* The first shot: the coarse phase's root shot if given, else one at *tol0; a guess that collapses is
+   retried finer (a narrow band of T0*) or warmed up (too cold). */
+static int vb__polish_start(vb__solver *S, double eta0, double T0, const vb_shot *first, double x[2], double *tol0,
+                            double F[2], vb_shot *sh)
+{
+    int k, st;
     if (first && first->outcome == VB_SHOT_REACHED_TOP && first->eta0 == eta0 && first->T0 == T0) {
-        sh = *first; /* the coarse phase's root shot, at tol0 already: not shot again */
-        st = vb__polish_F(S->m, &sh, F);
-    } else {
-        st = vb__polish_eval(S, x, tol0, F, &sh, NULL);
-        /* a guess in a narrow band of T0* (a dense solution near eta = 1/4) can collapse at a coarse
-           tolerance and reach the top at a finer one: then the whole polish runs finer */
-        if (st != VB_OK && sh.outcome != VB_SHOT_REACHED_TOP && sh.outcome != VB_SHOT_FAILED && tol0 > 1e-6) {
-            double keep = tol0;
-            tol0 = vb__max(rtol, 1e-6);
-            st = vb__polish_eval(S, x, tol0, F, &sh, NULL);
-            if (st != VB_OK) tol0 = keep; /* just too cold: warmed up below at the cheap tolerance */
-        }
+        *sh = *first; /* at tol0 already: not shot again */
+        return vb__polish_F(S->m, sh, F);
     }
-    tol_prev = tol0;
-    for (k = 0; st != VB_OK && sh.outcome != VB_SHOT_REACHED_TOP && sh.outcome != VB_SHOT_FAILED && k < 6; ++k) {
+    st = vb__polish_eval(S, x, *tol0, F, sh, NULL);
+    /* a guess in a narrow band of T0* (a dense solution near eta = 1/4) can collapse at a coarse tolerance
+       and reach the top at a finer one: then the whole polish runs finer */
+    if (st != VB_OK && sh->outcome != VB_SHOT_REACHED_TOP && sh->outcome != VB_SHOT_FAILED && *tol0 > 1e-6 &&
+        !S->polish_strict) {
+        double keep = *tol0;
+        *tol0 = vb__max(S->m->p.rtol, 1e-6);
+        st = vb__polish_eval(S, x, *tol0, F, sh, NULL);
+        if (st != VB_OK) *tol0 = keep; /* just too cold: warmed up below at the cheap tolerance */
+    }
+    for (k = 0; st != VB_OK && sh->outcome != VB_SHOT_REACHED_TOP && sh->outcome != VB_SHOT_FAILED &&
+                k < (S->polish_strict ? 3 : 6);
+         ++k) {
         /* a guess from a weaker-driven neighbour is too cold and collapses: warm it up (growing steps) */
         x[1] += 0.05 * (1 << k);
-        st = vb__polish_eval(S, x, tol0, F, &sh, NULL);
+        st = vb__polish_eval(S, x, *tol0, F, sh, NULL);
     }
-    if (st != VB_OK) return st;
-    out->prev_zm = sh.y_end[VB_M1] / sh.y_end[VB_M0];
-    out->prev_Tm = sh.y_end[VB_M2] / sh.y_end[VB_M0];
-    if (jac && VB__USE_NEIGHBOUR_JAC) {
-        double det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
-        if (vb__finite(det) && det != 0.0) {
-            memcpy(Jm, jac, sizeof Jm); /* a nearby solution's Jacobian: no finite differences needed */
-            have_jac = 1;
-            lin = 1e-2; /* a neighbour's Jacobian is off by about the change in the bed */
-        }
-    }
-    for (j = 0; j < 2 && !have_jac; ++j) {
-        /* forward differences of cheap shots; backward if forward leaves the basin, then both a hundred
-           times shorter (a narrow band) */
-        double xs[2], Fs[2], hj = h;
-        int tries;
-        xs[0] = x[0];
-        xs[1] = x[1];
+    return st;
+}
+
+/* The starting Jacobian by forward differences of cheap shots (h = 1e-3 in ln eta0*, ln T0*); backward
+   if forward leaves the basin, then both a hundred times shorter (a narrow band). A band too narrow for
+   the coarse shots (a dense solution at its branch's end, where a 1e-3 shot collapses a step of 1e-5 away)
+   moves the whole polish to 1e-6 (*tol0) and recomputes F there. */
+static int vb__polish_jacobian(vb__solver *S, const double x[2], double F[2], double *tol0, double Jm[2][2],
+                               vb_shot *sh)
+{
+    const double h = 1e-3;
+    int j, tries, st;
+    for (j = 0; j < 2; ++j) {
         for (tries = 0;; ++tries) {
-            hj = (tries & 1 ? -h : h) * (tries >= 2 ? 1e-2 : 1.0);
-            xs[j] = x[j] + hj;
-            st = vb__polish_eval(S, xs, tol0, Fs, &sh, NULL);
+            double hj = (tries & 1 ? -h : h) * (tries >= 2 ? 1e-2 : 1.0);
+            st = vb__polish_column(S, x, F, j, hj, *tol0, Jm, sh);
             if (st == VB_OK) break;
-            if (tries >= 3 && tol0 > 1e-6 && sh.outcome != VB_SHOT_FAILED && st == VB_ERR_NO_CONVERGENCE) {
-                /* a band too narrow for the coarse shots (a dense solution at its branch's end: measured
-                   collapsing 1e-5 away at 1e-3): the whole polish runs at 1e-6 from here, from this F */
-                tol0 = vb__max(rtol, 1e-6);
-                tol_prev = tol0;
-                st = vb__polish_eval(S, x, tol0, F, &sh, NULL);
+            if (tries >= 3 && *tol0 > 1e-6 && sh->outcome != VB_SHOT_FAILED && st == VB_ERR_NO_CONVERGENCE) {
+                *tol0 = vb__max(S->m->p.rtol, 1e-6);
+                st = vb__polish_eval(S, x, *tol0, F, sh, NULL);
                 if (st != VB_OK) return st;
                 j = -1; /* both differences again, at the new tolerance */
                 break;
             }
             if (tries >= 3) return st;
         }
-        if (j < 0) continue;
-        Jm[0][j] = (Fs[0] - F[0]) / hj;
-        Jm[1][j] = (Fs[1] - F[1]) / hj;
+    }
+    return VB_OK;
+}
+
+/* The tolerance the next Newton shot needs, from the residual f = |F|, the Jacobian's relative error lin
+   and the last shot's tolerance. Its residual will be about pred = max(f^2, lin f) (Newton's quadratic
+   term, and the linear one of an approximate Jacobian), and no better than the last shot's noise (a
+   shot's F is good to 0.03-0.1 of its tolerance). If pred is within rtol, this shot is the answer and runs
+   at rtol. If only the next step should land within rtol, this shot need only resolve F to about rtol:
+   3 rtol does, and is cheaper. Otherwise a shot ten times finer than the residual it must resolve. */
+static double vb__polish_tol(double f, double lin, double tol_prev, double tol0, double rtol)
+{
+    double pred = vb__max(vb__max(f * f, lin * f), 0.1 * tol_prev); /* F itself is only this good */
+    double pred2 = vb__max(pred * pred, lin * pred), tol;
+    if (pred <= 0.5 * rtol) tol = rtol;                      /* this shot should be the answer */
+    else if (pred2 <= rtol) tol = vb__min(tol0, 3.0 * rtol); /* the next one should be */
+    else tol = vb__min(tol0, vb__max(rtol, 0.1 * pred));
+    return tol < 2.0 * rtol ? rtol : tol;
+}
+
+/* Broyden's update J += ((Fn - F) - J dx) dx^T / |dx|^2, only when the change in F stands above the shots'
+   noise: twenty times their tolerances (a shot's F is good to 0.03-0.1 of its tolerance, so the change is
+   known to about 0.5 %); a small step between noisy shots would corrupt J. */
+static void vb__broyden(double Jm[2][2], const double dx[2], const double F[2], const double Fn[2], double noise)
+{
+    double dd = dx[0] * dx[0] + dx[1] * dx[1];
+    if (dd > 0.0 && vb__max(fabs(Fn[0] - F[0]), fabs(Fn[1] - F[1])) > 20.0 * noise) {
+        double r0 = Fn[0] - F[0] - (Jm[0][0] * dx[0] + Jm[0][1] * dx[1]);
+        double r1 = Fn[1] - F[1] - (Jm[1][0] * dx[0] + Jm[1][1] * dx[1]);
+        Jm[0][0] += r0 * dx[0] / dd; Jm[0][1] += r0 * dx[1] / dd;
+        Jm[1][0] += r1 * dx[0] / dd; Jm[1][1] += r1 * dx[1] / dd;
+    }
+}
+
+static void vb__polish_prev(const vb_shot *sh, vb__polish_out *out)
+{
+    out->prev_zm = sh->y_end[VB_M1] / sh->y_end[VB_M0];
+    out->prev_Tm = sh->y_end[VB_M2] / sh->y_end[VB_M0];
+}
+
+/* A guess whose cheap shot lands within that shot's noise (0.03-0.1 of its tolerance) may be a solution
+   already (a re-solve, a controller holding still): one shot at full tolerance verifies it. If it meets the
+   tolerance it is the answer; if not, its residual is the first Newton step's, so it is not wasted. */
+#define VB__VERIFY_NOISE 0.3 /* |F| of the cheap shot, in units of its tolerance, below which a guess is verified */
+
+static int vb__polish_verify(vb__solver *S, const double x[2], const double (*jac)[2], vb_profile *prof,
+                             double Fv[2], vb_shot *v, vb__polish_out *out)
+{
+    const double rtol = S->m->p.rtol;
+    int st = vb__polish_eval(S, x, rtol, Fv, v, prof);
+    if (st != VB_OK) return st;
+    if (!(fabs(v->J_end / v->J0) <= rtol && fabs(Fv[1]) <= rtol)) return VB_ERR_NO_CONVERGENCE;
+    out->fin = *v;
+    vb__polish_prev(v, out); /* no Newton change left to estimate: the error is the tolerance's */
+    out->root_scale = 0.0;
+    if (jac) memcpy(out->jac, jac, sizeof out->jac);
+    else memset(out->jac, 0, sizeof out->jac);
+    out->iterations = 0;
+    out->verified = 1;
+    return VB_OK;
+}
+
+static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)[2], const vb_shot *first,
+                      double tol_start, int verify, vb_profile *prof, vb__polish_out *out)
+{
+    /* cheap shots at rtol 1e-3 cost a fifth of a 1e-8 shot, and their finite differences are accurate to a
+       few 1e-4 (their errors are correlated: same step sequence), which is all Newton needs. tol_start > 0
+       replaces the 1e-3 (a solution in a narrow band of T0*, like the denser one near a bed's capacity,
+       needs finer shots to stay in it). */
+    const double rtol = S->m->p.rtol;
+    double tol0 = vb__max(rtol, tol_start > 0.0 ? tol_start : 1e-3), tol_prev;
+    double x[2], F[2], Jm[2][2], xn[2], Fn[2];
+    vb_shot sh;
+    double lin = 1e-3; /* linear contraction per step: the Jacobian's relative error (finite differences) */
+    double Fv[2];
+    vb_shot v;
+    int k, j, st, stalls = 0, refreshed = 0, have_full = 0, grew = 0;
+    x[0] = log(eta0);
+    x[1] = log(T0);
+    out->verified = 0;
+    st = vb__polish_start(S, eta0, T0, first, x, &tol0, F, &sh);
+    if (st != VB_OK) return st;
+    vb__polish_prev(&sh, out);
+    if (verify && tol0 > rtol && vb__maxabs2(F) <= VB__VERIFY_NOISE * tol0) {
+        st = vb__polish_verify(S, x, jac, prof, Fv, &v, out);
+        if (st == VB_OK) return VB_OK;
+        if (vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
+        have_full = v.outcome == VB_SHOT_REACHED_TOP && vb__finite(Fv[0]) && vb__finite(Fv[1]);
+    }
+    if (jac && vb__finite(jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0]) &&
+        jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0] != 0.0) {
+        memcpy(Jm, jac, sizeof Jm); /* a nearby solution's Jacobian: no finite differences needed */
+        lin = 1e-2;                 /* off by about the change in the bed */
+    } else if ((st = vb__polish_jacobian(S, x, F, &tol0, Jm, &sh)) != VB_OK) {
+        return st;
+    }
+    tol_prev = tol0;
+    if (have_full) { /* the verifying shot's residual: Newton starts from the full-tolerance F */
+        F[0] = Fv[0];
+        F[1] = Fv[1];
+        tol_prev = rtol;
+        vb__polish_prev(&v, out);
     }
     for (k = 0; k < 40; ++k) {
-        double det = Jm[0][0] * Jm[1][1] - Jm[0][1] * Jm[1][0], dx[2], step, f = vb__maxabs2(F), tol, dd;
+        double det = Jm[0][0] * Jm[1][1] - Jm[0][1] * Jm[1][0], dx[2], step, f = vb__maxabs2(F), tol;
         int tries;
         if (!(fabs(det) > 0.0) || !vb__finite(det)) return VB_ERR_NO_CONVERGENCE;
         dx[0] = (-F[0] * Jm[1][1] + F[1] * Jm[0][1]) / det;
         dx[1] = (-F[1] * Jm[0][0] + F[0] * Jm[1][0]) / det;
-        step = vb__max(fabs(dx[0]), fabs(dx[1]));
+        step = vb__maxabs2(dx);
         if (step > 0.2) { dx[0] *= 0.2 / step; dx[1] *= 0.2 / step; } /* stay near the basin */
-        /* the tolerance this shot needs. Its residual will be about pred = max(|F|^2, lin |F|) (Newton's
-           quadratic term, and the linear one of an approximate Jacobian), and no better than the last
-           shot's noise (measured: a shot's F is good to 0.03-0.1 of its tolerance). If pred is within
-           rtol, this shot is the answer and runs at rtol. If only the next step should land within rtol,
-           this shot need only resolve F to about rtol: 3 rtol does (a measured 5-10 % cheaper than rtol,
-           and the step after it then lands in one full-tolerance shot instead of two). Otherwise a shot
-           ten times finer than the residual it must resolve. */
-        {
-            double pred = vb__max(vb__max(f * f, lin * f), 0.1 * tol_prev); /* F itself is only this good */
-            double pred2 = vb__max(pred * pred, lin * pred);
-            if (pred <= 0.5 * rtol) tol = rtol;                              /* this shot should be the answer */
-            else if (pred2 <= rtol) tol = vb__min(tol0, 3.0 * rtol);         /* the next one should be */
-            else tol = vb__min(tol0, vb__max(rtol, 0.1 * pred));
-            if (tol < 2.0 * rtol) tol = rtol;
-        }
+        tol = vb__polish_tol(f, lin, tol_prev, tol0, rtol);
         for (tries = 0;; ++tries) {
             xn[0] = x[0] + dx[0];
             xn[1] = x[1] + dx[1];
             st = vb__polish_eval(S, xn, tol, Fn, &sh, tol == rtol ? prof : NULL);
             if (st == VB_OK) break;
-            if (tries >= 6) return st;
+            if (tries >= (S->polish_strict ? 1 : 6)) return st;
             dx[0] *= 0.5; /* collapsed or out of range: a shorter step */
             dx[1] *= 0.5;
         }
         out->iterations = k + 1;
+        grew = vb__maxabs2(Fn) < f ? 0 : grew + 1;
+        if (S->polish_strict && grew >= 2) return VB_ERR_NO_CONVERGENCE; /* twice no progress: a poor start */
         if (tol == rtol && fabs(sh.J_end / sh.J0) <= rtol && fabs(Fn[1]) <= rtol) {
-            double rem0 = (-Fn[0] * Jm[1][1] + Fn[1] * Jm[0][1]) / det, rem1 = (-Fn[1] * Jm[0][0] + Fn[0] * Jm[1][0]) / det;
-            double last = vb__max(fabs(dx[0]), fabs(dx[1]));
+            double rem[2], last = vb__maxabs2(dx);
+            rem[0] = (-Fn[0] * Jm[1][1] + Fn[1] * Jm[0][1]) / det;
+            rem[1] = (-Fn[1] * Jm[0][0] + Fn[0] * Jm[1][0]) / det;
             out->fin = sh;
-            out->root_scale = last > 0.0 ? vb__max(fabs(rem0), fabs(rem1)) / last : 0.0;
+            out->root_scale = last > 0.0 ? vb__maxabs2(rem) / last : 0.0;
             memcpy(out->jac, Jm, sizeof Jm);
             return VB_OK;
         }
@@ -3441,36 +3595,15 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
         if (stalls >= 2) {
             /* a Jacobian Broyden cannot mend (steps too small to see above the noise, as in a narrow band of
                T0*): once, fresh forward differences at the new point, short (1e-6) and at full tolerance */
-            double xs[2], Fs[2];
             if (refreshed) return VB_ERR_NO_CONVERGENCE;
             refreshed = 1;
-            for (j = 0; j < 2; ++j) {
-                xs[0] = xn[0];
-                xs[1] = xn[1];
-                xs[j] += 1e-6;
-                if (vb__polish_eval(S, xs, rtol, Fs, &sh, NULL) != VB_OK) return VB_ERR_NO_CONVERGENCE;
-                Jm[0][j] = (Fs[0] - Fn[0]) / 1e-6;
-                Jm[1][j] = (Fs[1] - Fn[1]) / 1e-6;
-            }
+            for (j = 0; j < 2; ++j)
+                if (vb__polish_column(S, xn, Fn, j, 1e-6, rtol, Jm, &sh) != VB_OK) return VB_ERR_NO_CONVERGENCE;
             stalls = 0;
-            x[0] = xn[0]; x[1] = xn[1];
-            F[0] = Fn[0]; F[1] = Fn[1];
-            tol_prev = tol;
-            continue;
+        } else {
+            vb__broyden(Jm, dx, F, Fn, vb__max(tol, tol_prev));
+            vb__polish_prev(&sh, out);
         }
-        /* Broyden: J += ((Fn - F) - J dx) dx^T / |dx|^2, only when the change in F stands above the shots'
-           noise: twenty times their tolerances (a shot's F is good to 0.03-0.1 of its tolerance, so the change
-           is known to about 0.5 %); a small step between noisy shots would corrupt J. Measured against 100x:
-           warm-started sweeps 10 % cheaper, cold solves at rtol 1e-8 3 % dearer. */
-        dd = dx[0] * dx[0] + dx[1] * dx[1];
-        if (dd > 0.0 && vb__max(fabs(Fn[0] - F[0]), fabs(Fn[1] - F[1])) > 20.0 * vb__max(tol, tol_prev)) {
-            double r0 = Fn[0] - F[0] - (Jm[0][0] * dx[0] + Jm[0][1] * dx[1]);
-            double r1 = Fn[1] - F[1] - (Jm[1][0] * dx[0] + Jm[1][1] * dx[1]);
-            Jm[0][0] += r0 * dx[0] / dd; Jm[0][1] += r0 * dx[1] / dd;
-            Jm[1][0] += r1 * dx[0] / dd; Jm[1][1] += r1 * dx[1] / dd;
-        }
-        out->prev_zm = sh.y_end[VB_M1] / sh.y_end[VB_M0];
-        out->prev_Tm = sh.y_end[VB_M2] / sh.y_end[VB_M0];
         x[0] = xn[0]; x[1] = xn[1];
         F[0] = Fn[0]; F[1] = Fn[1];
         tol_prev = tol;
@@ -3524,8 +3657,8 @@ static vb__open_view vb__open_view_of(const vb_model *m, const vb_shot *sh)
 /* The change of z_m*, T_m* if a truncating top moved to infinity, to first order: the open cell's residuals
    at the truncated solution x (its tail's loss to feed, its mass to hold) give the Newton step dx to the
    open cell's solution, and zm(x + dx) = zm(x) + grad zm . dx with the tail included. The gradients come
-   from two shots at x + h e_j (1e-6, h = 1e-3: good to ~1e-4). Measured against open-cell solves on 16 beds
-   with up to 10 % of the weight on the top: within 4 % of the true change. 0 when the shots fail. */
+   from two shots at x + h e_j (1e-6, h = 1e-3: good to ~1e-4). First order in the weight on the top
+   (docs/model.md gives its accuracy against open-cell solves). 0 when the shots fail. */
 static int vb__truncation(vb__solver *S, const vb_shot *fin, double *dzm, double *dTm)
 {
     const vb_model *m = S->m;
@@ -3627,7 +3760,7 @@ static int vb__solve_isothermal(vb__solver *S, vb_profile *prof, vb_shot *fin)
     memset(&c, 0, sizeof c);
     c.S = S;
     c.T0 = S->T_crit;
-    st = vb_brent(vb__iso_residual, &c, log(1e-12), log(VB__ETA_MAX * (1.0 - 1e-6)), NULL, NULL, 1e-15,
+    st = vb_brent(vb__iso_residual, &c, log(1e-12), log(VB__ETA_COLLAPSE), NULL, NULL, 1e-15,
                   1e-2 * m->p.rtol, 200, &rt);
     if (st == VB_ERR_NO_SIGN_CHANGE) return rt.fb < 0.0 ? VB_ERR_TOO_DENSE : VB_ERR_NO_CONVERGENCE;
     if (st != VB_OK) return st;
@@ -3692,7 +3825,7 @@ static int vb__knudsen_gap(vb__solver *S, double lo, double hi, double margin)
    search's work cap. The sign of det d(F, g)/dx changes at every fold of N along the curve, so it tells a
    solution's branch locally: positive before the first fold (docs/model.md section 7).
    ------------------------------------------------------------------------------------------------ */
-#define VB__CURVE_RTOL 1e-6        /* shots at a crossing (at 1e-4 the corrector was measured to leave the band) */
+#define VB__CURVE_RTOL 1e-6        /* shots at a crossing (coarser ones let the corrector leave a narrow band) */
 #define VB__CURVE_FTOL 2e-7        /* the crossing's |F| target: a 1e-6 shot's F is good to about 1e-7 */
 #define VB__CURVE_PATH_RTOL 1e-5   /* shots on the way */
 #define VB__CURVE_PATH_FTOL 1e-5   /* |F| on the way: ~4e-6 off the curve in ln T0*, inside every band seen */
@@ -4171,7 +4304,7 @@ static int vb__polish_crossing(vb__drive *D, vb__curve *c, vb_profile *prof, vb_
     c->rtol = VB__CURVE_RTOL;
     if (vb__polish_F(&D->m, &at, F0) != VB_OK || !vb__curve_jacobian(c, x, F0[0], F0[1], J)) return VB_ERR_NO_CONVERGENCE;
     if (D->m.p.rtol < VB__CURVE_RTOL) {
-        int st = vb__polish(S, at.eta0, at.T0, (const double(*)[2])J, &at, VB__CURVE_RTOL, prof, out);
+        int st = vb__polish(S, at.eta0, at.T0, (const double(*)[2])J, &at, VB__CURVE_RTOL, 0, prof, out);
         if (st != VB_OK) return st;
         return vb__holds_N(&D->m, &out->fin) ? VB_OK : VB_ERR_NO_CONVERGENCE;
     }
@@ -4195,7 +4328,106 @@ static int vb__strategy_warm(vb__drive *D)
     int st;
     if (!(p->guess_eta0 > 0.0 && p->guess_T0 > 0.0 && vb__finite(p->guess_eta0) && vb__finite(p->guess_T0)))
         return VB_ERR_NO_CONVERGENCE;
-    st = vb__polish(&D->S, p->guess_eta0, p->guess_T0, (const double(*)[2])p->guess_jac, NULL, 0.0, D->prof, &D->sol);
+    {
+        const double(*jac)[2] = (const double(*)[2])p->guess_jac;
+        int have_jac = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0] != 0.0 && vb__finite(jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0]);
+        st = vb__polish(&D->S, p->guess_eta0, p->guess_T0, have_jac ? jac : NULL, NULL, 0.0, 1, D->prof, &D->sol);
+        /* a verified guess has the Jacobian given with it, if any */
+        D->polished = st == VB_OK && (!D->sol.verified || have_jac);
+    }
+    return st;
+}
+
+/* A cold start from an isothermal atmosphere. At temperature T an isothermal bed obeys d(eta Z T)/dz = -eta,
+   so dz = -T d(eta Z)/eta and its dissipation (2.25) per unit area is
+       D = (3/pi^(3/2)) T^(5/2) I(eta0),   I(eta0) = integral_0^eta0 bracket(eta) d(eta Z)/d eta  d eta,
+   with bracket the loss bracket of (2.25) (vb__loss_bracket; d(eta Z)/d eta = 1/psi). The base must feed
+   it: J0*(eta0, T) = D gives I_e*(T)/T^3 = 2 sqrt(2) I(eta0)/(eta0 chi(eta0)), one root in T. The mass above
+   the base is p*(0) = eta0 T Z(eta0) exactly (any profile, open cell), so N = 6 R*^2 eta0 T Z(eta0) fixes
+   eta0. On the Table 1 beds this lands within 10-40 % of the solution, on its hot side (cheap shots). */
+static double vb__atmosphere_integral(const vb_model *m, double eta0)
+{
+    /* Simpson on 16 panels: the guess needs a few per cent */
+    double h = eta0 / 16.0, s = 0.0;
+    int i;
+    for (i = 0; i <= 16; ++i) {
+        double eta = i * h, w = (i == 0 || i == 16) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+        s += w * vb__loss_bracket(m, eta) / vb__eos_terms(m->p.eos, eta).psi;
+    }
+    return s * h / 3.0;
+}
+
+typedef struct vb__atmosphere {
+    const vb_model *m;
+    double eta0, rhs; /* rhs = ln(2 sqrt(2) I(eta0) / (eta0 chi(eta0))) */
+    double T_hi;      /* the energy input is positive below this */
+} vb__atmosphere;
+
+static double vb__atmosphere_T_residual(void *user, double x, int *fail)
+{
+    const vb__atmosphere *a = (const vb__atmosphere *)user;
+    double T = exp(x), ie = vb__energy_input(a->m->p.input, a->m->p.ie_table, T, a->m->p.V, a->m->p.e_b);
+    if (!(ie > 0.0)) return -HUGE_VAL; /* above the critical temperature: the base takes energy out */
+    (void)fail;
+    return log(ie) - 3.0 * x - a->rhs;
+}
+
+/* The atmosphere's T0 at eta0; 0 when there is none. */
+static double vb__atmosphere_T0(vb__atmosphere *a, double eta0)
+{
+    vb_root rt;
+    double I = vb__atmosphere_integral(a->m, eta0), lo = log(1e-9 * vb__max(a->m->p.V * a->m->p.V, 1e-12));
+    double hi = log(a->T_hi);
+    a->eta0 = eta0;
+    if (!(I > 0.0)) return 0.0;
+    a->rhs = log(2.0 * VB__SQRT2 * I / (eta0 * vb_chi(eta0)));
+    if (vb_brent(vb__atmosphere_T_residual, a, lo, hi, NULL, NULL, 1e-4, 0.0, 100, &rt) != VB_OK) return 0.0;
+    return exp(rt.x);
+}
+
+static double vb__atmosphere_mass_residual(void *user, double x, int *fail)
+{
+    vb__atmosphere *a = (vb__atmosphere *)user;
+    double eta0 = exp(x), T = vb__atmosphere_T0(a, eta0);
+    if (!(T > 0.0)) {
+        *fail = VB_ERR_NO_CONVERGENCE;
+        return 0.0;
+    }
+    return log(6.0 * a->m->p.R * a->m->p.R * vb__pressure(a->m, eta0, T) / a->m->p.N);
+}
+
+/* The guess (eta0, T0) of the atmosphere for the bed; 0 when it has none (no root below eta = 1/4). */
+static int vb__atmosphere_guess(const vb__solver *S, double *eta0, double *T0)
+{
+    vb__atmosphere a;
+    vb_root rt;
+    a.m = S->m;
+    a.T_hi = vb__finite(S->T_crit) ? S->T_crit * (1.0 - 1e-9) : 1e6 * vb__max(S->m->p.V * S->m->p.V, 1.0);
+    a.eta0 = a.rhs = 0.0;
+    if (vb_brent(vb__atmosphere_mass_residual, &a, log(1e-12), log(0.24), NULL, NULL, 1e-4, 0.0, 100, &rt) != VB_OK)
+        return 0;
+    *eta0 = exp(rt.x);
+    *T0 = vb__atmosphere_T0(&a, *eta0);
+    return *T0 > 0.0;
+}
+
+#define VB__GUESS_SHOTS 12 /* the atmosphere start's budget: beyond, the coarse search is surer */
+
+/* Cold start, first try: Newton from the atmosphere's guess (ordinary beds: 5-9 shots, no collapsed ones).
+   Hydrodynamic tops only (a Knudsen cap changes the mass above the base). */
+static int vb__strategy_guess(vb__drive *D)
+{
+    vb__solver *S = &D->S;
+    double eta0, T0;
+    int st;
+    if (D->m.p.top != VB_TOP_HYDRO || !vb__atmosphere_guess(S, &eta0, &T0)) return VB_ERR_NO_CONVERGENCE;
+    S->shot_budget = S->work.n_shots + VB__GUESS_SHOTS;
+    S->polish_strict = 1;
+    st = vb__polish(S, eta0, T0, NULL, NULL, 0.0, 0, D->prof, &D->sol);
+    S->polish_strict = 0;
+    S->shot_budget = 0;
+    if (st == VB_ERR_WORK_LIMIT && !vb__out_of_work(S)) st = VB_ERR_NO_CONVERGENCE; /* its own budget */
+    if (st == VB_OK && !vb__holds_N(&D->m, &D->sol.fin)) st = VB_ERR_NO_CONVERGENCE;
     D->polished = st == VB_OK;
     return st;
 }
@@ -4231,7 +4463,7 @@ static int vb__strategy_coarse(vb__drive *D, double *jump_eta0, double *jump_T0)
         return VB_ERR_NO_CONVERGENCE;
     }
     if (st != VB_OK) return st;
-    st = vb__polish(S, S->root_shot.eta0, S->root_shot.T0, NULL, &S->root_shot, 0.0, D->prof, &D->sol);
+    st = vb__polish(S, S->root_shot.eta0, S->root_shot.T0, NULL, &S->root_shot, 0.0, 0, D->prof, &D->sol);
     D->polished = st == VB_OK;
     return st;
 }
@@ -4392,7 +4624,7 @@ static int vb__strategy_branch(vb__drive *D)
     int have;
     D->branch = D->polished ? vb__branch_of((const double(*)[2])D->sol.jac) : VB_BRANCH_LOOSE;
     if (D->iso || D->m.p.top != VB_TOP_HYDRO) return VB_OK;
-    if (D->sol.fin.eta_max >= VB__BRANCH_CHECK_ETA || !D->polished) {
+    if (D->sol.fin.eta_max >= VB__BRANCH_CHECK_ETA || (!D->polished && !D->sol.verified)) {
         double J[2][2];
         if (vb__central_jacobian(D, J)) {
             memcpy(D->sol.jac, J, sizeof J);
@@ -4462,7 +4694,7 @@ static int vb__strategy_nested(vb__drive *D, double jump_eta0, double jump_T0)
     if (jump_eta0 > 0.0 && !(st == VB_OK && vb__holds_N(m, &D->sol.fin))) {
         vb__polish_out pj;
         memset(&pj, 0, sizeof pj);
-        if (vb__polish(S, jump_eta0, jump_T0, NULL, NULL, 0.0, D->prof, &pj) == VB_OK) {
+        if (vb__polish(S, jump_eta0, jump_T0, NULL, NULL, 0.0, 0, D->prof, &pj) == VB_OK) {
             D->sol = pj;
             D->polished = 1;
             return VB_OK;
@@ -4602,6 +4834,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         D.have_fold = D.N_max > 0.0;
     } else {
         st = vb__strategy_warm(&D);
+        if (st != VB_OK && st != VB_ERR_WORK_LIMIT) st = vb__strategy_guess(&D);
         if (st != VB_OK && st != VB_ERR_WORK_LIMIT) st = vb__strategy_coarse(&D, &jump_eta0, &jump_T0);
         if (st != VB_OK && st != VB_ERR_WORK_LIMIT) st = vb__strategy_climb(&D);
         if (st != VB_OK && st != VB_ERR_WORK_LIMIT && st != VB_ERR_TOO_DENSE) st = vb__strategy_nested(&D, jump_eta0, jump_T0);
@@ -4610,10 +4843,26 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
     return vb__finish(&D, st, r);
 }
 
-
 /* ------------------------------------------------------------------------------------------------
    Sweeps and scaling laws (section 6)
    ------------------------------------------------------------------------------------------------ */
+/* The factors that carry a solution from V* to ratio V*: T0* ~ V*^1.75, eta0* ~ V*^-1.3, the typical scaling
+   of the paper's table 2, so a warm start begins near the new bed. */
+static void vb__warm_scale_V(double ratio, double *sc_eta, double *sc_T)
+{
+    *sc_T = pow(ratio, 1.75);
+    *sc_eta = pow(ratio, -1.3);
+}
+
+/* p warm-started from the neighbour nb, scaled towards the new bed; eta0* kept below 0.24 (a guess beyond
+   the dense end's solutions collapses before the shooting can move it). */
+static void vb__warm_from(vb_params *p, const vb_result *nb, double sc_eta, double sc_T)
+{
+    vb_params_warm_start(p, nb);
+    p->guess_T0 *= sc_T;
+    p->guess_eta0 = vb__min(p->guess_eta0 * sc_eta, 0.24);
+}
+
 VB_API int vb_sweep(const vb_params *base, const double *N, int nN, const double *V, int nV, vb_result *out)
 {
     int i, j, first = VB_OK;
@@ -4645,20 +4894,13 @@ VB_API int vb_sweep(const vb_params *base, const double *N, int nN, const double
                 sc_T = pow(left->T0 / left2->T0, s);
             } else if (left) {
                 nb = left;
-                /* carry the neighbour along the typical scaling T0 ~ V^1.75, eta0 ~ V^-1.3 (Table 2 and the
-                   measured grids), so the warm start begins near the new bed */
-                sc_T = pow(V[j] / V[j - 1], 1.75);
-                sc_eta = pow(V[j] / V[j - 1], -1.3);
+                vb__warm_scale_V(V[j] / V[j - 1], &sc_eta, &sc_T);
             } else if (up) {
                 nb = up;
                 sc_eta = N[i] / N[i - 1]; /* more grains: a denser, cooler base, eta0 ~ N, T0 ~ N^-1/2 */
                 sc_T = pow(N[i] / N[i - 1], -0.5);
             }
-            if (nb) {
-                vb_params_warm_start(&p, nb);
-                p.guess_T0 *= sc_T;
-                p.guess_eta0 = vb__min(p.guess_eta0 * sc_eta, 0.24);
-            }
+            if (nb) vb__warm_from(&p, nb, sc_eta, sc_T);
             st = vb_solve(&p, &out[i * nV + j], NULL);
             if (st != VB_OK && first == VB_OK) first = st;
         }
@@ -4666,6 +4908,336 @@ VB_API int vb_sweep(const vb_params *base, const double *N, int nN, const double
     return first;
 }
 
+/* ------------------------------------------------------------------------------------------------
+   Embedding. Inverse problem: Brent on x = ln V* with residual ln(value(V*)/target). In ln V* both z_m* and T_m* are
+   close to power laws (the paper's table 2: z_m* ~ V*^1.3, T_m* ~ V*^2), so the residual is nearly linear
+   there and Brent converges in a few solves; it is also bounded away from the singular V* -> 0.
+   ------------------------------------------------------------------------------------------------ */
+#define VB__TARGET_MAX_ITER 200  /* Brent evaluations */
+#define VB__TARGET_EDGE_TOL 1e-3 /* how closely (in ln V*) the fluidization edge is resolved before a target
+                                    below it is out of reach (z_m* there varies by ~0.05 %) */
+/* Warm starts only from beds with eta0 below this. Near the dense end (eta0 -> 1/4, V* ~ 0.24-0.3 for the
+   default bed) the model has a second, denser solution close to the first, and a warm start from a
+   neighbour can land on it; the inverse problem needs the branch on which z_m* rises with V*, which is the
+   one vb_solve finds cold. Below 0.2 the two are far apart. */
+#define VB__TARGET_WARM_ETA_MAX 0.2
+
+typedef struct vb__target_ctx {
+    vb_params q;          /* working copy: V and the warm start change with every solve */
+    vb_target_kind what;
+    double ln_target;
+    vb_result last;       /* the last successful solve (warm start, and the answer if Brent ends on it) */
+    double last_x;
+    int have_last;
+    vb_counts work; /* totals over all solves */
+    vb_second_check second_check;             /* the caller's: applied to the answer alone */
+} vb__target_ctx;
+
+/* One solve at V* = exp(x), warm-started from the previous success; *f = ln(value/target). */
+static int vb__target_eval(vb__target_ctx *c, double x, double *f)
+{
+    vb_result r;
+    double val;
+    int st;
+    memset(&r, 0, sizeof r);
+    if (c->have_last) { /* the previous solution is the nearest known one: start the shooting there */
+        double sc_eta, sc_T;
+        vb__warm_scale_V(exp(x) / c->q.V, &sc_eta, &sc_T);
+        vb__warm_from(&c->q, &c->last, sc_eta, sc_T);
+    }
+    c->q.V = exp(x);
+    if (c->q.guess_eta0 >= VB__TARGET_WARM_ETA_MAX) c->q.guess_eta0 = c->q.guess_T0 = 0.0; /* cold */
+    st = vb_solve(&c->q, &r, NULL);
+    vb__counts_add(&c->work, &r.work);
+    if (st != VB_OK) return st;
+    val = c->what == VB_TARGET_TM ? r.Tm : r.zm;
+    if (!(val > 0.0) || val != val || val > DBL_MAX) return VB_ERR_NONFINITE;
+    *f = log(val) - c->ln_target;
+    c->last = r;
+    c->last_x = x;
+    c->have_last = 1;
+    return VB_OK;
+}
+
+/* The second-solution search for the answer (c->last), as the caller's second_check asks: a warm solve
+   there (it lands on the answer itself: same bed, same start) with the search on. */
+static void vb__target_second(vb__target_ctx *c)
+{
+    vb_params q = c->q;
+    vb_result r;
+    if (c->second_check == VB_SECOND_NEVER || !c->have_last) return;
+    q.V = exp(c->last_x);
+    vb_params_warm_start(&q, &c->last);
+    q.second_check = c->second_check;
+    memset(&r, 0, sizeof r);
+    if (vb_solve(&q, &r, NULL) == VB_OK && fabs(r.eta0 / c->last.eta0 - 1.0) <= 1e-6) {
+        c->last.second_solution = r.second_solution;
+        c->last.second_eta0 = r.second_eta0;
+        c->last.second_T0 = r.second_T0;
+        c->last.second_zm = r.second_zm;
+        c->last.second_Tm = r.second_Tm;
+        c->last.second_eta_max = r.second_eta_max;
+    }
+    vb__counts_add(&c->work, &r.work);
+}
+
+static double vb__target_fn(void *user, double x, int *fail)
+{
+    double f = 0.0;
+    int st = vb__target_eval((vb__target_ctx *)user, x, &f);
+    if (st != VB_OK) {
+        *fail = st;
+        return 0.0;
+    }
+    return f;
+}
+
+/* The statuses by which vb_solve says that V* is below the fluidization edge (a solve that runs out of work
+   there is one of the near-edge beds the model cannot settle: counted as below). */
+static int vb__target_below_edge(int st)
+{
+    return st == VB_ERR_TOO_DENSE || st == VB_ERR_NOT_FLUIDIZED || st == VB_ERR_WORK_LIMIT;
+}
+
+/* The next step of the bracket search, |dx|: at most double the last one (a geometric expansion), and
+   less when the secant through the last two points predicts the crossing nearer: 1.5 times the predicted
+   distance plus 0.01, to land just beyond it: blind doubling towards a target near the fluidization edge
+   would overshoot into beds that are too dense, the dearest solves there are. */
+static double vb__target_step(double step, int have_prev, double x_prev, double f_prev, double x, double f)
+{
+    double s = 2.0 * step;
+    if (have_prev && x != x_prev) {
+        double slope = (f - f_prev) / (x - x_prev), pred;
+        if (slope > 0.0 && slope <= DBL_MAX) {
+            pred = 1.5 * fabs(f) / slope + 0.01;
+            if (pred < s) s = pred;
+        }
+    }
+    return s;
+}
+
+/* The bracket search's state: a below the target (or no fluidized bed there: EDGE), b above it. */
+enum { VB__WALK_UP, VB__WALK_DOWN, VB__WALK_EDGE, VB__WALK_BRACKETED, VB__WALK_EXACT, VB__WALK_OUT_OF_REACH };
+typedef struct vb__target_walk {
+    double a, b, fa, fb; /* ln V* and value - target at the bracket's ends */
+    double step;         /* the last step in ln V* */
+    int phase;           /* VB__WALK_* */
+} vb__target_walk;
+
+/* The first solve, at x0, decides which way to walk. Below the edge already: climb until the bed
+   fluidizes (none in the whole range: vb_solve's status says why). */
+static int vb__target_first(vb__target_ctx *c, double x0, double x_max, vb__target_walk *w)
+{
+    double x = x0, f = 0.0;
+    int st = vb__target_eval(c, x0, &f);
+    if (vb__target_below_edge(st)) {
+        while (vb__target_below_edge(st)) {
+            w->a = x; /* the last V* without a fluidized bed */
+            if (x >= x_max) return st;
+            x = x + w->step > x_max ? x_max : x + w->step;
+            w->step *= 2.0;
+            st = vb__target_eval(c, x, &f);
+        }
+        if (st != VB_OK) return st;
+        if (f > 0.0) { /* fluidized at x but already above the target: the edge decides */
+            w->b = x;
+            w->fb = f;
+            w->phase = VB__WALK_EDGE;
+            return VB_OK;
+        }
+    } else if (st != VB_OK) {
+        return st;
+    }
+    if (f < 0.0) {
+        w->a = x;
+        w->fa = f;
+        w->phase = VB__WALK_UP;
+    } else if (f > 0.0) {
+        w->b = x;
+        w->fb = f;
+        w->phase = VB__WALK_DOWN;
+    } else {
+        w->phase = VB__WALK_EXACT;
+    }
+    return VB_OK;
+}
+
+/* value(a) < target: walk up (vb__target_step) until it is exceeded. */
+static int vb__target_walk_up(vb__target_ctx *c, double x_max, vb__target_walk *w)
+{
+    while (w->phase == VB__WALK_UP) {
+        double x, f = 0.0;
+        int st;
+        if (w->a >= x_max) {
+            w->phase = VB__WALK_OUT_OF_REACH;
+            break;
+        }
+        x = w->a + w->step > x_max ? x_max : w->a + w->step;
+        st = vb__target_eval(c, x, &f);
+        if (st != VB_OK) return st;
+        if (f >= 0.0) {
+            w->b = x;
+            w->fb = f;
+            w->phase = f > 0.0 ? VB__WALK_BRACKETED : VB__WALK_EXACT;
+        } else {
+            w->step = vb__target_step(w->step, 1, w->a, w->fa, x, f);
+            w->a = x;
+            w->fa = f;
+        }
+    }
+    return VB_OK;
+}
+
+/* value(b) > target: walk down until it falls below, or the bed stops fluidizing (EDGE). */
+static int vb__target_walk_down(vb__target_ctx *c, double x_min, vb__target_walk *w)
+{
+    while (w->phase == VB__WALK_DOWN) {
+        double x, f = 0.0;
+        int st;
+        if (w->b <= x_min) {
+            w->phase = VB__WALK_OUT_OF_REACH;
+            break;
+        }
+        x = w->b - w->step < x_min ? x_min : w->b - w->step;
+        st = vb__target_eval(c, x, &f);
+        if (vb__target_below_edge(st)) {
+            w->a = x;
+            w->phase = VB__WALK_EDGE;
+        } else if (st != VB_OK) {
+            return st;
+        } else if (f <= 0.0) {
+            w->a = x;
+            w->fa = f;
+            w->phase = f < 0.0 ? VB__WALK_BRACKETED : VB__WALK_EXACT;
+        } else {
+            w->step = vb__target_step(w->step, 1, w->b, w->fb, x, f);
+            w->b = x;
+            w->fb = f;
+        }
+    }
+    return VB_OK;
+}
+
+/* a: no fluidized bed, b: fluidized with value > target. The smallest value a fluidized bed has is at the
+   edge (values increase with V*), so bisect towards it until a fluidized V* undershoots the target (a
+   bracket), or the edge is resolved and the target is below every fluidized bed. Here a no_convergence
+   also counts as beyond the edge: vb_solve gives it in thin bands at the edge (default bed: near
+   V* = 0.2386-0.2389, where solves interleave ok / too_dense / no_convergence on a 1e-5 scale), which is
+   also why the edge is resolved only to VB__TARGET_EDGE_TOL. */
+static int vb__target_walk_edge(vb__target_ctx *c, vb__target_walk *w)
+{
+    while (w->phase == VB__WALK_EDGE) {
+        double x, f = 0.0;
+        int st;
+        if (w->b - w->a <= VB__TARGET_EDGE_TOL) {
+            w->phase = VB__WALK_OUT_OF_REACH;
+            break;
+        }
+        x = 0.5 * (w->a + w->b);
+        st = vb__target_eval(c, x, &f);
+        if (vb__target_below_edge(st) || st == VB_ERR_NO_CONVERGENCE) {
+            w->a = x;
+        } else if (st != VB_OK) {
+            return st;
+        } else if (f > 0.0) {
+            w->b = x;
+            w->fb = f;
+        } else {
+            w->a = x;
+            w->fa = f;
+            w->phase = f < 0.0 ? VB__WALK_BRACKETED : VB__WALK_EXACT;
+        }
+    }
+    return VB_OK;
+}
+
+/* The answer's parameters: p with the V* found and the solution as the next call's guess. */
+static void vb__target_params(const vb_params *p, const vb__target_ctx *c, vb_params *out_params)
+{
+    *out_params = *p;
+    out_params->V = exp(c->last_x);
+    out_params->guess_eta0 = c->last.eta0;
+    out_params->guess_T0 = c->last.T0;
+}
+
+VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double target, double V_guess,
+                           vb_params *out_params, vb_result *out)
+{
+    vb__target_ctx c;
+    vb__target_walk w;
+    vb_root root;
+    double x_min = log(VB_TARGET_V_MIN), x_max = log(VB_TARGET_V_MAX), x0, f = 0.0, xtol;
+    int st;
+    if (!out) return VB_ERR_INVALID_ARGUMENT;
+    memset(out, 0, sizeof *out);
+    memset(&c, 0, sizeof c);
+    memset(&w, 0, sizeof w);
+    if (!p || !out_params || (what != VB_TARGET_ZM && what != VB_TARGET_TM) || !(target > 0.0) ||
+        !(target <= DBL_MAX) || !(V_guess >= 0.0) || !(V_guess <= DBL_MAX)) {
+        st = VB_ERR_INVALID_ARGUMENT;
+        goto fail;
+    }
+    *out_params = *p;
+    c.q = *p;
+    c.q.V = 1.0; /* p->V is not an input: validate the rest */
+    c.second_check = p->second_check;
+    if (vb_params_problem(&c.q)) {
+        st = VB_ERR_INVALID_ARGUMENT;
+        goto fail;
+    }
+    c.what = what;
+    c.ln_target = log(target);
+    c.q.second_check = VB_SECOND_NEVER; /* the search's solves: only the answer is checked (at the end) */
+    /* Brent's tolerance in ln V*: the solve's own relative accuracy (z_m*, T_m* are good to about rtol,
+       and d ln z_m* / d ln V* is of order 1), so a tighter one would only chase the solver's noise. */
+    xtol = p->rtol > 0.0 ? p->rtol : 1e-8;
+
+    /* A guess is probably close (a control loop's previous answer): small first steps; cold: factor 2. */
+    if (V_guess > 0.0) {
+        x0 = log(V_guess);
+        x0 = x0 < x_min ? x_min : (x0 > x_max ? x_max : x0);
+        w.step = 0.05;
+    } else {
+        x0 = 0.0;
+        w.step = log(2.0);
+    }
+    st = vb__target_first(&c, x0, x_max, &w);
+    if (st == VB_OK) st = vb__target_walk_up(&c, x_max, &w);
+    if (st == VB_OK) st = vb__target_walk_down(&c, x_min, &w);
+    if (st == VB_OK) st = vb__target_walk_edge(&c, &w);
+    if (st != VB_OK) goto fail;
+    if (w.phase == VB__WALK_OUT_OF_REACH) {
+        /* the last success is the reachable end nearest the target: b (edge), or a range end */
+        st = VB_ERR_TARGET_OUT_OF_REACH;
+        vb__target_params(p, &c, out_params);
+        goto fail;
+    }
+    if (w.phase == VB__WALK_BRACKETED) {
+        st = vb_brent(vb__target_fn, &c, w.a, w.b, &w.fa, &w.fb, xtol, 0.0, VB__TARGET_MAX_ITER, &root);
+        if (st != VB_OK) goto fail;
+        if (!(c.have_last && c.last_x == root.x)) { /* Brent's best point was not its last evaluation */
+            st = vb__target_eval(&c, root.x, &f);
+            if (st != VB_OK) goto fail;
+        }
+    }
+    vb__target_second(&c);
+    /* the answer is the last successful solve */
+    *out = c.last;
+    out->work = c.work;
+    vb__target_params(p, &c, out_params);
+    return VB_OK;
+
+fail:
+    memset(out, 0, sizeof *out);
+    out->work = c.work;
+    out->status = st;
+    return st;
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Statistics over solved grids: the scaling laws of section 6 (log-log fits of z_m*, T_m* against N, V*)
+   ------------------------------------------------------------------------------------------------ */
+#ifndef VB_NO_STATS
 /* Solve the 3x3 normal equations A x = b by Gaussian elimination with partial pivoting; inverse diag too. */
 static int vb__solve3(double A[3][3], double b[3], double x[3], double inv_diag[3])
 {
@@ -4788,310 +5360,15 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
         }
     return VB_OK;
 }
+#endif /* VB_NO_STATS */
 
 /* ------------------------------------------------------------------------------------------------
-   Embedding. Inverse problem: Brent on x = ln V* with residual ln(value(V*)/target). In ln V* both z_m* and T_m* are
-   close to power laws (the paper's table 2: z_m* ~ V*^1.3, T_m* ~ V*^2), so the residual is nearly linear
-   there and Brent converges in a few solves; it is also bounded away from the singular V* -> 0.
-   ------------------------------------------------------------------------------------------------ */
-#define VB__TARGET_MAX_ITER 200  /* Brent evaluations */
-/* Warm starts only from beds with eta0 below this. Near the dense end (eta0 -> 1/4, V* ~ 0.24-0.3 for the
-   default bed) the model has a second, denser solution close to the first, and a warm-started solve can
-   converge to it (measured: at V* = 0.3, warm from V* = 0.2786 gives eta0 0.2385, z_m* 1.375, where the
-   cold solve gives eta0 0.2348, z_m* 1.497); the inverse problem needs the branch on which z_m* rises
-   with V*, which is the one vb_solve finds cold. Below 0.2 the two are far apart. */
-#define VB__TARGET_WARM_ETA_MAX 0.2
-
-typedef struct vb__target_ctx {
-    vb_params q;          /* working copy: V and the warm start change with every solve */
-    vb_target_kind what;
-    double ln_target;
-    vb_result last;       /* the last successful solve (warm start, and the answer if Brent ends on it) */
-    double last_x;
-    int have_last;
-    vb_counts work; /* totals over all solves */
-    vb_second_check second_check;             /* the caller's: applied to the answer alone */
-} vb__target_ctx;
-
-/* One solve at V* = exp(x), warm-started from the previous success; *f = ln(value/target). */
-static int vb__target_eval(vb__target_ctx *c, double x, double *f)
-{
-    vb_result r;
-    double val;
-    int st;
-    memset(&r, 0, sizeof r);
-    if (c->have_last) { /* the previous solution is the nearest known one: start the shooting there, carried
-                           along the typical scaling T0 ~ V^1.75, eta0 ~ V^-1.3 (as vb_sweep does) */
-        double ratio = exp(x) / c->q.V;
-        vb_params_warm_start(&c->q, &c->last);
-        c->q.guess_T0 *= pow(ratio, 1.75);
-        c->q.guess_eta0 = vb__min(c->q.guess_eta0 * pow(ratio, -1.3), 0.24);
-    }
-    c->q.V = exp(x);
-    if (c->q.guess_eta0 >= VB__TARGET_WARM_ETA_MAX) c->q.guess_eta0 = c->q.guess_T0 = 0.0; /* cold */
-    st = vb_solve(&c->q, &r, NULL);
-    vb__counts_add(&c->work, &r.work);
-    if (st != VB_OK) return st;
-    val = c->what == VB_TARGET_TM ? r.Tm : r.zm;
-    if (!(val > 0.0) || val != val || val > DBL_MAX) return VB_ERR_NONFINITE;
-    *f = log(val) - c->ln_target;
-    c->last = r;
-    c->last_x = x;
-    c->have_last = 1;
-    return VB_OK;
-}
-
-/* The second-solution search for the answer (c->last), as the caller's second_check asks: a warm solve
-   there (it lands on the answer itself: same bed, same start) with the search on. */
-static void vb__target_second(vb__target_ctx *c)
-{
-    vb_params q = c->q;
-    vb_result r;
-    if (c->second_check == VB_SECOND_NEVER || !c->have_last) return;
-    q.V = exp(c->last_x);
-    vb_params_warm_start(&q, &c->last);
-    q.second_check = c->second_check;
-    memset(&r, 0, sizeof r);
-    if (vb_solve(&q, &r, NULL) == VB_OK && fabs(r.eta0 / c->last.eta0 - 1.0) <= 1e-6) {
-        c->last.second_solution = r.second_solution;
-        c->last.second_eta0 = r.second_eta0;
-        c->last.second_T0 = r.second_T0;
-        c->last.second_zm = r.second_zm;
-        c->last.second_Tm = r.second_Tm;
-        c->last.second_eta_max = r.second_eta_max;
-    }
-    vb__counts_add(&c->work, &r.work);
-}
-
-static double vb__target_fn(void *user, double x, int *fail)
-{
-    double f = 0.0;
-    int st = vb__target_eval((vb__target_ctx *)user, x, &f);
-    if (st != VB_OK) {
-        *fail = st;
-        return 0.0;
-    }
-    return f;
-}
-
-/* The statuses by which vb_solve says that V* is below the fluidization edge (a solve that runs out of work
-   there is one of the near-edge beds the model cannot settle: counted as below). */
-static int vb__target_below_edge(int st)
-{
-    return st == VB_ERR_TOO_DENSE || st == VB_ERR_NOT_FLUIDIZED || st == VB_ERR_WORK_LIMIT;
-}
-
-/* The next step of the bracket search, |dx|: at most double the last one (a geometric expansion), and
-   less when the secant through the last two points predicts the crossing nearer: 1.5 times the predicted
-   distance plus 0.01, to land just beyond it. Blind doubling from V* = 1 down to the target 1.45 (near the
-   edge) probed V* = 0.125, 0.18, 0.23, each too_dense at ~0.3 s; the secant lands beside the root. */
-static double vb__target_step(double step, int have_prev, double x_prev, double f_prev, double x, double f)
-{
-    double s = 2.0 * step;
-    if (have_prev && x != x_prev) {
-        double slope = (f - f_prev) / (x - x_prev), pred;
-        if (slope > 0.0 && slope <= DBL_MAX) {
-            pred = 1.5 * fabs(f) / slope + 0.01;
-            if (pred < s) s = pred;
-        }
-    }
-    return s;
-}
-
-VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double target, double V_guess,
-                           vb_params *out_params, vb_result *out)
-{
-    enum { UP, DOWN, EDGE, BRACKETED, EXACT, OUT_OF_REACH };
-    vb__target_ctx c;
-    vb_root root;
-    double x_min = log(VB_TARGET_V_MIN), x_max = log(VB_TARGET_V_MAX);
-    double x, x0, step, a = 0.0, b = 0.0, fa = 0.0, fb = 0.0, f = 0.0, xtol;
-    int st, phase;
-    if (!out) return VB_ERR_INVALID_ARGUMENT;
-    memset(out, 0, sizeof *out);
-    memset(&c, 0, sizeof c);
-    if (!p || !out_params || (what != VB_TARGET_ZM && what != VB_TARGET_TM) || !(target > 0.0) ||
-        !(target <= DBL_MAX) || !(V_guess >= 0.0) || !(V_guess <= DBL_MAX)) {
-        st = VB_ERR_INVALID_ARGUMENT;
-        goto fail;
-    }
-    *out_params = *p;
-    c.q = *p;
-    c.q.V = 1.0; /* p->V is not an input: validate the rest */
-    c.second_check = p->second_check;
-    if (vb_params_problem(&c.q)) {
-        st = VB_ERR_INVALID_ARGUMENT;
-        goto fail;
-    }
-    c.what = what;
-    c.ln_target = log(target);
-    c.q.second_check = VB_SECOND_NEVER; /* the search's solves: only the answer is checked (at the end) */
-    /* Brent's tolerance in ln V*: the solve's own relative accuracy (z_m*, T_m* are good to about rtol,
-       and d ln z_m* / d ln V* is of order 1), so a tighter one would only chase the solver's noise. */
-    xtol = p->rtol > 0.0 ? p->rtol : 1e-8;
-
-    /* A guess is probably close (a control loop's previous answer): small first steps; cold: factor 2. */
-    if (V_guess > 0.0) {
-        x0 = log(V_guess);
-        x0 = x0 < x_min ? x_min : (x0 > x_max ? x_max : x0);
-        step = 0.05;
-    } else {
-        x0 = 0.0;
-        step = log(2.0);
-    }
-    st = vb__target_eval(&c, x0, &f);
-    if (vb__target_below_edge(st)) {
-        /* below the edge already: climb until the bed fluidizes */
-        a = x = x0;
-        while (vb__target_below_edge(st)) {
-            a = x; /* the last V* without a fluidized bed */
-            if (x >= x_max) goto fail; /* none in the whole range: vb_solve's status says why */
-            x = x + step > x_max ? x_max : x + step;
-            step *= 2.0;
-            st = vb__target_eval(&c, x, &f);
-        }
-        if (st != VB_OK) goto fail;
-        if (f > 0.0) { /* fluidized at x but already above the target: the edge decides */
-            b = x;
-            fb = f;
-            phase = EDGE;
-        } else {
-            a = x;
-            fa = f;
-            phase = f < 0.0 ? UP : EXACT;
-        }
-    } else if (st != VB_OK) {
-        goto fail;
-    } else if (f < 0.0) {
-        a = x0;
-        fa = f;
-        phase = UP;
-    } else if (f > 0.0) {
-        b = x0;
-        fb = f;
-        phase = DOWN;
-    } else {
-        phase = EXACT;
-    }
-
-    /* value(a) < target: walk up (vb__target_step) until it is exceeded */
-    while (phase == UP) {
-        if (a >= x_max) {
-            phase = OUT_OF_REACH;
-            break;
-        }
-        x = a + step > x_max ? x_max : a + step;
-        st = vb__target_eval(&c, x, &f);
-        if (st != VB_OK) goto fail;
-        if (f >= 0.0) {
-            b = x;
-            fb = f;
-            phase = f > 0.0 ? BRACKETED : EXACT;
-        } else {
-            step = vb__target_step(step, 1, a, fa, x, f);
-            a = x;
-            fa = f;
-        }
-    }
-    /* value(b) > target: walk down until it falls below, or the bed stops fluidizing */
-    while (phase == DOWN) {
-        if (b <= x_min) {
-            phase = OUT_OF_REACH;
-            break;
-        }
-        x = b - step < x_min ? x_min : b - step;
-        st = vb__target_eval(&c, x, &f);
-        if (vb__target_below_edge(st)) {
-            a = x;
-            phase = EDGE;
-        } else if (st != VB_OK) {
-            goto fail;
-        } else if (f <= 0.0) {
-            a = x;
-            fa = f;
-            phase = f < 0.0 ? BRACKETED : EXACT;
-        } else {
-            step = vb__target_step(step, 1, b, fb, x, f);
-            b = x;
-            fb = f;
-        }
-    }
-    /* a: no fluidized bed, b: fluidized with value > target. The smallest value a fluidized bed has is at
-       the edge (values increase with V*), so bisect towards it until a fluidized V* undershoots the target
-       (a bracket), or the edge is resolved and the target is below every fluidized bed. Here a
-       no_convergence also counts as beyond the edge: vb_solve gives it in thin bands at the edge (default
-       bed: near V* = 0.2386-0.2389, where solves interleave ok / too_dense / no_convergence on a 1e-5
-       scale), which is also why the edge is resolved only to VB_TARGET_EDGE_TOL. */
-    while (phase == EDGE) {
-        if (b - a <= VB_TARGET_EDGE_TOL) {
-            phase = OUT_OF_REACH;
-            break;
-        }
-        x = 0.5 * (a + b);
-        st = vb__target_eval(&c, x, &f);
-        if (vb__target_below_edge(st) || st == VB_ERR_NO_CONVERGENCE) {
-            a = x;
-        } else if (st != VB_OK) {
-            goto fail;
-        } else if (f > 0.0) {
-            b = x;
-            fb = f;
-        } else {
-            a = x;
-            fa = f;
-            phase = f < 0.0 ? BRACKETED : EXACT;
-        }
-    }
-    if (phase == OUT_OF_REACH) {
-        /* the last success is the reachable end nearest the target: b (edge), or a range end */
-        st = VB_ERR_TARGET_OUT_OF_REACH;
-        out_params->V = exp(c.last_x);
-        out_params->guess_eta0 = c.last.eta0;
-        out_params->guess_T0 = c.last.T0;
-        goto fail;
-    }
-    if (phase == BRACKETED) {
-        st = vb_brent(vb__target_fn, &c, a, b, &fa, &fb, xtol, 0.0, VB__TARGET_MAX_ITER, &root);
-        if (st != VB_OK) goto fail;
-        if (!(c.have_last && c.last_x == root.x)) { /* Brent's best point was not its last evaluation */
-            st = vb__target_eval(&c, root.x, &f);
-            if (st != VB_OK) goto fail;
-        }
-    }
-    vb__target_second(&c);
-    /* the answer is the last successful solve */
-    *out = c.last;
-    out->work = c.work;
-    *out_params = *p;
-    out_params->V = exp(c.last_x);
-    out_params->guess_eta0 = c.last.eta0;
-    out_params->guess_T0 = c.last.T0;
-    return VB_OK;
-
-fail:
-    memset(out, 0, sizeof *out);
-    out->work = c.work;
-    out->status = st;
-    return st;
-}
-
-VB_API double vb_amplitude_from_V(double V, double freq, double d, double g)
-{
-    if (!vb__finite(g)) return NAN; /* before the test for 0 (see vb_params_from_physical) */
-    if (g == 0.0) g = 9.81; /* as vb_physical */
-    if (!(V > 0.0) || !(freq > 0.0) || !(d > 0.0) || !(g > 0.0) || V > DBL_MAX || freq > DBL_MAX || d > DBL_MAX ||
-        g > DBL_MAX)
-        return NAN;
-    /* V^2 = A0^2 omega^2 / 2 (vb_params_from_physical), V = V* sqrt(g d), omega = 2 pi f */
-    return sqrt(2.0) * V * sqrt(g * d) / (2.0 * 3.14159265358979323846 * freq);
-}
-
-/* ------------------------------------------------------------------------------------------------
-   Heights: the inverse CDF of eta over the profile. Each dense-output node holds a quartic in z for eta,
+   DEM initializer (cut out by VB_NO_DEM). Heights: the inverse CDF of eta over the profile. Each dense-output node holds a quartic in z for eta,
    so 3-point Gauss-Legendre (exact to degree 5) integrates a node, or part of one, exactly. A Knudsen
    tail (has_tail: eta = eta_c exp(-(z - z_c)/T_c) above z_c, section 5) has mass eta_c T_c and an
    explicit inverse.
    ------------------------------------------------------------------------------------------------ */
+#ifndef VB_NO_DEM
 #define VB__DEM_BLOCKS 64 /* cumulative sums kept for this many blocks of nodes (stack: 65 doubles) */
 
 typedef struct vb__dem_cdf {
@@ -5340,6 +5617,7 @@ VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, dou
     for (i = 0; i < 3L * k; ++i) xyz[i] *= d;
     return st;
 }
+#endif /* VB_NO_DEM */
 
 #ifdef __cplusplus
 }
@@ -5347,6 +5625,22 @@ VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, dou
 #endif /* VIBROBED_IMPLEMENTATION */
 
 /* ------------------------------------------------------------------------------------------------
-   LICENSE: MIT (see the LICENSE file). Copyright (c) 2026 the vibrobed authors.
-   ------------------------------------------------------------------------------------------------ */
+   LICENCE
+   ------------------------------------------------------------------------------------------------
+   MIT License
 
+   Copyright (c) 2026 the vibrobed authors
+
+   Permission is hereby granted, free of charge, to any person obtaining a copy of this software and associated
+   documentation files (the "Software"), to deal in the Software without restriction, including without limitation the
+   rights to use, copy, modify, merge, publish, distribute, sublicense, and/or sell copies of the Software, and to permit
+   persons to whom the Software is furnished to do so, subject to the following conditions:
+
+   The above copyright notice and this permission notice shall be included in all copies or substantial portions of the
+   Software.
+
+   THE SOFTWARE IS PROVIDED "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR IMPLIED, INCLUDING BUT NOT LIMITED TO THE
+   WARRANTIES OF MERCHANTABILITY, FITNESS FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL THE AUTHORS OR
+   COPYRIGHT HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER LIABILITY, WHETHER IN AN ACTION OF CONTRACT, TORT OR
+   OTHERWISE, ARISING FROM, OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN THE SOFTWARE.
+*/

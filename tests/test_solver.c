@@ -212,17 +212,47 @@ static void test_bulk_equals_profile_solve(void **state)
     VB_ASSERT_CLOSE(a.Tm, b.Tm, 0, 0, "identical arithmetic with or without a profile");
 }
 
+/* The status and warning lists are walked as the header defines them (VB_STATUS_LIST, VB_WARNING_LIST):
+   codes run 0, -1, ... without a gap up to VB_STATUS_END_, and every one has its own short name (the CLI's
+   "status", so lower case and underscores only) and its own message. A code added without a name or
+   message, a duplicate, or a gap in the numbering fails here. */
+#define VB_TEST_STATUS_ROW(name, value, shortname, message) {name, value, shortname, message},
+#define VB_TEST_WARN_ROW(name, value, shortname, message) {name, value, shortname, message},
+typedef struct { int code, value; const char *name, *message; } status_row;
+
 static void test_status_strings(void **state)
 {
-    int s;
+    static const status_row status[] = {VB_STATUS_LIST(VB_TEST_STATUS_ROW)};
+    static const status_row warn[] = {VB_WARNING_LIST(VB_TEST_WARN_ROW)};
+    int n = (int)(sizeof status / sizeof status[0]), nw = (int)(sizeof warn / sizeof warn[0]), i, j;
+    const char *c;
     (void)state;
-    for (s = 0; s > VB_STATUS_END_; --s) {
-        assert_non_null(vb_status_string(s));
-        assert_string_not_equal(vb_status_name(s), "unknown");
+    assert_int_equal(VB_STATUS_END_, -n);
+    for (i = 0; i < n; ++i) {
+        assert_int_equal(status[i].code, -i); /* the list is in order, no gaps */
+        assert_string_equal(vb_status_name(-i), status[i].name);
+        assert_string_equal(vb_status_string(-i), status[i].message);
+        assert_true(strlen(status[i].message) >= 7); /* "success" is the shortest */
+        for (c = status[i].name; *c; ++c) assert_true((*c >= 'a' && *c <= 'z') || *c == '_');
+        for (j = 0; j < i; ++j) {
+            assert_string_not_equal(status[i].name, status[j].name);
+            assert_string_not_equal(status[i].message, status[j].message);
+        }
     }
-    assert_string_equal(vb_status_name(VB_ERR_TOO_DENSE), "too_dense");
-    assert_string_equal(vb_status_name(VB_ERR_NOT_FLUIDIZED), "not_fluidized");
+    /* outside the list */
+    assert_string_equal(vb_status_name(VB_STATUS_END_), "unknown");
+    assert_string_equal(vb_status_string(1), "unknown status code");
     assert_string_equal(vb_status_string(12345), "unknown status code");
+    /* warnings: one bit each, 1, 2, 4, ..., VB_WARN_COUNT_ of them */
+    assert_int_equal(VB_WARN_COUNT_, nw);
+    for (i = 0; i < nw; ++i) {
+        assert_int_equal(warn[i].code, 1 << i);
+        assert_string_equal(vb_warning_name(1 << i), warn[i].name);
+        assert_string_equal(vb_warning_string(1 << i), warn[i].message);
+        for (j = 0; j < i; ++j) assert_string_not_equal(warn[i].name, warn[j].name);
+    }
+    assert_null(vb_warning_name(1 << nw));
+    assert_null(vb_warning_string(3)); /* one bit at a time */
     assert_string_equal(vb_version(), VB_VERSION_STRING);
 }
 
@@ -301,6 +331,47 @@ static void test_presets(void **state)
     assert_int_equal(vb_params_preset(&p, (vb_preset)9), VB_ERR_INVALID_ARGUMENT);
 }
 
+/* Re-solving from a solution verifies it: one cheap shot finds it within its noise, one shot at full
+   tolerance confirms it (2 shots, the numbers of the first solve within its error). A guess off by 1e-4 is
+   not a solution at rtol 1e-8: it fails the verification and Newton runs from it to the same bed. */
+static void test_verify_first(void **state)
+{
+    int i;
+    (void)state;
+    for (i = 0; i < 3; ++i) {
+        vb_params p = vb_params_default();
+        vb_result a, b, c;
+        p.V = TABLE1_V[i];
+        assert_int_equal(vb_solve(&p, &a, NULL), VB_OK);
+        p.guess_eta0 = a.eta0;
+        p.guess_T0 = a.T0;
+        assert_int_equal(vb_solve(&p, &b, NULL), VB_OK);
+        assert_int_equal(b.work.n_shots, 2);
+        VB_ASSERT_CLOSE(b.zm, a.zm, 0, a.err_zm, "the same solution, within the first solve's error");
+        VB_ASSERT_CLOSE(b.Tm, a.Tm, 0, a.err_Tm, "the same solution, within the first solve's error");
+        p.guess_T0 = a.T0 * (1.0 + 1e-4);
+        assert_int_equal(vb_solve(&p, &c, NULL), VB_OK);
+        assert_true(c.work.n_shots > 2);
+        VB_ASSERT_CLOSE(c.zm, a.zm, 0, a.err_zm + c.err_zm, "Newton from a near guess: the same bed");
+    }
+}
+
+/* A cold solve starts from the isothermal atmosphere's (eta0, T0): on the Table 1 beds it lands within
+   10-40 % of the solution, on its hot side, so Newton needs no collapsed shots and no nested search: at
+   most 10 shots (the nested search alone took 12-14). Counts, not times: deterministic. */
+static void test_cold_start_from_atmosphere(void **state)
+{
+    int i;
+    (void)state;
+    for (i = 0; i < 3; ++i) {
+        vb_params p = vb_params_default();
+        vb_result r;
+        p.V = TABLE1_V[i];
+        assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+        if (r.work.n_shots > 10) fail_msg("V* = %g: %ld shots for a cold solve", p.V, r.work.n_shots);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -315,6 +386,8 @@ int main(void)
         cmocka_unit_test(test_bulk_equals_profile_solve),
         cmocka_unit_test(test_status_strings),
         cmocka_unit_test(test_warm_start),
+        cmocka_unit_test(test_verify_first),
+        cmocka_unit_test(test_cold_start_from_atmosphere),
         cmocka_unit_test(test_error_estimate),
         cmocka_unit_test(test_presets),
     };
