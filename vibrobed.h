@@ -1288,12 +1288,16 @@ VB_API double vb_sine_exit_speed(double c, double V, double e_b, double phase, i
 #define VB__SINE_NSIG 40
 #define VB__SINE_GRID 64
 #define VB__SINE_MAX_BREAKS 512
+#define VB__SINE_LOC 1e-12   /* class changes located to this fraction of the phase range */
+#define VB__SINE_NOISE 5e-10 /* relative level-to-level change of a piece taken as the chains' noise floor */
 
 typedef struct vb__sine_ctx {
     double kappa, e;
     int small; /* 1: variable y = s - pi/2 (kappa < 1), 0: variable s */
     double brk[VB__SINE_MAX_BREAKS];
     int n_brk;
+    double loc_tol; /* width to which class changes are located */
+    double last_diff, last_abs; /* the last tanh-sinh: its last level-to-level change, its integral of |f| */
     long evals;  /* chains followed */
     long budget; /* refinement stops when evals exceed it (bounded cost at structural points) */
 } vb__sine_ctx;
@@ -1324,7 +1328,7 @@ static double vb__sine_integrand(vb__sine_ctx *P, double x, int *cls)
 /* Record the class changes in [a, b] (classes sa at a, sb at b), left to right. */
 static void vb__sine_locate(vb__sine_ctx *P, double a, int sa, double b, int sb, int depth)
 {
-    while (b - a > 1e-15 * (fabs(a) + fabs(b)) + 1e-300) {
+    while (b - a > P->loc_tol) {
         double m = 0.5 * (a + b);
         int sm;
         if (!(m > a && m < b)) break;
@@ -1346,9 +1350,10 @@ static void vb__sine_locate(vb__sine_ctx *P, double a, int sa, double b, int sb,
    Nodes are placed by their distance from the nearer end, so none lands on a located break. */
 static double vb__sine_tanhsinh(vb__sine_ctx *P, double a, double b, double tol, int maxlvl, int *ok)
 {
-    double hw = 0.5 * (b - a), h = 1.0, sum, prev = 0.0, I = 0.0;
+    double hw = 0.5 * (b - a), h = 1.0, sum, asum, prev = 0.0, I = 0.0;
     int lvl, k;
     sum = VB__HALFPI * vb__sine_integrand(P, 0.5 * (a + b), NULL);
+    asum = fabs(sum);
     *ok = 0;
     for (lvl = 0; lvl <= maxlvl; ++lvl) {
         int step = lvl == 0 ? 1 : 2;
@@ -1356,13 +1361,17 @@ static double vb__sine_tanhsinh(vb__sine_ctx *P, double a, double b, double tol,
             double t = k * h, u = VB__HALFPI * sinh(t), ch = cosh(u), wgt = VB__HALFPI * cosh(t) / (ch * ch);
             double dist = hw * 2.0 / (1.0 + exp(2.0 * u)); /* hw (1 - tanh u) */
             if (t > 3.2 || wgt < 1e-20) break;
-            sum += wgt * (vb__sine_integrand(P, a + dist, NULL) + vb__sine_integrand(P, b - dist, NULL));
+            double fa = vb__sine_integrand(P, a + dist, NULL), fb = vb__sine_integrand(P, b - dist, NULL);
+            sum += wgt * (fa + fb);
+            asum += wgt * (fabs(fa) + fabs(fb));
         }
         I = hw * h * sum;
         if (lvl >= 2 && fabs(I - prev) <= tol) {
             *ok = 1;
             return I;
         }
+        P->last_diff = I - prev;
+        P->last_abs = hw * h * asum;
         prev = I;
         h *= 0.5;
     }
@@ -1377,6 +1386,9 @@ static double vb__sine_piece(vb__sine_ctx *P, double a, double b, double tol, in
     if (cls > VB__SINE_NSIG) return vb__sine_tanhsinh(P, a, b, tol, 5, &ok);
     I = vb__sine_tanhsinh(P, a, b, tol, 6, &ok);
     if (ok || depth >= 14 || P->evals > P->budget) return I;
+    /* levels that agree to VB__SINE_NOISE of the piece are at the chains' own noise floor (near-grazing
+       impacts are found only to ~1e-9 in time): splitting would not reduce that, only multiply the cost */
+    if (fabs(P->last_diff) <= VB__SINE_NOISE * P->last_abs) return I;
     /* a change hidden between two grid points of one class: split */
     return vb__sine_piece(P, a, m, 0.5 * tol, depth + 1) + vb__sine_piece(P, m, b, 0.5 * tol, depth + 1);
 }
@@ -1418,6 +1430,8 @@ static double vb__sine_D(double kappa, double e)
         mass += fabs(vb__sine_integrand(&P, x[i], &cls[i]));
     }
     tol = 1e-11 * mass * (tb - ta) / (VB__SINE_GRID + 1); /* absolute, against the integral of |integrand|; round-off in the chains floors the level-to-level difference near 1e-13 of it, so do not ask for less */
+    /* a square-root kink misplaced by d moves the integral by ~d^(3/2) of the integrand's scale: 1e-18 here */
+    P.loc_tol = VB__SINE_LOC * (tb - ta);
     P.brk[P.n_brk++] = ta;
     for (i = 0; i < VB__SINE_GRID; ++i)
         if (cls[i] != cls[i + 1]) vb__sine_locate(&P, x[i], cls[i], x[i + 1], cls[i + 1], 0);
@@ -1439,7 +1453,11 @@ VB_API double vb_sine_delta_v2(double c, double V, double e_b)
    The fixed rule for Ghat(th) = 2 int_0^inf x e^{-x^2/2th} D(x) dx (x = c/U, th = T/U^2), shared by
    vb_ie_sine and the table, so that the table interpolates exactly what vb_ie_sine computes:
    - x < 1/4 in t = sqrt x (D ~ 2 pi (1+e)^2 x (1 + O(sqrt x)) is smooth in t): geometric panels of ratio
-     2^(1/4) from t = 2^-22 (th down to 5e-13 has its mass well above) to 1/2, Gauss-Legendre 10 each;
+     2^(1/4) from t = 2^-22 (th down to 5e-13 has its mass well above) to 1/2, Gauss-Legendre 10 each. D/x is
+     analytic in t there (slow grains land on the crest, whose parabola makes the chain self-similar in t), so
+     D at these nodes comes from a Chebyshev interpolant of D/x in t on [0, 1/2] through VB__SINE_T_CHEB
+     phase quadratures instead of 840; it is accepted only if it matches the phase quadrature at
+     VB__SINE_T_CHECK nodes spread over the range to VB__SINE_T_TOL (else every node is computed);
    - 1/4 <= x < x_tail = (2+e)/e: panels of width <= 0.02, Gauss-Legendre 4 each (D has slope kinks at
      structural changes near x ~ 0.7-2.3 that are not located: this sets the rule's accuracy, ~1e-7);
    - x >= x_tail: D is the one-impact quadratic, integrated in closed form.
@@ -1450,6 +1468,10 @@ VB_API double vb_sine_delta_v2(double c, double V, double e_b)
 #define VB__SINE_B_H 0.02
 #define VB__SINE_B_MAX 300 /* panels above x = 1/4 (wider than 0.02 only for e_b < 0.38) */
 #define VB__SINE_MAX_NODES (VB__SINE_A_PANELS * VB__SINE_A_GL + VB__SINE_B_MAX * VB__SINE_B_GL)
+#define VB__SINE_T_CHEB 20 /* Chebyshev points for D/x in t on [0, 1/2]: its coefficients reach the phase
+                              quadrature's noise (~1e-12 relative) by degree ~14 for every e_b */
+#define VB__SINE_T_CHECK 4 /* rule nodes where the interpolant is checked against the phase quadrature */
+#define VB__SINE_T_TOL 1e-10 /* accepted relative deviation there (10x above that noise) */
 
 static void vb__gauss_legendre(int n, double *x, double *w)
 {
@@ -1478,7 +1500,51 @@ typedef struct vb__sine_rule {
     double ga[VB__SINE_A_GL], wa[VB__SINE_A_GL], gb[VB__SINE_B_GL], wb[VB__SINE_B_GL];
     double e, xt, hb; /* x_tail, panel width above x = 1/4 */
     int nb, n;        /* panels above 1/4, nodes in all */
+    double tc[VB__SINE_T_CHEB]; /* Chebyshev coefficients of D(t^2)/t^2 on t in [0, 1/2] */
+    double t_err;     /* worst relative deviation of that interpolant at the check nodes */
+    int t_ok;         /* 1: D below x = 1/4 from the interpolant; 0: from the phase quadrature */
 } vb__sine_rule;
+
+static void vb__sine_rule_node(const vb__sine_rule *R, int i, double *x, double *wx);
+
+static double vb__sine_small_D(const vb__sine_rule *R, double x) /* D below x = 1/4 from the interpolant */
+{
+    double s = 4.0 * sqrt(x) - 1.0, b1 = 0.0, b2 = 0.0;
+    int k;
+    for (k = VB__SINE_T_CHEB - 1; k >= 1; --k) {
+        double b0 = 2.0 * s * b1 - b2 + R->tc[k];
+        b2 = b1;
+        b1 = b0;
+    }
+    return x * (s * b1 - b2 + 0.5 * R->tc[0]);
+}
+
+/* The interpolant of D/x in t and its check (VB__SINE_T_CHEB + VB__SINE_T_CHECK phase quadratures). */
+static void vb__sine_rule_small(vb__sine_rule *R)
+{
+    double f[VB__SINE_T_CHEB];
+    int k, m, N = VB__SINE_T_CHEB, nA = VB__SINE_A_PANELS * VB__SINE_A_GL;
+    for (k = 0; k < N; ++k) { /* Chebyshev points of the first kind in t */
+        double t = 0.25 * (cos(VB__PI * (k + 0.5) / N) + 1.0);
+        f[k] = vb__sine_D(t * t, R->e) / (t * t);
+    }
+    for (m = 0; m < N; ++m) {
+        double acc = 0.0;
+        for (k = 0; k < N; ++k) acc += f[k] * cos(VB__PI * m * (k + 0.5) / N);
+        R->tc[m] = 2.0 * acc / N;
+    }
+    /* check nodes: the top node, then every (nA / VB__SINE_T_CHECK)-th below it, i.e. t from 1/2 down by
+       factors of ~2^5: where D/x varies most, and deep in the asymptotic range */
+    R->t_err = 0.0;
+    for (k = 0; k < VB__SINE_T_CHECK; ++k) {
+        double x, wx, d, r;
+        vb__sine_rule_node(R, nA - 1 - k * (nA / VB__SINE_T_CHECK), &x, &wx);
+        d = vb__sine_D(x, R->e);
+        r = fabs(vb__sine_small_D(R, x) - d) / fabs(d);
+        if (!(r <= R->t_err)) R->t_err = r; /* NaN-safe */
+    }
+    R->t_ok = R->t_err <= VB__SINE_T_TOL;
+}
 
 static void vb__sine_rule_init(vb__sine_rule *R, double e)
 {
@@ -1490,6 +1556,14 @@ static void vb__sine_rule_init(vb__sine_rule *R, double e)
     if (R->nb > VB__SINE_B_MAX) R->nb = VB__SINE_B_MAX;
     R->hb = (R->xt - 0.25) / R->nb;
     R->n = VB__SINE_A_PANELS * VB__SINE_A_GL + R->nb * VB__SINE_B_GL;
+    vb__sine_rule_small(R);
+}
+
+/* D at node i (abscissa x): the interpolant below x = 1/4 when it passed its check, else the phase quadrature. */
+static double vb__sine_node_D(const vb__sine_rule *R, int i, double x)
+{
+    if (i < VB__SINE_A_PANELS * VB__SINE_A_GL && R->t_ok) return vb__sine_small_D(R, x);
+    return vb__sine_D(x, R->e);
 }
 
 /* Node i: x and weight wx with sum wx f(x) ~ int_0^x_tail f(x) dx. */
@@ -1518,7 +1592,7 @@ static double vb__sine_Ghat(const vb__sine_rule *R, double th, const double *D)
         double x, wx, q;
         vb__sine_rule_node(R, i, &x, &wx);
         q = x * x / (2.0 * th);
-        if (q < 745.0) s += wx * x * exp(-q) * (D ? D[i] : vb__sine_D(x, e));
+        if (q < 745.0) s += wx * x * exp(-q) * (D ? D[i] : vb__sine_node_D(R, i, x));
     }
     /* 2 int_xt^inf x e^{-x^2/2th} (A x^2 + B) dx = 2 th e^{-xt^2/2th} [A (xt^2 + 2 th) + B] */
     return 2.0 * s + 2.0 * th * exp(-xt * xt / (2.0 * th)) * (A * (xt * xt + 2.0 * th) + B);
@@ -1660,16 +1734,19 @@ VB_API int vb_ie_table_init(vb_ie_table *t, vb_ie_kind kind, double e_b)
         /* D at the rule's nodes once (the costly part: ~1500 phase quadratures), then every theta is a sum */
         vb__sine_rule R;
         double D[VB__SINE_MAX_NODES]; /* 17 KiB of stack, only while building */
-        int i;
+        int i, st;
         vb__sine_rule_init(&R, e_b);
         for (i = 0; i < R.n; ++i) {
             double x, wx;
             vb__sine_rule_node(&R, i, &x, &wx);
-            D[i] = vb__sine_D(x, e_b);
+            D[i] = vb__sine_node_D(&R, i, x);
         }
         X.R = &R;
         X.D = D;
-        return vb__ie_table_fill(t, &X);
+        st = vb__ie_table_fill(t, &X);
+        /* the interpolated D below x = 1/4 is part of what the table stands for: its measured deviation too */
+        if (R.t_ok && !(R.t_err <= t->max_err)) t->max_err = R.t_err;
+        return st;
     }
 #endif
     return vb__ie_table_fill(t, &X);
