@@ -310,8 +310,9 @@ VB_API double vb_sine_exit_speed(double c, double V, double e_b, double phase, i
 /* <Delta v^2>(c) on the sinusoidal base: deterministic quadrature over the first-contact phase
    (relative accuracy ~1e-10 typically; 0.1-60 ms per call; closed form for c >= (2+e_b) sqrt(2) V/e_b). */
 VB_API double vb_sine_delta_v2(double c, double V, double e_b);
-/* I_e* of the sinusoidal base by the fixed rule of VB_SINE_RULE (about 1500 calls of vb_sine_delta_v2:
-   seconds). Use a vb_ie_table of kind VB_IE_SINE for anything repeated. */
+/* I_e* of the sinusoidal base by the fixed rule of VB_SINE_RULE (D below c = U/4 from a checked interpolant
+   through 24 phase quadratures, one quadrature per node above: ~600 calls of vb_sine_delta_v2's core for
+   e_b = 0.91, more for small e_b). Use a vb_ie_table of kind VB_IE_SINE for anything repeated. */
 VB_API double vb_ie_sine(double T, double V, double e_b);
 #endif /* VB_NO_SINE */
 
@@ -325,7 +326,8 @@ VB_API double vb_ie_sine(double T, double V, double e_b);
    (WH: 2(1+e)^2 theta + 4(1-e^2) theta^2; sine: 4 pi^(3/2)(1+e)^2 theta^(3/2)/(1+sqrt theta) + 4(1-e^2) theta^2),
    so the error is relative: err = |table - exact| / max(|exact|, sigma/10), i.e. relative to I_e* itself
    except within the zero crossing near T_crit, where |I_e*| < sigma/10 and the error is bounded relative to
-   sigma/10 instead. Measured at build (max_err) and in the test: WH <= 3e-12; sine 2e-12 against its rule.
+   sigma/10 instead. Measured at build (max_err) and in the test: WH <= 3e-12; sine 2e-12 against its rule
+   (the sine's max_err also holds the measured deviation of the rule's interpolated D below x = 1/4, ~1e-12).
    Fixed-size struct (VB_IE_TABLE_PIECES x VB_IE_TABLE_NCOEF doubles, 7.4 KiB); built once, then read-only:
    any number of threads may share one table.
    ------------------------------------------------------------------------------------------------ */
@@ -350,7 +352,8 @@ typedef struct vb_ie_table {
 } vb_ie_table;
 
 /* Build the table for kind and e_b in (0, 1]. VB_OK, or VB_ERR_INVALID_ARGUMENT (NULL, bad kind, e_b).
-   WH takes ~0.3 ms; the sine evaluates vb_sine_delta_v2 ~1500 times (about 1-3 s for e_b = 0.91). */
+   WH is a closed form; the sine runs the phase quadrature of vb_sine_delta_v2 at the rule's nodes above
+   x = 1/4 (~600 for e_b = 0.91) and 24 times below: its cost is set by the collapse band. */
 VB_API int vb_ie_table_init(vb_ie_table *t, vb_ie_kind kind, double e_b);
 /* I_e*(T, V) from the table; T > 0, V >= 0. Falls back to the exact evaluation outside the domain. */
 VB_API double vb_ie_table_eval(const vb_ie_table *t, double T, double V);
@@ -1229,8 +1232,10 @@ static double vb__sine_chain(double kappa, double e, double s, double C, double 
             if (gs > 0.0 && gs < hi) x = gs;
         }
         for (it = 0; it < 100; ++it) {
-            double g = w * x + C * vb__omsin(x) + S * vb__omcos(x);
-            double gp = w + C * vb__omcos(x) + S * sin(x);
+            /* sin x once for both g and g' (the same values vb__omsin and vb__omcos would give) */
+            double sx = sin(x), oc = vb__omcos(x), os = fabs(x) < 0.25 ? vb__omsin(x) : x - sx;
+            double g = w * x + C * os + S * oc;
+            double gp = w + C * oc + S * sx;
             double xn, st;
             if (g > 0.0) lo = x;
             else if (g < 0.0) hi = x;
@@ -1280,8 +1285,9 @@ VB_API double vb_sine_exit_speed(double c, double V, double e_b, double phase, i
    The exit speed is continuous in the phase but has square-root kinks where one impact of the chain
    becomes a grazing one, i.e. where the number of impacts changes, and those accumulate at the edges of
    the collapse region. So: classify phases by their impact count (collapse = one class), locate every
-   change on a 64-cell grid by bisection to ~1e-15, and integrate each piece by tanh-sinh, which is
-   insensitive to the endpoint square roots. Counts above VB__SINE_NSIG (the accumulating tail next to a
+   change on a 64-cell grid by bisection to 1e-12 of the range, and integrate each piece by tanh-sinh, which
+   is insensitive to the endpoint square roots; a piece that does not converge is split (a change hidden
+   between grid points) unless its levels already agree to the chains' noise floor. Counts above VB__SINE_NSIG (the accumulating tail next to a
    collapse region, where the exit speed is within a few % of the collapse value) are one class,
    integrated by a level-5 rule without refinement: its kinks are small, the tail contributes <~1e-6.
    ------------------------------------------------------------------------------------------------ */

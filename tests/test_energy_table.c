@@ -262,6 +262,34 @@ static void test_sine_table(void **state)
                     "small theta, O(theta^(1/4)) correction");
 }
 
+/* The rule's interpolant of D below x = 1/4 against the phase quadrature it replaces, at nodes other than
+   its own check nodes, for e_b from 0.1 to 1. Tolerance 1e-10 relative (VB__SINE_T_TOL): the interpolant's
+   coefficients reach the quadrature's own noise (~1e-12) well before its degree, so a deviation of 1e-10
+   means D/x is not smooth in t there and the build must fall back to the quadrature at every node. */
+static void test_sine_small_interpolant(void **state)
+{
+    static const double es[4] = {0.1, 0.5, 0.91, 1.0};
+    static const int nodes[5] = {3, 111, 333, 555, 777}; /* spread over t = 2^-22 .. 1/2, none a check node */
+    int k, j;
+    (void)state;
+    for (k = 0; k < 4; ++k) {
+        vb__sine_rule R;
+        double worst = 0.0;
+        vb__sine_rule_init(&R, es[k]);
+        assert_true(R.t_ok);
+        assert_true(R.t_err <= VB__SINE_T_TOL);
+        for (j = 0; j < 5; ++j) {
+            double x, wx, d, r;
+            vb__sine_rule_node(&R, nodes[j], &x, &wx);
+            d = vb__sine_D(x, es[k]);
+            r = fabs(vb__sine_node_D(&R, nodes[j], x) - d) / d;
+            if (!(r <= worst)) worst = r;
+        }
+        printf("    small-x interpolant e_b %.2f: check %.2e, other nodes %.2e\n", es[k], R.t_err, worst);
+        assert_true(worst <= VB__SINE_T_TOL);
+    }
+}
+
 /* The solver takes a table in place of the exact evaluation: Table 1 with the WH table agrees with exact WH
    to 1e-8 relative (the table's error is ~1e-14; the rest is the solve's own variation, far below rtol). A
    table of the wrong kind or e_b is refused. */
@@ -305,6 +333,7 @@ int main(void)
         cmocka_unit_test(test_sine_slow_grains),
         cmocka_unit_test(test_scaling_wh),
         cmocka_unit_test(test_wh_table),
+        cmocka_unit_test(test_sine_small_interpolant),
         cmocka_unit_test(test_sine_table),
         cmocka_unit_test(test_table1_with_tables),
         cmocka_unit_test(test_sine_vs_event_driven),
