@@ -403,7 +403,8 @@ static const cli_option OPTIONS[] = {
              "Fourier with the dilute rate"),
     O_CHOICE("--input", MODEL " ie", S_INPUT, INPUT_NAMES, "LAW", "wh",
              "energy input at the base: Warr-Huntley's triangular base (exact), Richman's, Kumaran's, "
-             "Warr-Huntley tabulated, or the exact sinusoidal base, tabulated (1-3 s to build)"),
+             "Warr-Huntley tabulated, or the exact sinusoidal base, tabulated (seconds to build, then cached: "
+             "see Environment)"),
     O_CHOICE("--eos", MODEL, S_EOS, EOS_NAMES, "EOS", "cs", "equation of state: Carnahan-Starling or ideal gas"),
     O_CHOICE("--top", MODEL, S_TOP, TOP_NAMES, "TOP", "hydro",
              "upper boundary: hydrodynamic, or a Knudsen layer above eta_v = sqrt(pi)/(24 T*) or "
@@ -649,15 +650,81 @@ typedef struct cli_bed {
     long repeat;
 } cli_bed;
 
-/* --input wh-table | sine need a table for the run's e_b, built once (the sine's takes a second or two:
-   it is the exact sinusoidal base, evaluated ~1500 times) and shared read-only. */
+/* The sinusoidal base's table takes seconds to build (the exact base, evaluated at ~1500 grain speeds), so
+   the CLI keeps it in a cache file: $VIBROBED_CACHE (a directory; empty: no cache), else $XDG_CACHE_HOME,
+   else $HOME/.cache; file vibrobed-ie-<kind>-<e_b as %a>-<version>.bin holding a tag, the struct's size,
+   the struct and an FNV-1a checksum. A file is used only if all of these and kind, e_b (bit for bit) and a
+   finite max_err match; else the table is built and written (to a temporary name, then renamed, so a
+   reader never sees half a file; a write that fails only costs the next run the build). */
+static uint64_t ie_cache_fnv(const void *p, size_t n)
+{
+    const unsigned char *b = (const unsigned char *)p;
+    uint64_t h = 14695981039346656037u;
+    size_t i;
+    for (i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211u;
+    return h;
+}
+
+static int ie_cache_path(char *path, size_t size, vb_ie_kind kind, double e_b)
+{
+    const char *own = getenv("VIBROBED_CACHE"), *xdg = getenv("XDG_CACHE_HOME"), *home = getenv("HOME");
+    char dir[4096];
+    int n = -1;
+    if (own) {
+        if (!own[0]) return 0;
+        n = snprintf(dir, sizeof dir, "%s", own);
+    } else if (xdg && xdg[0]) {
+        n = snprintf(dir, sizeof dir, "%s", xdg);
+    } else if (home && home[0]) {
+        n = snprintf(dir, sizeof dir, "%s/.cache", home);
+    }
+    if (n <= 0 || (size_t)n >= sizeof dir) return 0;
+    (void)mkdir(dir, 0700); /* one level, if missing; an existing one is left as it is */
+    n = snprintf(path, size, "%s/vibrobed-ie-%d-%a-%s.bin", dir, (int)kind, e_b, VB_VERSION_STRING);
+    return n > 0 && (size_t)n < size;
+}
+
+static int ie_table_cached(vb_ie_table *t, vb_ie_kind kind, double e_b)
+{
+    static const char tag[16] = "vibrobed-ietab1";
+    char path[4096], tmp[4112], got[16];
+    uint32_t sz = (uint32_t)sizeof *t, fsz = 0;
+    uint64_t sum = 0;
+    int have_path = ie_cache_path(path, sizeof path, kind, e_b), st;
+    FILE *f;
+    if (have_path && (f = fopen(path, "rb")) != NULL) {
+        int ok = fread(got, 1, 16, f) == 16 && memcmp(got, tag, 16) == 0 && fread(&fsz, sizeof fsz, 1, f) == 1 &&
+                 fsz == sz && fread(t, sizeof *t, 1, f) == 1 && fread(&sum, sizeof sum, 1, f) == 1 &&
+                 sum == ie_cache_fnv(t, sizeof *t) && t->kind == (int)kind && memcmp(&t->e_b, &e_b, sizeof e_b) == 0 &&
+                 t->max_err == t->max_err && t->max_err < 1.0;
+        fclose(f);
+        if (ok) return VB_OK;
+    }
+    st = vb_ie_table_init(t, kind, e_b);
+    if (st != VB_OK || !have_path) return st;
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    if ((f = fopen(tmp, "wb")) != NULL) {
+        int ok;
+        sum = ie_cache_fnv(t, sizeof *t);
+        ok = fwrite(tag, 1, 16, f) == 16 && fwrite(&sz, sizeof sz, 1, f) == 1 && fwrite(t, sizeof *t, 1, f) == 1 &&
+             fwrite(&sum, sizeof sum, 1, f) == 1;
+        if (fclose(f) != 0) ok = 0;
+        if (!ok || rename(tmp, path) != 0) remove(tmp);
+    }
+    return st;
+}
+
+/* --input wh-table | sine need a table for the run's e_b, built once (Warr-Huntley's in a fraction of a
+   millisecond; the sine's cached, above) and shared read-only. */
 static vb_ie_table g_table;
 static int attach_table(vb_params *p)
 {
+    int st;
     if (p->input != VB_INPUT_WH_TABLE && p->input != VB_INPUT_SINE) return 0;
     if (!(p->e_b > 0.0 && p->e_b <= 1.0)) return 0; /* reported by the parameter check */
-    if (vb_ie_table_init(&g_table, p->input == VB_INPUT_SINE ? VB_IE_SINE : VB_IE_WARR_HUNTLEY, p->e_b) != VB_OK)
-        return fail("invalid_argument", "cannot build the energy-input table for this e_b");
+    st = p->input == VB_INPUT_SINE ? ie_table_cached(&g_table, VB_IE_SINE, p->e_b)
+                                   : vb_ie_table_init(&g_table, VB_IE_WARR_HUNTLEY, p->e_b);
+    if (st != VB_OK) return fail("invalid_argument", "cannot build the energy-input table for this e_b");
     p->ie_table = &g_table;
     return 0;
 }
@@ -1573,6 +1640,10 @@ static const char HELP_CONVENTIONS[] =
     "refused). "
     "An error prints one JSON line on stderr, {\"status\":\"<name>\",\"error\":\"<message>\"} (with N_max, "
     "err_N_max and fold when a solve found the bed's capacity), and nothing on stdout.";
+static const char HELP_ENVIRONMENT[] =
+    "VIBROBED_CACHE: the directory where --input sine keeps its table (one file per e_b, built once in "
+    "seconds, read back in a millisecond); empty: no cache. Unset: $XDG_CACHE_HOME, else $HOME/.cache. A "
+    "damaged or foreign file is ignored and rebuilt.";
 static const char *const HELP_EXIT[][2] = {
     {"0", "success"},
     {"1", "a valid bed without a solution: too_dense, not_fluidized, no_convergence, target_out_of_reach, ..."},
@@ -1674,6 +1745,8 @@ static void help_main(void)
     wrap(HELP_UNITS, 0, 0);
     printf("\n");
     wrap(HELP_CONVENTIONS, 0, 0);
+    printf("\nEnvironment:\n");
+    wrap(HELP_ENVIRONMENT, 2, printf("  "));
     printf("\nExit status:\n");
     for (i = 0; i < (int)(sizeof HELP_EXIT / sizeof HELP_EXIT[0]); ++i) wrap(HELP_EXIT[i][1], 5, printf("  %s  ", HELP_EXIT[i][0]));
     printf("\nExamples:\n");
@@ -1745,7 +1818,9 @@ static void man_page(void)
     roff(HELP_CONVENTIONS);
     printf("\n.SH COMMANDS\n");
     for (i = 0; i < N_COMMANDS; ++i) man_command(&COMMANDS[i]);
-    printf(".SH EXIT STATUS\n");
+    printf(".SH ENVIRONMENT\n");
+    roff(HELP_ENVIRONMENT);
+    printf("\n.SH EXIT STATUS\n");
     for (i = 0; i < (int)(sizeof HELP_EXIT / sizeof HELP_EXIT[0]); ++i) {
         printf(".TP\n%s\n", HELP_EXIT[i][0]);
         roff(HELP_EXIT[i][1]);

@@ -7,6 +7,8 @@
 #   3. the progress line of scaling: on a terminal only (script(1) gives one; skipped without it)
 #   4. outputs parsed by python3's json module (skipped without python3)
 #   5. man/vibrobed.1 is `vibrobed help --man` (make man rewrites it), and man renders it without warnings
+#   6. --input sine's table cache ($VIBROBED_CACHE): written once, read back to the same numbers, a damaged
+#      file rebuilt, an empty VIBROBED_CACHE writes nothing
 # Usage: tests/cli-test.sh [path/to/vibrobed]. Ends with "cli-test: N passed, M failed"; exits non-zero on a failure.
 set -u
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -118,6 +120,21 @@ if command -v man >/dev/null 2>&1; then
 else
   echo "cli-test: skip - man rendering (no man)"
 fi
+
+# ---- 6. the sinusoidal base's table cache ----------------------------------------------------------------------
+c=$work/cache
+sine="solve --input sine --bulk --rtol 1e-5"
+strip() { sed 's/"time_us":[^,]*,//' "$1"; }
+check "--input sine builds its table and writes one cache file" \
+  'VIBROBED_CACHE=$c runv 0 $sine && strip "$work/out" >"$work/built" && [ "$(ls "$c" | grep -c "^vibrobed-ie-1-.*\.bin$")" = 1 ]'
+check "a second run reads the cache and prints the same numbers" \
+  'VIBROBED_CACHE=$c runv 0 $sine && strip "$work/out" | cmp -s - "$work/built"'
+f=$(ls "$c"/vibrobed-ie-1-*.bin 2>/dev/null | head -1)
+if [ -n "$f" ]; then printf '\377' | dd of="$f" bs=1 seek=100 conv=notrunc 2>/dev/null; fi
+check "a damaged cache file is rebuilt: the same numbers again" \
+  'VIBROBED_CACHE=$c runv 0 $sine && strip "$work/out" | cmp -s - "$work/built"'
+check "VIBROBED_CACHE empty: no cache written (HOME elsewhere stays empty)" \
+  'mkdir -p "$work/home" && HOME=$work/home XDG_CACHE_HOME= VIBROBED_CACHE= runv 0 $sine && [ -z "$(ls -A "$work/home")" ]'
 
 echo "cli-test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
