@@ -1,4 +1,4 @@
-/* libFuzzer target over the CLI's argument parser (issue 6). examples/vibrobed_cli.c is compiled separately
+/* libFuzzer target over the CLI's argument parser. examples/vibrobed_cli.c is compiled separately
    with -Dmain=vibrobed_cli_main and linked in (see mk/fuzz.mk); this file builds an argv from the input:
    a subcommand (solve, profile, ie, scaling, --version, junk) and up to 14 option tokens, each an option
    name (known, misspelt or junk) followed by a value from a per-option dictionary (numbers, NaN, inf,
@@ -6,9 +6,11 @@
 
    Invariants (a violation aborts):
      - no crash, no sanitizer report;
-     - the exit code is 0, 1 or 2, and non-zero exits end with a {"status":...,"error":...} line;
-     - exit 0 prints what the command promises (a JSON line with "status":"ok", a "z,eta,T" CSV header,
-       the scaling CSV) and no NaN or infinity anywhere; for solve, both residuals are within
+     - the exit code is 0, 1 or 2; a non-zero exit prints nothing on stdout and one {"status":...,"error":...}
+       line on stderr;
+     - exit 0 prints what the command promises (its usage when --help or -h appears anywhere, a JSON line with "status":"ok", the profile's "z,eta,T" CSV
+       header after its "# " comment lines, the scaling grid's CSV) and no NaN or infinity anywhere; for
+       solve, both residuals are within
        max(rtol, 1e-10), rtol as the JSON reports it (the flux residual is exempt for e = e_w = 1, where
        J0* = 0 and J_top/J0* is 0/0).
 
@@ -34,32 +36,49 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 #define MAX_ARGS 40
 #define OUT_CAP (1 << 20)
 
-static char g_out[OUT_CAP + 1];
+static char g_out[OUT_CAP + 1], g_errout[OUT_CAP + 1];
 static char g_cmdline[4096];
+static int g_stderr_fd = -1; /* the real stderr, saved before the CLI's is redirected */
 
 #define CHECK(cond, ...)                                                                                        \
     do {                                                                                                        \
         if (!(cond)) {                                                                                          \
-            fprintf(stderr, "fuzz_cli invariant failed (%s:%d): %s\n  ", __FILE__, __LINE__, #cond);             \
-            fprintf(stderr, __VA_ARGS__);                                                                       \
-            fprintf(stderr, "\n  command: vibrobed%s\n  output: %.400s\n", g_cmdline, g_out);                   \
+            int fd_ = g_stderr_fd >= 0 ? g_stderr_fd : 2;                                                      \
+            dprintf(fd_, "fuzz_cli invariant failed (%s:%d): %s\n  ", __FILE__, __LINE__, #cond);               \
+            dprintf(fd_, __VA_ARGS__);                                                                          \
+            dprintf(fd_, "\n  command: vibrobed%s\n  stdout: %.400s\n  stderr: %.400s\n", g_cmdline, g_out,      \
+                    g_errout);                                                                                  \
             abort();                                                                                            \
         }                                                                                                       \
     } while (0)
 
-/* stdout goes to an unlinked temporary file, read back after each run */
-int LLVMFuzzerInitialize(int *argc, char ***argv)
+/* stdout goes to an unlinked temporary file, read back after each run. stderr goes to another one only
+   while the CLI runs (fd 2 swapped back after it), so libFuzzer's statistics and the sanitizers' reports
+   outside the CLI reach the log; FUZZ_KEEP_STDERR=1 leaves stderr alone (to reproduce a finding with its
+   report; the error-line check is then skipped). */
+static int g_err_fd = -1;
+
+static int temp_fd(void)
 {
     char path[] = "/tmp/fuzz_cli_out_XXXXXX";
     int fd = mkstemp(path);
-    (void)argc;
-    (void)argv;
-    if (fd < 0 || !freopen(path, "w+", stdout)) {
-        perror("fuzz_cli: redirecting stdout");
+    if (fd < 0) {
+        perror("fuzz_cli: a temporary file");
         abort();
     }
-    close(fd);
     unlink(path);
+    return fd;
+}
+
+int LLVMFuzzerInitialize(int *argc, char ***argv)
+{
+    int fd = temp_fd();
+    (void)argc;
+    (void)argv;
+    if (dup2(fd, fileno(stdout)) < 0) abort();
+    close(fd);
+    g_stderr_fd = dup(2);
+    if (!getenv("FUZZ_KEEP_STDERR")) g_err_fd = temp_fd();
     return 0;
 }
 
@@ -225,23 +244,40 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
     if (getenv("FUZZ_VERBOSE")) fprintf(stderr, "fuzz_cli: vibrobed%s\n", g_cmdline); /* to reproduce a slow input */
     fflush(stdout);
+    fflush(stderr);
     if (ftruncate(fileno(stdout), 0) != 0) abort();
     rewind(stdout);
-    g_out[0] = '\0';
+    if (g_err_fd >= 0 && (ftruncate(g_err_fd, 0) != 0 || lseek(g_err_fd, 0, SEEK_SET) != 0 || dup2(g_err_fd, 2) < 0))
+        abort();
+    g_out[0] = g_errout[0] = '\0';
     rc = vibrobed_cli_main(argc, argv);
     fflush(stdout);
+    fflush(stderr);
+    if (g_err_fd >= 0) {
+        if (dup2(g_stderr_fd, 2) < 0) abort();
+        got = pread(g_err_fd, g_errout, OUT_CAP, 0);
+        g_errout[got > 0 ? got : 0] = '\0';
+    }
     got = pread(fileno(stdout), g_out, OUT_CAP, 0);
     g_out[got > 0 ? got : 0] = '\0';
 
     CHECK(rc == 0 || rc == 1 || rc == 2, "exit code %d", rc);
-    if (rc != 0) { /* the last line is the error (scaling prints its grid first) */
-        size_t len = strlen(g_out);
-        const char *last;
-        while (len > 0 && g_out[len - 1] == '\n') g_out[--len] = '\0';
-        last = strrchr(g_out, '\n');
-        last = last ? last + 1 : g_out;
-        CHECK(strncmp(last, "{\"status\":\"", 11) == 0 && strstr(last, "\"error\":") != NULL, "error line");
+    if (rc != 0) { /* nothing on stdout; the error is one JSON line on stderr */
+        size_t len = strlen(g_errout);
+        while (len > 0 && g_errout[len - 1] == '\n') g_errout[--len] = '\0';
+        CHECK(g_out[0] == '\0', "stdout of a failed command is not empty");
+        CHECK(g_err_fd < 0 || strncmp(g_errout, "{\"status\":\"", 11) == 0 && strstr(g_errout, "\"error\":") != NULL &&
+                  strchr(g_errout, '\n') == NULL,
+              "error line on stderr: %.300s", g_errout);
         return 0;
+    }
+    {
+        int i, help = 0;
+        for (i = 2; i < argc; ++i) help |= strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0;
+        if (help) { /* --help anywhere after the command (even as an option's value) asks for its help */
+            CHECK(strncmp(g_out, "Usage: vibrobed ", 16) == 0, "help requested: the command's usage");
+            return 0;
+        }
     }
     CHECK(!has_nonfinite_token(g_out), "NaN or infinity in the output of a successful command");
     if (argc >= 2 && strcmp(argv[1], "solve") == 0) {
@@ -252,11 +288,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (!(e_last == 1.0 && ew_last == 1.0)) CHECK(fabs(fr) <= tol, "solve: flux residual %g > %g", fr, tol);
         CHECK(fabs(nr) <= tol, "solve: number residual %g > %g", nr, tol);
     } else if (argc >= 2 && strcmp(argv[1], "profile") == 0) {
-        CHECK(strncmp(g_out, "z,eta,T\n", 8) == 0, "profile: CSV header");
+        const char *line = g_out;
+        while (line[0] == '#' && strchr(line, '\n')) line = strchr(line, '\n') + 1; /* the "# " comment lines */
+        CHECK(strncmp(line, "z,eta,T\n", 8) == 0 || strncmp(g_out, "{\"status\":\"ok\"", 14) == 0,
+              "profile: CSV header (or --format json)");
     } else if (argc >= 2 && strcmp(argv[1], "ie") == 0) {
         CHECK(strstr(g_out, "\"status\":\"ok\"") != NULL && isfinite(json_number("ie")), "ie: status ok and finite");
     } else if (argc >= 2 && strcmp(argv[1], "scaling") == 0) {
-        CHECK(strncmp(g_out, "N,V,status,", 11) == 0 && strstr(g_out, "\"status\":\"ok\"") != NULL, "scaling output");
+        CHECK(strncmp(g_out, "N,V,status,", 11) == 0, "scaling output: the grid's CSV");
     }
     return 0;
 }
