@@ -25,7 +25,7 @@
          sinusoidal base        vb_sine_exit_speed, vb_sine_delta_v2, vb_ie_sine             (VB_NO_SINE)
          tables                 vb_ie_table_init, vb_ie_table_eval, vb_ie_table_G, vb_ie_table_critical_T
        root finding             vb_brent
-       integrator               vb_dopri5, vb_dense_eval
+       integrator               vb_dopri5, vb_dop853, vb_dense_eval
        the bed model            vb_params (_default, _preset, _from_physical, _warm_start, _problem),
                                 vb_model_init, vb_rhs, vb_model_flux, vb_base_gradient
        profiles                 vb_profile_init, vb_profile_eval
@@ -377,7 +377,9 @@ VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double
                     double xtol, double ftol, int max_iter, vb_root *out);
 
 /* ================================================================================================
-   DORMAND-PRINCE 5(4) INTEGRATOR (Hairer's DOPRI5 scheme, own code). Fixed-size state, no allocation.
+   DORMAND-PRINCE INTEGRATORS: the 5(4) pair (Hairer's DOPRI5 scheme) and the 8(5,3) pair (Hairer's DOP853
+   scheme), own code. One problem, options, report and dense-output type for both. Fixed-size state, no
+   allocation.
    ================================================================================================ */
 #define VB_ODE_MAX_DIM 8
 #define VB_ODE_MAX_EVENTS 4
@@ -388,10 +390,14 @@ typedef int (*vb_ode_rhs_fn)(void *user, double t, const double *y, double *dydt
    (+1 upward, -1 downward, 0 either). Values exactly zero at the initial time do not fire. */
 typedef void (*vb_ode_event_fn)(void *user, double t, const double *y, double *g);
 
-/* One accepted step's dense output: y(t + theta h) = c0 + theta (c1 + (1-theta)(c2 + theta (c3 + (1-theta) c4))). */
+/* One accepted step's dense output, with s = theta = (t - step.t)/step.h and s' = 1 - s:
+     y = c0 + s (c1 + s'(c2 + s (c3 + s'(c4 + s (c5 + s'(c6 + s c7))))))
+   degree 4 (vb_dopri5: c5 = c6 = c7 = 0, Hairer's quartic) or 7 (vb_dop853). c0..c3 are the cubic Hermite
+   interpolant of the step's end values and slopes in either case. */
 typedef struct vb_dense_step {
     double t, h;
-    double c[5][VB_ODE_MAX_DIM];
+    int degree;
+    double c[8][VB_ODE_MAX_DIM];
 } vb_dense_step;
 /* Called after each accepted step; return 0 to go on, a vb_status to stop with it. */
 typedef int (*vb_ode_step_fn)(void *user, const vb_dense_step *step, int dim);
@@ -425,6 +431,11 @@ typedef struct vb_ode_report {
 
 /* Integrate y' = f(t, y) from t0 to t1 (> t0); y holds y(t0) on entry and y(t) on exit. */
 VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y, const vb_ode_options *opt,
+                     vb_ode_report *rep);
+/* The same with the 8th-order pair: vb_dopri5's contract (statuses, events, on_step, report). 12 RHS per
+   accepted step, 11 per rejected one, and 3 more per accepted step for its degree-7 dense output when there
+   are events or an on_step callback. Cheaper than vb_dopri5 at tight tolerances. */
+VB_API int vb_dop853(const vb_ode_problem *prob, double t0, double t1, double *y, const vb_ode_options *opt,
                      vb_ode_report *rep);
 /* Evaluate a dense-output step at t (any t, meaningful within [step->t, step->t + step->h]). */
 VB_API double vb_dense_eval(const vb_dense_step *step, int component, double t);
@@ -548,7 +559,7 @@ VB_API double vb_base_gradient(const vb_model *m, double eta0, double T0, double
    ================================================================================================ */
 typedef struct vb_profile_node {
     double z, h;
-    double c[5][3]; /* dense-output coefficients of eta, T*, T*' */
+    double c[8][3]; /* dense-output coefficients of eta, T*, T*' (vb_dense_step's form; c5..c7 = 0 for a quartic) */
 } vb_profile_node;
 typedef struct vb_profile {
     vb_profile_node *nodes;
@@ -1849,7 +1860,8 @@ VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double
 }
 
 /* ------------------------------------------------------------------------------------------------
-   Integrator: Dormand-Prince 5(4) with PI step control, FSAL, 4th-order dense output, terminal events
+   Integrators: Dormand-Prince 5(4) with PI step control, FSAL, 4th-order dense output, terminal events;
+   then Dormand-Prince 8(5,3) on the same helpers (dense output, events, first step, argument checks)
    ------------------------------------------------------------------------------------------------ */
 /* Butcher tableau of Dormand & Prince (1980); b = last row of a (FSAL). */
 static const double vb__dp_c[7] = {0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0};
@@ -1907,25 +1919,30 @@ VB__INLINE double vb__pow_rough(double x, double a)
     return r * scale;
 }
 
-/* The dense-output quartic in Hairer's nested form, at theta in [0, 1] of the step (the one evaluator of
-   steps and profile nodes). */
-VB__INLINE double vb__quartic(double c0, double c1, double c2, double c3, double c4, double th)
+/* The dense output in Hairer's nested form at theta in [0, 1] of the step: the one evaluator of steps and
+   profile nodes, of either degree (with c5 = c6 = c7 = 0 it gives the quartic's value exactly, so DOPRI5
+   steps evaluate as they did with a quartic evaluator). */
+VB__INLINE double vb__dense_poly(double c0, double c1, double c2, double c3, double c4, double c5, double c6,
+                                 double c7, double th)
 {
     double th1 = 1.0 - th;
-    return c0 + th * (c1 + th1 * (c2 + th * (c3 + th1 * c4)));
+    return c0 + th * (c1 + th1 * (c2 + th * (c3 + th1 * (c4 + th * (c5 + th1 * (c6 + th * c7))))));
 }
+/* component i of coefficients stored as cc[8][...] (a step's or a profile node's) */
+#define VB__DENSE_AT(cc, i, th)                                                                            \
+    vb__dense_poly((cc)[0][i], (cc)[1][i], (cc)[2][i], (cc)[3][i], (cc)[4][i], (cc)[5][i], (cc)[6][i], (cc)[7][i], th)
 
 /* All components of a step's dense output at t (theta computed once). */
 VB__INLINE void vb__dense_all(const vb_dense_step *s, int n, double t, double *y)
 {
     double th = (t - s->t) / s->h;
     int i;
-    for (i = 0; i < n; ++i) y[i] = vb__quartic(s->c[0][i], s->c[1][i], s->c[2][i], s->c[3][i], s->c[4][i], th);
+    for (i = 0; i < n; ++i) y[i] = VB__DENSE_AT(s->c, i, th);
 }
 
 VB_API double vb_dense_eval(const vb_dense_step *s, int i, double t)
 {
-    return vb__quartic(s->c[0][i], s->c[1][i], s->c[2][i], s->c[3][i], s->c[4][i], (t - s->t) / s->h);
+    return VB__DENSE_AT(s->c, i, (t - s->t) / s->h);
 }
 
 /* Brent on an event function along the dense output of one step. */
@@ -2113,12 +2130,14 @@ static int vb__dp_stages(const vb_ode_problem *prob, double t, double h, const d
 }
 
 /* The first step: an explicit Euler probe of the second derivative (the idea of Hairer's HINIT) sizes a step
-   whose local error is about the tolerance. k0 = f(t, y); k1 is scratch. */
-static double vb__dopri5_first_step(const vb_ode_problem *prob, const vb_ode_options *opt, double t, const double *y,
-                                    const double *k0, double *k1, double hmax, long *n_rhs)
+   whose local error is about the tolerance, for a method whose local error goes as h^(1/expo) (1/5 for
+   DOPRI5, 1/8 for DOP853). k0 = f(t, y); k1 is scratch. */
+static double vb__first_step(const vb_ode_problem *prob, const vb_ode_options *opt, double t, const double *y,
+                             const double *k0, double *k1, double hmax, double expo, long *n_rhs)
 {
     double sk[VB_ODE_MAX_DIM], ys[VB_ODE_MAX_DIM], d[VB_ODE_MAX_DIM], dny, dnf, d2, h, h1;
     int n = prob->dim, i;
+    memset(ys, 0, sizeof ys); /* the right-hand side sees a padded vector, as from the steps */
     for (i = 0; i < n; ++i) sk[i] = opt->atol[i] + opt->rtol * fabs(y[i]);
     dny = vb__rms_norm(n, y, sk);
     dnf = vb__rms_norm(n, k0, sk);
@@ -2128,7 +2147,7 @@ static double vb__dopri5_first_step(const vb_ode_problem *prob, const vb_ode_opt
     if (vb__eval_rhs(prob, t + h, ys, k1, n_rhs)) return h * 0.01;
     for (i = 0; i < n; ++i) d[i] = (k1[i] - k0[i]) / h;
     d2 = vb__max(vb__rms_norm(n, d, sk), dnf);
-    h1 = d2 <= 1e-15 ? vb__max(1e-6, h * 1e-3) : pow(0.01 / d2, 0.2);
+    h1 = d2 <= 1e-15 ? vb__max(1e-6, h * 1e-3) : pow(0.01 / d2, expo);
     return vb__min(vb__min(100.0 * h, h1), hmax);
 }
 
@@ -2152,13 +2171,14 @@ static double vb__dopri5_error(int n, double h, double k[7][VB_ODE_MAX_DIM], con
 }
 
 /* An accepted step's dense output into st: Hairer's five coefficients (the fifth only when events or an
-   on_step callback read it). */
+   on_step callback read it); c5..c7 stay zero from vb_dopri5's start. */
 static void vb__dopri5_dense(int n, double t, double h, const double *yc, const double *y1,
                              double k[7][VB_ODE_MAX_DIM], int full, vb_dense_step *st)
 {
     int i, j;
     st->t = t;
     st->h = h;
+    st->degree = 4;
     memcpy(st->c[0], yc, sizeof st->c[0]);
     for (i = 0; i < n; ++i) {
         double dy = y1[i] - yc[i], bspl = h * k[0][i] - dy;
@@ -2216,12 +2236,13 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
     memset(gend, 0, sizeof gend);
     memset(yc, 0, sizeof yc);
     memset(y1, 0, sizeof y1);
+    memset(&st, 0, sizeof st);
     memcpy(yc, y, (size_t)n * sizeof *y);
     hmax = opt->hmax > 0.0 ? opt->hmax : t1 - t0;
     max_steps = opt->max_steps > 0 ? opt->max_steps : VB_MAX_STEPS;
     if (vb__eval_rhs(prob, t, yc, k[0], &rep->n_rhs)) return rep->status = VB_ERR_NONFINITE;
     if (prob->n_events > 0) prob->events(prob->user, t, yc, gstart);
-    h = opt->h0 > 0.0 ? opt->h0 : vb__dopri5_first_step(prob, opt, t, yc, k[0], k[1], hmax, &rep->n_rhs);
+    h = opt->h0 > 0.0 ? opt->h0 : vb__first_step(prob, opt, t, yc, k[0], k[1], hmax, 0.2, &rep->n_rhs);
 
     for (;;) {
         double err, fac11, fac, hnew;
@@ -2290,6 +2311,316 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
         }
         memcpy(yc, y1, sizeof yc);
         memcpy(k[0], k[6], sizeof k[0]);
+        t = last ? t1 : t + h;
+        rep->t = t;
+        memcpy(gstart, gend, sizeof gstart);
+        if (last) {
+            memcpy(y, yc, (size_t)n * sizeof *y);
+            rep->status = VB_OK;
+            return VB_OK;
+        }
+        if (reject) hnew = vb__min(hnew, h); /* no growth right after a rejection */
+        reject = 0;
+        h = vb__min(hnew, hmax);
+    }
+    rep->t = t;
+    memcpy(y, yc, (size_t)n * sizeof *y); /* the last accepted state */
+    return rep->status;
+}
+
+/* Dormand-Prince 8(5,3) (Hairer's DOP853): the tableau of Hairer, Norsett & Wanner's code. Stages 0..11,
+   stage 12 = f(t + h, y1) (the next step's stage 0) and stages 13..15 of the dense output; c of each. */
+static const double vb__d8_c[16] = {
+    0.0, 0.526001519587677318785587544488e-1, 0.789002279381515978178381316732e-1,
+    0.118350341907227396726757197510, 0.281649658092772603273242802490, 1.0 / 3.0, 0.25, 4.0 / 13.0,
+    127.0 / 195.0, 0.6, 6.0 / 7.0, 1.0, 1.0, 0.1, 0.2, 7.0 / 9.0};
+/* Stage matrix: row s gives stage s from stages 0..s-1; row 12 holds the 8th-order weights b. */
+static const double vb__d8_a[16][15] = {
+    {0.0},
+    {5.26001519587677318785587544488e-2},
+    {1.97250569845378994544595329183e-2, 5.91751709536136983633785987549e-2},
+    {2.95875854768068491816892993775e-2, 0.0, 8.87627564304205475450678981324e-2},
+    {2.41365134159266685502369798665e-1, 0.0, -8.84549479328286085344864962717e-1,
+     9.24834003261792003115737966543e-1},
+    {3.7037037037037037037037037037e-2, 0.0, 0.0, 1.70828608729473871279604482173e-1,
+     1.25467687566822425016691814123e-1},
+    {3.7109375e-2, 0.0, 0.0, 1.70252211019544039314978060272e-1, 6.02165389804559606850219397283e-2,
+     -1.7578125e-2},
+    {3.70920001185047927108779319836e-2, 0.0, 0.0, 1.70383925712239993810214054705e-1,
+     1.07262030446373284651809199168e-1, -1.53194377486244017527936158236e-2,
+     8.27378916381402288758473766002e-3},
+    {6.24110958716075717114429577812e-1, 0.0, 0.0, -3.36089262944694129406857109825,
+     -8.68219346841726006818189891453e-1, 2.75920996994467083049415600797e1,
+     2.01540675504778934086186788979e1, -4.34898841810699588477366255144e1},
+    {4.77662536438264365890433908527e-1, 0.0, 0.0, -2.48811461997166764192642586468,
+     -5.90290826836842996371446475743e-1, 2.12300514481811942347288949897e1,
+     1.52792336328824235832596922938e1, -3.32882109689848629194453265587e1,
+     -2.03312017085086261358222928593e-2},
+    {-9.3714243008598732571704021658e-1, 0.0, 0.0, 5.18637242884406370830023853209,
+     1.09143734899672957818500254654, -8.14978701074692612513997267357,
+     -1.85200656599969598641566180701e1, 2.27394870993505042818970056734e1,
+     2.49360555267965238987089396762, -3.0467644718982195003823669022},
+    {2.27331014751653820792359768449, 0.0, 0.0, -1.05344954667372501984066689879e1,
+     -2.00087205822486249909675718444, -1.79589318631187989172765950534e1,
+     2.79488845294199600508499808837e1, -2.85899827713502369474065508674,
+     -8.87285693353062954433549289258, 1.23605671757943030647266201528e1,
+     6.43392746015763530355970484046e-1},
+    {5.42937341165687622380535766363e-2, 0.0, 0.0, 0.0, 0.0, 4.45031289275240888144113950566,
+     1.89151789931450038304281599044, -5.8012039600105847814672114227,
+     3.1116436695781989440891606237e-1, -1.52160949662516078556178806805e-1,
+     2.01365400804030348374776537501e-1, 4.47106157277725905176885569043e-2},
+    {5.61675022830479523392909219681e-2, 0.0, 0.0, 0.0, 0.0, 0.0, 2.53500210216624811088794765333e-1,
+     -2.46239037470802489917441475441e-1, -1.24191423263816360469010140626e-1,
+     1.5329179827876569731206322685e-1, 8.20105229563468988491666602057e-3,
+     7.56789766054569976138603589584e-3, -8.298e-3},
+    {3.18346481635021405060768473261e-2, 0.0, 0.0, 0.0, 0.0, 2.83009096723667755288322961402e-2,
+     5.35419883074385676223797384372e-2, -5.49237485713909884646569340306e-2, 0.0, 0.0,
+     -1.08347328697249322858509316994e-4, 3.82571090835658412954920192323e-4,
+     -3.40465008687404560802977114492e-4, 1.41312443674632500278074618366e-1},
+    {-4.28896301583791923408573538692e-1, 0.0, 0.0, 0.0, 0.0, -4.69762141536116384314449447206,
+     7.68342119606259904184240953878, 4.06898981839711007970213554331,
+     3.56727187455281109270669543021e-1, 0.0, 0.0, 0.0, -1.39902416515901462129418009734e-3,
+     2.9475147891527723389556272149, -9.15095847217987001081870187138}};
+/* b minus the embedded 5th-order weights (nonzero on stages 0 and 5..11) */
+static const double vb__d8_e5[12] = {
+    0.1312004499419488073250102996e-1, 0.0, 0.0, 0.0, 0.0, -0.1225156446376204440720569753e1,
+    -0.4957589496572501915214079952, 0.1664377182454986536961530415e1, -0.3503288487499736816886487290,
+    0.3341791187130174790297318841, 0.8192320648511571246570742613e-1, -0.2235530786388629525884427845e-1};
+/* the embedded 3rd-order weights, on stages 0, 8 and 11 */
+static const double vb__d8_b3[3] = {0.244094488188976377952755905512, 0.733846688281611857341361741547,
+                                    0.220588235294117647058823529412e-1};
+/* dense output: c4..c7 = h sum_j d[r][j] k_j (r = 0..3), nonzero on stages 0 and 5..15 */
+static const double vb__d8_d[4][16] = {
+    {-0.84289382761090128651353491142e1, 0.0, 0.0, 0.0, 0.0, 0.56671495351937776962531783590,
+     -0.30689499459498916912797304727e1, 0.23846676565120698287728149680e1,
+     0.21170345824450282767155149946e1, -0.87139158377797299206789907490,
+     0.22404374302607882758541771650e1, 0.63157877876946881815570249290,
+     -0.88990336451333310820698117400e-1, 0.18148505520854727256656404962e2,
+     -0.91946323924783554000451984436e1, -0.44360363875948939664310572000e1},
+    {0.10427508642579134603413151009e2, 0.0, 0.0, 0.0, 0.0, 0.24228349177525818288430175319e3,
+     0.16520045171727028198505394887e3, -0.37454675472269020279518312152e3,
+     -0.22113666853125306036270938578e2, 0.77334326684722638389603898808e1,
+     -0.30674084731089398182061213626e2, -0.93321305264302278729567221706e1,
+     0.15697238121770843886131091075e2, -0.31139403219565177677282850411e2,
+     -0.93529243588444783865713862664e1, 0.35816841486394083752465898540e2},
+    {0.19985053242002433820987653617e2, 0.0, 0.0, 0.0, 0.0, -0.38703730874935176555105901742e3,
+     -0.18917813819516756882830838328e3, 0.52780815920542364900561016686e3,
+     -0.11573902539959630126141871134e2, 0.68812326946963000169666922661e1,
+     -0.10006050966910838403183860980e1, 0.77771377980534432092869265740,
+     -0.27782057523535084065932004339e1, -0.60196695231264120758267380846e2,
+     0.84320405506677161018159903784e2, 0.11992291136182789328035130030e2},
+    {-0.25693933462703749003312586129e2, 0.0, 0.0, 0.0, 0.0, -0.15418974869023643374053993627e3,
+     -0.23152937917604549567536039109e3, 0.35763911791061412378285349910e3,
+     0.93405324183624310003907691704e2, -0.37458323136451633156875139351e2,
+     0.10409964950896230045147246184e3, 0.29840293426660503123344363579e2,
+     -0.43533456590011143754432175058e2, 0.96324553959188282948394950600e2,
+     -0.39177261675615439165231486172e2, -0.14972683625798562581422125276e3}};
+
+/* Vectors are padded to VB_ODE_MAX_DIM with zeros (the right-hand side writes dim entries), so the loops
+   below have a constant trip count and the sums constant coefficients, as in vb__dp_stages: the compiler
+   unrolls and vectorizes them, where a loop over the tableau's zeros would cost several RHS calls. */
+#define VB__D8_FOR for (i = 0; i < VB_ODE_MAX_DIM; ++i)
+#define VB__A8(s, j) (vb__d8_a[s][j] * k[j][i])
+
+/* Stages 1..11 and the 8th-order solution y1. Nonzero when a stage leaves the right-hand side's domain, or
+   when one of stages 1..4 is not finite (they enter neither y1 nor the error estimates, which catch the
+   others). */
+static int vb__d8_stages(const vb_ode_problem *prob, double t, double h, const double *y,
+                         double k[16][VB_ODE_MAX_DIM], double *ys, double *y1, long *n_rhs)
+{
+    int i, s;
+#define VB__D8_STAGE(s, sum)                                                                               \
+    do {                                                                                                   \
+        VB__D8_FOR ys[i] = y[i] + h * (sum);                                                               \
+        ++*n_rhs;                                                                                          \
+        if (prob->rhs(prob->user, t + vb__d8_c[s] * h, ys, k[s])) return 1;                                \
+    } while (0)
+    VB__D8_STAGE(1, VB__A8(1, 0));
+    VB__D8_STAGE(2, VB__A8(2, 0) + VB__A8(2, 1));
+    VB__D8_STAGE(3, VB__A8(3, 0) + VB__A8(3, 2));
+    VB__D8_STAGE(4, VB__A8(4, 0) + VB__A8(4, 2) + VB__A8(4, 3));
+    VB__D8_STAGE(5, VB__A8(5, 0) + VB__A8(5, 3) + VB__A8(5, 4));
+    VB__D8_STAGE(6, VB__A8(6, 0) + VB__A8(6, 3) + VB__A8(6, 4) + VB__A8(6, 5));
+    VB__D8_STAGE(7, VB__A8(7, 0) + VB__A8(7, 3) + VB__A8(7, 4) + VB__A8(7, 5) + VB__A8(7, 6));
+    VB__D8_STAGE(8, VB__A8(8, 0) + VB__A8(8, 3) + VB__A8(8, 4) + VB__A8(8, 5) + VB__A8(8, 6) + VB__A8(8, 7));
+    VB__D8_STAGE(9, VB__A8(9, 0) + VB__A8(9, 3) + VB__A8(9, 4) + VB__A8(9, 5) + VB__A8(9, 6) + VB__A8(9, 7) +
+                        VB__A8(9, 8));
+    VB__D8_STAGE(10, VB__A8(10, 0) + VB__A8(10, 3) + VB__A8(10, 4) + VB__A8(10, 5) + VB__A8(10, 6) +
+                         VB__A8(10, 7) + VB__A8(10, 8) + VB__A8(10, 9));
+    VB__D8_STAGE(11, VB__A8(11, 0) + VB__A8(11, 3) + VB__A8(11, 4) + VB__A8(11, 5) + VB__A8(11, 6) +
+                         VB__A8(11, 7) + VB__A8(11, 8) + VB__A8(11, 9) + VB__A8(11, 10));
+#undef VB__D8_STAGE
+    VB__D8_FOR y1[i] = y[i] + h * (VB__A8(12, 0) + VB__A8(12, 5) + VB__A8(12, 6) + VB__A8(12, 7) + VB__A8(12, 8) +
+                                   VB__A8(12, 9) + VB__A8(12, 10) + VB__A8(12, 11));
+    for (s = 1; s <= 4; ++s)
+        VB__D8_FOR if (!vb__finite(k[s][i])) return 1;
+    return 0;
+}
+
+/* Hairer's DOP853 estimate: the 5th-order difference err5, damped where the 3rd-order difference err3 is
+   much smaller (the 5th-order one then overstates the error of an 8th-order step):
+   err = |h| E5 / sqrt(n (E5 + 0.01 E3)), E = sum of squares scaled by atol + rtol max(|y0|, |y1|); the RMS
+   norm of h err5 (vb_dopri5's convention) when err3 dominates no more. HUGE_VAL when anything is not finite. */
+static double vb__d8_error(int n, double h, const double *y, const double *y1, double k[16][VB_ODE_MAX_DIM],
+                           const vb_ode_options *opt)
+{
+    double e5 = 0.0, e3 = 0.0, den;
+    int i;
+    for (i = 0; i < n; ++i) {
+        double sk = vb__max(opt->atol[i] + opt->rtol * vb__max(fabs(y[i]), fabs(y1[i])), DBL_MIN);
+        double bk = VB__A8(12, 0) + VB__A8(12, 5) + VB__A8(12, 6) + VB__A8(12, 7) + VB__A8(12, 8) + VB__A8(12, 9) +
+                    VB__A8(12, 10) + VB__A8(12, 11);
+        double d5 = vb__d8_e5[0] * k[0][i] + vb__d8_e5[5] * k[5][i] + vb__d8_e5[6] * k[6][i] + vb__d8_e5[7] * k[7][i] +
+                    vb__d8_e5[8] * k[8][i] + vb__d8_e5[9] * k[9][i] + vb__d8_e5[10] * k[10][i] +
+                    vb__d8_e5[11] * k[11][i];
+        double d3 = bk - vb__d8_b3[0] * k[0][i] - vb__d8_b3[1] * k[8][i] - vb__d8_b3[2] * k[11][i];
+        d5 /= sk;
+        d3 /= sk;
+        e5 += d5 * d5;
+        e3 += d3 * d3;
+        if (!vb__finite(y1[i])) return HUGE_VAL;
+    }
+    if (!vb__finite(e5) || !vb__finite(e3)) return HUGE_VAL;
+    den = e5 + 0.01 * e3;
+    if (!(den > 0.0)) return 0.0; /* both differences vanish: y1 is exact (a low-degree polynomial) */
+    return fabs(h) * e5 / sqrt(den * n);
+}
+
+/* An accepted step's degree-7 dense output into st (k[12] = f(t + h, y1) known): the three extra stages,
+   then c0..c3 (the cubic Hermite part, as vb_dopri5's) and c4..c7. Nonzero when an extra stage leaves the
+   domain or is not finite. */
+static int vb__d8_dense(const vb_ode_problem *prob, double t, double h, const double *y, const double *y1,
+                        double k[16][VB_ODE_MAX_DIM], double *ys, vb_dense_step *st, long *n_rhs)
+{
+    int i, r;
+    VB__D8_FOR ys[i] = y[i] + h * (VB__A8(13, 0) + VB__A8(13, 6) + VB__A8(13, 7) + VB__A8(13, 8) + VB__A8(13, 9) +
+                                   VB__A8(13, 10) + VB__A8(13, 11) + VB__A8(13, 12));
+    if (vb__eval_rhs(prob, t + vb__d8_c[13] * h, ys, k[13], n_rhs)) return 1;
+    VB__D8_FOR ys[i] = y[i] + h * (VB__A8(14, 0) + VB__A8(14, 5) + VB__A8(14, 6) + VB__A8(14, 7) + VB__A8(14, 10) +
+                                   VB__A8(14, 11) + VB__A8(14, 12) + VB__A8(14, 13));
+    if (vb__eval_rhs(prob, t + vb__d8_c[14] * h, ys, k[14], n_rhs)) return 1;
+    VB__D8_FOR ys[i] = y[i] + h * (VB__A8(15, 0) + VB__A8(15, 5) + VB__A8(15, 6) + VB__A8(15, 7) + VB__A8(15, 8) +
+                                   VB__A8(15, 12) + VB__A8(15, 13) + VB__A8(15, 14));
+    if (vb__eval_rhs(prob, t + vb__d8_c[15] * h, ys, k[15], n_rhs)) return 1;
+    st->t = t;
+    st->h = h;
+    st->degree = 7;
+    VB__D8_FOR {
+        double dy = y1[i] - y[i], bspl = h * k[0][i] - dy;
+        st->c[0][i] = y[i];
+        st->c[1][i] = dy;
+        st->c[2][i] = bspl;
+        st->c[3][i] = dy - h * k[12][i] - bspl;
+    }
+    for (r = 0; r < 4; ++r) {
+        const double *d = vb__d8_d[r];
+        VB__D8_FOR st->c[4 + r][i] =
+            h * (d[0] * k[0][i] + d[5] * k[5][i] + d[6] * k[6][i] + d[7] * k[7][i] + d[8] * k[8][i] +
+                 d[9] * k[9][i] + d[10] * k[10][i] + d[11] * k[11][i] + d[12] * k[12][i] + d[13] * k[13][i] +
+                 d[14] * k[14][i] + d[15] * k[15][i]);
+    }
+    return 0;
+}
+#undef VB__D8_FOR
+#undef VB__A8
+
+VB_API int vb_dop853(const vb_ode_problem *prob, double t0, double t1, double *y, const vb_ode_options *opt,
+                     vb_ode_report *rep)
+{
+    /* Hairer's DOP853 controller: safety 0.9, no PI term (his default for this pair), h_new/h in [1/3, 6] */
+    const double safe = 0.9, expo1 = 1.0 / 8.0, facc1 = 1.0 / 0.333, facc2 = 1.0 / 6.0;
+    double k[16][VB_ODE_MAX_DIM], ys[VB_ODE_MAX_DIM], y1[VB_ODE_MAX_DIM], yc[VB_ODE_MAX_DIM];
+    double gstart[VB_ODE_MAX_EVENTS], gend[VB_ODE_MAX_EVENTS], t = t0, h, hmax;
+    long max_steps;
+    int n, reject = 0, n_shrink = 0, last = 0, dense;
+    vb_dense_step st;
+    vb_ode_report local;
+    if (!rep) rep = &local;
+    if (vb__ode_check(prob, t0, t1, y, opt, rep) != VB_OK) return rep->status;
+    n = prob->dim;
+    dense = prob->n_events > 0 || prob->on_step != NULL;
+    memset(k, 0, sizeof k); /* the padding beyond dim stays zero */
+    memset(ys, 0, sizeof ys);
+    memset(y1, 0, sizeof y1);
+    memset(yc, 0, sizeof yc);
+    memset(gstart, 0, sizeof gstart);
+    memset(gend, 0, sizeof gend);
+    memset(&st, 0, sizeof st);
+    memcpy(yc, y, (size_t)n * sizeof *y);
+    hmax = opt->hmax > 0.0 ? opt->hmax : t1 - t0;
+    max_steps = opt->max_steps > 0 ? opt->max_steps : VB_MAX_STEPS;
+    if (vb__eval_rhs(prob, t, yc, k[0], &rep->n_rhs)) return rep->status = VB_ERR_NONFINITE;
+    if (prob->n_events > 0) prob->events(prob->user, t, yc, gstart);
+    h = opt->h0 > 0.0 ? opt->h0 : vb__first_step(prob, opt, t, yc, k[0], k[1], hmax, 1.0 / 8.0, &rep->n_rhs);
+
+    for (;;) {
+        double err = HUGE_VAL, fac11, hnew;
+        if (rep->n_steps + rep->n_rejected >= max_steps) {
+            rep->status = VB_ERR_TOO_MANY_STEPS;
+            break;
+        }
+        if (0.1 * h <= fabs(t) * DBL_EPSILON || h < 1e-300 || n_shrink > 50) {
+            rep->status = VB_ERR_STEP_TOO_SMALL;
+            break;
+        }
+        if (t + 1.01 * h >= t1) {
+            h = t1 - t;
+            last = 1;
+        }
+        if (!vb__d8_stages(prob, t, h, yc, k, ys, y1, &rep->n_rhs)) err = vb__d8_error(n, h, yc, y1, k, opt);
+        /* an accepted step still needs f at its end (the next step's first stage) and, for dense output,
+           three more stages: one of them out of the domain fails the step like a failed stage */
+        if (err <= 1.0 && (vb__eval_rhs(prob, t + h, y1, k[12], &rep->n_rhs) ||
+                           (dense && vb__d8_dense(prob, t, h, yc, y1, k, ys, &st, &rep->n_rhs))))
+            err = HUGE_VAL;
+        rep->h = h;
+        rep->err = err;
+        if (!vb__finite(err)) {
+            /* NaN-safe: shrink hard, and give up after repeated shrinks */
+            ++rep->n_rejected;
+            ++n_shrink;
+            h *= 0.2;
+            reject = 1;
+            last = 0;
+            continue;
+        }
+        fac11 = vb__pow_rough(vb__max(err, 1e-300), expo1);
+        if (err > 1.0) { /* rejected: shorter */
+            ++rep->n_rejected;
+            reject = 1;
+            last = 0;
+            h /= vb__min(facc1, fac11 / safe);
+            continue;
+        }
+        hnew = h / vb__max(facc2, vb__min(facc1, fac11 / safe));
+        ++rep->n_steps;
+        n_shrink = 0;
+        if (dense) {
+            int ev = -1;
+            double te = t + h;
+            if (prob->n_events > 0) {
+                prob->events(prob->user, t + h, y1, gend);
+                ev = vb__locate_event(prob, &st, gstart, gend, opt->rtol * 1e-2, &te);
+            }
+            if (prob->on_step) {
+                int cb = prob->on_step(prob->user, &st, n);
+                if (cb != 0) {
+                    rep->status = cb;
+                    rep->t = t + h;
+                    memcpy(y, y1, (size_t)n * sizeof *y);
+                    return cb;
+                }
+            }
+            if (ev >= 0) {
+                vb__dense_all(&st, n, te, y);
+                rep->t = te;
+                rep->event = ev;
+                rep->status = VB_OK;
+                return VB_OK;
+            }
+        }
+        memcpy(yc, y1, sizeof yc);
+        memcpy(k[0], k[12], sizeof k[0]);
         t = last ? t1 : t + h;
         rep->t = t;
         memcpy(gstart, gend, sizeof gstart);
@@ -2638,8 +2969,8 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
     }
     nd = &prof->nodes[lo];
     for (i = 0; i < 2; ++i)
-        out[i] = vb__quartic(nd->c[0][i], nd->c[1][i], nd->c[2][i], nd->c[3][i], nd->c[4][i], (z - nd->z) / nd->h);
-    /* the quartic interpolant can overshoot between nodes by about the tolerance; keep it in the model's
+        out[i] = VB__DENSE_AT(nd->c, i, (z - nd->z) / nd->h);
+    /* the interpolant can overshoot between nodes by about the tolerance; keep it in the model's
        domain (0 <= eta < 1/4, T* > 0) so that a loose solve never reports an unphysical point */
     if (eta) *eta = vb__max(0.0, vb__min(out[0], VB__ETA_COLLAPSE));
     if (T) *T = vb__max(out[1], DBL_MIN);
@@ -2764,7 +3095,7 @@ static int vb__shot_record(void *user, const vb_dense_step *s, int dim)
         vb_profile_node *nd = &prof->nodes[prof->count];
         nd->z = s->t;
         nd->h = s->h;
-        for (j = 0; j < 5; ++j)
+        for (j = 0; j < 8; ++j)
             for (i = 0; i < 3; ++i) nd->c[j][i] = s->c[j][i];
         ++prof->count;
     }

@@ -1,0 +1,1085 @@
+#define VIBROBED_IMPLEMENTATION
+#include "vibrobed.h"
+#include "vb_test.h"
+
+#include <string.h>
+
+/* Unit tests of vb_dop853 (DOP853), its degree-7 dense output and its terminal events; the quartic a
+   profile node could hold instead (the one through the ends and the midpoint) is measured beside it. Expected values come from exact solutions; measured values are printed ("measured: ...") and the
+   tolerances state where they come from. */
+
+#define PI 3.14159265358979323846
+
+/* ------------------------------------------------------------------------------------------------
+   Right-hand sides with exact solutions
+   ------------------------------------------------------------------------------------------------ */
+static int rhs_decay(void *u, double t, const double *y, double *d) /* y = exp(-t) */
+{
+    (void)u;
+    (void)t;
+    d[0] = -y[0];
+    return 0;
+}
+static void exact_decay(double t, double *y) { y[0] = exp(-t); }
+
+static int rhs_cos(void *u, double t, const double *y, double *d) /* y = sin t */
+{
+    (void)u;
+    (void)y;
+    d[0] = cos(t);
+    return 0;
+}
+static void exact_cos(double t, double *y) { y[0] = sin(t); }
+
+static int rhs_ycos(void *u, double t, const double *y, double *d) /* y = exp(sin t) */
+{
+    (void)u;
+    d[0] = y[0] * cos(t);
+    return 0;
+}
+static void exact_ycos(double t, double *y) { y[0] = exp(sin(t)); }
+
+static int rhs_osc(void *u, double t, const double *y, double *d) /* (cos t, -sin t) */
+{
+    (void)u;
+    (void)t;
+    d[0] = y[1];
+    d[1] = -y[0];
+    return 0;
+}
+static void exact_osc(double t, double *y)
+{
+    y[0] = cos(t);
+    y[1] = -sin(t);
+}
+
+static int rhs_one(void *u, double t, const double *y, double *d) /* y = y0 + t */
+{
+    (void)u;
+    (void)t;
+    (void)y;
+    d[0] = 1.0;
+    return 0;
+}
+
+static int rhs_msin(void *u, double t, const double *y, double *d) /* y = cos t */
+{
+    (void)u;
+    (void)y;
+    d[0] = -sin(t);
+    return 0;
+}
+
+
+typedef struct ode_case {
+    const char *name;
+    vb_ode_rhs_fn rhs;
+    void (*exact)(double t, double *y);
+    int dim;
+    double t1;
+} ode_case;
+
+static const ode_case cases[] = {
+    {"y' = -y", rhs_decay, exact_decay, 1, 4.0},
+    {"y' = cos t", rhs_cos, exact_cos, 1, 4.0},
+    {"y' = y cos t", rhs_ycos, exact_ycos, 1, 4.0},
+    {"harmonic oscillator", rhs_osc, exact_osc, 2, 4.0},
+};
+#define N_CASES ((int)(sizeof cases / sizeof cases[0]))
+
+static vb_ode_problem make_problem(int dim, vb_ode_rhs_fn rhs, void *user)
+{
+    vb_ode_problem p;
+    memset(&p, 0, sizeof p);
+    p.dim = dim;
+    p.rhs = rhs;
+    p.user = user;
+    return p;
+}
+
+static vb_ode_options make_options(double rtol, double atol)
+{
+    vb_ode_options o;
+    int i;
+    memset(&o, 0, sizeof o);
+    o.rtol = rtol;
+    for (i = 0; i < VB_ODE_MAX_DIM; ++i) o.atol[i] = atol;
+    return o;
+}
+
+/* Fixed step h: a huge tolerance so that no step is rejected, h0 = hmax = h so that it never grows. */
+static vb_ode_options fixed_options(double h)
+{
+    vb_ode_options o = make_options(1e3, 1e3);
+    o.h0 = h;
+    o.hmax = h;
+    return o;
+}
+
+static double max_abs_err(int dim, const double *y, const double *ex)
+{
+    double e = 0.0;
+    int i;
+    for (i = 0; i < dim; ++i)
+        if (fabs(y[i] - ex[i]) > e) e = fabs(y[i] - ex[i]);
+    return e;
+}
+
+/* Collects the dense output of each step handed to on_step. */
+#define MAX_COLLECT 512
+typedef struct collector {
+    vb_dense_step steps[MAX_COLLECT];
+    int n, overflow, mismatch;
+    int q; /* for rhs_power, which shares the user data */
+} collector;
+static collector g_coll;
+
+/* y' = (q + 1) t^q, y = t^(q+1) */
+static int rhs_power(void *u, double t, const double *y, double *d)
+{
+    int q = ((const collector *)u)->q;
+    (void)y;
+    d[0] = (q + 1) * pow(t, q);
+    return 0;
+}
+
+static int collect_step(void *user, const vb_dense_step *step, int dim)
+{
+    collector *c = (collector *)user;
+    (void)dim;
+    if (step->degree != 7) c->mismatch = 1; /* vb_dop853 hands on its degree-7 output */
+    if (c->n < MAX_COLLECT)
+        c->steps[c->n++] = *step;
+    else
+        c->overflow = 1;
+    return 0;
+}
+
+/* The quartic through the step's ends (value and slope) and its midpoint: what a degree-4 profile node
+   could hold of a DOP853 step (the tail c4 + s (c5 + s'(c6 + s c7)) frozen at s = 1/2). */
+static vb_dense_step quartic_of(const vb_dense_step *st)
+{
+    vb_dense_step q = *st;
+    int i;
+    for (i = 0; i < VB_ODE_MAX_DIM; ++i) {
+        q.c[4][i] = st->c[4][i] + 0.5 * st->c[5][i] + 0.25 * st->c[6][i] + 0.125 * st->c[7][i];
+        q.c[5][i] = q.c[6][i] = q.c[7][i] = 0.0;
+    }
+    q.degree = 4;
+    return q;
+}
+
+static double run_fixed(const ode_case *c, double h, collector *coll)
+{
+    vb_ode_problem p = make_problem(c->dim, c->rhs, coll);
+    vb_ode_options o = fixed_options(h);
+    vb_ode_report rep;
+    double y[VB_ODE_MAX_DIM], ex[VB_ODE_MAX_DIM];
+    if (coll) {
+        coll->n = coll->overflow = coll->mismatch = 0;
+        p.on_step = collect_step;
+    }
+    c->exact(0.0, y);
+    assert_int_equal(vb_dop853(&p, 0.0, c->t1, y, &o, &rep), VB_OK);
+    assert_int_equal(rep.n_rejected, 0);
+    VB_ASSERT_CLOSE((double)rep.n_steps, c->t1 / h, 0.0, 0.0, "fixed step: t1/h steps, each of size h");
+    VB_ASSERT_CLOSE(rep.t, c->t1, 0.0, 0.0, "integration must end exactly at t1");
+    if (coll) {
+        assert_int_equal(coll->overflow, 0);
+        assert_int_equal(coll->mismatch, 0);
+        VB_ASSERT_CLOSE((double)coll->n, (double)rep.n_steps, 0.0, 0.0, "on_step called once per accepted step");
+    }
+    c->exact(c->t1, ex);
+    return max_abs_err(c->dim, y, ex);
+}
+
+/* ------------------------------------------------------------------------------------------------
+   The tableau as transcribed: quadrature conditions of the three weight vectors, row sums = nodes
+   ------------------------------------------------------------------------------------------------ */
+static void test_coefficients(void **state)
+{
+    int s, j, q;
+    (void)state;
+    for (s = 1; s < 16; ++s) {
+        double r = 0.0, r2 = 0.0;
+        if (s == 12) continue; /* row 12 holds b (weights, not a stage) */
+        for (j = 0; j < s && j < 15; ++j) {
+            r += vb__d8_a[s][j];
+            r2 += vb__d8_a[s][j] * vb__d8_c[j];
+        }
+        VB_ASSERT_CLOSE(r, vb__d8_c[s], 0.0, 1e-14, "row sum of a = node c (largest rows: ~6e-15)");
+        if (s >= 2) VB_ASSERT_CLOSE(r2, 0.5 * vb__d8_c[s] * vb__d8_c[s], 0.0, 1e-14, "stage order 2 from stage 3 on");
+    }
+    for (q = 0; q <= 8; ++q) {
+        double sb = 0.0, s5 = 0.0, s3;
+        for (j = 0; j < 12; ++j) {
+            sb += vb__d8_a[12][j] * pow(vb__d8_c[j], q);
+            s5 += (vb__d8_a[12][j] - vb__d8_e5[j]) * pow(vb__d8_c[j], q);
+        }
+        s3 = vb__d8_b3[0] * (q == 0) + vb__d8_b3[1] * pow(vb__d8_c[8], q) + vb__d8_b3[2];
+        /* b: exact through t^7 (order 8), not t^8; the 5th-order weights through t^4; the 3rd through t^2 */
+        if (q <= 7) VB_ASSERT_CLOSE(sb, 1.0 / (q + 1), 0.0, 1e-15, "b integrates t^q exactly, q <= 7");
+        else assert_true(fabs(sb - 1.0 / (q + 1)) > 1e-6);
+        if (q <= 4) VB_ASSERT_CLOSE(s5, 1.0 / (q + 1), 0.0, 1e-15, "embedded 5th order: t^q, q <= 4");
+        else assert_true(fabs(s5 - 1.0 / (q + 1)) > 1e-5);
+        if (q <= 2) VB_ASSERT_CLOSE(s3, 1.0 / (q + 1), 0.0, 1e-15, "embedded 3rd order: t^q, q <= 2");
+        else assert_true(fabs(s3 - 1.0 / (q + 1)) > 1e-3);
+    }
+}
+
+/* ------------------------------------------------------------------------------------------------
+   (a) Order of convergence, fixed steps
+   ------------------------------------------------------------------------------------------------ */
+static void test_order_fixed_step(void **state)
+{
+    int k;
+    (void)state;
+    for (k = 0; k < N_CASES; ++k) {
+        const double h = 1.0;
+        double e1 = run_fixed(&cases[k], h, NULL);
+        double e2 = run_fixed(&cases[k], h / 2, NULL);
+        double e4 = run_fixed(&cases[k], h / 4, NULL);
+        double p1 = log2(e1 / e2), p2 = log2(e2 / e4);
+        printf("measured: %-20s err(h=1,1/2,1/4) = %.2e %.2e %.2e, log2 ratios %.2f %.2f\n", cases[k].name, e1,
+               e2, e4, p1, p2);
+        /* errors 1e-6 .. 1e-14 on [0, 4], above round-off: the asymptotic order 8 shows (measured 7.9-8.3) */
+        VB_ASSERT_CLOSE(p1, 8.1, 0.0, 0.5, "DOP853 is 8th order: log2(err(h)/err(h/2)) in [7.6, 8.6]");
+        VB_ASSERT_CLOSE(p2, 8.1, 0.0, 0.5, "DOP853 is 8th order: log2(err(h/2)/err(h/4)) in [7.6, 8.6]");
+        VB_ASSERT_CLOSE(e1, 0.0, 0.0, 2e-6, "global error at h = 1 on [0, 4] (measured <= 1.1e-6)");
+    }
+}
+
+/* Tracks, over an adaptive run, the largest error at step ends, of the 7th-order output at 19 interior
+   points per step, and of the quartic fit of each step (quartic_of) there. */
+typedef struct tracker {
+    void (*exact)(double t, double *y);
+    double end_err, dense_err, quartic_err;
+} tracker;
+
+static int track_step(void *user, const vb_dense_step *step, int dim)
+{
+    tracker *tr = (tracker *)user;
+    const vb_dense_step *s8 = step;
+    vb_dense_step q = quartic_of(step);
+    double ex[VB_ODE_MAX_DIM], y[VB_ODE_MAX_DIM];
+    int i, j;
+    tr->exact(s8->t + s8->h, ex);
+    for (i = 0; i < dim; ++i) y[i] = s8->c[0][i] + s8->c[1][i];
+    tr->end_err = vb__max(tr->end_err, max_abs_err(dim, y, ex));
+    for (j = 1; j < 20; ++j) {
+        double t = s8->t + s8->h * j / 20.0;
+        tr->exact(t, ex);
+        for (i = 0; i < dim; ++i) {
+            tr->dense_err = vb__max(tr->dense_err, fabs(vb_dense_eval(s8, i, t) - ex[i]));
+            tr->quartic_err = vb__max(tr->quartic_err, fabs(vb_dense_eval(&q, i, t) - ex[i]));
+        }
+    }
+    return 0;
+}
+
+static const struct {
+    const char *name;
+    vb_ode_rhs_fn rhs;
+    void (*exact)(double, double *);
+    int dim;
+    double t1, max_ratio, slope;
+} g_adaptive[3] = {{"y' = -y on [0, 5]", rhs_decay, exact_decay, 1, 5.0, 1.0, 0.91},
+                   {"y' = y cos t on [0, 10]", rhs_ycos, exact_ycos, 1, 10.0, 50.0, 0.80},
+                   {"oscillator on [0, 20]", rhs_osc, exact_osc, 2, 20.0, 5.0, 1.0}};
+
+static void run_adaptive(int k, double tol, tracker *tr, vb_ode_report *rep)
+{
+    vb_ode_problem p = make_problem(g_adaptive[k].dim, g_adaptive[k].rhs, tr);
+    vb_ode_options o = make_options(tol, tol);
+    double y[2];
+    memset(tr, 0, sizeof *tr);
+    tr->exact = g_adaptive[k].exact;
+    p.on_step = track_step;
+    tr->exact(0.0, y);
+    assert_int_equal(vb_dop853(&p, 0.0, g_adaptive[k].t1, y, &o, rep), VB_OK);
+    VB_ASSERT_CLOSE(rep->t, g_adaptive[k].t1, 0.0, 0.0, "ends at t1");
+}
+
+/* ------------------------------------------------------------------------------------------------
+   (b) Tolerance proportionality over rtol = atol = 1e-4 .. 1e-12: the largest error at step ends
+   ------------------------------------------------------------------------------------------------ */
+static void test_tolerance_proportionality(void **state)
+{
+    int k, i;
+    (void)state;
+    for (k = 0; k < 3; ++k) {
+        double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, slope, worst = 0.0;
+        long prev_steps = 0;
+        for (i = 0; i <= 8; ++i) {
+            double tol = pow(10.0, -4.0 - i), lx, ly;
+            tracker tr;
+            vb_ode_report rep;
+            run_adaptive(k, tol, &tr, &rep);
+            if (tr.end_err / tol > worst) worst = tr.end_err / tol;
+            /* measured worst err/tol: 0.05 (decay), 21 (y cos t), 3.2 (oscillator) */
+            VB_ASSERT_CLOSE(tr.end_err, 0.0, 0.0, g_adaptive[k].max_ratio * tol, "global error within a few x tol");
+            assert_true(rep.n_steps >= prev_steps); /* more steps for a tighter tolerance */
+            prev_steps = rep.n_steps;
+            lx = log10(tol);
+            ly = log10(vb__max(tr.end_err, 1e-300));
+            sx += lx;
+            sy += ly;
+            sxx += lx * lx;
+            sxy += lx * ly;
+        }
+        slope = (9.0 * sxy - sx * sy) / (9.0 * sxx - sx * sx);
+        printf("measured: %-24s log-log slope of max error vs tol %.3f, worst err/tol %.3f\n", g_adaptive[k].name,
+               slope, worst);
+        /* proportional: measured slopes 0.91, 0.80, 1.00. The scalar y cos t is the rough one: Hairer's
+           estimate (5th-order difference damped by the 3rd-order one) can pass a step whose true local error
+           is a few tol (measured 4.6 tol at t = 4.53, rtol 1e-11), which the growth of exp(sin t) then
+           amplifies 7x; with one component nothing averages that out */
+        VB_ASSERT_CLOSE(slope, g_adaptive[k].slope, 0.0, 0.1, "error proportional to the tolerance: slope +- 0.1");
+    }
+}
+
+/* ------------------------------------------------------------------------------------------------
+   (c) Dense output
+   ------------------------------------------------------------------------------------------------ */
+static const double g_thetas[4] = {0.1, 0.3, 0.5, 0.77};
+
+/* the largest error of the 7th-order output (which = 0) or of the quartic (which = 1) at interior points */
+static double dense_error(const ode_case *c, double h, int which)
+{
+    double emax = 0.0, ex[VB_ODE_MAX_DIM];
+    int s, j, i;
+    run_fixed(c, h, &g_coll);
+    for (s = 0; s < g_coll.n; ++s) {
+        const vb_dense_step *st = &g_coll.steps[s];
+        vb_dense_step q = quartic_of(st);
+        for (j = 0; j < 4; ++j) {
+            double t = st->t + g_thetas[j] * st->h;
+            c->exact(t, ex);
+            for (i = 0; i < c->dim; ++i) {
+                double v = vb_dense_eval(which == 0 ? st : &q, i, t);
+                if (fabs(v - ex[i]) > emax) emax = fabs(v - ex[i]);
+            }
+        }
+    }
+    return emax;
+}
+
+static void test_dense_output_order(void **state)
+{
+    int k;
+    (void)state;
+    for (k = 0; k < N_CASES; ++k) {
+        const double h = 1.0;
+        double e1 = dense_error(&cases[k], h, 0), e2 = dense_error(&cases[k], h / 2, 0);
+        double e4 = dense_error(&cases[k], h / 4, 0);
+        double s1 = run_fixed(&cases[k], h, NULL), s2 = run_fixed(&cases[k], h / 2, NULL);
+        double q2 = dense_error(&cases[k], h / 2, 1), q4 = dense_error(&cases[k], h / 4, 1);
+        printf("measured: %-20s dense err(h=1,1/2,1/4) %.2e %.2e %.2e (log2 %.2f %.2f); end-point err %.2e %.2e;"
+               " quartic (h = 1/2, 1/4) %.2e %.2e (log2 %.2f)\n",
+               cases[k].name, e1, e2, e4, log2(e1 / e2), log2(e2 / e4), s1, s2, q2, q4, log2(q2 / q4));
+        /* the continuous extension is 7th order (local error O(h^8)), like the step: ratio ~2^8 */
+        /* measured 7.2 .. 8.1 (y cos t at h = 1 is not yet asymptotic) */
+        VB_ASSERT_CLOSE(log2(e1 / e2), 8.0, 0.0, 1.2, "dense output order: log2 ratio in [6.8, 9.2] (h -> h/2)");
+        VB_ASSERT_CLOSE(log2(e2 / e4), 8.0, 0.0, 1.0, "dense output order: log2 ratio in [7, 9] (h/2 -> h/4)");
+        /* the quartic fit is 4th order (local O(h^5)): ratio ~2^5, far above the degree-7 output's */
+        VB_ASSERT_CLOSE(log2(q2 / q4), 5.0, 0.0, 0.8, "quartic: log2 ratio in [4.2, 5.8] (h/2 -> h/4)");
+        assert_true(q4 > 10.0 * e4);
+    }
+}
+
+/* The 7th-order output integrates polynomial quadratures exactly up to t^7 (y' = 8 t^7 would need the
+   8th-order weights); the quartic reproduces the 7th-order output at s = 0, 1/2 and 1. One step of h = 1. */
+/* Adaptive runs: the 7th-order output between the step ends is about as accurate as the ends themselves
+   (and the tolerance), where the quartic falls far behind at tight tolerances. */
+static void test_dense_output_adaptive(void **state)
+{
+    int k, i;
+    (void)state;
+    for (k = 0; k < 3; ++k)
+        for (i = 0; i <= 4; ++i) {
+            double tol = pow(10.0, -4.0 - 2 * i), ref;
+            tracker tr;
+            vb_ode_report rep;
+            run_adaptive(k, tol, &tr, &rep);
+            ref = vb__max(tr.end_err, tol);
+            printf("measured: %-24s rtol %.0e: end err %.2e, interior 7th-order %.2e (%.1f x max(end, tol)), "
+                   "quartic %.2e (%.0f x)\n",
+                   g_adaptive[k].name, tol, tr.end_err, tr.dense_err, tr.dense_err / ref, tr.quartic_err,
+                   tr.quartic_err / ref);
+            /* measured worst 16x (y cos t at 1e-10, where the end errors happen to cancel) */
+            VB_ASSERT_CLOSE(tr.dense_err, 0.0, 0.0, 30.0 * ref, "interior dense error <= 30 x max(end error, tol)");
+        }
+}
+
+static void test_dense_output_exactness(void **state)
+{
+    int q;
+    (void)state;
+    for (q = 0; q <= 7; ++q) {
+        vb_ode_problem p = make_problem(1, rhs_power, &g_coll);
+        vb_ode_options o = fixed_options(1.0); /* one step: the embedded estimates are not exact for q > 4 */
+        vb_ode_report rep;
+        double y[1] = {0.0}, emax = 0.0, qmid;
+        const vb_dense_step *st = &g_coll.steps[0];
+        vb_dense_step qd;
+        int j;
+        g_coll.n = 0;
+        g_coll.q = q;
+        p.on_step = collect_step;
+        assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), VB_OK);
+        assert_int_equal(rep.n_steps, 1);
+        for (j = 0; j <= 20; ++j) {
+            double t = j / 20.0, e = fabs(vb_dense_eval(st, 0, t) - pow(t, q + 1));
+            if (e > emax) emax = e;
+        }
+        if (q <= 6)
+            VB_ASSERT_CLOSE(emax, 0.0, 0.0, 1e-14, "7th-order output exact for y = t^(q+1), q <= 6");
+        else
+            assert_true(emax > 1e-6); /* t^8: not exact (measured 2.2e-5) */
+        qd = quartic_of(st);
+        VB_ASSERT_CLOSE(vb_dense_eval(&qd, 0, 0.0), vb_dense_eval(st, 0, 0.0), 0.0, 0.0, "quartic at s = 0");
+        VB_ASSERT_CLOSE(vb_dense_eval(&qd, 0, 1.0), vb_dense_eval(st, 0, 1.0), 0.0, 4e-16, "quartic at s = 1");
+        qmid = vb_dense_eval(&qd, 0, 0.5);
+        VB_ASSERT_CLOSE(qmid, vb_dense_eval(st, 0, 0.5), 0.0, 4e-16, "quartic meets the degree-7 output at s = 1/2");
+        if (q <= 3) VB_ASSERT_CLOSE(vb_dense_eval(&qd, 0, 0.3), pow(0.3, q + 1), 0.0, 1e-15, "quartic exact for a quartic");
+    }
+}
+
+/* ------------------------------------------------------------------------------------------------
+   (d) Events
+   ------------------------------------------------------------------------------------------------ */
+static void ev_y_minus_07(void *u, double t, const double *y, double *g)
+{
+    (void)u;
+    (void)t;
+    g[0] = y[0] - 0.7;
+}
+
+static void ev_cos_t(void *u, double t, const double *y, double *g)
+{
+    (void)u;
+    (void)y;
+    g[0] = cos(t);
+}
+
+static void ev_y(void *u, double t, const double *y, double *g)
+{
+    (void)u;
+    (void)t;
+    g[0] = y[0];
+}
+
+static void ev_minus_y(void *u, double t, const double *y, double *g)
+{
+    (void)u;
+    (void)t;
+    g[0] = -y[0];
+}
+
+typedef struct levels {
+    double level[VB_ODE_MAX_EVENTS];
+} levels;
+static void ev_levels(void *u, double t, const double *y, double *g)
+{
+    const levels *L = (const levels *)u;
+    int i;
+    (void)t;
+    for (i = 0; i < VB_ODE_MAX_EVENTS; ++i) g[i] = y[0] - L->level[i];
+}
+
+/* Brent stops once its bracket is below 4 eps |t| + 1e-2 rtol |h| (vb_dopri5's convention) */
+static double brent_tol(double rtol, double h, double t) { return 1e-2 * rtol * fabs(h) + 4.0 * DBL_EPSILON * fabs(t); }
+
+static void test_event_rising(void **state)
+{
+    vb_ode_problem p = make_problem(1, rhs_one, NULL);
+    vb_ode_options o = make_options(1e-10, 1e-10);
+    vb_ode_report rep;
+    double y[1] = {0.0};
+    (void)state;
+    p.n_events = 1;
+    p.events = ev_y_minus_07;
+    p.event_dir[0] = +1;
+    assert_int_equal(vb_dop853(&p, 0.0, 2.0, y, &o, &rep), VB_OK);
+    assert_int_equal(rep.event, 0);
+    /* y = t is integrated exactly: the location error is Brent's tolerance 1e-2 rtol h */
+    VB_ASSERT_CLOSE(rep.t, 0.7, 0.0, brent_tol(1e-10, rep.h, 0.7), "event y = 0.7 on y = t, to 1e-2 rtol h");
+    VB_ASSERT_CLOSE(y[0], 0.7, 0.0, brent_tol(1e-10, rep.h, 0.7), "state at the event is y(0.7)");
+}
+
+/* A smooth solution, y = exp(sin t), crossing y = 2.5 downwards at t = pi - asin(ln 2.5): the location
+   carries the dense-output error over |y'| = 1.0 there, plus Brent's tolerance. */
+static void test_event_smooth(void **state)
+{
+    static const double tols[3] = {1e-6, 1e-9, 1e-12};
+    const double t_ex = PI - asin(log(2.5));
+    levels L;
+    int i;
+    (void)state;
+    L.level[0] = 2.5;
+    L.level[1] = L.level[2] = L.level[3] = 100.0;
+    for (i = 0; i < 3; ++i) {
+        vb_ode_problem p = make_problem(1, rhs_ycos, &L);
+        vb_ode_options o = make_options(tols[i], tols[i]);
+        vb_ode_report rep;
+        double y[1] = {1.0};
+        p.n_events = 1;
+        p.events = ev_levels;
+        p.event_dir[0] = -1;
+        assert_int_equal(vb_dop853(&p, 0.0, 10.0, y, &o, &rep), VB_OK);
+        assert_int_equal(rep.event, 0);
+        printf("measured: event at rtol %.0e: |t - t_exact| = %.2e (%.2f rtol), step h = %.3f, |y - 2.5| = %.1e\n",
+               tols[i], fabs(rep.t - t_ex), fabs(rep.t - t_ex) / tols[i], rep.h, fabs(y[0] - 2.5));
+        /* measured 0.1 .. 3 rtol; allowed 20 rtol (dense error ~ 1-20 tol on this problem, see above) */
+        VB_ASSERT_CLOSE(rep.t, t_ex, 0.0, 20.0 * tols[i], "falling crossing of y = 2.5, to the dense-output error");
+        VB_ASSERT_CLOSE(y[0], 2.5, 0.0, brent_tol(tols[i], rep.h, 2.0) * 1.1 + 1e-15,
+                        "g = y - 2.5 is zeroed on the dense output to Brent's tolerance x |g'|");
+    }
+}
+
+static void test_event_falling(void **state)
+{
+    vb_ode_problem p = make_problem(1, rhs_msin, NULL);
+    vb_ode_options o = make_options(1e-10, 1e-10);
+    vb_ode_report rep;
+    double y[1] = {1.0};
+    (void)state;
+    p.n_events = 1;
+    p.events = ev_cos_t; /* g = cos t (time only): accuracy is Brent's tolerance */
+    p.event_dir[0] = -1;
+    assert_int_equal(vb_dop853(&p, 0.0, 3.0, y, &o, &rep), VB_OK);
+    assert_int_equal(rep.event, 0);
+    VB_ASSERT_CLOSE(rep.t, PI / 2, 0.0, brent_tol(1e-10, rep.h, PI), "falling zero of cos t at pi/2");
+    VB_ASSERT_CLOSE(y[0], 0.0, 0.0, 1e-9, "y = cos t at pi/2 (dense output error ~ a few rtol)");
+
+    y[0] = 1.0;
+    p.events = ev_y; /* g = y = cos t: the location also carries the dense-output error */
+    assert_int_equal(vb_dop853(&p, 0.0, 3.0, y, &o, &rep), VB_OK);
+    assert_int_equal(rep.event, 0);
+    VB_ASSERT_CLOSE(rep.t, PI / 2, 0.0, 1e-9, "falling zero of y = cos t; 10 x rtol for dense-output error");
+    VB_ASSERT_CLOSE(y[0], 0.0, 0.0, 1e-12, "g = y is zeroed by Brent on the dense output");
+}
+
+static void test_event_zero_at_t0(void **state)
+{
+    static const int dirs[3] = {-1, 0, +1};
+    int k;
+    (void)state;
+    for (k = 0; k < 3; ++k) {
+        vb_ode_problem p = make_problem(1, rhs_one, NULL);
+        vb_ode_options o = make_options(1e-10, 1e-10);
+        vb_ode_report rep;
+        double y[1] = {0.0};
+        p.n_events = 1;
+        p.events = ev_y;
+        p.event_dir[0] = dirs[k];
+        assert_int_equal(vb_dop853(&p, 0.0, 2.0, y, &o, &rep), VB_OK);
+        assert_int_equal(rep.event, -1);
+        VB_ASSERT_CLOSE(rep.t, 2.0, 0.0, 0.0, "no event: integration reaches t1 exactly");
+        VB_ASSERT_CLOSE(y[0], 2.0, 0.0, 1e-12, "y = t integrated exactly");
+    }
+    {
+        vb_ode_problem p = make_problem(1, rhs_cos, NULL);
+        vb_ode_options o = make_options(1e-10, 1e-10);
+        vb_ode_report rep;
+        double y[1] = {0.0};
+        p.n_events = 1;
+        p.events = ev_minus_y;
+        p.event_dir[0] = +1;
+        assert_int_equal(vb_dop853(&p, 0.0, 5.0, y, &o, &rep), VB_OK);
+        assert_int_equal(rep.event, 0);
+        VB_ASSERT_CLOSE(rep.t, PI, 0.0, 1e-9, "later upward crossing of -sin t at pi still fires");
+    }
+}
+
+static void test_event_direction_filter(void **state)
+{
+    vb_ode_problem p = make_problem(1, rhs_one, NULL);
+    vb_ode_options o = make_options(1e-10, 1e-10);
+    vb_ode_report rep;
+    double y[1] = {0.0};
+    (void)state;
+    p.n_events = 1;
+    p.events = ev_y_minus_07;
+    p.event_dir[0] = -1;
+    assert_int_equal(vb_dop853(&p, 0.0, 2.0, y, &o, &rep), VB_OK);
+    assert_int_equal(rep.event, -1);
+    VB_ASSERT_CLOSE(rep.t, 2.0, 0.0, 0.0, "upward crossing ignored by a dir = -1 event: reaches t1");
+    y[0] = 0.0;
+    p.event_dir[0] = 0;
+    assert_int_equal(vb_dop853(&p, 0.0, 2.0, y, &o, &rep), VB_OK);
+    assert_int_equal(rep.event, 0);
+    VB_ASSERT_CLOSE(rep.t, 0.7, 0.0, brent_tol(1e-10, rep.h, 0.7), "dir = 0 fires on the upward crossing");
+}
+
+static void test_event_earliest_wins(void **state)
+{
+    levels L;
+    vb_ode_problem p = make_problem(1, rhs_one, &L);
+    vb_ode_options o = make_options(1e-10, 1e-10);
+    vb_ode_report rep;
+    double y[1];
+    int k;
+    (void)state;
+    p.n_events = 2;
+    p.events = ev_levels;
+    p.event_dir[0] = p.event_dir[1] = +1;
+    for (k = 0; k < 2; ++k) {
+        /* one step of size 2: crossings 0.4 and 0.6 in the same probe interval [0, 2/3] */
+        L.level[k] = 0.6;
+        L.level[1 - k] = 0.4;
+        L.level[2] = L.level[3] = 100.0;
+        o.h0 = 2.0;
+        y[0] = 0.0;
+        assert_int_equal(vb_dop853(&p, 0.0, 2.0, y, &o, &rep), VB_OK);
+        VB_ASSERT_CLOSE((double)rep.n_steps, 1.0, 0.0, 0.0, "one step covers both crossings");
+        assert_int_equal(rep.event, 1 - k);
+        VB_ASSERT_CLOSE(rep.t, 0.4, 0.0, brent_tol(1e-10, 2.0, 0.4), "the earlier crossing y = 0.4 wins");
+        o.h0 = 0.0;
+        y[0] = 0.0;
+        L.level[k] = 1.2;
+        L.level[1 - k] = 0.5;
+        assert_int_equal(vb_dop853(&p, 0.0, 2.0, y, &o, &rep), VB_OK);
+        assert_int_equal(rep.event, 1 - k);
+        VB_ASSERT_CLOSE(rep.t, 0.5, 0.0, brent_tol(1e-10, rep.h, 0.5), "the earlier crossing y = 0.5 wins");
+    }
+    p.n_events = 3;
+    L.level[0] = -5.0;
+    L.level[1] = 0.3;
+    L.level[2] = 0.9;
+    p.event_dir[0] = 0;
+    p.event_dir[1] = -1;
+    p.event_dir[2] = +1;
+    y[0] = 0.0;
+    assert_int_equal(vb_dop853(&p, 0.0, 2.0, y, &o, &rep), VB_OK);
+    assert_int_equal(rep.event, 2);
+    VB_ASSERT_CLOSE(rep.t, 0.9, 0.0, 1e-11, "event 2 at y = 0.9");
+}
+
+/* g = (y - 0.5)^2 - 1e-6 on y = t in one step over [0, 1]: positive at both ends and at 1/3, 2/3, negative
+   only on (0.499, 0.501). The cubic screen sees the dip, the twelfths bracket it: falls at 0.499. */
+static void ev_narrow_dip(void *u, double t, const double *y, double *g)
+{
+    (void)u;
+    (void)t;
+    g[0] = (y[0] - 0.5) * (y[0] - 0.5) - 1e-6;
+}
+
+static void test_event_narrow_dip(void **state)
+{
+    vb_ode_problem p = make_problem(1, rhs_one, NULL);
+    vb_ode_options o = make_options(1e-8, 1e-8);
+    vb_ode_report rep;
+    double y[1] = {0.0};
+    (void)state;
+    o.h0 = 1.0;
+    p.n_events = 1;
+    p.events = ev_narrow_dip;
+    p.event_dir[0] = -1;
+    assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), VB_OK);
+    assert_int_equal(rep.event, 0);
+    assert_int_equal(rep.n_steps, 1);
+    VB_ASSERT_CLOSE(rep.t, 0.499, 0.0, brent_tol(1e-8, 1.0, 0.5), "dip inside one step: its falling edge");
+}
+
+/* y = 1 - 30 (t^3 - 1.5 t^2 + 0.5 t): 1 at t = 0, 1/2, 1, zero first at 0.0890384251383194; one step of
+   h = 1 (DOP853 and its dense output are exact for a cubic). The probes at 1/3, 2/3 see the sign change. */
+static int rhs_cubic(void *u, double t, const double *y, double *d)
+{
+    (void)u;
+    (void)y;
+    d[0] = -30.0 * (3.0 * t * t - 3.0 * t + 0.5);
+    return 0;
+}
+
+static void test_event_cubic_in_one_step(void **state)
+{
+    vb_ode_problem p = make_problem(1, rhs_cubic, NULL);
+    vb_ode_options o = make_options(1e-8, 1e-8);
+    vb_ode_report rep;
+    double y[1] = {1.0};
+    (void)state;
+    o.h0 = 1.0;
+    p.n_events = 1;
+    p.events = ev_y;
+    p.event_dir[0] = 0;
+    assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), VB_OK);
+    assert_int_equal(rep.event, 0);
+    assert_int_equal(rep.n_steps, 1);
+    VB_ASSERT_CLOSE(rep.t, 0.0890384251383194, 0.0, 1e-9, "first zero of the cubic (Brent tolerance 1e-10)");
+}
+
+/* ------------------------------------------------------------------------------------------------
+   (e) Failures: NaN safety, invalid arguments, step limits, callback status
+   ------------------------------------------------------------------------------------------------ */
+static int rhs_reject_beyond_half(void *u, double t, const double *y, double *d)
+{
+    (void)u;
+    (void)t;
+    d[0] = 1.0;
+    return y[0] > 0.5;
+}
+
+static int rhs_nan_after_half(void *u, double t, const double *y, double *d)
+{
+    (void)u;
+    (void)y;
+    d[0] = t > 0.5 ? NAN : 1.0;
+    return 0;
+}
+
+static int rhs_inf_after_half(void *u, double t, const double *y, double *d)
+{
+    (void)u;
+    (void)y;
+    d[0] = t > 0.5 ? INFINITY : cos(t);
+    return 0;
+}
+
+static int rhs_square(void *u, double t, const double *y, double *d) /* y = 1/(1 - t) */
+{
+    (void)u;
+    (void)t;
+    d[0] = y[0] * y[0];
+    return 0;
+}
+
+static int rhs_fail_after_t0(void *u, double t, const double *y, double *d)
+{
+    (void)u;
+    (void)y;
+    d[0] = 1.0;
+    return t > 0.0;
+}
+
+static int rhs_nan_always(void *u, double t, const double *y, double *d)
+{
+    (void)u;
+    (void)t;
+    (void)y;
+    d[0] = NAN;
+    return 0;
+}
+
+static void ev_never(void *u, double t, const double *y, double *g)
+{
+    (void)u;
+    (void)t;
+    (void)y;
+    g[0] = 1.0;
+}
+
+static int count_steps(void *user, const vb_dense_step *step, int dim)
+{
+    (void)step;
+    (void)dim;
+    ++*(long *)user;
+    return 0;
+}
+
+/* dense = 1 adds an event (never firing) and on_step: the dense-output stages take part */
+static void check_failure_near(vb_ode_rhs_fn rhs, double y0, double t_fail, double t_tol, int strict, int dense,
+                               const char *why)
+{
+    long calls = 0;
+    vb_ode_problem p = make_problem(1, rhs, &calls);
+    vb_ode_options o = make_options(1e-8, 1e-8);
+    vb_ode_report rep;
+    double y[1];
+    int st;
+    if (dense) {
+        p.n_events = 1;
+        p.events = ev_never;
+        p.on_step = count_steps;
+    }
+    y[0] = y0;
+    st = vb_dop853(&p, 0.0, 3.0, y, &o, &rep);
+    if (st != VB_ERR_STEP_TOO_SMALL && st != VB_ERR_NONFINITE) fail_msg("%s: status %d", why, st);
+    assert_int_equal(rep.status, st);
+    printf("measured: %s (dense %d): status %d at t = %.17g after %ld steps, %ld rejected\n", why, dense, st,
+           rep.t, rep.n_steps, rep.n_rejected);
+    VB_ASSERT_CLOSE(rep.t, t_fail, 0.0, t_tol, why);
+    if (strict) assert_true(rep.t <= t_fail);
+    VB_ASSERT_FINITE(y[0]);
+    VB_ASSERT_CLOSE((double)(rep.n_steps + rep.n_rejected), 0.0, 0.0, 2000.0, "gives up within 2000 attempts");
+    if (dense) VB_ASSERT_CLOSE((double)calls, (double)rep.n_steps, 0.0, 0.0, "on_step once per accepted step");
+}
+
+static void test_nan_safety(void **state)
+{
+    int dense;
+    (void)state;
+    for (dense = 0; dense <= 1; ++dense) {
+        check_failure_near(rhs_reject_beyond_half, 0.0, 0.5, 1e-9, 1, dense, "RHS rejecting y > 0.5 (y = t)");
+        check_failure_near(rhs_nan_after_half, 0.0, 0.5, 1e-9, 1, dense, "RHS NaN for t > 0.5");
+        check_failure_near(rhs_inf_after_half, 0.0, 0.5, 1e-9, 1, dense, "RHS +inf for t > 0.5");
+        /* blow-up: shifted by the global error at rtol 1e-8 */
+        check_failure_near(rhs_square, 1.0, 1.0, 1e-6, 0, dense, "y' = y^2, y(0) = 1 blows up at t = 1");
+    }
+    {
+        vb_ode_problem p = make_problem(1, rhs_fail_after_t0, NULL);
+        vb_ode_options o = make_options(1e-8, 1e-8);
+        vb_ode_report rep;
+        double y[1] = {0.25};
+        assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), VB_ERR_STEP_TOO_SMALL);
+        VB_ASSERT_CLOSE(rep.t, 0.0, 0.0, 0.0, "no accepted step: stops at t0");
+        VB_ASSERT_CLOSE((double)rep.n_steps, 0.0, 0.0, 0.0, "no accepted step");
+        VB_ASSERT_CLOSE(y[0], 0.25, 0.0, 0.0, "y untouched");
+    }
+    {
+        vb_ode_problem p = make_problem(1, rhs_nan_always, NULL);
+        vb_ode_options o = make_options(1e-8, 1e-8);
+        vb_ode_report rep;
+        double y[1] = {1.0};
+        assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), VB_ERR_NONFINITE);
+        VB_ASSERT_CLOSE(rep.t, 0.0, 0.0, 0.0, "fails at t0");
+        p.rhs = rhs_decay;
+        y[0] = NAN;
+        assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), VB_ERR_NONFINITE);
+        y[0] = INFINITY;
+        assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), VB_ERR_NONFINITE);
+        VB_ASSERT_CLOSE((double)rep.n_rhs, 0.0, 0.0, 0.0, "non-finite y0 is caught before any RHS call");
+    }
+}
+
+/* A one-off non-finite value on the n-th RHS call (counted from 1), y' = -y otherwise. With h0 = 1/8 and
+   events on, the calls run: 1 at t0, then per step 11 stages, f at the end (13th call in all for the first
+   step) and 3 dense-output stages (14th..16th). */
+typedef struct glitch {
+    long calls, fail_at, on_step_calls;
+} glitch;
+
+static int rhs_glitch(void *u, double t, const double *y, double *d)
+{
+    glitch *g = (glitch *)u;
+    (void)t;
+    d[0] = ++g->calls == g->fail_at ? NAN : -y[0];
+    return 0;
+}
+
+static int glitch_step(void *user, const vb_dense_step *step, int dim)
+{
+    (void)step;
+    (void)dim;
+    ++((glitch *)user)->on_step_calls;
+    return 0;
+}
+
+static void test_nan_in_end_and_dense_stages(void **state)
+{
+    static const long fail_at[4] = {5, 13, 14, 16}; /* a stage, f(t + h, y1), first and last dense stage */
+    int k;
+    (void)state;
+    for (k = 0; k < 4; ++k) {
+        glitch g;
+        vb_ode_problem p = make_problem(1, rhs_glitch, &g);
+        vb_ode_options o = make_options(1e-10, 1e-10);
+        vb_ode_report rep;
+        double y[1] = {1.0};
+        g.calls = g.on_step_calls = 0;
+        g.fail_at = fail_at[k];
+        o.h0 = 0.125;
+        p.n_events = 1;
+        p.events = ev_never;
+        p.on_step = glitch_step;
+        assert_int_equal(vb_dop853(&p, 0.0, 2.0, y, &o, &rep), VB_OK);
+        /* the step that met the NaN is redone 5x smaller; nothing of it reaches on_step */
+        VB_ASSERT_CLOSE((double)rep.n_rejected, 1.0, 0.0, 0.0, "exactly the glitched attempt is rejected");
+        VB_ASSERT_CLOSE((double)g.on_step_calls, (double)rep.n_steps, 0.0, 0.0, "on_step only for accepted steps");
+        VB_ASSERT_CLOSE(y[0], exp(-2.0), 0.0, 1e-10, "the run recovers: y(2) to the tolerance");
+    }
+}
+
+static void expect_invalid(const vb_ode_problem *p, double t0, double t1, double *y, const vb_ode_options *o,
+                           const char *why)
+{
+    vb_ode_report rep;
+    int st = vb_dop853(p, t0, t1, y, o, &rep);
+    if (st != VB_ERR_INVALID_ARGUMENT || rep.status != VB_ERR_INVALID_ARGUMENT)
+        fail_msg("%s: status %d / %d", why, st, rep.status);
+    VB_ASSERT_CLOSE((double)rep.n_rhs, 0.0, 0.0, 0.0, why);
+    assert_int_equal(rep.event, -1);
+    assert_int_equal(vb_dop853(p, t0, t1, y, o, NULL), VB_ERR_INVALID_ARGUMENT);
+}
+
+static void test_invalid_arguments(void **state)
+{
+    vb_ode_problem p = make_problem(1, rhs_decay, NULL);
+    vb_ode_options o = make_options(1e-8, 1e-8);
+    double y[VB_ODE_MAX_DIM + 1] = {1.0};
+    (void)state;
+    p.dim = 0;
+    expect_invalid(&p, 0.0, 1.0, y, &o, "dim 0");
+    p.dim = VB_ODE_MAX_DIM + 1;
+    expect_invalid(&p, 0.0, 1.0, y, &o, "dim > VB_ODE_MAX_DIM");
+    p.dim = 1;
+    expect_invalid(&p, 1.0, 1.0, y, &o, "t1 == t0");
+    expect_invalid(&p, 1.0, 0.0, y, &o, "t1 < t0");
+    expect_invalid(&p, NAN, 1.0, y, &o, "t0 NaN");
+    expect_invalid(&p, 0.0, INFINITY, y, &o, "t1 infinite");
+    expect_invalid(NULL, 0.0, 1.0, y, &o, "NULL problem");
+    expect_invalid(&p, 0.0, 1.0, NULL, &o, "NULL y");
+    expect_invalid(&p, 0.0, 1.0, y, NULL, "NULL options");
+    p.rhs = NULL;
+    expect_invalid(&p, 0.0, 1.0, y, &o, "NULL rhs");
+    p.rhs = rhs_decay;
+    o.rtol = 0.0;
+    expect_invalid(&p, 0.0, 1.0, y, &o, "rtol 0");
+    o.rtol = NAN;
+    expect_invalid(&p, 0.0, 1.0, y, &o, "rtol NaN");
+    o.rtol = 1e-8;
+    o.atol[0] = -1e-9;
+    expect_invalid(&p, 0.0, 1.0, y, &o, "negative atol");
+    o.atol[0] = 1e-8;
+    p.n_events = VB_ODE_MAX_EVENTS + 1;
+    p.events = ev_y;
+    expect_invalid(&p, 0.0, 1.0, y, &o, "too many events");
+    p.n_events = -1;
+    expect_invalid(&p, 0.0, 1.0, y, &o, "negative event count");
+    p.n_events = 1;
+    p.events = NULL;
+    expect_invalid(&p, 0.0, 1.0, y, &o, "events without an event function");
+    VB_ASSERT_CLOSE(y[0], 1.0, 0.0, 0.0, "y untouched by rejected calls");
+}
+
+static void test_max_steps(void **state)
+{
+    vb_ode_problem p = make_problem(1, rhs_decay, NULL);
+    vb_ode_options o = fixed_options(0.125);
+    vb_ode_report rep;
+    double y[1] = {1.0};
+    (void)state;
+    o.max_steps = 3;
+    assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), VB_ERR_TOO_MANY_STEPS);
+    VB_ASSERT_CLOSE((double)rep.n_steps, 3.0, 0.0, 0.0, "3 steps allowed");
+    VB_ASSERT_CLOSE(rep.t, 0.375, 0.0, 0.0, "stops after 3 steps of 1/8");
+    VB_ASSERT_CLOSE(y[0], exp(-0.375), 0.0, 1e-12, "y holds the last accepted state y(0.375)");
+    p.rhs = rhs_ycos;
+    o = make_options(1e-12, 1e-12);
+    o.max_steps = 10;
+    y[0] = 1.0;
+    assert_int_equal(vb_dop853(&p, 0.0, 10.0, y, &o, &rep), VB_ERR_TOO_MANY_STEPS);
+    VB_ASSERT_CLOSE((double)(rep.n_steps + rep.n_rejected), 10.0, 0.0, 0.0, "10 attempts allowed");
+    VB_ASSERT_CLOSE(y[0], exp(sin(rep.t)), 0.0, 1e-11, "state is the solution at rep.t");
+}
+
+typedef struct stopper {
+    int calls, stop_at, status;
+} stopper;
+static int stop_callback(void *user, const vb_dense_step *step, int dim)
+{
+    stopper *s = (stopper *)user;
+    (void)step;
+    (void)dim;
+    return ++s->calls == s->stop_at ? s->status : 0;
+}
+
+static void test_on_step_stop(void **state)
+{
+    stopper s;
+    vb_ode_problem p = make_problem(1, rhs_decay, &s);
+    vb_ode_options o = fixed_options(0.125);
+    vb_ode_report rep;
+    double y[1] = {1.0};
+    (void)state;
+    s.calls = 0;
+    s.stop_at = 3;
+    s.status = 12345;
+    p.on_step = stop_callback;
+    assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), 12345);
+    assert_int_equal(rep.status, 12345);
+    VB_ASSERT_CLOSE((double)s.calls, 3.0, 0.0, 0.0, "no call after the stopping one");
+    VB_ASSERT_CLOSE(rep.t, 0.375, 0.0, 0.0, "rep.t = end of the 3rd step");
+    VB_ASSERT_CLOSE(y[0], exp(-0.375), 0.0, 1e-12, "y = y(0.375)");
+}
+
+/* Counters, from the implementation: 1 RHS call at t0, 1 for the Euler probe of the automatic initial step
+   (none with h0 > 0), 11 per attempt (stages 2..12), 1 per accepted step (f at its end, the next first
+   stage), and 3 more per accepted step when there are events or on_step (dense output). */
+static void test_counters(void **state)
+{
+    vb_ode_problem p = make_problem(1, rhs_ycos, NULL);
+    vb_ode_options o = make_options(1e-9, 1e-9);
+    vb_ode_report rep;
+    double y[1] = {1.0};
+    levels L;
+    (void)state;
+    assert_int_equal(vb_dop853(&p, 0.0, 10.0, y, &o, &rep), VB_OK);
+    assert_true(rep.n_rejected > 0);
+    VB_ASSERT_CLOSE((double)rep.n_rhs, 11.0 * (rep.n_steps + rep.n_rejected) + rep.n_steps + 2.0, 0.0, 0.0,
+                    "automatic h0: n_rhs = 11 attempts + accepted + 2");
+    o.h0 = 0.01;
+    y[0] = 1.0;
+    assert_int_equal(vb_dop853(&p, 0.0, 10.0, y, &o, &rep), VB_OK);
+    VB_ASSERT_CLOSE((double)rep.n_rhs, 11.0 * (rep.n_steps + rep.n_rejected) + rep.n_steps + 1.0, 0.0, 0.0,
+                    "given h0: n_rhs = 11 attempts + accepted + 1");
+    {
+        vb_ode_problem q = make_problem(1, rhs_decay, NULL);
+        vb_ode_options f = fixed_options(0.0625);
+        y[0] = 1.0;
+        assert_int_equal(vb_dop853(&q, 0.0, 1.0, y, &f, &rep), VB_OK);
+        VB_ASSERT_CLOSE((double)rep.n_rhs, 12.0 * 16.0 + 1.0, 0.0, 0.0, "16 fixed steps: 193 RHS calls");
+    }
+    L.level[0] = 100.0;
+    p.user = &L;
+    p.n_events = 1;
+    p.events = ev_levels;
+    p.event_dir[0] = +1;
+    o.h0 = 0.0;
+    y[0] = 1.0;
+    assert_int_equal(vb_dop853(&p, 0.0, 10.0, y, &o, &rep), VB_OK);
+    VB_ASSERT_CLOSE((double)rep.n_rhs, 11.0 * (rep.n_steps + rep.n_rejected) + 4.0 * rep.n_steps + 2.0, 0.0,
+                    0.0, "with events: 3 more per accepted step for the dense output");
+}
+
+/* atol = 0 on a component that stays exactly 0 must not turn the error norm into 0/0 */
+static int rhs_decay_and_zero(void *u, double t, const double *y, double *d)
+{
+    (void)u;
+    (void)t;
+    d[0] = -y[0];
+    d[1] = 0.0;
+    return 0;
+}
+
+static void test_zero_atol(void **state)
+{
+    vb_ode_problem p = make_problem(2, rhs_decay_and_zero, NULL);
+    vb_ode_options o;
+    vb_ode_report r;
+    double y[2] = {1.0, 0.0};
+    (void)state;
+    memset(&o, 0, sizeof o);
+    o.rtol = 1e-10;
+    assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &r), VB_OK);
+    VB_ASSERT_CLOSE(y[0], exp(-1.0), 1e-9, 0, "rtol 1e-10 global error within 10x");
+    VB_ASSERT_CLOSE(y[1], 0.0, 0, 0, "a zero component stays zero");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_coefficients),
+        cmocka_unit_test(test_order_fixed_step),
+        cmocka_unit_test(test_tolerance_proportionality),
+        cmocka_unit_test(test_dense_output_order),
+        cmocka_unit_test(test_dense_output_adaptive),
+        cmocka_unit_test(test_dense_output_exactness),
+        cmocka_unit_test(test_event_rising),
+        cmocka_unit_test(test_event_smooth),
+        cmocka_unit_test(test_event_falling),
+        cmocka_unit_test(test_event_zero_at_t0),
+        cmocka_unit_test(test_event_direction_filter),
+        cmocka_unit_test(test_event_earliest_wins),
+        cmocka_unit_test(test_event_narrow_dip),
+        cmocka_unit_test(test_event_cubic_in_one_step),
+        cmocka_unit_test(test_nan_safety),
+        cmocka_unit_test(test_nan_in_end_and_dense_stages),
+        cmocka_unit_test(test_invalid_arguments),
+        cmocka_unit_test(test_max_steps),
+        cmocka_unit_test(test_on_step_stop),
+        cmocka_unit_test(test_counters),
+        cmocka_unit_test(test_zero_atol),
+    };
+    return cmocka_run_group_tests_name("dop853", tests, NULL, NULL);
+}
