@@ -3184,6 +3184,22 @@ static void vb__shot_finish(const vb_model *m, const vb__shot_ctx *ctx, int even
     out->residual = out->J0 != 0.0 ? out->J_end / out->J0 : out->J_end; /* J0 = 0 only for the isothermal bed */
 }
 
+/* Which integrator a shot at rtol runs, and at what tolerance. DOP853 costs more per step but its steps
+   grow faster as rtol falls: it wins at tight tolerances and loses at coarse ones. The two are not held to
+   one tolerance but to one accuracy: DOP853's internal tolerance is the one whose error in the shot's
+   outputs (J_end, M0, M1, M2) is no larger than DOPRI5's at rtol (bench/dop853.c measures both). A
+   definition before the include can override either (tests compare the two integrators that way). */
+#define VB__DOP853_BELOW_DEFAULT 3e-7 /* shots at rtol <= this run DOP853 (at 1e-6 DOPRI5 is still cheaper) */
+#ifndef VB__DOP853_BELOW
+#define VB__DOP853_BELOW VB__DOP853_BELOW_DEFAULT
+#endif
+#ifndef VB__DOP853_TOL
+#define VB__DOP853_TOL(rtol) vb__dop853_tol(rtol)
+#endif
+/* A quarter of rtol: at equal tolerance DOP853's error is the smaller at coarse rtol but up to about four
+   times DOPRI5's at the tightest (and on the Fourier law's beds), so the quarter covers every bed measured. */
+static double vb__dop853_tol(double rtol) { return 0.25 * rtol; }
+
 /* One shot at an explicit integration tolerance (the solver climbs a ladder of tolerances). */
 static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_shot *out, vb_profile *prof)
 {
@@ -3191,8 +3207,8 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
     vb_ode_options opt;
     vb_ode_report rep;
     vb__shot_ctx ctx;
-    double y[VB_NSTATE], zend, ie, J0, p0, A0;
-    int st, open;
+    double y[VB_NSTATE], zend, ie, J0, p0, A0, itol;
+    int st, open, use853 = rtol <= VB__DOP853_BELOW;
     if (!m || !out) return VB_ERR_INVALID_ARGUMENT;
     memset(out, 0, sizeof *out);
     out->eta0 = eta0;
@@ -3248,17 +3264,19 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
     if (ctx.ev_tail >= 0) prob.event_dir[ctx.ev_tail] = -1;
     prob.on_step = prof ? vb__shot_record : NULL;
 
-    /* eta falls by many decades: relative control only (tiny atol). The other scales come from the base. */
+    /* eta falls by many decades: relative control only (tiny atol). The other scales come from the base.
+       The model's own choices above (the tail's hand-over) follow rtol; the integrator's tolerance itol. */
+    itol = use853 ? VB__DOP853_TOL(rtol) : rtol;
     memset(&opt, 0, sizeof opt);
-    opt.rtol = rtol;
+    opt.rtol = itol;
     opt.atol[VB_ETA] = 1e-280;
-    opt.atol[VB_T] = 1e-3 * rtol * T0;
-    opt.atol[VB_DT] = 1e-3 * rtol * vb__max(fabs(A0), DBL_MIN); /* J to 1e-3 rtol of the base's flux */
-    opt.atol[VB_M0] = 1e-3 * rtol * eta0 * T0;
-    opt.atol[VB_M1] = 1e-3 * rtol * eta0 * T0 * T0;
-    opt.atol[VB_M2] = 1e-3 * rtol * eta0 * T0 * T0;
+    opt.atol[VB_T] = 1e-3 * itol * T0;
+    opt.atol[VB_DT] = 1e-3 * itol * vb__max(fabs(A0), DBL_MIN); /* J to 1e-3 rtol of the base's flux */
+    opt.atol[VB_M0] = 1e-3 * itol * eta0 * T0;
+    opt.atol[VB_M1] = 1e-3 * itol * eta0 * T0 * T0;
+    opt.atol[VB_M2] = 1e-3 * itol * eta0 * T0 * T0;
 
-    st = vb_dopri5(&prob, 0.0, zend, y, &opt, &rep);
+    st = use853 ? vb_dop853(&prob, 0.0, zend, y, &opt, &rep) : vb_dopri5(&prob, 0.0, zend, y, &opt, &rep);
     out->n_rhs = rep.n_rhs;
     out->n_steps = rep.n_steps;
     out->n_rejected = rep.n_rejected;

@@ -28,6 +28,12 @@ typedef void (*bench_solve_fn)(void *ctx, bench_solve *out);
 double bench_time_solve(bench_solve_fn solve, void *ctx, bench_solve *out, double min_total, int min_reps,
                         int max_reps, int *reps);
 
+/* ---- DOPRI5 against DOP853 in shots and solves (bench/dop853.c) ---- */
+extern double bench_d853_below;  /* VB__DOP853_BELOW of the implementation in main.c (< 0: DOPRI5 only) */
+extern double bench_d853_fixtol; /* > 0: DOP853's tolerance instead of vb__dop853_tol(rtol) */
+double bench_d853_tol(double rtol); /* vb__dop853_tol */
+void bench_dop853(int quick);
+
 /* ---- microbenchmarks (bench/micro.c) and the energy input (bench/energy.c) ---- */
 void bench_micro(FILE *csv, int quick);
 void bench_energy(void); /* energy-input evaluations, tables, solves with each input */

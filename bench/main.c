@@ -1,4 +1,4 @@
-/* build/bench/bench [OUTDIR] [--quick]: vibrobed's speed against its error, and the GSL peer, in one run.
+/* build/bench/bench [OUTDIR] [--quick] [--dop853 (that section alone)]: vibrobed's speed against its error, and the GSL peer, in one run.
 
    1. microbenchmarks (bench/micro.c)                                      -> OUTDIR/micro.csv
    2. work-precision of vb_solve for the Table 1 beds and a dense bed, rtol 1e-3 .. 1e-12, errors against a
@@ -6,11 +6,16 @@
       with the solver's own error estimate checked against the true error  -> OUTDIR/workprecision.csv
    3. the GSL peer (bench/gsl_peer.c), rkf45 and rk8pd, tol 1e-2 .. 1e-10, same reference (same CSV)
    4. time at equal error 1e-6, GSL / vibrobed                             -> OUTDIR/speedratio.csv
-   5. data and gnuplot script of the work-precision picture -> OUTDIR/workprecision.dat, workprecision.gp
+   5. DOPRI5 against DOP853 in shots and solves (bench/dop853.c)
+   6. data and gnuplot script of the work-precision picture -> OUTDIR/workprecision.dat, workprecision.gp
       (mk/bench.mk renders OUTDIR/workprecision.png when gnuplot is available)
    Times are medians of repeated solves (>= 50 ms per point, >= 5 solves unless one solve takes >= 150 ms). */
 #define _POSIX_C_SOURCE 199309L
 #define VIBROBED_IMPLEMENTATION
+/* the shots' integrator switch and DOP853 tolerance as variables, for bench/dop853.c */
+extern double bench_d853_below, bench_d853_fixtol;
+#define VB__DOP853_BELOW bench_d853_below
+#define VB__DOP853_TOL(rtol) (bench_d853_fixtol > 0.0 ? bench_d853_fixtol : vb__dop853_tol(rtol))
 #include "bench.h"
 
 #include <gsl/gsl_errno.h>
@@ -19,6 +24,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+
+double bench_d853_below = VB__DOP853_BELOW_DEFAULT, bench_d853_fixtol = 0.0;
+double bench_d853_tol(double rtol) { return vb__dop853_tol(rtol); }
 
 /* ---------------------------------------------------------------------------------------------- */
 typedef struct bench_case {
@@ -690,17 +698,22 @@ static void print_top(double min_total)
 int main(int argc, char **argv)
 {
     const char *dir = "build/bench";
-    int quick = 0, i;
+    int quick = 0, only_dop853 = 0, i;
     double t_start = bench_now(), min_total;
     FILE *f;
     for (i = 1; i < argc; ++i) {
         if (strcmp(argv[i], "--quick") == 0) quick = 1;
+        else if (strcmp(argv[i], "--dop853") == 0) only_dop853 = 1; /* that section alone */
         else dir = argv[i];
     }
     min_total = quick ? 0.01 : 0.05;
     gsl_set_error_handler_off();
     setvbuf(stdout, NULL, _IOLBF, 0);
     machine_header();
+    if (only_dop853) {
+        bench_dop853(quick);
+        return 0;
+    }
 
     f = open_csv(dir, "micro.csv");
     bench_micro(f, quick);
@@ -722,6 +735,7 @@ int main(int argc, char **argv)
     print_sweep(quick);
     print_second(min_total);
     print_top(min_total);
+    bench_dop853(quick);
     printf("\n");
     bench_energy();
     write_plot(dir);
