@@ -5568,8 +5568,9 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
 #endif /* VB_NO_STATS */
 
 /* ------------------------------------------------------------------------------------------------
-   DEM initializer (cut out by VB_NO_DEM). Heights: the inverse CDF of eta over the profile. Each dense-output node holds a quartic in z for eta,
-   so 3-point Gauss-Legendre (exact to degree 5) integrates a node, or part of one, exactly. A Knudsen
+   DEM initializer (cut out by VB_NO_DEM). Heights: the inverse CDF of eta over the profile. Each dense-output
+   node holds a polynomial in z of degree 4 (DOPRI5) or 7 (DOP853) for eta, so 4-point Gauss-Legendre (exact to
+   degree 7) integrates a node, or part of one, exactly. A Knudsen
    tail (has_tail: eta = eta_c exp(-(z - z_c)/T_c) above z_c, section 5) has mass eta_c T_c and an
    explicit inverse.
    ------------------------------------------------------------------------------------------------ */
@@ -5593,11 +5594,13 @@ static double vb__dem_eta(const vb_profile *prof, double z)
 /* integral of eta over [z0, z0 + s], inside one node */
 static double vb__dem_mass(const vb_profile *prof, double z0, double s)
 {
-    const double r = 0.77459666924148337704; /* sqrt(3/5) */
+    /* 4-point Gauss-Legendre nodes and weights */
+    const double x1 = 0.33998104358485626480, x2 = 0.86113631159405257522;
+    const double w1 = 0.65214515486254614263, w2 = 0.34785484513745385737;
     double hm = 0.5 * s, zc = z0 + hm;
     if (!(s > 0.0)) return 0.0;
-    return hm * ((5.0 / 9.0) * (vb__dem_eta(prof, zc - r * hm) + vb__dem_eta(prof, zc + r * hm)) +
-                 (8.0 / 9.0) * vb__dem_eta(prof, zc));
+    return hm * (w1 * (vb__dem_eta(prof, zc - x1 * hm) + vb__dem_eta(prof, zc + x1 * hm)) +
+                 w2 * (vb__dem_eta(prof, zc - x2 * hm) + vb__dem_eta(prof, zc + x2 * hm)));
 }
 
 /* the part of node i in use: [z, z + h] below z_top, or below z_c where a Knudsen tail takes over */

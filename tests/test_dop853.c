@@ -1,3 +1,6 @@
+/* the shots' integrator switch as a variable: the solver tests run each bed with DOP853 and without */
+static double g_below;
+#define VB__DOP853_BELOW g_below
 #define VIBROBED_IMPLEMENTATION
 #include "vibrobed.h"
 #include "vb_test.h"
@@ -1056,6 +1059,185 @@ static void test_zero_atol(void **state)
     VB_ASSERT_CLOSE(y[1], 0.0, 0, 0, "a zero component stays zero");
 }
 
+/* ------------------------------------------------------------------------------------------------
+   (f) DOP853 in the shots and the solver
+   ------------------------------------------------------------------------------------------------ */
+static vb_profile_node g_nodes[2][VB_MAX_STEPS];
+
+/* Shots and solves that still run DOPRI5 (every shot at rtol >= 1e-6) give the bits of the library before
+   DOP853 came in (recorded with the same flags as make test: -O1 -ffp-contract=off), profiles included. */
+static void test_dopri5_shots_unchanged(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    vb_profile pr;
+    vb_model m;
+    vb_shot sh;
+    double eta, T;
+    (void)state;
+    vb_profile_init(&pr, g_nodes[0], VB_MAX_STEPS);
+    p.rtol = 1e-6;
+    assert_int_equal(vb_solve(&p, &r, &pr), VB_OK);
+    assert_int_equal(vb_profile_eval(&pr, 3.0, &eta, &T), VB_OK);
+    assert_true(r.zm == 0x1.3078a62900eabp+2 && r.Tm == 0x1.d8de4683dd347p+1);
+    assert_true(eta == 0x1.282521299148cp-4 && T == 0x1.c55547bc1f98dp+1);
+    assert_int_equal(r.work.n_rhs, 1496);
+    p.rtol = 1e-5;
+    assert_int_equal(vb_model_init(&m, &p), VB_OK);
+    assert_int_equal(vb_shoot(&m, 0.09, 4.4, &sh, NULL), VB_OK);
+    assert_true(sh.J_end == 0x1.51107730d7b1cp-5 && sh.y_end[VB_M1] == 0x1.52286ca9a98c5p+1);
+    assert_int_equal(sh.n_rhs, 140);
+}
+
+/* Which integrator a shot ran shows in its RHS count: DOPRI5 6 per attempt, DOP853 (with the shot's events)
+   15 per accepted step and 11 per rejected one, each after 2 at the start (f at z = 0, the first-step probe). */
+static void test_shot_switch(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_model m;
+    vb_shot sh;
+    (void)state;
+    p.rtol = 1e-8;
+    assert_int_equal(vb_model_init(&m, &p), VB_OK);
+    assert_int_equal(vb_shoot(&m, 0.09, 4.4, &sh, NULL), VB_OK);
+    assert_true(1e-8 <= VB__DOP853_BELOW_DEFAULT);
+    VB_ASSERT_CLOSE((double)sh.n_rhs, 2.0 + 15.0 * sh.n_steps + 11.0 * sh.n_rejected, 0.0, 0.0, "DOP853 at 1e-8");
+    m.p.rtol = 1e-6;
+    assert_int_equal(vb_shoot(&m, 0.09, 4.4, &sh, NULL), VB_OK);
+    assert_true(1e-6 > VB__DOP853_BELOW_DEFAULT);
+    VB_ASSERT_CLOSE((double)sh.n_rhs, 2.0 + 6.0 * (sh.n_steps + sh.n_rejected), 0.0, 0.0, "DOPRI5 at 1e-6");
+}
+
+typedef struct solver_bed {
+    const char *name;
+    double N, R, V;
+    vb_flux_law flux;
+    double z_top;
+    int lid;
+} solver_bed;
+static const solver_bed g_beds[] = {
+    {"Table 1 V* 0.740", 700, 14, 0.740, VB_FLUX_BREY, VB_ZTOP_OPEN, 0},
+    {"Table 1 V* 1.142", 700, 14, 1.142, VB_FLUX_BREY, VB_ZTOP_OPEN, 0},
+    {"Table 1 V* 1.544", 700, 14, 1.544, VB_FLUX_BREY, VB_ZTOP_OPEN, 0},
+    {"dense N 1400", 1400, 14, 1.142, VB_FLUX_BREY, VB_ZTOP_OPEN, 0},
+    {"R* 70 N 2000 V* 3.4", 2000, 70, 3.4, VB_FLUX_BREY, VB_ZTOP_OPEN, 0},
+    {"Jenkins", 700, 14, 1.142, VB_FLUX_JENKINS, VB_ZTOP_OPEN, 0},
+    {"Fourier", 700, 14, 1.142, VB_FLUX_FOURIER, VB_ZTOP_OPEN, 0},
+    {"lid at 50", 700, 14, 1.142, VB_FLUX_BREY, 50.0, 1},
+};
+
+static vb_params bed_params(const solver_bed *b, double rtol)
+{
+    vb_params p = vb_params_default();
+    p.N = b->N;
+    p.R = b->R;
+    p.V = b->V;
+    p.flux = b->flux;
+    p.z_top = b->z_top;
+    p.lid = b->lid;
+    p.rtol = rtol;
+    return p;
+}
+
+/* vb_solve with DOP853 (as shipped) and without (DOPRI5 only): both within their error estimates of a solve
+   at 1e-12, within their estimates of each other, and DOP853 the cheaper at 1e-8 and 1e-10. */
+static void test_solve_with_and_without(void **state)
+{
+    static const double tols[2] = {1e-8, 1e-10};
+    int b, k;
+    (void)state;
+    for (b = 0; b < (int)(sizeof g_beds / sizeof g_beds[0]); ++b) {
+        vb_params p = bed_params(&g_beds[b], 1e-12);
+        vb_result ref, r8, r5;
+        g_below = VB__DOP853_BELOW_DEFAULT;
+        assert_int_equal(vb_solve(&p, &ref, NULL), VB_OK);
+        for (k = 0; k < 2; ++k) {
+            p.rtol = tols[k];
+            g_below = VB__DOP853_BELOW_DEFAULT;
+            assert_int_equal(vb_solve(&p, &r8, NULL), VB_OK);
+            g_below = -1.0;
+            assert_int_equal(vb_solve(&p, &r5, NULL), VB_OK);
+            g_below = VB__DOP853_BELOW_DEFAULT;
+            printf("measured: %-20s rtol %.0e: RHS %ld -> %ld (%.2f); z_m* err %.1e (est %.1e), T_m* err %.1e "
+                   "(est %.1e); DOPRI5 only: %.1e, %.1e\n",
+                   g_beds[b].name, tols[k], r5.work.n_rhs, r8.work.n_rhs, (double)r8.work.n_rhs / r5.work.n_rhs,
+                   fabs(r8.zm - ref.zm), r8.err_zm, fabs(r8.Tm - ref.Tm), r8.err_Tm, fabs(r5.zm - ref.zm),
+                   fabs(r5.Tm - ref.Tm));
+            VB_ASSERT_CLOSE(r8.zm, ref.zm, 0.0, r8.err_zm, "DOP853: z_m* within err_zm of the 1e-12 solve");
+            VB_ASSERT_CLOSE(r8.Tm, ref.Tm, 0.0, r8.err_Tm, "DOP853: T_m* within err_Tm of the 1e-12 solve");
+            VB_ASSERT_CLOSE(r5.zm, ref.zm, 0.0, r5.err_zm, "DOPRI5: z_m* within err_zm of the 1e-12 solve");
+            VB_ASSERT_CLOSE(r5.Tm, ref.Tm, 0.0, r5.err_Tm, "DOPRI5: T_m* within err_Tm of the 1e-12 solve");
+            VB_ASSERT_CLOSE(r8.zm, r5.zm, 0.0, r8.err_zm + r5.err_zm, "the two agree within their estimates");
+            VB_ASSERT_CLOSE(r8.Tm, r5.Tm, 0.0, r8.err_Tm + r5.err_Tm, "the two agree within their estimates");
+            assert_true(r8.work.n_rhs < r5.work.n_rhs); /* measured 0.82-0.96 at 1e-8, 0.45-0.69 at 1e-10 */
+        }
+    }
+}
+
+/* The final shot's profile at 1e-10 (DOP853 nodes of degree 7) against a 1e-12 solve's; continuous at the
+   nodes; the DEM sampler's node masses exact for degree 7 (against composite Simpson); bit-identical
+   when solved again. */
+static void test_profile_dop853(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r, rr, r2;
+    vb_profile pr, pref;
+    double worst = 0.0, zw = 0.0, worst_mass = 0.0;
+    int j, q, high = 0;
+    (void)state;
+    g_below = VB__DOP853_BELOW_DEFAULT;
+    vb_profile_init(&pr, g_nodes[0], VB_MAX_STEPS);
+    vb_profile_init(&pref, g_nodes[1], VB_MAX_STEPS);
+    p.rtol = 1e-12;
+    assert_int_equal(vb_solve(&p, &rr, &pref), VB_OK);
+    p.rtol = 1e-10;
+    assert_int_equal(vb_solve(&p, &r, &pr), VB_OK);
+    assert_true(pr.count > 2);
+    for (j = 0; j < pr.count; ++j) {
+        const vb_profile_node *nd = &pr.nodes[j];
+        if (nd->c[5][0] != 0.0 || nd->c[6][0] != 0.0 || nd->c[7][0] != 0.0) ++high;
+        for (q = 0; q <= 10; ++q) {
+            double z = nd->z + nd->h * q / 10.0, e1, e2;
+            if (z > pr.z_c || z > pref.z_c) break;
+            assert_int_equal(vb_profile_eval(&pr, z, &e1, NULL), VB_OK);
+            assert_int_equal(vb_profile_eval(&pref, z, &e2, NULL), VB_OK);
+            if (fabs(e1 / e2 - 1.0) > worst) {
+                worst = fabs(e1 / e2 - 1.0);
+                zw = z;
+            }
+        }
+        if (j + 1 < pr.count) {
+            const vb_profile_node *nx = &pr.nodes[j + 1];
+            for (q = 0; q < 3; ++q)
+                VB_ASSERT_CLOSE(VB__DENSE_AT(nd->c, q, 1.0), nx->c[0][q], 4e-16, 1e-300,
+                                "a node's end is the next node's start");
+        }
+        if (j < pr.count - 1 && nd->z + nd->h < pr.z_c) {
+            /* composite Simpson, 2000 panels: its own error ~1e-14 relative on these smooth nodes */
+            double sum = 0.0, hs = nd->h / 2000.0, g = vb__dem_mass(&pr, nd->z, nd->h);
+            for (q = 0; q <= 2000; ++q) {
+                double e;
+                vb_profile_eval(&pr, nd->z + hs * q, &e, NULL);
+                sum += (q == 0 || q == 2000 ? 1.0 : q % 2 ? 4.0 : 2.0) * e;
+            }
+            sum *= hs / 3.0;
+            if (fabs(g / sum - 1.0) > worst_mass) worst_mass = fabs(g / sum - 1.0);
+        }
+    }
+    printf("measured: %d nodes (%d of degree 7), eta against the 1e-12 profile: worst relative error %.2e at z* "
+           "%.3g; node masses against Simpson %.1e\n",
+           pr.count, high, worst, zw, worst_mass);
+    assert_int_equal(high, pr.count);
+    VB_ASSERT_CLOSE(worst, 0.0, 0.0, 1e-8, "profile within 100 rtol of the reference (measured ~1e-9)");
+    VB_ASSERT_CLOSE(worst_mass, 0.0, 0.0, 1e-12, "4-point Gauss integrates a degree-7 node exactly");
+    /* determinism: the same solve again gives the same bits, nodes included */
+    vb_profile_init(&pref, g_nodes[1], VB_MAX_STEPS);
+    assert_int_equal(vb_solve(&p, &r2, &pref), VB_OK);
+    assert_true(r2.zm == r.zm && r2.Tm == r.Tm && r2.err_zm == r.err_zm && r2.work.n_rhs == r.work.n_rhs);
+    assert_int_equal(pref.count, pr.count);
+    assert_int_equal(memcmp(pref.nodes, pr.nodes, (size_t)pr.count * sizeof *pr.nodes), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1080,6 +1262,11 @@ int main(void)
         cmocka_unit_test(test_on_step_stop),
         cmocka_unit_test(test_counters),
         cmocka_unit_test(test_zero_atol),
+        cmocka_unit_test(test_dopri5_shots_unchanged),
+        cmocka_unit_test(test_shot_switch),
+        cmocka_unit_test(test_solve_with_and_without),
+        cmocka_unit_test(test_profile_dop853),
     };
+    g_below = VB__DOP853_BELOW_DEFAULT;
     return cmocka_run_group_tests_name("dop853", tests, NULL, NULL);
 }
