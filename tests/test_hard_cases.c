@@ -98,10 +98,11 @@ static void profile_quadrature(const vb_model *m, const vb_profile *prof, quad *
         fail_msg("the profile's last node [%.17g, %.17g] does not reach z_top %.17g", prof->nodes[prof->count - 1].z,
                  prof->nodes[prof->count - 1].z + prof->nodes[prof->count - 1].h, prof->z_top);
     for (i = 0; i < prof->count; ++i) {
-        double z0 = prof->nodes[i].z, z1 = fmin(z0 + prof->nodes[i].h, prof->z_top), dz = (z1 - z0) / 8.0;
+        /* 32 Simpson panels per node: DOP853's nodes (rtol <= 3e-7) are several times longer than DOPRI5's */
+        double z0 = prof->nodes[i].z, z1 = fmin(z0 + prof->nodes[i].h, prof->z_top), dz = (z1 - z0) / 32.0;
         double s[4] = {0, 0, 0, 0};
-        for (k = 0; k <= 8; ++k) {
-            double z = k == 8 ? z1 : z0 + k * dz, w = (k == 0 || k == 8) ? 1.0 : (k % 2 ? 4.0 : 2.0), eta, T;
+        for (k = 0; k <= 32; ++k) {
+            double z = k == 32 ? z1 : z0 + k * dz, w = (k == 0 || k == 32) ? 1.0 : (k % 2 ? 4.0 : 2.0), eta, T;
             int st = vb_profile_eval(prof, z, &eta, &T);
             if (st != VB_OK) fail_msg("vb_profile_eval(%g) = %s on [0, %g]", z, vb_status_name(st), prof->z_top);
             if (!isfinite(eta) || !isfinite(T) || !(eta >= 0.0) || !(eta < 0.25) || !(T > 0.0))
@@ -146,8 +147,8 @@ static void profile_quadrature(const vb_model *m, const vb_profile *prof, quad *
 }
 
 /* A solution: residuals, N, finiteness, work, and (with a profile) the independent quadratures. The
-   quadrature tolerance qtol = max(10 rtol, 1e-7): the profile is the final shot's 4th-order dense output,
-   accurate to about rtol; Simpson with 8 panels per step adds < 1e-9 here. */
+   quadrature tolerance qtol = max(10 rtol, 1e-7): the profile is the final shot's dense output (degree 4 or
+   7), accurate to about rtol; Simpson with 32 panels per node adds < 1e-9 here. */
 static void check_solution(const vb_params *p, const vb_result *r, int st, const vb_profile *prof, const char *what)
 {
     double tol = tol_of(p), rtol = p->rtol == 0.0 ? 1e-8 : p->rtol, qtol = fmax(10.0 * rtol, 1e-7);
