@@ -559,7 +559,9 @@ VB_API double vb_base_gradient(const vb_model *m, double eta0, double T0, double
    ================================================================================================ */
 typedef struct vb_profile_node {
     double z, h;
-    double c[8][3]; /* dense-output coefficients of eta, T*, T*' (vb_dense_step's form; c5..c7 = 0 for a quartic) */
+    double c[8][3]; /* dense-output coefficients of eta, T*, T*' in vb_dense_step's form: degree 7 from a
+                       DOP853 shot (a quartic fit would be far less accurate than the solve), c5..c7 = 0
+                       from a DOPRI5 one */
 } vb_profile_node;
 typedef struct vb_profile {
     vb_profile_node *nodes;
@@ -716,8 +718,8 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
 typedef double (*vb_uniform01_fn)(void *rng);
 
 /* The height z* whose share of the profile's grains below it is u in [0, 1]: the inverse of
-   F(z) = integral_0^z eta / integral eta, exact for the stored dense output (per-node 3-point Gauss is
-   exact for its quartic eta; Newton with bisection inside a node) and for an analytic tail (explicit; u = 1
+   F(z) = integral_0^z eta / integral eta, exact for the stored dense output (per-node 4-point Gauss is
+   exact for its eta of degree 4 or 7; Newton with bisection inside a node) and for an analytic tail (explicit; u = 1
    gives the height of the share 1 - DBL_EPSILON there, z_c + 36 T_c for an isothermal tail, rather than
    infinity). O(profile nodes) per call. */
 VB_API int vb_profile_sample_height(const vb_profile *prof, double u, double *z);
