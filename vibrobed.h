@@ -467,6 +467,15 @@ typedef enum vb_branch {
     VB_BRANCH_COUNT      /* the number of branches (not a branch) */
 } vb_branch;
 
+/* The integrator of the shots. Both are Dormand-Prince pairs: 5(4) is the cheaper at coarse tolerances,
+   8(5,3) at tight ones, held to the same accuracy (DOP853 runs at a quarter of rtol). */
+typedef enum vb_integrator {
+    VB_INTEGRATOR_AUTO = 0,   /* DOP853 for shots at rtol <= 3e-7, DOPRI5 above (the default) */
+    VB_INTEGRATOR_DOPRI5 = 1, /* DOPRI5 for every shot */
+    VB_INTEGRATOR_DOP853 = 2, /* DOP853 for every shot */
+    VB_INTEGRATOR_COUNT       /* the number of choices (not one) */
+} vb_integrator;
+
 typedef struct vb_params {
     double N;      /* number of grains (> 0) */
     double R;      /* cell radius R* = R/d (> 0.5) */
@@ -489,6 +498,7 @@ typedef struct vb_params {
     int lid;       /* 1: z_top is a real lid (the weight on it is physics); 0: z_top truncates an open cell,
                       and what that costs is part of err_zm, err_Tm (see vb_result.trunc_zm) */
     vb_branch branch; /* which of two solutions to return: the looser (default) or the denser */
+    vb_integrator integrator; /* the shots' integrator: auto (default), DOPRI5 or DOP853 */
 } vb_params;
 
 #define VB_ZTOP_OPEN 0.0   /* vb_params.z_top of an open cell */
@@ -2859,6 +2869,8 @@ VB_API const char *vb_params_problem(const vb_params *p)
     if ((int)p->second_check < VB_SECOND_NEVER || (int)p->second_check > VB_SECOND_ALWAYS)
         return "second_check must be auto (0), always (1) or never (-1)";
     if ((int)p->branch < 0 || (int)p->branch >= VB_BRANCH_COUNT) return "branch must be loose (0) or dense (1)";
+    if ((int)p->integrator < 0 || (int)p->integrator >= VB_INTEGRATOR_COUNT)
+        return "integrator must be auto (0), dopri5 (1) or dop853 (2)";
     return NULL;
 }
 
@@ -3271,29 +3283,29 @@ static void vb__shot_finish(const vb_model *m, const vb__shot_ctx *ctx, int even
 
 /* Which integrator a shot at rtol runs, and at what tolerance. DOP853 costs more per step but its steps
    grow faster as rtol falls: it wins at tight tolerances and loses at coarse ones. The two are not held to
-   one tolerance but to one accuracy: DOP853's internal tolerance is the one whose error in the shot's
-   outputs (J_end, M0, M1, M2) is no larger than DOPRI5's at rtol (bench/dop853.c measures both). A
-   definition before the include can override either (tests compare the two integrators that way). */
-#define VB__DOP853_BELOW_DEFAULT 3e-7 /* shots at rtol <= this run DOP853 (at 1e-6 DOPRI5 is still cheaper) */
-#ifndef VB__DOP853_BELOW
-#define VB__DOP853_BELOW VB__DOP853_BELOW_DEFAULT
-#endif
-#ifndef VB__DOP853_TOL
-#define VB__DOP853_TOL(rtol) vb__dop853_tol(rtol)
-#endif
-/* A quarter of rtol: at equal tolerance DOP853's error is the smaller at coarse rtol but up to about four
-   times DOPRI5's at the tightest (and on the Fourier law's beds), so the quarter covers every bed measured. */
-static double vb__dop853_tol(double rtol) { return 0.25 * rtol; }
+   one tolerance but to one accuracy: DOP853 runs at a quarter of rtol, where its error in the shot's
+   outputs (J_end, M0, M1, M2) is no larger than DOPRI5's at rtol on every bed measured (at equal tolerance
+   DOP853's error is the smaller at coarse rtol, but up to about four times DOPRI5's at the tightest and on
+   the Fourier law's beds; bench/dop853.c measures both). */
+#define VB__DOP853_BELOW 3e-7 /* auto: shots at rtol <= this run DOP853 (at 1e-6 DOPRI5 is still cheaper) */
+#define VB__DOP853_TOL_FACTOR 0.25
 
-/* One shot at an explicit integration tolerance (the solver climbs a ladder of tolerances). */
-static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_shot *out, vb_profile *prof)
+static int vb__uses_dop853(const vb_model *m, double rtol)
+{
+    return m->p.integrator == VB_INTEGRATOR_DOP853 || (m->p.integrator == VB_INTEGRATOR_AUTO && rtol <= VB__DOP853_BELOW);
+}
+
+/* One shot: the model's own choices (the tail's hand-over) follow rtol, the integrator (DOP853 if use853)
+   runs at itol. */
+static int vb__shoot_with(const vb_model *m, double rtol, int use853, double itol, double eta0, double T0,
+                          vb_shot *out, vb_profile *prof)
 {
     vb_ode_problem prob;
     vb_ode_options opt;
     vb_ode_report rep;
     vb__shot_ctx ctx;
-    double y[VB_NSTATE], zend, ie, J0, p0, A0, itol;
-    int st, open, use853 = rtol <= VB__DOP853_BELOW;
+    double y[VB_NSTATE], zend, ie, J0, p0, A0;
+    int st, open;
     if (!m || !out) return VB_ERR_INVALID_ARGUMENT;
     memset(out, 0, sizeof *out);
     out->eta0 = eta0;
@@ -3351,7 +3363,6 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
 
     /* eta falls by many decades: relative control only (tiny atol). The other scales come from the base.
        The model's own choices above (the tail's hand-over) follow rtol; the integrator's tolerance itol. */
-    itol = use853 ? VB__DOP853_TOL(rtol) : rtol;
     memset(&opt, 0, sizeof opt);
     opt.rtol = itol;
     opt.atol[VB_ETA] = 1e-280;
@@ -3381,6 +3392,13 @@ static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_
     vb__shot_finish(m, &ctx, rep.event, out, prof);
     if (prof) prof->valid = 1;
     return VB_OK;
+}
+
+/* One shot at an explicit tolerance (the solver climbs a ladder of tolerances), with its integrator. */
+static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_shot *out, vb_profile *prof)
+{
+    int use853 = m && vb__uses_dop853(m, rtol);
+    return vb__shoot_with(m, rtol, use853, use853 ? VB__DOP853_TOL_FACTOR * rtol : rtol, eta0, T0, out, prof);
 }
 
 VB_API int vb_shoot(const vb_model *m, double eta0, double T0, vb_shot *out, vb_profile *prof)

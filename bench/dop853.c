@@ -1,13 +1,11 @@
 /* DOPRI5 against DOP853 in vibrobed's shots and solves (bench_dop853, called from main.c).
    1. Single shots at a converged solution (eta0*, T0* of a solve at 1e-12): DOPRI5 at rtol, DOP853 at the
-      shot tolerance rtol and at the mapped one (vb__dop853_tol, via bench_d853_tol), against a DOP853 shot at 1e-14 with the same
+      shot tolerance rtol and at the mapped one (bench_d853_factor rtol), against a DOP853 shot at 1e-14 with the same
       rtol for the model's own choices (the open cell's hand-over): the largest relative error of J_end (per
       J0) and of M0, M1, M2, and the RHS of each. The mapping holds where "853 map / 5" stays <= 1.
-   2. Whole solves at rtol 1e-6 ... 1e-10, DOPRI5 only ("before": VB__DOP853_BELOW < 0) and as shipped
-      ("after"): RHS and median ms per solve, the true errors of z_m*, T_m* against a solve at 1e-12, the
-      estimates err_zm, err_Tm and whether they bound the true error.
-   The switch and the tolerance are read through bench_d853_below and bench_d853_fixtol (main.c defines
-   VB__DOP853_BELOW and VB__DOP853_TOL from them before including the implementation). */
+   2. Whole solves at rtol 1e-6 ... 1e-10, DOPRI5 only ("before": vb_params.integrator = VB_INTEGRATOR_DOPRI5)
+      and as shipped ("after", auto): RHS and median ms per solve, the true errors of z_m*, T_m* against a
+      solve at 1e-12, the estimates err_zm, err_Tm and whether they bound the true error. */
 #include "bench.h"
 
 #include <math.h>
@@ -53,28 +51,26 @@ static double shot_err(const vb_shot *a, const vb_shot *ref)
     return e;
 }
 
-/* one shot with the given switch and fixed tolerance (0: the mapping) */
-static void d853_shot(vb_model *m, double rtol, double below, double fixtol, double eta0, double T0, vb_shot *sh)
+/* one shot at model rtol rtol, by DOP853 (use853) or DOPRI5, at tolerance itol */
+static void d853_shot(vb_model *m, double rtol, int use853, double itol, double eta0, double T0, vb_shot *sh)
 {
-    bench_d853_below = below;
-    bench_d853_fixtol = fixtol;
     m->p.rtol = rtol;
-    vb_shoot(m, eta0, T0, sh, NULL);
+    bench_shoot_with(m, use853, itol, eta0, T0, sh);
 }
 
 typedef struct d853_ctx {
     vb_params p;
-    double below;
+    vb_integrator integrator;
 } d853_ctx;
 
 static void d853_solve_fn(void *ctx, bench_solve *out)
 {
     d853_ctx *c = (d853_ctx *)ctx;
     vb_result r;
-    bench_d853_below = c->below;
-    bench_d853_fixtol = 0.0;
+    vb_params p = c->p;
+    p.integrator = c->integrator;
     memset(out, 0, sizeof *out);
-    out->status = vb_solve(&c->p, &r, NULL);
+    out->status = vb_solve(&p, &r, NULL);
     out->zm = r.zm;
     out->Tm = r.Tm;
     out->err_zm = r.err_zm;
@@ -87,20 +83,18 @@ void bench_dop853(int quick)
 {
     static const double shot_tols[] = {1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11};
     static const double solve_tols[] = {1e-6, 3e-7, 1e-7, 1e-8, 1e-10};
-    const double shipped = bench_d853_below;
+    const double shipped = bench_d853_below(), factor = bench_d853_factor();
     d853_bed beds[8];
     int nb = d853_beds(beds), b, k, w;
     double worst_map = 0.0, lr = 0.0, lt = 0.0;
     int n_log = 0, bounded = 0, points = 0;
     printf("\nDOPRI5 / DOP853 (bench/dop853.c): shots at the solution, DOP853 from rtol <= %.0e at tol %.2g rtol\n",
-           shipped, bench_d853_tol(1.0));
+           shipped, factor);
     for (b = 0; b < nb; ++b) {
         vb_model m;
         vb_result ref;
         vb_params p = beds[b].p;
         p.rtol = 1e-12;
-        bench_d853_below = shipped;
-        bench_d853_fixtol = 0.0;
         if (vb_solve(&p, &ref, NULL) != VB_OK || vb_model_init(&m, &p) != VB_OK) {
             printf("  %s: reference solve failed\n", beds[b].name);
             continue;
@@ -110,10 +104,10 @@ void bench_dop853(int quick)
         for (k = 0; k < (int)(sizeof shot_tols / sizeof shot_tols[0]); ++k) {
             double r = shot_tols[k], e5, e1, em;
             vb_shot sr, s5, s1, sm;
-            d853_shot(&m, r, 1.0, 1e-14, ref.eta0, ref.T0, &sr);
-            d853_shot(&m, r, -1.0, 0.0, ref.eta0, ref.T0, &s5);
-            d853_shot(&m, r, 1.0, r, ref.eta0, ref.T0, &s1);
-            d853_shot(&m, r, 1.0, 0.0, ref.eta0, ref.T0, &sm);
+            d853_shot(&m, r, 1, 1e-14, ref.eta0, ref.T0, &sr);
+            d853_shot(&m, r, 0, r, ref.eta0, ref.T0, &s5);
+            d853_shot(&m, r, 1, r, ref.eta0, ref.T0, &s1);
+            d853_shot(&m, r, 1, factor * r, ref.eta0, ref.T0, &sm);
             e5 = shot_err(&s5, &sr);
             e1 = shot_err(&s1, &sr);
             em = shot_err(&sm, &sr);
@@ -131,9 +125,9 @@ void bench_dop853(int quick)
         bench_solve ref, ref5;
         c.p = beds[b].p;
         c.p.rtol = 1e-12;
-        c.below = shipped;
+        c.integrator = VB_INTEGRATOR_AUTO;
         d853_solve_fn(&c, &ref);
-        c.below = -1.0;
+        c.integrator = VB_INTEGRATOR_DOPRI5;
         d853_solve_fn(&c, &ref5);
         if (ref.status != VB_OK || ref5.status != VB_OK) {
             printf("  %s: reference solve failed\n", beds[b].name);
@@ -150,7 +144,7 @@ void bench_dop853(int quick)
                 bench_solve out;
                 int reps, ok;
                 double ez, eT;
-                c.below = w == 0 ? -1.0 : shipped;
+                c.integrator = w == 0 ? VB_INTEGRATOR_DOPRI5 : VB_INTEGRATOR_AUTO;
                 ms[w] = 1e3 * bench_time_solve(d853_solve_fn, &c, &out, quick ? 0.01 : 0.05, 3, 200, &reps);
                 rhs[w] = out.n_rhs;
                 ez = fabs(out.zm - ref.zm);
@@ -173,8 +167,6 @@ void bench_dop853(int quick)
             }
         }
     }
-    bench_d853_below = shipped;
-    bench_d853_fixtol = 0.0;
     printf("  ==> DOP853: after/before at rtol 1e-8 and 1e-10, geometric mean over the beds: %.2fx RHS, %.2fx time;"
            " estimates bound the true error at %d of %d points\n",
            n_log ? exp(lr / n_log) : 0.0, n_log ? exp(lt / n_log) : 0.0, bounded, points);

@@ -12,10 +12,6 @@
    Times are medians of repeated solves (>= 50 ms per point, >= 5 solves unless one solve takes >= 150 ms). */
 #define _POSIX_C_SOURCE 199309L
 #define VIBROBED_IMPLEMENTATION
-/* the shots' integrator switch and DOP853 tolerance as variables, for bench/dop853.c */
-extern double bench_d853_below, bench_d853_fixtol;
-#define VB__DOP853_BELOW bench_d853_below
-#define VB__DOP853_TOL(rtol) (bench_d853_fixtol > 0.0 ? bench_d853_fixtol : vb__dop853_tol(rtol))
 #include "bench.h"
 
 #include <gsl/gsl_errno.h>
@@ -25,8 +21,14 @@ extern double bench_d853_below, bench_d853_fixtol;
 #include <string.h>
 #include <time.h>
 
-double bench_d853_below = VB__DOP853_BELOW_DEFAULT, bench_d853_fixtol = 0.0;
-double bench_d853_tol(double rtol) { return vb__dop853_tol(rtol); }
+/* For bench/dop853.c: one shot with its integrator and tolerance chosen (the implementation is in this
+   file), and the library's own choice. */
+int bench_shoot_with(const vb_model *m, int use853, double itol, double eta0, double T0, vb_shot *sh)
+{
+    return vb__shoot_with(m, m->p.rtol, use853, itol, eta0, T0, sh, NULL);
+}
+double bench_d853_below(void) { return VB__DOP853_BELOW; }
+double bench_d853_factor(void) { return VB__DOP853_TOL_FACTOR; }
 
 /* ---------------------------------------------------------------------------------------------- */
 typedef struct bench_case {

@@ -344,7 +344,7 @@ typedef enum { K_NUM, K_FLAG, K_CHOICE, K_TEXT } opt_kind;
 
 enum { /* where a parsed value goes in cli_args */
     S_N, S_R, S_V, S_E, S_EW, S_EB, S_FLUX, S_INPUT, S_EOS, S_TOP, S_ZTOP, S_LID, S_RTOL, S_PRESET, S_SECOND,
-    S_BRANCH, S_GUESS, S_REPEAT, S_BULK, S_D, S_RDIM, S_FREQ, S_AMP, S_G, S_HDIM, S_DZ, S_FORMAT, S_NOHEADER,
+    S_BRANCH, S_INTEGRATOR, S_GUESS, S_REPEAT, S_BULK, S_D, S_RDIM, S_FREQ, S_AMP, S_G, S_HDIM, S_DZ, S_FORMAT, S_NOHEADER,
     S_T, S_ZM, S_TM, S_OUT, S_FORCE, S_RHO, S_M, S_SEED, S_NLIST, S_VLIST, S_CSV, S_FIT, S_IGNORED, S_COUNT
 };
 
@@ -370,6 +370,7 @@ static const char *const TOP_NAMES[] = {"hydro", "knudsen-v", "knudsen-r", NULL}
 static const char *const PRESET_NAMES[] = {"default", "fast", "precise", "paper", NULL};
 static const char *const SECOND_NAMES[] = {"auto", "always", "never", NULL}; /* vb_second_check 0, 1, -1 */
 static const char *const BRANCH_NAMES[] = {"loose", "dense", NULL};
+static const char *const INTEGRATOR_NAMES[] = {"auto", "dopri5", "dop853", NULL};
 static const char *const FORMAT_NAMES[] = {"csv", "json", NULL};
 
 #define O_NUM(n, c, s, f, m, d, h) {n, c, K_NUM, s, f, 0, 0, m, d, h, NULL}
@@ -422,6 +423,9 @@ static const cli_option OPTIONS[] = {
              "says when a search could find one), always, or never (the cheapest solve)"),
     O_CHOICE("--branch", MODEL, S_BRANCH, BRANCH_NAMES, "WHICH", "loose",
              "which of two solutions to return near the bed's capacity"),
+    O_CHOICE("--integrator", MODEL, S_INTEGRATOR, INTEGRATOR_NAMES, "ODE", "auto",
+             "the shots' integrator: auto (Dormand-Prince 8(5,3) for shots at rtol <= 3e-7, 5(4) above), "
+             "dopri5 or dop853 for every shot"),
     O_TEXT("--guess", MODEL, S_GUESS, "ETA0,T0[,J00,J01,J10,J11]", NULL,
            "warm start from a previous solve's eta0 and T0 (0 < ETA0 < 1/4, T0 > 0), optionally with its "
            "four jac numbers"),
@@ -746,6 +750,7 @@ static int model_params(const cli_args *a, vb_params *p)
     p->top = (vb_top)a->choice[S_TOP];
     p->second_check = second[a->choice[S_SECOND]];
     p->branch = (vb_branch)a->choice[S_BRANCH];
+    p->integrator = (vb_integrator)a->choice[S_INTEGRATOR];
     p->lid = a->given[S_LID];
     if (a->given[S_GUESS] && !parse_guess(a->text[S_GUESS], p))
         return fail("invalid_argument", "option --guess needs ETA0,T0 (0 < ETA0 < 1/4, T0 > 0) or ETA0,T0,J00,J01,J10,J11");

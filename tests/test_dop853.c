@@ -1,6 +1,3 @@
-/* the shots' integrator switch as a variable: the solver tests run each bed with DOP853 and without */
-static double g_below;
-#define VB__DOP853_BELOW g_below
 #define VIBROBED_IMPLEMENTATION
 #include "vibrobed.h"
 #include "vb_test.h"
@@ -1064,29 +1061,35 @@ static void test_zero_atol(void **state)
    ------------------------------------------------------------------------------------------------ */
 static vb_profile_node g_nodes[2][VB_MAX_STEPS];
 
-/* Shots and solves that still run DOPRI5 (every shot at rtol >= 1e-6) give the bits of the library before
-   DOP853 came in (recorded with the same flags as make test: -O1 -ffp-contract=off), profiles included. */
+/* Auto runs DOPRI5 for shots above 3e-7: at rtol 1e-6 a solve is the DOPRI5-only solve bit for bit, profile
+   included, and its nodes are quartics (c5..c7 = 0); at 1e-8 the final shot's nodes are DOP853's. */
 static void test_dopri5_shots_unchanged(void **state)
 {
     vb_params p = vb_params_default();
-    vb_result r;
-    vb_profile pr;
-    vb_model m;
-    vb_shot sh;
-    double eta, T;
+    vb_result ra, r5;
+    vb_profile pa, p5;
+    double ea, Ta, e5, T5;
+    int j, high = 0;
     (void)state;
-    vb_profile_init(&pr, g_nodes[0], VB_MAX_STEPS);
+    vb_profile_init(&pa, g_nodes[0], VB_MAX_STEPS);
+    vb_profile_init(&p5, g_nodes[1], VB_MAX_STEPS);
     p.rtol = 1e-6;
-    assert_int_equal(vb_solve(&p, &r, &pr), VB_OK);
-    assert_int_equal(vb_profile_eval(&pr, 3.0, &eta, &T), VB_OK);
-    assert_true(r.zm == 0x1.3078a62900eabp+2 && r.Tm == 0x1.d8de4683dd347p+1);
-    assert_true(eta == 0x1.282521299148cp-4 && T == 0x1.c55547bc1f98dp+1);
-    assert_int_equal(r.work.n_rhs, 1496);
-    p.rtol = 1e-5;
-    assert_int_equal(vb_model_init(&m, &p), VB_OK);
-    assert_int_equal(vb_shoot(&m, 0.09, 4.4, &sh, NULL), VB_OK);
-    assert_true(sh.J_end == 0x1.51107730d7b1cp-5 && sh.y_end[VB_M1] == 0x1.52286ca9a98c5p+1);
-    assert_int_equal(sh.n_rhs, 140);
+    assert_int_equal(vb_solve(&p, &ra, &pa), VB_OK);
+    p.integrator = VB_INTEGRATOR_DOPRI5;
+    assert_int_equal(vb_solve(&p, &r5, &p5), VB_OK);
+    assert_true(ra.zm == r5.zm && ra.Tm == r5.Tm && ra.work.n_rhs == r5.work.n_rhs);
+    assert_int_equal(vb_profile_eval(&pa, 3.0, &ea, &Ta), VB_OK);
+    assert_int_equal(vb_profile_eval(&p5, 3.0, &e5, &T5), VB_OK);
+    assert_true(ea == e5 && Ta == T5);
+    for (j = 0; j < pa.count; ++j)
+        if (pa.nodes[j].c[5][0] != 0.0 || pa.nodes[j].c[6][0] != 0.0 || pa.nodes[j].c[7][0] != 0.0) ++high;
+    assert_int_equal(high, 0);
+    p.integrator = VB_INTEGRATOR_AUTO;
+    p.rtol = 1e-8;
+    assert_int_equal(vb_solve(&p, &ra, &pa), VB_OK);
+    for (j = 0; j < pa.count; ++j)
+        if (pa.nodes[j].c[5][0] != 0.0 || pa.nodes[j].c[6][0] != 0.0 || pa.nodes[j].c[7][0] != 0.0) ++high;
+    assert_true(high > pa.count / 2);
 }
 
 /* Which integrator a shot ran shows in its RHS count: DOPRI5 6 per attempt, DOP853 (with the shot's events)
@@ -1100,12 +1103,19 @@ static void test_shot_switch(void **state)
     p.rtol = 1e-8;
     assert_int_equal(vb_model_init(&m, &p), VB_OK);
     assert_int_equal(vb_shoot(&m, 0.09, 4.4, &sh, NULL), VB_OK);
-    assert_true(1e-8 <= VB__DOP853_BELOW_DEFAULT);
     VB_ASSERT_CLOSE((double)sh.n_rhs, 2.0 + 15.0 * sh.n_steps + 11.0 * sh.n_rejected, 0.0, 0.0, "DOP853 at 1e-8");
     m.p.rtol = 1e-6;
     assert_int_equal(vb_shoot(&m, 0.09, 4.4, &sh, NULL), VB_OK);
-    assert_true(1e-6 > VB__DOP853_BELOW_DEFAULT);
     VB_ASSERT_CLOSE((double)sh.n_rhs, 2.0 + 6.0 * (sh.n_steps + sh.n_rejected), 0.0, 0.0, "DOPRI5 at 1e-6");
+    m.p.integrator = VB_INTEGRATOR_DOP853; /* forced either way */
+    assert_int_equal(vb_shoot(&m, 0.09, 4.4, &sh, NULL), VB_OK);
+    VB_ASSERT_CLOSE((double)sh.n_rhs, 2.0 + 15.0 * sh.n_steps + 11.0 * sh.n_rejected, 0.0, 0.0, "DOP853 forced");
+    m.p.integrator = VB_INTEGRATOR_DOPRI5;
+    m.p.rtol = 1e-8;
+    assert_int_equal(vb_shoot(&m, 0.09, 4.4, &sh, NULL), VB_OK);
+    VB_ASSERT_CLOSE((double)sh.n_rhs, 2.0 + 6.0 * (sh.n_steps + sh.n_rejected), 0.0, 0.0, "DOPRI5 forced");
+    p.integrator = (vb_integrator)3;
+    assert_int_equal(vb_model_init(&m, &p), VB_ERR_INVALID_ARGUMENT);
 }
 
 typedef struct solver_bed {
@@ -1149,15 +1159,14 @@ static void test_solve_with_and_without(void **state)
     for (b = 0; b < (int)(sizeof g_beds / sizeof g_beds[0]); ++b) {
         vb_params p = bed_params(&g_beds[b], 1e-12);
         vb_result ref, r8, r5;
-        g_below = VB__DOP853_BELOW_DEFAULT;
         assert_int_equal(vb_solve(&p, &ref, NULL), VB_OK);
         for (k = 0; k < 2; ++k) {
             p.rtol = tols[k];
-            g_below = VB__DOP853_BELOW_DEFAULT;
+            p.integrator = VB_INTEGRATOR_AUTO;
             assert_int_equal(vb_solve(&p, &r8, NULL), VB_OK);
-            g_below = -1.0;
+            p.integrator = VB_INTEGRATOR_DOPRI5;
             assert_int_equal(vb_solve(&p, &r5, NULL), VB_OK);
-            g_below = VB__DOP853_BELOW_DEFAULT;
+            p.integrator = VB_INTEGRATOR_AUTO;
             printf("measured: %-20s rtol %.0e: RHS %ld -> %ld (%.2f); z_m* err %.1e (est %.1e), T_m* err %.1e "
                    "(est %.1e); DOPRI5 only: %.1e, %.1e\n",
                    g_beds[b].name, tols[k], r5.work.n_rhs, r8.work.n_rhs, (double)r8.work.n_rhs / r5.work.n_rhs,
@@ -1185,7 +1194,6 @@ static void test_profile_dop853(void **state)
     double worst = 0.0, zw = 0.0, worst_mass = 0.0;
     int j, q, high = 0;
     (void)state;
-    g_below = VB__DOP853_BELOW_DEFAULT;
     vb_profile_init(&pr, g_nodes[0], VB_MAX_STEPS);
     vb_profile_init(&pref, g_nodes[1], VB_MAX_STEPS);
     p.rtol = 1e-12;
@@ -1267,6 +1275,5 @@ int main(void)
         cmocka_unit_test(test_solve_with_and_without),
         cmocka_unit_test(test_profile_dop853),
     };
-    g_below = VB__DOP853_BELOW_DEFAULT;
     return cmocka_run_group_tests_name("dop853", tests, NULL, NULL);
 }
