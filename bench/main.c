@@ -587,7 +587,7 @@ static FILE *open_csv(const char *dir, const char *name)
     return f;
 }
 
-/* Issue 4: a warm-started sweep (vb_sweep) against independent cold solves of the same grid, per solve. */
+/* A warm-started sweep (vb_sweep) against independent cold solves of the same grid, per solve. */
 static void print_sweep(int quick)
 {
     static const double N[4] = {350, 500, 700, 1000}, V[6] = {0.74, 0.9008, 1.0616, 1.2224, 1.3832, 1.544};

@@ -1,4 +1,4 @@
-/* A controller loop (issue 7): hold the bed height z_m* = 4.75 while grains
+/* A controller loop: hold the bed height z_m* = 4.75 while grains
    are added or drained, by warm-started inverse solves; print the base velocity V* and the amplitude A0 a
    50 Hz shaker needs for 5 mm grains, with each step's cost.
      cc -std=c99 -O2 -I. examples/controller.c -lm */

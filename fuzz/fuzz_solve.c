@@ -1,4 +1,4 @@
-/* libFuzzer target over the public solve API (issue 6): vb_solve on parameters decoded from the input
+/* libFuzzer target over the public solve API: vb_solve on parameters decoded from the input
    (NaN, infinities, signed zeros, denormals, huge and tiny values, raw bit patterns, and in-range beds),
    the closures, vb_energy_input_eval, vb_params_from_physical, vb_shoot and vb_profile_eval.
 

@@ -1,4 +1,4 @@
-# Examples of issue 7: a controller loop, use from C++ and an OpenMP sweep. `make examples` builds and runs both (each exits
+# Examples: a controller loop, use from C++ and an OpenMP sweep. `make examples` builds and runs both (each exits
 # non-zero on a failure: the C++ one if a solve fails, the sweep if a parallel result differs from the serial one).
 CXX ?= c++
 OMPFLAGS ?= -fopenmp

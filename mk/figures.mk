@@ -1,4 +1,4 @@
-# The paper's Figures 2-8 and Table 2 (issue 4): `make figures` writes CSV data, PNGs, table2.md and knudsen.md
+# The paper's Figures 2-8 and Table 2: `make figures` writes CSV data, PNGs, table2.md and knudsen.md
 # into $(BUILD)/figures from build/vibrobed (examples/figures/paper_figures.sh; gnuplot scripts beside it).
 # Installs gnuplot-nox with apt-get if gnuplot is missing. `make figures-docs` refreshes the copies in docs/figures.
 FIG_DIR := $(BUILD)/figures
@@ -6,7 +6,7 @@ FIG_DIR := $(BUILD)/figures
 .PHONY: figures figures-paper figures-docs figure1
 figures: figures-paper figure1
 
-# The paper's Figure 1: I_e* against T* for Warr-Huntley, Richman and the exact sinusoidal base (issue 3).
+# The paper's Figure 1: I_e* against T* for Warr-Huntley, Richman and the exact sinusoidal base.
 $(FIG_DIR)/figure1: examples/figures/figure1.c vibrobed.h
 	@mkdir -p $(FIG_DIR)
 	$(CC) $(WARN) -O2 -I. -o $@ examples/figures/figure1.c -lm

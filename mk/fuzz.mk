@@ -1,4 +1,4 @@
-# Fuzzing (issue 6): libFuzzer targets over the solve API (fuzz/fuzz_solve.c) and the CLI's argument parser
+# Fuzzing: libFuzzer targets over the solve API (fuzz/fuzz_solve.c) and the CLI's argument parser
 # (fuzz/fuzz_cli.c, linking examples/vibrobed_cli.c built with -Dmain=vibrobed_cli_main), under ASan and UBSan.
 # Needs clang and its fuzzer runtime (Debian: apt-get install clang libclang-rt-14-dev).
 #

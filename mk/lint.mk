@@ -1,4 +1,4 @@
-# Static and dynamic checks (issue 6): `make lint`
+# Static and dynamic checks: `make lint`
 #   1. cppcheck on the header's implementation (a generated .c that includes vibrobed.h with
 #      VIBROBED_IMPLEMENTATION), every preprocessor configuration; enforced: cppcheck's errors and its
 #      warning, portability and performance checks (style checks such as variableScope are not enforced:

@@ -1,4 +1,4 @@
-/* Embedding (issue 7): the inverse solve, the amplitude, the height sampler and the DEM initializer. */
+/* Embedding: the inverse solve, the amplitude, the height sampler and the DEM initializer. */
 #define VIBROBED_IMPLEMENTATION
 #include "vibrobed.h"
 #include "vb_test.h"
@@ -33,7 +33,7 @@ static double rng_bad(void *user) /* returns 1.0, outside [0, 1) */
    Inverse problem
    ------------------------------------------------------------------------------------------------ */
 
-/* The issue's criterion: V* = 1.142 recovered from the z_m* it produces, to 1e-6 (relative), cold and from
+/* The criterion: V* = 1.142 recovered from the z_m* it produces, to 1e-6 (relative), cold and from
    guesses on either side. The forward z_m* is good to ~5e-10 relative (README), d ln z_m* / d ln V* ~ 1.3,
    and Brent stops within rtol = 1e-8 in ln V*: the error budget is ~1e-8, so 1e-6 has a wide margin. */
 static void test_target_recovers_V_from_zm(void **state)
@@ -49,7 +49,7 @@ static void test_target_recovers_V_from_zm(void **state)
         vb_params q = p;
         q.V = 7.0; /* ignored: the unknown */
         assert_int_equal(vb_solve_target(&q, VB_TARGET_ZM, r0.zm, guesses[i], &op, &r), VB_OK);
-        VB_ASSERT_CLOSE(op.V, 1.142, 1e-6, 0, "issue 7: V* recovered to 1e-6");
+        VB_ASSERT_CLOSE(op.V, 1.142, 1e-6, 0, "V* recovered to 1e-6");
         VB_ASSERT_CLOSE(r.zm, r0.zm, 1e-8, 0, "the answer's z_m* is the target to the solve tolerance");
         assert_int_equal(r.status, VB_OK);
         assert_true(op.guess_eta0 == r.eta0 && op.guess_T0 == r.T0);
@@ -387,7 +387,7 @@ static void test_dem_dense_bed(void **state)
     check_no_overlap(xyz, M, 1.0, p.R);
 }
 
-/* The issue's statistical criterion on 1e5 sampled particles (a bed of N = 1e5 in R* = 14 sqrt(1e5/700),
+/* The statistical criterion on 1e5 sampled particles (a bed of N = 1e5 in R* = 14 sqrt(1e5/700),
    the paper's grains per area, hashed-grid placement): binned heights against the profile's shares by a
    per-bin 5-sigma binomial test and a chi-square 5-sigma test, and in each bin the velocities' mean square
    against the eta-weighted T*: E[|v|^2/(g d)] = 3 <T*>, Var = 15 <T*^2> - 9 <T*>^2 (|v|^2 = T* chi^2_3). */

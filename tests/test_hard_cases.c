@@ -1,4 +1,4 @@
-/* Hard cases (issue 6): dense beds at and beyond the most grains the cell holds, nearly and exactly elastic
+/* Hard cases: dense beds at and beyond the most grains the cell holds, nearly and exactly elastic
    grains, the isothermal e = e_w = 1 bed against its analytic solution, very dilute and very hot beds, a base
    too weak for the bed, very wide and narrow cells, short and tall z_top, extreme tolerances.
 
@@ -560,7 +560,7 @@ static void test_dense_second_solution_hard(void **state)
     p.eos = VB_EOS_IDEAL;
     check_reported_second(p, 0, "Jenkins, ideal gas, R* = 4.44, N = 148.3");
     /* a second at its branch's very end (eta_max 0.2499994): the coarse shots of a warm start collapse 1e-5
-       away from it, so that warm start must switch to finer shots (a review found it fell back to the
+       away from it, so that warm start must switch to finer shots (it once fell back to the
        cold search and returned the first solution) */
     p = vb_paper_params();
     p.N = 1529.92;
@@ -575,7 +575,7 @@ static void test_dense_second_solution_hard(void **state)
 }
 
 /* No false second. At loose tolerances the search once came back along its own path where the curve ends
-   (V* = 3, N = 2000: eta_max 0.14, a single solution, checked by a scan of T0* by the review that found
+   (V* = 3, N = 2000: eta_max 0.14, a single solution, checked by a scan of T0* that found
    it) and reported the first solution as a second one, 5e-5 away; and a Knudsen top with "always". */
 static void test_dense_no_false_second(void **state)
 {
@@ -878,7 +878,7 @@ static void test_tolerances(void **state)
     expect_error(&p, VB_ERR_INVALID_ARGUMENT, "rtol = 0.1");
 }
 
-/* Slow Newton at full tolerance (a review's random search): Jenkins + Richman, ideal gas, a wide nearly elastic
+/* Slow Newton at full tolerance (found by a random search): Jenkins + Richman, ideal gas, a wide nearly elastic
    cell. Newton shrinks |F| only ~4x per step here, so one full-tolerance step that does not halve |F| is no
    stall; the polish must go on (it used to give up at rtol 2.07e-8 and 2.28e-8, and the nested fallback failed
    too). Every rtol in the band must solve, to the same bed: z_m* within 1e-7 relative of the 1.56e-8 one

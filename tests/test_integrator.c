@@ -830,7 +830,7 @@ static void test_event_narrow_dip(void **state)
 
 /* A cubic that is 1 at both ends and the middle of one step: y' = -30 (3t^2 - 3t + 1/2), y(0) = 1, so
    y = 1 - 30 (t^3 - 1.5 t^2 + 0.5 t), zero at t = 0.0890384251 (bisection). A screen from the start, middle
-   and end alone would see 1, 1, 1 and miss it (a review found this); the probes at 1/3 and 2/3 see the sign
+   and end alone would see 1, 1, 1 and miss it (this once happened); the probes at 1/3 and 2/3 see the sign
    change. One step (h0 = 1; DOPRI5 integrates a cubic exactly), event in either direction. */
 static int rhs_cubic(void *u, double t, const double *y, double *d)
 {

@@ -1,4 +1,4 @@
-/* The Knudsen tops of section 5 (issue 4): z_c is where eta meets the criterion (and not earlier); the tail's
+/* The Knudsen tops of section 5: z_c is where eta meets the criterion (and not earlier); the tail's
    analytic integrals agree with a numerical integration of the tail; N, z_m* and T_m* include the tail; the
    flux at z_c equals the tail's wall loss (and the energy balance closes over the whole bed); the profile is
    continuous at z_c and defined above z_top; the radial criterion changes z_m* and T_m* by < 3 % for
@@ -220,7 +220,7 @@ static void test_continuity_and_above_ztop(void **state)
 }
 
 /* Section 6: "The radial limit changes these properties only slightly (less than 3 %)" - for N >= 700, the
-   issue's reading - at the three V* of Table 1 and N = 700, 1000. The vertical criterion, for contrast, changes
+   paper's reading - at the three V* of Table 1 and N = 700, 1000. The vertical criterion, for contrast, changes
    z_m* most at the lowest V* (its z_c is lowest there). */
 static void test_radial_under_3_percent(void **state)
 {
@@ -339,7 +339,7 @@ static void test_knudsen_gap(void **state)
     check_gap_bed(p, 5000.0, 5853.0, 7000.0, 0);
 }
 
-/* N(eta0) need not be monotone with a Knudsen top: for this bed (found by a review's random search) it crosses
+/* N(eta0) need not be monotone with a Knudsen top: for this bed (found by a random search) it crosses
    N smoothly at eta0 0.0072573 (z_c 5.7075), drops where z_c reaches z_top and jumps again near eta0 0.0195,
    where the coarse search lands. The jump must not cut the search short (knudsen_gap is only a verdict on a
    search that failed), and Newton does not start from the jump before the full search has had its turn (from

@@ -1,4 +1,4 @@
-/* Sweeps and scaling laws (section 6, issue 4): vb_sweep equals independent cold solves point by point and costs
+/* Sweeps and scaling laws (section 6): vb_sweep equals independent cold solves point by point and costs
    less; vb_scaling_fit recovers known exponents exactly from a synthetic power-law grid, its standard errors
    match an independent closed form, it skips failed points, and it rejects grids it cannot fit; on the paper's
    grid the exponents are finite and near Table 2; with e_w = 1 every bed is hotter and taller (Figure 8). */

@@ -8,7 +8,7 @@ static const double TABLE1_ZM[3] = {2.69, 4.76, 7.45}, TABLE1_TM[3] = {1.72, 3.7
 
 static vb_profile_node nodes[VB_MAX_STEPS];
 
-/* Brey + Warr-Huntley reproduce the paper's Table 1 model columns within 1 % (the issue's bound; the
+/* Brey + Warr-Huntley reproduce the paper's Table 1 model columns within 1 % (the bound; the
    printed values have 3 significant figures, so 0.2 % of the gap is rounding alone). */
 static void test_table1(void **state)
 {

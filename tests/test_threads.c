@@ -1,4 +1,4 @@
-/* Threads and determinism (issue 6): four threads solving different beds, and the same bed, at once give
+/* Threads and determinism: four threads solving different beds, and the same bed, at once give
    results identical bit for bit to the same solves run serially; repeated runs of one solve are identical;
    and floating-point exceptions (invalid, divide-by-zero, overflow) are trapped around normal solves, where
    none may occur.

@@ -1,5 +1,5 @@
 # Figure 1 of the paper, redrawn: I_e* against T* for V* = 0.2 ... 1.6, e_b = 0.91.
-# (a) Warr-Huntley (triangle), (b) Richman, (c) the exact sinusoidal base (this issue), (d) sine vs triangle.
+# (a) Warr-Huntley (triangle), (b) Richman, (c) the exact sinusoidal base , (d) sine vs triangle.
 # Usage: figure1 > figure1.csv && gnuplot figure1.gp   (writes figure1.png)
 set datafile separator ","
 set terminal pngcairo size 1500,1100 font ",11"
@@ -20,7 +20,7 @@ set title "(a) Warr and Huntley: triangular base, velocity +-V^*"
 plot for [i=1:8] "figure1.csv" using 1:(abs($2 - word(Vs, i) + 0) < 1e-9 ? $3 : 1/0) with lines lw 2 lc rgb col(i) title "V^* = ".word(Vs, i)
 set title "(b) Richman: Gaussian boundary velocity, variance V^{*2}"
 plot for [i=1:8] "figure1.csv" using 1:(abs($2 - word(Vs, i) + 0) < 1e-9 ? $4 : 1/0) with lines lw 2 lc rgb col(i) title "V^* = ".word(Vs, i)
-set title "(c) sinusoidal base A_0 sin(wt), rms velocity V^* = A_0 w/sqrt(2 g d) (exact, this issue)"
+set title "(c) sinusoidal base A_0 sin(wt), rms velocity V^* = A_0 w/sqrt(2 g d) (exact)"
 plot for [i=1:8] "figure1.csv" using 1:(abs($2 - word(Vs, i) + 0) < 1e-9 ? $5 : 1/0) with lines lw 2 lc rgb col(i) title "V^* = ".word(Vs, i)
 set title "(d) sine / triangle at equal rms velocity: I_e^*(sine)/I_e^*(WH) against T^*/V^{*2}"
 set xlabel "T^*/V^{*2}"

@@ -13,7 +13,7 @@ mkdir -p "$OUT"
 VSTAR="0.74 1.142 1.544"                 # Table 1 / Figures 2-3
 GRID_N="350,500,700,1000"                # Figures 5-8 and Table 2
 GRID_V_FIG="0.74:1.544:9"                # Figures 5-8: a finer V* grid for the curves
-GRID_V_TAB="0.74:1.544:6"                # Table 2 and the Knudsen summary: the grid the issue names
+GRID_V_TAB="0.74:1.544:6"                # Table 2 and the Knudsen summary: the paper's grid
 ZTOP=50                                  # the paper's z_top (the CLI's default is the open cell)
 
 json() { sed -n "s/.*\"$2\":\([^,}]*\).*/\1/p" <<<"$1"; } # json LINE KEY -> value
@@ -37,8 +37,8 @@ for top in hydro knudsen-v knudsen-r; do
   echo "$top,$zc,$(json "$s" zm),$(json "$s" Tm)" >>"$OUT/fig4_zc.csv"
   last=$(tail -1 "$f" | cut -d, -f1)
   if [ "$zc" != null ] && awk -v l="$last" -v t="$ZTOP" 'BEGIN { exit !(l < t - 1e-9) }'; then
-    # The CLI's profile stops at z_c for a Knudsen top (the library sets the profile's z_top to z_c; reported
-    # in issue 4). Until that is fixed, draw the tail from its definition: T* = T_c (the last two rows
+    # The CLI's profile stops at z_c for a Knudsen top (the library's profile covers [0, z_c]; above it the
+    # tail is analytic): draw the tail from its definition: T* = T_c (the last two rows
     # extrapolated to z_c), eta = eta_c exp(-(z - z_c)/T_c) with eta_c the criterion at z_c.
     echo "paper_figures: $top profile ends at z = $last < z_top (CLI stops at z_c = $zc): tail appended from its definition" >&2
     last2=$(tail -2 "$f")
@@ -67,7 +67,7 @@ paste -d, "$OUT/grid_hydro.csv" "$OUT/grid_knudsen-v.csv" "$OUT/grid_knudsen-r.c
     printf "%s,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", $1, $2, 100 * ($12 / $4 - 1), 100 * ($13 / $5 - 1),
       100 * ($20 / $4 - 1), 100 * ($21 / $5 - 1), 100 * ($28 / $4 - 1), 100 * ($29 / $5 - 1) }' >"$OUT/changes.csv"
 
-# ---- Table 2: exponents with and without wall dissipation on the issue's grid ------------------------------
+# ---- Table 2: exponents with and without wall dissipation on the paper's grid ------------------------------
 scal table2_walls "$GRID_V_TAB"
 scal table2_nowalls "$GRID_V_TAB" --ew 1
 {
@@ -98,7 +98,7 @@ scal table2_nowalls "$GRID_V_TAB" --ew 1
   done
 } >"$OUT/table2.md"
 
-# ---- Knudsen summary over the issue's grid -----------------------------------------------------------------
+# ---- Knudsen summary over the paper's grid -----------------------------------------------------------------
 scal knudsen_hydro "$GRID_V_TAB"
 scal knudsen_v "$GRID_V_TAB" --top knudsen-v
 scal knudsen_r "$GRID_V_TAB" --top knudsen-r
