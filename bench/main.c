@@ -5,7 +5,7 @@
       solve at the tightest rtol that succeeds (1e-13 if it does), cold and warm-started,
       with the solver's own error estimate checked against the true error  -> OUTDIR/workprecision.csv
    3. the GSL peer (bench/gsl_peer.c), rkf45 and rk8pd, tol 1e-2 .. 1e-10, same reference (same CSV)
-   4. time at equal error 1e-6, GSL / vibrobed                             -> OUTDIR/speedratio.csv
+   4. time at equal error 1e-6, 1e-8, 1e-10, GSL / vibrobed                -> OUTDIR/speedratio.csv
    5. DOPRI5 against DOP853 in shots and solves (bench/dop853.c)
    6. data and gnuplot script of the work-precision picture -> OUTDIR/workprecision.dat, workprecision.gp
       (mk/bench.mk renders OUTDIR/workprecision.png when gnuplot is available)
@@ -435,9 +435,8 @@ static double time_at_error(int c, int m, double target, double *cheap, double *
     return NAN;
 }
 
-static void print_ratio(FILE *csv)
+static void print_ratio_at(FILE *csv, double target)
 {
-    const double target = 1e-6;
     double t[N_CASES][N_METHODS], tc[N_CASES][N_METHODS], tl[N_CASES][N_METHODS];
     int bd[N_CASES][N_METHODS], c, m, n_ok = 0;
     double logsum = 0.0, rmin = HUGE_VAL, rmax = 0.0, key = NAN, keyc = NAN;
@@ -446,7 +445,6 @@ static void print_ratio(FILE *csv)
            target);
     printf("  %-12s %26s %26s %26s %10s %10s %12s\n", "case", "vibrobed ms", "gsl-rkf45 ms", "gsl-rk8pd ms",
            "rkf45/vb", "rk8pd/vb", "bestGSL/vb");
-    fprintf(csv, "case,method,time_ms_interp,time_ms_cheapest,cheapest_tol,upper_bound\n");
     for (c = 0; c < N_CASES; ++c) {
         double best, r;
         char cell[N_METHODS][64];
@@ -454,8 +452,8 @@ static void print_ratio(FILE *csv)
             t[c][m] = time_at_error(c, m, target, &tc[c][m], &tl[c][m], &bd[c][m]);
             snprintf(cell[m], sizeof cell[m], "%s%.3f (%.3f @%.0e)", bd[c][m] ? "<=" : "", 1e3 * t[c][m],
                      1e3 * tc[c][m], tl[c][m]);
-            fprintf(csv, "%s,%s,%.6g,%.6g,%.0e,%d\n", cases[c].name, method_name[m], 1e3 * t[c][m], 1e3 * tc[c][m],
-                    tl[c][m], bd[c][m]);
+            fprintf(csv, "%.0e,%s,%s,%.6g,%.6g,%.0e,%d\n", target, cases[c].name, method_name[m], 1e3 * t[c][m],
+                    1e3 * tc[c][m], tl[c][m], bd[c][m]);
         }
         best = t[c][M_RKF45] < t[c][M_RK8PD] || !(t[c][M_RK8PD] == t[c][M_RK8PD]) ? t[c][M_RKF45] : t[c][M_RK8PD];
         r = best / t[c][M_VB];
@@ -474,10 +472,19 @@ static void print_ratio(FILE *csv)
             if (c == PLOT_CASE) keyc = bc / tc[c][M_VB];
         }
     }
-    printf("\n  ==> KEY: at equal error 1e-6, GSL peer (faster stepper) / vibrobed time = %.1fx for the V* = 1.142 bed"
+    printf("\n  ==> KEY: at equal error %.0e, GSL peer (faster stepper) / vibrobed time = %.1fx for the V* = 1.142 bed"
            " (cheapest-setting ratio %.1fx);\n      over the %d beds: geometric mean %.1fx, range %.1fx - %.1fx"
            ".\n",
-           key, keyc, n_ok, n_ok ? exp(logsum / n_ok) : NAN, rmin, rmax);
+           target, key, keyc, n_ok, n_ok ? exp(logsum / n_ok) : NAN, rmin, rmax);
+}
+
+/* The same at errors 1e-6, 1e-8 and 1e-10 (the peer's tightest tolerance, 1e-10, reaches about 1e-11). */
+static void print_ratio(FILE *csv)
+{
+    fprintf(csv, "target_error,case,method,time_ms_interp,time_ms_cheapest,cheapest_tol,upper_bound\n");
+    print_ratio_at(csv, 1e-6);
+    print_ratio_at(csv, 1e-8);
+    print_ratio_at(csv, 1e-10);
 }
 
 /* How often the error estimate bounds the true error, and the cheapest setting at 1e-6 per bed. */
