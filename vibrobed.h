@@ -4811,56 +4811,42 @@ static double vb__atmosphere_integral(const vb_model *m, double eta0)
 
 typedef struct vb__atmosphere {
     const vb_model *m;
-    double eta0, rhs; /* rhs = ln(2 sqrt(2) I(eta0) / (eta0 chi(eta0))) */
-    double T_hi;      /* the energy input is positive below this */
+    double mass; /* N/(6 R*^2): the grains per unit area, = eta0 T Z(eta0) */
 } vb__atmosphere;
 
-static double vb__atmosphere_T_residual(void *user, double x, int *fail)
+/* At eta0 the mass fixes T = mass/(eta0 Z(eta0)); the residual of the energy balance there, in logs:
+   ln I_e*(T) - 3 ln T - ln(2 sqrt(2) I(eta0)/(eta0 chi(eta0))). It rises with eta0 (a colder, denser bed
+   needs less input than the base gives); above the critical temperature the base takes energy out. */
+static double vb__atmosphere_residual(void *user, double x, int *fail)
 {
     const vb__atmosphere *a = (const vb__atmosphere *)user;
-    double T = exp(x), ie = vb__energy_input(a->m->p.input, a->m->p.ie_table, T, a->m->p.V, a->m->p.e_b);
-    if (!(ie > 0.0)) return -HUGE_VAL; /* above the critical temperature: the base takes energy out */
-    (void)fail;
-    return log(ie) - 3.0 * x - a->rhs;
-}
-
-/* The atmosphere's T0 at eta0; 0 when there is none. */
-static double vb__atmosphere_T0(vb__atmosphere *a, double eta0)
-{
-    vb_root rt;
-    double I = vb__atmosphere_integral(a->m, eta0), lo = log(1e-9 * vb__max(a->m->p.V * a->m->p.V, 1e-12));
-    double hi = log(a->T_hi);
-    a->eta0 = eta0;
-    if (!(I > 0.0)) return 0.0;
-    a->rhs = log(2.0 * VB__SQRT2 * I / (eta0 * vb_chi(eta0)));
-    if (vb_brent(vb__atmosphere_T_residual, a, lo, hi, NULL, NULL, 1e-4, 0.0, 100, &rt) != VB_OK) return 0.0;
-    return exp(rt.x);
-}
-
-static double vb__atmosphere_mass_residual(void *user, double x, int *fail)
-{
-    vb__atmosphere *a = (vb__atmosphere *)user;
-    double eta0 = exp(x), T = vb__atmosphere_T0(a, eta0);
-    if (!(T > 0.0)) {
+    const vb_model *m = a->m;
+    double eta0 = exp(x), T = a->mass / (eta0 * vb__compressibility(m->p.eos, eta0)), I, ie;
+    I = vb__atmosphere_integral(m, eta0);
+    ie = vb__energy_input(m->p.input, m->p.ie_table, T, m->p.V, m->p.e_b);
+    if (!(I > 0.0) || !vb__finite(T)) {
         *fail = VB_ERR_NO_CONVERGENCE;
         return 0.0;
     }
-    return log(6.0 * a->m->p.R * a->m->p.R * vb__pressure(a->m, eta0, T) / a->m->p.N);
+    if (!(ie > 0.0)) return -1e300;
+    return log(ie) - 3.0 * log(T) - log(2.0 * VB__SQRT2 * I / (eta0 * vb_chi(eta0)));
 }
 
-/* The guess (eta0, T0) of the atmosphere for the bed; 0 when it has none (no root below eta = 1/4). */
+/* The guess (eta0, T0) of the atmosphere for the bed; 0 when it has none (no root below eta = 1/4). One
+   Brent in ln eta0, to the per cent a guess needs. */
 static int vb__atmosphere_guess(const vb__solver *S, double *eta0, double *T0)
 {
     vb__atmosphere a;
     vb_root rt;
+    double T_hi = vb__finite(S->T_crit) ? S->T_crit : 1e6 * vb__max(S->m->p.V * S->m->p.V, 1.0), lo;
     a.m = S->m;
-    a.T_hi = vb__finite(S->T_crit) ? S->T_crit * (1.0 - 1e-9) : 1e6 * vb__max(S->m->p.V * S->m->p.V, 1.0);
-    a.eta0 = a.rhs = 0.0;
-    if (vb_brent(vb__atmosphere_mass_residual, &a, log(1e-12), log(0.24), NULL, NULL, 1e-4, 0.0, 100, &rt) != VB_OK)
-        return 0;
+    a.mass = S->m->p.N / (6.0 * S->m->p.R * S->m->p.R);
+    lo = a.mass / T_hi; /* T(lo) = T_hi / Z(lo) is just below T_hi */
+    if (!(lo > 0.0) || !(lo < 0.24)) return 0;
+    if (vb_brent(vb__atmosphere_residual, &a, log(lo), log(0.24), NULL, NULL, 1e-3, 0.0, 60, &rt) != VB_OK) return 0;
     *eta0 = exp(rt.x);
-    *T0 = vb__atmosphere_T0(&a, *eta0);
-    return *T0 > 0.0;
+    *T0 = a.mass / (*eta0 * vb__compressibility(S->m->p.eos, *eta0));
+    return vb__finite(*T0) && *T0 > 0.0 && *T0 < T_hi;
 }
 
 #define VB__GUESS_SHOTS 12 /* the atmosphere start's budget: beyond, the coarse search is surer */
