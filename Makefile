@@ -25,7 +25,7 @@ $(BUILD)/table1: examples/table1.c vibrobed.h | $(BUILD)
 run: $(BUILD)/table1
 	./$(BUILD)/table1
 
-$(BUILD)/test_%: tests/test_%.c tests/vb_test.h vibrobed.h | $(BUILD)
+$(BUILD)/test_%: tests/test_%.c tests/vb_test.h tests/vb_ode_test.h vibrobed.h | $(BUILD)
 	$(CC) $(TEST_CFLAGS) -o $@ $< -lcmocka -lm
 
 # Packaging checks: header included twice, VIBROBED_STATIC in two linked units, C++ builds.

@@ -2171,6 +2171,41 @@ static int vb__locate_event(const vb_ode_problem *prob, const vb_dense_step *st,
     return -1;
 }
 
+/* The end of an accepted step with dense output st: its events (the first to fire ends the integration at
+   its root) and the caller's on_step (non-zero stops it). 1 when the integration ends here (y, rep and *ret
+   filled), 0 to go on. Shared by both integrators. */
+static int vb__step_end(const vb_ode_problem *prob, const vb_ode_options *opt, const vb_dense_step *st, int n,
+                        double t, double h, const double *y1, const double *gstart, double *gend, double *y,
+                        vb_ode_report *rep, int *ret)
+{
+    int ev = -1;
+    double te = t + h;
+    if (prob->n_events > 0) {
+        prob->events(prob->user, t + h, y1, gend);
+        ev = vb__locate_event(prob, st, gstart, gend, opt->rtol * 1e-2, &te);
+    }
+    if (prob->on_step) {
+        int cb = prob->on_step(prob->user, st, n);
+        if (cb != 0) {
+            rep->status = cb;
+            rep->t = t + h;
+            memcpy(y, y1, (size_t)n * sizeof *y);
+            *ret = cb;
+            return 1;
+        }
+    }
+    if (ev >= 0) {
+        vb__dense_all(st, n, te, y);
+        rep->t = te;
+        rep->event = ev;
+        rep->status = VB_OK;
+        *ret = VB_OK;
+        return 1;
+    }
+    return 0;
+}
+
+
 static int vb__eval_rhs(const vb_ode_problem *prob, double t, const double *y, double *f, long *n_rhs)
 {
     int i, bad;
@@ -2377,32 +2412,12 @@ VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y
             continue;
         }
         {
-            int ev = -1, probe = prob->n_events > 0;
-            double te = t + h;
+            int probe = prob->n_events > 0, ret;
             facold = vb__max(err, 1e-4);
             ++rep->n_steps;
             n_shrink = 0;
             vb__dopri5_dense(n, t, h, yc, y1, k, probe || prob->on_step, &st);
-            if (probe) {
-                prob->events(prob->user, t + h, y1, gend);
-                ev = vb__locate_event(prob, &st, gstart, gend, opt->rtol * 1e-2, &te);
-            }
-            if (prob->on_step) {
-                int cb = prob->on_step(prob->user, &st, n);
-                if (cb != 0) {
-                    rep->status = cb;
-                    rep->t = t + h;
-                    memcpy(y, y1, (size_t)n * sizeof *y);
-                    return cb;
-                }
-            }
-            if (ev >= 0) {
-                vb__dense_all(&st, n, te, y);
-                rep->t = te;
-                rep->event = ev;
-                rep->status = VB_OK;
-                return VB_OK;
-            }
+            if (vb__step_end(prob, opt, &st, n, t, h, y1, gstart, gend, y, rep, &ret)) return ret;
         }
         memcpy(yc, y1, sizeof yc);
         memcpy(k[0], k[6], sizeof k[0]);
@@ -2691,28 +2706,8 @@ VB_API int vb_dop853(const vb_ode_problem *prob, double t0, double t1, double *y
         ++rep->n_steps;
         n_shrink = 0;
         if (dense) {
-            int ev = -1;
-            double te = t + h;
-            if (prob->n_events > 0) {
-                prob->events(prob->user, t + h, y1, gend);
-                ev = vb__locate_event(prob, &st, gstart, gend, opt->rtol * 1e-2, &te);
-            }
-            if (prob->on_step) {
-                int cb = prob->on_step(prob->user, &st, n);
-                if (cb != 0) {
-                    rep->status = cb;
-                    rep->t = t + h;
-                    memcpy(y, y1, (size_t)n * sizeof *y);
-                    return cb;
-                }
-            }
-            if (ev >= 0) {
-                vb__dense_all(&st, n, te, y);
-                rep->t = te;
-                rep->event = ev;
-                rep->status = VB_OK;
-                return VB_OK;
-            }
+            int ret;
+            if (vb__step_end(prob, opt, &st, n, t, h, y1, gstart, gend, y, rep, &ret)) return ret;
         }
         memcpy(yc, y1, sizeof yc);
         memcpy(k[0], k[12], sizeof k[0]);
