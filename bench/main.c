@@ -11,7 +11,6 @@
       (mk/bench.mk renders OUTDIR/workprecision.png when gnuplot is available)
    Times are medians of repeated solves (>= 50 ms per point, >= 5 solves unless one solve takes >= 150 ms). */
 #define _POSIX_C_SOURCE 199309L
-#define VIBROBED_IMPLEMENTATION
 #include "bench.h"
 
 #include <gsl/gsl_errno.h>
@@ -20,15 +19,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-
-/* For bench/dop853.c: one shot with its integrator and tolerance chosen (the implementation is in this
-   file), and the library's own choice. */
-int bench_shoot_with(const vb_model *m, int use853, double itol, double eta0, double T0, vb_shot *sh)
-{
-    return vb__shoot_with(m, m->p.rtol, use853, itol, eta0, T0, sh, NULL);
-}
-double bench_d853_below(void) { return VB__DOP853_BELOW; }
-double bench_d853_factor(void) { return VB__DOP853_TOL_FACTOR; }
 
 /* ---------------------------------------------------------------------------------------------- */
 typedef struct bench_case {
