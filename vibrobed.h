@@ -4138,7 +4138,9 @@ static int vb__truncation(vb__solver *S, const vb_shot *fin, double *dzm, double
    feed) and the measured w^2/2 of its truncation. A truncating top (z_top > 0, not a lid) adds its
    estimated change towards the open cell (vb__truncation), with a margin that grows with the share of the
    weight on the top (the estimate is first order in it). Warnings where these exceed the numerical error. */
-static void vb__assess_top(vb__solver *S, const vb_shot *fin, vb_result *r)
+static int vb__solve_isothermal(vb__solver *S, vb_profile *prof, vb_shot *fin);
+
+static void vb__assess_top(vb__solver *S, const vb_shot *fin, int iso, vb_result *r)
 {
     const vb_model *m = S->m;
     const double *y = fin->y_end;
@@ -4158,7 +4160,25 @@ static void vb__assess_top(vb__solver *S, const vb_shot *fin, vb_result *r)
         /* a truncating top, or an open cell whose shot ended at its range (VB__OPEN_ZMAX) before the tail */
         double margin = 1.1 + 10.0 * fin->top_weight;
         if (m->p.z_top == VB_ZTOP_OPEN) r->warnings |= VB_WARN_TOP_UNCONVERGED;
-        if (!vb__truncation(S, fin, &r->trunc_zm, &r->trunc_Tm)) {
+        if (iso && m->p.z_top != VB_ZTOP_OPEN) {
+            /* an isothermal bed (e = e_w = 1) has no flux to linearize: its open cell is solved outright */
+            vb_model mo = *m;
+            vb__solver So = *S;
+            vb_shot fo;
+            mo.p.z_top = VB_ZTOP_OPEN;
+            So.m = &mo;
+            if (vb__solve_isothermal(&So, NULL, &fo) == VB_OK) {
+                r->trunc_zm = fo.y_end[VB_M1] / fo.y_end[VB_M0] - r->zm;
+                r->trunc_Tm = fo.y_end[VB_M2] / fo.y_end[VB_M0] - r->Tm;
+                margin = 1.1;
+            } else {
+                vb__open_view v = vb__open_view_of(m, fin);
+                r->trunc_zm = v.zm - r->zm;
+                r->trunc_Tm = v.Tm - r->Tm;
+                margin *= 3.0;
+            }
+            S->work = So.work;
+        } else if (!vb__truncation(S, fin, &r->trunc_zm, &r->trunc_Tm)) {
             /* no gradients: the tail's own share, at least */
             vb__open_view v = vb__open_view_of(m, fin);
             r->trunc_zm = v.zm - r->zm;
@@ -4607,8 +4627,12 @@ static void vb__fold_estimate(const vb__curve *c, const vb__follow_out *fo, doub
 
 /* The fold's maximum of g along the curve, to the shots' tolerance tol: a parabolic and golden-section
    search over sigma on the chord through the outer fold points, each point corrected onto the curve along
-   the chord's normal. Fills N_max and the fold's (eta0, T0*); 1 on success. */
-static int vb__fold_refine(vb__curve *c, const vb__follow_out *fo, double tol, double *N_max, double *eta0, double *T0)
+   the chord's normal. Fills N_max, its error and the fold's (eta0, T0*); 1 on success. The error: a point
+   corrected to |F| <= tol lies off the curve by up to tol / |dF/dn|, and at a fold g changes across the curve
+   (grad g is parallel to grad F there), by |dg/dn| / |dF/dn| times that; one shot along the normal measures
+   the ratio. Plus the shots' own error in g, and the spread of tight folds next to the top. */
+static int vb__fold_refine(vb__curve *c, const vb__follow_out *fo, double tol, double *N_max, double *err,
+                           double *eta0, double *T0)
 {
     const double gr = 0.3819660112501051;
     double d[2], n[2], len, a, b, xv, wv, vv, fx, fw, fv, e = 0.0, step = 0.0, xbest[2], gbest;
@@ -4677,7 +4701,21 @@ static int vb__fold_refine(vb__curve *c, const vb__follow_out *fo, double tol, d
     *N_max = c->S->m->p.N * exp(-gbest);
     *eta0 = exp(xbest[0]);
     *T0 = exp(xbest[1]);
-    return vb__finite(*N_max);
+    {
+        const double h = 1e-5;
+        double xq[2], F0, g0, F1, g1, ratio = 1e3; /* a normal shot that fails: a generous ratio */
+        xq[0] = xbest[0];
+        xq[1] = xbest[1];
+        if (vb__curve_eval(c, xq, &F0, &g0) == VB_OK) {
+            xq[0] += h * n[0];
+            xq[1] += h * n[1];
+            if (vb__curve_eval(c, xq, &F1, &g1) == VB_OK && F1 != F0) ratio = fabs((g1 - g0) / (F1 - F0));
+        }
+        /* 4: the corrector's |F| and the shots' noise, both sides; 3e-7: the tight folds a curve can make
+           within that of its top, of which the path meets the first (docs/robustness.md) */
+        *err = *N_max * (4.0 * ratio * tol + 10.0 * tol + 3e-7);
+    }
+    return vb__finite(*N_max) && vb__finite(*err);
 }
 
 /* ------------------------------------------------------------------------------------------------
@@ -5023,8 +5061,8 @@ static int vb__strategy_climb(vb__drive *D)
         {
             vb__curve cf = c;
             D->have_fold = 1;
-            if (vb__fold_refine(&cf, &fo, vb__max(D->m.p.rtol, 1e-10), &D->N_max, &D->fold_eta0, &D->fold_T0)) {
-                D->err_N_max = 10.0 * vb__max(D->m.p.rtol, 1e-10) * D->N_max;
+            if (vb__fold_refine(&cf, &fo, vb__max(D->m.p.rtol, 1e-10), &D->N_max, &D->err_N_max, &D->fold_eta0,
+                                &D->fold_T0)) {
             } else {
                 /* the refinement's correctors failed (a band narrower than its steps): the path's own estimate */
                 vb__fold_estimate(&c, &fo, &D->N_max, &D->err_N_max, &D->fold_eta0, &D->fold_T0);
@@ -5204,7 +5242,7 @@ static int vb__finish(vb__drive *D, int st, vb_result *r)
            Newton change scaled by the step still remaining */
         r->err_zm = 3.0 * m->p.rtol * fabs(r->zm) + D->sol.root_scale * fabs(r->zm - D->sol.prev_zm);
         r->err_Tm = 3.0 * m->p.rtol * fabs(r->Tm) + D->sol.root_scale * fabs(r->Tm - D->sol.prev_Tm);
-        vb__assess_top(S, fin, r);
+        vb__assess_top(S, fin, D->iso, r);
         if (!D->have_second && !D->searched_other && !D->iso &&
             (m->p.second_check == VB_SECOND_ALWAYS || m->p.branch == VB_BRANCH_DENSE)) {
             vb__polish_out other;

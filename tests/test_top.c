@@ -319,6 +319,26 @@ static void test_paper_preset_and_stale_profile(void **state)
     assert_int_equal(vb_profile_eval(&prof, 1.0, &eta, NULL), VB_ERR_NO_PROFILE);
 }
 
+/* e = e_w = 1: the bed is isothermal at the T* where I_e* = 0 and has no flux to linearize, so a truncating
+   top's estimate is the open cell solved outright: trunc_zm equals the open cell's z_m* minus the truncated
+   one, to both solves' tolerances (1e-6 relative at rtol 1e-8 covers them with room), and err_zm covers it. */
+static void test_isothermal_truncation(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result open, cut;
+    (void)state;
+    p.e = 1.0;
+    p.e_w = 1.0;
+    assert_int_equal(vb_solve(&p, &open, NULL), VB_OK);
+    p.z_top = 50.0;
+    assert_int_equal(vb_solve(&p, &cut, NULL), VB_OK);
+    assert_true(cut.top_weight > 0.01); /* a bed this hot leans on a top at 50 */
+    VB_ASSERT_CLOSE(cut.trunc_zm, open.zm - cut.zm, 1e-6, 0, "the open cell's change, solved outright");
+    VB_ASSERT_CLOSE(cut.Tm + cut.trunc_Tm, open.Tm, 1e-6, 0, "isothermal: the same T* either way");
+    assert_true(fabs(open.zm - cut.zm) <= cut.err_zm);
+    assert_true(cut.warnings & VB_WARN_TOP_TRUNCATION);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -333,6 +353,7 @@ int main(void)
         cmocka_unit_test(test_knudsen_independent_of_ztop),
         cmocka_unit_test(test_open_profile_tail),
         cmocka_unit_test(test_paper_preset_and_stale_profile),
+        cmocka_unit_test(test_isothermal_truncation),
     };
     return cmocka_run_group_tests_name("top of the bed", tests, NULL, NULL);
 }
