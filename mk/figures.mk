@@ -1,10 +1,11 @@
-# The paper's Figures 2-8 and Table 2: `make figures` writes CSV data, PNGs, table2.md and knudsen.md
-# into $(BUILD)/figures from build/vibrobed (examples/figures/paper_figures.sh; gnuplot scripts beside it).
-# Installs gnuplot-nox with apt-get if gnuplot is missing. `make figures-docs` refreshes the copies in docs/figures.
+# The paper's Figures 1-8 and Table 2: `make figures` writes CSV data, PNGs, table2.md and knudsen.md into
+# $(BUILD)/figures from build/vibrobed (examples/figures/paper_figures.sh; gnuplot scripts beside it) and copies
+# the PNGs and tables into docs/figures (what README and docs/figures.md show). Installs gnuplot-nox with apt-get
+# if gnuplot is missing. `make plot-profile ARGS="--V 1.5"` draws one bed of one's own (examples/figures/profile.gp).
 FIG_DIR := $(BUILD)/figures
 
-.PHONY: figures figures-paper figures-docs figure1
-figures: figures-paper figure1
+.PHONY: figures figures-paper figures-docs figure1 plot-profile
+figures: figures-docs
 
 # The paper's Figure 1: I_e* against T* for Warr-Huntley, Richman and the exact sinusoidal base.
 $(FIG_DIR)/figure1: examples/figures/figure1.c vibrobed.h
@@ -27,4 +28,14 @@ figures-paper: $(BUILD)/vibrobed
 
 figures-docs: figures-paper figure1
 	mkdir -p docs/figures
-	cp $(FIG_DIR)/*.png $(FIG_DIR)/table2.md $(FIG_DIR)/knudsen.md docs/figures/
+	# the paper's pictures only: plot-profile's profile.png in the same directory is someone's own bed
+	cp $(FIG_DIR)/fig*.png $(FIG_DIR)/ztop.png $(FIG_DIR)/table2.md $(FIG_DIR)/knudsen.md docs/figures/
+
+# One's own bed: `make plot-profile ARGS="--V 1.5 --N 500"` -> $(FIG_DIR)/profile.csv and profile.png.
+# GNUPLOT_VARS passes options to profile.gp, e.g. GNUPLOT_VARS="logeta=1; zmax=40".
+plot-profile: $(BUILD)/vibrobed
+	@command -v gnuplot >/dev/null 2>&1 || { echo "plot-profile: needs gnuplot (apt-get install gnuplot-nox)" >&2; exit 1; }
+	@mkdir -p $(FIG_DIR)
+	./$(BUILD)/vibrobed profile $(ARGS) > $(FIG_DIR)/profile.csv
+	gnuplot -e "in='$(FIG_DIR)/profile.csv'; out='$(FIG_DIR)/profile.png'; $(GNUPLOT_VARS)" examples/figures/profile.gp
+	@echo "plot-profile: $(FIG_DIR)/profile.csv, $(FIG_DIR)/profile.png"

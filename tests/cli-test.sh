@@ -9,6 +9,7 @@
 #   5. man/vibrobed.1 is `vibrobed help --man` (make man rewrites it), and man renders it without warnings
 #   6. --input sine's table cache ($VIBROBED_CACHE): written once, read back to the same numbers, a damaged
 #      file rebuilt, an empty VIBROBED_CACHE writes nothing
+#   7. the documented route from profile to a picture, examples/figures/profile.gp (skipped without gnuplot)
 # Usage: tests/cli-test.sh [path/to/vibrobed]. Ends with "cli-test: N passed, M failed"; exits non-zero on a failure.
 set -u
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -135,6 +136,25 @@ check "a damaged cache file is rebuilt: the same numbers again" \
   'VIBROBED_CACHE=$c runv 0 $sine && strip "$work/out" | cmp -s - "$work/built"'
 check "VIBROBED_CACHE empty: no cache written (HOME elsewhere stays empty)" \
   'mkdir -p "$work/home" && HOME=$work/home XDG_CACHE_HOME= VIBROBED_CACHE= runv 0 $sine && [ -z "$(ls -A "$work/home")" ]'
+
+# ---- 7. profile -> gnuplot (the route docs/figures.md gives) ------------------------------------------------------
+# gnuplot is optional for the library: without it (or without its pngcairo terminal) the route is not testable here
+if command -v gnuplot >/dev/null 2>&1 && gnuplot -e 'set terminal pngcairo' >/dev/null 2>&1; then
+  g=$work/plot
+  mkdir -p "$g"
+  gp=$root/examples/figures/profile.gp
+  png() { [ -s "$1" ] && [ "$(head -c 4 "$1" | od -An -c | tr -d ' ')" = '211PNG' ]; } # a PNG signature
+  check "profile > my.csv, then gnuplot profile.gp: a PNG, gnuplot silent" \
+    '"$cli" profile --V 1.5 >"$g/my.csv" && (cd "$g" && gnuplot -e "in='"'"'my.csv'"'"'; out='"'"'my.png'"'"'" "$gp") 2>"$g/err" &&
+     png "$g/my.png" && [ ! -s "$g/err" ]'
+  check "... with --no-header, a Knudsen top, logeta=1 and zmax" \
+    '"$cli" profile --no-header --top knudsen-v --N 350 >"$g/k.csv" &&
+     gnuplot -e "in='"'"'$g/k.csv'"'"'; out='"'"'$g/k.png'"'"'; logeta=1; zmax=30" "$gp" 2>"$g/err" && png "$g/k.png" && [ ! -s "$g/err" ]'
+  check "... and without in=, a usage message and a non-zero exit" \
+    '! gnuplot "$gp" 2>"$g/err" >/dev/null && grep -q "give the CSV" "$g/err"'
+else
+  echo "cli-test: skip - profile.gp route (no gnuplot with pngcairo)"
+fi
 
 echo "cli-test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

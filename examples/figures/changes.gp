@@ -2,8 +2,8 @@
 # radial (dashed) criteria against the hydrodynamic top, for several N.
 load src.'/common.gp'
 set output dir.'/'.outname
-set title ttl font ',11'
-set xlabel 'V*'
+set title ttl."\nBrey, R* = 14, e = 0.91, e_w = 0.68; the hydrodynamic top is J = 0 at z* = 50 (the paper's)" font ',11'
+set xlabel 'base velocity V*'
 set ylabel ylab
 set key outside right top
 set xrange [0.7:1.6]

@@ -2,8 +2,8 @@
 if (!exists("src")) src = 'examples/figures'
 load src.'/common.gp'
 set output dir.'/fig8_no_wall.png'
-set title 'Figure 8: increase in z_m* (solid) and T_m* (dashed) with no wall dissipation (e_w = 1 vs 0.68)' font ',11'
-set xlabel 'V*'
+set title "Figure 8: increase in z_m* (solid) and T_m* (dashed) with no wall dissipation (e_w = 1 against 0.68)\nBrey, R* = 14, e = 0.91, hydrodynamic top J = 0 at z* = 50 (the paper's)" font ',11'
+set xlabel 'base velocity V*'
 set ylabel 'increase  [%]'
 set key top left
 set xrange [0.7:1.6]

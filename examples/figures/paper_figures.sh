@@ -20,10 +20,39 @@ json() { sed -n "s/.*\"$2\":\([^,}]*\).*/\1/p" <<<"$1"; } # json LINE KEY -> val
 # the CLI with the paper's truncation at z_top = 50 (an explicit --ztop later on the line wins)
 vbp() { local cmd=$1; shift; "$VB" "$cmd" --ztop "$ZTOP" "$@"; }
 
-# ---- Figures 2-3: profiles, Brey and Jenkins, at the three V* ---------------------------------------------
+# ---- Figures 2-3: profiles, Brey and Jenkins, at the three V*: the paper's z_top = 50 and the open cell -------
+# The CLI's open-cell rows stop at z_tail, where the library's profile turns analytic (docs/model.md, 5.4):
+# T* = T_l + s (z - z_l), eta = eta_l (T*/T_l)^(-(1+s)/s) (eta_l exp(-(z - z_l)/T_l) as s -> 0), with s = T*'
+# from the last two rows. Appending it to z* = $ZTOP lets the open cell be drawn over the paper's whole range.
+open_tail() { # open_tail FILE: extend FILE's rows to z* = ZTOP with the analytic tail (dz 0.1)
+  local f=$1 last last2
+  last=$(tail -1 "$f" | cut -d, -f1)
+  awk -v l="$last" -v t="$ZTOP" 'BEGIN { exit !(l < t - 1e-9) }' || return 0
+  last2=$(tail -2 "$f") # read before appending to the same file
+  awk -F, -v zt="$ZTOP" -v dz=0.1 '
+    NR == 1 { z1 = $1; T1 = $3 } NR == 2 { zl = $1; el = $2; Tl = $3 }
+    END {
+      s = (Tl - T1) / (zl - z1)
+      for (k = 1; zl + k * dz <= zt + 1e-9; k++) {
+        z = zl + k * dz; T = Tl + s * (z - zl)
+        e = (s > -1e-9 && s < 1e-9) ? el * exp(-(z - zl) / Tl) : el * exp(-(1 + s) / s * log(T / Tl))
+        printf "%.6g,%.10g,%.10g\n", z, e, T
+      }
+    }' <<<"$last2" >>"$f"
+}
+echo "flux,V,z_tail" >"$OUT/prof_ztail.csv" # where each open-cell profile turns analytic, for the markers
 for flux in brey jenkins; do
   for V in $VSTAR; do
-    vbp profile --flux "$flux" --V "$V" --dz 0.1 >"$OUT/prof_${flux}_${V}.csv"
+    echo "$flux,$V,$(json "$("$VB" solve --flux "$flux" --V "$V" --bulk)" z_tail)" >>"$OUT/prof_ztail.csv"
+    p50="$OUT/prof_${flux}_${V}.csv" popen="$OUT/prof_${flux}_${V}_open.csv"
+    vbp profile --flux "$flux" --V "$V" --dz 0.1 >"$p50"
+    "$VB" profile --flux "$flux" --V "$V" --dz 0.1 >"$popen"
+    open_tail "$popen"
+    # open cell against z_top = 50, row by row (both files start at z* = 0 with the same dz): percent
+    paste -d, <(grep -v '^#' "$popen") <(grep -v '^#' "$p50") | awk -F, '
+      NR == 1 { print "z,dT_pct,deta_pct"; next }
+      $4 != "" && $1 == $4 { printf "%s,%.6g,%.6g\n", $1, 100 * ($3 / $6 - 1), 100 * ($2 / $5 - 1) }' \
+      >"$OUT/profdiff_${flux}_${V}.csv"
   done
 done
 
@@ -125,7 +154,7 @@ paste -d, "$OUT/knudsen_hydro.csv" "$OUT/knudsen_v.csv" "$OUT/knudsen_r.csv" | a
     print ""
     print "Percentage change of z_m* and T_m* against the hydrodynamic top (J = 0 at z_top = 50), over the grid " grid ","
     print "Brey heat flux, Warr-Huntley input, e_w = 0.68. The tail above z_c is isothermal and counted in N, z_m* and"
-    print "T_m*; grain-grain loss above z_c is neglected (model-notes)."
+    print "T_m*; grain-grain loss above z_c is neglected (docs/model.md, section 8)."
     print ""
     print "| criterion, quantity | smallest change | largest change | largest magnitude |"
     print "|---|---|---|---|"
@@ -140,7 +169,7 @@ paste -d, "$OUT/knudsen_hydro.csv" "$OUT/knudsen_v.csv" "$OUT/knudsen_r.csv" | a
     printf "  Over the whole grid the largest radial change is %.2f %% (z_m* at N = %s, V* = %s).\n", rall, hin["all_r_zm"], hiv["all_r_zm"]
     print hin["all_r_zm"], hiv["all_r_zm"], hi["all_r_zm"] > (out "/knudsen_maxr.txt")
     printf "- The paper: the vertical limit changes up to 8 %% at N = 350, V* = 0.74. Here at that point: z_m* %+.2f %%, T_m* %+.2f %%\n", p350v, p350t
-    print "  (model-notes expected about -2.5 % in z_m* with the tail counted and grain-grain loss above z_c neglected)."
+    print "  (docs/model.md, section 8, expects about -2.5 % in z_m* with the tail counted and grain-grain loss above z_c neglected)."
   }' >"$OUT/knudsen.md"
 # how much of that largest change is the hydrodynamic top's z_top: the same bed with J = 0 imposed at 120
 read -r mn mv mc <"$OUT/knudsen_maxr.txt"
