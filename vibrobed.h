@@ -283,7 +283,7 @@ VB_API double vb_energy_flux(vb_flux_law law, vb_eos eos, double e, double eta, 
 
 /* ================================================================================================
    ENERGY INPUT AT THE BASE (section 3)
-   I_e* = 2 integral_0^inf c exp(-c^2/(2 T*)) <Delta v^2>(c) dc (model-notes normalisation), so that the
+   I_e* = 2 integral_0^inf c exp(-c^2/(2 T*)) <Delta v^2>(c) dc (the normalisation of docs/model.md), so that the
    base flux is J0* = 3 eta0 chi(eta0) I_e* / ((2 pi)^(3/2) sqrt(T0*))  (3.1).
    ================================================================================================ */
 /* Mean change of v^2 for a grain arriving at speed c on the triangular (+-V) base, restitution e_b. */
@@ -564,7 +564,7 @@ VB_API int vb_rhs(const vb_model *m, double z, const double *y, double *dydz);
 /* The energy flux J* of a state (any law), and the dimensionless dissipation -dJ* /dz*. */
 VB_API double vb_model_flux(const vb_model *m, const double *y);
 VB_API double vb_model_dissipation(const vb_model *m, const double *y);
-/* T*'(0) from the base condition (3.3)/(3.4) for J0* (corrected sign, see model-notes). */
+/* T*'(0) from the base condition (3.3)/(3.4) for J0* (corrected sign, see docs/model.md). */
 VB_API double vb_base_gradient(const vb_model *m, double eta0, double T0, double J0);
 
 /* ================================================================================================

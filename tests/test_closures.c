@@ -322,7 +322,7 @@ static void test_energy_flux_dilute_ratios(void **state)
 }
 
 /* (2.8) kappa = 6 eta kB^2 T/(pi d^3 m zeta) in units m (gd)^(3/2)/d^3: kappa_s = 6 eta T/(pi zeta_s),
-   zeta_s = 24 eta g0 sqrt(T/pi) (model-notes' Enskog rate) in units sqrt(g/d). */
+   zeta_s = 24 eta g0 sqrt(T/pi) (docs/model.md's Enskog rate) in units sqrt(g/d). */
 static void test_enskog_rate_and_fourier_2_8(void **state)
 {
     static const double Ts[] = {1e-3, 0.3, 2.0, 80.0};

@@ -1,4 +1,4 @@
-/* Energy input at the base (section 3 and model-notes "Energy input at the base"):
+/* Energy input at the base (section 3 and docs/model.md §4):
    - <Delta v^2>(c) for the triangular base against a deterministic event-driven simulation of a grain meeting
      a zig-zag base, averaged over a fine uniform grid of arrival phases;
    - I_e* (Warr-Huntley) against brute-force composite Gauss-Legendre quadrature of its defining integral;
@@ -103,7 +103,7 @@ static void test_wh_delta_v2_vs_event_driven(void **state)
         }
 }
 
-/* <Delta v^2>(c) of model-notes typed branch by branch, as a second, exact (round-off) check */
+/* <Delta v^2>(c) of docs/model.md typed branch by branch, as a second, exact (round-off) check */
 static double notes_delta_v2(double c, double V, double e)
 {
     double up = e * c + (1.0 + e) * V, v1, P2, v2, fall;
@@ -132,7 +132,7 @@ static void test_wh_delta_v2_vs_notes(void **state)
                 double V = Vs[i], e = es[j], c = k * 0.025 * (2.0 + e) * V / e; /* to 10 c2 */
                 double scale = c * c + 4.0 * V * V;
                 VB_ASSERT_CLOSE(vb_wh_delta_v2(c, V, e), notes_delta_v2(c, V, e), 0, 64 * EPS * scale,
-                                "model-notes branches typed again: round-off relative to c^2 + (2V)^2");
+                                "docs/model.md branches typed again: round-off relative to c^2 + (2V)^2");
             }
 }
 
@@ -281,7 +281,7 @@ static void test_ie_wh_motionless_base(void **state)
             double e = es[i], T = Ts[j], V = 1e-8;
             double lim = -4.0 * (1.0 - e * e) * T * T;
             double next = lim + 2.0 * (1.0 + e) * (1.0 + 3.0 * e) * T * V * V;
-            VB_ASSERT_CLOSE(vb_ie_warr_huntley(T, 0.0, e), lim, 4 * EPS, 0, "V = 0: -4(1-e_b^2)T^2 (model-notes)");
+            VB_ASSERT_CLOSE(vb_ie_warr_huntley(T, 0.0, e), lim, 4 * EPS, 0, "V = 0: -4(1-e_b^2)T^2 (docs/model.md)");
             VB_ASSERT_CLOSE(vb_ie_warr_huntley(T, V, e), next, 1e-13, 1e-3 * 2.0 * (1.0 + e) * (1.0 + 3.0 * e) * T * V * V,
                             "V = 1e-8: -4(1-e^2)T^2 + 2(1+e)(1+3e)TV^2, O(V^4) remainder and round-off");
             if (e < 1.0)
@@ -328,7 +328,7 @@ static void test_richman_kumaran(void **state)
                 double pos = (1.0 + e) * V * V, neg = (1.0 - e) * T;
                 double pre = 4.0 * sqrt(T) * sqrt(T + V * V) * (1.0 + e);
                 VB_ASSERT_CLOSE(vb_ie_richman(T, V, e), pre * (pos - neg), 1e-14, 8 * EPS * pre * (pos + neg),
-                                "Richman from model-notes typed again; atol covers cancellation of the bracket");
+                                "Richman from docs/model.md typed again; atol covers cancellation of the bracket");
                 VB_ASSERT_CLOSE(vb_ie_kumaran(T, V), 16.0 * T * V * V, 2 * EPS, 0, "Kumaran 16 T V^2: round-off");
             }
     for (i = 0; i < 4; ++i)

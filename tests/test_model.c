@@ -117,7 +117,7 @@ static void test_printed_base_conditions(void **state)
     double jenk = -4.0 * chi * ie / (15.0 * sqrt(2.0) * PI * T0) / K;
     (void)state;
     VB_ASSERT_CLOSE(vb_base_gradient(&mb, eta0, T0, J0), brey, 1e-13, 0, "(3.3) printed, round-off");
-    VB_ASSERT_CLOSE(vb_base_gradient(&mj, eta0, T0, J0), jenk, 1e-13, 0, "(3.4) with the sign of model-notes");
+    VB_ASSERT_CLOSE(vb_base_gradient(&mj, eta0, T0, J0), jenk, 1e-13, 0, "(3.4) with the sign of docs/model.md");
 }
 
 /* (3.5): the Brey flux vanishes at the printed top gradient; it is positive for e = 0.91. */
@@ -181,7 +181,7 @@ static void test_model_init_checks(void **state)
     assert_int_equal(vb_model_init(&m, &p), VB_OK);
 }
 
-/* The experiment: d = 5 mm, R = 70 mm, 50 Hz, A0 = 1.54 mm gives V* = 1.544, R* = 14 (model-notes). */
+/* The experiment: d = 5 mm, R = 70 mm, 50 Hz, A0 = 1.54 mm gives V* = 1.544, R* = 14 (docs/model.md). */
 static void test_physical_front_end(void **state)
 {
     vb_physical ph;

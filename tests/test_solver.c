@@ -89,7 +89,7 @@ static void test_converged(void **state)
 }
 
 /* The answer does not depend on the tolerance's luck: loose tolerances stay near the tight answer
-   (the trap of model-notes: converging onto a collapse jump would be off by percents). */
+   (the trap of docs/model.md: converging onto a collapse jump would be off by percents). */
 static void test_loose_tolerance_same_root(void **state)
 {
     int law;
