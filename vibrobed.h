@@ -4752,6 +4752,16 @@ static int vb__branch_of(const double (*J)[2])
 
 #define VB__BRANCH_CHECK_ETA 0.15 /* a layer this dense: the branch is checked with a fresh Jacobian */
 
+/* The polish's own Jacobian settles the branch when its determinant is far from zero against its terms:
+   at a fold det J -> 0 (docs/model.md section 7), and the Jacobian's relative error (about 1e-2 after
+   Broyden's updates) can flip its sign only within a few per cent of that. */
+static int vb__clear_branch(const vb__drive *D)
+{
+    const double (*J)[2] = (const double(*)[2])D->sol.jac;
+    double det = J[0][0] * J[1][1] - J[0][1] * J[1][0], scale = fabs(J[0][0] * J[1][1]) + fabs(J[0][1] * J[1][0]);
+    return D->polished && vb__finite(det) && fabs(det) >= 0.25 * scale;
+}
+
 /* The solution's Jacobian by central differences (h = 1e-5 in ln eta0 and ln T0*, shots at 1e-8 or finer):
    near a fold the curve also turns back in eta0, F changes fast with T0* across a narrow band, and the
    polish's Broyden-updated Jacobian can have the wrong sign of det there (seen: -21 against +4 to -23 from
@@ -5095,7 +5105,7 @@ static int vb__strategy_branch(vb__drive *D)
     int have;
     D->branch = D->polished ? vb__branch_of((const double(*)[2])D->sol.jac) : VB_BRANCH_LOOSE;
     if (D->iso || D->m.p.top != VB_TOP_HYDRO) return VB_OK;
-    if (D->sol.fin.eta_max >= VB__BRANCH_CHECK_ETA || (!D->polished && !D->sol.verified)) {
+    if ((D->sol.fin.eta_max >= VB__BRANCH_CHECK_ETA && !vb__clear_branch(D)) || (!D->polished && !D->sol.verified)) {
         double J[2][2];
         if (vb__central_jacobian(D, J)) {
             memcpy(D->sol.jac, J, sizeof J);
