@@ -53,7 +53,7 @@
 
    MEMORY AND THREADS
    ------------------
-   The library never allocates: every solve runs on the stack (a few KiB) plus, if asked for profiles, a
+   The library never allocates: every solve runs on the stack (about 10 KiB) plus, if asked for profiles, a
    caller-owned array of vb_profile_node. There is no global or static mutable state, so concurrent solves on
    different result/profile objects are safe.
 
