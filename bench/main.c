@@ -498,7 +498,7 @@ static void print_checks(void)
            nb, n, n ? 100.0 * nb / n : 0.0, nz, nT, nwb, nw);
     printf("      (the reference is itself a solve: at rtol near it the 'true error' is partly the reference's.)\n");
     printf("\nAt 1e-6 error, cheapest vibrobed setting per Table 1 bed (n_rhs in units of the final shot's"
-           " n_rhs_last):\n");
+           " n_rhs_last;\n  goals: cold <= 6, warm from a neighbour 1 %% away <= 2.5, a re-solve from the solution <= 1.5):\n");
     for (c = 0; c < 3 && c < N_CASES; ++c) {
         const wp_row *b = NULL;
         for (i = 0; i < n_rows; ++i) {
@@ -513,18 +513,32 @@ static void print_checks(void)
         }
         printf("  %-12s rtol %.0e: err %.1e, %.3f ms, cold n_rhs/n_rhs_last = %ld/%ld = %.1f %s", cases[c].name,
                b->rtol, b->err, 1e3 * b->t, b->s.n_rhs, b->s.n_rhs_last, (double)b->s.n_rhs / b->s.n_rhs_last,
-               (double)b->s.n_rhs <= 10.0 * b->s.n_rhs_last ? "(ok)" : "(> 10)");
+               (double)b->s.n_rhs <= 6.0 * b->s.n_rhs_last ? "(<= 6)" : "(> 6)");
         if (b->has_warm && b->w.status == VB_OK)
             printf("\n      warm from the solution at 0.99 V*: %ld/%ld = %.2f %s, %.3f ms, err %.1e", b->w.n_rhs,
                    b->w.n_rhs_last, (double)b->w.n_rhs / b->w.n_rhs_last,
-                   (double)b->w.n_rhs <= 3.0 * b->w.n_rhs_last ? "(ok)" : "(> 3)", 1e3 * b->tw, b->werr);
+                   (double)b->w.n_rhs <= 2.5 * b->w.n_rhs_last ? "(<= 2.5)" : "(> 2.5)", 1e3 * b->tw, b->werr);
         else
             printf("\n      warm: failed");
         if (b->has_warm && b->g.status == VB_OK)
-            printf("\n      warm from its eta0, T0* alone (--guess ETA0,T0): %ld/%ld = %.2f, %.3f ms, err %.1e\n",
-                   b->g.n_rhs, b->g.n_rhs_last, (double)b->g.n_rhs / b->g.n_rhs_last, 1e3 * b->tg, b->gerr);
-        else
-            printf("\n");
+            printf("\n      warm from its eta0, T0* alone (--guess ETA0,T0): %ld/%ld = %.2f %s, %.3f ms, err %.1e",
+                   b->g.n_rhs, b->g.n_rhs_last, (double)b->g.n_rhs / b->g.n_rhs_last,
+                   (double)b->g.n_rhs <= 2.5 * b->g.n_rhs_last ? "(<= 2.5)" : "(> 2.5)", 1e3 * b->tg, b->gerr);
+        {
+            /* a controller holding still: the same bed again, from its own solution's eta0, T0* */
+            vb_params p = case_params(c);
+            vb_result r;
+            p.rtol = b->rtol;
+            p.guess_eta0 = b->s.eta0;
+            p.guess_T0 = b->s.T0;
+            if (vb_solve(&p, &r, NULL) == VB_OK)
+                printf("\n      re-solve from the solution itself: %ld shots, %ld/%ld = %.2f %s, err %.1e\n",
+                       r.work.n_shots, r.work.n_rhs, r.n_rhs_last, (double)r.work.n_rhs / r.n_rhs_last,
+                       (double)r.work.n_rhs <= 1.5 * r.n_rhs_last ? "(<= 1.5)" : "(> 1.5)",
+                       fmax(fabs(r.zm - ref[c].zm) / ref[c].zm, fabs(r.Tm - ref[c].Tm) / ref[c].Tm));
+            else
+                printf("\n      re-solve: failed\n");
+        }
     }
 }
 
