@@ -1534,7 +1534,21 @@ typedef struct vb__sine_rule {
     int t_ok;         /* 1: D below x = 1/4 from the interpolant; 0: from the phase quadrature */
 } vb__sine_rule;
 
-static void vb__sine_rule_node(const vb__sine_rule *R, int i, double *x, double *wx);
+/* Node i: x and weight wx with sum wx f(x) ~ int_0^x_tail f(x) dx. */
+static void vb__sine_rule_node(const vb__sine_rule *R, int i, double *x, double *wx)
+{
+    if (i < VB__SINE_A_PANELS * VB__SINE_A_GL) { /* t = sqrt x in [2^-(k/4), 2^-((k-1)/4)] / 2: dx = 2 t dt */
+        int k = VB__SINE_A_PANELS - i / VB__SINE_A_GL, j = i % VB__SINE_A_GL;
+        double ta = 0.5 * pow(2.0, -0.25 * k), tb = 0.5 * pow(2.0, -0.25 * (k - 1));
+        double t = 0.5 * (ta + tb) + 0.5 * (tb - ta) * R->ga[j];
+        *x = t * t;
+        *wx = 0.5 * (tb - ta) * R->wa[j] * 2.0 * t;
+    } else {
+        int q = i - VB__SINE_A_PANELS * VB__SINE_A_GL, k = q / VB__SINE_B_GL, j = q % VB__SINE_B_GL;
+        *x = 0.25 + R->hb * (k + 0.5 + 0.5 * R->gb[j]);
+        *wx = 0.5 * R->hb * R->wb[j];
+    }
+}
 
 static double vb__sine_small_D(const vb__sine_rule *R, double x) /* D below x = 1/4 from the interpolant */
 {
@@ -1593,22 +1607,6 @@ static double vb__sine_node_D(const vb__sine_rule *R, int i, double x)
 {
     if (i < VB__SINE_A_PANELS * VB__SINE_A_GL && R->t_ok) return vb__sine_small_D(R, x);
     return vb__sine_D(x, R->e);
-}
-
-/* Node i: x and weight wx with sum wx f(x) ~ int_0^x_tail f(x) dx. */
-static void vb__sine_rule_node(const vb__sine_rule *R, int i, double *x, double *wx)
-{
-    if (i < VB__SINE_A_PANELS * VB__SINE_A_GL) { /* t = sqrt x in [2^-(k/4), 2^-((k-1)/4)] / 2: dx = 2 t dt */
-        int k = VB__SINE_A_PANELS - i / VB__SINE_A_GL, j = i % VB__SINE_A_GL;
-        double ta = 0.5 * pow(2.0, -0.25 * k), tb = 0.5 * pow(2.0, -0.25 * (k - 1));
-        double t = 0.5 * (ta + tb) + 0.5 * (tb - ta) * R->ga[j];
-        *x = t * t;
-        *wx = 0.5 * (tb - ta) * R->wa[j] * 2.0 * t;
-    } else {
-        int q = i - VB__SINE_A_PANELS * VB__SINE_A_GL, k = q / VB__SINE_B_GL, j = q % VB__SINE_B_GL;
-        *x = 0.25 + R->hb * (k + 0.5 + 0.5 * R->gb[j]);
-        *wx = 0.5 * R->hb * R->wb[j];
-    }
 }
 
 /* Ghat(th) = 2 int x e^{-x^2/2th} D(x) dx by the rule, D at its nodes given (NULL: compute them), plus the
@@ -4133,13 +4131,56 @@ static int vb__truncation(vb__solver *S, const vb_shot *fin, double *dzm, double
     return vb__finite(*dzm) && vb__finite(*dTm);
 }
 
+/* e = e_w = 1: nothing dissipates inside the bed, so the flux is the same at every height, and the top
+   condition makes it zero: the base must neither feed nor extract energy, I_e*(T0*) = 0, and the bed is an
+   isothermal Carnahan-Starling (or ideal) atmosphere at that T0*. Only eta0 is left: Brent on N. */
+typedef struct vb__iso_ctx {
+    vb__solver *S;
+    double T0;
+    vb_shot shot;
+} vb__iso_ctx;
+
+static double vb__iso_residual(void *user, double x, int *fail)
+{
+    vb__iso_ctx *c = (vb__iso_ctx *)user;
+    const vb_model *m = c->S->m;
+    if (vb__out_of_work(c->S)) {
+        *fail = VB_ERR_WORK_LIMIT;
+        return 0.0;
+    }
+    vb__shoot(m, m->p.rtol, exp(x), c->T0, &c->shot, NULL);
+    vb__count_shot(c->S, &c->shot);
+    if (c->shot.outcome != VB_SHOT_REACHED_TOP) {
+        *fail = VB_ERR_NO_CONVERGENCE;
+        return 0.0;
+    }
+    return log(vb__shot_N(m, &c->shot) / m->p.N);
+}
+
+static int vb__solve_isothermal(vb__solver *S, vb_profile *prof, vb_shot *fin)
+{
+    const vb_model *m = S->m;
+    vb__iso_ctx c;
+    vb_root rt;
+    int st;
+    if (!vb__finite(S->T_crit)) return VB_ERR_NO_STEADY_STATE; /* the base only ever feeds: it heats forever */
+    memset(&c, 0, sizeof c);
+    c.S = S;
+    c.T0 = S->T_crit;
+    st = vb_brent(vb__iso_residual, &c, log(1e-12), log(VB__ETA_COLLAPSE), NULL, NULL, 1e-15,
+                  1e-2 * m->p.rtol, 200, &rt);
+    if (st == VB_ERR_NO_SIGN_CHANGE) return rt.fb < 0.0 ? VB_ERR_TOO_DENSE : VB_ERR_NO_CONVERGENCE;
+    if (st != VB_OK) return st;
+    vb__shoot(m, m->p.rtol, exp(rt.x), c.T0, fin, prof);
+    vb__count_shot(S, fin);
+    return fin->outcome == VB_SHOT_REACHED_TOP ? VB_OK : VB_ERR_NO_CONVERGENCE;
+}
+
 /* What the top does to r (after its numerical errors are set). An open cell's tail adds the uncertainty of
    its slope (sigma at the hand-over against its dilute limit, in the moments and in the loss the flux must
    feed) and the measured w^2/2 of its truncation. A truncating top (z_top > 0, not a lid) adds its
    estimated change towards the open cell (vb__truncation), with a margin that grows with the share of the
    weight on the top (the estimate is first order in it). Warnings where these exceed the numerical error. */
-static int vb__solve_isothermal(vb__solver *S, vb_profile *prof, vb_shot *fin);
-
 static void vb__assess_top(vb__solver *S, const vb_shot *fin, int iso, vb_result *r)
 {
     const vb_model *m = S->m;
@@ -4191,50 +4232,6 @@ static void vb__assess_top(vb__solver *S, const vb_shot *fin, int iso, vb_result
     }
 }
 
-/* e = e_w = 1: nothing dissipates inside the bed, so the flux is the same at every height, and the top
-   condition makes it zero: the base must neither feed nor extract energy, I_e*(T0*) = 0, and the bed is an
-   isothermal Carnahan-Starling (or ideal) atmosphere at that T0*. Only eta0 is left: Brent on N. */
-typedef struct vb__iso_ctx {
-    vb__solver *S;
-    double T0;
-    vb_shot shot;
-} vb__iso_ctx;
-
-static double vb__iso_residual(void *user, double x, int *fail)
-{
-    vb__iso_ctx *c = (vb__iso_ctx *)user;
-    const vb_model *m = c->S->m;
-    if (vb__out_of_work(c->S)) {
-        *fail = VB_ERR_WORK_LIMIT;
-        return 0.0;
-    }
-    vb__shoot(m, m->p.rtol, exp(x), c->T0, &c->shot, NULL);
-    vb__count_shot(c->S, &c->shot);
-    if (c->shot.outcome != VB_SHOT_REACHED_TOP) {
-        *fail = VB_ERR_NO_CONVERGENCE;
-        return 0.0;
-    }
-    return log(vb__shot_N(m, &c->shot) / m->p.N);
-}
-
-static int vb__solve_isothermal(vb__solver *S, vb_profile *prof, vb_shot *fin)
-{
-    const vb_model *m = S->m;
-    vb__iso_ctx c;
-    vb_root rt;
-    int st;
-    if (!vb__finite(S->T_crit)) return VB_ERR_NO_STEADY_STATE; /* the base only ever feeds: it heats forever */
-    memset(&c, 0, sizeof c);
-    c.S = S;
-    c.T0 = S->T_crit;
-    st = vb_brent(vb__iso_residual, &c, log(1e-12), log(VB__ETA_COLLAPSE), NULL, NULL, 1e-15,
-                  1e-2 * m->p.rtol, 200, &rt);
-    if (st == VB_ERR_NO_SIGN_CHANGE) return rt.fb < 0.0 ? VB_ERR_TOO_DENSE : VB_ERR_NO_CONVERGENCE;
-    if (st != VB_OK) return st;
-    vb__shoot(m, m->p.rtol, exp(rt.x), c.T0, fin, prof);
-    vb__count_shot(S, fin);
-    return fin->outcome == VB_SHOT_REACHED_TOP ? VB_OK : VB_ERR_NO_CONVERGENCE;
-}
 
 /* With a Knudsen top, N(eta0) is discontinuous where the Knudsen transition enters or leaves the bed. At
    the base: below the threshold the whole bed is an isothermal tail (z_c = 0), just above it a hot dilute
