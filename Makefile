@@ -15,7 +15,7 @@ all: $(BUILD)/vibrobed $(BUILD)/table1
 $(BUILD):
 	mkdir -p $(BUILD)
 
-$(BUILD)/vibrobed: examples/vibrobed_cli.c vibrobed.h | $(BUILD)
+$(BUILD)/vibrobed: examples/vibrobed_cli.c examples/cli_lammps.inc vibrobed.h | $(BUILD)
 	$(CC) $(WARN) $(CFLAGS) -I. -o $@ examples/vibrobed_cli.c -lm
 
 $(BUILD)/table1: examples/table1.c vibrobed.h | $(BUILD)

@@ -21,6 +21,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cli_lammps.inc" /* cli_write_lammps_input: the LAMMPS input of `init --lammps-in` */
+
 #define CLI_MAX_REPEAT 100000 /* --repeat: the median of the times is taken from a fixed array */
 #define CLI_MAX_GRID 64       /* scaling: values per axis */
 #define CLI_MAX_M 10000000    /* init --M: 10 million grains, ~560 MB of coordinates, velocities and grid */
@@ -345,7 +347,7 @@ typedef enum { K_NUM, K_FLAG, K_CHOICE, K_TEXT } opt_kind;
 enum { /* where a parsed value goes in cli_args */
     S_N, S_R, S_V, S_E, S_EW, S_EB, S_FLUX, S_INPUT, S_EOS, S_TOP, S_ZTOP, S_LID, S_RTOL, S_PRESET, S_SECOND,
     S_BRANCH, S_INTEGRATOR, S_GUESS, S_REPEAT, S_BULK, S_D, S_RDIM, S_FREQ, S_AMP, S_G, S_HDIM, S_DZ, S_FORMAT, S_NOHEADER,
-    S_T, S_ZM, S_TM, S_OUT, S_FORCE, S_RHO, S_M, S_SEED, S_NLIST, S_VLIST, S_CSV, S_FIT, S_IGNORED, S_COUNT
+    S_T, S_ZM, S_TM, S_OUT, S_FORCE, S_RHO, S_M, S_SEED, S_NLIST, S_VLIST, S_CSV, S_FIT, S_LAMMPS_IN, S_IGNORED, S_COUNT
 };
 
 #define F_POS 1  /* the number must be > 0 */
@@ -455,6 +457,8 @@ static const cli_option OPTIONS[] = {
     O_NUM("--rho", "init", S_RHO, F_POS, "RHO", NULL, "grain density [kg/m^3] (required)"),
     O_INT("--M", "init", S_M, 1, CLI_MAX_M, "M", "N", "grains to place (1 to 10^7; default: N rounded)"),
     O_INT("--seed", "init", S_SEED, 0, 9007199254740992.0, "S", "1", "random seed (0 to 2^53)"),
+    O_TEXT("--lammps-in", "init", S_LAMMPS_IN, "FILE", NULL,
+           "also write a LAMMPS input that simulates the data file (validate/README.md)"),
     O_TEXT("--csv", "scaling", S_CSV, "FILE", NULL, "write the grid CSV to FILE instead of stdout (- is stdout, the default)"),
     O_TEXT("--fit-json", "scaling", S_FIT, "FILE", NULL,
            "write the fit's JSON line to FILE (- is stdout); default: stdout when --csv names a file, "
@@ -1356,6 +1360,35 @@ static int init_place(const cli_bed *b, const vb_profile *prof, int M, uint64_t 
     return 0;
 }
 
+/* init --lammps-in: the LAMMPS input for the data file just written (examples/cli_lammps.inc) */
+static int write_lammps_in(const char *path, const cli_bed *b, double rho, int M, const vb_result *r, const char *data,
+                           uint64_t seed, int force)
+{
+    struct cli_lammps_bed lb;
+    cli_file cf;
+    const char *why;
+    int st;
+    cli_lammps_bed_default(&lb);
+    lb.d = b->ph.d;
+    lb.rho = rho;
+    lb.N = M;
+    lb.R = b->p.R * b->ph.d;
+    lb.g = b->ph.g;
+    lb.freq = b->ph.have_base ? b->ph.freq : 50.0;
+    lb.amp = b->ph.have_base ? b->ph.amp : vb_amplitude_from_V(b->p.V, lb.freq, b->ph.d, b->ph.g);
+    lb.e = b->p.e;
+    lb.e_w = b->p.e_w;
+    lb.e_b = b->p.e_b;
+    lb.H = b->ph.H > 0.0 ? b->ph.H : (b->p.lid ? (b->p.z_top + 1.0) * b->ph.d : 0.0);
+    lb.data_file = data;
+    lb.T_ref = r->T0; /* the model's base temperature sets the design speeds of the stiffness */
+    lb.seed = (unsigned long)seed;
+    if ((why = cli_lammps_problem(&lb)) != NULL) return fail("invalid_argument", why);
+    if ((st = file_open(&cf, path, force)) != 0) return st;
+    cli_write_lammps_input(cf.f, &lb);
+    return file_commit(&cf, force);
+}
+
 /* init: solve the bed, place --M particles in its steady state (vb_dem_init), write them for LAMMPS. */
 static int cmd_init(int argc, char **argv)
 {
@@ -1383,6 +1416,8 @@ static int cmd_init(int argc, char **argv)
         write_lammps(cf.f, &b, a.num[S_RHO], &r, &prof, M, (uint64_t)seed, xyz, vel);
         st = file_commit(&cf, a.given[S_FORCE]);
     }
+    if (st == 0 && a.given[S_LAMMPS_IN])
+        st = write_lammps_in(a.text[S_LAMMPS_IN], &b, a.num[S_RHO], M, &r, a.text[S_OUT], (uint64_t)seed, a.given[S_FORCE]);
     if (st == 0) { /* the sample's own z_m* and T_m* beside the model's: a quick check that the file is the steady state */
         for (i = 0; i < M; ++i) {
             zsum += xyz[3 * i + 2] / b.ph.d - 0.5;

@@ -9,6 +9,7 @@
 #   5. man/vibrobed.1 is `vibrobed help --man` (make man rewrites it), and man renders it without warnings
 #   6. --input sine's table cache ($VIBROBED_CACHE): written once, read back to the same numbers, a damaged
 #      file rebuilt, an empty VIBROBED_CACHE writes nothing
+#   7. init --lammps-in writes the LAMMPS input beside the data file
 #   7. the documented route from profile to a picture, examples/figures/profile.gp (skipped without gnuplot)
 # Usage: tests/cli-test.sh [path/to/vibrobed]. Ends with "cli-test: N passed, M failed"; exits non-zero on a failure.
 set -u
@@ -155,6 +156,14 @@ if command -v gnuplot >/dev/null 2>&1 && gnuplot -e 'set terminal pngcairo' >/de
 else
   echo "cli-test: skip - profile.gp route (no gnuplot with pngcairo)"
 fi
+
+# ---- 7. init --lammps-in: the LAMMPS input beside the data file ------------------------------------------------
+d=$work/lmp
+mkdir -p "$d"
+check "init --lammps-in writes a LAMMPS input that reads the data file, with the base, the wall and the pair style" \
+  'runv 0 init --out "$d/bed.data" --lammps-in "$d/bed.in" --d 0.005 --rho 2500 $fast && grep -q "^read_data *$d/bed.data" "$d/bed.in" && grep -q "^pair_style *granular" "$d/bed.in" && grep -q "wiggle z" "$d/bed.in" && grep -q "zcylinder" "$d/bed.in"'
+check "init --lammps-in refuses an existing input without --force (exit 2)" \
+  'runv 2 init --out "$d/bed2.data" --lammps-in "$d/bed.in" --d 0.005 --rho 2500 $fast'
 
 echo "cli-test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
