@@ -29,7 +29,7 @@
        the bed model            vb_params (_default, _preset, _from_physical, _warm_start, _problem),
                                 vb_model_init, vb_rhs, vb_model_flux, vb_base_gradient
        profiles                 vb_profile_init, vb_profile_eval
-       shooting and solving     vb_shoot, vb_solve (strategies: warm, coarse, climb, nested, branch), vb_sweep
+       shooting and solving     vb_shoot, vb_solve (strategies: warm, coarse, climb, nested, branch), vb_sweep(_point)
        inverse problem          vb_solve_target
        statistics (section 6)   vb_scaling_fit                                               (VB_NO_STATS)
        DEM initializer          vb_profile_sample_height, vb_dem_init                         (VB_NO_DEM)
@@ -671,9 +671,14 @@ typedef struct vb_result {
    (p->second_check) and found, is in r->second_* (a warm start from it returns it, with its profile). */
 VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof);
 /* Sweep a grid of beds: out[i*nV + j] is the solve at N[i], V[j] (other fields from base), each warm-started
-   from its solved neighbour (left, else above); base.second_check applies to every point. Returns VB_OK, or the first failing point's status (every
-   point's own status is in its result). */
+   from its solved neighbours (vb_sweep_point); base.second_check applies to every point. Returns VB_OK, or the
+   first failing point's status (every point's own status is in its result). */
 VB_API int vb_sweep(const vb_params *base, const double *N, int nN, const double *V, int nV, vb_result *out);
+/* One point of such a grid: solves grid[i*nV + j] warm-started from the points before it in row order (the
+   parallelogram of three solved neighbours, else the row's secant, the left neighbour, the one above), as
+   vb_sweep does; for a caller that wants to do something between points (show progress, stop early). */
+VB_API int vb_sweep_point(const vb_params *base, const double *N, const double *V, int nV, int i, int j,
+                          vb_result *grid);
 
 /* ================================================================================================
    THE INVERSE PROBLEM: the base velocity V* that gives a target z_m* (or T_m*), other parameters fixed.
@@ -5341,48 +5346,53 @@ static void vb__warm_from(vb_params *p, const vb_result *nb, double sc_eta, doub
     p->guess_eta0 = vb__min(p->guess_eta0 * sc_eta, 0.24);
 }
 
+VB_API int vb_sweep_point(const vb_params *base, const double *N, const double *V, int nV, int i, int j,
+                          vb_result *grid)
+{
+    vb_params p;
+    const vb_result *left, *left2, *up, *diag, *nb = NULL;
+    double sc_eta = 1.0, sc_T = 1.0;
+    if (!base || !N || !V || !grid || nV < 1 || i < 0 || j < 0 || j >= nV) return VB_ERR_INVALID_ARGUMENT;
+    p = *base;
+    p.N = N[i];
+    p.V = V[j];
+    left = j > 0 && grid[i * nV + j - 1].status == VB_OK ? &grid[i * nV + j - 1] : NULL;
+    left2 = j > 1 && grid[i * nV + j - 2].status == VB_OK ? &grid[i * nV + j - 2] : NULL;
+    up = i > 0 && grid[(i - 1) * nV + j].status == VB_OK ? &grid[(i - 1) * nV + j] : NULL;
+    diag = i > 0 && j > 0 && grid[(i - 1) * nV + j - 1].status == VB_OK ? &grid[(i - 1) * nV + j - 1] : NULL;
+    if (left && up && diag) {
+        /* the parallelogram rule in ln eta0, ln T0: left + up - diagonal, exact for a surface that is linear
+           in each direction; the left neighbour's Jacobian */
+        nb = left;
+        sc_eta = up->eta0 / diag->eta0;
+        sc_T = up->T0 / diag->T0;
+    } else if (left && left2 && V[j - 1] != V[j - 2]) {
+        /* the secant through the two previous beds of the row, in ln V* */
+        double s = log(V[j] / V[j - 1]) / log(V[j - 1] / V[j - 2]);
+        nb = left;
+        sc_eta = pow(left->eta0 / left2->eta0, s);
+        sc_T = pow(left->T0 / left2->T0, s);
+    } else if (left) {
+        nb = left;
+        vb__warm_scale_V(V[j] / V[j - 1], &sc_eta, &sc_T);
+    } else if (up) {
+        nb = up;
+        sc_eta = N[i] / N[i - 1]; /* more grains: a denser, cooler base, eta0 ~ N, T0 ~ N^-1/2 */
+        sc_T = pow(N[i] / N[i - 1], -0.5);
+    }
+    if (nb) vb__warm_from(&p, nb, sc_eta, sc_T);
+    return vb_solve(&p, &grid[i * nV + j], NULL);
+}
+
 VB_API int vb_sweep(const vb_params *base, const double *N, int nN, const double *V, int nV, vb_result *out)
 {
     int i, j, first = VB_OK;
     if (!base || !N || !V || !out || nN < 1 || nV < 1) return VB_ERR_INVALID_ARGUMENT;
-    for (i = 0; i < nN; ++i) {
+    for (i = 0; i < nN; ++i)
         for (j = 0; j < nV; ++j) {
-            vb_params p = *base;
-            const vb_result *nb = NULL;
-            int st;
-            p.N = N[i];
-            p.V = V[j];
-            double sc_eta = 1.0, sc_T = 1.0;
-            const vb_result *left = j > 0 && out[i * nV + j - 1].status == VB_OK ? &out[i * nV + j - 1] : NULL;
-            const vb_result *left2 = j > 1 && out[i * nV + j - 2].status == VB_OK ? &out[i * nV + j - 2] : NULL;
-            const vb_result *up = i > 0 && out[(i - 1) * nV + j].status == VB_OK ? &out[(i - 1) * nV + j] : NULL;
-            const vb_result *diag = i > 0 && j > 0 && out[(i - 1) * nV + j - 1].status == VB_OK
-                                        ? &out[(i - 1) * nV + j - 1] : NULL;
-            if (left && up && diag) {
-                /* the parallelogram rule in ln eta0, ln T0: left + up - diagonal, exact for a surface that is
-                   linear in each direction; the left neighbour's Jacobian */
-                nb = left;
-                sc_eta = up->eta0 / diag->eta0;
-                sc_T = up->T0 / diag->T0;
-            } else if (left && left2 && V[j - 1] != V[j - 2]) {
-                /* the secant through the two previous beds of the row, in ln V* */
-                double s = log(V[j] / V[j - 1]) / log(V[j - 1] / V[j - 2]);
-                nb = left;
-                sc_eta = pow(left->eta0 / left2->eta0, s);
-                sc_T = pow(left->T0 / left2->T0, s);
-            } else if (left) {
-                nb = left;
-                vb__warm_scale_V(V[j] / V[j - 1], &sc_eta, &sc_T);
-            } else if (up) {
-                nb = up;
-                sc_eta = N[i] / N[i - 1]; /* more grains: a denser, cooler base, eta0 ~ N, T0 ~ N^-1/2 */
-                sc_T = pow(N[i] / N[i - 1], -0.5);
-            }
-            if (nb) vb__warm_from(&p, nb, sc_eta, sc_T);
-            st = vb_solve(&p, &out[i * nV + j], NULL);
+            int st = vb_sweep_point(base, N, V, nV, i, j, out);
             if (st != VB_OK && first == VB_OK) first = st;
         }
-    }
     return first;
 }
 

@@ -1453,47 +1453,6 @@ static int cmd_init(int argc, char **argv)
    scaling: a grid of (N, V*) solved with warm starts; the grid as CSV, the log-log fit as JSON, each in a
    stream of its own.
    ------------------------------------------------------------------------------------------------ */
-
-/* Point (i, j) of the grid, warm-started as vb_sweep does (the parallelogram of three solved neighbours,
-   the secant along the row, the left neighbour, the one above), solved one at a time so that progress can
-   be shown: vb_sweep has no callback. */
-static void sweep_point(const vb_params *base, const double *N, const double *V, int nV, int i, int j, vb_result *g)
-{
-    vb_params p = *base;
-    const vb_result *left = j > 0 && g[i * nV + j - 1].status == VB_OK ? &g[i * nV + j - 1] : NULL;
-    const vb_result *left2 = j > 1 && g[i * nV + j - 2].status == VB_OK ? &g[i * nV + j - 2] : NULL;
-    const vb_result *up = i > 0 && g[(i - 1) * nV + j].status == VB_OK ? &g[(i - 1) * nV + j] : NULL;
-    const vb_result *diag = i > 0 && j > 0 && g[(i - 1) * nV + j - 1].status == VB_OK ? &g[(i - 1) * nV + j - 1] : NULL;
-    const vb_result *nb = NULL;
-    double sc_eta = 1.0, sc_T = 1.0;
-    p.N = N[i];
-    p.V = V[j];
-    if (left && up && diag) {
-        nb = left;
-        sc_eta = up->eta0 / diag->eta0;
-        sc_T = up->T0 / diag->T0;
-    } else if (left && left2 && V[j - 1] != V[j - 2]) {
-        double s = log(V[j] / V[j - 1]) / log(V[j - 1] / V[j - 2]);
-        nb = left;
-        sc_eta = pow(left->eta0 / left2->eta0, s);
-        sc_T = pow(left->T0 / left2->T0, s);
-    } else if (left) {
-        nb = left;
-        sc_T = pow(V[j] / V[j - 1], 1.75);
-        sc_eta = pow(V[j] / V[j - 1], -1.3);
-    } else if (up) {
-        nb = up;
-        sc_eta = N[i] / N[i - 1];
-        sc_T = pow(N[i] / N[i - 1], -0.5);
-    }
-    if (nb) {
-        vb_params_warm_start(&p, nb);
-        p.guess_T0 *= sc_T;
-        p.guess_eta0 = vb__min(p.guess_eta0 * sc_eta, 0.24);
-    }
-    vb_solve(&p, &g[i * nV + j], NULL);
-}
-
 static void scaling_csv(FILE *f, const double *Ns, int nN, const double *Vs, int nV, const vb_result *grid)
 {
     int i, j;
@@ -1584,7 +1543,7 @@ static int cmd_scaling(int argc, char **argv)
     for (i = 0; i < nN; ++i)
         for (j = 0; j < nV; ++j) {
             if (tty) fprintf(stderr, "\rscaling: bed %d of %d (N %.6g, V* %.6g)\033[K", i * nV + j + 1, nN * nV, Ns[i], Vs[j]);
-            sweep_point(&b.p, Ns, Vs, nV, i, j, grid);
+            vb_sweep_point(&b.p, Ns, Vs, nV, i, j, grid);
             ok += grid[i * nV + j].status == VB_OK;
         }
     if (tty) fprintf(stderr, "\rscaling: %d of %d beds solved in %.1f s\033[K\n", ok, nN * nV, (now_us() - t0) * 1e-6);

@@ -109,6 +109,26 @@ static void test_sweep_cheaper_than_cold(void **state)
                  warm / (double)cold);
 }
 
+/* vb_sweep_point is vb_sweep one point at a time: the same grid bit for bit (the same guesses from the same
+   neighbours), and bad arguments are refused. */
+static void test_sweep_point_equals_sweep(void **state)
+{
+    static vb_result a[NN * NV], b[NN * NV];
+    vb_params base = vb_paper_params();
+    int i, j;
+    (void)state;
+    base.rtol = 1e-6; /* cheap: the comparison is exact at any tolerance */
+    assert_int_equal(vb_sweep(&base, GN, NN, GV, NV, a), VB_OK);
+    for (i = 0; i < NN; ++i)
+        for (j = 0; j < NV; ++j) assert_int_equal(vb_sweep_point(&base, GN, GV, NV, i, j, b), VB_OK);
+    for (i = 0; i < NN * NV; ++i) {
+        assert_true(a[i].zm == b[i].zm && a[i].Tm == b[i].Tm);
+        assert_int_equal(a[i].work.n_rhs, b[i].work.n_rhs);
+    }
+    assert_int_equal(vb_sweep_point(&base, GN, GV, NV, 0, NV, b), VB_ERR_INVALID_ARGUMENT);
+    assert_int_equal(vb_sweep_point(NULL, GN, GV, NV, 0, 0, b), VB_ERR_INVALID_ARGUMENT);
+}
+
 /* The step the sweep takes most often: the left neighbour, V* lower by 0.16. A warm start from it must cost
    less work than a cold solve: fewer right-hand sides (a cold start's first shots are as many, but cheap). */
 static void test_warm_start_from_lower_V(void **state)
@@ -370,6 +390,7 @@ int main(void)
         cmocka_unit_test(test_sweep_equals_cold_hydro),
         cmocka_unit_test(test_sweep_equals_cold_knudsen),
         cmocka_unit_test(test_sweep_cheaper_than_cold),
+        cmocka_unit_test(test_sweep_point_equals_sweep),
         cmocka_unit_test(test_warm_start_from_lower_V),
         cmocka_unit_test(test_fit_synthetic_exact),
         cmocka_unit_test(test_fit_noisy_standard_errors),
