@@ -598,8 +598,8 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
    ================================================================================================ */
 typedef enum vb_shot_outcome {
     VB_SHOT_REACHED_TOP = 0,   /* integrated to z_top */
-    VB_SHOT_COLLAPSED_T = 1,   /* T* fell towards 0 before z_top (base temperature too low) */
-    VB_SHOT_COLLAPSED_ETA = 2, /* eta rose to 1/4 before z_top */
+    VB_SHOT_COLLAPSED_T = 1,   /* T* fell to zero (to its tolerance) before z_top, where the bed is nearly empty */
+    VB_SHOT_COLLAPSED_ETA = 2, /* eta rose to 1/4 before z_top: the usual collapse (base temperature too low) */
     VB_SHOT_FAILED = 3         /* integrator failure (see status) */
 } vb_shot_outcome;
 
@@ -3075,8 +3075,14 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
 /* ------------------------------------------------------------------------------------------------
    Shooting: one integration from the base
    ------------------------------------------------------------------------------------------------ */
-#define VB__T_COLLAPSE 1e-2  /* T* below this fraction of T0* counts as a collapsed shot (solutions seen stay
-                                above 0.13 T0*, the Fourier law's dense layer being the lowest) */
+/* A shot collapses where the model reaches one of its singular limits before the top: eta -> 1/4 (chi's pole,
+   event at VB__ETA_COLLAPSE) or T* -> 0. Where the bed still has weight above, T* -> 0 at finite pressure
+   p* = eta T* Z drives eta up as 1/T* and eta reaches 1/4 first (at T* = 4 p* / Z(1/4) = 1.69 p*), so the
+   eta event catches every such collapse. Only where the bed is practically empty can T* fall to zero first;
+   "zero" is then T*'s absolute tolerance in the shot, VB__T_ZERO itol T0*, below which T* is not resolved.
+   Genuine solutions can cool far below T0* high up (0.5 % of T0* seen with Fourier's law and the Kumaran input
+   in small cells): no fraction of T0* is a collapse in itself (docs/model.md section 6). */
+#define VB__T_ZERO 1e-3
 #define VB__OPEN_ZMAX 1e6    /* an open cell's shot ends at its tail long before z = this times T0* (a scale
                                 height is ~T*; VB_MAX_STEPS bounds the work too) */
 #define VB__OPEN_ZREF 50.0   /* length scale of a collapsed open-cell shot's residual */
@@ -3340,7 +3346,7 @@ static int vb__shoot_with(const vb_model *m, double rtol, int use853, double ito
     y[VB_DT] = A0;
 
     ctx.m = m;
-    ctx.T_floor = VB__T_COLLAPSE * T0;
+    ctx.T_floor = VB__T_ZERO * itol * T0; /* T* resolved from zero to its absolute tolerance (below) */
     ctx.eta_max = eta0;
     ctx.prof = prof;
     ctx.p_floor = open ? vb__tail_weight(rtol) * vb__pressure(m, eta0, T0) : 0.0;
@@ -3364,7 +3370,7 @@ static int vb__shoot_with(const vb_model *m, double rtol, int use853, double ito
     memset(&opt, 0, sizeof opt);
     opt.rtol = itol;
     opt.atol[VB_ETA] = 1e-280;
-    opt.atol[VB_T] = 1e-3 * itol * T0;
+    opt.atol[VB_T] = VB__T_ZERO * itol * T0;
     opt.atol[VB_DT] = 1e-3 * itol * vb__max(fabs(A0), DBL_MIN); /* J to 1e-3 rtol of the base's flux */
     opt.atol[VB_M0] = 1e-3 * itol * eta0 * T0;
     opt.atol[VB_M1] = 1e-3 * itol * eta0 * T0 * T0;

@@ -210,7 +210,9 @@ static void test_shot_outcomes(void **state)
     (void)state;
     assert_int_equal(vb_model_init(&m, &p), VB_OK);
     assert_int_equal(vb_shoot(&m, 0.05, 1.0, &lo, NULL), VB_OK);
-    assert_int_equal(lo.outcome, VB_SHOT_COLLAPSED_T);
+    /* too cold for its base flux with weight still above: T* falls, eta rises as 1/T* at the pressure there,
+       and the shot ends at eta's singular limit 1/4 (docs/model.md section 6) */
+    assert_int_equal(lo.outcome, VB_SHOT_COLLAPSED_ETA);
     assert_true(lo.residual > 1.0 && lo.z_end < 50.0);
     assert_int_equal(vb_shoot(&m, 0.05, 8.0, &hi, NULL), VB_OK);
     assert_int_equal(hi.outcome, VB_SHOT_REACHED_TOP);
