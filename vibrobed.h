@@ -3108,8 +3108,12 @@ static double vb__pressure(const vb_model *m, double eta, double T)
 static double vb__tail_weight(double rtol) { return vb__min(1e-3, sqrt(0.2 * rtol)); }
 
 /* The slope T*' that the dilute, zero-flux top of an open cell tends to: J* = 0 with eta -> 0 gives
-   (kappa* - mu*) T*' = mu* for Brey (3.5), 0 for the laws without a density-gradient term. */
-static double vb__tail_slope_limit(const vb_model *m) { return m->mu_star / (m->kappa_star - m->mu_star); }
+   (kappa* - mu*) T*' = mu* for Brey (3.5), 0 for the laws without a density-gradient term (whose kappa*, mu*
+   are 0 in vb_model: the quotient would be 0/0). */
+static double vb__tail_slope_limit(const vb_model *m)
+{
+    return m->mu_star > 0.0 ? m->mu_star / (m->kappa_star - m->mu_star) : 0.0;
+}
 
 typedef struct vb__dilute_tail {
     double mass;      /* grains per unit area above z: p* exactly */
