@@ -195,7 +195,21 @@ VB_API const char *vb_status_name(int status);   /* short name such as "too_dens
       "the open cell has no limit here: with Brey's heat flux and e below about 0.67 the temperature rises "  \
       "so fast high up that the dilute tail's dissipation (or z_m*) does not converge, and the answer "       \
       "depends on where the bed is cut off; a Knudsen top (section 5 of the paper) or a lid is the "         \
-      "physical cure; err_zm, err_Tm count only what the tail estimate adds")
+      "physical cure; err_zm, err_Tm count only what the tail estimate adds")                                \
+    X(VB_WARN_KNUDSEN, 4, "knudsen",                                                                        \
+      "most of the bed is collisionless: half or more of its grains lie above the height where the vertical " \
+      "Knudsen number Kn_v = sqrt(pi)/(24 eta T*) of the paper's section 5 reaches 1, where a grain turns "   \
+      "under gravity before it meets another, which no hydrodynamic closure describes; a Knudsen top "      \
+      "(--top knudsen-v or knudsen-r) treats that part as ballistic, and where the base itself is "          \
+      "collisionless (kn_v_base >= 1) no continuum model is right")                                          \
+    X(VB_WARN_DENSE_LAYER, 8, "dense_layer",                                                                \
+      "the densest layer is beyond the closures' range: at eta_max >= VB_DENSE_ETA (0.2245) the wall factor " \
+      "chi (2.23) exceeds twice the contact density of hard spheres at a wall (the Carnahan-Starling "        \
+      "factor Z), so the wall loss there, and the bed's capacity, follow chi's pole at eta = 1/4 rather than " \
+      "the physics")                                                                                         \
+    X(VB_WARN_IMPLAUSIBLE_INPUT, 16, "implausible_input",                                                   \
+      "the physical inputs look mistyped or beyond any real vibrated bed (vb_physical_assess says which and " \
+      "why: a bead size, a cell, a shaking no vibrator reaches, or a bed taller than any container)")
 
 enum {
 #define VB__WARN_ENUM(name, bit, shortname, message) name = bit,
@@ -280,6 +294,21 @@ VB_API double vb_gamma_gw(double eta, double T, double e_w);
 
 /* Dimensionless upward energy flux J* for a law and EOS at (eta, T*, T*'); e enters through Brey only. */
 VB_API double vb_energy_flux(vb_flux_law law, vb_eos eos, double e, double eta, double T, double dTdz);
+
+/* Where the model applies (docs/model.md section 11). Section 5's criteria as Knudsen numbers: the mean free
+   time with the dilute collision rate, sqrt(pi)/(24 eta sqrt(T*)), against the time gravity takes to turn a
+   grain, sqrt(T*) (vertical, (5.1)), or to cross the cell, R* / sqrt(T*) (radial, (5.2)). Above 1 a grain flies
+   on its ballistic arc (or across the cell) before it meets another. */
+VB_API double vb_knudsen_v(double eta, double T); /* sqrt(pi)/(24 eta T*) = eta_v/eta of (5.1) */
+VB_API double vb_knudsen_r(double eta, double R); /* sqrt(pi)/(24 eta R*) = eta_r/eta of (5.2) */
+VB_API double vb_mean_free_path(double eta);      /* Enskog's 1/(6 sqrt(2) eta g0(eta)), in grain diameters */
+/* The energy flux J* into a flat wall at rest (a lid) from a Maxwellian layer (eta, T*) below it, restitution
+   e_lid: 12 eta chi(eta) (1 - e_lid^2) T*^(3/2) / (2 pi)^(3/2), the base's input (3.1) at zero base velocity
+   (I_e* = -4 (1 - e_lid^2) T*^2). */
+VB_API double vb_lid_loss(double eta, double T, double e_lid);
+
+#define VB_KNUDSEN_SHARE 0.5 /* VB_WARN_KNUDSEN: at least this share of the grains above the height where Kn_v = 1 */
+#define VB_DENSE_ETA 0.2246  /* VB_WARN_DENSE_LAYER: chi(eta) = 2 Z(eta) here (chi twice the contact value) */
 
 /* ================================================================================================
    ENERGY INPUT AT THE BASE (section 3)
@@ -499,6 +528,9 @@ typedef struct vb_params {
                       and what that costs is part of err_zm, err_Tm (see vb_result.trunc_zm) */
     vb_branch branch; /* which of two solutions to return: the looser (default) or the denser */
     vb_integrator integrator; /* the shots' integrator: auto (default), DOPRI5 or DOP853 */
+    double e_lid;  /* grain-lid restitution in (0, 1] (lid = 1): the lid takes vb_lid_loss of the flux reaching
+                      it; 1 is an elastic lid (J = 0 there); 0 = the default, e_w (a lid is usually the side
+                      wall's material) */
 } vb_params;
 
 #define VB_ZTOP_OPEN 0.0   /* vb_params.z_top of an open cell */
@@ -523,14 +555,16 @@ typedef struct vb_physical {
     double d, N, R, freq, amp, g; /* grain diameter, grains, cell radius, base frequency and amplitude, gravity */
     double e, e_w, e_b;           /* restitutions: grain-grain, grain-wall, grain-base */
     double H;                     /* height of the cell's lid above the base; 0 = no lid (open cell) */
+    double e_lid;                 /* grain-lid restitution with a lid (0 = e_w; vb_params.e_lid) */
 } vb_physical;
 /* The paper's experiment: d = 5 mm, N = 700, R = 70 mm, 50 Hz, A0 = 1.1385 mm (V* = 1.142), g = 9.81,
    e = e_b = 0.91, e_w = 0.68, no lid. */
 VB_API vb_physical vb_physical_default(void);
-/* Fill p->N, R, V, e, e_w, e_b from ph, and with a lid (H > 0) p->z_top = H/d - 1 and p->lid = 1: z* = 0
-   is the centre of a grain resting on the base, so a grain touching the lid has its centre at z* = H/d - 1
-   (other fields of p untouched). VB_ERR_NOT_FLUIDIZED when the peak base acceleration A0 omega^2 does not
-   exceed g: a resting grain then never leaves the base. VB_ERR_INVALID_ARGUMENT for a lid at H <= d. */
+/* Fill p->N, R, V, e, e_w, e_b from ph, and with a lid (H > 0) p->z_top = H/d - 1, p->lid = 1 and p->e_lid:
+   z* = 0 is the centre of a grain resting on the base, so a grain touching the lid has its centre at
+   z* = H/d - 1 (other fields of p untouched). VB_ERR_NOT_FLUIDIZED when the peak base acceleration A0 omega^2
+   does not exceed g: a resting grain then never leaves the base. VB_ERR_INVALID_ARGUMENT for a lid at H <= d
+   or a bead that does not fit the cell (R <= d/2). */
 VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p);
 /* The amplitude A0 of a sinusoidal base A0 sin(2 pi f t) with the same mean-square velocity as the
    triangle of V*: A0 = sqrt(2) V* sqrt(g d) / (2 pi f) (the inverse of vb_params_from_physical's map).
@@ -538,9 +572,24 @@ VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p);
    fluidize the bed at all is A0 (2 pi f)^2 > g, as vb_params_from_physical checks. */
 VB_API double vb_amplitude_from_V(double V, double freq, double d, double g);
 
+/* Whether physical inputs describe a vibrated bed anyone builds (docs/model.md section 11). SI only: with g
+   far from the Earth's (outside [0.1, 1000] m/s^2) the checks in metres are skipped. Returns vb_implausible
+   bits (0: plausible); msg (may be NULL; cap bytes) gets a sentence naming the input that looks wrong, why,
+   and the likely fix ("d = 2 m: ... did you mean d = 0.002?"). r (may be NULL) is the bed's solution: its
+   height is checked too, and its warnings get VB_WARN_IMPLAUSIBLE_INPUT when a bit is set. A bead that does
+   not fit its cell (VB_IMPLAUSIBLE_NO_FIT) is one the model cannot mean: vb_params_from_physical refuses it. */
+struct vb_result; /* below, with vb_solve */
+typedef enum vb_implausible {
+    VB_IMPLAUSIBLE_NO_FIT = 1,  /* the bead does not fit: d >= 2 R, or a lid H at or below d */
+    VB_IMPLAUSIBLE_BEAD = 2,    /* d outside [1e-5, 0.05] m: powders below, no bead above (mm typed as m?) */
+    VB_IMPLAUSIBLE_CELL = 4,    /* R above 10 m, or a lid H above 100 m */
+    VB_IMPLAUSIBLE_SHAKING = 8, /* a peak acceleration A0 omega^2 above 100 g, or A0 above 0.1 m */
+    VB_IMPLAUSIBLE_HEIGHT = 16  /* the bed's centre of mass above 1 m, or above 100 cell radii */
+} vb_implausible;
+VB_API int vb_physical_assess(const vb_physical *ph, struct vb_result *r, char *msg, int cap);
+
 /* Warm-start p from a previous solution of a nearby bed: copies its eta0, T0* and Jacobian. A solve from
    such a start costs about 2-3 shots (see README); guess_eta0/guess_T0 alone work too, a little dearer. */
-struct vb_result; /* below, with vb_solve */
 VB_API void vb_params_warm_start(vb_params *p, const struct vb_result *prev);
 
 /* Everything a right-hand side needs, resolved once from vb_params. */
@@ -551,6 +600,7 @@ typedef struct vb_model {
     double flux_coeff;      /* c in J* = -c T*^(1/2) [k(eta) T*' - mu* psi(eta)] */
     double gg_coeff;        /* 24 (1 - e^2) */
     double gw_coeff;        /* (1 - e_w^2)/(sqrt(2) R*) */
+    int lid_dissipates;     /* a lid (p.lid) with e_lid < 1: the top condition is J* = vb_lid_loss there */
 } vb_model;
 VB_API int vb_model_init(vb_model *m, const vb_params *p); /* validates p */
 /* NULL if p is valid, else a sentence naming the offending field (for error messages). */
@@ -617,6 +667,11 @@ typedef struct vb_shot {
     double top_weight;          /* reached a top at z_top: p*(z_top)/p*(0), the share of the weight resting on it */
     int open_tail;              /* open cell: stopped at z_end where the weight above fell to a tolerance-sized
                                    share; the dilute tail above is in y_end's moments and J_end (docs/model.md) */
+    double lid_loss;            /* a lid that dissipates: the flux J* into it (vb_lid_loss), already taken off J_end */
+    /* what the shot passed on its way (for vb_result's regime diagnostics): the lowest height where Kn_v
+       reached 1 and integral eta below it (kn_z = -1: not below z_end); the state (eta, T*, T*') at
+       watch_z, a height the solver asked to watch (watch_z = -1: none, or not reached) */
+    double kn_z, kn_M0, watch_z, watch_y[3];
 } vb_shot;
 /* One integration from the base with eta(0) = eta0, T*(0) = T0 and T*'(0) from the base condition, to
    z_top (or an event). prof may be NULL. Too low a T0 collapses (T* -> 0 or eta -> 1/4); above that the top
@@ -628,6 +683,16 @@ VB_API int vb_shoot(const vb_model *m, double eta0, double T0, vb_shot *out, vb_
 typedef struct vb_counts {
     long n_rhs, n_shots, n_steps, n_rejected;
 } vb_counts;
+
+/* What vb_result.N_max is. A fold is the capacity itself, found where the curve of solutions turns back
+   (+- err_N_max). A bound is an upper bound proved without a shot: every solution has T0* below the input's
+   critical temperature and eta0 below 1/4, so the base's pressure, which carries all N grains, is at most
+   p*(1/4, T_crit): the capacity lies somewhere in (0, N_max]. */
+typedef enum vb_capacity_kind {
+    VB_CAPACITY_NONE = 0,  /* no capacity known (N_max = 0) */
+    VB_CAPACITY_FOLD = 1,  /* N_max is the fold: the most grains the cell holds */
+    VB_CAPACITY_BOUND = 2  /* N_max is an upper bound: the cell holds at most that many */
+} vb_capacity_kind;
 
 typedef struct vb_result {
     double eta0, T0, dT0;     /* base packing fraction, temperature, temperature gradient */
@@ -664,6 +729,13 @@ typedef struct vb_result {
     double N_max, err_N_max, fold_eta0, fold_T0;
     int second_possible;      /* 1: the bed is dense enough for a second solution (eta_max >= VB_SECOND_CHECK_ETA,
                                  hydrodynamic top) but none was looked for (second_check = VB_SECOND_AUTO) */
+    int N_max_kind;           /* what N_max is: vb_capacity_kind (VB_CAPACITY_NONE when N_max is 0) */
+    /* where the model applies (docs/model.md section 11): the Knudsen numbers of section 5 (vb_knudsen_v,
+       vb_knudsen_r) at the base and at z_m*, the mean free path at the base (vb_mean_free_path, in grain
+       diameters; / R* for cell radii), the lowest height z_kn where Kn_v reaches 1 (0: at the base; -1: Kn_v
+       stays below 1 up to the top), and the share of the grains above it (VB_WARN_KNUDSEN at VB_KNUDSEN_SHARE) */
+    double kn_v_base, kn_r_base, kn_v_zm, kn_r_zm, mfp_base, z_kn, collisionless_share;
+    double lid_loss;          /* a lid that dissipates (e_lid < 1): its loss as a share of the base's input J0* */
 } vb_result;
 
 /* Solve the bed. prof may be NULL (bulk numbers only). On error *r holds the counters and status only; the
@@ -777,6 +849,7 @@ VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, dou
 
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h> /* snprintf into the caller's buffer (vb_physical_assess); the library does no I/O */
 #include <string.h>
 #include <float.h>
 
@@ -1032,6 +1105,23 @@ VB_API double vb_energy_flux(vb_flux_law law, vb_eos eos, double e, double eta, 
     }
     vb__conductivity(law, ks, ms, &et, eta, &k, &dk);
     return -vb__flux_coeff(law) * sqrt(T) * (k * dTdz - ms * et.psi);
+}
+
+/* Section 5's criteria as ratios: the mean free time sqrt(pi)/(24 eta sqrt(T*)) (dilute collision rate, as
+   (5.1) and (5.2)) over sqrt(T*) (gravity turns a grain) or R* / sqrt(T*) (a grain crosses the cell). */
+VB_API double vb_knudsen_v(double eta, double T) { return VB__SQRTPI / (24.0 * eta * T); }
+VB_API double vb_knudsen_r(double eta, double R) { return VB__SQRTPI / (24.0 * eta * R); }
+
+/* Enskog's mean free path lambda = 1 / (sqrt(2) pi n d^2 g0) (the sqrt(2) from the relative speed of two
+   Maxwellian grains), with n = 6 eta / (pi d^3): 1 / (6 sqrt(2) eta g0) in grain diameters. */
+VB_API double vb_mean_free_path(double eta) { return 1.0 / (6.0 * VB__SQRT2 * eta * vb_g0(eta)); }
+
+/* The kinetic count at a wall at rest: arrivals at speed c at the rate chi n c f(c) dc, each losing
+   (1 - e_lid^2) m c^2 / 2; integral_0^inf c^3 f dc = 2 T*^2 / sqrt(2 pi T*) and n = 6 eta/pi give
+   12 eta chi (1 - e_lid^2) T*^(3/2) / (2 pi)^(3/2), which is -J0* of (3.1) with I_e* = -4 (1 - e_lid^2) T*^2. */
+VB_API double vb_lid_loss(double eta, double T, double e_lid)
+{
+    return 12.0 * eta * vb_chi(eta) * (1.0 - e_lid * e_lid) * T * sqrt(T) / (2.0 * VB__PI * sqrt(2.0 * VB__PI));
 }
 
 /* ------------------------------------------------------------------------------------------------
@@ -2808,8 +2898,9 @@ VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p)
     g = ph->g == 0.0 ? 9.81 : ph->g;
     if (!vb__finite(ph->d) || !vb__finite(ph->R) || !vb__finite(ph->freq) || !vb__finite(ph->amp) ||
         !vb__finite(g) || !(ph->d > 0.0) || !(ph->R > 0.0) || !(ph->freq > 0.0) || !(ph->amp > 0.0) ||
-        !(g > 0.0) || !vb__finite(ph->H) || !(ph->H == 0.0 || ph->H > ph->d))
-        return VB_ERR_INVALID_ARGUMENT;
+        !(g > 0.0) || !vb__finite(ph->H) || !(ph->H == 0.0 || ph->H > ph->d) || !(ph->R > 0.5 * ph->d) ||
+        !vb__finite(ph->e_lid))
+        return VB_ERR_INVALID_ARGUMENT; /* R > d/2: the bead must fit the cell */
     omega = 2.0 * VB__PI * ph->freq;
     if (!(ph->amp * omega * omega > g)) return VB_ERR_NOT_FLUIDIZED; /* peak acceleration <= g: grains never leave the base */
     p->N = ph->N;
@@ -2821,6 +2912,7 @@ VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p)
     if (ph->H > 0.0) { /* the highest centre sits d/2 below the lid: z* = (H - d/2)/d - 1/2 */
         p->z_top = ph->H / ph->d - 1.0;
         p->lid = 1;
+        p->e_lid = ph->e_lid;
     }
     return VB_OK;
 }
@@ -2834,6 +2926,91 @@ VB_API double vb_amplitude_from_V(double V, double freq, double d, double g)
         return VB__NAN;
     /* V^2 = A0^2 omega^2 / 2 (vb_params_from_physical), V = V* sqrt(g d), omega = 2 pi f */
     return sqrt(2.0) * V * sqrt(g * d) / (2.0 * 3.14159265358979323846 * freq);
+}
+
+/* vb_physical_assess's limits (SI). Each is far outside what laboratory vibrated beds use, so a value beyond
+   it is most likely a unit slip (millimetres typed as metres) or a bed no experiment could hold. */
+#define VB__BEAD_MIN 1e-5   /* m: below 10 um dry grains are cohesive and carried by the air */
+#define VB__BEAD_MAX 0.05   /* m: beads of vibrated beds are 0.1-10 mm */
+#define VB__CELL_MAX 10.0   /* m: cell radius */
+#define VB__LID_MAX 100.0   /* m: lid height */
+#define VB__AMP_MAX 0.1     /* m: base amplitude */
+#define VB__GAMMA_MAX 100.0 /* peak acceleration in g: shakers reach tens of g with a payload */
+#define VB__HEIGHT_MAX 1.0  /* m: the centre of mass; the bed's top reaches several times higher */
+#define VB__HEIGHT_MAX_R 100.0 /* the centre of mass in cell radii */
+
+/* Append one reason to msg (separated by "; "), cut to cap bytes. */
+static void vb__reason(char *msg, int cap, const char *text)
+{
+    size_t n;
+    if (!msg || cap <= 0) return;
+    n = strlen(msg);
+    if ((int)n + 3 >= cap) return;
+    snprintf(msg + n, (size_t)cap - n, "%s%s", n ? "; " : "", text);
+}
+
+VB_API int vb_physical_assess(const vb_physical *ph, vb_result *r, char *msg, int cap)
+{
+    char t[320];
+    double g, omega, Gamma;
+    int bits = 0, si;
+    if (msg && cap > 0) msg[0] = '\0';
+    if (!ph || !vb__finite(ph->g)) return 0;
+    g = ph->g == 0.0 ? 9.81 : ph->g;
+    si = g >= 0.1 && g <= 1000.0; /* lengths in metres: checks in metres */
+    if (ph->d > 0.0 && ph->R > 0.0 && !(ph->R > 0.5 * ph->d)) {
+        bits |= VB_IMPLAUSIBLE_NO_FIT;
+        snprintf(t, sizeof t, "a bead of d = %g m does not fit a cell of radius R = %g m (d must be below 2 R)", ph->d, ph->R);
+        vb__reason(msg, cap, t);
+    }
+    if (ph->H > 0.0 && ph->d > 0.0 && !(ph->H > ph->d)) {
+        bits |= VB_IMPLAUSIBLE_NO_FIT;
+        snprintf(t, sizeof t, "the lid at H = %g m is not above a resting bead (d = %g m)", ph->H, ph->d);
+        vb__reason(msg, cap, t);
+    }
+    if (si && ph->d > VB__BEAD_MAX) {
+        bits |= VB_IMPLAUSIBLE_BEAD;
+        snprintf(t, sizeof t, "d = %g m: bead diameters are given in metres; did you mean d = %g (millimetres typed as "
+                 "metres)?", ph->d, 1e-3 * ph->d);
+        vb__reason(msg, cap, t);
+    } else if (si && ph->d > 0.0 && ph->d < VB__BEAD_MIN) {
+        bits |= VB_IMPLAUSIBLE_BEAD;
+        snprintf(t, sizeof t, "d = %g m: grains below 10 um are cohesive and carried by the air, which this model of "
+                 "dry, freely colliding grains does not describe", ph->d);
+        vb__reason(msg, cap, t);
+    }
+    if (si && (ph->R > VB__CELL_MAX || ph->H > VB__LID_MAX)) {
+        int lid = !(ph->R > VB__CELL_MAX);
+        bits |= VB_IMPLAUSIBLE_CELL;
+        snprintf(t, sizeof t, "%s = %g m: cell dimensions are given in metres; did you mean %g?", lid ? "the lid's H" : "R",
+                 lid ? ph->H : ph->R, 1e-3 * (lid ? ph->H : ph->R));
+        vb__reason(msg, cap, t);
+    }
+    omega = 2.0 * VB__PI * ph->freq;
+    Gamma = ph->amp * omega * omega / g;
+    if (vb__finite(Gamma) && Gamma > VB__GAMMA_MAX) {
+        bits |= VB_IMPLAUSIBLE_SHAKING;
+        snprintf(t, sizeof t, "the peak acceleration A0 omega^2 = %.4g g (A0 = %g m at %g Hz) is beyond any vibrator "
+                 "(tens of g); was the amplitude given in millimetres (A0 = %g m)?", Gamma, ph->amp, ph->freq,
+                 1e-3 * ph->amp);
+        vb__reason(msg, cap, t);
+    } else if (si && ph->amp > VB__AMP_MAX) {
+        bits |= VB_IMPLAUSIBLE_SHAKING;
+        snprintf(t, sizeof t, "A0 = %g m: an amplitude above 10 cm; was it given in millimetres (A0 = %g m)?", ph->amp,
+                 1e-3 * ph->amp);
+        vb__reason(msg, cap, t);
+    }
+    if (r && r->status == VB_OK && ph->d > 0.0 && ph->R > 0.0) {
+        double zb = (r->zm + 0.5) * ph->d; /* above the base plane */
+        if ((si && zb > VB__HEIGHT_MAX) || zb > VB__HEIGHT_MAX_R * ph->R) {
+            bits |= VB_IMPLAUSIBLE_HEIGHT;
+            snprintf(t, sizeof t, "the bed's centre of mass comes out %.4g m above the base (%.4g cell radii): its grains "
+                     "would fill a container several times taller than any", zb, zb / ph->R);
+            vb__reason(msg, cap, t);
+        }
+    }
+    if (r && bits) r->warnings |= VB_WARN_IMPLAUSIBLE_INPUT;
+    return bits;
 }
 
 static int vb__restitution_ok(double e) { return vb__finite(e) && e > 0.0 && e <= 1.0; }
@@ -2855,6 +3032,8 @@ VB_API const char *vb_params_problem(const vb_params *p)
     if (!vb__finite(p->z_top) || !(p->z_top >= 0.0)) return "z_top must be 0 (VB_ZTOP_OPEN: an open cell) or a finite height > 0";
     if (p->lid != 0 && p->lid != 1) return "lid must be 0 (z_top truncates an open cell) or 1 (a real lid)";
     if (p->lid == 1 && p->z_top == VB_ZTOP_OPEN) return "a lid (lid = 1) needs a height z_top > 0";
+    if (!vb__finite(p->e_lid) || !(p->e_lid == 0.0 || vb__restitution_ok(p->e_lid)))
+        return "e_lid (grain-lid restitution) must be 0 (the default: e_w) or lie in (0, 1]";
     if (!vb__finite(rt) || !(rt >= 1e-13) || !(rt < 0.1)) return "rtol must lie in [1e-13, 0.1)";
     if ((int)p->flux < 0 || (int)p->flux >= VB_FLUX_COUNT) return "unknown heat-flux law";
     if ((int)p->input < 0 || (int)p->input >= VB_INPUT_COUNT) return "unknown energy input";
@@ -2880,7 +3059,9 @@ VB_API int vb_model_init(vb_model *m, const vb_params *p)
     if (vb_params_problem(p)) return VB_ERR_INVALID_ARGUMENT;
     q = *p;
     if (q.rtol == 0.0) q.rtol = VB__DEFAULT_RTOL;
+    if (q.e_lid == 0.0) q.e_lid = q.e_w; /* a lid is usually of the side wall's material */
     m->p = q;
+    m->lid_dissipates = q.lid && q.e_lid < 1.0;
     if (q.flux == VB_FLUX_BREY) {
         m->kappa_star = vb_brey_kappa_star(q.e);
         m->mu_star = vb_brey_mu_star(q.e);
@@ -3023,17 +3204,22 @@ static void vb__profile_clear(vb_profile *prof)
 }
 
 /* The analytic tail above z_c (see vb_profile): eta and T* at u = (z - z_c)/T_c >= 0. */
-static void vb__tail_eval(const vb_profile *prof, double u, double *eta, double *T)
+/* An analytic tail from (eta_c, T_c) with slope s at u = (z - z_c)/T_c (see vb_profile.has_tail). */
+static void vb__tail_at(double eta_c, double T_c, double s, double u, double *eta, double *T)
 {
-    double s = prof->tail_slope;
     if (s > 0.0) {
         double l = log1p(s * u);
-        if (eta) *eta = prof->eta_c * exp(-(1.0 + s) / s * l);
-        if (T) *T = prof->T_c * (1.0 + s * u);
+        if (eta) *eta = eta_c * exp(-(1.0 + s) / s * l);
+        if (T) *T = T_c * (1.0 + s * u);
     } else {
-        if (eta) *eta = prof->eta_c * exp(-u);
-        if (T) *T = prof->T_c;
+        if (eta) *eta = eta_c * exp(-u);
+        if (T) *T = T_c;
     }
+}
+
+static void vb__tail_eval(const vb_profile *prof, double u, double *eta, double *T)
+{
+    vb__tail_at(prof->eta_c, prof->T_c, prof->tail_slope, u, eta, T);
 }
 
 VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double *T)
@@ -3158,6 +3344,7 @@ typedef struct vb__shot_ctx {
     int ev_tail;      /* index of the open cell's tail event, -1 without */
     vb_profile *prof;
     double eta_max;   /* the events see every accepted step: they keep the densest eta met */
+    vb_shot *out;     /* where the step callback notes what the shot passes (kn_z, watch_z) */
 } vb__shot_ctx;
 
 /* The Knudsen criterion of section 5: eta_v = sqrt(pi)/(24 T*) (5.1) or eta_r = sqrt(pi)/(24 R*) (5.2). */
@@ -3191,11 +3378,45 @@ static void vb__shot_events(void *user, double z, const double *y, double *g)
     if (ctx->ev_tail >= 0) g[ctx->ev_tail] = vb__pressure(ctx->m, y[VB_ETA], y[VB_T]) - ctx->p_floor;
 }
 
-static int vb__shot_record(void *user, const vb_dense_step *s, int dim)
+/* eta T* at a point of a step's dense output (the Knudsen height is where it falls through sqrt(pi)/24) */
+static double vb__step_etaT(void *user, double t, int *fail)
 {
-    vb_profile *prof = ((vb__shot_ctx *)user)->prof;
+    const vb_dense_step *s = (const vb_dense_step *)user;
+    (void)fail;
+    return vb_dense_eval(s, VB_ETA, t) * vb_dense_eval(s, VB_T, t) - VB__SQRTPI / 24.0;
+}
+
+/* Every accepted step: the profile's node, the lowest height where Kn_v = sqrt(pi)/(24 eta T*) reaches 1,
+   and the state at the height the solver asked to watch, both from the step's dense output (a step that an
+   event cuts short may pass them beyond the event: vb__shoot_with discards those). eta T* = p* / Z falls with
+   height: by (2.4), d ln(eta T*)/dz = [-1/Z + (d ln Z/d ln eta)(psi + phi T*')] / T*, and d ln Z/d ln eta is
+   about 4 eta, so it stays negative unless T*' exceeds about 1/(4 eta): the first crossing is the only one. */
+static int vb__shot_step(void *user, const vb_dense_step *s, int dim)
+{
+    vb__shot_ctx *ctx = (vb__shot_ctx *)user;
+    vb_profile *prof = ctx->prof;
+    vb_shot *out = ctx->out;
     int j, i;
     (void)dim;
+    if (out->kn_z < 0.0) {
+        double g0 = s->c[0][VB_ETA] * s->c[0][VB_T] - VB__SQRTPI / 24.0;
+        double g1 = (s->c[0][VB_ETA] + s->c[1][VB_ETA]) * (s->c[0][VB_T] + s->c[1][VB_T]) - VB__SQRTPI / 24.0;
+        if (g0 > 0.0 && g1 <= 0.0) {
+            vb_root rt;
+            double z = s->t + s->h;
+            if (vb_brent(vb__step_etaT, (void *)s, s->t, s->t + s->h, &g0, &g1, 1e-12 * (fabs(s->t) + fabs(s->h)), 0.0,
+                         100, &rt) == VB_OK)
+                z = rt.x;
+            out->kn_z = z;
+            out->kn_M0 = vb_dense_eval(s, VB_M0, z);
+        }
+    }
+    if (out->watch_z > s->t && out->watch_z <= s->t + s->h && out->watch_y[1] == 0.0) {
+        out->watch_y[0] = vb_dense_eval(s, VB_ETA, out->watch_z);
+        out->watch_y[1] = vb_dense_eval(s, VB_T, out->watch_z);
+        out->watch_y[2] = vb_dense_eval(s, VB_DT, out->watch_z); /* A, the flux bracket: T*' after the shot */
+    }
+    if (!prof) return 0;
     if (prof->count < prof->capacity) {
         vb_profile_node *nd = &prof->nodes[prof->count];
         nd->z = s->t;
@@ -3207,6 +3428,7 @@ static int vb__shot_record(void *user, const vb_dense_step *s, int dim)
     ++prof->needed; /* keep counting past capacity so the caller learns the size needed */
     return 0;
 }
+
 
 /* Record an analytic tail above z_c in the profile. */
 static void vb__profile_set_tail(vb_profile *prof, double z_c, double eta_c, double T_c, double slope)
@@ -3284,6 +3506,10 @@ static void vb__shot_finish(const vb_model *m, const vb__shot_ctx *ctx, int even
         vb__profile_set_tail(prof, out->z_end, y[VB_ETA], y[VB_T], vb__max(0.0, vb__min(y[VB_DT], VB__TAIL_SLOPE_MAX)));
     } else {
         out->top_weight = vb__pressure(m, y[VB_ETA], y[VB_T]) / p0; /* the share resting on the top */
+        if (m->lid_dissipates) { /* a lid at rest takes the flux the impacts on it lose: J(z_top) = that */
+            out->lid_loss = vb_lid_loss(y[VB_ETA], y[VB_T], m->p.e_lid);
+            out->J_end -= out->lid_loss;
+        }
     }
     out->outcome = VB_SHOT_REACHED_TOP;
     out->residual = out->J0 != 0.0 ? out->J_end / out->J0 : out->J_end; /* J0 = 0 only for the isothermal bed */
@@ -3304,9 +3530,9 @@ static int vb__uses_dop853(const vb_model *m, double rtol)
 }
 
 /* One shot: the model's own choices (the tail's hand-over) follow rtol, the integrator (DOP853 if use853)
-   runs at itol. */
-static int vb__shoot_with(const vb_model *m, double rtol, int use853, double itol, double eta0, double T0,
-                          vb_shot *out, vb_profile *prof)
+   runs at itol; z_watch > 0: note the state there (vb_shot.watch_y). */
+static int vb__shoot_with(const vb_model *m, double rtol, int use853, double itol, double z_watch, double eta0,
+                          double T0, vb_shot *out, vb_profile *prof)
 {
     vb_ode_problem prob;
     vb_ode_options opt;
@@ -3318,6 +3544,8 @@ static int vb__shoot_with(const vb_model *m, double rtol, int use853, double ito
     memset(out, 0, sizeof *out);
     out->eta0 = eta0;
     out->T0 = T0;
+    out->kn_z = -1.0;
+    out->watch_z = z_watch > 0.0 ? z_watch : -1.0;
     out->outcome = VB_SHOT_FAILED;
     out->residual = VB__NAN; /* until a shot has been made: never mistaken for a root */
     if (prof) {
@@ -3353,6 +3581,11 @@ static int vb__shoot_with(const vb_model *m, double rtol, int use853, double ito
     ctx.T_floor = VB__T_ZERO * itol * T0; /* T* resolved from zero to its absolute tolerance (below) */
     ctx.eta_max = eta0;
     ctx.prof = prof;
+    ctx.out = out;
+    if (eta0 * T0 <= VB__SQRTPI / 24.0) { /* collisionless from the base up */
+        out->kn_z = 0.0;
+        out->kn_M0 = 0.0;
+    }
     ctx.p_floor = open ? vb__tail_weight(rtol) * vb__pressure(m, eta0, T0) : 0.0;
     memset(&prob, 0, sizeof prob);
     prob.n_events = 2;
@@ -3367,7 +3600,7 @@ static int vb__shoot_with(const vb_model *m, double rtol, int use853, double ito
     prob.event_dir[1] = -1;
     if (ctx.ev_knudsen >= 0) prob.event_dir[ctx.ev_knudsen] = +1;
     if (ctx.ev_tail >= 0) prob.event_dir[ctx.ev_tail] = -1;
-    prob.on_step = prof ? vb__shot_record : NULL;
+    prob.on_step = vb__shot_step;
 
     /* eta falls by many decades: relative control only (tiny atol). The other scales come from the base.
        The model's own choices above (the tail's hand-over) follow rtol; the integrator's tolerance itol. */
@@ -3397,16 +3630,33 @@ static int vb__shoot_with(const vb_model *m, double rtol, int use853, double ito
     }
     out->J_end = -m->flux_coeff * sqrt(y[VB_T]) * y[VB_DT]; /* from A itself: no cancellation */
     if (prof && rep.event >= 0) prof->z_top = out->z_end; /* the nodes end where the shot stopped */
+    if (out->kn_z > out->z_end) out->kn_z = -1.0; /* noted in a step beyond the event that ended the shot */
+    if (out->watch_y[1] > 0.0 && out->watch_z <= out->z_end) {
+        double yw[VB_NSTATE] = {0.0};
+        yw[VB_ETA] = out->watch_y[0];
+        yw[VB_T] = out->watch_y[1];
+        yw[VB_DT] = out->watch_y[2];
+        out->watch_y[2] = vb__slope_of(m, yw);
+    } else {
+        out->watch_z = -1.0;
+        out->watch_y[0] = out->watch_y[1] = out->watch_y[2] = 0.0;
+    }
     vb__shot_finish(m, &ctx, rep.event, out, prof);
     if (prof) prof->valid = 1;
     return VB_OK;
 }
 
 /* One shot at an explicit tolerance (the solver climbs a ladder of tolerances), with its integrator. */
-static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_shot *out, vb_profile *prof)
+static int vb__shoot_watch(const vb_model *m, double rtol, double z_watch, double eta0, double T0, vb_shot *out,
+                           vb_profile *prof)
 {
     int use853 = m && vb__uses_dop853(m, rtol);
-    return vb__shoot_with(m, rtol, use853, use853 ? VB__DOP853_TOL_FACTOR * rtol : rtol, eta0, T0, out, prof);
+    return vb__shoot_with(m, rtol, use853, use853 ? VB__DOP853_TOL_FACTOR * rtol : rtol, z_watch, eta0, T0, out, prof);
+}
+
+static int vb__shoot(const vb_model *m, double rtol, double eta0, double T0, vb_shot *out, vb_profile *prof)
+{
+    return vb__shoot_watch(m, rtol, 0.0, eta0, T0, out, prof);
 }
 
 VB_API int vb_shoot(const vb_model *m, double eta0, double T0, vb_shot *out, vb_profile *prof)
@@ -3448,6 +3698,7 @@ typedef struct vb__solver {
     double first_eta0, first_T0, first_N; /* and the one with the fewest grains */
     long shot_budget;   /* a phase's own cap on n_shots (0: none): the coarse search hands over to curve following */
     int polish_strict;  /* the polish gives up at the first sign of a poor start (a guess with a fallback) */
+    double z_watch;     /* z_m* of the last shot that reached the top: the next shot notes its state there */
 } vb__solver;
 
 /* T* at which the energy input changes sign (WH and Richman with e_b < 1), else HUGE_VAL. */
@@ -3510,6 +3761,17 @@ static void vb__count_shot(vb__solver *S, const vb_shot *sh)
     ++S->work.n_shots;
 }
 
+/* Every shot of a solve: counted, and watching the last shot's z_m*, so that the final shot (which follows
+   a shot of nearly the same bed) notes its state close to its own z_m*: the regime diagnostics there cost
+   no shot of their own (vb__regime). */
+static int vb__solver_shot(vb__solver *S, double rtol, double eta0, double T0, vb_shot *sh, vb_profile *prof)
+{
+    int st = vb__shoot_watch(S->m, rtol, S->z_watch, eta0, T0, sh, prof);
+    vb__count_shot(S, sh);
+    if (sh->outcome == VB_SHOT_REACHED_TOP && sh->y_end[VB_M0] > 0.0) S->z_watch = sh->y_end[VB_M1] / sh->y_end[VB_M0];
+    return st;
+}
+
 /* Inner residual in x = ln T0. For a shot that reaches z_top, J_top = J0 - D with D > 0 the dissipation,
    and r = J_top/(2 J0 - J_top) = (J0 - D)/(J0 + D) lies in (-1, 1) with the sign of J_top: bounded even
    where J0 -> 0 at the critical temperature. Collapsed shots (T0 too low) return 1 + (distance not
@@ -3521,8 +3783,7 @@ static double vb__inner_residual(void *user, double x, int *fail)
         *fail = VB_ERR_WORK_LIMIT;
         return 0.0;
     }
-    vb_shoot(S->m, S->eta0, exp(x), &S->shot, NULL);
-    vb__count_shot(S, &S->shot);
+    vb__solver_shot(S, S->m->p.rtol, S->eta0, exp(x), &S->shot, NULL);
     if (S->shot.outcome == VB_SHOT_REACHED_TOP) return S->shot.J_end / (2.0 * S->shot.J0 - S->shot.J_end);
     if (!vb__finite(S->shot.residual)) *fail = S->shot.status != VB_OK ? S->shot.status : VB_ERR_NONFINITE;
     return S->shot.residual;
@@ -3599,8 +3860,7 @@ static int vb__solve_inner_from(vb__solver *S)
         if (st != VB_OK) return st;
     }
     if (S->shot.T0 != exp(rt.x)) {
-        vb_shoot(m, S->eta0, exp(rt.x), &S->shot, NULL);
-        vb__count_shot(S, &S->shot);
+        vb__solver_shot(S, m->p.rtol, S->eta0, exp(rt.x), &S->shot, NULL);
     }
     /* accept only a continuous root: the shot reached the top and its flux residual is small */
     if (S->shot.outcome != VB_SHOT_REACHED_TOP || !(fabs(S->shot.J_end / S->shot.J0) <= S->accept_flux)) {
@@ -3839,8 +4099,7 @@ static int vb__polish_eval(vb__solver *S, const double x[2], double tol, double 
     if (vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
     if (!(eta0 < VB__ETA_COLLAPSE) || !(T0 < S->T_crit) || !(eta0 > 0.0) || !(T0 > 0.0))
         return VB_ERR_NO_CONVERGENCE;
-    vb__shoot(m, tol, eta0, T0, sh, prof);
-    vb__count_shot(S, sh);
+    vb__solver_shot(S, tol, eta0, T0, sh, prof);
     if (sh->outcome != VB_SHOT_REACHED_TOP) return VB_ERR_NO_CONVERGENCE;
     return vb__polish_F(m, sh, F);
 }
@@ -4093,6 +4352,7 @@ static void vb__fill_result(const vb_model *m, const vb_shot *fin, vb_result *r)
     r->eta_max = fin->eta_max;
     r->top_weight = fin->top_weight;
     r->z_tail = fin->open_tail ? fin->z_end : 0.0;
+    r->lid_loss = fin->J0 != 0.0 ? fin->lid_loss / fin->J0 : 0.0;
 }
 
 /* A shot through z_top seen as the bottom of an open cell: the dilute tail above z_top added (vb__open_tail
@@ -4131,8 +4391,7 @@ static int vb__truncation(vb__solver *S, const vb_shot *fin, double *dzm, double
         vb_shot sh;
         double eta0 = fin->eta0 * (j == 0 ? exp(h) : 1.0), T0 = fin->T0 * (j == 1 ? exp(h) : 1.0);
         if (vb__out_of_work(S) || !(eta0 < VB__ETA_COLLAPSE)) return 0;
-        vb__shoot(m, vb__max(m->p.rtol, 1e-6), eta0, T0, &sh, NULL);
-        vb__count_shot(S, &sh);
+        vb__solver_shot(S, vb__max(m->p.rtol, 1e-6), eta0, T0, &sh, NULL);
         if (sh.outcome != VB_SHOT_REACHED_TOP || sh.has_zc) return 0;
         vs[j] = vb__open_view_of(m, &sh);
         for (i = 0; i < 2; ++i) J[i][j] = (vs[j].F[i] - v.F[i]) / h;
@@ -4163,8 +4422,7 @@ static double vb__iso_residual(void *user, double x, int *fail)
         *fail = VB_ERR_WORK_LIMIT;
         return 0.0;
     }
-    vb__shoot(m, m->p.rtol, exp(x), c->T0, &c->shot, NULL);
-    vb__count_shot(c->S, &c->shot);
+    vb__solver_shot(c->S, m->p.rtol, exp(x), c->T0, &c->shot, NULL);
     if (c->shot.outcome != VB_SHOT_REACHED_TOP) {
         *fail = VB_ERR_NO_CONVERGENCE;
         return 0.0;
@@ -4186,8 +4444,7 @@ static int vb__solve_isothermal(vb__solver *S, vb_profile *prof, vb_shot *fin)
                   1e-2 * m->p.rtol, 200, &rt);
     if (st == VB_ERR_NO_SIGN_CHANGE) return rt.fb < 0.0 ? VB_ERR_TOO_DENSE : VB_ERR_NO_CONVERGENCE;
     if (st != VB_OK) return st;
-    vb__shoot(m, m->p.rtol, exp(rt.x), c.T0, fin, prof);
-    vb__count_shot(S, fin);
+    vb__solver_shot(S, m->p.rtol, exp(rt.x), c.T0, fin, prof);
     return fin->outcome == VB_SHOT_REACHED_TOP ? VB_OK : VB_ERR_NO_CONVERGENCE;
 }
 
@@ -4817,8 +5074,7 @@ static int vb__polish_crossing(vb__drive *D, vb__curve *c, vb_profile *prof, vb_
     }
     /* the crossing is the answer: shot again with the profile when one is wanted */
     if (prof) {
-        vb__shoot(&D->m, D->m.p.rtol, at.eta0, at.T0, &at, prof);
-        vb__count_shot(S, &at);
+        vb__solver_shot(S, D->m.p.rtol, at.eta0, at.T0, &at, prof);
     }
     out->fin = at;
     out->prev_zm = at.y_end[VB_M1] / at.y_end[VB_M0];
@@ -5150,8 +5406,7 @@ static int vb__strategy_branch(vb__drive *D)
         /* the profile the failed search may have overwritten is the solution's: shot again */
         if (D->prof) {
             vb_shot fin;
-            vb__shoot(&D->m, D->m.p.rtol, D->sol.fin.eta0, D->sol.fin.T0, &fin, D->prof);
-            vb__count_shot(&D->S, &fin);
+            vb__solver_shot(&D->S, D->m.p.rtol, D->sol.fin.eta0, D->sol.fin.T0, &fin, D->prof);
         }
         return VB_OK;
     }
@@ -5178,8 +5433,7 @@ static int vb__strategy_nested(vb__drive *D, double jump_eta0, double jump_T0)
     st = vb__nested(S, &second);
     D->polished = 0;
     if (st == VB_OK) {
-        vb__shoot(m, m->p.rtol, S->root_shot.eta0, S->root_shot.T0, &D->sol.fin, D->prof);
-        vb__count_shot(S, &D->sol.fin);
+        vb__solver_shot(S, m->p.rtol, S->root_shot.eta0, S->root_shot.T0, &D->sol.fin, D->prof);
         D->sol.prev_zm = S->root_shot.y_end[VB_M1] / S->root_shot.y_end[VB_M0];
         D->sol.prev_Tm = S->root_shot.y_end[VB_M2] / S->root_shot.y_end[VB_M0];
         D->sol.root_scale = 1.0;
@@ -5243,6 +5497,98 @@ static int vb__public_status(int st)
     }
 }
 
+/* The analytic tail above a final shot's end (an open cell's dilute tail or a Knudsen tail): where it starts,
+   its eta, T*, slope s and compressibility (the open tail's mass is p*(z_end) = eta T* Z; a Knudsen tail is an
+   ideal gas). 0 when the shot has none. */
+static int vb__shot_tail(const vb_model *m, const vb_shot *fin, double *z_c, double *eta_c, double *T_c, double *s,
+                         double *Z)
+{
+    if (fin->has_zc) {
+        *z_c = fin->zc;
+        *eta_c = fin->eta_c;
+        *T_c = fin->T_c;
+        *s = 0.0;
+        *Z = 1.0;
+        return 1;
+    }
+    if (!fin->open_tail) return 0;
+    *z_c = fin->z_end;
+    *eta_c = fin->y_end[VB_ETA];
+    *T_c = fin->y_end[VB_T];
+    *s = vb__max(0.0, vb__min(fin->y_end[VB_DT], VB__TAIL_SLOPE_MAX)); /* as the profile's tail */
+    *Z = vb__compressibility(m->p.eos, *eta_c);
+    return 1;
+}
+
+/* Where the model applies (docs/model.md section 11): the Knudsen numbers of section 5 at the base and at
+   z_m*, the mean free path at the base, the height z_kn where Kn_v reaches 1 and the share of the grains
+   above it, and the warnings they call for. Above z_kn the share comes from integral eta below it (noted by
+   the shot); in an analytic tail (eta T* = eta_c T_c (1 + s u)^(-1/s), or exp(-u)) the grains above the
+   crossing are exactly K Z with K = sqrt(pi)/24, since the mass above a height is p*. The state at z_m* comes
+   from the profile, the tail, or the state the final shot noted at the previous shot's z_m* carried to z_m*
+   by one Taylor step (both logarithms moved by at most 1e-2: good to ~1e-4); else one more shot notes it. */
+static void vb__regime(vb__drive *D, vb_result *r)
+{
+    const vb_model *m = &D->m;
+    const vb_shot *fin = &D->sol.fin;
+    const double K = VB__SQRTPI / 24.0, M0 = fin->y_end[VB_M0];
+    double z_c = 0.0, eta_c = 0.0, T_c = 1.0, s = 0.0, Z = 1.0, eta = 0.0, T = 0.0, above = 0.0;
+    vb_shot again;
+    int tail = vb__shot_tail(m, fin, &z_c, &eta_c, &T_c, &s, &Z);
+    r->kn_v_base = vb_knudsen_v(r->eta0, r->T0);
+    r->kn_r_base = vb_knudsen_r(r->eta0, m->p.R);
+    r->mfp_base = vb_mean_free_path(r->eta0);
+    r->z_kn = -1.0;
+    if (r->eta0 * r->T0 <= K) {
+        r->z_kn = 0.0;
+        above = M0;
+    } else if (fin->kn_z >= 0.0) {
+        r->z_kn = fin->kn_z;
+        above = M0 - fin->kn_M0;
+    } else if (tail) {
+        double q = eta_c * T_c / K; /* eta T* / K at the tail's start */
+        if (q <= 1.0) {
+            r->z_kn = z_c;
+            above = eta_c * T_c * Z;
+        } else {
+            r->z_kn = z_c + T_c * (s > 0.0 ? expm1(s * log(q)) / s : log(q));
+            above = K * Z;
+        }
+    }
+    r->collisionless_share = vb__max(0.0, vb__min(1.0, above / M0));
+    /* the state at z_m* */
+    if (D->prof && D->prof->valid && vb_profile_eval(D->prof, r->zm, &eta, &T) == VB_OK) {
+    } else if (tail && r->zm >= z_c) {
+        vb__tail_at(eta_c, T_c, s, (r->zm - z_c) / T_c, &eta, &T);
+    } else {
+        int k;
+        for (k = 0; k < 2 && !(T > 0.0); ++k) {
+            if (fin->watch_z > 0.0) {
+                vb_eos_terms et = vb__eos_terms(m->p.eos, fin->watch_y[0]);
+                double dz = r->zm - fin->watch_z, Tw = fin->watch_y[1], dTw = fin->watch_y[2];
+                double dlneta = -(et.psi + et.phi * dTw) / Tw * dz, dlnT = dTw / Tw * dz;
+                if (fabs(dlneta) <= 1e-2 && fabs(dlnT) <= 1e-2) {
+                    eta = fin->watch_y[0] * exp(dlneta);
+                    T = Tw * exp(dlnT);
+                    break;
+                }
+            }
+            if (k == 0) { /* no watched state near z_m*: a shot of the solution that watches z_m* itself */
+                D->S.z_watch = r->zm;
+                vb__solver_shot(&D->S, m->p.rtol, fin->eta0, fin->T0, &again, NULL);
+                fin = &again;
+            }
+        }
+    }
+    if (T > 0.0 && eta > 0.0) {
+        r->kn_v_zm = vb_knudsen_v(eta, T);
+        r->kn_r_zm = vb_knudsen_r(eta, m->p.R);
+    }
+    if (m->p.top == VB_TOP_HYDRO ? r->collisionless_share >= VB_KNUDSEN_SHARE : r->kn_v_base >= 1.0)
+        r->warnings |= VB_WARN_KNUDSEN; /* a Knudsen top already treats the collisionless part as ballistic */
+    if (r->eta_max >= VB_DENSE_ETA) r->warnings |= VB_WARN_DENSE_LAYER;
+}
+
 /* The one place that writes the result: the solution validated (N held, the profile complete), its error
    estimate, the top's assessment, the other solution if asked for; on failure the status, the counters and
    a capacity if one was found, nothing else, and a profile that does not evaluate. */
@@ -5265,6 +5611,7 @@ static int vb__finish(vb__drive *D, int st, vb_result *r)
         r->err_zm = 3.0 * m->p.rtol * fabs(r->zm) + D->sol.root_scale * fabs(r->zm - D->sol.prev_zm);
         r->err_Tm = 3.0 * m->p.rtol * fabs(r->Tm) + D->sol.root_scale * fabs(r->Tm - D->sol.prev_Tm);
         vb__assess_top(S, fin, D->iso, r);
+        vb__regime(D, r);
         if (!D->have_second && !D->searched_other && !D->iso &&
             (m->p.second_check == VB_SECOND_ALWAYS || m->p.branch == VB_BRANCH_DENSE)) {
             vb__polish_out other;
@@ -5318,7 +5665,7 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
     }
     D.S.m = &D.m;
     D.S.T_crit = vb__critical_temperature(&D.m);
-    D.iso = D.m.gg_coeff == 0.0 && D.m.gw_coeff == 0.0;
+    D.iso = D.m.gg_coeff == 0.0 && D.m.gw_coeff == 0.0 && !D.m.lid_dissipates; /* nothing dissipates anywhere */
     if (D.iso) {
         st = vb__strategy_isothermal(&D);
     } else if (vb__exceeds_bound(&D)) {

@@ -55,7 +55,7 @@ double bench_time_solve(bench_solve_fn solve, void *ctx, bench_solve *out, doubl
    library's own switch and tolerance factor. */
 int bench_shoot_with(const vb_model *m, int use853, double itol, double eta0, double T0, vb_shot *sh)
 {
-    return vb__shoot_with(m, m->p.rtol, use853, itol, eta0, T0, sh, NULL);
+    return vb__shoot_with(m, m->p.rtol, use853, itol, 0.0, eta0, T0, sh, NULL);
 }
 double bench_d853_below(void) { return VB__DOP853_BELOW; }
 double bench_d853_factor(void) { return VB__DOP853_TOL_FACTOR; }

@@ -35,7 +35,7 @@ static int d853_beds(d853_bed *b)
     D853_BED("R70 N2000 V3.4", (q->R = 70, q->N = 2000, q->V = 3.4));
     D853_BED("Jenkins", q->flux = VB_FLUX_JENKINS);
     D853_BED("Fourier", q->flux = VB_FLUX_FOURIER);
-    D853_BED("lid z50", (q->z_top = 50, q->lid = 1));
+    D853_BED("lid z50", (q->z_top = 50, q->lid = 1, q->e_lid = 1.0));
 #undef D853_BED
     return n;
 }

@@ -71,6 +71,7 @@ static vb_params case_params(int c)
        it) is measured on its own, in print_second, and the open cell in print_top */
     p.z_top = VB_ZTOP_PAPER;
     p.lid = 1;
+    p.e_lid = 1.0; /* elastic: J = 0 there, as the peer imposes */
     p.second_check = VB_SECOND_NEVER;
     return p;
 }
@@ -696,6 +697,7 @@ static void print_top(double min_total)
         q = p;
         q.z_top = VB_ZTOP_PAPER;
         q.lid = 1;
+        q.e_lid = 1.0;
         tl = bench_time_solve(vb_solve_fn, &q, &l, min_total, 3, 2000, &rl);
         q.lid = 0;
         tt = bench_time_solve(vb_solve_fn, &q, &t, min_total, 3, 2000, &rt);

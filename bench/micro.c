@@ -172,6 +172,7 @@ void bench_micro(FILE *csv, int quick)
     d.p = vb_params_default(); /* N 700, R* 14, V* 1.142, rtol 1e-8; the paper's z_top = 50 (a fixed range) */
     d.p.z_top = VB_ZTOP_PAPER;
     d.p.lid = 1;
+    d.p.e_lid = 1.0; /* elastic: J = 0 at z_top */
     vb_profile_init(&d.prof, nodes, MICRO_PROFILE_NODES);
     if (vb_solve(&d.p, &r, &d.prof) != VB_OK) {
         printf("  (micro: the default bed did not solve; skipped)\n");

@@ -300,6 +300,7 @@ static void test_error_estimate(void **state)
             if (!open) {
                 p.z_top = VB_ZTOP_PAPER;
                 p.lid = 1;
+                p.e_lid = 1.0; /* elastic: J = 0 at z_top, the paper's model without a truncation estimate */
             }
             p.V = TABLE1_V[i];
             p.rtol = 1e-12;

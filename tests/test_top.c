@@ -112,7 +112,7 @@ static void test_open_cell_against_tall_lids(void **state)
         if (k == 5) p.flux = VB_FLUX_FOURIER_NOG0;
         p.rtol = 1e-10;
         assert_int_equal(vb_solve(&p, &ro, NULL), VB_OK);
-        assert_int_equal(ro.warnings, 0);
+        assert_int_equal(ro.warnings & ~VB_WARN_KNUDSEN, 0); /* the 1 mm beads are collisionless (test_regime.c) */
         p.z_top = 20.0 * ro.z_tail;
         p.lid = 1;
         assert_int_equal(vb_solve(&p, &rl, NULL), VB_OK);
@@ -163,7 +163,7 @@ static void test_warning_small_beads_not_cold_bed(void **state)
     vb_result ro, rt;
     (void)state;
     assert_int_equal(vb_solve(&p, &ro, NULL), VB_OK);
-    assert_int_equal(ro.warnings, 0);
+    assert_int_equal(ro.warnings, VB_WARN_KNUDSEN); /* nothing about the top; the beads are collisionless */
     VB_ASSERT_CLOSE(ro.zm, 83.7377, 1e-5, 0, "open-cell z_m* of the 1 mm beads (tall lids give 83.7377)");
     p.z_top = VB_ZTOP_PAPER;
     assert_int_equal(vb_solve(&p, &rt, NULL), VB_OK);
@@ -193,9 +193,16 @@ static void test_lid_is_no_truncation(void **state)
     p.z_top = VB_ZTOP_PAPER;
     p.lid = 1;
     assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
-    assert_int_equal(r.warnings, 0);
+    p.e_lid = 1.0; /* elastic: the weight it holds is that of 0.4.0's lid */
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+    assert_int_equal(r.warnings, VB_WARN_KNUDSEN); /* no top warning; the 1 mm beads are collisionless */
     VB_ASSERT_CLOSE(r.trunc_zm, 0.0, 0, 0, "a lid has no truncation");
     assert_true(r.top_weight > 0.5 && r.err_zm < 1e-6 * r.zm);
+    p.e_lid = 0.0; /* the default, e_w: a lid that dissipates is no truncation either */
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+    assert_int_equal(r.warnings, VB_WARN_KNUDSEN);
+    VB_ASSERT_CLOSE(r.trunc_zm, 0.0, 0, 0, "a lid has no truncation");
+    assert_true(r.lid_loss > 0.0 && r.err_zm < 1e-6 * r.zm);
 }
 
 /* A container height H: the lid at z_top = H/d - 1 (z* = 0 is a resting centre, a grain touching the lid

@@ -33,7 +33,7 @@ static void status_is(const char *what, int got, int want)
 int main(void)
 {
     static const double V[3] = {0.740, 1.142, 1.544};
-    /* the paper's truncation at z_top = 50 (lid = 1: the bare model) and the open cell, IEEE builds */
+    /* the paper's truncation at z_top = 50 (an elastic lid, lid = 1 and e_lid = 1: the bare model) and the open cell, IEEE builds */
     static const double zm50[3] = {2.7007860678898, 4.75391438464095, 7.45047158187072};
     static const double Tm50[3] = {1.7188635014407, 3.69382627386251, 6.40789817618565};
     static const double zm_open[3] = {2.70080039960762, 4.7573623915878, 7.52593816255085};
@@ -49,6 +49,7 @@ int main(void)
         p.V = V[i];
         p.z_top = VB_ZTOP_PAPER;
         p.lid = 1;
+        p.e_lid = 1.0; /* elastic: J = 0 there */
         status_is("Table 1", vb_solve(&p, &r, NULL), VB_OK);
         close_to("Table 1 z_m* (z_top = 50)", r.zm, zm50[i], 1e-7);
         close_to("Table 1 T_m* (z_top = 50)", r.Tm, Tm50[i], 1e-7);
