@@ -2990,9 +2990,13 @@ VB_API int vb_physical_assess(const vb_physical *ph, vb_result *r, char *msg, in
     Gamma = ph->amp * omega * omega / g;
     if (vb__finite(Gamma) && Gamma > VB__GAMMA_MAX) {
         bits |= VB_IMPLAUSIBLE_SHAKING;
-        snprintf(t, sizeof t, "the peak acceleration A0 omega^2 = %.4g g (A0 = %g m at %g Hz) is beyond any vibrator "
-                 "(tens of g); was the amplitude given in millimetres (A0 = %g m)?", Gamma, ph->amp, ph->freq,
-                 1e-3 * ph->amp);
+        if (Gamma > 1e3 * VB__GAMMA_MAX || Gamma < 1e3) /* read as millimetres it would not be plausible either */
+            snprintf(t, sizeof t, "the peak acceleration A0 omega^2 = %.4g g (A0 = %g m at %g Hz) is beyond any vibrator "
+                     "(tens of g)", Gamma, ph->amp, ph->freq);
+        else
+            snprintf(t, sizeof t, "the peak acceleration A0 omega^2 = %.4g g (A0 = %g m at %g Hz) is beyond any vibrator "
+                     "(tens of g); was the amplitude given in millimetres (A0 = %g m)?", Gamma, ph->amp, ph->freq,
+                     1e-3 * ph->amp);
         vb__reason(msg, cap, t);
     } else if (si && ph->amp > VB__AMP_MAX) {
         bits |= VB_IMPLAUSIBLE_SHAKING;

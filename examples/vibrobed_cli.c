@@ -32,6 +32,10 @@
 /* the profile buffer: a shot never takes more than VB_MAX_STEPS steps, so this always suffices */
 static vb_profile_node g_nodes[VB_MAX_STEPS];
 
+/* What vb_physical_assess says about the physical inputs (and, after a solve, its result): printed as
+   "implausible" beside the warnings (and in an error line), or empty. */
+static char g_implausible[1024];
+
 /* ================================================================================================
    TEXT: messages are cut on UTF-8 boundaries; JSON strings are valid UTF-8 with control bytes escaped.
    ================================================================================================ */
@@ -297,6 +301,7 @@ static int fail_result(const vb_result *r)
     if (r->N_max > 0.0) {
         j_num("N_max", r->N_max, "%.15g");
         j_num("err_N_max", r->err_N_max, "%.3e");
+        j_str("N_max_kind", r->N_max_kind == VB_CAPACITY_BOUND ? "bound" : "fold");
         if (r->fold_eta0 > 0.0) {
             j_open("fold", '{');
             j_num("eta0", r->fold_eta0, "%.15g");
@@ -304,6 +309,7 @@ static int fail_result(const vb_result *r)
             j_close('}');
         }
     }
+    if (g_implausible[0]) j_str("implausible", g_implausible);
     return emit_error(status);
 }
 
@@ -345,7 +351,7 @@ static int emit_result(void)
 typedef enum { K_NUM, K_FLAG, K_CHOICE, K_TEXT } opt_kind;
 
 enum { /* where a parsed value goes in cli_args */
-    S_N, S_R, S_V, S_E, S_EW, S_EB, S_FLUX, S_INPUT, S_EOS, S_TOP, S_ZTOP, S_LID, S_RTOL, S_PRESET, S_SECOND,
+    S_N, S_R, S_V, S_E, S_EW, S_EB, S_ELID, S_FLUX, S_INPUT, S_EOS, S_TOP, S_ZTOP, S_LID, S_RTOL, S_PRESET, S_SECOND,
     S_BRANCH, S_INTEGRATOR, S_GUESS, S_REPEAT, S_BULK, S_D, S_RDIM, S_FREQ, S_AMP, S_G, S_HDIM, S_DZ, S_FORMAT, S_NOHEADER,
     S_T, S_ZM, S_TM, S_OUT, S_FORCE, S_RHO, S_M, S_SEED, S_NLIST, S_VLIST, S_CSV, S_FIT, S_LAMMPS_IN, S_IGNORED, S_COUNT
 };
@@ -401,6 +407,9 @@ static const cli_option OPTIONS[] = {
     O_NUM("--e", MODEL, S_E, 0, "E", "0.91", "grain-grain restitution coefficient, in (0, 1]"),
     O_NUM("--ew", MODEL, S_EW, 0, "E", "0.68", "grain-wall restitution coefficient, in (0, 1]"),
     O_NUM("--eb", MODEL " ie", S_EB, 0, "E", "0.91", "grain-base restitution coefficient, in (0, 1]"),
+    O_NUM("--elid", MODEL, S_ELID, 0, "E", "--ew",
+          "grain-lid restitution coefficient of a lid (--lid or --Hdim), in (0, 1]: the lid takes the energy its "
+          "impacts lose (lid_loss); 1 is an elastic lid, J = 0 there"),
     O_CHOICE("--flux", MODEL, S_FLUX, FLUX_NAMES, "LAW", "brey",
              "heat-flux law: Brey's (the paper's), Jenkins', Fourier with the Enskog collision rate, or "
              "Fourier with the dilute rate"),
@@ -658,6 +667,31 @@ typedef struct cli_bed {
     long repeat;
 } cli_bed;
 
+/* The bed's physical inputs as the library's vb_physical (a base not given: no frequency, no amplitude). */
+static vb_physical phys_of(const cli_bed *b)
+{
+    vb_physical ph = vb_physical_default();
+    ph.d = b->ph.d;
+    ph.R = b->ph.R > 0.0 ? b->ph.R : b->p.R * b->ph.d;
+    ph.g = b->ph.g;
+    ph.H = b->ph.H;
+    ph.freq = b->ph.have_base ? b->ph.freq : 0.0;
+    ph.amp = b->ph.have_base ? b->ph.amp : 0.0;
+    ph.N = b->p.N;
+    return ph;
+}
+
+/* Assess the physical inputs (r: a solved bed, whose height is judged too and whose warnings get
+   implausible_input; or NULL): the bits, and the message in g_implausible. Nothing without --d. */
+static int phys_assess(const cli_bed *b, vb_result *r)
+{
+    vb_physical ph;
+    g_implausible[0] = '\0';
+    if (!b->ph.have) return 0;
+    ph = phys_of(b);
+    return vb_physical_assess(&ph, r, g_implausible, (int)sizeof g_implausible);
+}
+
 /* The sinusoidal base's table takes seconds to build (the exact base, evaluated at ~1500 grain speeds), so
    the CLI keeps it in a cache file: $VIBROBED_CACHE (a directory; empty: no cache), else $XDG_CACHE_HOME,
    else $HOME/.cache; file vibrobed-ie-<kind>-<e_b as %a>-<version>.bin holding a tag, the struct's size,
@@ -748,6 +782,7 @@ static int model_params(const cli_args *a, vb_params *p)
     if (a->given[S_E]) p->e = a->num[S_E];
     if (a->given[S_EW]) p->e_w = a->num[S_EW];
     if (a->given[S_EB]) p->e_b = a->num[S_EB];
+    if (a->given[S_ELID]) p->e_lid = a->num[S_ELID];
     p->flux = (vb_flux_law)a->choice[S_FLUX];
     p->input = (vb_energy_input)a->choice[S_INPUT];
     p->eos = (vb_eos)a->choice[S_EOS];
@@ -797,8 +832,11 @@ static int phys_base(const cli_args *a, cli_bed *b)
     ph.e = b->p.e;
     ph.e_w = b->p.e_w;
     ph.e_b = b->p.e_b;
+    ph.e_lid = b->p.e_lid;
     b->ph.have_base = 1;
     if ((st = phys_check(&b->ph)) != 0) return st;
+    if (vb_physical_assess(&ph, NULL, g_implausible, (int)sizeof g_implausible) & VB_IMPLAUSIBLE_NO_FIT)
+        return fail("invalid_argument", g_implausible);
     st = vb_params_from_physical(&ph, &b->p);
     if (st == VB_ERR_NOT_FLUIDIZED) {
         double omega = 2.0 * CLI_PI * ph.freq;
@@ -852,8 +890,11 @@ static int build_bed(const cli_args *a, cli_bed *b, int V_free)
     if ((st = model_params(a, &b->p)) != 0) return st;
     if ((st = phys_inputs(a, b)) != 0) return st;
     if (!b->ph.R && b->ph.have) b->ph.R = b->p.R * b->ph.d;
+    if (phys_assess(b, NULL) & VB_IMPLAUSIBLE_NO_FIT) return fail("invalid_argument", g_implausible);
     if (b->p.lid && b->p.z_top == VB_ZTOP_OPEN)
         return fail("invalid_argument", "--lid needs a lid height: --ztop Z (or --Hdim H with --d)");
+    if (a->given[S_ELID] && !b->p.lid)
+        return fail("invalid_argument", "--elid is the restitution of a lid: give --lid with --ztop, or --Hdim");
     if ((st = attach_table(&b->p)) != 0) return st;
     chk = b->p;
     if (V_free) chk.V = 1.0;
@@ -971,6 +1012,23 @@ static void j_solution(const vb_params *p, const vb_result *r, double t_us, int 
         j_null("N_max");
     }
     j_bool("second_possible", r->second_possible);
+    if (r->N_max > 0.0) j_str("N_max_kind", r->N_max_kind == VB_CAPACITY_BOUND ? "bound" : "fold");
+    else j_null("N_max_kind");
+    /* where the model applies: section 5's Knudsen numbers, the mean free path, the collisionless share */
+    j_num("kn_v_base", r->kn_v_base, "%.6g");
+    j_num("kn_r_base", r->kn_r_base, "%.6g");
+    j_num("kn_v_zm", r->kn_v_zm, "%.6g");
+    j_num("kn_r_zm", r->kn_r_zm, "%.6g");
+    j_num("mfp_base", r->mfp_base, "%.6g");
+    j_num("mfp_base_R", r->mfp_base / p->R, "%.6g");
+    if (r->z_kn >= 0.0) j_num("z_kn", r->z_kn, "%.6g");
+    else j_null("z_kn");
+    j_num("collisionless_share", r->collisionless_share, "%.6g");
+    if (p->lid) {
+        j_num("e_lid", p->e_lid == 0.0 ? p->e_w : p->e_lid, "%.15g");
+        j_num("lid_loss", r->lid_loss, "%.6g");
+    }
+    if (g_implausible[0]) j_str("implausible", g_implausible);
 }
 
 /* The results in SI units (after the dimensionless keys; the key names carry their units, and none repeats
@@ -1000,6 +1058,7 @@ static void j_physical(const cli_phys *ph, const vb_params *p, const vb_result *
         j_num("Tm_m2_s2", r->Tm * gd, "%.15g");
         j_num("err_Tm_m2_s2", r->err_Tm * gd, "%.3e");
         j_num("T0_m2_s2", r->T0 * gd, "%.15g");
+        j_num("mfp_base_m", r->mfp_base * ph->d, "%.15g");
     }
     j_close('}');
 }
@@ -1025,6 +1084,7 @@ static int cmd_solve(int argc, char **argv)
     if ((st = parse_args(argc, argv, &a)) != 0 || (st = build_bed(&a, &b, 0)) != 0) return st;
     vb_profile_init(&prof, g_nodes, (int)(sizeof g_nodes / sizeof g_nodes[0]));
     if (solve_repeated(&b, &r, a.given[S_BULK] ? NULL : &prof, &t_us) != VB_OK) return fail_result(&r);
+    phys_assess(&b, &r);
     j_reset();
     j_open(NULL, '{');
     j_str("status", "ok");
@@ -1052,7 +1112,9 @@ static void profile_header(const cli_bed *b, const vb_result *r, double dz, doub
     else snprintf(top, sizeof top, "%.15g%s", p->z_top, p->lid ? " (lid)" : " (truncation)");
     printf("# vibrobed %s profile: packing fraction eta and granular temperature T* against height z*\n", vb_version());
     printf("# units: z* = z/d (z* = 0 is the centre of a grain resting on the base: (z* + 1/2) d above the base "
-           "plane), T* = T/(g d), eta dimensionless\n");
+           "plane), T* = T/(g d), eta dimensionless; kn_v = sqrt(pi)/(24 eta T*) and kn_r = sqrt(pi)/(24 eta R*) are "
+           "the local Knudsen numbers of the paper's section 5 (above 1: collisionless), mfp the mean free path "
+           "1/(6 sqrt(2) eta g0) in grain diameters\n");
     printf("# bed: N %.15g, R* %.15g, V* %.15g, e %.15g, e_w %.15g, e_b %.15g\n", p->N, p->R, p->V, p->e, p->e_w, p->e_b);
     printf("# model: flux %s, input %s, eos %s, top %s, ztop %s, rtol %.3g\n", FLUX_NAMES[p->flux], INPUT_NAMES[p->input],
            EOS_NAMES[p->eos], TOP_NAMES[p->top], top, p->rtol == 0.0 ? 1e-8 : p->rtol);
@@ -1066,29 +1128,40 @@ static void profile_header(const cli_bed *b, const vb_result *r, double dz, doub
     for (k = 0; k < 30; ++k)
         if ((r->warnings & (1 << k)) && vb_warning_name(1 << k)) printf("%s%s", any++ ? "," : "", vb_warning_name(1 << k));
     printf("%s\n", any ? "" : "none");
+    printf("# regime: kn_v %.4g at the base, %.4g at z_m*; mean free path at the base %.4g d (%.4g R); ", r->kn_v_base,
+           r->kn_v_zm, r->mfp_base, r->mfp_base / p->R);
+    if (r->z_kn >= 0.0) printf("collisionless (kn_v > 1) above z* = %.4g: %.4g of the grains\n", r->z_kn, r->collisionless_share);
+    else printf("kn_v stays below 1 up to the top\n");
+    if (g_implausible[0]) printf("# implausible: %s\n", g_implausible);
     printf("# rows: z* from 0 to %.15g every %.15g\n", zend, dz);
 }
 
-/* One pass over the rows: checks (out == NULL) that every value is finite, or prints one column of the
-   JSON arrays (col 0 z, 1 eta, 2 T) or (col < 0) the CSV rows. Returns 0, or 1 for a non-finite value. */
-static int profile_rows(const vb_profile *prof, double dz, double zend, long n, int col, int print)
+/* One pass over the rows: checks (print = 0) that every value is finite, or prints one column of the JSON
+   arrays (col 0 z, 1 eta, 2 T, 3 kn_v, 4 kn_r, 5 mfp) or (col < 0) the CSV rows. The local Knudsen numbers
+   and mean free path are section 5's (vb_knudsen_v, vb_knudsen_r, vb_mean_free_path). Returns 0, or 1 for a
+   non-finite value. */
+static int profile_rows(const vb_profile *prof, double R, double dz, double zend, long n, int col, int print)
 {
     long i;
     for (i = 0; i <= n; ++i) {
-        double z = i * dz, v[3];
+        double z = i * dz, v[6];
         if (z > zend) z = zend;
         v[0] = z;
         if (vb_profile_eval(prof, z, &v[1], &v[2]) != VB_OK || !isfinite(v[1]) || !isfinite(v[2])) return 1;
+        v[3] = vb_knudsen_v(v[1], v[2]);
+        v[4] = vb_knudsen_r(v[1], R);
+        v[5] = vb_mean_free_path(v[1]);
+        if (!isfinite(v[3]) || !isfinite(v[4]) || !isfinite(v[5])) return 1;
         if (!print) continue;
-        if (col < 0) printf("%.6g,%.10g,%.10g\n", v[0], v[1], v[2]);
-        else j_num(NULL, v[col], "%.10g");
+        if (col < 0) printf("%.6g,%.10g,%.10g,%.6g,%.6g,%.6g\n", v[0], v[1], v[2], v[3], v[4], v[5]);
+        else j_num(NULL, v[col], col < 3 ? "%.10g" : "%.6g");
     }
     return 0;
 }
 
 static int cmd_profile(int argc, char **argv)
 {
-    static const char *const cols[] = {"z", "eta", "T"};
+    static const char *const cols[] = {"z", "eta", "T", "kn_v", "kn_r", "mfp"};
     cli_args a;
     cli_bed b;
     vb_result r;
@@ -1101,14 +1174,15 @@ static int cmd_profile(int argc, char **argv)
     if (a.given[S_NOHEADER] && a.choice[S_FORMAT] == 1) return fail("invalid_argument", "--no-header is for --format csv");
     vb_profile_init(&prof, g_nodes, (int)(sizeof g_nodes / sizeof g_nodes[0]));
     if (solve_repeated(&b, &r, &prof, &t_us) != VB_OK) return fail_result(&r);
+    phys_assess(&b, &r);
     zend = profile_end(&b.p, &prof);
     if (!(zend / dz <= CLI_MAX_ROWS)) return fail("invalid_argument", "--dz is too small for this z_top (over 10^7 rows)");
     n = (long)floor(zend / dz + 1e-9);
-    if (profile_rows(&prof, dz, zend, n, 0, 0)) return fail("nonfinite", "the profile holds a non-finite value");
+    if (profile_rows(&prof, b.p.R, dz, zend, n, 0, 0)) return fail("nonfinite", "the profile holds a non-finite value");
     if (a.choice[S_FORMAT] == 0) {
         if (!a.given[S_NOHEADER]) profile_header(&b, &r, dz, zend);
-        printf("z,eta,T\n");
-        profile_rows(&prof, dz, zend, n, -1, 1);
+        printf("z,eta,T,kn_v,kn_r,mfp\n");
+        profile_rows(&prof, b.p.R, dz, zend, n, -1, 1);
         return 0;
     }
     j_reset();
@@ -1121,9 +1195,9 @@ static int cmd_profile(int argc, char **argv)
     j_long("n_rows", n + 1);
     if ((st = j_check()) != 0) return st;
     J.stream = stdout;                                   /* the arrays can be long: stream them */
-    for (c = 0; c < 3; ++c) {
+    for (c = 0; c < 6; ++c) {
         j_open(cols[c], '[');
-        profile_rows(&prof, dz, zend, n, c, 1);
+        profile_rows(&prof, b.p.R, dz, zend, n, c, 1);
         j_close(']');
     }
     j_close('}');
@@ -1186,6 +1260,9 @@ static int cmd_target(int argc, char **argv)
     if ((st = build_bed(&a, &b, 1)) != 0) return st;
     value = zm ? a.num[S_ZM] : a.num[S_TM];
     omega = 2.0 * CLI_PI * a.num[S_FREQ];
+    if (zm && b.p.lid && !(value < b.p.z_top))
+        return failf("invalid_argument", "--zm %g is at or above the lid (z_top %g): a bed's centre of mass lies below "
+                     "its lid", value, b.p.z_top);
     if (a.given[S_FREQ]) {
         /* the answer lies in [VB_TARGET_V_MIN, VB_TARGET_V_MAX]: its amplitude and acceleration must be
            printable for every V* there, so inputs that overflow are refused before the search */
@@ -1205,6 +1282,7 @@ static int cmd_target(int argc, char **argv)
     if (st == VB_ERR_TARGET_OUT_OF_REACH)
         return failf(vb_status_name(st), "%s (nearest reachable: V* = %.6g)", vb_status_string(st), op.V);
     if (st != VB_OK) return fail_result(&r);
+    b.p = op; /* the bed at the answer, for the physical inputs' assessment */
     if (a.given[S_FREQ]) {
         b.ph.freq = a.num[S_FREQ];
         b.ph.amp = vb_amplitude_from_V(op.V, b.ph.freq, b.ph.d, b.ph.g);
@@ -1215,6 +1293,7 @@ static int cmd_target(int argc, char **argv)
                          "= %.4g g does not exceed g: a sinusoidal base cannot fluidize the bed there",
                          op.V, b.ph.amp, b.ph.freq, b.ph.amp * omega * omega / b.ph.g);
     }
+    phys_assess(&b, &r); /* the shaking the answer needs, and the bed's height */
     j_reset();
     j_open(NULL, '{');
     j_str("status", "ok");
@@ -1411,6 +1490,7 @@ static int cmd_init(int argc, char **argv)
         return failf("invalid_argument", "'%s' exists: give --force to replace it", shown(a.text[S_OUT]));
     vb_profile_init(&prof, g_nodes, (int)(sizeof g_nodes / sizeof g_nodes[0]));
     if (vb_solve(&b.p, &r, &prof) != VB_OK) return fail_result(&r);
+    phys_assess(&b, &r);
     st = init_place(&b, &prof, M, (uint64_t)seed, &xyz, &vel);
     if (st == 0 && (st = file_open(&cf, a.text[S_OUT], a.given[S_FORCE])) == 0) {
         write_lammps(cf.f, &b, a.num[S_RHO], &r, &prof, M, (uint64_t)seed, xyz, vel);
@@ -1441,6 +1521,8 @@ static int cmd_init(int argc, char **argv)
         j_inputs(&b.p, 0);
         if (b.p.z_top == VB_ZTOP_OPEN) j_str("ztop", "open");
         else j_num("ztop", b.p.z_top, "%.15g");
+        j_warnings(r.warnings);
+        if (g_implausible[0]) j_str("implausible", g_implausible);
         j_physical(&b.ph, &b.p, &r);
         st = emit_result();
     }
@@ -1583,17 +1665,27 @@ static const cli_command COMMANDS[] = {
      "transition height, or null); eta_max (the densest layer); second (the bed's other solution "
      "{eta0,T0,zm,Tm,eta_max}, or null) and second_solution, second_possible; the top: ztop (\"open\" or the "
      "height), lid, top_weight, z_tail, trunc_zm, trunc_Tm, warnings (an array of short codes: top_truncation, "
-     "top_unconverged); branch; N_max (the bed's capacity where known, else null) with err_N_max; the inputs "
-     "V (V*) and R (R*). With physical inputs, a \"physical\" object gives the results in SI units: d_m, R_m, "
+     "top_unconverged, knudsen, dense_layer, implausible_input: what the result should not be trusted for); "
+     "branch; N_max (the bed's capacity where known, else null) with err_N_max and N_max_kind (fold: the "
+     "capacity; bound: an upper bound, the cell holds at most N_max); where the model applies: kn_v_base, "
+     "kn_r_base, kn_v_zm, kn_r_zm (the vertical and radial Knudsen numbers of the paper's section 5, "
+     "sqrt(pi)/(24 eta T*) and sqrt(pi)/(24 eta R*), at the base and at z_m*; above 1 a grain flies without "
+     "meeting another), mfp_base (the mean free path at the base in grain diameters) and mfp_base_R (in cell "
+     "radii), z_kn (the lowest height where kn_v reaches 1, or null) and collisionless_share (the share of the "
+     "grains above it; knudsen from 0.5); with a lid, e_lid and lid_loss (the share of the base's input the "
+     "lid takes); implausible (with physical inputs that look wrong: which and why); the inputs V (V*) and "
+     "R (R*). With physical inputs, a \"physical\" object gives the results in SI units: d_m, R_m, "
      "g_m_s2, H_m (a lid), freq_Hz, amp_m, omega_rad_s, V_m_s (the base's rms velocity A0 omega/sqrt 2), "
      "v_peak_m_s (A0 omega), Gamma (the peak acceleration A0 omega^2/g), zm_m (z_m* d: above the centre of a "
      "grain resting on the base), zm_base_m ((z_m* + 1/2) d: above the base plane), err_zm_m, Tm_m2_s2 "
-     "(T_m* g d), err_Tm_m2_s2, T0_m2_s2."},
+     "(T_m* g d), err_Tm_m2_s2, T0_m2_s2, mfp_base_m."},
     {"profile", cmd_profile, "[options]", "solve one bed: eta and T* against height (CSV or JSON)",
      "Solve one bed and print its packing fraction eta and granular temperature T* every --dz from z* = 0 to "
      "the top (for an open cell: to where the analytic dilute tail takes over, z_tail). The CSV starts with "
-     "'# ' comment lines (the bed's parameters, the units, the bulk results), then the header z,eta,T and the "
-     "rows. --format json prints one JSON object instead: solve's keys, dz, n_rows and the arrays z, eta, T."},
+     "'# ' comment lines (the bed's parameters, the units, the bulk results, the regime), then the header "
+     "z,eta,T,kn_v,kn_r,mfp and the rows: height, packing fraction, temperature, the local vertical and radial "
+     "Knudsen numbers and the mean free path in grain diameters. --format json prints one JSON object instead: "
+     "solve's keys, dz, n_rows and the arrays z, eta, T, kn_v, kn_r, mfp."},
     {"ie", cmd_ie, "--T T* --V V* [options]", "the base's energy input I_e* at one (T*, V*)",
      "Print the energy input I_e* of the base at base temperature T* and base velocity V* as one JSON line: "
      "status, input, T, V, eb, ie."},
@@ -1638,7 +1730,8 @@ static const char HELP_CONVENTIONS[] =
     "to stdout and only there, and every number in them is finite (inputs whose results would overflow are "
     "refused). "
     "An error prints one JSON line on stderr, {\"status\":\"<name>\",\"error\":\"<message>\"} (with N_max, "
-    "err_N_max and fold when a solve found the bed's capacity), and nothing on stdout.";
+    "err_N_max, N_max_kind and fold when a solve found the bed's capacity or a bound of it, and implausible when "
+    "physical inputs look wrong), and nothing on stdout.";
 static const char HELP_ENVIRONMENT[] =
     "VIBROBED_CACHE: the directory where --input sine keeps its table (one file per e_b, built once in "
     "seconds, read back in a millisecond); empty: no cache. Unset: $XDG_CACHE_HOME, else $HOME/.cache. A "

@@ -364,17 +364,25 @@ static void test_profile_csv(void **state)
     h = strstr(out, "z_m* ");
     assert_non_null(h);
     VB_ASSERT_CLOSE(strtod(h + 5, NULL), r.zm, 1e-14, 0, "the header's z_m*");
-    assert_true(strncmp(line, "z,eta,T\n", 8) == 0);
+    assert_non_null(strstr(out, "# regime: kn_v "));
+    assert_true(strncmp(line, "z,eta,T,kn_v,kn_r,mfp\n", 22) == 0);
     n = 0;
     for (line = strchr(line, '\n') + 1; *line; line = strchr(line, '\n') + 1) {
-        assert_int_equal(sscanf(line, "%lf,%lf,%lf", &z, &eta, &T), 3);
+        double kv, kr, mfp;
+        assert_int_equal(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf", &z, &eta, &T, &kv, &kr, &mfp), 6);
         VB_ASSERT_CLOSE(z, 0.5 * n, 1e-12, 0, "rows every dz");
         assert_true(eta > 0.0 && eta < 0.25 && T > 0.0);
+        /* the local Knudsen numbers and mean free path by hand from the row's own eta, T* (printed to 10
+           digits, the derived columns to 6: 1e-5) */
+        VB_ASSERT_CLOSE(kv, sqrt(3.14159265358979) / (24.0 * eta * T), 1e-5, 0, "kn_v = sqrt(pi)/(24 eta T*)");
+        VB_ASSERT_CLOSE(kr, sqrt(3.14159265358979) / (24.0 * eta * 14.0), 1e-5, 0, "kn_r = sqrt(pi)/(24 eta R*)");
+        VB_ASSERT_CLOSE(mfp, 1.0 / (6.0 * sqrt(2.0) * eta * (2.0 - eta) / (2.0 * pow(1.0 - eta, 3))), 1e-5, 0,
+                        "mfp = 1/(6 sqrt(2) eta g0)");
         ++n;
     }
     assert_int_equal(n, 101); /* 0, 0.5, ..., 50 */
     assert_int_equal(run("profile --dz 0.5 --ztop 50 --no-header"), 0);
-    assert_true(strncmp(out, "z,eta,T\n0,", 10) == 0);
+    assert_true(strncmp(out, "z,eta,T,kn_v,kn_r,mfp\n0,", 24) == 0);
 }
 
 /* --format json: one object with solve's keys and the arrays, the same numbers as the CSV */
