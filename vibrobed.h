@@ -632,14 +632,15 @@ typedef struct vb_profile {
     int count;      /* nodes used by the last solve */
     double z_top;   /* the nodes cover [0, z_top] */
     int needed;     /* after VB_ERR_PROFILE_CAPACITY: nodes the final shot needed */
-    int has_tail;   /* an analytic tail above z_c (Knudsen top, or the dilute top of an open cell):
-                       T* = T_c (1 + s u), eta = eta_c (1 + s u)^(-(1+s)/s), u = (z - z_c)/T_c, s = tail_slope;
-                       s = 0 (Knudsen): isothermal, eta = eta_c exp(-u) */
+    int has_tail;   /* an analytic tail above z_c (Knudsen top, the dilute top of an open cell, or the all but
+                       empty top of a truncated cell): T* = T_c (1 + s u), eta = eta_c (1 + s u)^(-(1+s)/s),
+                       u = (z - z_c)/T_c, s = tail_slope; s = 0 (Knudsen): isothermal, eta = eta_c exp(-u) */
     double z_c, eta_c, T_c, tail_slope;
+    double tail_end; /* the tail's top: a truncating top's z_top, else HUGE_VAL (it runs to infinity) */
     int valid;      /* 1: holds the last successful solve's (or shot's) profile; 0 after init or a failure */
 } vb_profile;
 VB_API void vb_profile_init(vb_profile *prof, vb_profile_node *nodes, int capacity);
-/* eta and T* at z in [0, z_top] (any z >= 0 with a tail; either pointer may be NULL). VB_ERR_OUT_OF_DOMAIN
+/* eta and T* at z in [0, z_top] (up to tail_end with a tail; either pointer may be NULL). VB_ERR_OUT_OF_DOMAIN
    outside; VB_ERR_NO_PROFILE when the profile holds no solution (before a solve, or after a failed one). */
 VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double *T);
 
@@ -3195,6 +3196,7 @@ VB_API void vb_profile_init(vb_profile *prof, vb_profile_node *nodes, int capaci
     prof->z_top = 0.0;
     prof->has_tail = 0;
     prof->z_c = prof->eta_c = prof->T_c = prof->tail_slope = 0.0;
+    prof->tail_end = HUGE_VAL;
     prof->valid = 0;
 }
 
@@ -3207,7 +3209,6 @@ static void vb__profile_clear(vb_profile *prof)
     prof->valid = 0;
 }
 
-/* The analytic tail above z_c (see vb_profile): eta and T* at u = (z - z_c)/T_c >= 0. */
 /* An analytic tail from (eta_c, T_c) with slope s at u = (z - z_c)/T_c (see vb_profile.has_tail). */
 static void vb__tail_at(double eta_c, double T_c, double s, double u, double *eta, double *T)
 {
@@ -3236,6 +3237,7 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
     if ((prof->count < 1 && !prof->has_tail) || (prof->count > 0 && !prof->nodes)) return VB_ERR_INVALID_ARGUMENT;
     if (prof->needed > prof->count) return VB_ERR_PROFILE_CAPACITY; /* a truncated recording is no profile */
     if (prof->has_tail && vb__finite(z) && z >= prof->z_c) { /* the analytic tail */
+        if (z > prof->tail_end) return VB_ERR_OUT_OF_DOMAIN;
         vb__tail_eval(prof, (z - prof->z_c) / prof->T_c, eta, T);
         return VB_OK;
     }
@@ -3271,12 +3273,21 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
    eta event catches every such collapse. Only where the bed is practically empty can T* fall to zero first;
    "zero" is then T*'s absolute tolerance in the shot, VB__T_ZERO itol T0*, below which T* is not resolved.
    Genuine solutions can cool far below T0* high up (0.5 % of T0* seen with Fourier's law and the Kumaran input
-   in small cells): no fraction of T0* is a collapse in itself (docs/model.md section 6). */
+   in small cells): no fraction of T0* is a collapse in itself (docs/model.md section 6). What tells a shot
+   that falls through VB__T_COLD T0* where the bed is empty is its flux: a genuine bed has spent it there
+   (nothing above can dissipate it, and the top needs J* = 0), a collapsing one still carries a share
+   VB__COLLAPSE_FLUX of J0*, which drives T*^(3/2) down linearly to zero within a short height. A cold shot
+   with its flux spent goes on, down to T*'s true zero. */
 #define VB__T_ZERO 1e-3
+#define VB__T_COLD 1e-6        /* T* / T0* where a shot is asked whether it still carries a flux */
+#define VB__COLLAPSE_FLUX 1e-3 /* ... a share of J0* that a spent bed no longer carries */
+#define VB__STALL_NEAR 1e-3 /* a shot whose steps stall within this of eta = 1/4 (relative), or with T* below
+                               this times 1e-3 T0*, has run into the singular limit: a collapse */
 #define VB__OPEN_ZMAX 1e6    /* an open cell's shot ends at its tail long before z = this times T0* (a scale
                                 height is ~T*; VB_MAX_STEPS bounds the work too) */
 #define VB__OPEN_ZREF 50.0   /* length scale of a collapsed open-cell shot's residual */
 #define VB__TAIL_SLOPE_MAX 0.5 /* a dilute tail steeper than this (Brey, e below ~0.7) converges too slowly */
+#define VB__EMPTY_WEIGHT 1e-3  /* a truncating top's shot hands over to the tail at this times rtol of the weight */
 
 /* The compressibility factor Z = p/(eta T) of (2.3) (Carnahan-Starling), 1 for the ideal gas (2.2). */
 static double vb__compressibility(vb_eos eos, double eta)
@@ -3434,8 +3445,8 @@ static int vb__shot_step(void *user, const vb_dense_step *s, int dim)
 }
 
 
-/* Record an analytic tail above z_c in the profile. */
-static void vb__profile_set_tail(vb_profile *prof, double z_c, double eta_c, double T_c, double slope)
+/* Record an analytic tail above z_c, up to tail_end, in the profile. */
+static void vb__profile_set_tail(vb_profile *prof, double z_c, double eta_c, double T_c, double slope, double tail_end)
 {
     if (!prof) return;
     prof->has_tail = 1;
@@ -3443,6 +3454,7 @@ static void vb__profile_set_tail(vb_profile *prof, double z_c, double eta_c, dou
     prof->eta_c = eta_c;
     prof->T_c = T_c;
     prof->tail_slope = slope;
+    prof->tail_end = tail_end;
 }
 
 /* The whole bed in the Knudsen regime (eta0 below the criterion): an isothermal atmosphere fed by the base. */
@@ -3464,7 +3476,7 @@ static int vb__shoot_all_knudsen(const vb_model *m, const double *y, vb_shot *ou
     if (prof) {
         prof->count = prof->needed = 0;
         prof->z_top = 0.0;
-        vb__profile_set_tail(prof, 0.0, eta0, T0, 0.0);
+        vb__profile_set_tail(prof, 0.0, eta0, T0, 0.0, HUGE_VAL);
         prof->valid = 1;
     }
     out->outcome = VB_SHOT_REACHED_TOP;
@@ -3498,7 +3510,7 @@ static void vb__shot_finish(const vb_model *m, const vb__shot_ctx *ctx, int even
         out->y_end[VB_M1] += tail * (zc + T_c);
         out->y_end[VB_M2] += tail * T_c;
         out->J_end -= vb__tail_wall_loss(m, eta_c, T_c);
-        vb__profile_set_tail(prof, zc, eta_c, T_c, 0.0);
+        vb__profile_set_tail(prof, zc, eta_c, T_c, 0.0, HUGE_VAL);
     } else if (event >= 0 && event == ctx->ev_tail) {
         /* an open cell: the dilute tail above, whose loss the flux at z_end must feed */
         vb__dilute_tail t = vb__open_tail(m, out->z_end, y, vb__tail_sigma(m, y));
@@ -3507,7 +3519,8 @@ static void vb__shot_finish(const vb_model *m, const vb__shot_ctx *ctx, int even
         out->y_end[VB_M1] += t.mass * t.z_mean;
         out->y_end[VB_M2] += t.mass * t.T_mean;
         out->J_end -= t.loss;
-        vb__profile_set_tail(prof, out->z_end, y[VB_ETA], y[VB_T], vb__max(0.0, vb__min(y[VB_DT], VB__TAIL_SLOPE_MAX)));
+        vb__profile_set_tail(prof, out->z_end, y[VB_ETA], y[VB_T], vb__max(0.0, vb__min(y[VB_DT], VB__TAIL_SLOPE_MAX)),
+                             m->p.z_top > 0.0 ? m->p.z_top : HUGE_VAL);
     } else {
         out->top_weight = vb__pressure(m, y[VB_ETA], y[VB_T]) / p0; /* the share resting on the top */
         if (m->lid_dissipates) { /* a lid at rest takes the flux the impacts on it lose: J(z_top) = that */
@@ -3542,8 +3555,8 @@ static int vb__shoot_with(const vb_model *m, double rtol, int use853, double ito
     vb_ode_options opt;
     vb_ode_report rep;
     vb__shot_ctx ctx;
-    double y[VB_NSTATE], zend, ie, J0, p0, A0;
-    int st, open;
+    double y[VB_NSTATE], zend, ie, J0, p0, A0, T_zero, z0;
+    int st, open, trunc;
     if (!m || !out) return VB_ERR_INVALID_ARGUMENT;
     memset(out, 0, sizeof *out);
     out->eta0 = eta0;
@@ -3582,7 +3595,8 @@ static int vb__shoot_with(const vb_model *m, double rtol, int use853, double ito
     y[VB_DT] = A0;
 
     ctx.m = m;
-    ctx.T_floor = VB__T_ZERO * itol * T0; /* T* resolved from zero to its absolute tolerance (below) */
+    T_zero = VB__T_ZERO * itol * T0; /* T* resolved from zero to its absolute tolerance (below) */
+    ctx.T_floor = vb__max(VB__T_COLD * T0, T_zero);
     ctx.eta_max = eta0;
     ctx.prof = prof;
     ctx.out = out;
@@ -3590,11 +3604,17 @@ static int vb__shoot_with(const vb_model *m, double rtol, int use853, double ito
         out->kn_z = 0.0;
         out->kn_M0 = 0.0;
     }
-    ctx.p_floor = open ? vb__tail_weight(rtol) * vb__pressure(m, eta0, T0) : 0.0;
+    /* an open cell hands over to its analytic tail where the weight above is a tolerance-sized share; a
+       truncating top (the paper's z_top = 50) does where it is a thousandth of rtol: above, the bed is all
+       but empty (a cold bed's eta can fall by 1e-100 below z_top, at two steps per scale height), and the tail
+       changes nothing the tolerance can see. A lid's shot runs to the lid: its state there is physics. */
+    trunc = !open && !m->p.lid && m->p.top == VB_TOP_HYDRO;
+    ctx.p_floor = open ? vb__tail_weight(rtol) * vb__pressure(m, eta0, T0)
+                       : trunc ? VB__EMPTY_WEIGHT * rtol * vb__pressure(m, eta0, T0) : 0.0;
     memset(&prob, 0, sizeof prob);
     prob.n_events = 2;
     ctx.ev_knudsen = m->p.top != VB_TOP_HYDRO ? prob.n_events++ : -1;
-    ctx.ev_tail = open ? prob.n_events++ : -1;
+    ctx.ev_tail = open || trunc ? prob.n_events++ : -1;
     if (prof) prof->z_top = zend;
     prob.dim = VB_NSTATE;
     prob.rhs = vb__shot_rhs;
@@ -3617,14 +3637,31 @@ static int vb__shoot_with(const vb_model *m, double rtol, int use853, double ito
     opt.atol[VB_M1] = 1e-3 * itol * eta0 * T0 * T0;
     opt.atol[VB_M2] = 1e-3 * itol * eta0 * T0 * T0;
 
-    st = use853 ? vb_dop853(&prob, 0.0, zend, y, &opt, &rep) : vb_dopri5(&prob, 0.0, zend, y, &opt, &rep);
-    out->n_rhs = rep.n_rhs;
-    out->n_steps = rep.n_steps;
-    out->n_rejected = rep.n_rejected;
+    for (z0 = 0.0;;) {
+        st = use853 ? vb_dop853(&prob, z0, zend, y, &opt, &rep) : vb_dopri5(&prob, z0, zend, y, &opt, &rep);
+        out->n_rhs += rep.n_rhs;
+        out->n_steps += rep.n_steps;
+        out->n_rejected += rep.n_rejected;
+        /* cold, and the flux spent: not a collapse (a genuine bed that cools that far high up); on, with
+           T*'s true zero as the floor */
+        if (st == VB_OK && rep.event == 0 && ctx.T_floor > T_zero &&
+            !(-m->flux_coeff * sqrt(y[VB_T]) * y[VB_DT] > VB__COLLAPSE_FLUX * J0)) {
+            ctx.T_floor = T_zero;
+            z0 = rep.t;
+            continue;
+        }
+        break;
+    }
     out->z_end = rep.t;
     memcpy(out->y_end, y, sizeof y);
     out->y_end[VB_DT] = vb__slope_of(m, y); /* y_end holds T*' (see vb_shot) */
     out->eta_max = ctx.eta_max;
+    if (st == VB_ERR_STEP_TOO_SMALL && (y[VB_ETA] >= VB__ETA_MAX * (1.0 - VB__STALL_NEAR) || y[VB_T] <= VB__STALL_NEAR * 1e-3 * T0)) {
+        /* the steps fell to round-off next to a singular limit: the collapse itself, which the event's
+           threshold lies too close to the pole to catch (eta' grows without bound there) */
+        st = VB_OK;
+        rep.event = y[VB_ETA] >= VB__ETA_MAX * (1.0 - VB__STALL_NEAR) ? 1 : 0;
+    }
     out->status = st;
     if (st != VB_OK) {
         vb__profile_clear(prof);
@@ -4581,6 +4618,7 @@ typedef struct vb__curve {
     double gn;   /* dF/ds along the normal: from the Jacobian, then the correctors' secants */
     double rtol; /* the shots' tolerance */
     int fine;    /* follow with finer shots and shorter steps (a retry where the path got stuck) */
+    double hmax; /* > 0: the longest step (a zoom into a fold sharper than the path's steps), else the default */
 } vb__curve;
 
 /* F and g = ln(N/N_target) at x: VB_OK only for a shot that reached the top. */
@@ -4717,8 +4755,10 @@ typedef struct vb__follow_out {
     double g_end;                /* g at the last point reached */
     double det0;                 /* det d(F, g)/dx at the start: > 0 on the looser branch */
     int ended;                   /* the curve ended: its densest layer at the collapse threshold near 1/4 */
+    int crossing_failed;         /* the path passed g = 0 but the crossing could not be resolved there */
     int stuck;                   /* the steps fell to their floor (ended, or a turn too sharp to follow) */
-    int started;                 /* the start was put on the curve (g_max, x_max hold a point) */
+    int started;                 /* the start was put on the curve (g_max, x_max hold a point; g_start its g) */
+    double g_start;
     double g_max, x_max[2];      /* the highest point reached */
 } vb__follow_out;
 
@@ -4732,10 +4772,11 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
     /* a fine retry: shots and |F| a hundred times tighter, steps a quarter as long */
     const double path_rtol = c->fine ? 1e-2 * VB__CURVE_PATH_RTOL : VB__CURVE_PATH_RTOL;
     const double path_ftol = c->fine ? 1e-2 * VB__CURVE_PATH_FTOL : VB__CURVE_PATH_FTOL;
-    const double hmax = c->fine ? 0.25 * VB__CURVE_HMAX : VB__CURVE_HMAX;
-    double z[2], t[2], n[2], J[2][2], F, g, gz, h = c->fine ? 1e-3 : 5e-3, len, hist[2][2], lh[2], ghist[2];
-    double zeta_max, zn_eta_max;
-    int k, st, rejected = 0, nhist = 0, armed;
+    const double hmax = c->hmax > 0.0 ? c->hmax : c->fine ? 0.25 * VB__CURVE_HMAX : VB__CURVE_HMAX;
+    const double hscale = hmax / VB__CURVE_HMAX; /* the step floors shrink with a zoom's steps */
+    double z[2], t[2], n[2], J[2][2], F, g, gz, h = c->hmax > 0.0 ? 0.5 * hmax : c->fine ? 1e-3 : 5e-3, len, hist[2][2], lh[2], ghist[2];
+    double zeta_max, zn_eta_max, h_first = h, z_other[2] = {0.0, 0.0}, g_other = 0.0;
+    int k, st, rejected = 0, nhist = 0, armed, first = 1, flipped = 0;
     memset(out, 0, sizeof *out);
     c->shots0 = c->S->work.n_shots;
     c->rtol = path_rtol;
@@ -4748,9 +4789,6 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
         c->gn = -1.0;
         if (vb__curve_correct(c, z, nT, path_ftol, &F, &gz) != VB_OK) return VB_ERR_NO_CONVERGENCE;
     }
-    out->started = 1;
-    out->g_max = gz;
-    memcpy(out->x_max, z, sizeof z);
     zeta_max = c->sh.eta_max;
     armed = !from_solution; /* from a solution, the first step leaves it: no crossing there */
     if (jac && jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0] != 0.0) memcpy(J, jac, sizeof J);
@@ -4765,7 +4803,12 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
         nn[1] = J[0][1] / c->gn;
         st = vb__curve_correct(c, z, nn, path_ftol, &F, &gz);
         if (st != VB_OK) return st;
+        zeta_max = c->sh.eta_max;
     }
+    out->started = 1; /* on the curve, to the path's tolerance */
+    out->g_start = gz;
+    out->g_max = gz;
+    memcpy(out->x_max, z, sizeof z);
     n[0] = J[0][0] / c->gn;
     n[1] = J[0][1] / c->gn;
     t[0] = -n[1]; /* the tangent: orthogonal to grad F, oriented so that N grows */
@@ -4813,7 +4856,7 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
         if (st != VB_OK) {
             h *= 0.5; /* a step off the band (or round a tight fold): shorter */
             /* the curve ends where its layer reaches eta = 1/4; elsewhere a fold can be tighter still */
-            if (h < (zeta_max > 0.996 * VB__ETA_MAX ? VB__CURVE_HMIN : 1e-2 * VB__CURVE_HMIN)) {
+            if (h < hscale * (zeta_max > 0.996 * VB__ETA_MAX ? VB__CURVE_HMIN : 1e-2 * VB__CURVE_HMIN)) {
                 out->g_end = gz;
                 out->ended = zeta_max > 0.996 * VB__ETA_MAX;
                 out->stuck = 1;
@@ -4822,6 +4865,36 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
             rejected = 1;
             continue;
         }
+        if (first && g < gz) {
+            /* N fell on the very first step: the tangent's orientation, from a Jacobian that near a fold hardly
+               tells, is wrong, or a fold lies closer than the step. A shorter step first, then the other way;
+               a start from which N falls both ways is the top of the fold itself. */
+            if (h > 0.05 * h_first) {
+                h *= 0.25;
+                continue;
+            }
+            if (!flipped) {
+                flipped = 1;
+                memcpy(z_other, zn, sizeof zn);
+                g_other = g;
+                t[0] = -t[0];
+                t[1] = -t[1];
+                h = h_first;
+                continue;
+            }
+            out->folded = 1;
+            memcpy(out->fold_pts[0], z_other, sizeof z_other);
+            memcpy(out->fold_pts[1], z, sizeof z);
+            memcpy(out->fold_pts[2], zn, sizeof zn);
+            out->fold_g[0] = g_other;
+            out->fold_g[1] = gz;
+            out->fold_g[2] = g;
+            if (stop_at_fold) {
+                out->g_end = g;
+                return VB_OK;
+            }
+        }
+        first = 0;
         /* steps that keep the turn near VB__CURVE_TURN follow a tight fold without leaving the band */
         if (k > 0 && turn > 0.0) h = vb__min(h, len * VB__CURVE_TURN / turn / 1.5);
         t[0] = tn0;
@@ -4832,18 +4905,23 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
             out->g_max = g;
             memcpy(out->x_max, zn, sizeof zn);
         }
-        if (armed && (gz > 0.0) != (g > 0.0)) {
+        if (armed && (gz > 0.0) != (g > 0.0) && !out->crossing_failed) {
             out->crossed = vb__curve_crossing(c, z, gz, zn, g);
-            return out->crossed ? VB_OK : VB_ERR_NO_CONVERGENCE;
+            if (out->crossed) return VB_OK;
+            /* the path passed the target where the correctors cannot pin it down (next to a fold whose band
+               is narrower than the path's tolerance resolves): on to the fold, whose refinement tells */
+            if (!stop_at_fold) return VB_ERR_NO_CONVERGENCE;
+            out->crossing_failed = 1;
         }
         armed = 1;
-        if (nhist == 2 && !out->folded && ghist[1] >= ghist[0] && gz >= ghist[1] && g < gz) {
-            /* N has passed its maximum, at z or between its neighbours */
+        if (nhist >= 1 && !out->folded && (nhist == 1 ? ghist[0] < gz : ghist[1] >= ghist[0] && gz >= ghist[1]) &&
+            g < gz) {
+            /* N has passed its maximum, at z or between its neighbours (a fold one step after the start too) */
             out->folded = 1;
-            memcpy(out->fold_pts[0], hist[1], sizeof hist[1]);
+            memcpy(out->fold_pts[0], hist[nhist - 1], sizeof hist[0]);
             memcpy(out->fold_pts[1], z, sizeof z);
             memcpy(out->fold_pts[2], zn, sizeof zn);
-            out->fold_g[0] = ghist[1];
+            out->fold_g[0] = ghist[nhist - 1];
             out->fold_g[1] = gz;
             out->fold_g[2] = g;
             if (stop_at_fold) {
@@ -5007,6 +5085,8 @@ typedef struct vb__drive {
     vb_shot second;       /* the other solution's shot */
     int have_fold;
     double N_max, err_N_max, fold_eta0, fold_T0;
+    int N_max_kind;       /* vb_capacity_kind of N_max (set with have_fold) */
+    int target_passed;    /* curve following reached N on the looser branch but could not resolve it there */
     int branch;           /* vb_branch of sol */
 } vb__drive;
 
@@ -5238,6 +5318,7 @@ static int vb__strategy_other(vb__drive *D, vb_profile *prof, vb__polish_out *ou
     if (fo.folded && !D->have_fold) { /* passed on the way: its estimate, not refined */
         vb__fold_estimate(&c, &fo, &D->N_max, &D->err_N_max, &D->fold_eta0, &D->fold_T0);
         D->have_fold = 1;
+        D->N_max_kind = VB_CAPACITY_FOLD;
     }
     if (st != VB_OK || !fo.crossed) return st == VB_OK ? VB_ERR_NO_CONVERGENCE : st;
     st = vb__polish_crossing(D, &c, prof, out);
@@ -5268,6 +5349,63 @@ static int vb__inner_point(vb__drive *D, double eta0, double *T0)
     S->retry_cold = 0;
     *T0 = S->root_shot.T0;
     return st;
+}
+
+#define VB__FOLD_ZOOMS 5 /* zooms into a fold sharper than the path's steps, each an eighth of the last spacing */
+#define VB__FOLD_SPACING_MIN 1e-6 /* fold points closer than this in (ln eta0, ln T0*) are only the fine path's
+                                     noise apart (its shots place a point to ~1e-7): no zoom below */
+
+/* The fold the follower passed (fo: three points around it), refined by vb__fold_refine where the curve turns
+   gently across them. Where it turns sharply (a hairpin at the fold: the chords between the three points turn
+   by more than VB__CURVE_TURN, or the refinement fails, or finds less than the highest point passed), the
+   curve is followed again from the point before the fold, with finer shots and steps an eighth of the three
+   points' spacing, and the new fold taken in turn (VB__FOLD_ZOOMS at most). A fold is a property of the bed:
+   wherever a path starts on the looser branch, its zooms close in on the same first fold. Returns 1 with
+   D->N_max, err_N_max and the fold's (eta0, T0*) refined, *c the curve to use next; 2 when a zoom crossed
+   the target on its way up (c->sh the crossing); 0 with the path's estimate only. */
+static int vb__fold_resolve(vb__drive *D, vb__curve *c, vb__follow_out *fo)
+{
+    const double tol = vb__max(D->m.p.rtol, 1e-10);
+    int z;
+    for (z = 0;; ++z) {
+        double d0[2], d1[2], l0, l1, turn;
+        vb__curve cz;
+        vb__follow_out fz;
+        int st;
+        d0[0] = fo->fold_pts[1][0] - fo->fold_pts[0][0];
+        d0[1] = fo->fold_pts[1][1] - fo->fold_pts[0][1];
+        d1[0] = fo->fold_pts[2][0] - fo->fold_pts[1][0];
+        d1[1] = fo->fold_pts[2][1] - fo->fold_pts[1][1];
+        l0 = sqrt(d0[0] * d0[0] + d0[1] * d0[1]);
+        l1 = sqrt(d1[0] * d1[0] + d1[1] * d1[1]);
+        if (!(l0 > 0.0 && l1 > 0.0)) break;
+        if (l0 + l1 < VB__FOLD_SPACING_MIN) break; /* below what the fine path's shots resolve */
+        turn = acos(vb__max(-1.0, vb__min(1.0, (d0[0] * d1[0] + d0[1] * d1[1]) / (l0 * l1))));
+        if (turn <= VB__CURVE_TURN || z == VB__FOLD_ZOOMS) {
+            vb__curve cf = *c;
+            double N_path = D->m.p.N * exp(fo->fold_g[1]); /* the highest point passed */
+            if (vb__fold_refine(&cf, fo, tol, &D->N_max, &D->err_N_max, &D->fold_eta0, &D->fold_T0) &&
+                D->N_max >= N_path * (1.0 - 10.0 * tol)) {
+                *c = cf;
+                return 1;
+            }
+            if (z == VB__FOLD_ZOOMS) break;
+        }
+        memset(&cz, 0, sizeof cz);
+        cz.S = &D->S;
+        cz.fine = 1;
+        cz.hmax = 0.125 * (l0 + l1);
+        st = vb__follow(&cz, fo->fold_pts[0], NULL, 0, 1, 0, &fz);
+        if (st == VB_OK && fz.crossed) {
+            *c = cz;
+            return 2;
+        }
+        if (st != VB_OK || !fz.folded) break;
+        *fo = fz;
+        *c = cz;
+    }
+    vb__fold_estimate(c, fo, &D->N_max, &D->err_N_max, &D->fold_eta0, &D->fold_T0);
+    return 0;
 }
 
 /* The looser solution by construction: follow the curve from a point on its looser branch (det > 0) with
@@ -5302,36 +5440,44 @@ static int vb__strategy_climb(vb__drive *D)
         st = vb__follow(&c, x, NULL, 0, 1, 1, &fo);
         if (st == VB_ERR_WORK_LIMIT || vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
         if (st != VB_OK && fo.stuck && fo.det0 > 0.0 && fo.g_max < 0.0) {
-            /* stuck below the target. Where the densest layer is at the collapse threshold the curve ends;
-               elsewhere again from the highest point, finer: it turns there if a second, finer path stops
-               within 1e-5 of the first (a band too narrow for the path's shots lets the finer one through) */
+            /* stuck below the target: again from the highest point, finer. The curve turns (or ends, its
+               densest layer at the collapse threshold) there if a second, finer path stops within 1e-5 of the
+               first; a band too narrow for the path's shots lets the finer one through, and a path that
+               jumped onto a neighbouring branch ending at eta = 1/4 is not taken for the curve's end */
             double g_first = fo.g_max, g_end_first = fo.g_end, x_first[2];
-            int ended = fo.ended;
             memcpy(x_first, fo.x_max, sizeof x_first);
-            if (!ended) {
-                c.fine = 1;
-                memcpy(x, fo.x_max, sizeof x);
-                st = vb__follow(&c, x, NULL, 0, 1, 0, &fo);
-                if (st == VB_ERR_WORK_LIMIT || vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
-            }
-            if (ended || (st != VB_OK && !(fo.started && fo.g_max > g_first + 1e-5))) {
-                if (ended || !fo.started || fo.g_max <= g_first) { /* the most either path reached */
+            c.fine = 1;
+            memcpy(x, fo.x_max, sizeof x);
+            st = vb__follow(&c, x, NULL, 0, 1, 0, &fo);
+            if (st == VB_ERR_WORK_LIMIT || vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
+            if (st != VB_OK && (fo.ended || !(fo.started && fo.g_max > g_first + 1e-5))) {
+                /* the finer path stops where the first did, or it too ends at eta = 1/4 (where N still rises
+                   as the end nears: each finer path creeps a little closer; the creep is in the error) */
+                double creep = fo.started ? fabs(fo.g_max - g_first) : 0.0;
+                if (!fo.started || fo.g_max <= g_first) { /* the most either path reached */
                     fo.g_max = g_first;
                     memcpy(fo.x_max, x_first, sizeof x_first);
                 }
-                fo.g_end = fo.started && !ended ? vb__min(fo.g_end, g_end_first) : g_end_first;
+                fo.g_end = fo.started ? vb__min(fo.g_end, g_end_first) : g_end_first - creep;
                 /* the looser branch ends (its layer at eta = 1/4), or turns more sharply than the steps can
                    follow (a fold at that end), before it holds N grains: the most it holds. Its error: the
                    last steps' fall, and 3e-4 (on 600 random dense beds the true capacity, from solutions
                    found beyond, was up to 1.5e-4 higher) */
                 D->N_max = D->m.p.N * exp(fo.g_max);
-                D->err_N_max = 3e-4 * D->N_max + D->N_max * (exp(fo.g_max - fo.g_end) - 1.0);
+                D->err_N_max = 3e-4 * D->N_max + D->N_max * (exp(fo.g_max - fo.g_end) - 1.0) + D->N_max * expm1(creep);
                 D->fold_eta0 = exp(fo.x_max[0]);
                 D->fold_T0 = exp(fo.x_max[1]);
                 D->have_fold = 1;
+                D->N_max_kind = VB_CAPACITY_FOLD;
                 return VB_ERR_TOO_DENSE;
             }
             c.fine = 0;
+        }
+        if (st != VB_OK && fo.started && (fo.crossing_failed || fo.g_max >= 0.0)) {
+            /* the path passed the target (g >= 0 on the looser branch) and lost the curve there: another
+               start on the same branch would only repeat it; the bed holds N, so no refusal either */
+            D->target_passed = 1;
+            break;
         }
         if (st != VB_OK) continue; /* a start past a fold, or one that lost the curve: the next one */
         if (fo.crossed) {
@@ -5341,28 +5487,36 @@ static int vb__strategy_climb(vb__drive *D)
             return st;
         }
         {
-            vb__curve cf = c;
+            int how = vb__fold_resolve(D, &c, &fo);
             D->have_fold = 1;
-            if (vb__fold_refine(&cf, &fo, vb__max(D->m.p.rtol, 1e-10), &D->N_max, &D->err_N_max, &D->fold_eta0,
-                                &D->fold_T0)) {
-            } else {
-                /* the refinement's correctors failed (a band narrower than its steps): the path's own estimate */
-                vb__fold_estimate(&c, &fo, &D->N_max, &D->err_N_max, &D->fold_eta0, &D->fold_T0);
-                if (D->N_max + D->err_N_max < D->m.p.N) return VB_ERR_TOO_DENSE;
-                return VB_ERR_NO_CONVERGENCE;
-            }
-            if (D->N_max < D->m.p.N) return VB_ERR_TOO_DENSE;
-            /* the fold, refined, holds more than N: the target lies between the path's last point below it and
-               the fold (within the path's 1e-5 of the top) */
-            {
-                double xf[2], gf = log(D->N_max / D->m.p.N);
-                xf[0] = log(D->fold_eta0);
-                xf[1] = log(D->fold_T0);
-                if (!vb__curve_crossing(&cf, fo.fold_pts[0], fo.fold_g[0], xf, gf)) return VB_ERR_NO_CONVERGENCE;
-                st = vb__polish_crossing(D, &cf, D->prof, &D->sol);
+            D->N_max_kind = VB_CAPACITY_FOLD;
+            if (how == 2) { /* a zoom met the target on its way up to the fold */
+                st = vb__polish_crossing(D, &c, D->prof, &D->sol);
                 D->polished = st == VB_OK;
                 D->branch = VB_BRANCH_LOOSE;
                 return st;
+            }
+            if (D->N_max + (how ? 0.0 : D->err_N_max) < D->m.p.N) return VB_ERR_TOO_DENSE;
+            /* the fold holds N grains (or, only estimated, may): the target lies on the looser branch below it,
+               between the path's last point under the target and the fold (within the path's 1e-5 of the top) */
+            if (how && fo.fold_g[0] < 0.0) {
+                double xf[2], gf = log(D->N_max / D->m.p.N);
+                xf[0] = log(D->fold_eta0);
+                xf[1] = log(D->fold_T0);
+                if (vb__curve_crossing(&c, fo.fold_pts[0], fo.fold_g[0], xf, gf)) {
+                    st = vb__polish_crossing(D, &c, D->prof, &D->sol);
+                    D->polished = st == VB_OK;
+                    D->branch = VB_BRANCH_LOOSE;
+                    if (st == VB_OK || st == VB_ERR_WORK_LIMIT) return st;
+                }
+            }
+            /* no bracket from this start (it held N already, at the path's tolerance, or the crossing failed):
+               a more dilute start climbs to the target from below; the capacity stays known. A path that
+               passed the target and could not resolve it there would only be repeated from further down. */
+            st = VB_ERR_NO_CONVERGENCE;
+            if (fo.crossing_failed) {
+                D->target_passed = 1;
+                break;
             }
         }
     }
@@ -5401,6 +5555,7 @@ static int vb__strategy_branch(vb__drive *D)
         keep.err_N_max = D->err_N_max;
         keep.fold_eta0 = D->fold_eta0;
         keep.fold_T0 = D->fold_T0;
+        keep.N_max_kind = D->N_max_kind;
         *D = keep;
         have = 0;
     } else {
@@ -5636,11 +5791,16 @@ static int vb__finish(vb__drive *D, int st, vb_result *r)
         }
     }
     st = vb__public_status(st);
-    if (D->have_fold && (st == VB_OK || st == VB_ERR_TOO_DENSE)) {
+    /* a refusal names a capacity below the N it refuses, never above: a search that found the fold above N
+       and still no solution has not shown the bed too dense (docs/solving.md section 4) */
+    if (st == VB_ERR_TOO_DENSE && D->have_fold && D->N_max_kind == VB_CAPACITY_FOLD && !(D->N_max < m->p.N))
+        st = VB_ERR_NO_CONVERGENCE;
+    if (D->have_fold && (st == VB_OK || st == VB_ERR_TOO_DENSE || st == VB_ERR_NO_CONVERGENCE)) {
         r->N_max = D->N_max;
         r->err_N_max = D->err_N_max;
         r->fold_eta0 = D->fold_eta0;
         r->fold_T0 = D->fold_T0;
+        r->N_max_kind = D->N_max_kind;
     }
     r->work = S->work;
     r->n_outer = S->n_outer;
@@ -5676,12 +5836,16 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         st = VB_ERR_TOO_DENSE; /* the capacity is at most the bound: reported as N_max with that as its error */
         D.N_max = D.err_N_max = vb__content_bound(&D);
         D.have_fold = D.N_max > 0.0;
+        D.N_max_kind = VB_CAPACITY_BOUND;
     } else {
         st = vb__strategy_warm(&D);
         if (st != VB_OK && st != VB_ERR_WORK_LIMIT) st = vb__strategy_guess(&D);
         if (st != VB_OK && st != VB_ERR_WORK_LIMIT) st = vb__strategy_coarse(&D, &jump_eta0, &jump_T0);
         if (st != VB_OK && st != VB_ERR_WORK_LIMIT) st = vb__strategy_climb(&D);
-        if (st != VB_OK && st != VB_ERR_WORK_LIMIT && st != VB_ERR_TOO_DENSE) st = vb__strategy_nested(&D, jump_eta0, jump_T0);
+        /* the nested search is the net for what curve following does not reach; where following reached N and
+           lost it next to the fold, a nested search at fixed eta0 is lost there too (docs/solving.md) */
+        if (st != VB_OK && st != VB_ERR_WORK_LIMIT && st != VB_ERR_TOO_DENSE && !D.target_passed)
+            st = vb__strategy_nested(&D, jump_eta0, jump_T0);
         if (st == VB_OK) st = vb__strategy_branch(&D);
     }
     return vb__finish(&D, st, r);
@@ -6321,7 +6485,7 @@ static double vb__dem_height(const vb_profile *prof, const vb__dem_cdf *cdf, dou
         if (q > 1.0 - DBL_EPSILON) q = 1.0 - DBL_EPSILON;
         if (q < 0.0) q = 0.0;
         l = -log1p(-q);
-        return prof->z_c + prof->T_c * (s > 0.0 ? expm1(s * l) / s : l);
+        return vb__min(prof->tail_end, prof->z_c + prof->T_c * (s > 0.0 ? expm1(s * l) / s : l));
     }
     while (lo < hi) { /* last block whose start is <= t */
         int mid = (lo + hi + 1) / 2;

@@ -170,9 +170,12 @@ static void check_solution(const vb_params *p, const vb_result *r, int st, const
         int est;
         assert_int_equal(vb_model_init(&m, p), VB_OK);
         assert_true(prof->count > 0 && prof->count <= prof->capacity);
-        if (m.p.z_top == VB_ZTOP_OPEN) { /* an open cell: nodes to where the tail takes over, the tail above */
+        if (m.p.z_top == VB_ZTOP_OPEN || (!m.p.lid && m.p.top == VB_TOP_HYDRO && r->z_tail > 0.0)) {
+            /* an open cell, or a truncating top above a bed that empties below it: nodes to where the tail
+               takes over, the tail above */
             assert_true(prof->has_tail && prof->tail_slope >= 0.0);
-            VB_ASSERT_CLOSE(prof->z_top, r->z_tail, 0, 0, "an open cell's profile: nodes span [0, z_tail]");
+            VB_ASSERT_CLOSE(prof->z_top, r->z_tail, 0, 0, "the profile's nodes span [0, z_tail]");
+            if (m.p.z_top != VB_ZTOP_OPEN) assert_true(r->z_tail < m.p.z_top && r->top_weight == 0.0);
         } else
             VB_ASSERT_CLOSE(prof->z_top, m.p.z_top, 0, 0, "a solution's profile spans [0, z_top]");
         assert_int_equal(vb_profile_eval(prof, 0.0, &eta, &T), VB_OK);
@@ -1042,7 +1045,17 @@ static void test_edge_capacity_against_bisection(void **state)
         st = solve(&p, &r, NULL);
         if (st == VB_OK) lo = p.N;
         else if (st == VB_ERR_TOO_DENSE) hi = p.N;
-        else fail_msg("N = %.10g: status %s, expected ok or too_dense", p.N, vb_status_name(st));
+        else if (st == VB_ERR_NO_CONVERGENCE) {
+            /* within the fold's error the crossing can be too close to the top of the curve to resolve: no
+               refusal then (the fold holds N), no answer either; that happens only there */
+            if (!(r.N_max_kind == VB_CAPACITY_FOLD && r.N_max >= p.N && fabs(p.N - cap) <= r.err_N_max + 1e-6 * cap))
+                fail_msg("N = %.10g: no_convergence with N_max %.10g +- %.2g, the capacity %.10g", p.N, r.N_max,
+                         r.err_N_max, cap);
+            print_message("  N = %.10g: no_convergence within the capacity's error (N_max %.10g)\n", p.N, r.N_max);
+            lo = hi = p.N;
+            break;
+        } else
+            fail_msg("N = %.10g: status %s, expected ok or too_dense", p.N, vb_status_name(st));
     }
     print_message("  capacity: N_max %.7f, bisection [%.7f, %.7f]\n", cap, lo, hi);
     /* within 1e-6 of the fold a target's crossing is too close to the top of the curve to refine: there the
