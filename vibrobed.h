@@ -5748,6 +5748,9 @@ static void vb__regime(vb__drive *D, vb_result *r)
     if (r->eta_max >= VB_DENSE_ETA) r->warnings |= VB_WARN_DENSE_LAYER;
 }
 
+#define VB__ERR_BASE_DOPRI5 4.0 /* err_zm, err_Tm in rtol of the value: the integration and root errors */
+#define VB__ERR_BASE_DOP853 2.5
+
 /* The one place that writes the result: the solution validated (N held, the profile complete), its error
    estimate, the top's assessment, the other solution if asked for; on failure the status, the counters and
    a capacity if one was found, nothing else, and a profile that does not evaluate. */
@@ -5764,11 +5767,15 @@ static int vb__finish(vb__drive *D, int st, vb_result *r)
         vb__fill_result(m, fin, r);
         if (D->polished) memcpy(r->jac, D->sol.jac, sizeof r->jac);
         r->branch = D->branch;
-        /* error estimate: the integration error allowed at rtol (measured global errors of z_m*, T_m* are
-           0.05-0.5 rtol) plus the root's (residuals up to rtol move them by up to ~2 rtol), then the last
-           Newton change scaled by the step still remaining */
-        r->err_zm = 3.0 * m->p.rtol * fabs(r->zm) + D->sol.root_scale * fabs(r->zm - D->sol.prev_zm);
-        r->err_Tm = 3.0 * m->p.rtol * fabs(r->Tm) + D->sol.root_scale * fabs(r->Tm - D->sol.prev_Tm);
+        /* error estimate: the integration and root error allowed at rtol, then the last Newton change scaled
+           by the step still remaining. The first covers the largest true error measured over 943 random
+           open-cell beds of every law (docs/robustness.md section 7): 3.8 rtol of the value with DOPRI5 shots
+           at rtol, 2.1 rtol with DOP853 shots at rtol/4 */
+        {
+            double base = (vb__uses_dop853(m, m->p.rtol) ? VB__ERR_BASE_DOP853 : VB__ERR_BASE_DOPRI5) * m->p.rtol;
+            r->err_zm = base * fabs(r->zm) + D->sol.root_scale * fabs(r->zm - D->sol.prev_zm);
+            r->err_Tm = base * fabs(r->Tm) + D->sol.root_scale * fabs(r->Tm - D->sol.prev_Tm);
+        }
         vb__assess_top(S, fin, D->iso, r);
         vb__regime(D, r);
         if (!D->have_second && !D->searched_other && !D->iso &&
