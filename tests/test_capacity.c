@@ -1,0 +1,190 @@
+/* No false refusals: beds whose solutions cool far below T0* are solved (checked by a shot of the other
+   formulation of the energy balance), a bed's capacity is one number whatever N is asked and never above a
+   refused N, a bound is labelled a bound, and the error estimates are as tight as they are safe. The beds
+   come from the random campaigns of docs/robustness.md section 7. */
+#define VIBROBED_IMPLEMENTATION
+#include "vibrobed.h"
+#include "vb_test.h"
+#include <string.h>
+
+static vb_profile_node nodes[VB_MAX_STEPS];
+
+typedef struct bed {
+    vb_flux_law flux;
+    vb_energy_input input;
+    double R, V, e, e_w, e_b, z_top, N;
+} bed;
+
+static vb_params params_of(const bed *b)
+{
+    vb_params p = vb_params_default();
+    p.flux = b->flux;
+    p.input = b->input;
+    p.R = b->R;
+    p.V = b->V;
+    p.e = b->e;
+    p.e_w = b->e_w;
+    p.e_b = b->e_b;
+    p.z_top = b->z_top;
+    p.N = b->N;
+    p.second_check = VB_SECOND_NEVER;
+    return p;
+}
+
+/* The other formulation: the state (eta, T*, T*') with T*'' from the conservative balance (vb_rhs), not the
+   shots' flux bracket, integrated by DOPRI5 at 1e-11 to z_top from the solution's base state. Its top flux
+   (vb_model_flux) must vanish against J0* and its integral of eta hold N: both to 1e-6, the solve's own
+   rtol 1e-8 and the wall of the second formulation near a cold top (T*' is steep where T* is small). An
+   open cell is checked up to the height where its analytic tail starts (the tail's loss is what the flux
+   there must still carry, a few 1e-5 of J0*). */
+static int other_rhs(void *user, double z, const double *y, double *f) { return vb_rhs((const vb_model *)user, z, y, f); }
+
+static void check_other_formulation(const vb_params *p, const vb_result *r, const char *what)
+{
+    vb_model m;
+    vb_ode_problem prob;
+    vb_ode_options opt;
+    vb_ode_report rep;
+    double y[VB_NSTATE] = {0.0}, z1 = p->z_top > 0.0 ? p->z_top : r->z_tail, J;
+    int i;
+    assert_int_equal(vb_model_init(&m, p), VB_OK);
+    memset(&prob, 0, sizeof prob);
+    memset(&opt, 0, sizeof opt);
+    prob.dim = VB_NSTATE;
+    prob.rhs = other_rhs;
+    prob.user = &m;
+    opt.rtol = 1e-11;
+    for (i = 0; i < VB_NSTATE; ++i) opt.atol[i] = 1e-14 * r->eta0 * r->T0 * r->T0; /* the moments start at 0 */
+    opt.atol[VB_ETA] = 1e-300;                                       /* eta: relative, over many decades */
+    opt.atol[VB_T] = 1e-14 * r->T0;
+    opt.atol[VB_DT] = 1e-14 * fabs(r->dT0);
+    y[VB_ETA] = r->eta0;
+    y[VB_T] = r->T0;
+    y[VB_DT] = r->dT0;
+    if (vb_dopri5(&prob, 0.0, z1, y, &opt, &rep) != VB_OK) fail_msg("%s: the other formulation failed at z %g", what, rep.t);
+    J = vb_model_flux(&m, y);
+    if (p->z_top > 0.0 && !(fabs(J) <= 1e-6 * r->J0)) fail_msg("%s: J(z_top)/J0 = %.3g", what, J / r->J0);
+    if (p->z_top == VB_ZTOP_OPEN && !(J >= -1e-6 * r->J0 && J <= 1e-3 * r->J0)) fail_msg("%s: J(z_tail)/J0 = %.3g", what, J / r->J0);
+    if (p->z_top > 0.0) VB_ASSERT_CLOSE(6.0 * p->R * p->R * y[VB_M0], p->N, 1e-6, 0, "the other formulation holds N");
+}
+
+/* min T* / T0* over a solved profile's nodes */
+static double min_T_ratio(const vb_profile *prof, double T0)
+{
+    double m = 1e300;
+    int k;
+    for (k = 0; k < prof->count; ++k) m = vb__min(m, prof->nodes[k].c[0][VB_T]);
+    return m / T0;
+}
+
+/* Beds whose solutions cool below 1 % of T0* high up, which 0.4.0's collapse rule refused as too_dense:
+   Fourier's law without g0 and Kumaran's input in a small cell (the bed a user reported; an independent
+   implementation puts z_m* at 6.0935 at z_top = 50), and cold-topped beds of the campaign, open and cut. */
+static void test_cold_tops_solved(void **state)
+{
+    static const bed beds[] = {
+        {VB_FLUX_FOURIER_NOG0, VB_INPUT_KUMARAN, 4.23788, 2.601924, 0.883133, 0.625276, 0.887468, 50.0, 104.5},
+        {VB_FLUX_FOURIER_NOG0, VB_INPUT_KUMARAN, 4.23788, 2.601924, 0.883133, 0.625276, 0.887468, 0.0, 104.5},
+        {VB_FLUX_FOURIER, VB_INPUT_KUMARAN, 3.72719843, 2.13211609, 0.671367152, 0.856677921, 0.85802903, 50.0, 46.5432656},
+        {VB_FLUX_FOURIER, VB_INPUT_WARR_HUNTLEY, 5.63709272, 4.2697832, 0.723185199, 0.688589603, 0.695459245, 0.0, 125.991445},
+        {VB_FLUX_FOURIER_NOG0, VB_INPUT_RICHMAN, 6.16851803, 3.52655256, 0.746747921, 0.578823668, 0.923711688, 0.0, 179.661573},
+    };
+    int k;
+    (void)state;
+    for (k = 0; k < (int)(sizeof beds / sizeof beds[0]); ++k) {
+        vb_params p = params_of(&beds[k]);
+        vb_result r;
+        vb_profile prof;
+        char what[64];
+        vb_profile_init(&prof, nodes, VB_MAX_STEPS);
+        snprintf(what, sizeof what, "cold bed %d", k);
+        if (vb_solve(&p, &r, &prof) != VB_OK) fail_msg("%s: %s", what, vb_status_name(r.status));
+        if (!(min_T_ratio(&prof, r.T0) < 1e-2)) fail_msg("%s: min T*/T0* %.3g, not a cold top", what, min_T_ratio(&prof, r.T0));
+        check_other_formulation(&p, &r, what);
+        if (k == 0) VB_ASSERT_CLOSE(r.zm, 6.0934793, 1e-7, 0, "the reported bed (independent: 6.0934793)");
+        if (k == 1) VB_ASSERT_CLOSE(r.zm, 6.0934793, 1e-6, 0, "open: the same bed, its top nearly empty");
+    }
+}
+
+/* One capacity whatever N is asked, below every refused N and above every solved one. Beds where 0.4.0
+   named different capacities for different N (tens of grains apart) or a capacity above the N it refused:
+   a Jenkins bed whose fold is a hairpin sharper than the path's steps, and one whose path leaves the start
+   the wrong way. Asked at 0.999 and 1.001 to 1.05 of the capacity: consistent to the capacity's own error. */
+static void test_coherent_refusals(void **state)
+{
+    static const bed beds[] = {
+        {VB_FLUX_JENKINS, VB_INPUT_RICHMAN, 2.07788271, 1.37143803, 0.911145205, 0.619296011, 0.616824265, 50.0, 0.0},
+        {VB_FLUX_JENKINS, VB_INPUT_RICHMAN, 2.31562938, 0.849300264, 0.735554188, 0.622602463, 0.735005355, 0.0, 0.0},
+        {VB_FLUX_JENKINS, VB_INPUT_RICHMAN, 21.1200987, 0.825995487, 0.652306521, 0.708688353, 0.819608305, 50.0, 0.0},
+    };
+    static const double above[] = {1.001, 1.01, 1.05};
+    int k, i;
+    (void)state;
+    for (k = 0; k < (int)(sizeof beds / sizeof beds[0]); ++k) {
+        vb_params p = params_of(&beds[k]);
+        vb_result r;
+        double cap, err;
+        p.N = 1e6; /* above the a-priori bound: refused at once, the bound labelled */
+        assert_int_equal(vb_solve(&p, &r, NULL), VB_ERR_TOO_DENSE);
+        assert_int_equal(r.N_max_kind, VB_CAPACITY_BOUND);
+        VB_ASSERT_CLOSE(r.err_N_max, r.N_max, 0, 0, "a bound: the capacity lies in (0, N_max]");
+        p.N = 0.99 * r.N_max; /* below the bound: the fold */
+        assert_int_equal(vb_solve(&p, &r, NULL), VB_ERR_TOO_DENSE);
+        assert_int_equal(r.N_max_kind, VB_CAPACITY_FOLD);
+        cap = r.N_max;
+        err = r.err_N_max;
+        assert_true(err < 1e-3 * cap);
+        for (i = 0; i < 3; ++i) {
+            p.N = above[i] * cap;
+            if (vb_solve(&p, &r, NULL) != VB_ERR_TOO_DENSE) fail_msg("bed %d at %g N_max: %s", k, above[i], vb_status_name(r.status));
+            assert_int_equal(r.N_max_kind, VB_CAPACITY_FOLD);
+            if (!(r.N_max < p.N)) fail_msg("bed %d: refused N %.9g names N_max %.9g", k, p.N, r.N_max);
+            VB_ASSERT_CLOSE(r.N_max, cap, 0, err + r.err_N_max, "one capacity whatever N is asked");
+        }
+        p.N = 0.999 * cap;
+        if (vb_solve(&p, &r, NULL) != VB_OK) fail_msg("bed %d at 0.999 N_max: %s", k, vb_status_name(r.status));
+        assert_int_equal(r.N_max_kind, r.N_max > 0.0 ? VB_CAPACITY_FOLD : VB_CAPACITY_NONE);
+    }
+}
+
+/* The error estimates against rtol 1e-12 solves, every law, open cell: they bound the true error of z_m*
+   and T_m*, and stay within 100 times the solve's relative error (the larger of the two; the campaign's
+   per-solve median is 5 at 1e-6, 13 at 1e-8). The open cell's tail term shrinks with rtol (0.4.0's did
+   not: 7e-6 of z_m* at rtol 1e-10 for Jenkins and both Fourier laws). */
+static void test_error_estimates_tight(void **state)
+{
+    static const double tols[] = {1e-6, 1e-8, 1e-10};
+    int law, k;
+    (void)state;
+    for (law = 0; law < VB_FLUX_COUNT; ++law) {
+        vb_params p = vb_params_default();
+        vb_result ref, r;
+        p.flux = (vb_flux_law)law;
+        p.rtol = 1e-12;
+        assert_int_equal(vb_solve(&p, &ref, NULL), VB_OK);
+        for (k = 0; k < 3; ++k) {
+            double tz, tT, rel;
+            p.rtol = tols[k];
+            assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+            tz = fabs(r.zm - ref.zm);
+            tT = fabs(r.Tm - ref.Tm);
+            if (!(tz <= r.err_zm && tT <= r.err_Tm))
+                fail_msg("law %d rtol %g: errors %.3g %.3g, estimates %.3g %.3g", law, tols[k], tz, tT, r.err_zm, r.err_Tm);
+            rel = vb__max(tz / ref.zm, tT / ref.Tm);
+            if (k < 2 && !(vb__max(r.err_zm / r.zm, r.err_Tm / r.Tm) <= 100.0 * rel))
+                fail_msg("law %d rtol %g: estimate %.3g against the error %.3g", law, tols[k],
+                         vb__max(r.err_zm / r.zm, r.err_Tm / r.Tm), rel);
+            assert_true(r.err_zm <= 6.0 * tols[k] * r.zm); /* the tail's share is of the tolerance's order */
+        }
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_cold_tops_solved),
+        cmocka_unit_test(test_coherent_refusals),
+        cmocka_unit_test(test_error_estimates_tight),
+    };
+    return cmocka_run_group_tests_name("capacity, collapse and error estimates", tests, NULL, NULL);
+}
