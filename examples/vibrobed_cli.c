@@ -895,6 +895,8 @@ static int build_bed(const cli_args *a, cli_bed *b, int V_free)
         return fail("invalid_argument", "--lid needs a lid height: --ztop Z (or --Hdim H with --d)");
     if (a->given[S_ELID] && !b->p.lid)
         return fail("invalid_argument", "--elid is the restitution of a lid: give --lid with --ztop, or --Hdim");
+    if (a->given[S_ELID] && !(a->num[S_ELID] > 0.0 && a->num[S_ELID] <= 1.0))
+        return fail("invalid_argument", "--elid (grain-lid restitution) must lie in (0, 1]");
     if ((st = attach_table(&b->p)) != 0) return st;
     chk = b->p;
     if (V_free) chk.V = 1.0;

@@ -643,6 +643,57 @@ static void test_second_cli(void **state)
 
 /* The top: the open cell by default and as --ztop auto; --ztop 50 truncates (warning, estimate); a lid from
    --Hdim is --ztop H/d - 1 --lid; the warnings array is always printed. */
+/* Where the model stops, on the command line: the regime keys, the warnings with their reasons, the lid's
+   restitution, and physical inputs that look mistyped (a warning and its message, or a refusal). */
+static void test_regime_cli(void **state)
+{
+    double zm_elastic;
+    (void)state;
+    expect_json("solve --bulk");
+    VB_ASSERT_CLOSE(json_number("kn_v_base"), sqrt(3.14159265358979) / (24.0 * json_number("eta0") * json_number("T0")), 1e-5, 0,
+                    "kn_v_base = sqrt(pi)/(24 eta0 T0*) (printed to 6 digits)");
+    VB_ASSERT_CLOSE(json_number("mfp_base_R"), json_number("mfp_base") / 14.0, 1e-5, 0, "mfp_base_R = mfp_base / R*");
+    assert_true(json_number("collisionless_share") > 0.1 && json_number("collisionless_share") < 0.2);
+    assert_non_null(strstr(out, "\"N_max_kind\":null"));
+    /* the small glass beads: collisionless, and the warning says what to do */
+    expect_json("solve --bulk --d 0.0001219 --Rdim 0.04985 --freq 33.6 --amp 0.0003611 --N 1026 --e 0.9121 --ew 0.8617 --eb 0.9029");
+    assert_non_null(strstr(out, "\"warnings\":[\"knudsen\"]"));
+    assert_true(json_number("kn_v_base") > 50.0 && json_number("mfp_base_R") > 10.0);
+    VB_ASSERT_CLOSE(number_in(strstr(out, "\"physical\""), "mfp_base_m"), json_number("mfp_base") * 0.0001219, 1e-5, 0, "in metres");
+    /* the lid: its restitution defaults to the wall's; --elid 1 is the elastic lid, J = 0 there, as a cut */
+    expect_json("solve --bulk --d 0.001 --Rdim 0.07 --freq 50 --amp 0.0015 --Hdim 0.1");
+    VB_ASSERT_CLOSE(json_number("e_lid"), 0.68, 0, 0, "the default lid: e_w");
+    assert_true(json_number("lid_loss") > 0.3);
+    expect_json("solve --bulk --d 0.001 --Rdim 0.07 --freq 50 --amp 0.0015 --Hdim 0.1 --elid 1");
+    VB_ASSERT_CLOSE(json_number("lid_loss"), 0.0, 0, 0, "an elastic lid");
+    zm_elastic = json_number("zm");
+    expect_json("solve --bulk --d 0.001 --Rdim 0.07 --freq 50 --amp 0.0015 --ztop 99");
+    VB_ASSERT_CLOSE(json_number("zm"), zm_elastic, 0, 0, "--elid 1: J = 0 at the lid, the same shots as a cut there");
+    expect_error("solve --elid 0.5", "invalid_argument");
+    assert_non_null(strstr(err, "--elid is the restitution of a lid"));
+    expect_error("solve --ztop 50 --lid --elid 0", "invalid_argument");
+    /* millimetres typed as metres: solved (a bed of the model), flagged, and each reason named */
+    expect_json("solve --bulk --d 2 --Rdim 40 --freq 60 --amp 1");
+    assert_non_null(strstr(out, "\"implausible_input\""));
+    assert_non_null(strstr(out, "did you mean d = 0.002"));
+    assert_non_null(strstr(out, "beyond any vibrator"));
+    assert_non_null(strstr(out, "centre of mass"));
+    /* a target far taller than the cell: the shaking it needs and the height are flagged */
+    expect_json("target --zm 500 --N 2000 --d 0.002 --Rdim 0.04 --freq 60 --rtol 1e-6");
+    assert_non_null(strstr(out, "\"implausible_input\""));
+    assert_non_null(strstr(out, "centre of mass"));
+    /* a target at or above the lid, a bead wider than its cell: refused */
+    expect_error("target --zm 40 --ztop 30 --lid", "invalid_argument");
+    assert_non_null(strstr(err, "above the lid"));
+    expect_error("solve --d 0.1 --Rdim 0.04 --freq 60 --amp 0.001", "invalid_argument");
+    assert_non_null(strstr(err, "does not fit"));
+    /* a refusal by the a-priori bound says it is a bound */
+    expect_error("solve --N 1e6", "too_dense");
+    assert_non_null(strstr(err, "\"N_max_kind\":\"bound\""));
+    expect_error("solve --N 1600", "too_dense");
+    assert_non_null(strstr(err, "\"N_max_kind\":\"fold\""));
+}
+
 static void test_top_cli(void **state)
 {
     double zm_open, zm_lid;
@@ -832,7 +883,7 @@ int main(void)
         cmocka_unit_test(test_ie),             cmocka_unit_test(test_errors),          cmocka_unit_test(test_nonfinite_refused),
         cmocka_unit_test(test_utf8_messages),  cmocka_unit_test(test_write_errors),    cmocka_unit_test(test_warm_cli),
         cmocka_unit_test(test_second_cli),     cmocka_unit_test(test_top_cli),         cmocka_unit_test(test_help),
-        cmocka_unit_test(test_scaling_streams),
+        cmocka_unit_test(test_scaling_streams), cmocka_unit_test(test_regime_cli),
     };
     int fd = mkstemp(err_path), rc;
     if (fd < 0) return 1;
