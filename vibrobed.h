@@ -1,4 +1,4 @@
-/* vibrobed.h - v0.4.0 - steady state of a vibrofluidized granular bed - MIT licence (full text at the end)
+/* vibrobed.h - v0.5.0 - steady state of a vibrofluidized granular bed - MIT licence (full text at the end)
 
    WHAT IT DOES
    ------------
@@ -73,6 +73,11 @@
 
    VERSION HISTORY
    ---------------
+   0.5.0 (2026-12-23)  where the model applies: Knudsen numbers, mean free path and the collisionless share on
+                       every result, warnings knudsen, dense_layer, implausible_input (vb_physical_assess); a lid
+                       that dissipates (e_lid); collapse only at the model's singular limits; one capacity
+                       whatever N is asked, never above a refused N, and a bound labelled (N_max_kind); error
+                       estimates per integrator; also vb_params.integrator and vb_sweep_point (since 0.4.0)
    0.4.0 (2026-12-17)  open cell by default with its error; certified refusals with N_max; vb_counts; cut-outs
    0.3.0 (2026-12-12)  second solutions: curve following round the fold of the solution curve
    0.2.0 (2026-12-12)  faster shots; status knudsen_gap
@@ -82,9 +87,9 @@
 #define VIBROBED_H_INCLUDED
 
 #define VB_VERSION_MAJOR 0
-#define VB_VERSION_MINOR 4
+#define VB_VERSION_MINOR 5
 #define VB_VERSION_PATCH 0
-#define VB_VERSION_STRING "0.4.0"
+#define VB_VERSION_STRING "0.5.0"
 
 /* ================================================================================================
    CONFIGURATION: each may be defined before the first include; the ranges are checked here.
@@ -4120,6 +4125,8 @@ typedef struct vb__polish_out {
     double prev_zm, prev_Tm; /* bulk numbers of the shot before the final one */
     double root_scale;       /* |remaining Newton step| / |last step|: how much of the last change is left */
     double jac[2][2];
+    double bulk_jac[2][2];   /* d(z_m*, T_m*)/d(ln eta0, ln T0*) from the starting differences, if have_bulk_jac */
+    int have_bulk_jac;
     int iterations;
     int verified;            /* the guess itself met the tolerance: jac is the one given with it, or all 0 */
 } vb__polish_out;
@@ -4198,19 +4205,27 @@ static int vb__polish_start(vb__solver *S, double eta0, double T0, const vb_shot
    the coarse shots (a dense solution at its branch's end, where a 1e-3 shot collapses a step of 1e-5 away)
    moves the whole polish to 1e-6 (*tol0) and recomputes F there. */
 static int vb__polish_jacobian(vb__solver *S, const double x[2], double F[2], double *tol0, double Jm[2][2],
-                               vb_shot *sh)
+                               vb_shot *sh, double G[2][2])
 {
     const double h = 1e-3;
+    double zm = sh->y_end[VB_M1] / sh->y_end[VB_M0], Tm = sh->y_end[VB_M2] / sh->y_end[VB_M0];
     int j, tries, st;
     for (j = 0; j < 2; ++j) {
         for (tries = 0;; ++tries) {
             double hj = (tries & 1 ? -h : h) * (tries >= 2 ? 1e-2 : 1.0);
             st = vb__polish_column(S, x, F, j, hj, *tol0, Jm, sh);
-            if (st == VB_OK) break;
+            if (st == VB_OK) {
+                /* the bulk numbers' differences from the same shots: the root error's lever (vb__finish) */
+                G[0][j] = (sh->y_end[VB_M1] / sh->y_end[VB_M0] - zm) / hj;
+                G[1][j] = (sh->y_end[VB_M2] / sh->y_end[VB_M0] - Tm) / hj;
+                break;
+            }
             if (tries >= 3 && *tol0 > 1e-6 && sh->outcome != VB_SHOT_FAILED && st == VB_ERR_NO_CONVERGENCE) {
                 *tol0 = vb__max(S->m->p.rtol, 1e-6);
                 st = vb__polish_eval(S, x, *tol0, F, sh, NULL);
                 if (st != VB_OK) return st;
+                zm = sh->y_end[VB_M1] / sh->y_end[VB_M0];
+                Tm = sh->y_end[VB_M2] / sh->y_end[VB_M0];
                 j = -1; /* both differences again, at the new tolerance */
                 break;
             }
@@ -4296,6 +4311,7 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
     x[0] = log(eta0);
     x[1] = log(T0);
     out->verified = 0;
+    out->have_bulk_jac = 0;
     st = vb__polish_start(S, eta0, T0, first, x, &tol0, F, &sh);
     if (st != VB_OK) return st;
     vb__polish_prev(&sh, out);
@@ -4309,8 +4325,10 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
         jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0] != 0.0) {
         memcpy(Jm, jac, sizeof Jm); /* a nearby solution's Jacobian: no finite differences needed */
         lin = 1e-2;                 /* off by about the change in the bed */
-    } else if ((st = vb__polish_jacobian(S, x, F, &tol0, Jm, &sh)) != VB_OK) {
+    } else if ((st = vb__polish_jacobian(S, x, F, &tol0, Jm, &sh, out->bulk_jac)) != VB_OK) {
         return st;
+    } else {
+        out->have_bulk_jac = 1;
     }
     tol_prev = tol0;
     if (have_full) { /* the verifying shot's residual: Newton starts from the full-tolerance F */
@@ -4503,8 +4521,10 @@ static void vb__assess_top(vb__solver *S, const vb_shot *fin, int iso, vb_result
         vb__dilute_tail t = vb__open_tail(m, fin->z_end, y, vb__tail_sigma(m, y));
         vb__dilute_tail t8 = vb__open_tail(m, fin->z_end, y, vb__tail_slope_limit(m));
         double w = vb__tail_weight(m->p.rtol), dloss = fabs(t.loss - t8.loss) / vb__max(fabs(fin->J0), DBL_MIN);
-        r->err_zm += t.mass * fabs(t.z_mean - t8.z_mean) / M0 + (dloss + 0.5 * w * w) * fabs(r->zm);
-        r->err_Tm += t.mass * fabs(t.T_mean - t8.T_mean) / M0 + (dloss + 0.5 * w * w) * fabs(r->Tm);
+        /* the slope's uncertainty, three times its first-order effect: Brey's tails near e = 0.7 (slope near
+           1/2) converge so slowly that the first-order change falls short by up to 1.5 times (measured) */
+        r->err_zm += 3.0 * (t.mass * fabs(t.z_mean - t8.z_mean) / M0 + dloss * fabs(r->zm)) + 0.5 * w * w * fabs(r->zm);
+        r->err_Tm += 3.0 * (t.mass * fabs(t.T_mean - t8.T_mean) / M0 + dloss * fabs(r->Tm)) + 0.5 * w * w * fabs(r->Tm);
         if (!t.converged) {
             r->warnings |= VB_WARN_TOP_UNCONVERGED;
             r->err_zm += t.mass * fabs(t.z_mean - r->zm) / M0;
@@ -4776,7 +4796,8 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
     const double hscale = hmax / VB__CURVE_HMAX; /* the step floors shrink with a zoom's steps */
     double z[2], t[2], n[2], J[2][2], F, g, gz, h = c->hmax > 0.0 ? 0.5 * hmax : c->fine ? 1e-3 : 5e-3, len, hist[2][2], lh[2], ghist[2];
     double zeta_max, zn_eta_max, h_first = h, z_other[2] = {0.0, 0.0}, g_other = 0.0;
-    int k, st, rejected = 0, nhist = 0, armed, first = 1, flipped = 0;
+    double peak_pts[3][2], peak_g[3], fold_drop = 2.0 * path_rtol; /* a fold: N falls this far past its top */
+    int k, st, rejected = 0, nhist = 0, armed, first = 1, flipped = 0, peak = 0;
     memset(out, 0, sizeof *out);
     c->shots0 = c->S->work.n_shots;
     c->rtol = path_rtol;
@@ -4915,15 +4936,24 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
         }
         armed = 1;
         if (nhist >= 1 && !out->folded && (nhist == 1 ? ghist[0] < gz : ghist[1] >= ghist[0] && gz >= ghist[1]) &&
-            g < gz) {
-            /* N has passed its maximum, at z or between its neighbours (a fold one step after the start too) */
+            g < gz && (!peak || gz > peak_g[1])) {
+            /* N has passed a maximum, at z or between its neighbours (a fold one step after the start too):
+               a candidate, the highest one so far */
+            peak = 1;
+            memcpy(peak_pts[0], hist[nhist - 1], sizeof hist[0]);
+            memcpy(peak_pts[1], z, sizeof z);
+            memcpy(peak_pts[2], zn, sizeof zn);
+            peak_g[0] = ghist[nhist - 1];
+            peak_g[1] = gz;
+            peak_g[2] = g;
+        }
+        if (peak && g > peak_g[1]) peak = 0; /* N rose past it: the path's noise, not a fold */
+        if (peak && !out->folded && peak_g[1] - g >= fold_drop) {
+            /* N has fallen below the candidate by more than the path's noise (short steps round a flat top
+               see ripples of a few 1e-6 in N that are no fold) */
             out->folded = 1;
-            memcpy(out->fold_pts[0], hist[nhist - 1], sizeof hist[0]);
-            memcpy(out->fold_pts[1], z, sizeof z);
-            memcpy(out->fold_pts[2], zn, sizeof zn);
-            out->fold_g[0] = ghist[nhist - 1];
-            out->fold_g[1] = gz;
-            out->fold_g[2] = g;
+            memcpy(out->fold_pts, peak_pts, sizeof peak_pts);
+            memcpy(out->fold_g, peak_g, sizeof peak_g);
             if (stop_at_fold) {
                 out->g_end = g;
                 return VB_OK;
@@ -5165,6 +5195,7 @@ static int vb__polish_crossing(vb__drive *D, vb__curve *c, vb_profile *prof, vb_
     out->prev_Tm = at.y_end[VB_M2] / at.y_end[VB_M0];
     memcpy(out->jac, J, sizeof J);
     out->root_scale = 0.0;
+    out->have_bulk_jac = 0;
     return vb__holds_N(&D->m, &at) ? VB_OK : VB_ERR_NO_CONVERGENCE;
 }
 
@@ -5596,6 +5627,7 @@ static int vb__strategy_nested(vb__drive *D, double jump_eta0, double jump_T0)
         D->sol.prev_zm = S->root_shot.y_end[VB_M1] / S->root_shot.y_end[VB_M0];
         D->sol.prev_Tm = S->root_shot.y_end[VB_M2] / S->root_shot.y_end[VB_M0];
         D->sol.root_scale = 1.0;
+        D->sol.have_bulk_jac = 0;
     }
     if (jump_eta0 > 0.0 && !(st == VB_OK && vb__holds_N(m, &D->sol.fin))) {
         vb__polish_out pj;
@@ -5617,6 +5649,7 @@ static int vb__strategy_nested(vb__drive *D, double jump_eta0, double jump_T0)
 static int vb__strategy_isothermal(vb__drive *D)
 {
     int st = vb__solve_isothermal(&D->S, D->prof, &D->sol.fin);
+    D->sol.have_bulk_jac = 0;
     if (st == VB_OK) {
         D->sol.prev_zm = D->sol.fin.y_end[VB_M1] / D->sol.fin.y_end[VB_M0];
         D->sol.prev_Tm = D->sol.fin.y_end[VB_M2] / D->sol.fin.y_end[VB_M0];
@@ -5748,8 +5781,49 @@ static void vb__regime(vb__drive *D, vb_result *r)
     if (r->eta_max >= VB_DENSE_ETA) r->warnings |= VB_WARN_DENSE_LAYER;
 }
 
-#define VB__ERR_BASE_DOPRI5 4.0 /* err_zm, err_Tm in rtol of the value: the integration and root errors */
-#define VB__ERR_BASE_DOP853 2.5
+/* err_zm, err_Tm in rtol of the value (docs/solving.md section 5). With the root's lever known: the
+   integration error alone, and the root error from the final residual. Without it: both, the root's part
+   as the last Newton change scaled by the step still remaining, and a base no lower than the largest
+   error measured that way. */
+#define VB__ERR_BASE 2.5            /* the integration error at rtol <= 1e-6, either integrator */
+#define VB__ERR_LEVER_SAFETY 1.5    /* the lever G J^-1 F from a cheap difference and a Broyden Jacobian */
+#define VB__ERR_NO_LEVER_DOPRI5 4.0 /* no lever: integration and root error, DOPRI5 shots at rtol */
+#define VB__ERR_NO_LEVER_DOP853 3.0 /* no lever: DOP853 shots at rtol/4 */
+
+/* The integration error's share, in rtol of the value: constant where the shots are tolerance
+   proportional, growing above rtol 1e-6 as the step control leaves that regime, to a cap reached at 1e-4.
+   Measured over a random campaign (the largest error, in rtol): 2.2 at 1e-6, 3.8 at 1e-5, 7.2 at 3e-5, 10
+   at 1e-4, 3.8 at 1e-3, 7.2 at 1e-2. */
+static double vb__err_base(double rtol)
+{
+    return rtol <= 1e-6 ? VB__ERR_BASE : VB__ERR_BASE * vb__min(pow(rtol / 1e-6, 0.4), 6.4);
+}
+
+/* The numerical error of z_m* and T_m* before the top's assessment. The root error is the final shot's
+   residual F carried to the bulk numbers: the remaining Newton step -J^-1 F moves them by G times it, G =
+   d(z_m*, T_m*)/d(ln eta0, ln T0*) from the polish's starting differences. It is exact to first order, so
+   it also serves beds whose root is sensitive (|G J^-1| of 5 to 100 near a capacity), where a fixed
+   multiple of rtol falls short or overshoots by as much. */
+static void vb__error_estimate(const vb__drive *D, vb_result *r)
+{
+    const vb_model *m = &D->m;
+    const vb__polish_out *sol = &D->sol;
+    const double (*J)[2] = (const double(*)[2])sol->jac;
+    double det = J[0][0] * J[1][1] - J[0][1] * J[1][0], F[2], base = vb__err_base(m->p.rtol) * m->p.rtol;
+    if (D->polished && sol->have_bulk_jac && fabs(det) > 0.0 && vb__finite(det) &&
+        vb__polish_F(m, &sol->fin, F) == VB_OK) {
+        const double (*G)[2] = (const double(*)[2])sol->bulk_jac;
+        double step[2];
+        step[0] = (-F[0] * J[1][1] + F[1] * J[0][1]) / det; /* the remaining Newton step, -J^-1 F */
+        step[1] = (-F[1] * J[0][0] + F[0] * J[1][0]) / det;
+        r->err_zm = base * fabs(r->zm) + VB__ERR_LEVER_SAFETY * fabs(G[0][0] * step[0] + G[0][1] * step[1]);
+        r->err_Tm = base * fabs(r->Tm) + VB__ERR_LEVER_SAFETY * fabs(G[1][0] * step[0] + G[1][1] * step[1]);
+    } else {
+        base = vb__max(base, (vb__uses_dop853(m, m->p.rtol) ? VB__ERR_NO_LEVER_DOP853 : VB__ERR_NO_LEVER_DOPRI5) * m->p.rtol);
+        r->err_zm = base * fabs(r->zm) + sol->root_scale * fabs(r->zm - sol->prev_zm);
+        r->err_Tm = base * fabs(r->Tm) + sol->root_scale * fabs(r->Tm - sol->prev_Tm);
+    }
+}
 
 /* The one place that writes the result: the solution validated (N held, the profile complete), its error
    estimate, the top's assessment, the other solution if asked for; on failure the status, the counters and
@@ -5767,15 +5841,7 @@ static int vb__finish(vb__drive *D, int st, vb_result *r)
         vb__fill_result(m, fin, r);
         if (D->polished) memcpy(r->jac, D->sol.jac, sizeof r->jac);
         r->branch = D->branch;
-        /* error estimate: the integration and root error allowed at rtol, then the last Newton change scaled
-           by the step still remaining. The first covers the largest true error measured over 943 random
-           open-cell beds of every law (docs/robustness.md section 7): 3.8 rtol of the value with DOPRI5 shots
-           at rtol, 2.1 rtol with DOP853 shots at rtol/4 */
-        {
-            double base = (vb__uses_dop853(m, m->p.rtol) ? VB__ERR_BASE_DOP853 : VB__ERR_BASE_DOPRI5) * m->p.rtol;
-            r->err_zm = base * fabs(r->zm) + D->sol.root_scale * fabs(r->zm - D->sol.prev_zm);
-            r->err_Tm = base * fabs(r->Tm) + D->sol.root_scale * fabs(r->Tm - D->sol.prev_Tm);
-        }
+        vb__error_estimate(D, r);
         vb__assess_top(S, fin, D->iso, r);
         vb__regime(D, r);
         if (!D->have_second && !D->searched_other && !D->iso &&

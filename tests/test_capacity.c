@@ -77,7 +77,7 @@ static double min_T_ratio(const vb_profile *prof, double T0)
     return m / T0;
 }
 
-/* Beds whose solutions cool below 1 % of T0* high up, which 0.4.0's collapse rule refused as too_dense:
+/* Beds whose solutions cool below 1 % of T0* high up, which a collapse floor at 1 % of T0* refuses as too_dense:
    Fourier's law without g0 and Kumaran's input in a small cell (the bed a user reported; an independent
    implementation puts z_m* at 6.0935 at z_top = 50), and cold-topped beds of the campaign, open and cut. */
 static void test_cold_tops_solved(void **state)
@@ -106,10 +106,10 @@ static void test_cold_tops_solved(void **state)
     }
 }
 
-/* One capacity whatever N is asked, below every refused N and above every solved one. Beds where 0.4.0
-   named different capacities for different N (tens of grains apart) or a capacity above the N it refused:
-   a Jenkins bed whose fold is a hairpin sharper than the path's steps, and one whose path leaves the start
-   the wrong way. Asked at 0.999 and 1.001 to 1.05 of the capacity: consistent to the capacity's own error. */
+/* One capacity whatever N is asked, below every refused N and above every solved one. Beds where a curve
+   follower can name different capacities for different N (tens of grains apart) or a capacity above the N
+   it refused: Jenkins beds whose fold is a hairpin sharper than the path's steps, or whose path leaves the
+   start the wrong way. Asked at 0.999 and 1.001 to 1.05 of the capacity: consistent to the capacity's own error. */
 static void test_coherent_refusals(void **state)
 {
     static const bed beds[] = {
@@ -147,10 +147,82 @@ static void test_coherent_refusals(void **state)
     }
 }
 
+/* A ripple is not a fold. Round a flat top the follower's steps can fall to 1e-5, where N along the path
+   wobbles by a few 1e-6 (the path's shots are good to 1e-5): a local maximum of that size is no fold. On
+   this Jenkins bed (from the capacity campaign) N = 414.209 once named a "capacity" of 411.298 found on such
+   a ripple, while every other N named 412.148; the loose branch holds 411.5 grains, so 411.298 was no limit. */
+static void test_ripple_is_no_fold(void **state)
+{
+    static const double asked[] = {412.19, 414.208962943, 420.0};
+    vb_params p = vb_params_default();
+    vb_result r;
+    double cap = 0.0, err = 0.0;
+    int k;
+    (void)state;
+    p.flux = VB_FLUX_JENKINS;
+    p.input = VB_INPUT_KUMARAN;
+    p.R = 7.3786368325644558;
+    p.V = 2.1339970661312759;
+    p.e = 0.65134077599067464;
+    p.e_w = 0.50535146749608217;
+    p.e_b = 0.66305897909267875;
+    p.second_check = VB_SECOND_NEVER;
+    p.N = 411.5;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_OK); /* held by the loose branch, above the ripple */
+    for (k = 0; k < 3; ++k) {
+        p.N = asked[k];
+        assert_int_equal(vb_solve(&p, &r, NULL), VB_ERR_TOO_DENSE);
+        assert_int_equal(r.N_max_kind, VB_CAPACITY_FOLD);
+        assert_true(r.N_max > 411.5 && r.N_max < p.N);
+        if (k == 0) {
+            cap = r.N_max;
+            err = r.err_N_max;
+        } else {
+            VB_ASSERT_CLOSE(r.N_max, cap, 0, err + r.err_N_max, "one capacity whatever N is asked");
+        }
+    }
+}
+
+/* A bed whose root is sensitive (|G J^-1| of 5 to 8: the bulk numbers move 5 to 8 times the residual the
+   Newton polish stops at): a residual within rtol leaves an error of up to 3.3 rtol in T_m*, beyond a
+   fixed multiple of rtol (the estimate was 3.1 rtol). The final residual's lever covers it, at the fast
+   preset's tolerance too. Bounds against rtol 1e-12; the campaign's true errors here: 2.7, 3.5, 3.3 rtol. */
+static void test_error_estimate_sensitive_root(void **state)
+{
+    static const double tols[] = {1e-5, 1e-6, 1e-8};
+    vb_params p = vb_params_default();
+    vb_result ref, r;
+    int k;
+    (void)state;
+    p.flux = VB_FLUX_JENKINS;
+    p.input = VB_INPUT_RICHMAN;
+    p.R = 20.1275879;
+    p.V = 4.5257546;
+    p.e = 0.709990591;
+    p.e_w = 0.612472231;
+    p.e_b = 0.86444325;
+    p.N = 3048.61479;
+    p.second_check = VB_SECOND_NEVER;
+    p.rtol = 1e-12;
+    assert_int_equal(vb_solve(&p, &ref, NULL), VB_OK);
+    for (k = 0; k < 3; ++k) {
+        double tz, tT;
+        p.rtol = tols[k];
+        assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+        tz = fabs(r.zm - ref.zm);
+        tT = fabs(r.Tm - ref.Tm);
+        if (!(tz <= r.err_zm && tT <= r.err_Tm))
+            fail_msg("rtol %g: errors %.3g %.3g rtol, estimates %.3g %.3g rtol", tols[k], tz / ref.zm / tols[k],
+                     tT / ref.Tm / tols[k], r.err_zm / r.zm / tols[k], r.err_Tm / r.Tm / tols[k]);
+        assert_true(r.err_Tm <= 20.0 * tols[k] * r.Tm); /* the lever is a few rtol here, not a blanket */
+    }
+}
+
 /* The error estimates against rtol 1e-12 solves, every law, open cell: they bound the true error of z_m*
    and T_m*, and stay within 100 times the solve's relative error (the larger of the two; the campaign's
-   per-solve median is 5 at 1e-6, 13 at 1e-8). The open cell's tail term shrinks with rtol (0.4.0's did
-   not: 7e-6 of z_m* at rtol 1e-10 for Jenkins and both Fourier laws). */
+   per-solve median is 5.5 at 1e-6, 17 at 1e-8). The open cell's tail term shrinks with rtol like the rest (a
+   tail slope limit read as 1/2 for the laws without a density-gradient term made it 7e-6 of z_m* at rtol
+   1e-10 for Jenkins and both Fourier laws). */
 static void test_error_estimates_tight(void **state)
 {
     static const double tols[] = {1e-6, 1e-8, 1e-10};
@@ -184,6 +256,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_cold_tops_solved),
         cmocka_unit_test(test_coherent_refusals),
+        cmocka_unit_test(test_ripple_is_no_fold),
+        cmocka_unit_test(test_error_estimate_sensitive_root),
         cmocka_unit_test(test_error_estimates_tight),
     };
     return cmocka_run_group_tests_name("capacity, collapse and error estimates", tests, NULL, NULL);

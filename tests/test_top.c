@@ -193,7 +193,7 @@ static void test_lid_is_no_truncation(void **state)
     p.z_top = VB_ZTOP_PAPER;
     p.lid = 1;
     assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
-    p.e_lid = 1.0; /* elastic: the weight it holds is that of 0.4.0's lid */
+    p.e_lid = 1.0; /* elastic: J = 0 at the lid */
     assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
     assert_int_equal(r.warnings, VB_WARN_KNUDSEN); /* no top warning; the 1 mm beads are collisionless */
     VB_ASSERT_CLOSE(r.trunc_zm, 0.0, 0, 0, "a lid has no truncation");

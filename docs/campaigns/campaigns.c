@@ -1,0 +1,180 @@
+/* The random campaigns of docs/robustness.md section 7, one program: `campaigns MODE COUNT SEED`.
+
+   cold      small cells with Fourier's laws and the Kumaran or Richman input, where genuine solutions cool
+             far below T0*: each bed at a random share of its capacity; prints the bed, the status, the
+             solution's base state, z_m* and min T* / T0* on its profile (cold tops go to the independent check)
+   capacity  dense beds of every law and input: the capacity from a refusal, then solves at 0.95 ... 1.05 of
+             it (statuses, N_max, its kind and error, shots and milliseconds)
+   errors    open cells of every law: rtol 1e-6, 1e-8 and 1e-10 against a 1e-12 reference (true errors, estimates)
+
+   Beds are drawn by a fixed generator from SEED, so a run is reproducible. Build with
+   cc -std=c99 -O2 -I. docs/campaigns/campaigns.c -lm (docs/campaigns/run.sh does it all). */
+#define _POSIX_C_SOURCE 199309L
+#define VIBROBED_IMPLEMENTATION
+#include "vibrobed.h"
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static vb_profile_node nodes[VB_MAX_STEPS];
+static unsigned long long rng = 1;
+static const char *const FLUX[] = {"brey", "jenkins", "fourier", "fourier-nog0"};
+static const char *const INPUT[] = {"wh", "richman", "kumaran"};
+
+static double urand(void)
+{
+    rng = rng * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(rng >> 11) / 9007199254740992.0;
+}
+static double log_uniform(double a, double b) { return exp(log(a) + urand() * (log(b) - log(a))); }
+static double ms_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return 1e3 * t.tv_sec + 1e-6 * t.tv_nsec;
+}
+
+static void print_bed(const vb_params *p)
+{
+    printf("%s %s eos %d R %.9g V %.9g e %.9g ew %.9g eb %.9g ztop %g", FLUX[p->flux], INPUT[p->input], (int)p->eos, p->R, p->V,
+           p->e, p->e_w, p->e_b, p->z_top);
+}
+
+/* The bed's capacity: a refusal above the a-priori bound names the bound; below it, the fold. 0: none. */
+static double capacity(vb_params p, int *kind)
+{
+    vb_result r;
+    int st;
+    p.N = 1e12;
+    st = vb_solve(&p, &r, NULL);
+    *kind = r.N_max_kind;
+    if (st == VB_ERR_TOO_DENSE && r.N_max_kind == VB_CAPACITY_FOLD) return r.N_max;
+    if (!(r.N_max > 0.0)) return 0.0;
+    p.N = vb__min(0.99 * r.N_max, 1e7);
+    st = vb_solve(&p, &r, NULL);
+    *kind = r.N_max_kind;
+    return st == VB_ERR_TOO_DENSE && r.N_max_kind == VB_CAPACITY_FOLD ? r.N_max : 0.0;
+}
+
+static void cold(int n)
+{
+    int b, k;
+    for (b = 0; b < n; ++b) {
+        vb_params p = vb_params_default();
+        vb_result r;
+        vb_profile prof;
+        double cap, minT = 1e300;
+        int kind, st;
+        p.flux = urand() < 0.5 ? VB_FLUX_FOURIER : VB_FLUX_FOURIER_NOG0;
+        p.input = urand() < 0.5 ? VB_INPUT_KUMARAN : (urand() < 0.6 ? VB_INPUT_RICHMAN : VB_INPUT_WARR_HUNTLEY);
+        p.R = log_uniform(2, 12);
+        p.V = log_uniform(0.5, 5);
+        p.e = 0.6 + 0.4 * urand();
+        p.e_w = 0.4 + 0.6 * urand();
+        p.e_b = 0.6 + 0.4 * urand();
+        p.z_top = urand() < 0.5 ? VB_ZTOP_PAPER : VB_ZTOP_OPEN;
+        p.second_check = VB_SECOND_NEVER;
+        cap = capacity(p, &kind);
+        if (!(cap > 0.0)) continue;
+        p.N = cap * (urand() < 0.3 ? 0.95 + 0.05 * urand() : 0.3 + 0.7 * urand());
+        vb_profile_init(&prof, nodes, VB_MAX_STEPS);
+        st = vb_solve(&p, &r, &prof);
+        if (st == VB_OK)
+            for (k = 0; k < prof.count; ++k) minT = vb__min(minT, prof.nodes[k].c[0][VB_T] / r.T0);
+        print_bed(&p);
+        printf(" N %.12g cap %.9g status %s eta0 %.17g T0 %.17g zm %.12g minT %.4e\n", p.N, cap, vb_status_name(st), r.eta0, r.T0,
+               r.zm, st == VB_OK ? minT : 0.0);
+        fflush(stdout);
+    }
+}
+
+static void capacity_campaign(int n)
+{
+    static const double f[] = {0.95, 0.98, 0.99, 0.995, 0.999, 0.9999, 1.0001, 1.001, 1.005, 1.01, 1.02, 1.05};
+    int b, k;
+    for (b = 0; b < n; ++b) {
+        vb_params p = vb_params_default();
+        double cap;
+        int kind;
+        p.flux = (vb_flux_law)(int)(urand() * 4);
+        p.input = (vb_energy_input)(int)(urand() * 3);
+        p.eos = urand() < 0.8 ? VB_EOS_CARNAHAN_STARLING : VB_EOS_IDEAL;
+        p.R = log_uniform(2, 30);
+        p.V = log_uniform(0.5, 4);
+        p.e = 0.6 + 0.39 * urand();
+        p.e_w = 0.4 + 0.6 * urand();
+        p.e_b = 0.6 + 0.4 * urand();
+        p.z_top = urand() < 0.5 ? VB_ZTOP_PAPER : VB_ZTOP_OPEN;
+        p.second_check = VB_SECOND_NEVER;
+        if (p.flux == VB_FLUX_BREY && p.e < 0.7) p.e = 0.7 + 0.29 * urand(); /* an open cell's limit exists */
+        cap = capacity(p, &kind);
+        printf("BED %d ", b);
+        print_bed(&p);
+        printf(" cap %.12g\n", cap);
+        if (!(cap > 0.0)) continue;
+        for (k = 0; k < 12; ++k) {
+            vb_result r;
+            double t0 = ms_now();
+            int st;
+            p.N = cap * f[k];
+            st = vb_solve(&p, &r, NULL);
+            printf("  f %.4f N %.12g status %s N_max %.12g err %.4g kind %d shots %ld ms %.3f\n", f[k], p.N, vb_status_name(st),
+                   r.N_max, r.err_N_max, r.N_max_kind, r.work.n_shots, ms_now() - t0);
+        }
+        fflush(stdout);
+    }
+}
+
+static void errors(int n)
+{
+    static const double rtols[] = {1e-6, 1e-8, 1e-10};
+    int b, k;
+    for (b = 0; b < n; ++b) {
+        vb_params p = vb_params_default();
+        vb_result r[3], ref;
+        double cap;
+        int kind, ok = 1;
+        p.flux = (vb_flux_law)(int)(urand() * 4);
+        p.input = (vb_energy_input)(int)(urand() * 3);
+        p.R = log_uniform(2, 30);
+        p.V = log_uniform(0.5, 5);
+        p.e = 0.6 + 0.4 * urand();
+        p.e_w = 0.4 + 0.6 * urand();
+        p.e_b = 0.6 + 0.4 * urand();
+        p.second_check = VB_SECOND_NEVER;
+        cap = capacity(p, &kind);
+        if (!(cap > 0.0)) continue;
+        p.N = cap * (0.1 + 0.89 * urand());
+        p.rtol = 1e-12;
+        if (vb_solve(&p, &ref, NULL) != VB_OK) continue;
+        for (k = 0; k < 3 && ok; ++k) {
+            p.rtol = rtols[k];
+            ok = vb_solve(&p, &r[k], NULL) == VB_OK;
+        }
+        if (!ok) continue;
+        print_bed(&p);
+        printf(" N %.9g zm %.12g Tm %.12g warn %d %d %d branch %d %d %d %d", p.N, ref.zm, ref.Tm, r[0].warnings, r[1].warnings,
+               r[2].warnings, r[0].branch, r[1].branch, r[2].branch, ref.branch);
+        for (k = 0; k < 3; ++k)
+            printf(" | %g %.4e %.4e %.4e %.4e", rtols[k], fabs(r[k].zm - ref.zm), r[k].err_zm, fabs(r[k].Tm - ref.Tm), r[k].err_Tm);
+        printf("\n");
+        fflush(stdout);
+    }
+}
+
+int main(int argc, char **argv)
+{
+    int n;
+    if (argc != 4) {
+        fprintf(stderr, "usage: campaigns cold|capacity|errors COUNT SEED\n");
+        return 2;
+    }
+    n = atoi(argv[2]);
+    rng = strtoull(argv[3], NULL, 10);
+    if (!strcmp(argv[1], "cold")) cold(n);
+    else if (!strcmp(argv[1], "capacity")) capacity_campaign(n);
+    else if (!strcmp(argv[1], "errors")) errors(n);
+    else return 2;
+    return 0;
+}
