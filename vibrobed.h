@@ -76,8 +76,8 @@
    0.5.0 (2026-12-23)  where the model applies: Knudsen numbers, mean free path and the collisionless share on
                        every result, warnings knudsen, dense_layer, implausible_input (vb_physical_assess); a lid
                        that dissipates (e_lid); collapse only at the model's singular limits; one capacity
-                       whatever N is asked, never above a refused N, and a bound labelled (N_max_kind); error
-                       estimates per integrator; also vb_params.integrator and vb_sweep_point (since 0.4.0)
+                       whatever N is asked, never above a refused N, and a bound labelled (N_max_kind); the
+                       root's error from the final residual; also vb_params.integrator and vb_sweep_point
    0.4.0 (2026-12-17)  open cell by default with its error; certified refusals with N_max; vb_counts; cut-outs
    0.3.0 (2026-12-12)  second solutions: curve following round the fold of the solution curve
    0.2.0 (2026-12-12)  faster shots; status knudsen_gap
@@ -5791,9 +5791,8 @@ static void vb__regime(vb__drive *D, vb_result *r)
 #define VB__ERR_NO_LEVER_DOP853 3.0 /* no lever: DOP853 shots at rtol/4 */
 
 /* The integration error's share, in rtol of the value: constant where the shots are tolerance
-   proportional, growing above rtol 1e-6 as the step control leaves that regime, to a cap reached at 1e-4.
-   Measured over a random campaign (the largest error, in rtol): 2.2 at 1e-6, 3.8 at 1e-5, 7.2 at 3e-5, 10
-   at 1e-4, 3.8 at 1e-3, 7.2 at 1e-2. */
+   proportional, growing above rtol 1e-6 as the step control leaves that regime, to a cap reached at 1e-4
+   (the share a random campaign needs, by tolerance: docs/solving.md section 5). */
 static double vb__err_base(double rtol)
 {
     return rtol <= 1e-6 ? VB__ERR_BASE : VB__ERR_BASE * vb__min(pow(rtol / 1e-6, 0.4), 6.4);
