@@ -290,7 +290,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     } else if (argc >= 2 && strcmp(argv[1], "profile") == 0) {
         const char *line = g_out;
         while (line[0] == '#' && strchr(line, '\n')) line = strchr(line, '\n') + 1; /* the "# " comment lines */
-        CHECK(strncmp(line, "z,eta,T\n", 8) == 0 || strncmp(g_out, "{\"status\":\"ok\"", 14) == 0,
+        CHECK(strncmp(line, "z,eta,T,kn_v,kn_r,mfp\n", 22) == 0 || strncmp(g_out, "{\"status\":\"ok\"", 14) == 0,
               "profile: CSV header (or --format json)");
     } else if (argc >= 2 && strcmp(argv[1], "ie") == 0) {
         CHECK(strstr(g_out, "\"status\":\"ok\"") != NULL && isfinite(json_number("ie")), "ie: status ok and finite");

@@ -220,7 +220,13 @@ static void fuzz_solve_params(reader *rd)
         CHECK(fabs(r.number_residual) <= tol, "number residual %g > %g", r.number_residual, tol);
         CHECK(fabs(r.N / p.N - 1.0) <= tol, "N %g vs %g", r.N, p.N);
         CHECK(r.eta_max >= r.eta0 && r.eta_max < 0.25, "eta_max %g (eta0 %g)", r.eta_max, r.eta0);
-        CHECK((r.warnings & ~(VB_WARN_TOP_TRUNCATION | VB_WARN_TOP_UNCONVERGED)) == 0, "unknown warnings %d", r.warnings);
+        CHECK((r.warnings & ~(VB_WARN_TOP_TRUNCATION | VB_WARN_TOP_UNCONVERGED | VB_WARN_KNUDSEN | VB_WARN_DENSE_LAYER)) == 0,
+              "unknown warnings %d", r.warnings);
+        CHECK(!(r.warnings & VB_WARN_DENSE_LAYER) == !(r.eta_max >= VB_DENSE_ETA), "dense_layer %d with eta_max %g",
+              r.warnings & VB_WARN_DENSE_LAYER, r.eta_max);
+        CHECK(r.kn_v_base > 0.0 && r.kn_r_base > 0.0 && r.mfp_base > 0.0 && r.collisionless_share >= 0.0 &&
+                  r.collisionless_share <= 1.0, "regime kn_v %g kn_r %g mfp %g share %g", r.kn_v_base, r.kn_r_base,
+              r.mfp_base, r.collisionless_share);
         CHECK(r.top_weight >= 0.0 && r.top_weight < 1.0 &&
                   (p.z_top > 0.0 || r.top_weight == 0.0 || (r.warnings & VB_WARN_TOP_UNCONVERGED)),
               "top_weight %g", r.top_weight);

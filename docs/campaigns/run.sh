@@ -2,7 +2,7 @@
 # The random campaigns of docs/robustness.md section 7: cold tops (checked by validate/independent_shot.py),
 # capacities across N, and error estimates against rtol 1e-12. Run from the repository's root:
 #     sh docs/campaigns/run.sh [COUNT_COLD COUNT_CAPACITY COUNT_ERRORS]     (defaults 2000 200 1000)
-# Writes build/campaigns/*.txt and prints the summaries; about 5 minutes on a 2-core machine.
+# Writes build/campaigns/*.txt and prints the summaries; about half a minute on a 2-core machine.
 set -eu
 NC=${1:-2000}; NK=${2:-200}; NE=${3:-1000}
 D=build/campaigns
