@@ -716,7 +716,7 @@ typedef struct vb_result {
     double zc;                /* transition height z_c* (Knudsen tops), else 0 */
     int status;
     double fail_z;            /* on integrator failure: where the failing shot stopped */
-    double err_zm, err_Tm;    /* estimated absolute errors of zm and Tm */
+    double err_zm, err_Tm;    /* estimated absolute errors of zm and Tm (integration, root, top) */
     double jac[2][2];         /* d(flux residual, ln N)/d(ln eta0, ln T0*) at the solution (0 if unknown) */
     double eta_max;           /* the densest layer's packing fraction (> eta0: a density inversion) */
     /* if second_solution: the other solution (to the tolerance, else to ~1e-6), e.g. for a warm start;
