@@ -2942,6 +2942,7 @@ VB_API double vb_amplitude_from_V(double V, double freq, double d, double g)
 #define VB__LID_MAX 100.0   /* m: lid height */
 #define VB__AMP_MAX 0.1     /* m: base amplitude */
 #define VB__GAMMA_MAX 100.0 /* peak acceleration in g: shakers reach tens of g with a payload */
+#define VB__FREQ_MAX 1e4    /* Hz: electrodynamic shakers reach about 10 kHz */
 #define VB__HEIGHT_MAX 1.0  /* m: the centre of mass; the bed's top reaches several times higher */
 #define VB__HEIGHT_MAX_R 100.0 /* the centre of mass in cell radii */
 
@@ -2996,7 +2997,11 @@ VB_API int vb_physical_assess(const vb_physical *ph, vb_result *r, char *msg, in
     Gamma = ph->amp * omega * omega / g;
     if (vb__finite(Gamma) && Gamma > VB__GAMMA_MAX) {
         bits |= VB_IMPLAUSIBLE_SHAKING;
-        if (Gamma > 1e3 * VB__GAMMA_MAX || Gamma < 1e3) /* read as millimetres it would not be plausible either */
+        if (ph->freq > VB__FREQ_MAX) /* the frequency is the odd one out */
+            snprintf(t, sizeof t, "the peak acceleration A0 omega^2 = %.4g g (A0 = %g m at %g Hz) is beyond any vibrator "
+                     "(tens of g); a frequency above %g Hz: was it given in Hz?", Gamma, ph->amp, ph->freq, VB__FREQ_MAX);
+        else if (Gamma > 1e3 * VB__GAMMA_MAX || Gamma < 1e3 || ph->amp < 1e-2)
+            /* read as millimetres it would not be plausible either, or the amplitude is no millimetre figure */
             snprintf(t, sizeof t, "the peak acceleration A0 omega^2 = %.4g g (A0 = %g m at %g Hz) is beyond any vibrator "
                      "(tens of g)", Gamma, ph->amp, ph->freq);
         else
@@ -4265,6 +4270,27 @@ static void vb__broyden(double Jm[2][2], const double dx[2], const double F[2], 
     }
 }
 
+/* The same rank-one update for G = d(z_m*, T_m*)/dx along the Newton step dx, from the previous iterate's
+   bulk numbers (out->prev_*) to this shot's: G follows the iterates from the start to the solution, where
+   vb__error_estimate uses it. Only when the change stands above the shots' noise (20 times the tolerance
+   of the value, as for J). */
+static void vb__broyden_bulk(vb__polish_out *out, const double dx[2], const vb_shot *sh, double noise)
+{
+    double q[2], dq[2], dd = dx[0] * dx[0] + dx[1] * dx[1];
+    int i;
+    q[0] = sh->y_end[VB_M1] / sh->y_end[VB_M0];
+    q[1] = sh->y_end[VB_M2] / sh->y_end[VB_M0];
+    dq[0] = q[0] - out->prev_zm;
+    dq[1] = q[1] - out->prev_Tm;
+    if (!(dd > 0.0)) return;
+    for (i = 0; i < 2; ++i)
+        if (fabs(dq[i]) > 20.0 * noise * fabs(q[i])) {
+            double r = dq[i] - (out->bulk_jac[i][0] * dx[0] + out->bulk_jac[i][1] * dx[1]);
+            out->bulk_jac[i][0] += r * dx[0] / dd;
+            out->bulk_jac[i][1] += r * dx[1] / dd;
+        }
+}
+
 static void vb__polish_prev(const vb_shot *sh, vb__polish_out *out)
 {
     out->prev_zm = sh->y_end[VB_M1] / sh->y_end[VB_M0];
@@ -4380,6 +4406,7 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
             stalls = 0;
         } else {
             vb__broyden(Jm, dx, F, Fn, vb__max(tol, tol_prev));
+            if (out->have_bulk_jac) vb__broyden_bulk(out, dx, &sh, vb__max(tol, tol_prev));
             vb__polish_prev(&sh, out);
         }
         x[0] = xn[0]; x[1] = xn[1];
@@ -4655,8 +4682,10 @@ static int vb__curve_eval(vb__curve *c, const double x[2], double *F, double *g)
 
 /* d(F, g)/d(x) at x (where F, g are known) by one-sided differences of 1e-4, else the other side, else
    both a hundred times shorter: near its end the denser branch's band is narrower than 1e-4. */
-static int vb__curve_jacobian(vb__curve *c, const double x[2], double F, double g, double J[2][2])
+static int vb__curve_jacobian(vb__curve *c, const double x[2], double F, double g, double J[2][2], double (*G)[2])
 {
+    /* G (if asked): the bulk numbers' differences from the same shots, c->sh being the shot at x */
+    const double zm = c->sh.y_end[VB_M1] / c->sh.y_end[VB_M0], Tm = c->sh.y_end[VB_M2] / c->sh.y_end[VB_M0];
     int j, tries;
     for (j = 0; j < 2; ++j) {
         double xs[2], Fs = 0.0, gs = 0.0, h = 0.0;
@@ -4670,6 +4699,10 @@ static int vb__curve_jacobian(vb__curve *c, const double x[2], double F, double 
         if (tries == 4) return 0;
         J[0][j] = (Fs - F) / h;
         J[1][j] = (gs - g) / h;
+        if (G) {
+            G[0][j] = (c->sh.y_end[VB_M1] / c->sh.y_end[VB_M0] - zm) / h;
+            G[1][j] = (c->sh.y_end[VB_M2] / c->sh.y_end[VB_M0] - Tm) / h;
+        }
     }
     return 1;
 }
@@ -4813,7 +4846,7 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
     zeta_max = c->sh.eta_max;
     armed = !from_solution; /* from a solution, the first step leaves it: no crossing there */
     if (jac && jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0] != 0.0) memcpy(J, jac, sizeof J);
-    else if (!vb__curve_jacobian(c, z, F, gz, J)) return VB_ERR_NO_CONVERGENCE;
+    else if (!vb__curve_jacobian(c, z, F, gz, J, NULL)) return VB_ERR_NO_CONVERGENCE;
     out->det0 = J[0][0] * J[1][1] - J[0][1] * J[1][0];
     if (loose_start && !(out->det0 > 0.0)) return VB_ERR_NO_CONVERGENCE;
     c->gn = sqrt(J[0][0] * J[0][0] + J[0][1] * J[0][1]);
@@ -4935,10 +4968,9 @@ static int vb__follow(vb__curve *c, const double x0[2], const double (*jac)[2], 
             out->crossing_failed = 1;
         }
         armed = 1;
-        if (nhist >= 1 && !out->folded && (nhist == 1 ? ghist[0] < gz : ghist[1] >= ghist[0] && gz >= ghist[1]) &&
-            g < gz && (!peak || gz > peak_g[1])) {
+        if (nhist >= 1 && !out->folded && ghist[nhist - 1] <= gz && g < gz && (!peak || gz > peak_g[1])) {
             /* N has passed a maximum, at z or between its neighbours (a fold one step after the start too):
-               a candidate, the highest one so far */
+               a candidate, the highest one so far (a ripple before it does not hide it) */
             peak = 1;
             memcpy(peak_pts[0], hist[nhist - 1], sizeof hist[0]);
             memcpy(peak_pts[1], z, sizeof z);
@@ -5175,15 +5207,18 @@ static int vb__polish_crossing(vb__drive *D, vb__curve *c, vb_profile *prof, vb_
 {
     vb__solver *S = &D->S;
     vb_shot at = c->sh;
-    double x[2], J[2][2], F0[2];
+    double x[2], J[2][2], F0[2], G[2][2];
     memset(out, 0, sizeof *out);
     x[0] = log(at.eta0);
     x[1] = log(at.T0);
     c->rtol = VB__CURVE_RTOL;
-    if (vb__polish_F(&D->m, &at, F0) != VB_OK || !vb__curve_jacobian(c, x, F0[0], F0[1], J)) return VB_ERR_NO_CONVERGENCE;
+    if (vb__polish_F(&D->m, &at, F0) != VB_OK || !vb__curve_jacobian(c, x, F0[0], F0[1], J, G))
+        return VB_ERR_NO_CONVERGENCE;
     if (D->m.p.rtol < VB__CURVE_RTOL) {
         int st = vb__polish(S, at.eta0, at.T0, (const double(*)[2])J, &at, VB__CURVE_RTOL, 0, prof, out);
         if (st != VB_OK) return st;
+        memcpy(out->bulk_jac, G, sizeof G); /* the crossing's: next to the solution, whose root error it measures */
+        out->have_bulk_jac = 1;
         return vb__holds_N(&D->m, &out->fin) ? VB_OK : VB_ERR_NO_CONVERGENCE;
     }
     /* the crossing is the answer: shot again with the profile when one is wanted */
@@ -5195,7 +5230,8 @@ static int vb__polish_crossing(vb__drive *D, vb__curve *c, vb_profile *prof, vb_
     out->prev_Tm = at.y_end[VB_M2] / at.y_end[VB_M0];
     memcpy(out->jac, J, sizeof J);
     out->root_scale = 0.0;
-    out->have_bulk_jac = 0;
+    memcpy(out->bulk_jac, G, sizeof G); /* the crossing's residual is its root error: vb__error_estimate */
+    out->have_bulk_jac = 1;
     return vb__holds_N(&D->m, &at) ? VB_OK : VB_ERR_NO_CONVERGENCE;
 }
 
@@ -5785,17 +5821,20 @@ static void vb__regime(vb__drive *D, vb_result *r)
    integration error alone, and the root error from the final residual. Without it: both, the root's part
    as the last Newton change scaled by the step still remaining, and a base no lower than the largest
    error measured that way. */
-#define VB__ERR_BASE 2.5            /* the integration error at rtol <= 1e-6, either integrator */
+#define VB__ERR_BASE 1.5            /* the integration error at rtol <= 1e-6, either integrator */
+#define VB__ERR_F_NOISE 0.3         /* ... and the residuals' own, carried by |G J^-1| to the bulk numbers */
 #define VB__ERR_LEVER_SAFETY 1.5    /* the lever G J^-1 F from a cheap difference and a Broyden Jacobian */
 #define VB__ERR_NO_LEVER_DOPRI5 4.0 /* no lever: integration and root error, DOPRI5 shots at rtol */
 #define VB__ERR_NO_LEVER_DOP853 3.0 /* no lever: DOP853 shots at rtol/4 */
 
-/* The integration error's share, in rtol of the value: constant where the shots are tolerance
-   proportional, growing above rtol 1e-6 as the step control leaves that regime, to a cap reached at 1e-4
-   (the share a random campaign needs, by tolerance: docs/solving.md section 5). */
-static double vb__err_base(double rtol)
+#define VB__ERR_NO_LEVER_GROWN 2.5 /* no lever, above rtol 1e-6: the lever's base, grown, at least 2.5 rtol */
+
+/* How the integration error grows, in units of rtol: 1 where the shots are tolerance proportional, more
+   above rtol 1e-6 as the step control leaves that regime, to a cap reached at 1e-4 (the share a random
+   campaign needs, by tolerance: docs/solving.md section 5). */
+static double vb__err_growth(double rtol)
 {
-    return rtol <= 1e-6 ? VB__ERR_BASE : VB__ERR_BASE * vb__min(pow(rtol / 1e-6, 0.4), 6.4);
+    return rtol <= 1e-6 ? 1.0 : vb__min(pow(rtol / 1e-6, 0.4), 6.4);
 }
 
 /* The numerical error of z_m* and T_m* before the top's assessment. The root error is the final shot's
@@ -5808,17 +5847,27 @@ static void vb__error_estimate(const vb__drive *D, vb_result *r)
     const vb_model *m = &D->m;
     const vb__polish_out *sol = &D->sol;
     const double (*J)[2] = (const double(*)[2])sol->jac;
-    double det = J[0][0] * J[1][1] - J[0][1] * J[1][0], F[2], base = vb__err_base(m->p.rtol) * m->p.rtol;
+    double det = J[0][0] * J[1][1] - J[0][1] * J[1][0], F[2], base = vb__err_growth(m->p.rtol) * m->p.rtol;
     if (D->polished && sol->have_bulk_jac && fabs(det) > 0.0 && vb__finite(det) &&
         vb__polish_F(m, &sol->fin, F) == VB_OK) {
         const double (*G)[2] = (const double(*)[2])sol->bulk_jac;
-        double step[2];
+        double step[2], lever[2][2];
+        int i;
         step[0] = (-F[0] * J[1][1] + F[1] * J[0][1]) / det; /* the remaining Newton step, -J^-1 F */
         step[1] = (-F[1] * J[0][0] + F[0] * J[1][0]) / det;
-        r->err_zm = base * fabs(r->zm) + VB__ERR_LEVER_SAFETY * fabs(G[0][0] * step[0] + G[0][1] * step[1]);
-        r->err_Tm = base * fabs(r->Tm) + VB__ERR_LEVER_SAFETY * fabs(G[1][0] * step[0] + G[1][1] * step[1]);
+        for (i = 0; i < 2; ++i) { /* G J^-1: the bulk numbers' change per unit residual */
+            lever[i][0] = (G[i][0] * J[1][1] - G[i][1] * J[1][0]) / det;
+            lever[i][1] = (G[i][1] * J[0][0] - G[i][0] * J[0][1]) / det;
+        }
+        /* the shots' own error in F moves the root as a residual does: near a capacity (|G J^-1| of 50 and
+           more) it is the largest term */
+        r->err_zm = base * (VB__ERR_BASE * fabs(r->zm) + VB__ERR_F_NOISE * (fabs(lever[0][0]) + fabs(lever[0][1]))) +
+                    VB__ERR_LEVER_SAFETY * fabs(G[0][0] * step[0] + G[0][1] * step[1]);
+        r->err_Tm = base * (VB__ERR_BASE * fabs(r->Tm) + VB__ERR_F_NOISE * (fabs(lever[1][0]) + fabs(lever[1][1]))) +
+                    VB__ERR_LEVER_SAFETY * fabs(G[1][0] * step[0] + G[1][1] * step[1]);
     } else {
-        base = vb__max(base, (vb__uses_dop853(m, m->p.rtol) ? VB__ERR_NO_LEVER_DOP853 : VB__ERR_NO_LEVER_DOPRI5) * m->p.rtol);
+        base = vb__max(base * VB__ERR_NO_LEVER_GROWN,
+                       (vb__uses_dop853(m, m->p.rtol) ? VB__ERR_NO_LEVER_DOP853 : VB__ERR_NO_LEVER_DOPRI5) * m->p.rtol);
         r->err_zm = base * fabs(r->zm) + sol->root_scale * fabs(r->zm - sol->prev_zm);
         r->err_Tm = base * fabs(r->Tm) + sol->root_scale * fabs(r->Tm - sol->prev_Tm);
     }
@@ -5867,6 +5916,9 @@ static int vb__finish(vb__drive *D, int st, vb_result *r)
        and still no solution has not shown the bed too dense (docs/solving.md section 4) */
     if (st == VB_ERR_TOO_DENSE && D->have_fold && D->N_max_kind == VB_CAPACITY_FOLD && !(D->N_max < m->p.N))
         st = VB_ERR_NO_CONVERGENCE;
+    /* nor is a bed too dense without a capacity to show for it (a fold or the content bound): a search that
+       only lost its inner roots has failed, and says so */
+    if (st == VB_ERR_TOO_DENSE && !D->have_fold) st = VB_ERR_NO_CONVERGENCE;
     if (D->have_fold && (st == VB_OK || st == VB_ERR_TOO_DENSE || st == VB_ERR_NO_CONVERGENCE)) {
         r->N_max = D->N_max;
         r->err_N_max = D->err_N_max;

@@ -901,6 +901,9 @@ static int build_bed(const cli_args *a, cli_bed *b, int V_free)
     chk = b->p;
     if (V_free) chk.V = 1.0;
     if ((why = vb_params_problem(&chk)) != NULL) {
+        if (b->ph.have && chk.z_top == VB_ZTOP_OPEN)
+            return failf("invalid_argument", "%s (the physical inputs give R* = %g, V* = %g, an open cell)", why, chk.R,
+                         chk.V);
         if (b->ph.have)
             return failf("invalid_argument", "%s (the physical inputs give R* = %g, V* = %g, z_top = %g)", why, chk.R,
                          chk.V, chk.z_top);
