@@ -218,6 +218,62 @@ static void test_error_estimate_sensitive_root(void **state)
     }
 }
 
+/* Next to a capacity the root is ill-conditioned (|G J^-1| of about 60 relative on the default bed at
+   N 1531.13, 1.5e-6 below its fold): the shots' own error in the residuals, well within rtol, moves z_m* by
+   20 rtol and more. The estimate carries it; the lever of the final residual alone fell 2 to 9 times short.
+   At rtol 1e-6 the answer is the crossing shot of curve following, at 3e-7 and 1e-8 a polish from it. */
+static void test_error_estimate_near_capacity(void **state)
+{
+    static const double tols[] = {1e-6, 3e-7, 1e-8};
+    static const double Ns[] = {1531.13, 1531.0};
+    vb_params p = vb_params_default();
+    vb_result ref, r;
+    int i, k;
+    (void)state;
+    p.second_check = VB_SECOND_NEVER;
+    for (i = 0; i < 2; ++i) {
+        p.N = Ns[i];
+        p.rtol = 1e-12;
+        assert_int_equal(vb_solve(&p, &ref, NULL), VB_OK);
+        for (k = 0; k < 3; ++k) {
+            double tz, tT;
+            p.rtol = tols[k];
+            assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+            tz = fabs(r.zm - ref.zm);
+            tT = fabs(r.Tm - ref.Tm);
+            if (!(tz <= r.err_zm && tT <= r.err_Tm))
+                fail_msg("N %g rtol %g: errors %.3g %.3g rtol, estimates %.3g %.3g rtol", p.N, tols[k], tz / ref.zm / tols[k],
+                         tT / ref.Tm / tols[k], r.err_zm / r.zm / tols[k], r.err_Tm / r.Tm / tols[k]);
+            /* and not a blanket: within 100 times the error, or within 10 rtol where the error is small */
+            assert_true(r.err_zm <= vb__max(100.0 * tz, 10.0 * tols[k] * r.zm));
+        }
+    }
+}
+
+/* too_dense is a claim about the bed: it comes with the capacity it found (a fold, or the content bound).
+   A very hot dilute bed (V* 2000, N 700 in R* 14: N 100 solves, and the content bound is far above) whose
+   search loses its inner roots once came back too_dense with no N_max at all; a failed search is
+   no_convergence. */
+static void test_too_dense_has_a_capacity(void **state)
+{
+    static const double Vs[] = {2000.0, 5000.0, 1e4};
+    vb_params p = vb_params_default();
+    vb_result r;
+    int k;
+    (void)state;
+    for (k = 0; k < 3; ++k) {
+        int st;
+        p.V = Vs[k];
+        p.N = 700;
+        st = vb_solve(&p, &r, NULL);
+        if (st == VB_ERR_TOO_DENSE) {
+            assert_true(r.N_max_kind == VB_CAPACITY_FOLD || r.N_max_kind == VB_CAPACITY_BOUND);
+            assert_true(r.N_max > 0.0 && r.N_max < p.N);
+        }
+        assert_true(st == VB_OK || st == VB_ERR_TOO_DENSE || st == VB_ERR_NO_CONVERGENCE || st == VB_ERR_WORK_LIMIT);
+    }
+}
+
 /* The error estimates against rtol 1e-12 solves, every law, open cell: they bound the true error of z_m*
    and T_m*, and stay within 100 times the solve's relative error (the larger of the two; the campaign's
    per-solve median is 5.5 at 1e-6, 17 at 1e-8). The open cell's tail term shrinks with rtol like the rest (a
@@ -258,6 +314,8 @@ int main(void)
         cmocka_unit_test(test_coherent_refusals),
         cmocka_unit_test(test_ripple_is_no_fold),
         cmocka_unit_test(test_error_estimate_sensitive_root),
+        cmocka_unit_test(test_error_estimate_near_capacity),
+        cmocka_unit_test(test_too_dense_has_a_capacity),
         cmocka_unit_test(test_error_estimates_tight),
     };
     return cmocka_run_group_tests_name("capacity, collapse and error estimates", tests, NULL, NULL);
