@@ -294,10 +294,21 @@ static int fail_status(int st)
 static int fail_result(const vb_result *r)
 {
     const char *status = vb_status_name(r->status);
+    char msg[320];
+    msgf(msg, sizeof msg, "%s", vb_status_string(r->status));
+    if (r->N_max > 0.0 && r->status == VB_ERR_TOO_DENSE && r->N_max_kind == VB_CAPACITY_BOUND)
+        msgf(msg, sizeof msg, "no solution: the cell holds at most %.6g grains in this model (an upper bound on its "
+             "capacity, from the densest base it allows), fewer than N", r->N_max);
+    else if (r->N_max > 0.0 && r->status == VB_ERR_TOO_DENSE)
+        msgf(msg, sizeof msg, "no solution: the cell holds at most %.10g +- %.2g grains in this model (its capacity, "
+             "where the curve of solutions folds), fewer than N", r->N_max, r->err_N_max);
+    else if (r->N_max > 0.0 && r->N_max_kind == VB_CAPACITY_FOLD)
+        msgf(msg, sizeof msg, "%s; the bed's capacity is %.10g +- %.2g grains, and within about 1e-4 of it a solve "
+             "can fail", vb_status_string(r->status), r->N_max, r->err_N_max);
     j_reset();
     j_open(NULL, '{');
     j_str("status", status);
-    j_str("error", vb_status_string(r->status));
+    j_str("error", msg);
     if (r->N_max > 0.0) {
         j_num("N_max", r->N_max, "%.15g");
         j_num("err_N_max", r->err_N_max, "%.3e");

@@ -690,8 +690,11 @@ static void test_regime_cli(void **state)
     /* a refusal by the a-priori bound says it is a bound */
     expect_error("solve --N 1e6", "too_dense");
     assert_non_null(strstr(err, "\"N_max_kind\":\"bound\""));
+    assert_non_null(strstr(err, "at most 24657.3 grains in this model (an upper bound"));
     expect_error("solve --N 1600", "too_dense");
     assert_non_null(strstr(err, "\"N_max_kind\":\"fold\""));
+    assert_non_null(strstr(err, "at most 1531.13"));
+    assert_non_null(strstr(err, "(its capacity"));
 }
 
 static void test_top_cli(void **state)
