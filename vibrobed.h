@@ -4272,23 +4272,15 @@ static void vb__broyden(double Jm[2][2], const double dx[2], const double F[2], 
 
 /* The same rank-one update for G = d(z_m*, T_m*)/dx along the Newton step dx, from the previous iterate's
    bulk numbers (out->prev_*) to this shot's: G follows the iterates from the start to the solution, where
-   vb__error_estimate uses it. Only when the change stands above the shots' noise (20 times the tolerance
-   of the value, as for J). */
-static void vb__broyden_bulk(vb__polish_out *out, const double dx[2], const vb_shot *sh, double noise)
+   vb__error_estimate uses it. The shots' noise in z_m*, T_m* is their tolerance of the values. */
+static void vb__broyden_bulk(vb__polish_out *out, const double dx[2], const vb_shot *sh, double tol)
 {
-    double q[2], dq[2], dd = dx[0] * dx[0] + dx[1] * dx[1];
-    int i;
+    double q0[2], q[2];
+    q0[0] = out->prev_zm;
+    q0[1] = out->prev_Tm;
     q[0] = sh->y_end[VB_M1] / sh->y_end[VB_M0];
     q[1] = sh->y_end[VB_M2] / sh->y_end[VB_M0];
-    dq[0] = q[0] - out->prev_zm;
-    dq[1] = q[1] - out->prev_Tm;
-    if (!(dd > 0.0)) return;
-    for (i = 0; i < 2; ++i)
-        if (fabs(dq[i]) > 20.0 * noise * fabs(q[i])) {
-            double r = dq[i] - (out->bulk_jac[i][0] * dx[0] + out->bulk_jac[i][1] * dx[1]);
-            out->bulk_jac[i][0] += r * dx[0] / dd;
-            out->bulk_jac[i][1] += r * dx[1] / dd;
-        }
+    vb__broyden(out->bulk_jac, dx, q0, q, tol * vb__max(fabs(q[0]), fabs(q[1])));
 }
 
 static void vb__polish_prev(const vb_shot *sh, vb__polish_out *out)

@@ -1115,7 +1115,7 @@ static int cmd_solve(int argc, char **argv)
 static double profile_end(const vb_params *p, const vb_profile *prof)
 {
     if (!prof->has_tail) return prof->z_top;
-    return p->z_top == VB_ZTOP_OPEN ? prof->z_c : vb__max(p->z_top, prof->z_c);
+    return p->z_top == VB_ZTOP_OPEN ? prof->z_c : fmax(p->z_top, prof->z_c);
 }
 
 /* The '# ' lines before profile's CSV: the bed, the units and the bulk results. */

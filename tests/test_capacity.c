@@ -147,6 +147,22 @@ static void test_coherent_refusals(void **state)
     }
 }
 
+/* p solved at rtol; the estimates must bound the true errors against ref (a solve at 1e-12). The true
+   errors in *tz, *tT. */
+static vb_result solve_bounded(vb_params p, double rtol, const vb_result *ref, const char *what, double *tz,
+                               double *tT)
+{
+    vb_result r;
+    p.rtol = rtol;
+    if (vb_solve(&p, &r, NULL) != VB_OK) fail_msg("%s rtol %g: %s", what, rtol, vb_status_name(r.status));
+    *tz = fabs(r.zm - ref->zm);
+    *tT = fabs(r.Tm - ref->Tm);
+    if (!(*tz <= r.err_zm && *tT <= r.err_Tm))
+        fail_msg("%s rtol %g: errors %.3g %.3g rtol, estimates %.3g %.3g rtol", what, rtol, *tz / ref->zm / rtol,
+                 *tT / ref->Tm / rtol, r.err_zm / r.zm / rtol, r.err_Tm / r.Tm / rtol);
+    return r;
+}
+
 /* A ripple is not a fold. Round a flat top the follower's steps can fall to 1e-5, where N along the path
    wobbles by a few 1e-6 (the path's shots are good to 1e-5): a local maximum of that size is no fold. On
    this Jenkins bed (from the capacity campaign) N = 414.209 once named a "capacity" of 411.298 found on such
@@ -154,20 +170,13 @@ static void test_coherent_refusals(void **state)
 static void test_ripple_is_no_fold(void **state)
 {
     static const double asked[] = {412.19, 414.208962943, 420.0};
-    vb_params p = vb_params_default();
+    static const bed b = {VB_FLUX_JENKINS, VB_INPUT_KUMARAN, 7.3786368325644558, 2.1339970661312759,
+                          0.65134077599067464, 0.50535146749608217, 0.66305897909267875, 0.0, 411.5};
+    vb_params p = params_of(&b);
     vb_result r;
     double cap = 0.0, err = 0.0;
     int k;
     (void)state;
-    p.flux = VB_FLUX_JENKINS;
-    p.input = VB_INPUT_KUMARAN;
-    p.R = 7.3786368325644558;
-    p.V = 2.1339970661312759;
-    p.e = 0.65134077599067464;
-    p.e_w = 0.50535146749608217;
-    p.e_b = 0.66305897909267875;
-    p.second_check = VB_SECOND_NEVER;
-    p.N = 411.5;
     assert_int_equal(vb_solve(&p, &r, NULL), VB_OK); /* held by the loose branch, above the ripple */
     for (k = 0; k < 3; ++k) {
         p.N = asked[k];
@@ -190,30 +199,17 @@ static void test_ripple_is_no_fold(void **state)
 static void test_error_estimate_sensitive_root(void **state)
 {
     static const double tols[] = {1e-5, 1e-6, 1e-8};
-    vb_params p = vb_params_default();
+    static const bed b = {VB_FLUX_JENKINS, VB_INPUT_RICHMAN, 20.1275879, 4.5257546, 0.709990591, 0.612472231,
+                          0.86444325, 0.0, 3048.61479};
+    vb_params p = params_of(&b);
     vb_result ref, r;
     int k;
     (void)state;
-    p.flux = VB_FLUX_JENKINS;
-    p.input = VB_INPUT_RICHMAN;
-    p.R = 20.1275879;
-    p.V = 4.5257546;
-    p.e = 0.709990591;
-    p.e_w = 0.612472231;
-    p.e_b = 0.86444325;
-    p.N = 3048.61479;
-    p.second_check = VB_SECOND_NEVER;
     p.rtol = 1e-12;
     assert_int_equal(vb_solve(&p, &ref, NULL), VB_OK);
     for (k = 0; k < 3; ++k) {
         double tz, tT;
-        p.rtol = tols[k];
-        assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
-        tz = fabs(r.zm - ref.zm);
-        tT = fabs(r.Tm - ref.Tm);
-        if (!(tz <= r.err_zm && tT <= r.err_Tm))
-            fail_msg("rtol %g: errors %.3g %.3g rtol, estimates %.3g %.3g rtol", tols[k], tz / ref.zm / tols[k],
-                     tT / ref.Tm / tols[k], r.err_zm / r.zm / tols[k], r.err_Tm / r.Tm / tols[k]);
+        r = solve_bounded(p, tols[k], &ref, "sensitive root", &tz, &tT);
         assert_true(r.err_Tm <= 20.0 * tols[k] * r.Tm); /* the lever is a few rtol here, not a blanket */
     }
 }
@@ -237,13 +233,7 @@ static void test_error_estimate_near_capacity(void **state)
         assert_int_equal(vb_solve(&p, &ref, NULL), VB_OK);
         for (k = 0; k < 3; ++k) {
             double tz, tT;
-            p.rtol = tols[k];
-            assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
-            tz = fabs(r.zm - ref.zm);
-            tT = fabs(r.Tm - ref.Tm);
-            if (!(tz <= r.err_zm && tT <= r.err_Tm))
-                fail_msg("N %g rtol %g: errors %.3g %.3g rtol, estimates %.3g %.3g rtol", p.N, tols[k], tz / ref.zm / tols[k],
-                         tT / ref.Tm / tols[k], r.err_zm / r.zm / tols[k], r.err_Tm / r.Tm / tols[k]);
+            r = solve_bounded(p, tols[k], &ref, i == 0 ? "N 1531.13" : "N 1531", &tz, &tT);
             /* and not a blanket: within 100 times the error, or within 10 rtol where the error is small */
             assert_true(r.err_zm <= vb__max(100.0 * tz, 10.0 * tols[k] * r.zm));
         }
@@ -291,13 +281,9 @@ static void test_error_estimates_tight(void **state)
         p.rtol = 1e-12;
         assert_int_equal(vb_solve(&p, &ref, NULL), VB_OK);
         for (k = 0; k < 3; ++k) {
+            static const char *const laws[] = {"brey", "jenkins", "fourier", "fourier-nog0"};
             double tz, tT, rel;
-            p.rtol = tols[k];
-            assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
-            tz = fabs(r.zm - ref.zm);
-            tT = fabs(r.Tm - ref.Tm);
-            if (!(tz <= r.err_zm && tT <= r.err_Tm))
-                fail_msg("law %d rtol %g: errors %.3g %.3g, estimates %.3g %.3g", law, tols[k], tz, tT, r.err_zm, r.err_Tm);
+            r = solve_bounded(p, tols[k], &ref, laws[law], &tz, &tT);
             rel = vb__max(tz / ref.zm, tT / ref.Tm);
             if (k < 2 && !(vb__max(r.err_zm / r.zm, r.err_Tm / r.Tm) <= 100.0 * rel))
                 fail_msg("law %d rtol %g: estimate %.3g against the error %.3g", law, tols[k],

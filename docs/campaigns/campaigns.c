@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <math.h>
 #include <time.h>
 
 static vb_profile_node nodes[VB_MAX_STEPS];
@@ -51,7 +52,7 @@ static double capacity(vb_params p, int *kind)
     *kind = r.N_max_kind;
     if (st == VB_ERR_TOO_DENSE && r.N_max_kind == VB_CAPACITY_FOLD) return r.N_max;
     if (!(r.N_max > 0.0)) return 0.0;
-    p.N = vb__min(0.99 * r.N_max, 1e7);
+    p.N = fmin(0.99 * r.N_max, 1e7);
     st = vb_solve(&p, &r, NULL);
     *kind = r.N_max_kind;
     return st == VB_ERR_TOO_DENSE && r.N_max_kind == VB_CAPACITY_FOLD ? r.N_max : 0.0;
@@ -81,7 +82,7 @@ static void cold(int n)
         vb_profile_init(&prof, nodes, VB_MAX_STEPS);
         st = vb_solve(&p, &r, &prof);
         if (st == VB_OK)
-            for (k = 0; k < prof.count; ++k) minT = vb__min(minT, prof.nodes[k].c[0][VB_T] / r.T0);
+            for (k = 0; k < prof.count; ++k) minT = fmin(minT, prof.nodes[k].c[0][VB_T] / r.T0);
         print_bed(&p);
         printf(" N %.12g cap %.9g status %s eta0 %.17g T0 %.17g zm %.12g minT %.4e\n", p.N, cap, vb_status_name(st), r.eta0, r.T0,
                r.zm, st == VB_OK ? minT : 0.0);
