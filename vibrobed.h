@@ -5213,10 +5213,9 @@ static int vb__polish_crossing(vb__drive *D, vb__curve *c, vb_profile *prof, vb_
         out->have_bulk_jac = 1;
         return vb__holds_N(&D->m, &out->fin) ? VB_OK : VB_ERR_NO_CONVERGENCE;
     }
-    /* the crossing is the answer: shot again with the profile when one is wanted */
-    if (prof) {
-        vb__solver_shot(S, D->m.p.rtol, at.eta0, at.T0, &at, prof);
-    }
+    /* the crossing is the answer: shot again with the profile when one is wanted, at the crossing's own
+       tolerance (a shot at a looser rtol would not be the shot that met the residuals) */
+    if (prof) vb__solver_shot(S, VB__CURVE_RTOL, at.eta0, at.T0, &at, prof);
     out->fin = at;
     out->prev_zm = at.y_end[VB_M1] / at.y_end[VB_M0];
     out->prev_Tm = at.y_end[VB_M2] / at.y_end[VB_M0];

@@ -274,8 +274,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     {
         int i, help = 0;
         for (i = 2; i < argc; ++i) help |= strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0;
-        if (help) { /* --help anywhere after the command (even as an option's value) asks for its help */
-            CHECK(strncmp(g_out, "Usage: vibrobed ", 16) == 0, "help requested: the command's usage");
+        if (help) { /* --help anywhere after the command (even as an option's value) asks for its help; a
+                       global -h, --help or help as the command prints the summary, which opens with a title */
+            int global = strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "help") == 0;
+            CHECK(strncmp(g_out, "Usage: vibrobed ", 16) == 0 || (global && strstr(g_out, "\nUsage: vibrobed COMMAND")),
+                  "help requested: the command's usage");
             return 0;
         }
     }

@@ -122,9 +122,10 @@ static int all_finite_result(const vb_result *r)
 static void print_params(const vb_params *p)
 {
     fprintf(stderr, "  N %.17g R %.17g V %.17g e %.17g e_w %.17g e_b %.17g flux %d input %d eos %d z_top %.17g rtol %.17g "
-            "guess %.17g %.17g top %d second_check %d\n",
+            "guess %.17g %.17g jac %.17g %.17g %.17g %.17g top %d second_check %d lid %d\n",
             p->N, p->R, p->V, p->e, p->e_w, p->e_b, (int)p->flux, (int)p->input, (int)p->eos, p->z_top, p->rtol,
-            p->guess_eta0, p->guess_T0, (int)p->top, (int)p->second_check);
+            p->guess_eta0, p->guess_T0, p->guess_jac[0][0], p->guess_jac[0][1], p->guess_jac[1][0], p->guess_jac[1][1],
+            (int)p->top, (int)p->second_check, p->lid);
 }
 
 static vb_profile_node g_nodes[VB_MAX_STEPS];

@@ -264,6 +264,29 @@ static void test_too_dense_has_a_capacity(void **state)
     }
 }
 
+/* Asking for the profile does not change the answer. A solution found as a crossing of curve following
+   (here from a wild warm start, at a loose rtol 0.0152: a fuzzer's bed) is the crossing's shot at 1e-6; the
+   profile's shot was once made at rtol instead, a different shot with a flux residual of 0.036 > rtol. */
+static void test_profile_keeps_the_crossing(void **state)
+{
+    static const bed b = {VB_FLUX_BREY, VB_INPUT_RICHMAN, 12.468333433646443, 0.71498523931527103,
+                          0.60295262073701072, 0.57030594338902874, 0.51960784313725494, 0.0, 303.18664831892448};
+    vb_params p = params_of(&b);
+    vb_result bulk, with;
+    vb_profile prof;
+    (void)state;
+    p.rtol = 0.015210954803954365;
+    p.guess_eta0 = 7.1715403234039895e-06;
+    p.guess_T0 = 0.079695922520979984;
+    p.second_check = VB_SECOND_AUTO;
+    vb_profile_init(&prof, nodes, VB_MAX_STEPS);
+    assert_int_equal(vb_solve(&p, &bulk, NULL), VB_OK);
+    assert_int_equal(vb_solve(&p, &with, &prof), VB_OK);
+    assert_true(fabs(with.flux_residual) <= p.rtol && fabs(with.number_residual) <= p.rtol);
+    VB_ASSERT_CLOSE(with.zm, bulk.zm, 0, 0, "the same shot, bit for bit");
+    VB_ASSERT_CLOSE(with.Tm, bulk.Tm, 0, 0, "the same shot, bit for bit");
+}
+
 /* The error estimates against rtol 1e-12 solves, every law, open cell: they bound the true error of z_m*
    and T_m*, and stay within 100 times the solve's relative error (the larger of the two; the campaign's
    per-solve median is 5.5 at 1e-6, 17 at 1e-8). The open cell's tail term shrinks with rtol like the rest (a
@@ -302,6 +325,7 @@ int main(void)
         cmocka_unit_test(test_error_estimate_sensitive_root),
         cmocka_unit_test(test_error_estimate_near_capacity),
         cmocka_unit_test(test_too_dense_has_a_capacity),
+        cmocka_unit_test(test_profile_keeps_the_crossing),
         cmocka_unit_test(test_error_estimates_tight),
     };
     return cmocka_run_group_tests_name("capacity, collapse and error estimates", tests, NULL, NULL);
