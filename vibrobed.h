@@ -23,7 +23,8 @@
        closures (section 2)     vb_eos_force_balance, vb_g0, vb_chi, vb_brey_*, vb_jenkins_bracket, vb_gamma_*
        energy input (3)         vb_ie_warr_huntley, vb_ie_richman, vb_ie_kumaran, vb_energy_input_eval
          sinusoidal base        vb_sine_exit_speed, vb_sine_delta_v2, vb_ie_sine             (VB_NO_SINE)
-         tables                 vb_ie_table_init, vb_ie_table_eval, vb_ie_table_G, vb_ie_table_critical_T
+         tables                 vb_ie_table_init, vb_ie_table_eval, vb_ie_table_G, vb_ie_table_critical_T,
+                                vb_ie_table_check
        root finding             vb_brent
        integrator               vb_dopri5, vb_dop853, vb_dense_eval
        the bed model            vb_params (_default, _preset, _from_physical, _warm_start, _problem),
@@ -355,14 +356,17 @@ VB_API double vb_ie_sine(double T, double V, double e_b);
    in ln theta over theta in [VB_IE_TABLE_THETA_LO, VB_IE_TABLE_THETA_HI] = [1e-12, 1e9]. That domain holds
    every base temperature the solver tries: T0* in [1e-9 T_crit, T_crit] with T_crit/V*^2 between ~1
    (e_b -> 0) and 1e9 (e_b = 1 - 2e-9); for e_b = 1 (no T_crit) the solver's [1e-3, 1e6] max(V*^2, 1)
-   is inside for V* >= 0.032. Outside the domain a lookup calls the exact evaluation (never extrapolates).
+   is inside for V* >= 0.032. Outside the domain a lookup is never extrapolated: WH uses its closed form; the
+   sine its rule in closed form (above: the rule's moments, the integrand's Gaussian expanded; below: its
+   interpolant of D at slow arrivals, a 32-point quadrature), equal to vb_ie_sine to ~1e-15 and ~1e-5 s
+   each, so a lookup anywhere costs microseconds.
    What is interpolated is G/sigma with sigma(theta) a smooth positive scale with G's asymptotes
    (WH: 2(1+e)^2 theta + 4(1-e^2) theta^2; sine: 4 pi^(3/2)(1+e)^2 theta^(3/2)/(1+sqrt theta) + 4(1-e^2) theta^2),
    so the error is relative: err = |table - exact| / max(|exact|, sigma/10), i.e. relative to I_e* itself
    except within the zero crossing near T_crit, where |I_e*| < sigma/10 and the error is bounded relative to
    sigma/10 instead. Measured at build (max_err) and in the test: WH <= 3e-12; sine 2e-12 against its rule
    (the sine's max_err also holds the measured deviation of the rule's interpolated D below x = 1/4, ~1e-12).
-   Fixed-size struct (VB_IE_TABLE_PIECES x VB_IE_TABLE_NCOEF doubles, 7.4 KiB); built once, then read-only:
+   Fixed-size struct (VB_IE_TABLE_PIECES x VB_IE_TABLE_NCOEF doubles and 23 more, 7.6 KiB); built once, then read-only:
    any number of threads may share one table.
    ------------------------------------------------------------------------------------------------ */
 typedef enum vb_ie_kind {
@@ -374,6 +378,7 @@ typedef enum vb_ie_kind {
 #define VB_IE_TABLE_THETA_HI 1e9
 #define VB_IE_TABLE_PIECES 48 /* equal pieces in ln theta, width ~1.01 */
 #define VB_IE_TABLE_NCOEF 19  /* Chebyshev coefficients per piece (degree 18) */
+#define VB_IE_TABLE_NEAR 20   /* the sine's interpolant of D(x)/x below x = 1/4 (for theta below the domain) */
 
 typedef struct vb_ie_table {
     int kind;          /* vb_ie_kind */
@@ -383,18 +388,28 @@ typedef struct vb_ie_table {
     double max_err;    /* worst err (see above) over 8 off-node points per piece, measured at build */
     double build_s;    /* not set by the library (no clock): callers may store a build time here */
     double coef[VB_IE_TABLE_PIECES][VB_IE_TABLE_NCOEF];
+    /* the sine beyond the domain, in closed form from its rule (zero for WH, whose exact form is cheap) */
+    double far_m[3];                  /* moments sum wx x^(2k+1) D(x) of the rule below x_tail, k = 0, 1, 2 */
+    double near_c[VB_IE_TABLE_NEAR];  /* Chebyshev coefficients of the rule's D(x)/x in sqrt(x) below x = 1/4 */
+    int near_ok;                      /* 1: near_c passed its check against the phase quadrature */
 } vb_ie_table;
 
 /* Build the table for kind and e_b in (0, 1]. VB_OK, or VB_ERR_INVALID_ARGUMENT (NULL, bad kind, e_b).
    WH is a closed form; the sine runs the phase quadrature of vb_sine_delta_v2 at the rule's nodes above
    x = 1/4 (~600 for e_b = 0.91) and 24 times below: its cost is set by the collapse band. */
 VB_API int vb_ie_table_init(vb_ie_table *t, vb_ie_kind kind, double e_b);
-/* I_e*(T, V) from the table; T > 0, V >= 0. Falls back to the exact evaluation outside the domain. */
+/* I_e*(T, V) from the table; T > 0, V >= 0. Outside the domain: the closed forms above (never the table
+   extrapolated). */
 VB_API double vb_ie_table_eval(const vb_ie_table *t, double T, double V);
-/* G(theta) = I_e*(theta, 1) from the table (exact evaluation outside the domain). */
+/* G(theta) = I_e*(theta, 1) from the table (the closed forms outside the domain). */
 VB_API double vb_ie_table_G(const vb_ie_table *t, double theta);
 /* T* where the tabulated input changes sign at base velocity V: theta_crit V^2 (HUGE_VAL if none). */
 VB_API double vb_ie_table_critical_T(const vb_ie_table *t, double V);
+/* VB_OK when every field of t is one a build can produce (kind, e_b, grid, finite bounded coefficients and
+   moments, max_err, the sign change, and the pieces continuous with the closed forms at the domain's ends;
+   WH also against its closed form at every piece), else VB_ERR_INVALID_ARGUMENT. For a table read from a
+   file: a table that passes cannot make a lookup undefined or infinite. ~20 us. */
+VB_API int vb_ie_table_check(const vb_ie_table *t);
 
 /* ================================================================================================
    BRENT'S METHOD (own implementation of Brent's zeroin idea)
@@ -1598,7 +1613,7 @@ VB_API double vb_sine_delta_v2(double c, double V, double e_b)
 #define VB__SINE_B_H 0.02
 #define VB__SINE_B_MAX 300 /* panels above x = 1/4 (wider than 0.02 only for e_b < 0.38) */
 #define VB__SINE_MAX_NODES (VB__SINE_A_PANELS * VB__SINE_A_GL + VB__SINE_B_MAX * VB__SINE_B_GL)
-#define VB__SINE_T_CHEB 20 /* Chebyshev points for D/x in t on [0, 1/2]: its coefficients reach the phase
+#define VB__SINE_T_CHEB VB_IE_TABLE_NEAR /* 20 Chebyshev points for D/x in t on [0, 1/2]: its coefficients reach the phase
                               quadrature's noise (~1e-12 relative) by degree ~14 for every e_b */
 #define VB__SINE_T_CHECK 4 /* rule nodes where the interpolant is checked against the phase quadrature */
 #define VB__SINE_T_TOL 1e-10 /* accepted relative deviation there (10x above that noise) */
@@ -1651,16 +1666,22 @@ static void vb__sine_rule_node(const vb__sine_rule *R, int i, double *x, double 
     }
 }
 
-static double vb__sine_small_D(const vb__sine_rule *R, double x) /* D below x = 1/4 from the interpolant */
+/* D(x)/x below x = 1/4 from the interpolant's coefficients tc, at s = 4 sqrt(x) - 1 */
+static double vb__sine_small_P(const double *tc, double s)
 {
-    double s = 4.0 * sqrt(x) - 1.0, b1 = 0.0, b2 = 0.0;
+    double b1 = 0.0, b2 = 0.0;
     int k;
     for (k = VB__SINE_T_CHEB - 1; k >= 1; --k) {
-        double b0 = 2.0 * s * b1 - b2 + R->tc[k];
+        double b0 = 2.0 * s * b1 - b2 + tc[k];
         b2 = b1;
         b1 = b0;
     }
-    return x * (s * b1 - b2 + 0.5 * R->tc[0]);
+    return s * b1 - b2 + 0.5 * tc[0];
+}
+
+static double vb__sine_small_D(const vb__sine_rule *R, double x) /* D below x = 1/4 from the interpolant */
+{
+    return x * vb__sine_small_P(R->tc, 4.0 * sqrt(x) - 1.0);
 }
 
 /* The interpolant of D/x in t and its check (VB__SINE_T_CHEB + VB__SINE_T_CHECK phase quadratures). */
@@ -1724,6 +1745,33 @@ static double vb__sine_Ghat(const vb__sine_rule *R, double th, const double *D)
     }
     /* 2 int_xt^inf x e^{-x^2/2th} (A x^2 + B) dx = 2 th e^{-xt^2/2th} [A (xt^2 + 2 th) + B] */
     return 2.0 * s + 2.0 * th * exp(-xt * xt / (2.0 * th)) * (A * (xt * xt + 2.0 * th) + B);
+}
+
+/* I_e*(T, V) = V^4 4 Ghat(T/2V^2) far above the rule's scale (T/V^2 >= 1e9: x^2/2th <= 1e-7 over the
+   rule): e^{-x^2/2th} expanded to second order under the sum, from the moments m[k] = sum wx x^(2k+1) D(x)
+   (the next term is below 1e-16 of the first), plus the tail as in vb__sine_Ghat; written in T and V^2 so
+   that no power of V over- or underflows. It is the rule's value in closed form. */
+static double vb__sine_far_ie(double e, const double *m, double T, double V2)
+{
+    double xt = (2.0 + e) / e, A = e * e - 1.0, B = 0.5 * (1.0 + e) * (1.0 + 3.0 * e), a = V2 / T;
+    double loss = A != 0.0 ? A * (xt * xt * T * V2 + T * T) : 0.0; /* e_b = 1: none, even where T^2 overflows */
+    return 8.0 * (V2 * V2) * (m[0] - a * m[1] + 0.5 * a * a * m[2]) + 4.0 * exp(-xt * xt * a) * (loss + B * T * V2);
+}
+
+/* I_e*(T, V) far below the rule's scale (T/V^2 <= 1e-12: only x below ~1e-5 counts), from the interpolant
+   of D(x)/x = P(4 sqrt(x) - 1): with x = sqrt(2 th) w^2, Ghat = 8 th sqrt(2 th) int_0^inf w^5 e^{-w^4} P dw,
+   an entire integrand, by 32-point Gauss-Legendre on [0, 2.6] (e^{-2.6^4} < 1e-19); I_e* = 16 V T^(3/2)
+   times that integral. */
+static double vb__sine_near_ie(const double *tc, double T, double V)
+{
+    double gx[32], gw[32], q = sqrt(sqrt(T) / V), W = 2.6, s = 0.0;
+    int i;
+    vb__gauss_legendre(32, gx, gw);
+    for (i = 0; i < 32; ++i) {
+        double w = 0.5 * W * (gx[i] + 1.0), w4 = w * w * w * w;
+        s += gw[i] * w4 * w * exp(-w4) * vb__sine_small_P(tc, 4.0 * q * w - 1.0);
+    }
+    return 16.0 * V * T * sqrt(T) * 0.5 * W * s;
 }
 
 VB_API double vb_ie_sine(double T, double V, double e_b)
@@ -1790,13 +1838,50 @@ static double vb__ie_exact_G(const vb__ie_exact *X, double th)
     return vb_ie_warr_huntley(th, 1.0, X->e);
 }
 
-/* I_e* outside a table's domain: the exact evaluation of its kind. */
-static double vb__ie_table_exact(const vb_ie_table *t, double T, double V)
+/* I_e*(T, V) outside a table's domain (theta = T/V^2): WH's closed form; the sine's rule in closed form
+   above the domain, from its interpolant below it. Where that interpolant failed its check (seen only for
+   e_b <= 0.001) the rule's own quadrature would cost seconds a call, so below the domain the table's end
+   is carried by sigma's theta^(3/2) asymptote instead (relative error O(theta_lo^(1/4)) ~ 1e-3, on an input
+   ~1e-17 V^4 that only a guess ever asks for). */
+static double vb__ie_table_outside(const vb_ie_table *t, double T, double V)
 {
 #ifndef VB_NO_SINE
-    if (t->kind == VB_IE_SINE) return vb_ie_sine(T, V, t->e_b);
+    if (t->kind == VB_IE_SINE) {
+        double V2 = V * V, lo = VB_IE_TABLE_THETA_LO;
+        if (!(V > 0.0)) return vb_ie_sine(T, V, t->e_b); /* a motionless base: closed form */
+        if (T / V2 > VB_IE_TABLE_THETA_HI) return vb__sine_far_ie(t->e_b, t->far_m, T, V2);
+        if (t->near_ok) return vb__sine_near_ie(t->near_c, T, V);
+        return V2 * V2 * vb__ie_table_inside(t, lo) * (vb__ie_sigma(t->kind, t->e_b, T / V2) / vb__ie_sigma(t->kind, t->e_b, lo));
+    }
 #endif
     return vb_ie_warr_huntley(T, V, t->e_b);
+}
+
+/* G(theta) of a built table anywhere: inside the domain from the pieces, outside as vb__ie_table_outside. */
+static double vb__ie_table_G_any(const vb_ie_table *t, double th)
+{
+    if (th >= VB_IE_TABLE_THETA_LO && th <= VB_IE_TABLE_THETA_HI) return vb__ie_table_inside(t, th);
+    return vb__ie_table_outside(t, th, 1.0);
+}
+
+/* The sign change of G (positive at small theta) for e_b < 1: bisection in ln theta on what the table
+   evaluates, inside the domain or (e_b within ~2e-9 of 1) above it; HUGE_VAL for e_b = 1. */
+static double vb__ie_table_sign_change(const vb_ie_table *t)
+{
+    double lo = log(VB_IE_TABLE_THETA_LO), hi = log(VB_IE_TABLE_THETA_HI);
+    int it;
+    if (!(t->e_b < 1.0)) return HUGE_VAL;
+    while (!(vb__ie_table_G_any(t, exp(hi)) < 0.0)) { /* G ~ -4 (1 - e_b^2) theta^2 eventually: one exists */
+        lo = hi;
+        hi += log(10.0);
+        if (hi > 690.0) return HUGE_VAL; /* not below 1e300: never met for a double e_b < 1 */
+    }
+    for (it = 0; it < 200 && hi - lo > 1e-15 * fabs(hi) + 1e-300; ++it) {
+        double mid = 0.5 * (lo + hi);
+        if (vb__ie_table_G_any(t, exp(mid)) > 0.0) lo = mid;
+        else hi = mid;
+    }
+    return exp(lo);
 }
 
 static int vb__ie_table_fill(vb_ie_table *t, const vb__ie_exact *X)
@@ -1825,20 +1910,7 @@ static int vb__ie_table_fill(vb_ie_table *t, const vb__ie_exact *X)
             if (!(err <= worst)) worst = err; /* NaN-safe */
         }
     t->max_err = worst;
-    /* sign change of G (positive at small theta): bisection in ln theta on the table, then on the exact */
-    t->theta_crit = HUGE_VAL;
-    if (t->e_b < 1.0) {
-        double lo = ulo, hi = uhi;
-        int it;
-        if (vb__ie_table_inside(t, exp(hi)) < 0.0) {
-            for (it = 0; it < 200 && hi - lo > 1e-15 * fabs(hi) + 1e-300; ++it) {
-                double mid = 0.5 * (lo + hi);
-                if (vb__ie_table_inside(t, exp(mid)) > 0.0) lo = mid;
-                else hi = mid;
-            }
-            t->theta_crit = exp(lo);
-        }
-    }
+    t->theta_crit = vb__ie_table_sign_change(t);
     return vb__finite(worst) ? VB_OK : VB_ERR_NONFINITE;
 }
 
@@ -1869,6 +1941,17 @@ VB_API int vb_ie_table_init(vb_ie_table *t, vb_ie_kind kind, double e_b)
             vb__sine_rule_node(&R, i, &x, &wx);
             D[i] = vb__sine_node_D(&R, i, x);
         }
+        /* what the table needs outside its domain: the rule's moments above, its interpolant below */
+        for (i = 0; i < R.n; ++i) {
+            double x, wx, x2;
+            vb__sine_rule_node(&R, i, &x, &wx);
+            x2 = x * x;
+            t->far_m[0] += wx * x * D[i];
+            t->far_m[1] += wx * x * x2 * D[i];
+            t->far_m[2] += wx * x * x2 * x2 * D[i];
+        }
+        memcpy(t->near_c, R.tc, sizeof t->near_c);
+        t->near_ok = R.t_ok;
         X.R = &R;
         X.D = D;
         st = vb__ie_table_fill(t, &X);
@@ -1882,9 +1965,7 @@ VB_API int vb_ie_table_init(vb_ie_table *t, vb_ie_kind kind, double e_b)
 
 VB_API double vb_ie_table_G(const vb_ie_table *t, double theta)
 {
-    if (theta >= VB_IE_TABLE_THETA_LO && theta <= VB_IE_TABLE_THETA_HI) return vb__ie_table_inside(t, theta);
-    /* outside: the exact evaluation */
-    return vb__ie_table_exact(t, theta, 1.0);
+    return vb__ie_table_G_any(t, theta);
 }
 
 VB_API double vb_ie_table_eval(const vb_ie_table *t, double T, double V)
@@ -1894,12 +1975,76 @@ VB_API double vb_ie_table_eval(const vb_ie_table *t, double T, double V)
         th = T / V2;
         if (th >= VB_IE_TABLE_THETA_LO && th <= VB_IE_TABLE_THETA_HI) return V2 * V2 * vb__ie_table_inside(t, th);
     }
-    return vb__ie_table_exact(t, T, V);
+    return vb__ie_table_outside(t, T, V);
 }
 
 VB_API double vb_ie_table_critical_T(const vb_ie_table *t, double V)
 {
     return vb__finite(t->theta_crit) ? t->theta_crit * V * V : HUGE_VAL;
+}
+
+/* The fields a lookup's arithmetic rests on (kind, e_b, the grid): with these right no lookup is undefined;
+   a wrong coefficient can only give a wrong (possibly non-finite) number. Cheap: the solver checks it. */
+static int vb__ie_table_grid_ok(const vb_ie_table *t)
+{
+    double ulo = log(VB_IE_TABLE_THETA_LO), idu = VB_IE_TABLE_PIECES / (log(VB_IE_TABLE_THETA_HI) - ulo);
+    if (t->kind != VB_IE_WARR_HUNTLEY && t->kind != VB_IE_SINE) return 0;
+#ifdef VB_NO_SINE
+    if (t->kind == VB_IE_SINE) return 0;
+#endif
+    return vb__finite(t->e_b) && t->e_b > 0.0 && t->e_b <= 1.0 && vb__finite(t->u_lo) && vb__finite(t->inv_du) &&
+           fabs(t->u_lo - ulo) <= 1e-13 * fabs(ulo) && fabs(t->inv_du - idu) <= 1e-13 * idu;
+}
+
+VB_API int vb_ie_table_check(const vb_ie_table *t)
+{
+    const double *c;
+    int i, n = VB_IE_TABLE_PIECES * VB_IE_TABLE_NCOEF;
+    if (!t || !vb__ie_table_grid_ok(t)) return VB_ERR_INVALID_ARGUMENT;
+    /* G/sigma lies within [-2, 2] for both kinds, so no Chebyshev coefficient of a build exceeds 4 in size */
+    for (c = &t->coef[0][0], i = 0; i < n; ++i)
+        if (!vb__finite(c[i]) || !(fabs(c[i]) <= 1e3)) return VB_ERR_INVALID_ARGUMENT;
+    for (i = 0; i < 3; ++i) { /* D ~ x^2 up to x_tail = (2 + e_b)/e_b: |m_k| stays below ~x_tail^(2k+4) */
+        double xt = (2.0 + t->e_b) / t->e_b;
+        if (!vb__finite(t->far_m[i]) || !(fabs(t->far_m[i]) <= 100.0 * pow(xt, 2.0 * i + 4.0))) return VB_ERR_INVALID_ARGUMENT;
+    }
+    for (i = 0; i + 1 < VB_IE_TABLE_PIECES; ++i) { /* the pieces of a smooth G/sigma meet (to ~1e-12) */
+        double a = vb__ie_cheb(t->coef[i], 1.0), b = vb__ie_cheb(t->coef[i + 1], -1.0);
+        if (!(fabs(a - b) <= 1e-9 * vb__max(fabs(a), 0.1))) return VB_ERR_INVALID_ARGUMENT;
+    }
+    for (i = 0; i < VB_IE_TABLE_NEAR; ++i)
+        if (!vb__finite(t->near_c[i]) || !(fabs(t->near_c[i]) <= 1e6)) return VB_ERR_INVALID_ARGUMENT;
+    if ((t->near_ok != 0 && t->near_ok != 1) || !vb__finite(t->max_err) || !(t->max_err >= 0.0) ||
+        !(t->max_err < 1e-6) || !vb__finite(t->build_s))
+        return VB_ERR_INVALID_ARGUMENT;
+    if (t->e_b < 1.0) { /* the sign change, where a build puts it */
+        double th = t->theta_crit;
+        if (!vb__finite(th) || !(th > 0.0) || !(vb__ie_table_G_any(t, th * (1.0 - 1e-9)) > 0.0) ||
+            !(vb__ie_table_G_any(t, th * (1.0 + 1e-9)) < 0.0))
+            return VB_ERR_INVALID_ARGUMENT;
+    } else if (vb__finite(t->theta_crit) || !(t->theta_crit > 0.0)) {
+        return VB_ERR_INVALID_ARGUMENT;
+    }
+    if (t->kind == VB_IE_WARR_HUNTLEY) {
+        if (t->far_m[0] != 0.0 || t->far_m[1] != 0.0 || t->far_m[2] != 0.0 || t->near_ok) return VB_ERR_INVALID_ARGUMENT;
+        for (i = 0; i <= VB_IE_TABLE_PIECES; ++i) { /* every piece's ends against the closed form */
+            double th = exp(t->u_lo + i / t->inv_du), g = vb_ie_warr_huntley(th, 1.0, t->e_b);
+            if (i == VB_IE_TABLE_PIECES) th = VB_IE_TABLE_THETA_HI;
+            if (!(fabs(vb__ie_table_inside(t, th) - g) <= 1e-9 * vb__max(fabs(g), 0.1 * vb__ie_sigma(t->kind, t->e_b, th))))
+                return VB_ERR_INVALID_ARGUMENT;
+        }
+    }
+#ifndef VB_NO_SINE
+    if (t->kind == VB_IE_SINE) { /* the pieces meet the closed forms outside at both ends of the domain */
+        double hi = VB_IE_TABLE_THETA_HI, lo = VB_IE_TABLE_THETA_LO, ghi = vb__sine_far_ie(t->e_b, t->far_m, hi, 1.0);
+        if (!(fabs(vb__ie_table_inside(t, hi) - ghi) <= 1e-9 * fabs(ghi))) return VB_ERR_INVALID_ARGUMENT;
+        if (t->near_ok) {
+            double glo = vb__sine_near_ie(t->near_c, lo, 1.0);
+            if (!(fabs(vb__ie_table_inside(t, lo) - glo) <= 1e-9 * fabs(glo))) return VB_ERR_INVALID_ARGUMENT;
+        }
+    }
+#endif
+    return VB_OK;
 }
 
 
@@ -3053,7 +3198,8 @@ VB_API const char *vb_params_problem(const vb_params *p)
     if ((int)p->flux < 0 || (int)p->flux >= VB_FLUX_COUNT) return "unknown heat-flux law";
     if ((int)p->input < 0 || (int)p->input >= VB_INPUT_COUNT) return "unknown energy input";
     if ((p->input == VB_INPUT_WH_TABLE || p->input == VB_INPUT_SINE) &&
-        (!p->ie_table || p->ie_table->kind != (p->input == VB_INPUT_SINE ? VB_IE_SINE : VB_IE_WARR_HUNTLEY) ||
+        (!p->ie_table || !vb__ie_table_grid_ok(p->ie_table) ||
+         p->ie_table->kind != (p->input == VB_INPUT_SINE ? VB_IE_SINE : VB_IE_WARR_HUNTLEY) ||
          p->ie_table->e_b != p->e_b))
         return "input wh-table/sine needs ie_table built for that kind and the same e_b";
     if ((int)p->eos < 0 || (int)p->eos >= VB_EOS_COUNT) return "unknown equation of state";

@@ -6,8 +6,8 @@
      quadrature finds one), 8 V^2 for e_b = 1, the slow-grain asymptote D ~ 2 pi (1+e)^2 kappa;
    - the scaling I_e*(T, V) = V^4 G(T/V^2) for Warr-Huntley, to round-off;
    - the tables: measured worst error <= 1e-9 (WH against the closed form over its whole domain and over the
-     solver's (T0*, V*) range; the sine against the rule it interpolates), fallback outside the domain,
-     the critical temperature. */
+     solver's (T0*, V*) range; the sine against the rule it interpolates), the closed forms outside the
+     domain, the critical temperature (also above the domain for e_b next to 1), the table check. */
 #define VIBROBED_IMPLEMENTATION
 #include "vibrobed.h"
 #include "vb_test.h"
@@ -260,6 +260,84 @@ static void test_sine_table(void **state)
        kappa ~ sqrt theta makes it O(theta^(1/4)) = 3e-3 at theta = 1e-10 (measured 1.3e-3) */
     VB_ASSERT_CLOSE(vb_ie_table_G(&t, 1e-10), 4.0 * PI * sqrt(PI) * (1.0 + e) * (1.0 + e) * 1e-15, 3e-3, 0,
                     "small theta, O(theta^(1/4)) correction");
+    /* outside the domain the table evaluates the same rule in closed form: above from its moments, below
+       from its interpolant. Tolerance 1e-13: the two differ by the order of summation only (measured
+       <= 1.5e-15); the far form's dropped term is below 1e-16 there. */
+    {
+        static const double th_out[6] = {1.0000001e9, 3e9, 1e12, 1e30, 0.9999999e-12, 1e-16};
+        for (i = 0; i < 6; ++i) {
+            double rule = 4.0 * vb__sine_Ghat(&R, 0.5 * th_out[i], D);
+            VB_ASSERT_CLOSE(vb_ie_table_G(&t, th_out[i]), rule, 1e-13, 0, "outside the domain: the rule in closed form");
+            VB_ASSERT_CLOSE(vb_ie_table_eval(&t, th_out[i] * 1e-6, 1e-3), 1e-12 * rule, 1e-13, 0, "eval = V^4 G(T/V^2)");
+        }
+        /* powers of V that over- or underflow on their own: I_e* = 8 V^2 T + ... and 16 V T^(3/2) J */
+        assert_true(isfinite(vb_ie_table_eval(&t, 1.0, 1e-200)) && vb_ie_table_eval(&t, 1.0, 1e-200) < 0.0);
+        assert_true(isfinite(vb_ie_table_eval(&t, 1e-200, 1.0)) && vb_ie_table_eval(&t, 1e-200, 1.0) > 0.0);
+    }
+}
+
+/* e_b next to 1: the sign change above the domain is found on the closed form (e_b = 1 - 1e-12: theta_crit
+   ~2e12, where 4 (1 - e_b^2) theta^2 overtakes the gain ~16 theta); none for e_b = 1, whose input stays
+   positive and ~16 theta (twice the elastic single-impact gain 8 V^2 T of a slow base) at any theta. */
+static void test_sine_table_elastic_base(void **state)
+{
+    static vb_ie_table t;
+    double th;
+    (void)state;
+    assert_int_equal(vb_ie_table_init(&t, VB_IE_SINE, 1.0 - 1e-12), VB_OK);
+    assert_int_equal(vb_ie_table_check(&t), VB_OK);
+    assert_true(t.theta_crit > VB_IE_TABLE_THETA_HI && isfinite(t.theta_crit));
+    VB_ASSERT_CLOSE(t.theta_crit, 16.0 / (4.0 * (1.0 - (1.0 - 1e-12) * (1.0 - 1e-12))), 1e-3, 0,
+                    "theta_crit ~ 16/(4 (1 - e^2)) (gain 16 theta against the loss)");
+    assert_true(vb_ie_table_G(&t, t.theta_crit * (1.0 - 1e-9)) > 0.0);
+    assert_true(vb_ie_table_G(&t, t.theta_crit * (1.0 + 1e-9)) < 0.0);
+    assert_int_equal(vb_ie_table_init(&t, VB_IE_SINE, 1.0), VB_OK);
+    assert_int_equal(vb_ie_table_check(&t), VB_OK);
+    assert_true(!isfinite(t.theta_crit));
+    for (th = 1e10; th < 1e300; th *= 1e10) /* 16 theta + O(1): the mean gain of the elastic base */
+        VB_ASSERT_CLOSE(vb_ie_table_G(&t, th), 16.0 * th, 1e-8, 0, "e_b = 1, theta >> 1: 16 theta");
+}
+
+/* vb_ie_table_check: the tables a build makes pass; each field a file could carry wrong fails it, and the
+   solver refuses a table whose grid is wrong (the arithmetic a lookup rests on). */
+static void test_table_check(void **state)
+{
+    static vb_ie_table good, t;
+    vb_params p = vb_paper_params();
+    vb_result r;
+    (void)state;
+    assert_int_equal(vb_ie_table_init(&good, VB_IE_WARR_HUNTLEY, 0.91), VB_OK);
+    assert_int_equal(vb_ie_table_check(&good), VB_OK);
+    assert_int_equal(vb_ie_table_check(NULL), VB_ERR_INVALID_ARGUMENT);
+#define VB_CORRUPT(stmt)                                                            \
+    do {                                                                            \
+        t = good;                                                                   \
+        stmt;                                                                       \
+        assert_int_equal(vb_ie_table_check(&t), VB_ERR_INVALID_ARGUMENT);           \
+    } while (0)
+    VB_CORRUPT(t.kind = 7);
+    VB_CORRUPT(t.e_b = 1.5);
+    VB_CORRUPT(t.e_b = 0.9);             /* coefficients of another e_b */
+    VB_CORRUPT(t.u_lo = NAN);
+    VB_CORRUPT(t.inv_du *= 1.0 + 1e-9);
+    VB_CORRUPT(t.coef[17][3] = NAN);
+    VB_CORRUPT(t.coef[17][3] += 1e-7);   /* breaks both the closed form and the pieces' continuity */
+    VB_CORRUPT(t.coef[0][0] = 1e200);
+    VB_CORRUPT(t.theta_crit *= 1.001);
+    VB_CORRUPT(t.theta_crit = HUGE_VAL);
+    VB_CORRUPT(t.max_err = NAN);
+    VB_CORRUPT(t.max_err = 0.5);
+    VB_CORRUPT(t.build_s = INFINITY);
+    VB_CORRUPT(t.near_ok = 2);
+    VB_CORRUPT(t.far_m[1] = 1.0);        /* WH has no moments */
+#undef VB_CORRUPT
+    p.input = VB_INPUT_WH_TABLE;
+    p.ie_table = &t;
+    t = good;
+    t.inv_du = NAN;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_ERR_INVALID_ARGUMENT);
+    t = good;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
 }
 
 /* The rule's interpolant of D below x = 1/4 against the phase quadrature it replaces, at nodes other than
@@ -335,6 +413,8 @@ int main(void)
         cmocka_unit_test(test_wh_table),
         cmocka_unit_test(test_sine_small_interpolant),
         cmocka_unit_test(test_sine_table),
+        cmocka_unit_test(test_sine_table_elastic_base),
+        cmocka_unit_test(test_table_check),
         cmocka_unit_test(test_table1_with_tables),
         cmocka_unit_test(test_sine_vs_event_driven),
     };
