@@ -64,6 +64,7 @@
        VB_MAX_STEPS           integrator step cap per shot, and a profile capacity that always suffices (20000)
        VB_MAX_SHOTS           shots per solve before VB_ERR_WORK_LIMIT (1500)
        VB_MAX_RHS             right-hand-side evaluations per solve before VB_ERR_WORK_LIMIT (5000000)
+                              (vb_solve_target: twice each cap for all its solves together)
        VB_DEM_MAX_TRIES       placement attempts per particle in vb_dem_init (100000)
        VB_NO_SINE, VB_NO_STATS, VB_NO_DEM   leave out the sinusoidal base, the statistics, the DEM initializer
 
@@ -801,7 +802,8 @@ typedef enum vb_target_kind {
    with its warm start (a cold vb_solve may fail that close to the edge); else *out_params = *p. Other
    errors are vb_solve's, passed on. Cost: 5-10 solves (about 1 ms each for the default bed, warm); a
    target near or below the edge takes 10-15 solves there, of which too_dense / no_convergence ones cost
-   ~0.3 s each (vb_solve's 350-1700 shots): 0.4 s for z_m* = 1.45, a few s for an out-of-reach 1.0. */
+   more. Bounded: all the search's solves share twice one solve's caps (2 VB_MAX_SHOTS shots, 2 VB_MAX_RHS
+   right-hand sides); when they are spent the search stops with VB_ERR_WORK_LIMIT (about 0.5 s here). */
 VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double target, double V_guess,
                            vb_params *out_params, vb_result *out);
 
@@ -849,7 +851,8 @@ VB_API int vb_profile_sample_height(const vb_profile *prof, double u, double *z)
    variance T*(z*) g d (k_B T = m <v_z^2>, isotropic), by Box-Muller on the callback's numbers.
    Random numbers per particle, in order: 1 (height), 2 per horizontal try, 4 (velocities). M = N is the
    model's own bed; any M >= 1 samples the same distribution (it is the caller's business whether it fits).
-   With a Knudsen top the tail has no upper end: size a simulation box from the heights returned.
+   With a Knudsen top and no lid the tail has no upper end: size a simulation box from the heights
+   returned (under a lid the tail, and every height, ends at the lid).
    Writing a file (e.g. LAMMPS data) is left to the caller: the library does no I/O. */
 VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, double g, int M,
                        vb_uniform01_fn uniform01, void *rng, double *xyz, double *vel, int *work);
@@ -3524,12 +3527,13 @@ static double vb__knudsen_eta(const vb_model *m, double T)
     return VB__SQRTPI / (24.0 * (m->p.top == VB_TOP_KNUDSEN_V ? T : m->p.R));
 }
 
-/* Wall loss of the isothermal tail above z_c: (2/R*) integral gamma_gw dz with eta = eta_c exp(-(z-z_c)/T_c),
-   and integral eta chi dz = T_c (eta_c/2 - ln(1 - 4 eta_c)/8) (docs/model.md). Grain-grain loss above z_c
-   is neglected: the tail is collisionless by definition. */
-static double vb__tail_wall_loss(const vb_model *m, double eta_c, double T_c)
+/* Wall loss of the isothermal tail between z_c and the height where it has thinned to eta_end (0: no lid,
+   it runs to infinity): (2/R*) integral gamma_gw dz with eta = eta_c exp(-(z-z_c)/T_c), so dz = -T_c deta/eta
+   and integral eta chi dz = T_c [F(eta_c) - F(eta_end)], F(eta) = eta/2 - ln(1 - 4 eta)/8 (docs/model.md).
+   Grain-grain loss above z_c is neglected: the tail is collisionless by definition. */
+static double vb__tail_wall_loss(const vb_model *m, double eta_c, double T_c, double eta_end)
 {
-    double chi_int = T_c * (0.5 * eta_c - 0.125 * log1p(-4.0 * eta_c));
+    double chi_int = T_c * (0.5 * (eta_c - eta_end) - 0.125 * (log1p(-4.0 * eta_c) - log1p(-4.0 * eta_end)));
     return 2.0 / m->p.R * 3.0 * (1.0 - m->p.e_w * m->p.e_w) * T_c * sqrt(T_c) / (2.0 * VB__PI * sqrt(2.0 * VB__PI)) * chi_int;
 }
 
@@ -3613,28 +3617,51 @@ static void vb__profile_set_tail(vb_profile *prof, double z_c, double eta_c, dou
     prof->tail_end = tail_end;
 }
 
+/* The Knudsen top's isothermal tail from (z_c, eta_c, T_c): its moments added to y_end, its wall loss taken
+   from J_end, recorded in the profile. Under a lid at z_top the collisionless gas stops there (a Maxwellian
+   atmosphere truncated: specular reflection leaves it unchanged, and a dissipating lid takes vb_lid_loss of
+   the gas at the lid, as the hydrodynamic top does); without one it runs to infinity. With L = (H - z_c)/T_c:
+   integral eta dz = eta_c T_c (1 - e^-L), integral eta z dz = eta_c T_c [z_c (1 - e^-L) + T_c (1 - (1 + L) e^-L)]. */
+static void vb__knudsen_tail(const vb_model *m, double z_c, double eta_c, double T_c, vb_shot *out, vb_profile *prof)
+{
+    int lid = m->p.lid && m->p.z_top > 0.0;
+    double L = lid ? vb__max(0.0, (m->p.z_top - z_c) / T_c) : HUGE_VAL, eL = lid ? exp(-L) : 0.0;
+    double in = lid ? -expm1(-L) : 1.0, first = lid ? 1.0 - (1.0 + L) * eL : 1.0, mass = eta_c * T_c * in;
+    double eta_end = eta_c * eL;
+    out->has_zc = 1;
+    out->zc = z_c;
+    out->eta_c = eta_c;
+    out->T_c = T_c;
+    out->y_end[VB_M0] += mass;
+    out->y_end[VB_M1] += eta_c * T_c * (z_c * in + T_c * first);
+    out->y_end[VB_M2] += mass * T_c;
+    out->J_end -= vb__tail_wall_loss(m, eta_c, T_c, eta_end);
+    if (lid) {
+        out->top_weight = vb__pressure(m, eta_end, T_c) / vb__pressure(m, out->eta0, out->T0);
+        if (m->lid_dissipates) {
+            out->lid_loss = vb_lid_loss(eta_end, T_c, m->p.e_lid);
+            out->J_end -= out->lid_loss;
+        }
+    }
+    vb__profile_set_tail(prof, z_c, eta_c, T_c, 0.0, lid ? m->p.z_top : HUGE_VAL);
+}
+
 /* The whole bed in the Knudsen regime (eta0 below the criterion): an isothermal atmosphere fed by the base. */
 static int vb__shoot_all_knudsen(const vb_model *m, const double *y, vb_shot *out, vb_profile *prof)
 {
     double eta0 = y[VB_ETA], T0 = y[VB_T];
-    out->has_zc = 1;
-    out->zc = 0.0;
-    out->eta_c = eta0;
     out->eta_max = eta0;
-    out->T_c = T0;
     out->z_end = 0.0;
     out->dT0 = 0.0; /* isothermal from the base up */
     memcpy(out->y_end, y, sizeof out->y_end);
-    out->y_end[VB_M0] = eta0 * T0;
-    out->y_end[VB_M1] = eta0 * T0 * T0;
-    out->y_end[VB_M2] = eta0 * T0 * T0;
-    out->J_end = out->J0 - vb__tail_wall_loss(m, eta0, T0);
+    out->y_end[VB_M0] = out->y_end[VB_M1] = out->y_end[VB_M2] = 0.0;
+    out->J_end = out->J0;
     if (prof) {
         prof->count = prof->needed = 0;
         prof->z_top = 0.0;
-        vb__profile_set_tail(prof, 0.0, eta0, T0, 0.0, HUGE_VAL);
-        prof->valid = 1;
     }
+    vb__knudsen_tail(m, 0.0, eta0, T0, out, prof);
+    if (prof) prof->valid = 1;
     out->outcome = VB_SHOT_REACHED_TOP;
     out->residual = out->J0 != 0.0 ? out->J_end / out->J0 : out->J_end; /* J0 = 0 only for the isothermal bed */
     out->status = VB_OK;
@@ -3657,16 +3684,7 @@ static void vb__shot_finish(const vb_model *m, const vb__shot_ctx *ctx, int even
     if (event >= 0 && event == ctx->ev_knudsen) {
         /* Knudsen transition: add the isothermal tail analytically and impose that the flux at z_c feeds
            exactly the tail's wall loss (section 5) */
-        double eta_c = y[VB_ETA], T_c = y[VB_T], zc = out->z_end, tail = eta_c * T_c;
-        out->has_zc = 1;
-        out->zc = zc;
-        out->eta_c = eta_c;
-        out->T_c = T_c;
-        out->y_end[VB_M0] += tail;
-        out->y_end[VB_M1] += tail * (zc + T_c);
-        out->y_end[VB_M2] += tail * T_c;
-        out->J_end -= vb__tail_wall_loss(m, eta_c, T_c);
-        vb__profile_set_tail(prof, zc, eta_c, T_c, 0.0, HUGE_VAL);
+        vb__knudsen_tail(m, out->z_end, y[VB_ETA], y[VB_T], out, prof);
     } else if (event >= 0 && event == ctx->ev_tail) {
         /* an open cell: the dilute tail above, whose loss the flux at z_end must feed */
         vb__dilute_tail t = vb__open_tail(m, out->z_end, y, vb__tail_sigma(m, y));
@@ -3793,7 +3811,11 @@ static int vb__shoot_with(const vb_model *m, double rtol, int use853, double ito
     opt.atol[VB_M1] = 1e-3 * itol * eta0 * T0 * T0;
     opt.atol[VB_M2] = 1e-3 * itol * eta0 * T0 * T0;
 
-    for (z0 = 0.0;;) {
+    memset(&rep, 0, sizeof rep);
+    st = VB_OK;
+    rep.event = 1; /* a base within 1e-6 of eta = 1/4 has collapsed there: its event cannot fire from the
+                      threshold itself, and such a shot would creep towards the pole to the step cap */
+    for (z0 = 0.0; eta0 < VB__ETA_COLLAPSE;) {
         st = use853 ? vb_dop853(&prob, z0, zend, y, &opt, &rep) : vb_dopri5(&prob, z0, zend, y, &opt, &rep);
         out->n_rhs += rep.n_rhs;
         out->n_steps += rep.n_steps;
@@ -3812,9 +3834,10 @@ static int vb__shoot_with(const vb_model *m, double rtol, int use853, double ito
     memcpy(out->y_end, y, sizeof y);
     out->y_end[VB_DT] = vb__slope_of(m, y); /* y_end holds T*' (see vb_shot) */
     out->eta_max = ctx.eta_max;
-    if (st == VB_ERR_STEP_TOO_SMALL && (y[VB_ETA] >= VB__ETA_MAX * (1.0 - VB__STALL_NEAR) || y[VB_T] <= VB__STALL_NEAR * 1e-3 * T0)) {
-        /* the steps fell to round-off next to a singular limit: the collapse itself, which the event's
-           threshold lies too close to the pole to catch (eta' grows without bound there) */
+    if ((st == VB_ERR_STEP_TOO_SMALL || st == VB_ERR_TOO_MANY_STEPS) &&
+        (y[VB_ETA] >= VB__ETA_MAX * (1.0 - VB__STALL_NEAR) || y[VB_T] <= VB__STALL_NEAR * 1e-3 * T0)) {
+        /* the steps fell to round-off (or crept to the step cap) next to a singular limit: the collapse
+           itself, which the event's threshold lies too close to the pole to catch (eta' grows without bound) */
         st = VB_OK;
         rep.event = y[VB_ETA] >= VB__ETA_MAX * (1.0 - VB__STALL_NEAR) ? 1 : 0;
     }
@@ -3894,6 +3917,7 @@ typedef struct vb__solver {
     double best_eta0, best_T0, best_N;
     double first_eta0, first_T0, first_N; /* and the one with the fewest grains */
     long shot_budget;   /* a phase's own cap on n_shots (0: none): the coarse search hands over to curve following */
+    long max_shots, max_rhs; /* this solve's caps: VB_MAX_SHOTS and VB_MAX_RHS, or what a target search has left */
     int polish_strict;  /* the polish gives up at the first sign of a poor start (a guess with a fallback) */
     double z_watch;     /* z_m* of the last shot that reached the top: the next shot notes its state there */
 } vb__solver;
@@ -3936,7 +3960,7 @@ static double vb__critical_temperature(const vb_model *m)
 /* Bounded work: every residual evaluation asks first (the final recorded shot may add one more). */
 static int vb__out_of_work(const vb__solver *S)
 {
-    return S->work.n_shots >= VB_MAX_SHOTS || S->work.n_rhs >= VB_MAX_RHS || (S->shot_budget > 0 && S->work.n_shots >= S->shot_budget);
+    return S->work.n_shots >= S->max_shots || S->work.n_rhs >= S->max_rhs || (S->shot_budget > 0 && S->work.n_shots >= S->shot_budget);
 }
 
 /* The grains a shot's bed holds: N = 6 R*^2 integral eta dz (the number condition of section 3). */
@@ -6072,7 +6096,9 @@ static int vb__finish(vb__drive *D, int st, vb_result *r)
 }
 
 /* Solve the bed: the strategies in order, then vb__finish. */
-VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
+/* vb_solve with its work held to max_shots shots and max_rhs right-hand sides (vb_solve_target's solves
+   share one budget). */
+static int vb__solve_capped(const vb_params *p, vb_result *r, vb_profile *prof, long max_shots, long max_rhs)
 {
     vb__drive D;
     vb_result local;
@@ -6089,6 +6115,8 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         return st;
     }
     D.S.m = &D.m;
+    D.S.max_shots = max_shots;
+    D.S.max_rhs = max_rhs;
     D.S.T_crit = vb__critical_temperature(&D.m);
     D.iso = D.m.gg_coeff == 0.0 && D.m.gw_coeff == 0.0 && !D.m.lid_dissipates; /* nothing dissipates anywhere */
     if (D.iso) {
@@ -6110,6 +6138,11 @@ VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
         if (st == VB_OK) st = vb__strategy_branch(&D);
     }
     return vb__finish(&D, st, r);
+}
+
+VB_API int vb_solve(const vb_params *p, vb_result *r, vb_profile *prof)
+{
+    return vb__solve_capped(p, r, prof, VB_MAX_SHOTS, VB_MAX_RHS);
 }
 
 /* ------------------------------------------------------------------------------------------------
@@ -6204,14 +6237,27 @@ typedef struct vb__target_ctx {
     double last_x;
     int have_last;
     vb_counts work; /* totals over all solves */
+    int exhausted;  /* the search's budget is spent: a failure then says nothing about the bed */
     vb_second_check second_check;             /* the caller's: applied to the answer alone */
 } vb__target_ctx;
+
+/* A target search's solves share one budget of VB__TARGET_WORK times a solve's caps (the slowest searches
+   measured, near a fluidization edge, took 6x one solve's budget before it was bounded: ~1 s). */
+#define VB__TARGET_WORK 2.0
+
+/* What the search has left for one more solve (0: nothing), in shots or right-hand sides. */
+static long vb__target_left(double cap, long used)
+{
+    double left = VB__TARGET_WORK * cap - (double)used;
+    return left <= 0.0 ? 0 : (long)vb__min(left, cap);
+}
 
 /* One solve at V* = exp(x), warm-started from the previous success; *f = ln(value/target). */
 static int vb__target_eval(vb__target_ctx *c, double x, double *f)
 {
     vb_result r;
     double val;
+    long shots, rhs;
     int st;
     memset(&r, 0, sizeof r);
     if (c->have_last) { /* the previous solution is the nearest known one: start the shooting there */
@@ -6221,8 +6267,15 @@ static int vb__target_eval(vb__target_ctx *c, double x, double *f)
     }
     c->q.V = exp(x);
     if (c->q.guess_eta0 >= VB__TARGET_WARM_ETA_MAX) c->q.guess_eta0 = c->q.guess_T0 = 0.0; /* cold */
-    st = vb_solve(&c->q, &r, NULL);
+    shots = vb__target_left((double)VB_MAX_SHOTS, c->work.n_shots);
+    rhs = vb__target_left((double)VB_MAX_RHS, c->work.n_rhs);
+    if (shots == 0 || rhs == 0) {
+        c->exhausted = 1;
+        return VB_ERR_WORK_LIMIT;
+    }
+    st = vb__solve_capped(&c->q, &r, NULL, shots, rhs);
     vb__counts_add(&c->work, &r.work);
+    if (st == VB_ERR_WORK_LIMIT && (shots < VB_MAX_SHOTS || rhs < VB_MAX_RHS)) c->exhausted = 1; /* the search's cap */
     if (st != VB_OK) return st;
     val = c->what == VB_TARGET_TM ? r.Tm : r.zm;
     if (!(val > 0.0) || val != val || val > DBL_MAX) return VB_ERR_NONFINITE;
@@ -6239,12 +6292,16 @@ static void vb__target_second(vb__target_ctx *c)
 {
     vb_params q = c->q;
     vb_result r;
+    long shots, rhs;
     if (c->second_check == VB_SECOND_NEVER || !c->have_last) return;
     q.V = exp(c->last_x);
     vb_params_warm_start(&q, &c->last);
     q.second_check = c->second_check;
     memset(&r, 0, sizeof r);
-    if (vb_solve(&q, &r, NULL) == VB_OK && fabs(r.eta0 / c->last.eta0 - 1.0) <= 1e-6) {
+    shots = vb__target_left((double)VB_MAX_SHOTS, c->work.n_shots);
+    rhs = vb__target_left((double)VB_MAX_RHS, c->work.n_rhs);
+    if (shots == 0 || rhs == 0) return; /* no budget left: the answer stands without the search */
+    if (vb__solve_capped(&q, &r, NULL, shots, rhs) == VB_OK && fabs(r.eta0 / c->last.eta0 - 1.0) <= 1e-6) {
         c->last.second_solution = r.second_solution;
         c->last.second_eta0 = r.second_eta0;
         c->last.second_T0 = r.second_T0;
@@ -6268,8 +6325,9 @@ static double vb__target_fn(void *user, double x, int *fail)
 
 /* The statuses by which vb_solve says that V* is below the fluidization edge (a solve that runs out of work
    there is one of the near-edge beds the model cannot settle: counted as below). */
-static int vb__target_below_edge(int st)
+static int vb__target_below_edge(const vb__target_ctx *c, int st)
 {
+    if (c->exhausted) return 0; /* the search's own budget ran out: no verdict on the bed */
     return st == VB_ERR_TOO_DENSE || st == VB_ERR_NOT_FLUIDIZED || st == VB_ERR_WORK_LIMIT;
 }
 
@@ -6304,8 +6362,8 @@ static int vb__target_first(vb__target_ctx *c, double x0, double x_max, vb__targ
 {
     double x = x0, f = 0.0;
     int st = vb__target_eval(c, x0, &f);
-    if (vb__target_below_edge(st)) {
-        while (vb__target_below_edge(st)) {
+    if (vb__target_below_edge(c, st)) {
+        while (vb__target_below_edge(c, st)) {
             w->a = x; /* the last V* without a fluidized bed */
             if (x >= x_max) return st;
             x = x + w->step > x_max ? x_max : x + w->step;
@@ -6374,7 +6432,7 @@ static int vb__target_walk_down(vb__target_ctx *c, double x_min, vb__target_walk
         }
         x = w->b - w->step < x_min ? x_min : w->b - w->step;
         st = vb__target_eval(c, x, &f);
-        if (vb__target_below_edge(st)) {
+        if (vb__target_below_edge(c, st)) {
             w->a = x;
             w->phase = VB__WALK_EDGE;
         } else if (st != VB_OK) {
@@ -6409,7 +6467,7 @@ static int vb__target_walk_edge(vb__target_ctx *c, vb__target_walk *w)
         }
         x = 0.5 * (w->a + w->b);
         st = vb__target_eval(c, x, &f);
-        if (vb__target_below_edge(st) || st == VB_ERR_NO_CONVERGENCE) {
+        if (vb__target_below_edge(c, st) || st == VB_ERR_NO_CONVERGENCE) {
             w->a = x;
         } else if (st != VB_OK) {
             return st;
@@ -6649,8 +6707,16 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
 typedef struct vb__dem_cdf {
     double cum[VB__DEM_BLOCKS + 1]; /* cum[k]: mass of nodes [0, k bs); cum[nb]: all nodes */
     int bs, nb;
-    double tail;                    /* mass of the Knudsen tail, 0 without */
+    double tail;                    /* mass of the analytic tail up to its end, 0 without */
+    double tail_share;              /* the share of the untruncated tail's mass eta_c T_c below its end */
 } vb__dem_cdf;
+
+/* The share of an analytic tail's mass eta_c T_c below u = (z - z_c)/T_c: 1 - e^-u (isothermal), or
+   1 - (1 + s u)^(-1/s) with the slope s. */
+static double vb__dem_tail_share(double s, double u)
+{
+    return s > 0.0 ? -expm1(-log1p(s * u) / s) : -expm1(-u);
+}
 
 /* eta at z, clipped at 0 (a dense-output interpolant may dip below zero where eta ~ 1e-20) */
 static double vb__dem_eta(const vb_profile *prof, double z)
@@ -6726,7 +6792,9 @@ static int vb__dem_cdf_init(const vb_profile *prof, vb__dem_cdf *cdf)
         for (i = k * cdf->bs; i < (k + 1) * cdf->bs && i < prof->count; ++i) total += vb__dem_node_mass(prof, i);
     }
     cdf->cum[cdf->nb] = total;
-    cdf->tail = prof->has_tail ? prof->eta_c * prof->T_c : 0.0;
+    cdf->tail_share = prof->has_tail && prof->tail_end < HUGE_VAL /* a tail under a lid ends there */
+                          ? vb__dem_tail_share(prof->tail_slope, (prof->tail_end - prof->z_c) / prof->T_c) : 1.0;
+    cdf->tail = prof->has_tail ? prof->eta_c * prof->T_c * cdf->tail_share : 0.0;
     if (!(cdf->tail >= 0.0) || !(total + cdf->tail > 0.0) || total + cdf->tail > DBL_MAX) return VB_ERR_INVALID_ARGUMENT;
     return VB_OK;
 }
@@ -6745,7 +6813,7 @@ static double vb__dem_height(const vb_profile *prof, const vb__dem_cdf *cdf, dou
         double s = prof->tail_slope, l;
         if (q > 1.0 - DBL_EPSILON) q = 1.0 - DBL_EPSILON;
         if (q < 0.0) q = 0.0;
-        l = -log1p(-q);
+        l = -log1p(-q * cdf->tail_share); /* the share of the untruncated tail */
         return vb__min(prof->tail_end, prof->z_c + prof->T_c * (s > 0.0 ? expm1(s * l) / s : l));
     }
     while (lo < hi) { /* last block whose start is <= t */

@@ -34,6 +34,15 @@ static void solve_case(kcase *c, vb_top top, double V, double N)
     if (st != VB_OK) fail_msg("%s V* = %g N = %g: %s", KNAME[top], V, N, vb_status_name(st));
 }
 
+static double splitmix_uniform(void *user) /* [0, 1) from splitmix64 */
+{
+    unsigned long long *st = (unsigned long long *)user, z = (*st += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    z ^= z >> 31;
+    return (double)(z >> 11) * (1.0 / 9007199254740992.0);
+}
+
 static double criterion(const vb_params *p, double T)
 {
     return SQRTPI / (24.0 * (p->top == VB_TOP_KNUDSEN_V ? T : p->R));
@@ -297,6 +306,81 @@ static void test_all_knudsen_bed(void **state)
     }
 }
 
+/* A Knudsen top under a lid: the collisionless tail stops at the lid. All-Knudsen beds (the paper's cell,
+   N 1, V* 3, lid at z* 5: T0* ~ 120 >> 5, so the gas fills the cell almost uniformly) with an elastic and a
+   dissipating lid, against the truncated atmosphere eta0 exp(-z/T0*) on [0, 5] computed here:
+   N = 6 R*^2 eta0 T0 (1 - e^-L), z_m* = T0 (1 - (1 + L) e^-L)/(1 - e^-L), L = 5/T0* (to rtol: the solve's
+   number residual; z_m* to 1e-13, a closed form of the solved eta0, T0*); the base flux = the side wall's loss
+   over [0, 5] (Simpson, 2000 intervals: ~1e-12) + the lid's loss vb_lid_loss(eta(5), T0*, e_lid) (to 2 rtol:
+   the flux residual). The profile ends at the lid, and so do the sampled heights and the DEM grains (the
+   distribution's median is the atmosphere's). A bed whose hydrodynamic part reaches z_c below the lid
+   (N 10) keeps z_m* below the lid too. */
+static void test_knudsen_under_lid(void **state)
+{
+    static const double elid[2] = {1.0, 0.7};
+    static double xyz[3 * 400], vel[3 * 400];
+    int k, i;
+    (void)state;
+    for (k = 0; k < 2; ++k) {
+        kcase c;
+        double H = 5.0, L, eL, eta, T, z, loss, med;
+        vb_model m;
+        vb_shot sh;
+        c.p = vb_paper_params();
+        c.p.top = VB_TOP_KNUDSEN_V;
+        c.p.z_top = H;
+        c.p.lid = 1;
+        c.p.e_lid = elid[k];
+        c.p.V = 3.0;
+        c.p.N = 1.0;
+        vb_profile_init(&c.prof, nodes, VB_MAX_STEPS);
+        assert_int_equal(vb_solve(&c.p, &c.r, &c.prof), VB_OK);
+        assert_true(c.r.has_zc && c.r.zc == 0.0);
+        L = H / c.r.T0;
+        eL = exp(-L);
+        VB_ASSERT_CLOSE(6.0 * c.p.R * c.p.R * c.r.eta0 * c.r.T0 * -expm1(-L), 1.0, 2.0 * c.p.rtol, 0,
+                        "N of the atmosphere truncated at the lid");
+        VB_ASSERT_CLOSE(c.r.zm, c.r.T0 * (1.0 - (1.0 + L) * eL) / -expm1(-L), 1e-13, 0, "z_m* of the truncated atmosphere");
+        assert_true(c.r.zm < H && c.r.zm > 0.45 * H); /* nearly uniform: ~H/2 */
+        /* the share of the weight on the lid, p(H)/p(0) = e^-L Z(eta(H))/Z(eta0): Z differs from 1 by ~4 eta ~ 1e-3
+           here, and between the two heights by < 1e-4 */
+        VB_ASSERT_CLOSE(c.r.top_weight, eL, 1e-4, 0, "weight on the lid");
+        assert_int_equal(vb_profile_eval(&c.prof, H, &eta, &T), VB_OK);
+        VB_ASSERT_CLOSE(eta, c.r.eta0 * eL, 1e-14, 0, "eta at the lid");
+        assert_int_equal(vb_profile_eval(&c.prof, H * 1.001, &eta, &T), VB_ERR_OUT_OF_DOMAIN);
+        assert_int_equal(vb_model_init(&m, &c.p), VB_OK);
+        assert_int_equal(vb_shoot(&m, c.r.eta0, c.r.T0, &sh, NULL), VB_OK);
+        loss = 2.0 / c.p.R * simpson(&c.prof, 0.0, H, 2000, 3, c.p.e_w) + (elid[k] < 1.0 ? vb_lid_loss(c.r.eta0 * eL, c.r.T0, elid[k]) : 0.0);
+        VB_ASSERT_CLOSE(loss, sh.J0, 2.0 * c.p.rtol + 1e-11, 0, "base flux = wall loss + lid loss");
+        for (i = 0; i <= 100; ++i) {
+            assert_int_equal(vb_profile_sample_height(&c.prof, i / 100.0, &z), VB_OK);
+            assert_true(z <= H);
+        }
+        /* the median of the truncated atmosphere: 1 - e^-u = (1 - e^-L)/2 */
+        assert_int_equal(vb_profile_sample_height(&c.prof, 0.5, &med), VB_OK);
+        VB_ASSERT_CLOSE(med, -c.r.T0 * log1p(0.5 * expm1(-L)), 1e-12, 0, "median height of the truncated tail");
+#ifndef VB_NO_DEM
+        {
+            unsigned long long seed = 7;
+            assert_int_equal(vb_dem_init(&c.prof, &c.p, 0.002, 9.81, 400, splitmix_uniform, &seed, xyz, vel, NULL), VB_OK);
+            for (i = 0; i < 400; ++i) assert_true(xyz[3 * i + 2] <= (H + 0.5) * 0.002 + 1e-12); /* centres below the lid */
+        }
+#endif
+    }
+    {
+        kcase c;
+        c.p = vb_paper_params();
+        c.p.top = VB_TOP_KNUDSEN_V;
+        c.p.z_top = 5.0;
+        c.p.lid = 1;
+        c.p.V = 3.0;
+        c.p.N = 10.0;
+        vb_profile_init(&c.prof, nodes, VB_MAX_STEPS);
+        assert_int_equal(vb_solve(&c.p, &c.r, &c.prof), VB_OK);
+        assert_true(c.r.zm < 5.0);
+    }
+}
+
 /* Knudsen gaps. With a Knudsen top N(eta0) jumps where the transition enters the bed; an N inside the jump has
    no solution in the model and gets its own status, not no_convergence (random beds found this: 11 of 3000
    Knudsen-top beds in the fuzz box). Two mechanisms, each with an N inside the gap and one on each side:
@@ -395,6 +479,7 @@ int main(void)
         cmocka_unit_test(test_radial_under_3_percent),
         cmocka_unit_test(test_hydro_has_no_zc),
         cmocka_unit_test(test_all_knudsen_bed),
+        cmocka_unit_test(test_knudsen_under_lid),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

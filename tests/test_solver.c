@@ -373,6 +373,32 @@ static void test_cold_start_from_atmosphere(void **state)
     }
 }
 
+/* Work that is bounded by the bed, not by the caps. A shot whose base sits at the collapse threshold
+   (eta0 within 1e-6 of 1/4: the coarse search's upper end) is a collapse at once, without a step: before,
+   it crept towards the pole to the step cap (~90 000 right-hand sides a shot) and the paper's bed at V* 0.27
+   took 2.1 million right-hand sides (now ~11 000; 2e5 leaves room for any change of strategy that is not
+   a return of that creep). A target search shares twice one solve's caps: the paper's out-of-reach z_m* 1
+   stays a verdict (target_out_of_reach, not work_limit) and within that budget plus one final shot. */
+static void test_bounded_work(void **state)
+{
+    vb_params p = vb_paper_params(), op;
+    vb_model m;
+    vb_shot sh;
+    vb_result r;
+    (void)state;
+    assert_int_equal(vb_model_init(&m, &p), VB_OK);
+    assert_int_equal(vb_shoot(&m, VB__ETA_COLLAPSE, 1.5, &sh, NULL), VB_OK);
+    assert_int_equal(sh.outcome, VB_SHOT_COLLAPSED_ETA);
+    assert_true(sh.n_rhs == 0 && sh.z_end == 0.0);
+    assert_true(sh.residual > 1.0); /* on the collapsed side: never a root */
+    p.V = 0.27;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+    assert_true(r.work.n_rhs < 200000);
+    p = vb_paper_params();
+    assert_int_equal(vb_solve_target(&p, VB_TARGET_ZM, 1.0, 0.0, &op, &r), VB_ERR_TARGET_OUT_OF_REACH);
+    assert_true(r.work.n_rhs <= 2 * VB_MAX_RHS + 16 * VB_MAX_STEPS && r.work.n_shots <= 2 * VB_MAX_SHOTS + 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -391,6 +417,7 @@ int main(void)
         cmocka_unit_test(test_cold_start_from_atmosphere),
         cmocka_unit_test(test_error_estimate),
         cmocka_unit_test(test_presets),
+        cmocka_unit_test(test_bounded_work),
     };
     return cmocka_run_group_tests_name("solver", tests, NULL, NULL);
 }

@@ -6,6 +6,10 @@
    capacity  dense beds of every law and input: the capacity from a refusal, then solves at 0.95 ... 1.05 of
              it (statuses, N_max, its kind and error, shots and milliseconds)
    errors    open cells of every law: rtol 1e-6, 1e-8 and 1e-10 against a 1e-12 reference (true errors, estimates)
+   time      the worst case in time: beds drawn over the whole accepted domain (every law, input, equation of
+             state, top, lid, integrator, second-solution setting; N 1e-3..1e6, R* 0.51..1e6, V* 1e-4..1e4,
+             restitutions anywhere in (0, 1], rtol 1e-13..0.1), each solved once and, one in four, as a target
+             (vb_solve_target on z_m* or T_m*); prints the thread CPU time, status, shots and RHS of each
 
    Beds are drawn by a fixed generator from SEED, so a run is reproducible. Build with
    cc -std=c99 -O2 -I. docs/campaigns/campaigns.c -lm (docs/campaigns/run.sh does it all). */
@@ -21,7 +25,8 @@
 static vb_profile_node nodes[VB_MAX_STEPS];
 static unsigned long long rng = 1;
 static const char *const FLUX[] = {"brey", "jenkins", "fourier", "fourier-nog0"};
-static const char *const INPUT[] = {"wh", "richman", "kumaran"};
+static const char *const INPUT[] = {"wh", "richman", "kumaran", "wh-table", "sine"};
+static const char *const TOP[] = {"hydro", "knudsen-v", "knudsen-r"};
 
 static double urand(void)
 {
@@ -33,6 +38,13 @@ static double ms_now(void)
 {
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
+    return 1e3 * t.tv_sec + 1e-6 * t.tv_nsec;
+}
+
+static double cpu_ms(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
     return 1e3 * t.tv_sec + 1e-6 * t.tv_nsec;
 }
 
@@ -164,11 +176,81 @@ static void errors(int n)
     }
 }
 
+/* A restitution anywhere in (0, 1], half of them within 1e-6..0.3 of 1, some exactly 1 */
+static double restitution(void)
+{
+    double u = urand();
+    if (u < 0.1) return 1.0;
+    if (u < 0.55) return 1.0 - log_uniform(1e-6, 0.3);
+    return fmax(1e-3, urand());
+}
+
+static void time_campaign(int n)
+{
+    static vb_ie_table tabs[2][4];
+    static const double tab_eb[4] = {0.91, 0.5, 1.0, 0.999999};
+    int b, k, j;
+    for (k = 0; k < 2; ++k)
+        for (j = 0; j < 4; ++j)
+            if (vb_ie_table_init(&tabs[k][j], k ? VB_IE_SINE : VB_IE_WARR_HUNTLEY, tab_eb[j]) != VB_OK) return;
+    for (b = 0; b < n; ++b) {
+        vb_params p = vb_params_default(), q;
+        vb_result r;
+        double t0, ms, u;
+        int st;
+        p.flux = (vb_flux_law)(int)(urand() * VB_FLUX_COUNT);
+        p.input = (vb_energy_input)(int)(urand() * VB_INPUT_COUNT);
+        p.eos = urand() < 0.8 ? VB_EOS_CARNAHAN_STARLING : VB_EOS_IDEAL;
+        p.top = (vb_top)(int)(urand() * VB_TOP_COUNT);
+        p.N = log_uniform(1e-3, 1e6);
+        p.R = urand() < 0.9 ? log_uniform(0.51, 1e3) : log_uniform(1e3, 1e6);
+        p.V = urand() < 0.8 ? log_uniform(0.05, 50) : log_uniform(1e-4, 1e4);
+        p.e = restitution();
+        p.e_w = restitution();
+        p.e_b = restitution();
+        if (p.input == VB_INPUT_WH_TABLE || p.input == VB_INPUT_SINE) {
+            j = (int)(urand() * 4);
+            p.e_b = tab_eb[j];
+            p.ie_table = &tabs[p.input == VB_INPUT_SINE][j];
+        }
+        u = urand();
+        if (u < 0.35) p.z_top = VB_ZTOP_OPEN;
+        else if (u < 0.55) p.z_top = VB_ZTOP_PAPER;
+        else {
+            p.z_top = log_uniform(1.0, 1e3);
+            p.lid = 1;
+            if (urand() < 0.7) p.e_lid = restitution();
+        }
+        p.rtol = urand() < 0.5 ? 1e-8 : log_uniform(1e-13, 0.099);
+        p.integrator = (vb_integrator)(int)(urand() * VB_INTEGRATOR_COUNT);
+        p.second_check = (vb_second_check)((int)(urand() * 3) - 1);
+        p.branch = urand() < 0.8 ? VB_BRANCH_LOOSE : VB_BRANCH_DENSE;
+        t0 = cpu_ms();
+        st = vb_solve(&p, &r, NULL);
+        ms = cpu_ms() - t0;
+        printf("SOLVE %d %s %s eos %d top %s N %.9g R %.9g V %.9g e %.9g ew %.9g eb %.9g ztop %.6g lid %d elid %.6g rtol %.3g "
+               "integ %d second %d branch %d status %s shots %ld rhs %ld ms %.3f\n",
+               b, FLUX[p.flux], INPUT[p.input], (int)p.eos, TOP[p.top], p.N, p.R, p.V, p.e, p.e_w, p.e_b, p.z_top, p.lid,
+               p.e_lid, p.rtol, (int)p.integrator, (int)p.second_check, (int)p.branch, vb_status_name(st), r.work.n_shots,
+               r.work.n_rhs, ms);
+        if (urand() < 0.25) { /* the same bed as a target: a height or temperature within or beyond reach */
+            vb_target_kind what = urand() < 0.7 ? VB_TARGET_ZM : VB_TARGET_TM;
+            double target = st == VB_OK ? (what == VB_TARGET_ZM ? r.zm : r.Tm) * log_uniform(0.3, 3.0) : log_uniform(0.5, 1e3);
+            t0 = cpu_ms();
+            st = vb_solve_target(&p, what, target, 0.0, &q, &r);
+            ms = cpu_ms() - t0;
+            printf("TARGET %d %s %.9g status %s shots %ld rhs %ld ms %.3f\n", b, what == VB_TARGET_ZM ? "zm" : "Tm", target,
+                   vb_status_name(st), r.work.n_shots, r.work.n_rhs, ms);
+        }
+        fflush(stdout);
+    }
+}
+
 int main(int argc, char **argv)
 {
     int n;
     if (argc != 4) {
-        fprintf(stderr, "usage: campaigns cold|capacity|errors COUNT SEED\n");
+        fprintf(stderr, "usage: campaigns cold|capacity|errors|time COUNT SEED\n");
         return 2;
     }
     n = atoi(argv[2]);
@@ -176,6 +258,7 @@ int main(int argc, char **argv)
     if (!strcmp(argv[1], "cold")) cold(n);
     else if (!strcmp(argv[1], "capacity")) capacity_campaign(n);
     else if (!strcmp(argv[1], "errors")) errors(n);
+    else if (!strcmp(argv[1], "time")) time_campaign(n);
     else return 2;
     return 0;
 }
