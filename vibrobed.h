@@ -350,6 +350,8 @@ VB_API double vb_sine_delta_v2(double c, double V, double e_b);
    through 24 phase quadratures, one quadrature per node above: ~600 calls of vb_sine_delta_v2's core for
    e_b = 0.91, more for small e_b). Use a vb_ie_table of kind VB_IE_SINE for anything repeated. */
 VB_API double vb_ie_sine(double T, double V, double e_b);
+/* Costs, measured (AMD EPYC, gcc -O2): vb_ie_sine and a sine table's build 0.5 s (e_b 1), 1.3 s (0.91),
+   up to 4.3 s (e_b 0.3-0.6: the most impact chains); NaN at once outside T > 0, V >= 0, e_b in (0, 1]. */
 #endif /* VB_NO_SINE */
 
 /* ------------------------------------------------------------------------------------------------
@@ -1781,6 +1783,9 @@ VB_API double vb_ie_sine(double T, double V, double e_b)
 {
     vb__sine_rule R;
     double U2 = 2.0 * V * V;
+    /* outside its domain NaN at once (the rule would spend seconds to reach it) */
+    if (!vb__finite(T) || !vb__finite(V) || !vb__finite(e_b) || !(T > 0.0) || !(V >= 0.0) || !(e_b > 0.0) || !(e_b <= 1.0))
+        return VB__NAN;
     if (!(V > 0.0)) return -4.0 * (1.0 - e_b * e_b) * T * T;
     vb__sine_rule_init(&R, e_b);
     return U2 * U2 * vb__sine_Ghat(&R, T / U2, NULL);

@@ -4,6 +4,7 @@
     analyse.py cold OUT.txt CHECK.jsonl   cold tops: the library's solutions against the independent shot
     analyse.py capacity OUT.txt           refusals: coherence across N, statuses near the capacity, times
     analyse.py errors OUT.txt             error estimates (rtol 1e-6, 1e-8, 1e-10) against rtol 1e-12: bound, within 100 times
+    analyse.py time OUT.txt...            the time campaign: CPU time quantiles of solves and targets, statuses, the slowest
 Standard library only."""
 import collections
 import json
@@ -118,6 +119,26 @@ def errors(out):
                                                                    100 * within_q))
 
 
+def timing(outs):
+    rows = []
+    for out in outs:
+        for l in open(out):
+            d, t = fields(l)
+            if t and t[0] in ('SOLVE', 'TARGET'):
+                rows.append((t[0], float(d['ms']), d['status'], int(d['shots']), int(d['rhs']), l.strip()))
+    for kind in ('SOLVE', 'TARGET'):
+        v = sorted(r for r in rows if r[0] == kind)
+        v.sort(key=lambda r: r[1])
+        ms = [r[1] for r in v]
+        q = lambda f: ms[min(len(ms) - 1, int(f * len(ms)))]
+        st = collections.Counter(r[2] for r in v)
+        print('time %s: %d calls, CPU ms median %.3g, 90 %% %.3g, 99 %% %.3g, max %.3g; most right-hand sides %d, shots %d'
+              % (kind.lower(), len(v), q(0.5), q(0.9), q(0.99), ms[-1], max(r[4] for r in v), max(r[3] for r in v)))
+        print('  statuses: ' + ', '.join('%s %d' % kv for kv in sorted(st.items())))
+        for r in v[-3:]:
+            print('  slow: ' + r[5])
+
+
 if __name__ == '__main__':
     mode = sys.argv[1]
     if mode == 'cold':
@@ -126,3 +147,5 @@ if __name__ == '__main__':
         capacity(sys.argv[2])
     elif mode == 'errors':
         errors(sys.argv[2])
+    elif mode == 'time':
+        timing(sys.argv[2:])
