@@ -296,6 +296,27 @@ static void test_sine_table_elastic_base(void **state)
     assert_true(!isfinite(t.theta_crit));
     for (th = 1e10; th < 1e300; th *= 1e10) /* 16 theta + O(1): the mean gain of the elastic base */
         VB_ASSERT_CLOSE(vb_ie_table_G(&t, th), 16.0 * th, 1e-8, 0, "e_b = 1, theta >> 1: 16 theta");
+    /* a bed that asks the table for theta ~1e13 at every shot (V* 4e-4: each lookup used to be a 0.5 s rule
+       evaluation, 160 s a solve): it ends as its Warr-Huntley twin does, with the same few shots' work */
+    {
+        vb_params p = vb_params_default();
+        vb_result a, b;
+        int sa, sb;
+        p.N = 0.863;
+        p.R = 21.24;
+        p.V = 0.000394;
+        p.e = 0.514;
+        p.e_w = p.e_b = 1.0;
+        p.flux = VB_FLUX_FOURIER_NOG0;
+        p.top = VB_TOP_KNUDSEN_V;
+        p.rtol = 0.0111;
+        sa = vb_solve(&p, &a, NULL);
+        p.input = VB_INPUT_SINE;
+        p.ie_table = &t;
+        sb = vb_solve(&p, &b, NULL);
+        assert_int_equal(sb, sa);
+        assert_true(b.work.n_shots <= 2 * a.work.n_shots + 10);
+    }
 }
 
 /* vb_ie_table_check: the tables a build makes pass; each field a file could carry wrong fails it, and the
