@@ -161,7 +161,8 @@ extern "C" {
       "the chosen heat-flux law is ill-posed here (Brey: kappa* - mu* <= 0, which happens for e < ~0.2)")   \
     X(VB_ERR_OUT_OF_DOMAIN, -12, "out_of_domain", "a point outside the profile's range [0, z_top]")           \
     X(VB_ERR_NO_STEADY_STATE, -13, "no_steady_state",                                                       \
-      "no steady state: nothing in the bed dissipates (e = e_w = 1) and the base never extracts energy")      \
+      "no steady state: the base feeds more energy than the bed dissipates at any temperature (nothing "      \
+      "dissipates, e = e_w = 1, or the hot bed is collisionless under a Knudsen top with elastic walls)")       \
     X(VB_ERR_TARGET_OUT_OF_REACH, -14, "target_out_of_reach",                                                 \
       "the target z_m* or T_m* is not reached for V* in [1e-3, 1e3]: below the densest fluidized bed, or "    \
       "above the largest value in that range")                                                                \
@@ -3905,6 +3906,7 @@ typedef struct vb__solver {
     vb_counts work;
     int n_outer;
     int inner_status;
+    int inner_overheats; /* the last inner failure: no sign change, the hottest shot still over-supplied */
     double fail_z;
     double inner_ftol;  /* Brent's |residual| target, inner loop */
     double inner_xtol;  /* Brent's bracket width in ln T0, inner loop (a jump shows as |residual| > ftol there) */
@@ -4078,6 +4080,9 @@ static int vb__solve_inner_from(vb__solver *S)
     x0 = vb__max(vb__min(x0, xmax), xmin);
     st = vb__bracket(vb__inner_residual, S, x0, S->T_guess > 0.0 ? 0.05 : 0.2, xmin, xmax, 0, S->inner_ftol, &a, &fa,
                      &b, &fb);
+    /* no sign change up to the hottest T0*: the base gives more than the bed can lose at any temperature */
+    S->inner_overheats = st == VB_ERR_NO_SIGN_CHANGE && S->shot.T0 >= exp(xmax) * (1.0 - 1e-9) &&
+                         S->shot.outcome == VB_SHOT_REACHED_TOP && S->shot.J_end > 0.0;
     if (st != VB_OK) return st;
     if (a == b) {
         rt.x = a;
@@ -4166,7 +4171,8 @@ static int vb__outer_bracket(vb__solver *S, double x, double xmax, double *a, do
         fx = vb__outer_residual(S, x, &fail);
         if (!fail) break;
         if (fail != VB_ERR_NO_CONVERGENCE && fail != VB_ERR_NO_SIGN_CHANGE) return fail;
-        if (k >= 40) return fail == VB_ERR_NO_SIGN_CHANGE ? VB_ERR_NOT_FLUIDIZED : fail;
+        if (k >= 40)
+            return fail != VB_ERR_NO_SIGN_CHANGE ? fail : S->inner_overheats ? VB_ERR_NO_STEADY_STATE : VB_ERR_NOT_FLUIDIZED;
         x *= 0.5;
     }
     if (fabs(fx) <= S->outer_ftol) {
@@ -6101,6 +6107,17 @@ static int vb__finish(vb__drive *D, int st, vb_result *r)
 }
 
 /* Solve the bed: the strategies in order, then vb__finish. */
+/* A bed that is collisionless from the base up under the vertical Knudsen top whatever its temperature:
+   a hydrodynamic base layer would carry p0 = eta0 T0* Z > sqrt(pi)/24, more than the whole weight
+   N/(6 R*^2) of an open cell. With elastic walls nothing dissipates in that atmosphere, and without a
+   critical temperature the base feeds it at every T0*: no steady state (model.md section 4.5). */
+static int vb__heats_forever(const vb__drive *D)
+{
+    const vb_model *m = &D->m;
+    return m->p.top == VB_TOP_KNUDSEN_V && !m->p.lid && m->p.e_w == 1.0 && !vb__finite(D->S.T_crit) &&
+           m->p.N / (6.0 * m->p.R * m->p.R) < VB__SQRTPI / 24.0;
+}
+
 /* vb_solve with its work held to max_shots shots and max_rhs right-hand sides (vb_solve_target's solves
    share one budget). */
 static int vb__solve_capped(const vb_params *p, vb_result *r, vb_profile *prof, long max_shots, long max_rhs)
@@ -6126,6 +6143,8 @@ static int vb__solve_capped(const vb_params *p, vb_result *r, vb_profile *prof, 
     D.iso = D.m.gg_coeff == 0.0 && D.m.gw_coeff == 0.0 && !D.m.lid_dissipates; /* nothing dissipates anywhere */
     if (D.iso) {
         st = vb__strategy_isothermal(&D);
+    } else if (vb__heats_forever(&D)) {
+        st = VB_ERR_NO_STEADY_STATE;
     } else if (vb__exceeds_bound(&D)) {
         st = VB_ERR_TOO_DENSE; /* the capacity is at most the bound: reported as N_max with that as its error */
         D.N_max = D.err_N_max = vb__content_bound(&D);

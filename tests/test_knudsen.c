@@ -381,6 +381,27 @@ static void test_knudsen_under_lid(void **state)
     }
 }
 
+/* A bed so light (N 0.863 in R* 21.24: eta0 T0* ~ N/(6 R*^2) = 3e-4, far below sqrt(pi)/24) that it is
+   collisionless from the base up, with elastic walls and base: nothing dissipates in the atmosphere and
+   the base feeds it at every T0*, so there is no steady state (it was called not_fluidized). */
+static void test_knudsen_no_steady_state(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    (void)state;
+    p.N = 0.863;
+    p.R = 21.24;
+    p.V = 1.0;
+    p.e = 0.514;
+    p.e_w = p.e_b = 1.0;
+    p.flux = VB_FLUX_FOURIER_NOG0;
+    p.top = VB_TOP_KNUDSEN_V;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_ERR_NO_STEADY_STATE);
+    p.e_w = 0.9; /* a wall that dissipates: the atmosphere's steady state */
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+    assert_true(r.has_zc && r.zc == 0.0);
+}
+
 /* Knudsen gaps. With a Knudsen top N(eta0) jumps where the transition enters the bed; an N inside the jump has
    no solution in the model and gets its own status, not no_convergence (random beds found this: 11 of 3000
    Knudsen-top beds in the fuzz box). Two mechanisms, each with an N inside the gap and one on each side:
@@ -480,6 +501,7 @@ int main(void)
         cmocka_unit_test(test_hydro_has_no_zc),
         cmocka_unit_test(test_all_knudsen_bed),
         cmocka_unit_test(test_knudsen_under_lid),
+        cmocka_unit_test(test_knudsen_no_steady_state),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
