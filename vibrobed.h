@@ -795,13 +795,18 @@ VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double targe
    ================================================================================================ */
 #ifndef VB_NO_STATS
 /* Log-log least-squares fit of z_m* and T_m* against N and V* over a solved grid: ln y = a + b ln N + c ln V.
-   Exponents with their standard errors, and the range of local slopes between grid neighbours. */
+   Exponents with their standard errors, and the range of local slopes between grid neighbours (N[i], N[i+1]
+   at the same V*, and V[j], V[j+1] at the same N, in the order given; both of a pair solved). A range can be
+   absent while the fit exists: no pair of neighbours along that axis solved (a failed row between two solved
+   ones, e.g. N = 350,3000,700 with 3000 too dense); n_N_pairs or n_V_pairs is then 0 and its lo, hi are 0. */
 typedef struct vb_scaling {
     double zm_N, zm_V, Tm_N, Tm_V;                 /* exponents */
     double err_zm_N, err_zm_V, err_Tm_N, err_Tm_V; /* standard errors of the fit */
     double zm_N_lo, zm_N_hi, zm_V_lo, zm_V_hi;     /* local slopes: smallest and largest */
     double Tm_N_lo, Tm_N_hi, Tm_V_lo, Tm_V_hi;
     int n_points;                                  /* grid points used (status ok) */
+    int n_N_pairs, n_V_pairs;                      /* neighbour pairs behind the *_N_* and *_V_* slope ranges
+                                                      (0: that range is absent, lo = hi = 0) */
 } vb_scaling;
 VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, const vb_result *grid, vb_scaling *out);
 #endif /* VB_NO_STATS */
@@ -6397,10 +6402,17 @@ static int vb__solve3(double A[3][3], double b[3], double x[3], double inv_diag[
     return VB_OK;
 }
 
-static void vb__slope_range(double s, double *lo, double *hi)
+/* a grid point the fit uses: solved, with positive finite z_m*, T_m* (their logarithms enter) */
+static int vb__fit_point(const vb_result *r)
 {
-    if (s < *lo) *lo = s;
-    if (s > *hi) *hi = s;
+    return r->status == VB_OK && r->zm > 0.0 && r->Tm > 0.0 && vb__finite(r->zm) && vb__finite(r->Tm);
+}
+
+/* the first slope of a range sets both ends (n: slopes so far), so an empty range stays 0, never infinite */
+static void vb__slope_range(double s, int n, double *lo, double *hi)
+{
+    if (n == 0 || s < *lo) *lo = s;
+    if (n == 0 || s > *hi) *hi = s;
 }
 
 VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, const vb_result *grid, vb_scaling *out)
@@ -6421,9 +6433,7 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
             const vb_result *r = &grid[i * nV + j];
             double row[3], lz, lt;
             int a, b;
-            if (r->status != VB_OK || !(r->zm > 0.0) || !(r->Tm > 0.0) || !vb__finite(r->zm) || !vb__finite(r->Tm))
-                continue;
-            if (!(N[i] > 0.0) || !(V[j] > 0.0)) continue;
+            if (!vb__fit_point(r)) continue;
             if (n == 0) { nmin = nmax = N[i]; vmin = vmax = V[j]; }
             nmin = vb__min(nmin, N[i]); nmax = vb__max(nmax, N[i]);
             vmin = vb__min(vmin, V[j]); vmax = vb__max(vmax, V[j]);
@@ -6447,9 +6457,7 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
         for (j = 0; j < nV; ++j) {
             const vb_result *r = &grid[i * nV + j];
             double dz, dt;
-            if (r->status != VB_OK || !(r->zm > 0.0) || !(r->Tm > 0.0) || !vb__finite(r->zm) || !vb__finite(r->Tm) ||
-                !(N[i] > 0.0) || !(V[j] > 0.0))
-                continue;
+            if (!vb__fit_point(r)) continue;
             dz = log(r->zm) - (xz[0] + xz[1] * log(N[i]) + xz[2] * log(V[j]));
             dt = log(r->Tm) - (xt[0] + xt[1] * log(N[i]) + xt[2] * log(V[j]));
             ssz += dz * dz;
@@ -6464,25 +6472,23 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
     out->err_zm_V = sqrt(ssz / (n - 3) * inv[2]);
     out->err_Tm_N = sqrt(sst / (n - 3) * inv[1]);
     out->err_Tm_V = sqrt(sst / (n - 3) * inv[2]);
-    out->zm_N_lo = out->zm_V_lo = out->Tm_N_lo = out->Tm_V_lo = HUGE_VAL;
-    out->zm_N_hi = out->zm_V_hi = out->Tm_N_hi = out->Tm_V_hi = -HUGE_VAL;
     for (i = 0; i < nN; ++i)
         for (j = 0; j < nV; ++j) {
             const vb_result *r = &grid[i * nV + j];
-            if (r->status != VB_OK) continue;
+            if (!vb__fit_point(r)) continue;
             for (q = 0; q < 2; ++q) {
                 const vb_result *s2 = q == 0 ? (i + 1 < nN ? &grid[(i + 1) * nV + j] : NULL)
                                              : (j + 1 < nV ? &grid[i * nV + j + 1] : NULL);
                 double dl;
-                if (!s2 || s2->status != VB_OK) continue;
+                if (!s2 || !vb__fit_point(s2)) continue;
                 dl = q == 0 ? log(N[i + 1] / N[i]) : log(V[j + 1] / V[j]);
                 if (dl == 0.0) continue;
                 if (q == 0) {
-                    vb__slope_range(log(s2->zm / r->zm) / dl, &out->zm_N_lo, &out->zm_N_hi);
-                    vb__slope_range(log(s2->Tm / r->Tm) / dl, &out->Tm_N_lo, &out->Tm_N_hi);
+                    vb__slope_range(log(s2->zm / r->zm) / dl, out->n_N_pairs, &out->zm_N_lo, &out->zm_N_hi);
+                    vb__slope_range(log(s2->Tm / r->Tm) / dl, out->n_N_pairs++, &out->Tm_N_lo, &out->Tm_N_hi);
                 } else {
-                    vb__slope_range(log(s2->zm / r->zm) / dl, &out->zm_V_lo, &out->zm_V_hi);
-                    vb__slope_range(log(s2->Tm / r->Tm) / dl, &out->Tm_V_lo, &out->Tm_V_hi);
+                    vb__slope_range(log(s2->zm / r->zm) / dl, out->n_V_pairs, &out->zm_V_lo, &out->zm_V_hi);
+                    vb__slope_range(log(s2->Tm / r->Tm) / dl, out->n_V_pairs++, &out->Tm_V_lo, &out->Tm_V_hi);
                 }
             }
         }

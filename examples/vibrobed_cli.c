@@ -1573,6 +1573,7 @@ static void scaling_fit_json(const vb_scaling *sc)
     const double ranges[4][2] = {{sc->zm_N_lo, sc->zm_N_hi}, {sc->zm_V_lo, sc->zm_V_hi}, {sc->Tm_N_lo, sc->Tm_N_hi},
                                  {sc->Tm_V_lo, sc->Tm_V_hi}};
     static const char *const names[4] = {"zm_N_range", "zm_V_range", "Tm_N_range", "Tm_V_range"};
+    const int pairs[4] = {sc->n_N_pairs, sc->n_V_pairs, sc->n_N_pairs, sc->n_V_pairs};
     int k;
     j_reset();
     j_open(NULL, '{');
@@ -1586,6 +1587,10 @@ static void scaling_fit_json(const vb_scaling *sc)
     j_num("err_Tm_N", sc->err_Tm_N, "%.3g");
     j_num("err_Tm_V", sc->err_Tm_V, "%.3g");
     for (k = 0; k < 4; ++k) {
+        if (pairs[k] == 0) { /* no neighbours solved along that axis: no range, though the fit exists */
+            j_null(names[k]);
+            continue;
+        }
         j_open(names[k], '[');
         j_num(NULL, ranges[k][0], "%.4g");
         j_num(NULL, ranges[k][1], "%.4g");
@@ -1722,7 +1727,8 @@ static const cli_command COMMANDS[] = {
      "Solve every bed of the grid --N x --V (each warm-started from solved neighbours) and fit ln y = a + "
      "b ln N + c ln V* to z_m* and T_m*. The grid goes to stdout as CSV (N,V,status,zm,Tm,eta0,T0,zc; a bed "
      "without a solution has its status and empty fields), or to --csv FILE. The fit is one JSON line (status, "
-     "zm_N, zm_V, Tm_N, Tm_V, their standard errors err_zm_N ..., the ranges of local slopes zm_N_range ... and "
+     "zm_N, zm_V, Tm_N, Tm_V, their standard errors err_zm_N ..., the ranges [lo, hi] of local slopes between "
+     "neighbours in the order given, zm_N_range ... (null where no two neighbours along that axis solved), and "
      "n_points) written to --fit-json FILE, or to stdout when the grid goes to a file: the two never share a "
      "stream. While it runs, a progress line goes to stderr when stderr is a terminal."},
 };

@@ -198,6 +198,46 @@ static void test_fit_synthetic_exact(void **state)
     VB_ASSERT_CLOSE(s.Tm_V, 1.7, 0, 1e-12, "2 x 2 grid");
 }
 
+/* A range without neighbours is absent, never infinite: N = 350, 3000, 700 in that order with the middle row
+   failed (too dense, as the CLI's grid of that name) leaves no solved pair of N neighbours, while the fit
+   (two N, two V* solved) and the V* ranges exist. The V* slopes are the exact exponents (1e-12, as above);
+   the absent N ranges are 0 with n_N_pairs = 0. On the full grid every neighbour pair counts: (NN-1) NV
+   pairs along N and NN (NV-1) along V*. */
+static void test_fit_absent_range(void **state)
+{
+    static const double N3[3] = {350.0, 3000.0, 700.0}, V2[2] = {1.0, 1.5};
+    static vb_result g[NN * NV];
+    vb_scaling s;
+    (void)state;
+    fill_synthetic(g, N3, 3, V2, 2);
+    g[2].status = g[3].status = VB_ERR_TOO_DENSE;
+    assert_int_equal(vb_scaling_fit(N3, 3, V2, 2, g, &s), VB_OK);
+    assert_int_equal(s.n_points, 4);
+    assert_int_equal(s.n_N_pairs, 0);
+    assert_int_equal(s.n_V_pairs, 2);
+    VB_ASSERT_CLOSE(s.zm_N, -0.5, 0, 1e-12, "the fit exists without the N ranges");
+    VB_ASSERT_CLOSE(s.Tm_V, 1.7, 0, 1e-12, "the fit exists without the N ranges");
+    assert_true(s.zm_N_lo == 0.0 && s.zm_N_hi == 0.0 && s.Tm_N_lo == 0.0 && s.Tm_N_hi == 0.0);
+    VB_ASSERT_CLOSE(s.zm_V_lo, 1.3, 0, 1e-12, "V* neighbours solved in both rows");
+    VB_ASSERT_CLOSE(s.zm_V_hi, 1.3, 0, 1e-12, "V* neighbours solved in both rows");
+    VB_ASSERT_CLOSE(s.Tm_V_lo, 1.7, 0, 1e-12, "V* neighbours solved in both rows");
+    VB_ASSERT_CLOSE(s.Tm_V_hi, 1.7, 0, 1e-12, "V* neighbours solved in both rows");
+
+    /* a point marked ok but holding no usable z_m* is left out of the slopes as of the fit */
+    fill_synthetic(g, N3, 3, V2, 2);
+    g[2].zm = -1.0;
+    g[3].status = VB_ERR_TOO_DENSE;
+    assert_int_equal(vb_scaling_fit(N3, 3, V2, 2, g, &s), VB_OK);
+    assert_int_equal(s.n_points, 4);
+    assert_int_equal(s.n_N_pairs, 0);
+    assert_true(s.zm_N_lo == 0.0 && s.zm_N_hi == 0.0);
+
+    fill_synthetic(g, GN, NN, GV, NV);
+    assert_int_equal(vb_scaling_fit(GN, NN, GV, NV, g, &s), VB_OK);
+    assert_int_equal(s.n_N_pairs, (NN - 1) * NV);
+    assert_int_equal(s.n_V_pairs, NN * (NV - 1));
+}
+
 /* With noise, the fit and its standard errors agree with the closed form for a full factorial grid: after
    centring, ln N and ln V are orthogonal, so b = sum (x - xbar) y / S_xx, var b = s^2 / S_xx with
    s^2 = SSR/(n - 3) and S_xx = sum over all points of (x - xbar)^2. 1e-10 relative: both are sums of ~24 terms
@@ -397,6 +437,7 @@ int main(void)
         cmocka_unit_test(test_sweep_point_equals_sweep),
         cmocka_unit_test(test_warm_start_from_lower_V),
         cmocka_unit_test(test_fit_synthetic_exact),
+        cmocka_unit_test(test_fit_absent_range),
         cmocka_unit_test(test_fit_noisy_standard_errors),
         cmocka_unit_test(test_fit_real_grid),
         cmocka_unit_test(test_no_wall_dissipation),
