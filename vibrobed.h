@@ -141,7 +141,8 @@ extern "C" {
 #define VB_STATUS_LIST(X)                                                                                   \
     X(VB_OK, 0, "ok", "success")                                                                            \
     X(VB_ERR_INVALID_ARGUMENT, -1, "invalid_argument",                                                      \
-      "an input is out of range or not finite (vb_params_problem names the field and its range)")           \
+      "an input is out of range or not finite, or so large that a result overflows (vb_params_problem names " \
+      "the field and its range)")                                                                           \
     X(VB_ERR_NOT_FLUIDIZED, -2, "not_fluidized",                                                            \
       "the base cannot fluidize this bed: its energy input is not positive where the bed needs it (or its "  \
       "peak acceleration does not exceed g)")                                                               \
@@ -325,7 +326,8 @@ VB_API double vb_wh_delta_v2(double c, double V, double e_b);
 VB_API double vb_ie_warr_huntley(double T, double V, double e_b); /* exact closed form (erf, exp) */
 VB_API double vb_ie_richman(double T, double V, double e_b);
 VB_API double vb_ie_kumaran(double T, double V);
-/* Checked dispatcher: T > 0, V >= 0, e_b in (0, 1], all finite, else VB_ERR_INVALID_ARGUMENT. */
+/* Checked dispatcher: T > 0, V >= 0, e_b in (0, 1], all finite, else VB_ERR_INVALID_ARGUMENT; so too when
+   I_e* overflows (T*, V* beyond ~1e150: out of range like any input the result cannot hold). *ie = 0 then. */
 VB_API int vb_energy_input_eval(vb_energy_input input, double T, double V, double e_b, double *ie);
 VB_API double vb_base_flux(double eta0, double T0, double ie); /* J0* of (3.1) */
 
@@ -1929,7 +1931,9 @@ VB_API int vb_energy_input_eval(vb_energy_input input, double T, double V, doubl
         !(e_b > 0.0) || !(e_b <= 1.0) || (int)input < 0 || (int)input > VB_INPUT_KUMARAN) /* the analytic laws */
         return VB_ERR_INVALID_ARGUMENT;
     *ie = vb__energy_input(input, NULL, T, V, e_b);
-    return vb__finite(*ie) ? VB_OK : VB_ERR_NONFINITE;
+    if (vb__finite(*ie)) return VB_OK;
+    *ie = 0.0;
+    return VB_ERR_INVALID_ARGUMENT;
 }
 
 VB_API double vb_base_flux(double eta0, double T0, double ie)

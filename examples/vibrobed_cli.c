@@ -1223,6 +1223,16 @@ static int cmd_profile(int argc, char **argv)
     return 0;
 }
 
+/* The energy input refused: its domain, or a value that overflows (invalid_argument too, as for every command
+   whose result cannot be stated). */
+static int ie_refused(int st, double T, double V, double e_b)
+{
+    if (st != VB_ERR_INVALID_ARGUMENT) return fail_status(st);
+    if (T > 0.0 && V >= 0.0 && e_b > 0.0 && e_b <= 1.0)
+        return fail("invalid_argument", "the inputs give a non-finite result (ie overflows): they are out of range");
+    return fail("invalid_argument", "ie needs --T > 0, --V >= 0 and --eb in (0, 1]");
+}
+
 static int cmd_ie(int argc, char **argv)
 {
     cli_args a;
@@ -1238,12 +1248,12 @@ static int cmd_ie(int argc, char **argv)
     if (p.input == VB_INPUT_WH_TABLE || p.input == VB_INPUT_SINE) {
         /* the tables: the same domain checks as vb_energy_input_eval, then a lookup */
         st = vb_energy_input_eval(VB_INPUT_WARR_HUNTLEY, T, V, p.e_b, &ie);
-        if (st != VB_OK) return fail_status(st);
+        if (st != VB_OK) return ie_refused(st, T, V, p.e_b);
         if ((st = attach_table(&p)) != 0) return st;
         ie = vb_ie_table_eval(p.ie_table, T, V);
     } else {
         st = vb_energy_input_eval(p.input, T, V, p.e_b, &ie);
-        if (st != VB_OK) return fail_status(st);
+        if (st != VB_OK) return ie_refused(st, T, V, p.e_b);
     }
     j_reset();
     j_open(NULL, '{');

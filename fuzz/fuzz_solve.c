@@ -11,8 +11,8 @@
        physical fields are zero; work stays under the documented caps (VB_MAX_SHOTS shots and VB_MAX_RHS
        right-hand sides, plus the final recorded shot);
      - closures evaluated inside their documented domain (0 <= eta < 1/4, T* > 0, restitutions in (0, 1],
-       moderate magnitudes) are finite; vb_energy_input_eval is ok exactly for valid arguments (or
-       nonfinite when the value overflows), and then finite; V* = 0 gives -4 (1 - e_b^2) T*^2;
+       moderate magnitudes) are finite; vb_energy_input_eval is ok exactly for valid arguments whose value
+       does not overflow (else invalid_argument, *ie = 0), and then finite; V* = 0 gives -4 (1 - e_b^2) T*^2;
      - vb_profile_eval is ok exactly on [0, z_top] (and above with a tail), and then in range; after a failed
        solve it is no_profile; warnings are known bits, top_weight in [0, 1), 0 for an open cell.
 
@@ -350,9 +350,15 @@ static void fuzz_energy_input(reader *rd)
     st = vb_energy_input_eval((vb_energy_input)in, T, V, eb, out);
     valid = out && isfinite(T) && isfinite(V) && isfinite(eb) && T > 0.0 && V >= 0.0 && eb > 0.0 && eb <= 1.0 && in >= 0 &&
             in <= 2;
-    CHECK(st == VB_OK || st == VB_ERR_INVALID_ARGUMENT || st == VB_ERR_NONFINITE, "status %d", st);
-    CHECK((st == VB_ERR_INVALID_ARGUMENT) == !valid, "input %d T %g V %g e_b %g: status %s", in, T, V, eb,
-          vb_status_name(st));
+    CHECK(st == VB_OK || st == VB_ERR_INVALID_ARGUMENT, "status %d", st);
+    if (!valid) CHECK(st == VB_ERR_INVALID_ARGUMENT, "input %d T %g V %g e_b %g: status %s", in, T, V, eb, vb_status_name(st));
+    if (valid) { /* valid arguments: refused exactly when the unchecked closed form overflows, and then *ie = 0 */
+        double raw = in == VB_INPUT_RICHMAN ? vb_ie_richman(T, V, eb)
+                     : in == VB_INPUT_KUMARAN ? vb_ie_kumaran(T, V) : vb_ie_warr_huntley(T, V, eb);
+        CHECK((st == VB_OK) == (isfinite(raw) != 0), "input %d T %g V %g e_b %g: status %s, closed form %g", in, T, V,
+              eb, vb_status_name(st), raw);
+        if (st != VB_OK) CHECK(ie == 0.0, "refused, yet ie %g", ie);
+    }
     if (st == VB_OK) CHECK(isfinite(ie), "ie %g", ie);
     if (valid && moderate(T, 1e-6, 1e6) && moderate(V, 0.0, 1e2) && eb >= 1e-3) /* e_b -> 0: c1 = (1+e_b) V/e_b -> inf */
         CHECK(st == VB_OK, "input %d T %g V %g e_b %g: status %s", in, T, V, eb, vb_status_name(st));

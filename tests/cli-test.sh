@@ -11,6 +11,8 @@
 #      file rebuilt, an empty VIBROBED_CACHE writes nothing
 #   7. init --lammps-in writes the LAMMPS input beside the data file
 #   7. the documented route from profile to a picture, examples/figures/profile.gp (skipped without gnuplot)
+#   8. results beyond what can be stated: a scaling fit without one axis's slope ranges (null), and inputs whose
+#      result overflows (invalid_argument, exit 2, as for every command)
 # Usage: tests/cli-test.sh [path/to/vibrobed]. Ends with "cli-test: N passed, M failed"; exits non-zero on a failure.
 set -u
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -164,6 +166,25 @@ check "init --lammps-in writes a LAMMPS input that reads the data file, with the
   'runv 0 init --out "$d/bed.data" --lammps-in "$d/bed.in" --d 0.005 --rho 2500 $fast && grep -q "^read_data *$d/bed.data" "$d/bed.in" && grep -q "^pair_style *granular" "$d/bed.in" && grep -q "wiggle z" "$d/bed.in" && grep -q "zcylinder" "$d/bed.in"'
 check "init --lammps-in refuses an existing input without --force (exit 2)" \
   'runv 2 init --out "$d/bed2.data" --lammps-in "$d/bed.in" --d 0.005 --rho 2500 $fast'
+
+# ---- 8. absent and overflowing results -------------------------------------------------------------------------
+d=$work/absent
+mkdir -p "$d"
+# N = 3000 is too dense at V* = 1 and 1.5 in this cell: no two N neighbours (in the order given) both solve, the fit
+# still has two N and two V* values
+check "scaling with an unsorted N list whose middle row fails: ok, the N slope ranges null, the V* ranges given" \
+  'runv 0 scaling --N 350,3000,700 --V 1,1.5 --rtol 1e-6 --csv "$d/grid.csv" && [ "$(grep -c ",too_dense," "$d/grid.csv")" = 2 ] &&
+   grep -q "\"zm_N_range\":null,\"zm_V_range\":\[[-0-9.e]*,[-0-9.e]*\],\"Tm_N_range\":null,\"Tm_V_range\":\[" "$work/out" &&
+   grep -q "\"n_points\":4}" "$work/out"'
+if command -v python3 >/dev/null 2>&1; then
+  check "... and python3 parses that fit" 'pyjson <"$work/out"'
+fi
+for args in "--T 1e300 --V 1e300" "--T 1e300 --V 0" "--T 1e300 --V 1e300 --input kumaran" "--T 1e300 --V 1e300 --input richman"; do
+  check "ie $args: I_e* overflows: invalid_argument (exit 2) saying so, stdout empty" \
+    'runv 2 ie $args && grep -q "\"status\":\"invalid_argument\"" "$work/err" && grep -q "overflows" "$work/err" && [ ! -s "$work/out" ]'
+done
+check "ie --T -1: out of its domain, invalid_argument naming the ranges" \
+  'runv 2 ie --T -1 --V 1 && grep -q "\"status\":\"invalid_argument\"" "$work/err" && grep -q -- "--T > 0" "$work/err"'
 
 echo "cli-test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -372,6 +372,18 @@ static void test_energy_input_eval_checks(void **state)
         assert_int_equal(vb_energy_input_eval(inp, 1.0, 1.0, 1.0 + 1e-15, &ie), VB_ERR_INVALID_ARGUMENT);
         assert_int_equal(vb_energy_input_eval(inp, 1.0, 1.0, nan, &ie), VB_ERR_INVALID_ARGUMENT);
         assert_int_equal(vb_energy_input_eval(inp, 1.0, 1.0, 0.9, NULL), VB_ERR_INVALID_ARGUMENT);
+        /* finite inputs whose I_e* overflows (T* V*^2 ~ 1e900, T*^2 ~ 1e600 at V* = 0): out of range like any
+           input, not a stray non-finite value; *ie is 0, never infinite */
+        ie = 1.0;
+        assert_int_equal(vb_energy_input_eval(inp, 1e300, 1e300, 0.9, &ie), VB_ERR_INVALID_ARGUMENT);
+        assert_true(ie == 0.0);
+        ie = 1.0;
+        assert_int_equal(vb_energy_input_eval(inp, 1e300, in == VB_INPUT_KUMARAN ? 1e150 : 0.0, 0.9, &ie),
+                         VB_ERR_INVALID_ARGUMENT);
+        assert_true(ie == 0.0);
+        /* just inside: T*^2 = 1e300 holds */
+        assert_int_equal(vb_energy_input_eval(inp, 1e150, in == VB_INPUT_KUMARAN ? 1e70 : 0.0, 0.9, &ie), VB_OK);
+        assert_true(ie != 0.0 && fabs(ie) < 1e302);
     }
     assert_int_equal(vb_energy_input_eval((vb_energy_input)3, 1.0, 1.0, 0.9, &ie), VB_ERR_INVALID_ARGUMENT);
     assert_int_equal(vb_energy_input_eval((vb_energy_input)-1, 1.0, 1.0, 0.9, &ie), VB_ERR_INVALID_ARGUMENT);
