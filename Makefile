@@ -4,7 +4,7 @@ CFLAGS  ?= -O2
 WARN    := -std=c99 -Wall -Wextra -pedantic -Werror
 BUILD   := build
 TEST_CFLAGS := $(WARN) -O1 -g -ffp-contract=off -I. -Itests
-SAN     := -fsanitize=address,undefined -fno-sanitize-recover=all
+SAN     := -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all # gcc leaves float-cast-overflow out of undefined
 
 TEST_SRCS := $(wildcard tests/test_*.c)
 TESTS     := $(patsubst tests/%.c,$(BUILD)/%,$(TEST_SRCS))

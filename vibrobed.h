@@ -842,6 +842,8 @@ VB_API int vb_profile_sample_height(const vb_profile *prof, double u, double *z)
    Random numbers per particle, in order: 1 (height), 2 per horizontal try, 4 (velocities). M = N is the
    model's own bed; any M >= 1 samples the same distribution (it is the caller's business whether it fits).
    With a Knudsen top the tail has no upper end: size a simulation box from the heights returned.
+   VB_ERR_INVALID_ARGUMENT also when d or g is so large (near DBL_MAX) that a position or a velocity overflows:
+   every value of an ok result is finite.
    Writing a file (e.g. LAMMPS data) is left to the caller: the library does no I/O. */
 VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, double g, int M,
                        vb_uniform01_fn uniform01, void *rng, double *xyz, double *vel, int *work);
@@ -6645,7 +6647,18 @@ VB_API int vb_profile_sample_height(const vb_profile *prof, double u, double *z)
    Placement. Internally in units of d, centres at (x, y, z* + 1/2); the hashed grid has cells of side 1,
    so any centre closer than 1 to a candidate lies in one of the 27 cells around the candidate's.
    ------------------------------------------------------------------------------------------------ */
-static long vb__dem_cell(double v) { return (long)floor(v); }
+/* The cell of a coordinate (units of d), folded into [0, VB__DEM_FOLD) in double before the conversion, so that
+   a height of any size (a Knudsen tail reaches beyond 1e9 d) converts without overflow, even to a 32-bit long.
+   Folding only merges far-apart cells into one bucket (the distance test decides); cells adjacent before the fold
+   stay adjacent modulo it (vb__dem_wrap). v must be finite. */
+#define VB__DEM_FOLD 1073741824L /* 2^30 */
+static long vb__dem_cell(double v)
+{
+    double c = fmod(floor(v), (double)VB__DEM_FOLD); /* exact: an integer-valued double modulo a power of 2 */
+    return (long)(c < 0.0 ? c + (double)VB__DEM_FOLD : c);
+}
+
+static long vb__dem_wrap(long c) { return c < 0 ? c + VB__DEM_FOLD : (c >= VB__DEM_FOLD ? c - VB__DEM_FOLD : c); }
 
 static int vb__dem_bucket(long ix, long iy, long iz, int M)
 {
@@ -6671,7 +6684,8 @@ static int vb__dem_overlaps(const double *c, int k, const int *head, const int *
         for (a = ix - 1; a <= ix + 1; ++a)
             for (b2 = iy - 1; b2 <= iy + 1; ++b2)
                 for (e = iz - 1; e <= iz + 1; ++e)
-                    for (j = head[vb__dem_bucket(a, b2, e, M)]; j >= 0; j = next[j]) {
+                    for (j = head[vb__dem_bucket(vb__dem_wrap(a), vb__dem_wrap(b2), vb__dem_wrap(e), M)]; j >= 0;
+                         j = next[j]) {
                         double dx = c[3 * j] - x, dy = c[3 * j + 1] - y, dz = c[3 * j + 2] - z;
                         if (dx * dx + dy * dy + dz * dz < 1.0) return 1;
                     }
@@ -6691,12 +6705,12 @@ static int vb__dem_place(const vb_profile *prof, const vb__dem_cdf *cdf, double 
                          vb_uniform01_fn uniform01, void *rng, double *xyz, double *vel, int *head, int *next)
 {
     const double two_pi = 6.28318530717958647692;
-    double u, zs, T = 0.0, x = 0.0, y = 0.0, zc, n[4];
+    double u, zs, T = 0.0, x = 0.0, y = 0.0, zc, n[4], sT;
     int tries, placed = 0, i, st;
     /* height from the profile, and the local temperature there */
     if ((st = vb__dem_uniform(uniform01, rng, &u)) != VB_OK) return st;
     zs = vb__dem_height(prof, cdf, u);
-    if (vb_profile_eval(prof, zs, NULL, &T) != VB_OK || !(T > 0.0)) return VB_ERR_NONFINITE;
+    if (vb_profile_eval(prof, zs, NULL, &T) != VB_OK || !vb__finite(T) || !(T > 0.0)) return VB_ERR_NONFINITE;
     zc = zs + 0.5;
     /* horizontal: uniform in the disc (r = Rc sqrt(u) has density proportional to r), until no overlap */
     for (tries = 0; tries < VB_DEM_MAX_TRIES && !placed; ++tries) {
@@ -6721,7 +6735,8 @@ static int vb__dem_place(const vb_profile *prof, const vb__dem_cdf *cdf, double 
     xyz[3 * k] = x;
     xyz[3 * k + 1] = y;
     xyz[3 * k + 2] = zc;
-    for (i = 0; i < 3; ++i) vel[3 * k + i] = n[i] * sqrt(T * g * d);
+    sT = sqrt(T) * sqrt(g) * sqrt(d); /* not sqrt(T g d): that product can overflow where the speed does not */
+    for (i = 0; i < 3; ++i) vel[3 * k + i] = n[i] * sT;
     if (head) {
         int bkt = vb__dem_bucket(vb__dem_cell(x), vb__dem_cell(y), vb__dem_cell(zc), M);
         next[k] = head[bkt];
@@ -6737,10 +6752,10 @@ VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, dou
     double Rc;
     int st, k, *head = NULL, *next = NULL;
     long i;
-    if (!vb__finite(g)) return VB_ERR_INVALID_ARGUMENT; /* before the test for 0 (see vb_params_from_physical) */
+    if (!vb__finite(g) || !vb__finite(d)) return VB_ERR_INVALID_ARGUMENT; /* bit-level, before the test for 0 (see
+                                                                             vb_params_from_physical) */
     if (g == 0.0) g = 9.81; /* as vb_physical */
-    if (!p || !uniform01 || !xyz || !vel || M < 1 || !(d > 0.0) || !(d <= DBL_MAX) || !(g > 0.0) ||
-        !(g <= DBL_MAX) || vb_params_problem(p))
+    if (!p || !uniform01 || !xyz || !vel || M < 1 || !(d > 0.0) || !(g > 0.0) || vb_params_problem(p))
         return VB_ERR_INVALID_ARGUMENT;
     st = vb__dem_cdf_init(prof, &cdf);
     if (st != VB_OK) return st;
@@ -6756,6 +6771,9 @@ VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, dou
     }
     /* the k placed centres to the caller's units (placement ran in units of d: scale-free checks) */
     for (i = 0; i < 3L * k; ++i) xyz[i] *= d;
+    /* d or g so large that a position or a speed overflows: out of range, never ok with infinities */
+    for (i = 0; i < 3L * k && st == VB_OK; ++i)
+        if (!vb__finite(xyz[i]) || !vb__finite(vel[i])) st = VB_ERR_INVALID_ARGUMENT;
     return st;
 }
 #endif /* VB_NO_DEM */

@@ -520,6 +520,100 @@ static void test_dem_failures(void **state)
     }
 }
 
+/* An all-tail profile by hand: the isothermal atmosphere eta = eta_c exp(-(z - z_c)/T_c) above z_c, as a
+   Knudsen top records for a bed collisionless from its base, here lifted to any height. */
+static void tail_profile(vb_profile *prof, double z_c, double T_c)
+{
+    vb_profile_init(prof, nodes, VB_MAX_STEPS);
+    prof->has_tail = 1;
+    prof->z_c = z_c;
+    prof->eta_c = 1e-3;
+    prof->T_c = T_c;
+    prof->tail_slope = 0.0;
+    prof->tail_end = HUGE_VAL;
+    prof->z_top = z_c;
+    prof->valid = 1;
+}
+
+/* The hashed grid at any height: placements there are those of the O(M^2) path, bit for bit (the same accept/
+   reject decisions), all finite and without overlaps. Heights around 2^30 d straddle the fold of the cell
+   index (a missed neighbour across it would let the hashed path accept an overlap the other rejects); heights
+   of 1e19 d are beyond any long (the unfolded index, (long)floor(z), is undefined there; a 32-bit long already
+   fails at 2.1e9 d, the height of a bed collisionless from a base at V* ~ 1e4, T* ~ 1e8). A narrow cell
+   (centres within 2.5 d of the axis) and a thin tail (T_c = 20) crowd the grains: rejections are frequent. At
+   1e19 the doubles are 2048 d apart, so the grains share one or two planes: a wider cell (R* = 30) holds them. */
+static void test_dem_any_height(void **state)
+{
+    enum { M = 300 };
+    static double xyz[3 * M], vel[3 * M], xyz2[3 * M], vel2[3 * M];
+    static int work[2 * M];
+    static const double z_c[3] = {1073741824.0 - 3.0, 4294967296.0, 1e19};
+    vb_params p = vb_paper_params();
+    vb_profile prof;
+    rng64 rng;
+    int c, i, j;
+    (void)state;
+    for (c = 0; c < 3; ++c) {
+        p.R = c < 2 ? 3.0 : 30.0;
+        tail_profile(&prof, z_c[c], 20.0);
+        rng.s = 11;
+        assert_int_equal(vb_dem_init(&prof, &p, 1.0, 1.0, M, rng_uniform, &rng, xyz, vel, NULL), VB_OK);
+        rng.s = 11;
+        assert_int_equal(vb_dem_init(&prof, &p, 1.0, 1.0, M, rng_uniform, &rng, xyz2, vel2, work), VB_OK);
+        assert_memory_equal(xyz, xyz2, sizeof xyz);
+        assert_memory_equal(vel, vel2, sizeof vel);
+        for (i = 0; i < M; ++i) {
+            VB_ASSERT_FINITE(xyz[3 * i + 2]);
+            VB_ASSERT_FINITE(vel[3 * i]);
+            assert_true(xyz[3 * i + 2] >= z_c[c]);
+            for (j = 0; j < i; ++j) {
+                double dx = xyz[3 * i] - xyz[3 * j], dy = xyz[3 * i + 1] - xyz[3 * j + 1], dz = xyz[3 * i + 2] - xyz[3 * j + 2];
+                if (dx * dx + dy * dy + dz * dz < 1.0) fail_msg("z_c = %g: grains %d and %d overlap", z_c[c], i, j);
+            }
+        }
+    }
+}
+
+/* d or g near DBL_MAX: an ok result holds only finite numbers. Where positions (z ~ 5 d, x up to 13.5 d)
+   overflow, invalid_argument (speeds, sqrt(T* g d) <= sqrt(T*) DBL_MAX, overflow only with them); where only an
+   intermediate product would (T* g with g = DBL_MAX: the speed itself is ~1e154), the result stands. */
+static void test_dem_overflow(void **state)
+{
+    enum { M = 50 };
+    static double xyz[3 * M], vel[3 * M];
+    static int work[2 * M];
+    vb_params p = vb_paper_params();
+    vb_result r;
+    vb_profile prof;
+    rng64 rng;
+    int i;
+    (void)state;
+    vb_profile_init(&prof, nodes, VB_MAX_STEPS);
+    assert_int_equal(vb_solve(&p, &r, &prof), VB_OK);
+    rng.s = 3;
+    assert_int_equal(vb_dem_init(&prof, &p, DBL_MAX / 4.0, 1.0, M, rng_uniform, &rng, xyz, vel, work),
+                     VB_ERR_INVALID_ARGUMENT);
+    rng.s = 3;
+    assert_int_equal(vb_dem_init(&prof, &p, 1.0, DBL_MAX, M, rng_uniform, &rng, xyz, vel, work), VB_OK);
+    for (i = 0; i < 3 * M; ++i) {
+        VB_ASSERT_FINITE(xyz[i]);
+        VB_ASSERT_FINITE(vel[i]);
+    }
+    rng.s = 3;
+    assert_int_equal(vb_dem_init(&prof, &p, DBL_MAX / 4.0, DBL_MAX, M, rng_uniform, &rng, xyz, vel, work),
+                     VB_ERR_INVALID_ARGUMENT);
+    rng.s = 3;
+    assert_int_equal(vb_dem_init(&prof, &p, 1e300, DBL_MAX, M, rng_uniform, &rng, xyz, vel, work), VB_OK); /* z ~ 1e301,
+                                                                                          speeds ~ 1e304 */
+    for (i = 0; i < 3 * M; ++i) {
+        VB_ASSERT_FINITE(xyz[i]);
+        VB_ASSERT_FINITE(vel[i]);
+    }
+    assert_int_equal(vb_dem_init(&prof, &p, HUGE_VAL, 1.0, M, rng_uniform, &rng, xyz, vel, work), VB_ERR_INVALID_ARGUMENT);
+    assert_int_equal(vb_dem_init(&prof, &p, NAN, 1.0, M, rng_uniform, &rng, xyz, vel, work), VB_ERR_INVALID_ARGUMENT);
+    assert_int_equal(vb_dem_init(&prof, &p, 1.0, NAN, M, rng_uniform, &rng, xyz, vel, work), VB_ERR_INVALID_ARGUMENT);
+}
+
 /* The new codes have names and messages (in the integrated header; the staged file has numbers only). */
 int main(void)
 {
@@ -538,6 +632,8 @@ int main(void)
         cmocka_unit_test(test_dem_1e5_profile_and_temperature),
         cmocka_unit_test(test_dem_1e5_knudsen_tail),
         cmocka_unit_test(test_dem_failures),
+        cmocka_unit_test(test_dem_any_height),
+        cmocka_unit_test(test_dem_overflow),
     };
     return cmocka_run_group_tests_name("embed", tests, NULL, NULL);
 }
