@@ -411,7 +411,7 @@ typedef struct vb_root {
 } vb_root;
 /* Find x in [a, b] with f(x) = 0. fa, fb: known end values, or NULL to evaluate them. Stops when the
    bracket is below 4 eps |x| + xtol, when |f| <= ftol, or once max_iter evaluations (counting those of the
-   end points) have been made. */
+   end points) have been made. a, b, xtol, ftol must be finite (else VB_ERR_INVALID_ARGUMENT). */
 VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double *fa, const double *fb,
                     double xtol, double ftol, int max_iter, vb_root *out);
 
@@ -454,8 +454,9 @@ typedef struct vb_ode_problem {
 typedef struct vb_ode_options {
     double rtol;                    /* relative tolerance (> 0) */
     double atol[VB_ODE_MAX_DIM];    /* absolute tolerance per component (>= 0) */
-    double h0;                      /* initial step, 0 = automatic (HINIT-style estimate) */
-    double hmax;                    /* 0 = t1 - t0 */
+    double h0;                      /* initial step, 0 = automatic (HINIT-style estimate); finite */
+    double hmax;                    /* 0 = t1 - t0; finite (a NaN or infinite rtol, atol, h0, hmax, t0 or t1:
+                                       VB_ERR_INVALID_ARGUMENT) */
     long max_steps;                 /* 0 = VB_MAX_STEPS */
 } vb_ode_options;
 
@@ -575,8 +576,8 @@ VB_API vb_physical vb_physical_default(void);
 VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p);
 /* The amplitude A0 of a sinusoidal base A0 sin(2 pi f t) with the same mean-square velocity as the
    triangle of V*: A0 = sqrt(2) V* sqrt(g d) / (2 pi f) (the inverse of vb_params_from_physical's map).
-   g = 0 means 9.81. NaN unless V > 0, freq > 0, d > 0, g >= 0 (all finite). Whether that base can
-   fluidize the bed at all is A0 (2 pi f)^2 > g, as vb_params_from_physical checks. */
+   g = 0 means 9.81. NaN unless V > 0, freq > 0, d > 0, g >= 0 (all finite), and where A0 overflows. Whether
+   that base can fluidize the bed at all is A0 (2 pi f)^2 > g, as vb_params_from_physical checks. */
 VB_API double vb_amplitude_from_V(double V, double freq, double d, double g);
 
 /* Whether physical inputs describe a vibrated bed anyone builds (docs/model.md section 11). SI only: with g
@@ -1958,7 +1959,7 @@ VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double
     memset(out, 0, sizeof *out);
     out->a = a;
     out->b = b;
-    if (!f || !vb__finite(a) || !vb__finite(b) || max_iter < 1) {
+    if (!f || !vb__finite(a) || !vb__finite(b) || !vb__finite(xtol) || !vb__finite(ftol) || max_iter < 1) {
         out->status = VB_ERR_INVALID_ARGUMENT;
         return out->status;
     }
@@ -2446,10 +2447,11 @@ static int vb__ode_check(const vb_ode_problem *prob, double t0, double t1, const
     rep->status = VB_ERR_INVALID_ARGUMENT;
     if (!prob || !opt || !y || prob->dim < 1 || prob->dim > VB_ODE_MAX_DIM || prob->n_events < 0 ||
         prob->n_events > VB_ODE_MAX_EVENTS || (prob->n_events > 0 && !prob->events) || !prob->rhs ||
-        !(t1 > t0) || !vb__finite(t0) || !vb__finite(t1) || !(opt->rtol > 0.0))
-        return rep->status;
+        !vb__finite(t0) || !vb__finite(t1) || !(t1 > t0) || !vb__finite(opt->rtol) || !(opt->rtol > 0.0) ||
+        !vb__finite(opt->h0) || !vb__finite(opt->hmax))
+        return rep->status; /* bit-level tests first: under -ffast-math a NaN may pass a comparison */
     for (i = 0; i < prob->dim; ++i) {
-        if (!(opt->atol[i] >= 0.0) || !vb__finite(opt->atol[i])) return rep->status;
+        if (!vb__finite(opt->atol[i]) || !(opt->atol[i] >= 0.0)) return rep->status;
         if (!vb__finite(y[i])) return rep->status = VB_ERR_NONFINITE;
     }
     return rep->status = VB_OK;
@@ -2936,13 +2938,15 @@ VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p)
 
 VB_API double vb_amplitude_from_V(double V, double freq, double d, double g)
 {
+    double A;
     if (!vb__finite(g)) return VB__NAN; /* before the test for 0 (see vb_params_from_physical) */
     if (g == 0.0) g = 9.81; /* as vb_physical */
-    if (!(V > 0.0) || !(freq > 0.0) || !(d > 0.0) || !(g > 0.0) || V > DBL_MAX || freq > DBL_MAX || d > DBL_MAX ||
-        g > DBL_MAX)
+    if (!vb__finite(V) || !vb__finite(freq) || !vb__finite(d) || !(V > 0.0) || !(freq > 0.0) || !(d > 0.0) ||
+        !(g > 0.0))
         return VB__NAN;
     /* V^2 = A0^2 omega^2 / 2 (vb_params_from_physical), V = V* sqrt(g d), omega = 2 pi f */
-    return sqrt(2.0) * V * sqrt(g * d) / (2.0 * 3.14159265358979323846 * freq);
+    A = sqrt(2.0) * V * sqrt(g * d) / (2.0 * 3.14159265358979323846 * freq);
+    return vb__finite(A) ? A : VB__NAN; /* an amplitude beyond the doubles is no answer either */
 }
 
 /* vb_physical_assess's limits (SI). Each is far outside what laboratory vibrated beds use, so a value beyond
@@ -6311,8 +6315,8 @@ VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double targe
     memset(out, 0, sizeof *out);
     memset(&c, 0, sizeof c);
     memset(&w, 0, sizeof w);
-    if (!p || !out_params || (what != VB_TARGET_ZM && what != VB_TARGET_TM) || !(target > 0.0) ||
-        !(target <= DBL_MAX) || !(V_guess >= 0.0) || !(V_guess <= DBL_MAX)) {
+    if (!p || !out_params || (what != VB_TARGET_ZM && what != VB_TARGET_TM) || !vb__finite(target) ||
+        !(target > 0.0) || !vb__finite(V_guess) || !(V_guess >= 0.0)) { /* bit-level first: see vb_params_problem */
         st = VB_ERR_INVALID_ARGUMENT;
         goto fail;
     }
@@ -6638,7 +6642,7 @@ VB_API int vb_profile_sample_height(const vb_profile *prof, double u, double *z)
     *z = 0.0;
     st = vb__dem_cdf_init(prof, &cdf);
     if (st != VB_OK) return st;
-    if (!(u >= 0.0 && u <= 1.0)) return VB_ERR_INVALID_ARGUMENT;
+    if (!vb__finite(u) || !(u >= 0.0 && u <= 1.0)) return VB_ERR_INVALID_ARGUMENT;
     *z = vb__dem_height(prof, &cdf, u);
     return VB_OK;
 }
@@ -6697,7 +6701,7 @@ static int vb__dem_overlaps(const double *c, int k, const int *head, const int *
 static int vb__dem_uniform(vb_uniform01_fn f, void *rng, double *u)
 {
     *u = f(rng);
-    return (*u >= 0.0 && *u < 1.0) ? VB_OK : VB_ERR_INVALID_ARGUMENT;
+    return (vb__finite(*u) && *u >= 0.0 && *u < 1.0) ? VB_OK : VB_ERR_INVALID_ARGUMENT;
 }
 
 /* Place particle k (units of d): height, horizontal position without overlap, velocities. */

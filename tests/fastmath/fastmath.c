@@ -30,6 +30,32 @@ static void status_is(const char *what, int got, int want)
     }
 }
 
+/* a small linear congruential generator in [0, 1) for vb_dem_init */
+static double fm_uniform(void *user)
+{
+    unsigned long *s = (unsigned long *)user;
+    *s = (*s * 1103515245UL + 12345UL) & 0x7fffffffUL;
+    return (double)*s / 2147483648.0;
+}
+
+/* a generator that returns the bad value it is given */
+static double fm_bad_uniform(void *user) { return *(const double *)user; }
+
+static double fm_line(void *user, double x, int *fail)
+{
+    (void)user;
+    (void)fail;
+    return x - 0.5;
+}
+
+static int fm_decay(void *user, double t, const double *y, double *dydt)
+{
+    (void)user;
+    (void)t;
+    dydt[0] = -y[0];
+    return 0;
+}
+
 int main(void)
 {
     static const double V[3] = {0.740, 1.142, 1.544};
@@ -76,6 +102,84 @@ int main(void)
                 snprintf(what, sizeof what, "%s = %s", names[k], j == 0 ? "NaN" : (j == 1 ? "inf" : "-inf"));
                 status_is(what, vb_solve(&p, &r, NULL), VB_ERR_INVALID_ARGUMENT);
             }
+    }
+    /* every public entry point with a checked double refuses NaN and both infinities */
+    {
+        static vb_profile_node nodes[VB_MAX_STEPS];
+        static double xyz[3 * 4], vel[3 * 4];
+        static int work[2 * 4];
+        vb_profile prof;
+        vb_params q;
+        vb_result rr;
+        vb_ode_problem op;
+        vb_ode_options oo;
+        vb_ode_report rep;
+        vb_root root;
+        unsigned long seed = 1;
+        int k;
+        p = vb_params_default();
+        vb_profile_init(&prof, nodes, VB_MAX_STEPS);
+        status_is("the profile for the checks", vb_solve(&p, &r, &prof), VB_OK);
+        for (k = 0; k < 3; ++k) {
+            double bad = k == 0 ? nan_ : (k == 1 ? inf_ : -inf_), z = 0.0, y1[1] = {1.0}, ie = 0.0;
+            char what[96];
+            const char *name = k == 0 ? "NaN" : (k == 1 ? "inf" : "-inf");
+#define FM_CHECK(call, label)                                                                                   \
+    do {                                                                                                        \
+        snprintf(what, sizeof what, "%s = %s", label, name);                                                     \
+        status_is(what, call, VB_ERR_INVALID_ARGUMENT);                                                          \
+    } while (0)
+            FM_CHECK(vb_dem_init(&prof, &p, bad, 1.0, 4, fm_uniform, &seed, xyz, vel, work), "vb_dem_init d");
+            FM_CHECK(vb_dem_init(&prof, &p, 1.0, bad, 4, fm_uniform, &seed, xyz, vel, work), "vb_dem_init g");
+            FM_CHECK(vb_dem_init(&prof, &p, 1.0, 1.0, 4, fm_bad_uniform, &bad, xyz, vel, work),
+                     "vb_dem_init random number");
+            FM_CHECK(vb_profile_sample_height(&prof, bad, &z), "vb_profile_sample_height u");
+            FM_CHECK(vb_solve_target(&p, VB_TARGET_ZM, bad, 0.0, &q, &rr), "vb_solve_target target");
+            FM_CHECK(vb_solve_target(&p, VB_TARGET_ZM, 4.0, bad, &q, &rr), "vb_solve_target V_guess");
+            FM_CHECK(vb_energy_input_eval(VB_INPUT_WARR_HUNTLEY, bad, 1.0, 0.91, &ie), "vb_energy_input_eval T");
+            FM_CHECK(vb_energy_input_eval(VB_INPUT_WARR_HUNTLEY, 1.0, bad, 0.91, &ie), "vb_energy_input_eval V");
+            FM_CHECK(vb_energy_input_eval(VB_INPUT_WARR_HUNTLEY, 1.0, 1.0, bad, &ie), "vb_energy_input_eval e_b");
+            FM_CHECK(vb_brent(fm_line, NULL, 0.0, 1.0, NULL, NULL, bad, 0.0, 50, &root), "vb_brent xtol");
+            FM_CHECK(vb_brent(fm_line, NULL, 0.0, 1.0, NULL, NULL, 1e-12, bad, 50, &root), "vb_brent ftol");
+            FM_CHECK(vb_brent(fm_line, NULL, bad, 1.0, NULL, NULL, 1e-12, 0.0, 50, &root), "vb_brent a");
+            memset(&op, 0, sizeof op);
+            op.dim = 1;
+            op.rhs = fm_decay;
+            memset(&oo, 0, sizeof oo);
+            oo.rtol = 1e-8;
+            oo.atol[0] = 1e-12;
+            oo.rtol = bad;
+            FM_CHECK(vb_dopri5(&op, 0.0, 1.0, y1, &oo, &rep), "vb_dopri5 rtol");
+            FM_CHECK(vb_dop853(&op, 0.0, 1.0, y1, &oo, &rep), "vb_dop853 rtol");
+            oo.rtol = 1e-8;
+            oo.h0 = bad;
+            FM_CHECK(vb_dopri5(&op, 0.0, 1.0, y1, &oo, &rep), "vb_dopri5 h0");
+            FM_CHECK(vb_dop853(&op, 0.0, 1.0, y1, &oo, &rep), "vb_dop853 h0");
+            oo.h0 = 0.0;
+            oo.hmax = bad;
+            FM_CHECK(vb_dopri5(&op, 0.0, 1.0, y1, &oo, &rep), "vb_dopri5 hmax");
+            FM_CHECK(vb_dop853(&op, 0.0, 1.0, y1, &oo, &rep), "vb_dop853 hmax");
+            oo.hmax = 0.0;
+            oo.atol[0] = bad;
+            FM_CHECK(vb_dopri5(&op, 0.0, 1.0, y1, &oo, &rep), "vb_dopri5 atol");
+            FM_CHECK(vb_dop853(&op, 1.0, bad, y1, &oo, &rep), "vb_dop853 t1");
+            q = vb_params_default();
+            q.e_b = bad;
+            FM_CHECK(vb_solve(&q, &rr, NULL), "vb_solve e_b");
+            q = vb_params_default();
+            q.e_w = bad;
+            FM_CHECK(vb_solve(&q, &rr, NULL), "vb_solve e_w");
+            q = vb_params_default();
+            q.e_lid = bad;
+            FM_CHECK(vb_solve(&q, &rr, NULL), "vb_solve e_lid");
+            q = vb_params_default();
+            q.guess_eta0 = bad; /* a warm start that is no number: ignored (a cold solve), never a NaN result */
+            q.guess_T0 = 4.0;
+            status_is("vb_solve with a non-finite warm start", vb_solve(&q, &rr, NULL), VB_OK);
+            close_to("... its z_m*, as cold", rr.zm, zm_open[1], 1e-7);
+#undef FM_CHECK
+        }
+        status_is("vb_profile_sample_height at u = 0.5 still works", vb_profile_sample_height(&prof, 0.5, &r.zm), VB_OK);
     }
     printf("fastmath: %s (%s)\n", failures ? "FAILED" : "passed", __VERSION__);
     return failures != 0;
