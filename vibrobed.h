@@ -3671,6 +3671,13 @@ static int vb__shoot_with(const vb_model *m, double rtol, int use853, double ito
            T*'s true zero as the floor */
         if (st == VB_OK && rep.event == 0 && ctx.T_floor > T_zero &&
             !(-m->flux_coeff * sqrt(y[VB_T]) * y[VB_DT] > VB__COLLAPSE_FLUX * J0)) {
+            /* the shot goes on with what is left of its VB_MAX_STEPS: one cap per shot, so its work (and its
+               profile's nodes) stays within the documented bounds */
+            opt.max_steps = VB_MAX_STEPS - (out->n_steps + out->n_rejected);
+            if (opt.max_steps < 1) {
+                st = VB_ERR_TOO_MANY_STEPS;
+                break;
+            }
             ctx.T_floor = T_zero;
             z0 = rep.t;
             continue;

@@ -34,9 +34,15 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* the documented work caps, plus the final recorded shot (see tests/test_hard_cases.c) */
+/* the documented work caps, plus the final recorded shot (derived in tests/test_hard_cases.c): a shot's
+   right-hand sides are 2 per integration, at most two integrations, and per attempted step (VB_MAX_STEPS per
+   shot) 6 for DOPRI5, 15 for DOP853 (11 stages, f at the end, 3 dense-output stages); auto runs DOP853 on its
+   tighter shots */
 #define CAP_SHOTS (VB_MAX_SHOTS + 2L)
-#define CAP_RHS (VB_MAX_RHS + 2L * 7L * VB_MAX_STEPS)
+#define SHOT_RHS_DOPRI5 (6L * VB_MAX_STEPS + 4L)
+#define SHOT_RHS_DOP853 (15L * VB_MAX_STEPS + 4L)
+static long shot_rhs(const vb_params *p) { return p->integrator == VB_INTEGRATOR_DOPRI5 ? SHOT_RHS_DOPRI5 : SHOT_RHS_DOP853; }
+static long cap_rhs(const vb_params *p) { return VB_MAX_RHS + 2L * shot_rhs(p); }
 
 static void print_context(void);
 #define CHECK(cond, ...)                                                                                        \
@@ -122,10 +128,10 @@ static int all_finite_result(const vb_result *r)
 static void print_params(const vb_params *p)
 {
     fprintf(stderr, "  N %.17g R %.17g V %.17g e %.17g e_w %.17g e_b %.17g flux %d input %d eos %d z_top %.17g rtol %.17g "
-            "guess %.17g %.17g jac %.17g %.17g %.17g %.17g top %d second_check %d lid %d\n",
+            "guess %.17g %.17g jac %.17g %.17g %.17g %.17g top %d second_check %d lid %d integrator %d\n",
             p->N, p->R, p->V, p->e, p->e_w, p->e_b, (int)p->flux, (int)p->input, (int)p->eos, p->z_top, p->rtol,
             p->guess_eta0, p->guess_T0, p->guess_jac[0][0], p->guess_jac[0][1], p->guess_jac[1][0], p->guess_jac[1][1],
-            (int)p->top, (int)p->second_check, p->lid);
+            (int)p->top, (int)p->second_check, p->lid, (int)p->integrator);
 }
 
 static vb_profile_node g_nodes[VB_MAX_STEPS];
@@ -176,6 +182,7 @@ static void fuzz_solve_params(reader *rd)
     }
     use_prof = rd_u8(rd);
     cap = use_prof & 0x80 ? (int)(rd_u16(rd) % 300) : VB_MAX_STEPS; /* small buffers: profile_capacity */
+    p.integrator = (vb_integrator)rd_enum(rd, 3); /* last: an input that ends before it keeps auto */
 
     g_cur = &p;
     problem = vb_params_problem(&p);
@@ -192,9 +199,12 @@ static void fuzz_solve_params(reader *rd)
             int sst = vb_shoot(&m, p.guess_eta0 != 0.0 ? p.guess_eta0 : 0.09, p.guess_T0 != 0.0 ? p.guess_T0 : 4.5,
                                &sh, NULL);
             CHECK(valid_status(sst) && sst == sh.status, "vb_shoot status %d / %d", sst, sh.status);
+            CHECK(sh.n_rhs >= 0 && sh.n_rhs <= shot_rhs(&p), "shot n_rhs %ld, cap %ld (integrator %d)", sh.n_rhs,
+                  shot_rhs(&p), (int)p.integrator);
             if (sst == VB_OK) {
                 CHECK(sh.outcome >= VB_SHOT_REACHED_TOP && sh.outcome <= VB_SHOT_COLLAPSED_ETA, "outcome %d", sh.outcome);
-                CHECK(sh.n_steps <= VB_MAX_STEPS, "shot steps %ld", sh.n_steps);
+                CHECK(sh.n_steps + sh.n_rejected <= VB_MAX_STEPS, "shot steps %ld + rejected %ld", sh.n_steps,
+                      sh.n_rejected);
             }
         }
         if (mst != VB_OK || !cheap_bed(&p)) {
@@ -210,7 +220,9 @@ static void fuzz_solve_params(reader *rd)
     CHECK(st == r.status, "returned %d, r.status %d", st, r.status);
     CHECK(st != VB_ERR_INVALID_ARGUMENT, "valid params gave invalid_argument");
     CHECK(r.work.n_shots >= 0 && r.work.n_shots <= CAP_SHOTS, "n_shots %ld (status %s)", r.work.n_shots, vb_status_name(st));
-    CHECK(r.work.n_rhs >= 0 && r.work.n_rhs <= CAP_RHS, "n_rhs %ld (status %s)", r.work.n_rhs, vb_status_name(st));
+    CHECK(r.work.n_rhs >= 0 && r.work.n_rhs <= cap_rhs(&p), "n_rhs %ld, cap %ld (status %s)", r.work.n_rhs, cap_rhs(&p),
+          vb_status_name(st));
+    CHECK(r.n_rhs_last >= 0 && r.n_rhs_last <= shot_rhs(&p), "final shot n_rhs %ld, cap %ld", r.n_rhs_last, shot_rhs(&p));
     CHECK(all_finite_result(&r), "a returned double is not finite (status %s)", vb_status_name(st));
     if (st == VB_OK) {
         double tol = fmax(p.rtol == 0.0 ? 1e-8 : p.rtol, 1e-10);

@@ -8,11 +8,16 @@
    (vb_model_dissipation depends on eta and T* only, so the profile's eta and T* suffice). Every error is
    checked too (check_error): the documented status, zeroed physical fields, finite everything.
 
-   Bounded work: the documented caps. A shot takes at most VB_MAX_STEPS steps; a solve asks for work before
-   every residual evaluation and stops at VB_MAX_SHOTS shots or VB_MAX_RHS right-hand sides (work_limit),
-   and its final recorded shot may add one more. So on every solve, success or not:
-       n_shots <= CAP_SHOTS = VB_MAX_SHOTS + 2,  n_rhs <= CAP_RHS = VB_MAX_RHS + 2 shots of 7 VB_MAX_STEPS,
-       n_steps_last <= VB_MAX_STEPS.
+   Bounded work: the documented caps. A shot takes at most VB_MAX_STEPS steps (accepted and rejected, its
+   restart below T*'s first floor included); a solve asks for work before every residual evaluation and stops at
+   VB_MAX_SHOTS shots or VB_MAX_RHS right-hand sides (work_limit), and its final recorded shot may add one more.
+   A shot's right-hand sides, from the integrators' code: 2 per integration (f at the start, the first step's
+   Euler probe), at most two integrations (the restart), and per attempted step DOPRI5 6 (stages 2..7, FSAL),
+   DOP853 15 (stages 2..12, f at the step's end once accepted, and the 3 dense-output stages a shot always
+   needs: its events and profile read the dense output). So on every solve, success or not:
+       n_shots <= CAP_SHOTS = VB_MAX_SHOTS + 2,  n_rhs <= cap_rhs(integrator) = VB_MAX_RHS + 2 shot_rhs,
+       shot_rhs = 6 VB_MAX_STEPS + 4 (DOPRI5) or 15 VB_MAX_STEPS + 4 (DOP853, and auto, whose tighter shots
+       run DOP853), n_steps_last <= VB_MAX_STEPS.
 
    Where the library's answer is checked against the model rather than against itself (the capacity, the
    two solutions near the peak of N, the narrow cell), the reference is computed here from vb_shoot alone:
@@ -24,7 +29,15 @@
 #include <string.h>
 
 #define CAP_SHOTS (VB_MAX_SHOTS + 2L)
-#define CAP_RHS (VB_MAX_RHS + 2L * 7L * VB_MAX_STEPS)
+#define SHOT_RHS_DOPRI5 (6L * VB_MAX_STEPS + 4L)
+#define SHOT_RHS_DOP853 (15L * VB_MAX_STEPS + 4L)
+
+/* one shot's cap on n_rhs for p's integrator (p NULL: the default, auto), and the solve's */
+static long shot_rhs(const vb_params *p)
+{
+    return p && p->integrator == VB_INTEGRATOR_DOPRI5 ? SHOT_RHS_DOPRI5 : SHOT_RHS_DOP853;
+}
+static long cap_rhs(const vb_params *p) { return VB_MAX_RHS + 2L * shot_rhs(p); }
 
 static vb_profile_node nodes[VB_MAX_STEPS];
 
@@ -49,26 +62,28 @@ static void check_all_finite(const vb_result *r, const char *what)
         if (!isfinite(v[i])) fail_msg("%s: vb_result.%s = %g (status %s)", what, names[i], v[i], vb_status_name(r->status));
 }
 
-static void check_work(const vb_result *r, const char *what)
+static void check_work(const vb_params *p, const vb_result *r, const char *what)
 {
     if (!(r->work.n_shots >= 0 && r->work.n_shots <= CAP_SHOTS))
         fail_msg("%s: n_shots = %ld exceeds the cap %ld (status %s)", what, r->work.n_shots, CAP_SHOTS,
                  vb_status_name(r->status));
-    if (!(r->work.n_rhs >= 0 && r->work.n_rhs <= CAP_RHS))
-        fail_msg("%s: n_rhs = %ld exceeds the cap %ld (status %s)", what, r->work.n_rhs, CAP_RHS,
+    if (!(r->work.n_rhs >= 0 && r->work.n_rhs <= cap_rhs(p)))
+        fail_msg("%s: n_rhs = %ld exceeds the cap %ld (status %s)", what, r->work.n_rhs, cap_rhs(p),
                  vb_status_name(r->status));
+    if (!(r->n_rhs_last >= 0 && r->n_rhs_last <= shot_rhs(p)))
+        fail_msg("%s: the final shot's n_rhs = %ld exceeds one shot's cap %ld", what, r->n_rhs_last, shot_rhs(p));
     if (!(r->n_steps_last >= 0 && r->n_steps_last <= VB_MAX_STEPS))
         fail_msg("%s: n_steps_last = %ld exceeds VB_MAX_STEPS", what, r->n_steps_last);
 }
 
-static void check_error(const vb_result *r, int st, int expected, const char *what)
+static void check_error(const vb_params *p, const vb_result *r, int st, int expected, const char *what)
 {
     if (st != expected)
         fail_msg("%s: status %s (%d), expected %s (%d)", what, vb_status_name(st), st, vb_status_name(expected),
                  expected);
     assert_int_equal(r->status, expected);
     check_all_finite(r, what);
-    check_work(r, what);
+    check_work(p, r, what);
     /* never a half-written answer */
     VB_ASSERT_CLOSE(r->eta0, 0.0, 0, 0, "error: physical fields zero");
     VB_ASSERT_CLOSE(r->T0, 0.0, 0, 0, "error: physical fields zero");
@@ -155,7 +170,7 @@ static void check_solution(const vb_params *p, const vb_result *r, int st, const
     if (st != VB_OK) fail_msg("%s: status %s (%d), expected ok", what, vb_status_name(st), st);
     assert_int_equal(r->status, VB_OK);
     check_all_finite(r, what);
-    check_work(r, what);
+    check_work(p, r, what);
     if (!(r->eta0 > 0.0 && r->eta0 < 0.25 && r->T0 > 0.0 && r->J0 > 0.0))
         fail_msg("%s: eta0 = %g, T0 = %g, J0 = %g out of range", what, r->eta0, r->T0, r->J0);
     if (!(fabs(r->flux_residual) <= tol))
@@ -219,7 +234,7 @@ static void expect_error(const vb_params *p, int expected, const char *what)
 {
     vb_result r;
     int st = solve(p, &r, NULL);
-    check_error(&r, st, expected, what);
+    check_error(p, &r, st, expected, what);
 }
 
 /* ------------------------------------------------------------------------------------------------
@@ -323,7 +338,7 @@ static void test_dense_capacity_bisection(void **state)
     for (i = 0; i < 40 && hi - lo > 1e-6 * hi; ++i) {
         p.N = 0.5 * (lo + hi);
         st = solve(&p, &r, NULL);
-        check_work(&r, "capacity bisection");
+        check_work(&p, &r, "capacity bisection");
         if (st == VB_OK) lo = p.N;
         else if (st == VB_ERR_TOO_DENSE) hi = p.N;
         else fail_msg("N = %.10g (V* 1.142): status %s, expected ok or too_dense", p.N, vb_status_name(st));
@@ -732,7 +747,7 @@ static void isothermal_case(vb_energy_input in, const char *name)
                  "is the isothermal bed T* = %.9f, eta0 = %.9f, z_m* = %.7f",
                  name, vb_status_name(st), r.work.n_shots, Tc, eta0, s1 / s0);
     check_all_finite(&r, name);
-    check_work(&r, name);
+    check_work(&p, &r, name);
     VB_ASSERT_CLOSE(r.T0, Tc, 1e-7, 0, "T0* = T_c where I_e* = 0 (10 rtol)");
     VB_ASSERT_CLOSE(r.eta0, eta0, 1e-7, 0, "eta0 of the analytic isothermal bed holding N");
     VB_ASSERT_CLOSE(r.Tm, Tc, 1e-7, 0, "T_m* = T_c");
@@ -1011,7 +1026,7 @@ static void test_edge_quick_certified_refusals(void **state)
         vb_params p = fourier_cell(Ns[i]);
         vb_result r;
         int st = solve(&p, &r, NULL);
-        check_error(&r, st, VB_ERR_TOO_DENSE, "Fourier cell above its capacity");
+        check_error(&p, &r, st, VB_ERR_TOO_DENSE, "Fourier cell above its capacity");
         if (!(r.N_max > 400.0 && r.N_max < Ns[i])) fail_msg("N = %g: N_max %g", Ns[i], r.N_max);
         if (!(r.fold_eta0 > 0.0 && r.fold_eta0 < 0.25 && r.fold_T0 > 0.0)) fail_msg("N = %g: no fold state", Ns[i]);
         if (i == 0) cap = r.N_max;
@@ -1038,7 +1053,7 @@ static void test_edge_capacity_against_bisection(void **state)
     (void)state;
     p.N = hi;
     st = solve(&p, &r, NULL);
-    check_error(&r, st, VB_ERR_TOO_DENSE, "N = 1600");
+    check_error(&p, &r, st, VB_ERR_TOO_DENSE, "N = 1600");
     cap = r.N_max;
     for (i = 0; i < 20; ++i) {
         p.N = 0.5 * (lo + hi);
@@ -1085,7 +1100,7 @@ static void test_edge_extreme_inputs(void **state)
               st == VB_ERR_WORK_LIMIT))
             fail_msg("V* %g N %g R* %g: status %s", p.V, p.N, p.R, vb_status_name(st));
         if (st == VB_OK) check_solution(&p, &r, st, NULL, "an extreme bed");
-        else check_error(&r, st, st, "an extreme bed");
+        else check_error(&p, &r, st, st, "an extreme bed");
         print_message("  V* %g N %g R* %g: %s, %ld shots\n", p.V, p.N, p.R, vb_status_name(st), r.work.n_shots);
     }
     {
