@@ -8,7 +8,12 @@
      - no crash, no sanitizer report;
      - the exit code is 0, 1 or 2; a non-zero exit prints nothing on stdout and one {"status":...,"error":...}
        line on stderr;
-     - exit 0 prints what the command promises (its usage when --help or -h appears anywhere, a JSON line with "status":"ok", the profile's "z,eta,T" CSV
+     - help, as the CLI's dispatcher decides it (expected_help): -h or --help as the first argument prints the
+       summary whatever follows (more -h, --help, anything); help alone the summary, help --man the manual, help
+       COMMAND that command's usage, help with anything else an error; --version the version line whatever
+       follows; a known command with -h or --help anywhere after it (even as an option's value) its own usage,
+       before its options are parsed; an unknown command an error, -h or not. Help exits 0;
+     - exit 0 prints what the command promises (a JSON line with "status":"ok", the profile's "z,eta,T" CSV
        header after its "# " comment lines, the scaling grid's CSV) and no NaN or infinity anywhere; for
        solve, both residuals are within
        max(rtol, 1e-10), rtol as the JSON reports it (the flux residual is exempt for e = e_w = 1, where
@@ -148,6 +153,37 @@ static char *raw_string(reader *r, char *buf)
     return buf;
 }
 
+static const char *const CLI_COMMANDS[] = {"solve", "profile", "target", "init", "scaling", "ie"};
+
+static int is_cli_command(const char *s)
+{
+    size_t i;
+    for (i = 0; i < sizeof CLI_COMMANDS / sizeof CLI_COMMANDS[0]; ++i)
+        if (strcmp(s, CLI_COMMANDS[i]) == 0) return 1;
+    return 0;
+}
+
+static int is_help_flag(const char *s) { return strcmp(s, "-h") == 0 || strcmp(s, "--help") == 0; }
+
+/* What the CLI's dispatcher prints for argv before any command runs (examples/vibrobed_cli.c, dispatch). */
+enum { H_NONE, H_SUMMARY, H_COMMAND, H_MAN, H_VERSION, H_ERROR };
+static int expected_help(int argc, char **argv)
+{
+    int i;
+    if (argc < 2) return H_ERROR;
+    if (is_help_flag(argv[1])) return H_SUMMARY; /* whatever follows, more -h included */
+    if (strcmp(argv[1], "help") == 0) {
+        if (argc == 2) return H_SUMMARY;
+        if (strcmp(argv[2], "--man") == 0) return H_MAN;
+        return is_cli_command(argv[2]) ? H_COMMAND : H_ERROR;
+    }
+    if (strcmp(argv[1], "--version") == 0) return H_VERSION; /* a later -h is not looked at */
+    if (!is_cli_command(argv[1])) return H_ERROR;            /* nor after an unknown command */
+    for (i = 2; i < argc; ++i)
+        if (is_help_flag(argv[i])) return H_COMMAND;
+    return H_NONE;
+}
+
 /* the JSON number after "key": in the output, or NAN */
 static double json_number(const char *key)
 {
@@ -262,6 +298,25 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     g_out[got > 0 ? got : 0] = '\0';
 
     CHECK(rc == 0 || rc == 1 || rc == 2, "exit code %d", rc);
+    {
+        int h = expected_help(argc, argv);
+        char usage[64];
+        const char *name = argc > 2 && strcmp(argv[1], "help") == 0 ? argv[2] : argc > 1 ? argv[1] : "";
+        snprintf(usage, sizeof usage, "Usage: vibrobed %s ", name);
+        CHECK(h == H_NONE || (h == H_ERROR) == (rc != 0), "dispatcher: expected %s, exit %d",
+              h == H_ERROR ? "an error" : "help or the version (exit 0)", rc);
+        if (h == H_SUMMARY)
+            CHECK(strncmp(g_out, "vibrobed ", 9) == 0 && strstr(g_out, "\nUsage: vibrobed COMMAND [options]\n") != NULL &&
+                      strstr(g_out, "Usage: vibrobed solve ") == NULL,
+                  "the summary (a title, then Usage: vibrobed COMMAND), not a command's usage");
+        if (h == H_COMMAND) CHECK(strncmp(g_out, usage, strlen(usage)) == 0, "the usage of %s", name);
+        if (h == H_MAN) CHECK(strncmp(g_out, ".\\\" ", 4) == 0, "the manual page (roff)");
+        if (h == H_VERSION) {
+            static const char version[] = "{\"status\":\"ok\",\"version\":\"";
+            CHECK(strncmp(g_out, version, sizeof version - 1) == 0, "the version line");
+        }
+        if (h == H_SUMMARY || h == H_COMMAND || h == H_MAN) return 0;
+    }
     if (rc != 0) { /* nothing on stdout; the error is one JSON line on stderr */
         size_t len = strlen(g_errout);
         while (len > 0 && g_errout[len - 1] == '\n') g_errout[--len] = '\0';
@@ -270,17 +325,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                   strchr(g_errout, '\n') == NULL,
               "error line on stderr: %.300s", g_errout);
         return 0;
-    }
-    {
-        int i, help = 0;
-        for (i = 2; i < argc; ++i) help |= strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0;
-        if (help) { /* --help anywhere after the command (even as an option's value) asks for its help; a
-                       global -h, --help or help as the command prints the summary, which opens with a title */
-            int global = strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "help") == 0;
-            CHECK(strncmp(g_out, "Usage: vibrobed ", 16) == 0 || (global && strstr(g_out, "\nUsage: vibrobed COMMAND")),
-                  "help requested: the command's usage");
-            return 0;
-        }
     }
     CHECK(!has_nonfinite_token(g_out), "NaN or infinity in the output of a successful command");
     if (argc >= 2 && strcmp(argv[1], "solve") == 0) {
