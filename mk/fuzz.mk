@@ -4,12 +4,18 @@
 #
 #   make fuzz        FUZZ_SOLVE_RUNS (1e6) executions of fuzz_solve, then FUZZ_CLI_RUNS (1e5) of fuzz_cli,
 #                    each in FUZZ_JOBS (2) parallel processes (libFuzzer -fork); stops at the first finding
-#   make fuzz-short  the CI-sized run: FUZZ_SHORT_SECONDS (20) seconds per target (a slow
-#                    input can overrun it by a few seconds), < 60 s in all
+#   make fuzz-short  the CI-sized run, the same on every run: one process per target, libFuzzer's -seed=FUZZ_SEED (1),
+#                    a fixed number of executions (FUZZ_SHORT_SOLVE_RUNS 12000, FUZZ_SHORT_CLI_RUNS 20000: about 20 s
+#                    each on a 2-core AMD EPYC, 40-50 s in all), starting from the seed corpus kept in the repository
+#                    (fuzz/corpus/<target>, written by fuzz/corpus/make_seeds.py), copied to a scratch directory
+#                    ($(BUILD)/fuzz/corpus-short/<target>, emptied first). No wall-clock limit: how much is fuzzed
+#                    does not depend on the machine's speed or load (under load it takes longer), and FUZZ_TIMEOUT
+#                    per input is far beyond any input's cost. Runs are not bit-identical (the CLI prints its own
+#                    timings, which feed libFuzzer's coverage), but seeds 1-5 all pass. Try others with FUZZ_SEED=n.
 #
-# `make fuzz` corpora persist in $(BUILD)/fuzz/corpus/<target> (fuzz-short starts from an empty one); findings (crash-*, timeout-*, oom-*; slow-unit-* are kept
-# but are not findings: a bed near its capacity may take the solver's whole work budget) land in
-# $(BUILD)/fuzz/artifacts/<target>/ (emptied at the start of each run) and fail the target. Reproduce one with ./$(BUILD)/fuzz/<target> <file>
+# `make fuzz` corpora persist in $(BUILD)/fuzz/corpus/<target>, seeded from fuzz/corpus/<target>. Findings (crash-*,
+# timeout-*, oom-*; slow-unit-* are kept but are not findings: a bed near its capacity may take the solver's whole
+# work budget) land in $(BUILD)/fuzz/artifacts/<target>/ (emptied at the start of each run) and fail the target. Reproduce one with ./$(BUILD)/fuzz/<target> <file>
 # (FUZZ_VERBOSE=1 prints fuzz_solve's parameters before each solve). Add FUZZ_ARGS=-ignore_crashes=1 to
 # keep going past findings and collect them all.
 FUZZ_CC            ?= clang
@@ -18,7 +24,9 @@ FUZZ_CFLAGS        := -std=c99 -Wall -Wextra -pedantic -O1 -g -I.
 FUZZ_SOLVE_RUNS    ?= 1000000
 FUZZ_CLI_RUNS      ?= 100000
 FUZZ_JOBS          ?= 2
-FUZZ_SHORT_SECONDS ?= 20
+FUZZ_SEED          ?= 1
+FUZZ_SHORT_SOLVE_RUNS ?= 12000
+FUZZ_SHORT_CLI_RUNS   ?= 20000
 FUZZ_TIMEOUT       ?= 30
 FUZZ_ARGS          ?=
 FUZZ_DIR           := $(BUILD)/fuzz
@@ -58,6 +66,7 @@ define fuzz_run
 endef
 
 fuzz: fuzz-build
+	@for t in fuzz_solve fuzz_cli; do mkdir -p $(FUZZ_DIR)/corpus/$$t && cp -n fuzz/corpus/$$t/* $(FUZZ_DIR)/corpus/$$t/; done
 	$(call fuzz_run,fuzz_solve,-fork=$(FUZZ_JOBS) -runs=$(FUZZ_SOLVE_RUNS),$(FUZZ_DIR)/corpus/fuzz_solve)
 	$(call fuzz_run,fuzz_cli,-fork=$(FUZZ_JOBS) -runs=$(FUZZ_CLI_RUNS),$(FUZZ_DIR)/corpus/fuzz_cli)
 
@@ -69,11 +78,13 @@ fuzz-short: fuzz-build
 	exit $$rc
 
 .PHONY: fuzz-short-solve fuzz-short-cli
-# a fresh corpus each time, so the run's length does not grow with what `make fuzz` has collected
+# the repository's seeds each time, so the run does not depend on what `make fuzz` has collected
 fuzz-short-solve: $(FUZZ_DIR)/fuzz_solve
-	@rm -rf $(FUZZ_DIR)/corpus-short/fuzz_solve
-	$(call fuzz_run,fuzz_solve,-max_total_time=$(FUZZ_SHORT_SECONDS),$(FUZZ_DIR)/corpus-short/fuzz_solve)
+	@rm -rf $(FUZZ_DIR)/corpus-short/fuzz_solve && mkdir -p $(FUZZ_DIR)/corpus-short/fuzz_solve
+	@cp fuzz/corpus/fuzz_solve/* $(FUZZ_DIR)/corpus-short/fuzz_solve/
+	$(call fuzz_run,fuzz_solve,-seed=$(FUZZ_SEED) -runs=$(FUZZ_SHORT_SOLVE_RUNS),$(FUZZ_DIR)/corpus-short/fuzz_solve)
 
 fuzz-short-cli: $(FUZZ_DIR)/fuzz_cli
-	@rm -rf $(FUZZ_DIR)/corpus-short/fuzz_cli
-	$(call fuzz_run,fuzz_cli,-max_total_time=$(FUZZ_SHORT_SECONDS),$(FUZZ_DIR)/corpus-short/fuzz_cli)
+	@rm -rf $(FUZZ_DIR)/corpus-short/fuzz_cli && mkdir -p $(FUZZ_DIR)/corpus-short/fuzz_cli
+	@cp fuzz/corpus/fuzz_cli/* $(FUZZ_DIR)/corpus-short/fuzz_cli/
+	$(call fuzz_run,fuzz_cli,-seed=$(FUZZ_SEED) -runs=$(FUZZ_SHORT_CLI_RUNS),$(FUZZ_DIR)/corpus-short/fuzz_cli)
