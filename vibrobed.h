@@ -143,7 +143,8 @@ extern "C" {
 #define VB_STATUS_LIST(X)                                                                                   \
     X(VB_OK, 0, "ok", "success")                                                                            \
     X(VB_ERR_INVALID_ARGUMENT, -1, "invalid_argument",                                                      \
-      "an input is out of range or not finite (vb_params_problem names the field and its range)")           \
+      "an input is out of range or not finite, or so large that a result overflows (vb_params_problem names " \
+      "the field and its range)")                                                                           \
     X(VB_ERR_NOT_FLUIDIZED, -2, "not_fluidized",                                                            \
       "the base cannot fluidize this bed: its energy input is not positive where the bed needs it (or its "  \
       "peak acceleration does not exceed g)")                                                               \
@@ -328,7 +329,8 @@ VB_API double vb_wh_delta_v2(double c, double V, double e_b);
 VB_API double vb_ie_warr_huntley(double T, double V, double e_b); /* exact closed form (erf, exp) */
 VB_API double vb_ie_richman(double T, double V, double e_b);
 VB_API double vb_ie_kumaran(double T, double V);
-/* Checked dispatcher: T > 0, V >= 0, e_b in (0, 1], all finite, else VB_ERR_INVALID_ARGUMENT. */
+/* Checked dispatcher: T > 0, V >= 0, e_b in (0, 1], all finite, else VB_ERR_INVALID_ARGUMENT; so too when
+   I_e* overflows (T*, V* beyond ~1e150: out of range like any input the result cannot hold). *ie = 0 then. */
 VB_API int vb_energy_input_eval(vb_energy_input input, double T, double V, double e_b, double *ie);
 VB_API double vb_base_flux(double eta0, double T0, double ie); /* J0* of (3.1) */
 
@@ -428,7 +430,7 @@ typedef struct vb_root {
 } vb_root;
 /* Find x in [a, b] with f(x) = 0. fa, fb: known end values, or NULL to evaluate them. Stops when the
    bracket is below 4 eps |x| + xtol, when |f| <= ftol, or once max_iter evaluations (counting those of the
-   end points) have been made. */
+   end points) have been made. a, b, xtol, ftol must be finite (else VB_ERR_INVALID_ARGUMENT). */
 VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double *fa, const double *fb,
                     double xtol, double ftol, int max_iter, vb_root *out);
 
@@ -471,8 +473,9 @@ typedef struct vb_ode_problem {
 typedef struct vb_ode_options {
     double rtol;                    /* relative tolerance (> 0) */
     double atol[VB_ODE_MAX_DIM];    /* absolute tolerance per component (>= 0) */
-    double h0;                      /* initial step, 0 = automatic (HINIT-style estimate) */
-    double hmax;                    /* 0 = t1 - t0 */
+    double h0;                      /* initial step, 0 = automatic (HINIT-style estimate); finite */
+    double hmax;                    /* 0 = t1 - t0; finite (a NaN or infinite rtol, atol, h0, hmax, t0 or t1:
+                                       VB_ERR_INVALID_ARGUMENT) */
     long max_steps;                 /* 0 = VB_MAX_STEPS */
 } vb_ode_options;
 
@@ -592,8 +595,8 @@ VB_API vb_physical vb_physical_default(void);
 VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p);
 /* The amplitude A0 of a sinusoidal base A0 sin(2 pi f t) with the same mean-square velocity as the
    triangle of V*: A0 = sqrt(2) V* sqrt(g d) / (2 pi f) (the inverse of vb_params_from_physical's map).
-   g = 0 means 9.81. NaN unless V > 0, freq > 0, d > 0, g >= 0 (all finite). Whether that base can
-   fluidize the bed at all is A0 (2 pi f)^2 > g, as vb_params_from_physical checks. */
+   g = 0 means 9.81. NaN unless V > 0, freq > 0, d > 0, g >= 0 (all finite), and where A0 overflows. Whether
+   that base can fluidize the bed at all is A0 (2 pi f)^2 > g, as vb_params_from_physical checks. */
 VB_API double vb_amplitude_from_V(double V, double freq, double d, double g);
 
 /* Whether physical inputs describe a vibrated bed anyone builds (docs/model.md section 11). SI only: with g
@@ -815,13 +818,18 @@ VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double targe
    ================================================================================================ */
 #ifndef VB_NO_STATS
 /* Log-log least-squares fit of z_m* and T_m* against N and V* over a solved grid: ln y = a + b ln N + c ln V.
-   Exponents with their standard errors, and the range of local slopes between grid neighbours. */
+   Exponents with their standard errors, and the range of local slopes between grid neighbours (N[i], N[i+1]
+   at the same V*, and V[j], V[j+1] at the same N, in the order given; both of a pair solved). A range can be
+   absent while the fit exists: no pair of neighbours along that axis solved (a failed row between two solved
+   ones, e.g. N = 350,3000,700 with 3000 too dense); n_N_pairs or n_V_pairs is then 0 and its lo, hi are 0. */
 typedef struct vb_scaling {
     double zm_N, zm_V, Tm_N, Tm_V;                 /* exponents */
     double err_zm_N, err_zm_V, err_Tm_N, err_Tm_V; /* standard errors of the fit */
     double zm_N_lo, zm_N_hi, zm_V_lo, zm_V_hi;     /* local slopes: smallest and largest */
     double Tm_N_lo, Tm_N_hi, Tm_V_lo, Tm_V_hi;
     int n_points;                                  /* grid points used (status ok) */
+    int n_N_pairs, n_V_pairs;                      /* neighbour pairs behind the *_N_* and *_V_* slope ranges
+                                                      (0: that range is absent, lo = hi = 0) */
 } vb_scaling;
 VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, const vb_result *grid, vb_scaling *out);
 #endif /* VB_NO_STATS */
@@ -856,6 +864,8 @@ VB_API int vb_profile_sample_height(const vb_profile *prof, double u, double *z)
    model's own bed; any M >= 1 samples the same distribution (it is the caller's business whether it fits).
    With a Knudsen top and no lid the tail has no upper end: size a simulation box from the heights
    returned (under a lid the tail, and every height, ends at the lid).
+   VB_ERR_INVALID_ARGUMENT also when d or g is so large (near DBL_MAX) that a position or a velocity overflows:
+   every value of an ok result is finite.
    Writing a file (e.g. LAMMPS data) is left to the caller: the library does no I/O. */
 VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, double g, int M,
                        vb_uniform01_fn uniform01, void *rng, double *xyz, double *vel, int *work);
@@ -2078,7 +2088,9 @@ VB_API int vb_energy_input_eval(vb_energy_input input, double T, double V, doubl
         !(e_b > 0.0) || !(e_b <= 1.0) || (int)input < 0 || (int)input > VB_INPUT_KUMARAN) /* the analytic laws */
         return VB_ERR_INVALID_ARGUMENT;
     *ie = vb__energy_input(input, NULL, T, V, e_b);
-    return vb__finite(*ie) ? VB_OK : VB_ERR_NONFINITE;
+    if (vb__finite(*ie)) return VB_OK;
+    *ie = 0.0;
+    return VB_ERR_INVALID_ARGUMENT;
 }
 
 VB_API double vb_base_flux(double eta0, double T0, double ie)
@@ -2101,7 +2113,7 @@ VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double
     memset(out, 0, sizeof *out);
     out->a = a;
     out->b = b;
-    if (!f || !vb__finite(a) || !vb__finite(b) || max_iter < 1) {
+    if (!f || !vb__finite(a) || !vb__finite(b) || !vb__finite(xtol) || !vb__finite(ftol) || max_iter < 1) {
         out->status = VB_ERR_INVALID_ARGUMENT;
         return out->status;
     }
@@ -2589,10 +2601,11 @@ static int vb__ode_check(const vb_ode_problem *prob, double t0, double t1, const
     rep->status = VB_ERR_INVALID_ARGUMENT;
     if (!prob || !opt || !y || prob->dim < 1 || prob->dim > VB_ODE_MAX_DIM || prob->n_events < 0 ||
         prob->n_events > VB_ODE_MAX_EVENTS || (prob->n_events > 0 && !prob->events) || !prob->rhs ||
-        !(t1 > t0) || !vb__finite(t0) || !vb__finite(t1) || !(opt->rtol > 0.0))
-        return rep->status;
+        !vb__finite(t0) || !vb__finite(t1) || !(t1 > t0) || !vb__finite(opt->rtol) || !(opt->rtol > 0.0) ||
+        !vb__finite(opt->h0) || !vb__finite(opt->hmax))
+        return rep->status; /* bit-level tests first: under -ffast-math a NaN may pass a comparison */
     for (i = 0; i < prob->dim; ++i) {
-        if (!(opt->atol[i] >= 0.0) || !vb__finite(opt->atol[i])) return rep->status;
+        if (!vb__finite(opt->atol[i]) || !(opt->atol[i] >= 0.0)) return rep->status;
         if (!vb__finite(y[i])) return rep->status = VB_ERR_NONFINITE;
     }
     return rep->status = VB_OK;
@@ -3079,13 +3092,15 @@ VB_API int vb_params_from_physical(const vb_physical *ph, vb_params *p)
 
 VB_API double vb_amplitude_from_V(double V, double freq, double d, double g)
 {
+    double A;
     if (!vb__finite(g)) return VB__NAN; /* before the test for 0 (see vb_params_from_physical) */
     if (g == 0.0) g = 9.81; /* as vb_physical */
-    if (!(V > 0.0) || !(freq > 0.0) || !(d > 0.0) || !(g > 0.0) || V > DBL_MAX || freq > DBL_MAX || d > DBL_MAX ||
-        g > DBL_MAX)
+    if (!vb__finite(V) || !vb__finite(freq) || !vb__finite(d) || !(V > 0.0) || !(freq > 0.0) || !(d > 0.0) ||
+        !(g > 0.0))
         return VB__NAN;
     /* V^2 = A0^2 omega^2 / 2 (vb_params_from_physical), V = V* sqrt(g d), omega = 2 pi f */
-    return sqrt(2.0) * V * sqrt(g * d) / (2.0 * 3.14159265358979323846 * freq);
+    A = sqrt(2.0) * V * sqrt(g * d) / (2.0 * 3.14159265358979323846 * freq);
+    return vb__finite(A) ? A : VB__NAN; /* an amplitude beyond the doubles is no answer either */
 }
 
 /* vb_physical_assess's limits (SI). Each is far outside what laboratory vibrated beds use, so a value beyond
@@ -3830,6 +3845,13 @@ static int vb__shoot_with(const vb_model *m, double rtol, int use853, double ito
            T*'s true zero as the floor */
         if (st == VB_OK && rep.event == 0 && ctx.T_floor > T_zero &&
             !(-m->flux_coeff * sqrt(y[VB_T]) * y[VB_DT] > VB__COLLAPSE_FLUX * J0)) {
+            /* the shot goes on with what is left of its VB_MAX_STEPS: one cap per shot, so its work (and its
+               profile's nodes) stays within the documented bounds */
+            opt.max_steps = VB_MAX_STEPS - (out->n_steps + out->n_rejected);
+            if (opt.max_steps < 1) {
+                st = VB_ERR_TOO_MANY_STEPS;
+                break;
+            }
             ctx.T_floor = T_zero;
             z0 = rep.t;
             continue;
@@ -6528,8 +6550,8 @@ VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double targe
     memset(out, 0, sizeof *out);
     memset(&c, 0, sizeof c);
     memset(&w, 0, sizeof w);
-    if (!p || !out_params || (what != VB_TARGET_ZM && what != VB_TARGET_TM) || !(target > 0.0) ||
-        !(target <= DBL_MAX) || !(V_guess >= 0.0) || !(V_guess <= DBL_MAX)) {
+    if (!p || !out_params || (what != VB_TARGET_ZM && what != VB_TARGET_TM) || !vb__finite(target) ||
+        !(target > 0.0) || !vb__finite(V_guess) || !(V_guess >= 0.0)) { /* bit-level first: see vb_params_problem */
         st = VB_ERR_INVALID_ARGUMENT;
         goto fail;
     }
@@ -6625,10 +6647,17 @@ static int vb__solve3(double A[3][3], double b[3], double x[3], double inv_diag[
     return VB_OK;
 }
 
-static void vb__slope_range(double s, double *lo, double *hi)
+/* a grid point the fit uses: solved, with positive finite z_m*, T_m* (their logarithms enter) */
+static int vb__fit_point(const vb_result *r)
 {
-    if (s < *lo) *lo = s;
-    if (s > *hi) *hi = s;
+    return r->status == VB_OK && r->zm > 0.0 && r->Tm > 0.0 && vb__finite(r->zm) && vb__finite(r->Tm);
+}
+
+/* the first slope of a range sets both ends (n: slopes so far), so an empty range stays 0, never infinite */
+static void vb__slope_range(double s, int n, double *lo, double *hi)
+{
+    if (n == 0 || s < *lo) *lo = s;
+    if (n == 0 || s > *hi) *hi = s;
 }
 
 VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, const vb_result *grid, vb_scaling *out)
@@ -6649,9 +6678,7 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
             const vb_result *r = &grid[i * nV + j];
             double row[3], lz, lt;
             int a, b;
-            if (r->status != VB_OK || !(r->zm > 0.0) || !(r->Tm > 0.0) || !vb__finite(r->zm) || !vb__finite(r->Tm))
-                continue;
-            if (!(N[i] > 0.0) || !(V[j] > 0.0)) continue;
+            if (!vb__fit_point(r)) continue;
             if (n == 0) { nmin = nmax = N[i]; vmin = vmax = V[j]; }
             nmin = vb__min(nmin, N[i]); nmax = vb__max(nmax, N[i]);
             vmin = vb__min(vmin, V[j]); vmax = vb__max(vmax, V[j]);
@@ -6675,9 +6702,7 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
         for (j = 0; j < nV; ++j) {
             const vb_result *r = &grid[i * nV + j];
             double dz, dt;
-            if (r->status != VB_OK || !(r->zm > 0.0) || !(r->Tm > 0.0) || !vb__finite(r->zm) || !vb__finite(r->Tm) ||
-                !(N[i] > 0.0) || !(V[j] > 0.0))
-                continue;
+            if (!vb__fit_point(r)) continue;
             dz = log(r->zm) - (xz[0] + xz[1] * log(N[i]) + xz[2] * log(V[j]));
             dt = log(r->Tm) - (xt[0] + xt[1] * log(N[i]) + xt[2] * log(V[j]));
             ssz += dz * dz;
@@ -6692,25 +6717,23 @@ VB_API int vb_scaling_fit(const double *N, int nN, const double *V, int nV, cons
     out->err_zm_V = sqrt(ssz / (n - 3) * inv[2]);
     out->err_Tm_N = sqrt(sst / (n - 3) * inv[1]);
     out->err_Tm_V = sqrt(sst / (n - 3) * inv[2]);
-    out->zm_N_lo = out->zm_V_lo = out->Tm_N_lo = out->Tm_V_lo = HUGE_VAL;
-    out->zm_N_hi = out->zm_V_hi = out->Tm_N_hi = out->Tm_V_hi = -HUGE_VAL;
     for (i = 0; i < nN; ++i)
         for (j = 0; j < nV; ++j) {
             const vb_result *r = &grid[i * nV + j];
-            if (r->status != VB_OK) continue;
+            if (!vb__fit_point(r)) continue;
             for (q = 0; q < 2; ++q) {
                 const vb_result *s2 = q == 0 ? (i + 1 < nN ? &grid[(i + 1) * nV + j] : NULL)
                                              : (j + 1 < nV ? &grid[i * nV + j + 1] : NULL);
                 double dl;
-                if (!s2 || s2->status != VB_OK) continue;
+                if (!s2 || !vb__fit_point(s2)) continue;
                 dl = q == 0 ? log(N[i + 1] / N[i]) : log(V[j + 1] / V[j]);
                 if (dl == 0.0) continue;
                 if (q == 0) {
-                    vb__slope_range(log(s2->zm / r->zm) / dl, &out->zm_N_lo, &out->zm_N_hi);
-                    vb__slope_range(log(s2->Tm / r->Tm) / dl, &out->Tm_N_lo, &out->Tm_N_hi);
+                    vb__slope_range(log(s2->zm / r->zm) / dl, out->n_N_pairs, &out->zm_N_lo, &out->zm_N_hi);
+                    vb__slope_range(log(s2->Tm / r->Tm) / dl, out->n_N_pairs++, &out->Tm_N_lo, &out->Tm_N_hi);
                 } else {
-                    vb__slope_range(log(s2->zm / r->zm) / dl, &out->zm_V_lo, &out->zm_V_hi);
-                    vb__slope_range(log(s2->Tm / r->Tm) / dl, &out->Tm_V_lo, &out->Tm_V_hi);
+                    vb__slope_range(log(s2->zm / r->zm) / dl, out->n_V_pairs, &out->zm_V_lo, &out->zm_V_hi);
+                    vb__slope_range(log(s2->Tm / r->Tm) / dl, out->n_V_pairs++, &out->Tm_V_lo, &out->Tm_V_hi);
                 }
             }
         }
@@ -6864,7 +6887,7 @@ VB_API int vb_profile_sample_height(const vb_profile *prof, double u, double *z)
     *z = 0.0;
     st = vb__dem_cdf_init(prof, &cdf);
     if (st != VB_OK) return st;
-    if (!(u >= 0.0 && u <= 1.0)) return VB_ERR_INVALID_ARGUMENT;
+    if (!vb__finite(u) || !(u >= 0.0 && u <= 1.0)) return VB_ERR_INVALID_ARGUMENT;
     *z = vb__dem_height(prof, &cdf, u);
     return VB_OK;
 }
@@ -6873,7 +6896,18 @@ VB_API int vb_profile_sample_height(const vb_profile *prof, double u, double *z)
    Placement. Internally in units of d, centres at (x, y, z* + 1/2); the hashed grid has cells of side 1,
    so any centre closer than 1 to a candidate lies in one of the 27 cells around the candidate's.
    ------------------------------------------------------------------------------------------------ */
-static long vb__dem_cell(double v) { return (long)floor(v); }
+/* The cell of a coordinate (units of d), folded into [0, VB__DEM_FOLD) in double before the conversion, so that
+   a height of any size (a Knudsen tail reaches beyond 1e9 d) converts without overflow, even to a 32-bit long.
+   Folding only merges far-apart cells into one bucket (the distance test decides); cells adjacent before the fold
+   stay adjacent modulo it (vb__dem_wrap). v must be finite. */
+#define VB__DEM_FOLD 1073741824L /* 2^30 */
+static long vb__dem_cell(double v)
+{
+    double c = fmod(floor(v), (double)VB__DEM_FOLD); /* exact: an integer-valued double modulo a power of 2 */
+    return (long)(c < 0.0 ? c + (double)VB__DEM_FOLD : c);
+}
+
+static long vb__dem_wrap(long c) { return c < 0 ? c + VB__DEM_FOLD : (c >= VB__DEM_FOLD ? c - VB__DEM_FOLD : c); }
 
 static int vb__dem_bucket(long ix, long iy, long iz, int M)
 {
@@ -6899,7 +6933,8 @@ static int vb__dem_overlaps(const double *c, int k, const int *head, const int *
         for (a = ix - 1; a <= ix + 1; ++a)
             for (b2 = iy - 1; b2 <= iy + 1; ++b2)
                 for (e = iz - 1; e <= iz + 1; ++e)
-                    for (j = head[vb__dem_bucket(a, b2, e, M)]; j >= 0; j = next[j]) {
+                    for (j = head[vb__dem_bucket(vb__dem_wrap(a), vb__dem_wrap(b2), vb__dem_wrap(e), M)]; j >= 0;
+                         j = next[j]) {
                         double dx = c[3 * j] - x, dy = c[3 * j + 1] - y, dz = c[3 * j + 2] - z;
                         if (dx * dx + dy * dy + dz * dz < 1.0) return 1;
                     }
@@ -6911,7 +6946,7 @@ static int vb__dem_overlaps(const double *c, int k, const int *head, const int *
 static int vb__dem_uniform(vb_uniform01_fn f, void *rng, double *u)
 {
     *u = f(rng);
-    return (*u >= 0.0 && *u < 1.0) ? VB_OK : VB_ERR_INVALID_ARGUMENT;
+    return (vb__finite(*u) && *u >= 0.0 && *u < 1.0) ? VB_OK : VB_ERR_INVALID_ARGUMENT;
 }
 
 /* Place particle k (units of d): height, horizontal position without overlap, velocities. */
@@ -6919,12 +6954,12 @@ static int vb__dem_place(const vb_profile *prof, const vb__dem_cdf *cdf, double 
                          vb_uniform01_fn uniform01, void *rng, double *xyz, double *vel, int *head, int *next)
 {
     const double two_pi = 6.28318530717958647692;
-    double u, zs, T = 0.0, x = 0.0, y = 0.0, zc, n[4];
+    double u, zs, T = 0.0, x = 0.0, y = 0.0, zc, n[4], sT;
     int tries, placed = 0, i, st;
     /* height from the profile, and the local temperature there */
     if ((st = vb__dem_uniform(uniform01, rng, &u)) != VB_OK) return st;
     zs = vb__dem_height(prof, cdf, u);
-    if (vb_profile_eval(prof, zs, NULL, &T) != VB_OK || !(T > 0.0)) return VB_ERR_NONFINITE;
+    if (vb_profile_eval(prof, zs, NULL, &T) != VB_OK || !vb__finite(T) || !(T > 0.0)) return VB_ERR_NONFINITE;
     zc = zs + 0.5;
     /* horizontal: uniform in the disc (r = Rc sqrt(u) has density proportional to r), until no overlap */
     for (tries = 0; tries < VB_DEM_MAX_TRIES && !placed; ++tries) {
@@ -6949,7 +6984,8 @@ static int vb__dem_place(const vb_profile *prof, const vb__dem_cdf *cdf, double 
     xyz[3 * k] = x;
     xyz[3 * k + 1] = y;
     xyz[3 * k + 2] = zc;
-    for (i = 0; i < 3; ++i) vel[3 * k + i] = n[i] * sqrt(T * g * d);
+    sT = sqrt(T) * sqrt(g) * sqrt(d); /* not sqrt(T g d): that product can overflow where the speed does not */
+    for (i = 0; i < 3; ++i) vel[3 * k + i] = n[i] * sT;
     if (head) {
         int bkt = vb__dem_bucket(vb__dem_cell(x), vb__dem_cell(y), vb__dem_cell(zc), M);
         next[k] = head[bkt];
@@ -6965,10 +7001,10 @@ VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, dou
     double Rc;
     int st, k, *head = NULL, *next = NULL;
     long i;
-    if (!vb__finite(g)) return VB_ERR_INVALID_ARGUMENT; /* before the test for 0 (see vb_params_from_physical) */
+    if (!vb__finite(g) || !vb__finite(d)) return VB_ERR_INVALID_ARGUMENT; /* bit-level, before the test for 0 (see
+                                                                             vb_params_from_physical) */
     if (g == 0.0) g = 9.81; /* as vb_physical */
-    if (!p || !uniform01 || !xyz || !vel || M < 1 || !(d > 0.0) || !(d <= DBL_MAX) || !(g > 0.0) ||
-        !(g <= DBL_MAX) || vb_params_problem(p))
+    if (!p || !uniform01 || !xyz || !vel || M < 1 || !(d > 0.0) || !(g > 0.0) || vb_params_problem(p))
         return VB_ERR_INVALID_ARGUMENT;
     st = vb__dem_cdf_init(prof, &cdf);
     if (st != VB_OK) return st;
@@ -6984,6 +7020,9 @@ VB_API int vb_dem_init(const vb_profile *prof, const vb_params *p, double d, dou
     }
     /* the k placed centres to the caller's units (placement ran in units of d: scale-free checks) */
     for (i = 0; i < 3L * k; ++i) xyz[i] *= d;
+    /* d or g so large that a position or a speed overflows: out of range, never ok with infinities */
+    for (i = 0; i < 3L * k && st == VB_OK; ++i)
+        if (!vb__finite(xyz[i]) || !vb__finite(vel[i])) st = VB_ERR_INVALID_ARGUMENT;
     return st;
 }
 #endif /* VB_NO_DEM */

@@ -11,8 +11,8 @@
        physical fields are zero; work stays under the documented caps (VB_MAX_SHOTS shots and VB_MAX_RHS
        right-hand sides, plus the final recorded shot);
      - closures evaluated inside their documented domain (0 <= eta < 1/4, T* > 0, restitutions in (0, 1],
-       moderate magnitudes) are finite; vb_energy_input_eval is ok exactly for valid arguments (or
-       nonfinite when the value overflows), and then finite; V* = 0 gives -4 (1 - e_b^2) T*^2;
+       moderate magnitudes) are finite; vb_energy_input_eval is ok exactly for valid arguments whose value
+       does not overflow (else invalid_argument, *ie = 0), and then finite; V* = 0 gives -4 (1 - e_b^2) T*^2;
      - vb_profile_eval is ok exactly on [0, z_top] (and above with a tail), and then in range; after a failed
        solve it is no_profile; warnings are known bits, top_weight in [0, 1), 0 for an open cell.
 
@@ -34,9 +34,15 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* the documented work caps, plus the final recorded shot (see tests/test_hard_cases.c) */
+/* the documented work caps, plus the final recorded shot (derived in tests/test_hard_cases.c): a shot's
+   right-hand sides are 2 per integration, at most two integrations, and per attempted step (VB_MAX_STEPS per
+   shot) 6 for DOPRI5, 15 for DOP853 (11 stages, f at the end, 3 dense-output stages); auto runs DOP853 on its
+   tighter shots */
 #define CAP_SHOTS (VB_MAX_SHOTS + 2L)
-#define CAP_RHS (VB_MAX_RHS + 2L * 7L * VB_MAX_STEPS)
+#define SHOT_RHS_DOPRI5 (6L * VB_MAX_STEPS + 4L)
+#define SHOT_RHS_DOP853 (15L * VB_MAX_STEPS + 4L)
+static long shot_rhs(const vb_params *p) { return p->integrator == VB_INTEGRATOR_DOPRI5 ? SHOT_RHS_DOPRI5 : SHOT_RHS_DOP853; }
+static long cap_rhs(const vb_params *p) { return VB_MAX_RHS + 2L * shot_rhs(p); }
 
 static void print_context(void);
 #define CHECK(cond, ...)                                                                                        \
@@ -122,10 +128,10 @@ static int all_finite_result(const vb_result *r)
 static void print_params(const vb_params *p)
 {
     fprintf(stderr, "  N %.17g R %.17g V %.17g e %.17g e_w %.17g e_b %.17g flux %d input %d eos %d z_top %.17g rtol %.17g "
-            "guess %.17g %.17g jac %.17g %.17g %.17g %.17g top %d second_check %d lid %d\n",
+            "guess %.17g %.17g jac %.17g %.17g %.17g %.17g top %d second_check %d lid %d integrator %d\n",
             p->N, p->R, p->V, p->e, p->e_w, p->e_b, (int)p->flux, (int)p->input, (int)p->eos, p->z_top, p->rtol,
             p->guess_eta0, p->guess_T0, p->guess_jac[0][0], p->guess_jac[0][1], p->guess_jac[1][0], p->guess_jac[1][1],
-            (int)p->top, (int)p->second_check, p->lid);
+            (int)p->top, (int)p->second_check, p->lid, (int)p->integrator);
 }
 
 static vb_profile_node g_nodes[VB_MAX_STEPS];
@@ -176,6 +182,7 @@ static void fuzz_solve_params(reader *rd)
     }
     use_prof = rd_u8(rd);
     cap = use_prof & 0x80 ? (int)(rd_u16(rd) % 300) : VB_MAX_STEPS; /* small buffers: profile_capacity */
+    p.integrator = (vb_integrator)rd_enum(rd, 3); /* last: an input that ends before it keeps auto */
 
     g_cur = &p;
     problem = vb_params_problem(&p);
@@ -192,9 +199,12 @@ static void fuzz_solve_params(reader *rd)
             int sst = vb_shoot(&m, p.guess_eta0 != 0.0 ? p.guess_eta0 : 0.09, p.guess_T0 != 0.0 ? p.guess_T0 : 4.5,
                                &sh, NULL);
             CHECK(valid_status(sst) && sst == sh.status, "vb_shoot status %d / %d", sst, sh.status);
+            CHECK(sh.n_rhs >= 0 && sh.n_rhs <= shot_rhs(&p), "shot n_rhs %ld, cap %ld (integrator %d)", sh.n_rhs,
+                  shot_rhs(&p), (int)p.integrator);
             if (sst == VB_OK) {
                 CHECK(sh.outcome >= VB_SHOT_REACHED_TOP && sh.outcome <= VB_SHOT_COLLAPSED_ETA, "outcome %d", sh.outcome);
-                CHECK(sh.n_steps <= VB_MAX_STEPS, "shot steps %ld", sh.n_steps);
+                CHECK(sh.n_steps + sh.n_rejected <= VB_MAX_STEPS, "shot steps %ld + rejected %ld", sh.n_steps,
+                      sh.n_rejected);
             }
         }
         if (mst != VB_OK || !cheap_bed(&p)) {
@@ -210,7 +220,9 @@ static void fuzz_solve_params(reader *rd)
     CHECK(st == r.status, "returned %d, r.status %d", st, r.status);
     CHECK(st != VB_ERR_INVALID_ARGUMENT, "valid params gave invalid_argument");
     CHECK(r.work.n_shots >= 0 && r.work.n_shots <= CAP_SHOTS, "n_shots %ld (status %s)", r.work.n_shots, vb_status_name(st));
-    CHECK(r.work.n_rhs >= 0 && r.work.n_rhs <= CAP_RHS, "n_rhs %ld (status %s)", r.work.n_rhs, vb_status_name(st));
+    CHECK(r.work.n_rhs >= 0 && r.work.n_rhs <= cap_rhs(&p), "n_rhs %ld, cap %ld (status %s)", r.work.n_rhs, cap_rhs(&p),
+          vb_status_name(st));
+    CHECK(r.n_rhs_last >= 0 && r.n_rhs_last <= shot_rhs(&p), "final shot n_rhs %ld, cap %ld", r.n_rhs_last, shot_rhs(&p));
     CHECK(all_finite_result(&r), "a returned double is not finite (status %s)", vb_status_name(st));
     if (st == VB_OK) {
         double tol = fmax(p.rtol == 0.0 ? 1e-8 : p.rtol, 1e-10);
@@ -350,9 +362,15 @@ static void fuzz_energy_input(reader *rd)
     st = vb_energy_input_eval((vb_energy_input)in, T, V, eb, out);
     valid = out && isfinite(T) && isfinite(V) && isfinite(eb) && T > 0.0 && V >= 0.0 && eb > 0.0 && eb <= 1.0 && in >= 0 &&
             in <= 2;
-    CHECK(st == VB_OK || st == VB_ERR_INVALID_ARGUMENT || st == VB_ERR_NONFINITE, "status %d", st);
-    CHECK((st == VB_ERR_INVALID_ARGUMENT) == !valid, "input %d T %g V %g e_b %g: status %s", in, T, V, eb,
-          vb_status_name(st));
+    CHECK(st == VB_OK || st == VB_ERR_INVALID_ARGUMENT, "status %d", st);
+    if (!valid) CHECK(st == VB_ERR_INVALID_ARGUMENT, "input %d T %g V %g e_b %g: status %s", in, T, V, eb, vb_status_name(st));
+    if (valid) { /* valid arguments: refused exactly when the unchecked closed form overflows, and then *ie = 0 */
+        double raw = in == VB_INPUT_RICHMAN ? vb_ie_richman(T, V, eb)
+                     : in == VB_INPUT_KUMARAN ? vb_ie_kumaran(T, V) : vb_ie_warr_huntley(T, V, eb);
+        CHECK((st == VB_OK) == (isfinite(raw) != 0), "input %d T %g V %g e_b %g: status %s, closed form %g", in, T, V,
+              eb, vb_status_name(st), raw);
+        if (st != VB_OK) CHECK(ie == 0.0, "refused, yet ie %g", ie);
+    }
     if (st == VB_OK) CHECK(isfinite(ie), "ie %g", ie);
     if (valid && moderate(T, 1e-6, 1e6) && moderate(V, 0.0, 1e2) && eb >= 1e-3) /* e_b -> 0: c1 = (1+e_b) V/e_b -> inf */
         CHECK(st == VB_OK, "input %d T %g V %g e_b %g: status %s", in, T, V, eb, vb_status_name(st));
