@@ -4102,8 +4102,9 @@ static int vb__solve_inner_from(vb__solver *S)
     x0 = vb__max(vb__min(x0, xmax), xmin);
     st = vb__bracket(vb__inner_residual, S, x0, S->T_guess > 0.0 ? 0.05 : 0.2, xmin, xmax, 0, S->inner_ftol, &a, &fa,
                      &b, &fb);
-    /* no sign change up to the hottest T0*: the base gives more than the bed can lose at any temperature */
-    S->inner_overheats = st == VB_ERR_NO_SIGN_CHANGE && S->shot.T0 >= exp(xmax) * (1.0 - 1e-9) &&
+    /* no sign change up to the hottest T0* the input allows (no T_crit): the base gives more than the bed
+       can lose at any temperature */
+    S->inner_overheats = st == VB_ERR_NO_SIGN_CHANGE && !vb__finite(S->T_crit) && S->shot.T0 >= exp(xmax) * (1.0 - 1e-9) &&
                          S->shot.outcome == VB_SHOT_REACHED_TOP && S->shot.J_end > 0.0;
     if (st != VB_OK) return st;
     if (a == b) {
@@ -6131,12 +6132,12 @@ static int vb__finish(vb__drive *D, int st, vb_result *r)
 /* Solve the bed: the strategies in order, then vb__finish. */
 /* A bed that is collisionless from the base up under the vertical Knudsen top whatever its temperature:
    a hydrodynamic base layer would carry p0 = eta0 T0* Z > sqrt(pi)/24, more than the whole weight
-   N/(6 R*^2) of an open cell. With elastic walls nothing dissipates in that atmosphere, and without a
-   critical temperature the base feeds it at every T0*: no steady state (model.md section 4.5). */
-static int vb__heats_forever(const vb__drive *D)
+   N/(6 R*^2) of an open cell. With elastic walls nothing dissipates in that atmosphere, so, as when
+   e = e_w = 1, it is isothermal at T_crit, or (no T_crit) has no steady state (model.md section 4.5). */
+static int vb__atmosphere_without_loss(const vb__drive *D)
 {
     const vb_model *m = &D->m;
-    return m->p.top == VB_TOP_KNUDSEN_V && !m->p.lid && m->p.e_w == 1.0 && !vb__finite(D->S.T_crit) &&
+    return m->p.top == VB_TOP_KNUDSEN_V && !m->p.lid && m->p.e_w == 1.0 &&
            m->p.N / (6.0 * m->p.R * m->p.R) < VB__SQRTPI / 24.0;
 }
 
@@ -6163,10 +6164,8 @@ static int vb__solve_capped(const vb_params *p, vb_result *r, vb_profile *prof, 
     D.S.max_rhs = max_rhs;
     D.S.T_crit = vb__critical_temperature(&D.m);
     D.iso = D.m.gg_coeff == 0.0 && D.m.gw_coeff == 0.0 && !D.m.lid_dissipates; /* nothing dissipates anywhere */
-    if (D.iso) {
+    if (D.iso || vb__atmosphere_without_loss(&D)) {
         st = vb__strategy_isothermal(&D);
-    } else if (vb__heats_forever(&D)) {
-        st = VB_ERR_NO_STEADY_STATE;
     } else if (vb__exceeds_bound(&D)) {
         st = VB_ERR_TOO_DENSE; /* the capacity is at most the bound: reported as N_max with that as its error */
         D.N_max = D.err_N_max = vb__content_bound(&D);

@@ -382,9 +382,12 @@ static void test_knudsen_under_lid(void **state)
 }
 
 /* A bed so light (N 0.863 in R* 21.24: eta0 T0* ~ N/(6 R*^2) = 3e-4, far below sqrt(pi)/24) that it is
-   collisionless from the base up, with elastic walls and base: nothing dissipates in the atmosphere and
-   the base feeds it at every T0*, so there is no steady state (it was called not_fluidized). */
-static void test_knudsen_no_steady_state(void **state)
+   collisionless from the base up, with elastic walls: nothing dissipates in the atmosphere. With an elastic
+   base, which feeds it at every T0*, there is no steady state (it was called not_fluidized); with e_b 0.9
+   it is the atmosphere at T_crit, where the base neither feeds nor takes (found with the Brent of the
+   e = e_w = 1 bed: T0* = T_crit to its bisection, 1e-13; z_m* = T0* for an isothermal atmosphere). A wall
+   that dissipates gives an ordinary steady state below T_crit. */
+static void test_knudsen_lossless_atmosphere(void **state)
 {
     vb_params p = vb_params_default();
     vb_result r;
@@ -397,9 +400,23 @@ static void test_knudsen_no_steady_state(void **state)
     p.flux = VB_FLUX_FOURIER_NOG0;
     p.top = VB_TOP_KNUDSEN_V;
     assert_int_equal(vb_solve(&p, &r, NULL), VB_ERR_NO_STEADY_STATE);
-    p.e_w = 0.9; /* a wall that dissipates: the atmosphere's steady state */
+    p.e_b = 0.9;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+    {
+        vb_model m;
+        assert_int_equal(vb_model_init(&m, &p), VB_OK);
+        VB_ASSERT_CLOSE(r.T0, vb__critical_temperature(&m), 1e-12, 0, "the lossless atmosphere sits at T_crit");
+    }
+    VB_ASSERT_CLOSE(r.zm, r.T0, 1e-13, 0, "isothermal atmosphere");
+    VB_ASSERT_CLOSE(6.0 * p.R * p.R * r.eta0 * r.T0, p.N, 1e-8, 0, "its mass");
+    p.e_w = 0.9; /* a wall that dissipates: below T_crit */
     assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
     assert_true(r.has_zc && r.zc == 0.0);
+    {
+        vb_model m;
+        assert_int_equal(vb_model_init(&m, &p), VB_OK);
+        assert_true(r.T0 < vb__critical_temperature(&m));
+    }
 }
 
 /* Knudsen gaps. With a Knudsen top N(eta0) jumps where the transition enters the bed; an N inside the jump has
@@ -501,7 +518,7 @@ int main(void)
         cmocka_unit_test(test_hydro_has_no_zc),
         cmocka_unit_test(test_all_knudsen_bed),
         cmocka_unit_test(test_knudsen_under_lid),
-        cmocka_unit_test(test_knudsen_no_steady_state),
+        cmocka_unit_test(test_knudsen_lossless_atmosphere),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
