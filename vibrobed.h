@@ -4194,8 +4194,12 @@ static int vb__outer_bracket(vb__solver *S, double x, double xmax, double *a, do
         fx = vb__outer_residual(S, x, &fail);
         if (!fail) break;
         if (fail != VB_ERR_NO_CONVERGENCE && fail != VB_ERR_NO_SIGN_CHANGE) return fail;
-        if (k >= 40)
-            return fail != VB_ERR_NO_SIGN_CHANGE ? fail : S->inner_overheats ? VB_ERR_NO_STEADY_STATE : VB_ERR_NOT_FLUIDIZED;
+        if (k >= 40) { /* over-supplied up to the hottest T0* searched: no steady state if only walls could
+                          take energy out of a collisionless top and they are elastic; else unsettled */
+            if (fail != VB_ERR_NO_SIGN_CHANGE) return fail;
+            if (!S->inner_overheats) return VB_ERR_NOT_FLUIDIZED;
+            return S->m->p.e_w == 1.0 && S->m->p.top != VB_TOP_HYDRO ? VB_ERR_NO_STEADY_STATE : VB_ERR_NO_CONVERGENCE;
+        }
         x *= 0.5;
     }
     if (fabs(fx) <= S->outer_ftol) {
