@@ -8,7 +8,10 @@
 #   4. outputs parsed by python3's json module (skipped without python3)
 #   5. man/vibrobed.1 is `vibrobed help --man` (make man rewrites it), and man renders it without warnings
 #   6. --input sine's table cache ($VIBROBED_CACHE): written once, read back to the same numbers, a damaged
-#      file rebuilt, an empty VIBROBED_CACHE writes nothing
+#      file rebuilt, an empty VIBROBED_CACHE writes nothing; never trusted when it could be another's: a
+#      symbolic link or FIFO at the cache path, a forged table (valid checksum), a file others can write or
+#      another user owns, a directory others can write (unless sticky) or another user owns, a table of a
+#      -ffast-math build: each gives the numbers of a run without a cache
 #   7. init --lammps-in writes the LAMMPS input beside the data file
 #   7. the documented route from profile to a picture, examples/figures/profile.gp (skipped without gnuplot)
 # Usage: tests/cli-test.sh [path/to/vibrobed]. Ends with "cli-test: N passed, M failed"; exits non-zero on a failure.
@@ -137,6 +140,138 @@ check "a damaged cache file is rebuilt: the same numbers again" \
   'VIBROBED_CACHE=$c runv 0 $sine && strip "$work/out" | cmp -s - "$work/built"'
 check "VIBROBED_CACHE empty: no cache written (HOME elsewhere stays empty)" \
   'mkdir -p "$work/home" && HOME=$work/home XDG_CACHE_HOME= VIBROBED_CACHE= runv 0 $sine && [ -z "$(ls -A "$work/home")" ]'
+
+# The attacks on the cache, with e_b 1 (the cheapest table, ~0.5 s a build). ref: the numbers without a cache;
+# same: a run's stdout is those numbers; name: the cache file's name; fresh DIR: DIR holding a valid file.
+s1="$sine --eb 1"
+VIBROBED_CACHE= "$cli" $s1 >"$work/ref1.raw" 2>/dev/null
+strip "$work/ref1.raw" >"$work/ref1"
+same() { strip "$work/out" | cmp -s - "$work/ref1"; }
+c1=$work/cache1
+mkdir -p "$c1"
+check "e_b 1: a table built into an empty cache gives the numbers of a run without one, silently" \
+  'VIBROBED_CACHE=$c1 runv 0 $s1 && same && [ ! -s "$work/err" ] && [ "$(ls -A "$c1" | wc -l)" -eq 1 ]'
+name=$(ls "$c1" | head -1)
+cp "$c1/$name" "$work/valid.bin"
+fresh() { rm -rf "$1" && mkdir -p "$1" && cp "$work/valid.bin" "$1/$name"; }
+inode() { stat -c %i "$1"; }
+
+check "the cache file's header names the build (version, table size, floating-point model, compiler)" \
+  'head -c 176 "$work/valid.bin" | tr "\0" "\n" | grep -q "^vibrobed .*; table [0-9]* bytes; fast-math 0; FLT_EVAL_METHOD -\{0,1\}[0-9]; FP_FAST_FMA [01]; cc "'
+
+# a symbolic link planted at the cache path, and at the name the temporary had before (path.tmp)
+cs=$work/cache-link
+mkdir -p "$cs"
+echo "victim" >"$work/victim"
+ln -s "$work/victim" "$cs/$name"
+ln -s "$work/victim" "$cs/$name.tmp"
+check "a symbolic link at the cache path (and at path.tmp) is not followed: the victim untouched, the numbers right" \
+  'VIBROBED_CACHE=$cs runv 0 $s1 && same && [ "$(cat "$work/victim")" = victim ] && [ ! -L "$cs/$name" ] &&
+   [ -f "$cs/$name" ] && cmp -s "$cs/$name" "$work/valid.bin" && grep -q "symbolic link" "$work/err" &&
+   [ "$(ls -A "$cs" | grep -c "^\.vb")" -eq 0 ]'
+
+# a FIFO at the cache path: never opened for reading (it would block) and replaced by the table
+cf=$work/cache-fifo
+mkdir -p "$cf"
+mkfifo "$cf/$name"
+check "a FIFO at the cache path: the run finishes (timeout 20 s) with the right numbers" \
+  'VIBROBED_CACHE=$cf timeout 20 "$cli" $s1 >"$work/out" 2>"$work/err" && same && [ -f "$cf/$name" ] &&
+   grep -q "not a regular file" "$work/err"'
+
+# a forged table: a valid file with coefficients changed and the checksum recomputed, so that only the
+# table's own check (vb_ie_table_check) can tell
+if command -v python3 >/dev/null 2>&1; then
+  forge() {
+    python3 - "$1" <<'PY'
+import struct, sys
+p = sys.argv[1]
+b = bytearray(open(p, "rb").read())
+for i in range(20, 36):  # the pieces this bed reads (theta ~1e-3 to 1e3): without the check, other numbers
+    off = 16 + 160 + 4 + 56 + 8 * (i * 19)  # header, then the table: kind, six doubles, coef[i][0]
+    struct.pack_into("=d", b, off, struct.unpack_from("=d", b, off)[0] + 0.5)
+h = 14695981039346656037
+for x in b[:-8]:
+    h = ((h ^ x) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+struct.pack_into("=Q", b, len(b) - 8, h)
+open(p, "wb").write(b)
+PY
+  }
+  cg=$work/cache-forged
+  fresh "$cg"
+  forge "$cg/$name"
+  check "a forged table (coefficients changed, the checksum recomputed) is rebuilt: the numbers of a run without cache" \
+    '! cmp -s "$cg/$name" "$work/valid.bin" && VIBROBED_CACHE=$cg runv 0 $s1 && same && grep -q "vb_ie_table_check" "$work/err" &&
+     cmp -s "$cg/$name" "$work/valid.bin"'
+else
+  echo "cli-test: skip - a forged cache table (no python3 to recompute its checksum)"
+fi
+
+cm=$work/cache-mode
+fresh "$cm"
+chmod 666 "$cm/$name"
+check "a cache file others can write is not trusted: rebuilt and replaced by the user's own (mode 600)" \
+  'VIBROBED_CACHE=$cm runv 0 $s1 && same && grep -q "writable by other users" "$work/err" && [ "$(stat -c %a "$cm/$name")" = 600 ]'
+
+cw=$work/cache-open
+fresh "$cw"
+chmod 777 "$cw"
+ino=$(inode "$cw/$name")
+check "a cache directory others can write (not sticky) is not used at all: built in memory, nothing read or written" \
+  'VIBROBED_CACHE=$cw runv 0 $s1 && same && grep -q "not sticky" "$work/err" && [ "$(inode "$cw/$name")" = "$ino" ] &&
+   [ "$(ls -A "$cw" | wc -l)" -eq 1 ] && [ "$(wc -l <"$work/err")" -eq 1 ]'
+chmod 1777 "$cw"
+check "... a sticky one is: the user's own file is read (not rewritten, no note)" \
+  'VIBROBED_CACHE=$cw runv 0 $s1 && same && [ ! -s "$work/err" ] && [ "$(inode "$cw/$name")" = "$ino" ]'
+
+# a table from a -ffast-math build of the CLI: another build's identity, rebuilt by this one
+cc=${CC:-cc}
+if "$cc" -std=c99 -O1 -ffast-math -I"$root" -o "$work/vibrobed-fastmath" "$root/examples/vibrobed_cli.c" -lm 2>"$work/cc.err"; then
+  cx=$work/cache-fastmath
+  mkdir -p "$cx"
+  VIBROBED_CACHE=$cx "$work/vibrobed-fastmath" $s1 >/dev/null 2>&1
+  check "a table written by a -ffast-math build (its header says so) is not read by this build: rebuilt, rewritten" \
+    'head -c 176 "$cx/$name" | grep -q "fast-math 1" && VIBROBED_CACHE=$cx runv 0 $s1 && same &&
+     head -c 176 "$cx/$name" | grep -q "fast-math 0" && cmp -s "$cx/$name" "$work/valid.bin"'
+else
+  echo "cli-test: skip - a -ffast-math build's table ($cc -ffast-math failed: $(head -1 "$work/cc.err"))"
+fi
+
+# ownership: another user's file or directory (needs root to make them, and setpriv to run as another user)
+if [ "$(id -u)" = 0 ]; then
+  co=$work/cache-owner
+  fresh "$co"
+  chown nobody "$co/$name"
+  check "a cache file owned by another user is not trusted: rebuilt and replaced by the user's own" \
+    'VIBROBED_CACHE=$co runv 0 $s1 && same && grep -q "belongs to another user" "$work/err" && [ "$(stat -c %u "$co/$name")" = 0 ]'
+  cd2=$work/cache-theirs
+  fresh "$cd2"
+  chown -R nobody "$cd2"
+  ino=$(inode "$cd2/$name")
+  check "a cache directory owned by another user (not root) is not used: built in memory, nothing written" \
+    'VIBROBED_CACHE=$cd2 runv 0 $s1 && same && grep -q "directory .* belongs to another user" "$work/err" &&
+     [ "$(inode "$cd2/$name")" = "$ino" ]'
+  if command -v setpriv >/dev/null 2>&1 && setpriv --reuid=nobody --regid=nogroup --clear-groups true 2>/dev/null; then
+    pub=$(mktemp -d "${TMPDIR:-/tmp}/vibrobed-cli-pub.XXXXXX")
+    chmod 755 "$pub"
+    cp "$cli" "$pub/vibrobed"
+    mkdir "$pub/sticky"
+    chmod 1777 "$pub/sticky"
+    cp "$work/valid.bin" "$pub/sticky/$name" # root's file in a sticky directory
+    sum=$(cksum <"$pub/sticky/$name")
+    ino=$(inode "$pub/sticky/$name")
+    (cd "$pub" && VIBROBED_CACHE=$pub/sticky setpriv --reuid=nobody --regid=nogroup --clear-groups ./vibrobed $s1 \
+      >"$work/out" 2>"$work/err")
+    rc=$?
+    check "another user's file in a sticky directory: not trusted, left alone (no write), the numbers right" \
+      '[ $rc -eq 0 ] && same && grep -q "belongs to another user" "$work/err" && [ "$(cksum <"$pub/sticky/$name")" = "$sum" ] &&
+       [ "$(inode "$pub/sticky/$name")" = "$ino" ] && [ "$(ls -A "$pub/sticky" | wc -l)" -eq 1 ]'
+    rm -rf "$pub"
+  else
+    echo "cli-test: skip - another user's file in a sticky directory (setpriv cannot run as nobody)"
+  fi
+else
+  echo "cli-test: skip - cache files and directories of another user (needs root to chown them)"
+fi
 
 # ---- 7. profile -> gnuplot (the route docs/figures.md gives) ------------------------------------------------------
 # gnuplot is optional for the library: without it (or without its pngcairo terminal) the route is not testable here
