@@ -5,7 +5,7 @@
    the option table, the parser, the bed built from the options, the commands, the command table, help.
    Every command writes its results to stdout and nothing else; an error is one JSON line on stderr.
    Option names and JSON keys are a stable contract: later versions only add. */
-#define _XOPEN_SOURCE 700 /* POSIX.1-2008 with XSI: S_ISVTX (the cache directory's sticky bit) */
+#define _XOPEN_SOURCE 700 /* POSIX.1-2008 with XSI: realpath, S_ISVTX (the output and cache checks) */
 #define VIBROBED_IMPLEMENTATION
 #include "vibrobed.h"
 
@@ -474,17 +474,23 @@ static const cli_option OPTIONS[] = {
              "csv: '# ' comment lines (the bed, units, bulk results), then z,eta,T rows; json: one JSON object "
              "with solve's keys and arrays z, eta, T"),
     O_FLAG("--no-header", "profile", S_NOHEADER, "csv without the comment lines: the z,eta,T header and rows"),
-    O_TEXT("--out", "init", S_OUT, "FILE", NULL, "the LAMMPS data file to write (required)"),
+    O_TEXT("--out", "init", S_OUT, "FILE", NULL,
+           "the LAMMPS data file to write (required); - is stdout, which then carries the file alone (no JSON line)"),
     O_NUM("--rho", "init", S_RHO, F_POS, "RHO", NULL, "grain density [kg/m^3] (required)"),
     O_INT("--M", "init", S_M, 1, CLI_MAX_M, "M", "N", "grains to place (1 to 10^7; default: N rounded)"),
     O_INT("--seed", "init", S_SEED, 0, 9007199254740992.0, "S", "1", "random seed (0 to 2^53)"),
     O_TEXT("--lammps-in", "init", S_LAMMPS_IN, "FILE", NULL,
-           "also write a LAMMPS input that simulates the data file (validate/README.md)"),
-    O_TEXT("--csv", "scaling", S_CSV, "FILE", NULL, "write the grid CSV to FILE instead of stdout (- is stdout, the default)"),
+           "also write a LAMMPS input that simulates the data file (validate/README.md); it reads the data file by "
+           "name, so --out must be a file; - is stdout, which then carries the input alone (no JSON line)"),
+    O_TEXT("--csv", "scaling", S_CSV, "FILE", NULL,
+           "write the grid CSV to FILE instead of stdout (- is stdout, the default); not the same file as --fit-json"),
     O_TEXT("--fit-json", "scaling", S_FIT, "FILE", NULL,
            "write the fit's JSON line to FILE (- is stdout); default: stdout when --csv names a file, "
            "else not written"),
-    O_FLAG("--force", "init scaling", S_FORCE, "replace an existing output file"),
+    O_FLAG("--force", "init scaling", S_FORCE,
+           "replace an existing output: a regular file, or a symbolic link to one (the link itself is replaced, "
+           "never followed). Directories, devices, FIFOs, sockets and links to open descriptors (/dev/stdout, "
+           "/dev/fd/N, /proc/self/fd/N) are never replaced, with or without --force: give - for stdout"),
     /* accepted where earlier versions took them, without effect */
     O_NUM("--dz", "solve target init scaling", S_IGNORED, 0, NULL, NULL, NULL),
     O_NUM("--repeat", "init scaling", S_IGNORED, 0, NULL, NULL, NULL),
@@ -1489,69 +1495,260 @@ static int cmd_target(int argc, char **argv)
 }
 
 /* ------------------------------------------------------------------------------------------------
-   Output files (init --out, scaling --csv/--fit-json): written under a temporary name in the same directory
-   and renamed into place, so a reader never sees half a file and a failed write leaves the old one. An
-   existing file (or symbolic link) is replaced only with --force; a link is replaced, never followed.
+   Output files (init --out/--lammps-in, scaling --csv/--fit-json). A command's outputs are written all or
+   none: every destination is checked before the work (and again before the first rename), every file is
+   written and fsync'ed under a temporary name in its destination's directory (.vbXXXXXX: mkstemp, so it
+   never follows a planted name, and short, so any legal name fits beside it), and only then are they
+   renamed into place; stdout ("-", at most one output) is written last. Two outputs may not name the same
+   file. --force replaces a regular file or a symbolic link to one (the link itself, never what it points
+   to); nothing else is ever replaced: not a directory, device, FIFO or socket, and not a link to an open
+   descriptor (/dev/stdout, /dev/fd/N, /proc/self/fd/N), whose replacement would replace a system file.
    ------------------------------------------------------------------------------------------------ */
-typedef struct cli_file {
-    const char *path;
-    char tmp[4096];
-    FILE *f;
-} cli_file;
+#define CLI_MAX_OUT 2
+#define CLI_PATH 4096
 
-static int file_open(cli_file *cf, const char *path, int force)
+typedef struct cli_out {
+    const char *opt;  /* the option that named it, for messages */
+    const char *path; /* NULL: not written; "-": stdout */
+    void (*write)(FILE *f, const void *ctx);
+    const void *ctx;
+    char tmp[CLI_PATH + 16];
+    int made;    /* tmp exists */
+    int existed; /* the destination existed at the last check (it is replaced) */
+    int placed;
+} cli_out;
+
+static int out_is_stdout(const cli_out *o)
 {
-    struct stat st;
+    return o->path && strcmp(o->path, "-") == 0;
+}
+
+/* The directory part of path ("." without a slash), in dir; 0, or 1 when it does not fit. */
+static int out_dirname(const char *path, char *dir, size_t size)
+{
     const char *slash = strrchr(path, '/');
-    int dirlen = slash ? (int)(slash - path) : 1, fd;
-    mode_t mask;
-    cf->path = path;
-    cf->f = NULL;
-    if (!path[0]) return fail("invalid_argument", "an output file needs a name");
-    if (lstat(path, &st) == 0) {
-        if (S_ISDIR(st.st_mode)) return failf("invalid_argument", "'%s' is a directory", shown(path));
-        if (!force) return failf("invalid_argument", "'%s' exists: give --force to replace it", shown(path));
-    }
-    if (slash && slash[1] == '\0') return failf("invalid_argument", "'%s' names a directory", shown(path));
-    if (strlen(path) + 16 > sizeof cf->tmp) return failf("invalid_argument", "the file name '%s' is too long", shown(path));
-    snprintf(cf->tmp, sizeof cf->tmp, "%.*s/.%s.XXXXXX", dirlen, slash ? path : ".", slash ? slash + 1 : path);
-    fd = mkstemp(cf->tmp);
-    if (fd < 0) return failf("io_error", "cannot create a file beside '%s': %s", shown(path), strerror(errno));
-    mask = umask(0); /* mkstemp makes the file 0600; give it the permissions fopen would */
-    umask(mask);
-    if (fchmod(fd, 0666 & ~mask) != 0 || (cf->f = fdopen(fd, "w")) == NULL) {
-        int e = errno;
-        close(fd);
-        unlink(cf->tmp);
-        return failf("io_error", "cannot write beside '%s': %s", shown(path), strerror(e));
+    size_t n = slash ? (size_t)(slash - path) : 0;
+    if (!slash) return snprintf(dir, size, ".") >= (int)size;
+    if (n == 0) n = 1; /* "/name" */
+    if (n >= size) return 1;
+    memcpy(dir, path, n);
+    dir[n] = '\0';
+    return 0;
+}
+
+static const char *file_kind(mode_t m)
+{
+    if (S_ISDIR(m)) return "a directory";
+    if (S_ISCHR(m)) return "a character device";
+    if (S_ISBLK(m)) return "a block device";
+    if (S_ISFIFO(m)) return "a FIFO";
+    if (S_ISSOCK(m)) return "a socket";
+    return "not a regular file";
+}
+
+/* Does path, or any link on its way, live in /proc (Linux's /proc/self/fd/N, reached from /dev/stdout or
+   /dev/fd/N)? Such a link names an open descriptor of this process, not a file of the user's. */
+static int out_fd_link(const char *path)
+{
+    char cur[CLI_PATH], dir[CLI_PATH], link[CLI_PATH];
+    struct stat st;
+    int hop;
+    if (strlen(path) >= sizeof cur) return 0;
+    strcpy(cur, path);
+    for (hop = 0; hop < 40 && lstat(cur, &st) == 0 && S_ISLNK(st.st_mode); ++hop) {
+        char *real;
+        ssize_t n;
+        int in_proc;
+        if (out_dirname(cur, dir, sizeof dir) || (real = realpath(dir, NULL)) == NULL) return 0;
+        in_proc = strcmp(real, "/proc") == 0 || strncmp(real, "/proc/", 6) == 0;
+        free(real);
+        if (in_proc) return 1;
+        if ((n = readlink(cur, link, sizeof link - 1)) < 0) return 0;
+        link[n] = '\0';
+        if (link[0] == '/') strcpy(cur, link);
+        else if ((size_t)snprintf(cur, sizeof cur, "%s/%s", dir, link) >= sizeof cur) return 0;
     }
     return 0;
 }
 
-/* Finish the file and put it in place: link() where no file may be replaced (it fails if one appeared
-   meanwhile), rename() with --force (it replaces a file or a link, not what a link points to). */
-static int file_commit(cli_file *cf, int force)
+/* May o's destination be written (force: replaced)? 0 and *existed, or the exit code. */
+static int out_check(const cli_out *o, int force, int *existed)
 {
-    int werr = fflush(cf->f) != 0 || ferror(cf->f) || fsync(fileno(cf->f)) != 0, e = errno;
-    if (fclose(cf->f) != 0 && !werr) werr = 1, e = errno;
-    cf->f = NULL;
-    if (werr) {
-        unlink(cf->tmp);
-        return failf("io_error", "error writing '%s': %s (the old file, if any, is untouched)", shown(cf->path), strerror(e));
+    struct stat ls, ts;
+    const char *p = o->path;
+    size_t len = strlen(p);
+    *existed = 0;
+    if (!len) return failf("invalid_argument", "%s needs a file name (or - for stdout)", o->opt);
+    if (p[len - 1] == '/') return failf("invalid_argument", "%s '%s' names a directory", o->opt, shown(p));
+    if (len >= CLI_PATH) return failf("invalid_argument", "%s: the file name '%s' is too long", o->opt, shown(p));
+    if (lstat(p, &ls) != 0) {
+        if (errno == ENOENT) return 0; /* a new file (a missing directory is found by out_canon) */
+        return failf("io_error", "%s: cannot use '%s': %s", o->opt, shown(p), strerror(errno));
     }
-    if (!force && link(cf->tmp, cf->path) == 0) {
-        unlink(cf->tmp);
-        return 0;
+    if (S_ISLNK(ls.st_mode)) {
+        if (out_fd_link(p))
+            return failf("invalid_argument", "%s '%s' is a link to an open file descriptor, not a file: it is never "
+                         "replaced (give - for stdout)", o->opt, shown(p));
+        if (stat(p, &ts) != 0)
+            return failf("invalid_argument", "%s '%s' is a symbolic link to nothing: --force replaces only a file or a "
+                         "link to one; remove it first", o->opt, shown(p));
+        if (!S_ISREG(ts.st_mode))
+            return failf("invalid_argument", "%s '%s' is a symbolic link to %s: it is never replaced, even with --force",
+                         o->opt, shown(p), file_kind(ts.st_mode));
+    } else if (!S_ISREG(ls.st_mode)) {
+        return failf("invalid_argument", "%s '%s' is %s: it is never replaced, even with --force%s", o->opt, shown(p),
+                     file_kind(ls.st_mode), S_ISDIR(ls.st_mode) ? "" : " (give - for stdout)");
     }
-    if (!force && errno == EEXIST) {
-        unlink(cf->tmp);
-        return failf("invalid_argument", "'%s' exists: give --force to replace it", shown(cf->path));
+    if (!force) return failf("invalid_argument", "'%s' exists: give --force to replace it", shown(p));
+    *existed = 1;
+    return 0;
+}
+
+/* The destination's canonical name: realpath of its directory, then its own name (malloc'ed; NULL and
+   errno when the directory cannot be resolved). */
+static char *out_canon(const char *path)
+{
+    char dir[CLI_PATH], *real, *out;
+    const char *slash = strrchr(path, '/'), *base = slash ? slash + 1 : path;
+    size_t n;
+    if (out_dirname(path, dir, sizeof dir)) {
+        errno = ENAMETOOLONG;
+        return NULL;
     }
-    if (rename(cf->tmp, cf->path) != 0) { /* --force, or a file system without hard links */
+    if ((real = realpath(dir, NULL)) == NULL) return NULL;
+    n = strlen(real) + strlen(base) + 2;
+    if ((out = (char *)malloc(n)) != NULL) snprintf(out, n, "%s/%s", real, base);
+    free(real);
+    if (!out) errno = ENOMEM;
+    return out;
+}
+
+/* Before any work: at most one output on stdout, every destination writable, no two the same file (the
+   same directory and name, or the same existing file by any name: a hard link, a symbolic link). */
+static int outputs_plan(const cli_out *o, int n, int force)
+{
+    char *canon[CLI_MAX_OUT] = {NULL};
+    struct stat s[CLI_MAX_OUT][2];
+    int have[CLI_MAX_OUT][2], i, j, k, st = 0, ex, nstd = 0;
+    for (i = 0; i < n; ++i) nstd += out_is_stdout(&o[i]);
+    if (nstd > 1) return fail("invalid_argument", "at most one output can go to stdout (-)");
+    for (i = 0; i < n && !st; ++i) {
+        have[i][0] = have[i][1] = 0;
+        if (!o[i].path || out_is_stdout(&o[i])) continue;
+        if ((st = out_check(&o[i], force, &ex)) != 0) break;
+        if ((canon[i] = out_canon(o[i].path)) == NULL) {
+            st = failf("io_error", "%s: cannot write '%s': its directory: %s", o[i].opt, shown(o[i].path), strerror(errno));
+            break;
+        }
+        have[i][0] = lstat(o[i].path, &s[i][0]) == 0;
+        have[i][1] = stat(o[i].path, &s[i][1]) == 0;
+        for (j = 0; j < i && !st; ++j) {
+            int same = canon[j] && strcmp(canon[i], canon[j]) == 0;
+            for (k = 0; k < 4 && !same; ++k) /* each name's entry and its target against the other's */
+                same = have[i][k / 2] && have[j][k % 2] && s[i][k / 2].st_dev == s[j][k % 2].st_dev &&
+                       s[i][k / 2].st_ino == s[j][k % 2].st_ino;
+            if (same)
+                st = failf("invalid_argument", "%s '%s' and %s '%s' are the same file: each output needs its own",
+                           o[j].opt, shown(o[j].path), o[i].opt, shown(o[i].path));
+        }
+    }
+    for (i = 0; i < n; ++i) free(canon[i]);
+    return st;
+}
+
+/* o's content under a fresh temporary name beside its destination, flushed to the disk; 0 or the exit code
+   (nothing left behind). */
+static int out_temp(cli_out *o)
+{
+    char dir[CLI_PATH];
+    mode_t mask;
+    FILE *f;
+    int fd, werr, e;
+    if (out_dirname(o->path, dir, sizeof dir))
+        return failf("invalid_argument", "%s: the file name '%s' is too long", o->opt, shown(o->path));
+    snprintf(o->tmp, sizeof o->tmp, "%s/.vbXXXXXX", dir);
+    if ((fd = mkstemp(o->tmp)) < 0)
+        return failf("io_error", "cannot create a file beside '%s': %s", shown(o->path), strerror(errno));
+    o->made = 1;
+    mask = umask(0); /* mkstemp makes the file 0600; give it the permissions fopen would */
+    umask(mask);
+    if (fchmod(fd, 0666 & ~mask) != 0 || (f = fdopen(fd, "w")) == NULL) {
         e = errno;
-        unlink(cf->tmp);
-        return failf("io_error", "cannot move the new file to '%s': %s", shown(cf->path), strerror(e));
+        close(fd);
+        return failf("io_error", "cannot write beside '%s': %s", shown(o->path), strerror(e));
     }
+    o->write(f, o->ctx);
+    werr = fflush(f) != 0 || ferror(f) || fsync(fileno(f)) != 0;
+    e = errno;
+    if (fclose(f) != 0 && !werr) werr = 1, e = errno;
+    if (werr)
+        return failf("io_error", "error writing '%s': %s (the old file, if any, is untouched)", shown(o->path),
+                     strerror(e ? e : EIO));
+    return 0;
+}
+
+/* Put o in place: link() where nothing may be replaced (it fails if a file appeared meanwhile), rename()
+   over a checked file with --force (it replaces a file or a link, not what a link points to). 0 or errno. */
+static int out_place(cli_out *o, int force)
+{
+    if (!(force && o->existed)) {
+        if (link(o->tmp, o->path) == 0) {
+            unlink(o->tmp);
+            o->made = 0;
+            o->placed = 1;
+            return 0;
+        }
+        if (errno == EEXIST) return EEXIST;
+        /* a file system without hard links: rename, which may replace only what appeared since the check */
+    }
+    if (rename(o->tmp, o->path) != 0) return errno;
+    o->made = 0;
+    o->placed = 1;
+    return 0;
+}
+
+static void outputs_drop(cli_out *o, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i)
+        if (o[i].made) {
+            unlink(o[i].tmp);
+            o[i].made = 0;
+        }
+}
+
+/* Write the outputs planned by outputs_plan: all files or none, then stdout. 0 or the exit code. */
+static int outputs_write(cli_out *o, int n, int force)
+{
+    char done[512];
+    int i, j, st = 0, e;
+    size_t k;
+    for (i = 0; i < n; ++i) o[i].made = o[i].placed = o[i].existed = 0;
+    for (i = 0; i < n && !st; ++i)
+        if (o[i].path && !out_is_stdout(&o[i])) st = out_temp(&o[i]);
+    for (i = 0; i < n && !st; ++i) /* again: the work took time, and a destination may have changed */
+        if (o[i].path && !out_is_stdout(&o[i])) st = out_check(&o[i], force, &o[i].existed);
+    if (st) {
+        outputs_drop(o, n);
+        return st;
+    }
+    for (i = 0; i < n; ++i) {
+        if (!o[i].path || out_is_stdout(&o[i]) || (e = out_place(&o[i], force)) == 0) continue;
+        /* undo what can be undone: a new file is removed again; a replaced one cannot be brought back */
+        outputs_drop(o, n);
+        done[0] = '\0';
+        for (j = 0, k = 0; j < i && k < sizeof done; ++j)
+            if (o[j].placed) {
+                int removed = !o[j].existed && unlink(o[j].path) == 0;
+                k += (size_t)snprintf(done + k, sizeof done - k, "; '%s' %s", shown(o[j].path),
+                                      removed ? "was removed again" : "was already replaced");
+            }
+        if (e == EEXIST && !force)
+            return failf("invalid_argument", "'%s' exists: give --force to replace it%s", shown(o[i].path), done);
+        return failf("io_error", "cannot move the new file to '%s': %s%s", shown(o[i].path), strerror(e), done);
+    }
+    for (i = 0; i < n; ++i)
+        if (out_is_stdout(&o[i])) o[i].write(stdout, o[i].ctx);
     return 0;
 }
 
@@ -1620,33 +1817,49 @@ static int init_place(const cli_bed *b, const vb_profile *prof, int M, uint64_t 
     return 0;
 }
 
-/* init --lammps-in: the LAMMPS input for the data file just written (examples/cli_lammps.inc) */
-static int write_lammps_in(const char *path, const cli_bed *b, double rho, int M, const vb_result *r, const char *data,
-                           uint64_t seed, int force)
+/* init --lammps-in: the LAMMPS input for the data file (examples/cli_lammps.inc); r NULL before the solve
+   (T_ref 0: the checks that do not need it). NULL, or what is wrong. */
+static const char *lammps_bed(struct cli_lammps_bed *lb, const cli_bed *b, double rho, int M, const vb_result *r,
+                              const char *data, uint64_t seed)
 {
-    struct cli_lammps_bed lb;
-    cli_file cf;
-    const char *why;
-    int st;
-    cli_lammps_bed_default(&lb);
-    lb.d = b->ph.d;
-    lb.rho = rho;
-    lb.N = M;
-    lb.R = b->p.R * b->ph.d;
-    lb.g = b->ph.g;
-    lb.freq = b->ph.have_base ? b->ph.freq : 50.0;
-    lb.amp = b->ph.have_base ? b->ph.amp : vb_amplitude_from_V(b->p.V, lb.freq, b->ph.d, b->ph.g);
-    lb.e = b->p.e;
-    lb.e_w = b->p.e_w;
-    lb.e_b = b->p.e_b;
-    lb.H = b->ph.H > 0.0 ? b->ph.H : (b->p.lid ? (b->p.z_top + 1.0) * b->ph.d : 0.0);
-    lb.data_file = data;
-    lb.T_ref = r->T0; /* the model's base temperature sets the design speeds of the stiffness */
-    lb.seed = (unsigned long)seed;
-    if ((why = cli_lammps_problem(&lb)) != NULL) return fail("invalid_argument", why);
-    if ((st = file_open(&cf, path, force)) != 0) return st;
-    cli_write_lammps_input(cf.f, &lb);
-    return file_commit(&cf, force);
+    cli_lammps_bed_default(lb);
+    lb->d = b->ph.d;
+    lb->rho = rho;
+    lb->N = M;
+    lb->R = b->p.R * b->ph.d;
+    lb->g = b->ph.g;
+    lb->freq = b->ph.have_base ? b->ph.freq : 50.0;
+    lb->amp = b->ph.have_base ? b->ph.amp : vb_amplitude_from_V(b->p.V, lb->freq, b->ph.d, b->ph.g);
+    lb->e = b->p.e;
+    lb->e_w = b->p.e_w;
+    lb->e_b = b->p.e_b;
+    lb->H = b->ph.H > 0.0 ? b->ph.H : (b->p.lid ? (b->p.z_top + 1.0) * b->ph.d : 0.0);
+    lb->data_file = data;
+    lb->T_ref = r ? r->T0 : 0.0; /* the model's base temperature sets the design speeds of the stiffness */
+    lb->seed = (unsigned long)seed;
+    return cli_lammps_problem(lb);
+}
+
+static void lammps_in_writer(FILE *f, const void *ctx)
+{
+    cli_write_lammps_input(f, (const struct cli_lammps_bed *)ctx);
+}
+
+/* init --out's content, for outputs_write */
+typedef struct init_data {
+    const cli_bed *b;
+    double rho;
+    const vb_result *r;
+    const vb_profile *prof;
+    int M;
+    uint64_t seed;
+    const double *xyz, *vel;
+} init_data;
+
+static void init_data_writer(FILE *f, const void *ctx)
+{
+    const init_data *d = (const init_data *)ctx;
+    write_lammps(f, d->b, d->rho, d->r, d->prof, d->M, d->seed, d->xyz, d->vel);
 }
 
 /* init: solve the bed, place --M particles in its steady state (vb_dem_init), write them for LAMMPS. */
@@ -1656,30 +1869,55 @@ static int cmd_init(int argc, char **argv)
     cli_bed b;
     vb_result r;
     vb_profile prof;
-    cli_file cf;
+    struct cli_lammps_bed lb;
+    init_data data;
+    cli_out o[2];
     double *xyz = NULL, *vel = NULL, zsum = 0.0, v2sum = 0.0, seed;
-    int M, st, i;
+    int M, st, i, force;
+    const char *why;
     if ((st = parse_args(argc, argv, &a)) != 0) return st;
     if (!a.given[S_OUT]) return fail("invalid_argument", "init needs --out FILE");
     if (!a.given[S_RHO]) return fail("invalid_argument", "init needs --rho (the grain density), positive");
+    if (a.given[S_LAMMPS_IN] && strcmp(a.text[S_OUT], "-") == 0)
+        return fail("invalid_argument", "--lammps-in reads the data file by name: give --out FILE, not -");
+    force = a.given[S_FORCE];
+    memset(o, 0, sizeof o);
+    o[0].opt = "--out";
+    o[0].path = a.text[S_OUT];
+    o[0].write = init_data_writer;
+    o[0].ctx = &data;
+    o[1].opt = "--lammps-in";
+    o[1].path = a.given[S_LAMMPS_IN] ? a.text[S_LAMMPS_IN] : NULL;
+    o[1].write = lammps_in_writer;
+    o[1].ctx = &lb;
+    if ((st = outputs_plan(o, 2, force)) != 0) return st; /* before any work; checked again before the renames */
     if ((st = build_bed(&a, &b, 0)) != 0) return st;
     seed = a.given[S_SEED] ? a.num[S_SEED] : 1.0;
     if (a.given[S_M]) M = (int)a.num[S_M];
     else if (b.p.N >= 1.0 && b.p.N <= CLI_MAX_M) M = (int)floor(b.p.N + 0.5);
     else return fail("invalid_argument", "N is not a usable --M: give --M");
-    if (!a.given[S_FORCE] && access(a.text[S_OUT], F_OK) == 0) /* early, before the solve; checked again at the end */
-        return failf("invalid_argument", "'%s' exists: give --force to replace it", shown(a.text[S_OUT]));
+    if (a.given[S_LAMMPS_IN] && (why = lammps_bed(&lb, &b, a.num[S_RHO], M, NULL, a.text[S_OUT], (uint64_t)seed)) != NULL)
+        return fail("invalid_argument", why); /* what can be checked before the solve */
     vb_profile_init(&prof, g_nodes, (int)(sizeof g_nodes / sizeof g_nodes[0]));
     if (vb_solve(&b.p, &r, &prof) != VB_OK) return fail_result(&r);
     phys_assess(&b, &r);
     st = init_place(&b, &prof, M, (uint64_t)seed, &xyz, &vel);
-    if (st == 0 && (st = file_open(&cf, a.text[S_OUT], a.given[S_FORCE])) == 0) {
-        write_lammps(cf.f, &b, a.num[S_RHO], &r, &prof, M, (uint64_t)seed, xyz, vel);
-        st = file_commit(&cf, a.given[S_FORCE]);
+    if (st == 0 && a.given[S_LAMMPS_IN] &&
+        (why = lammps_bed(&lb, &b, a.num[S_RHO], M, &r, a.text[S_OUT], (uint64_t)seed)) != NULL)
+        st = fail("invalid_argument", why);
+    if (st == 0) {
+        data.b = &b;
+        data.rho = a.num[S_RHO];
+        data.r = &r;
+        data.prof = &prof;
+        data.M = M;
+        data.seed = (uint64_t)seed;
+        data.xyz = xyz;
+        data.vel = vel;
+        st = outputs_write(o, 2, force);
     }
-    if (st == 0 && a.given[S_LAMMPS_IN])
-        st = write_lammps_in(a.text[S_LAMMPS_IN], &b, a.num[S_RHO], M, &r, a.text[S_OUT], (uint64_t)seed, a.given[S_FORCE]);
-    if (st == 0) { /* the sample's own z_m* and T_m* beside the model's: a quick check that the file is the steady state */
+    /* a file on stdout is all stdout carries: the JSON line is left out */
+    if (st == 0 && !out_is_stdout(&o[0]) && !out_is_stdout(&o[1])) { /* the sample's own z_m* and T_m* beside the model's: a quick check that the file is the steady state */
         for (i = 0; i < M; ++i) {
             zsum += xyz[3 * i + 2] / b.ph.d - 0.5;
             v2sum += (vel[3 * i] * vel[3 * i] + vel[3 * i + 1] * vel[3 * i + 1] + vel[3 * i + 2] * vel[3 * i + 2]) /
@@ -1759,24 +1997,23 @@ static void scaling_fit_json(const vb_scaling *sc)
     j_long("n_points", sc->n_points);
 }
 
-/* The grid to a file (atomically, see file_open). */
-static int scaling_csv_file(const char *path, int force, const double *Ns, int nN, const double *Vs, int nV,
-                            const vb_result *grid)
+/* scaling's outputs, for outputs_write */
+typedef struct scaling_out {
+    const double *Ns, *Vs;
+    int nN, nV;
+    const vb_result *grid;
+    const char *fitline;
+} scaling_out;
+
+static void scaling_csv_writer(FILE *f, const void *ctx)
 {
-    cli_file cf;
-    int st;
-    if ((st = file_open(&cf, path, force)) != 0) return st;
-    scaling_csv(cf.f, Ns, nN, Vs, nV, grid);
-    return file_commit(&cf, force);
+    const scaling_out *so = (const scaling_out *)ctx;
+    scaling_csv(f, so->Ns, so->nN, so->Vs, so->nV, so->grid);
 }
 
-static int text_file(const char *path, int force, const char *text)
+static void text_writer(FILE *f, const void *ctx)
 {
-    cli_file cf;
-    int st;
-    if ((st = file_open(&cf, path, force)) != 0) return st;
-    fputs(text, cf.f);
-    return file_commit(&cf, force);
+    fputs(((const scaling_out *)ctx)->fitline, f);
 }
 
 static int cmd_scaling(int argc, char **argv)
@@ -1789,6 +2026,8 @@ static int cmd_scaling(int argc, char **argv)
     cli_args a;
     cli_bed b;
     vb_scaling sc;
+    cli_out o[2];
+    scaling_out so;
     if ((st = parse_args(argc, argv, &a)) != 0) return st;
     nN = parse_list(a.given[S_NLIST] ? a.text[S_NLIST] : "350,500,700,1000", Ns);
     nV = parse_list(a.given[S_VLIST] ? a.text[S_VLIST] : "0.74:1.544:6", Vs);
@@ -1799,8 +2038,16 @@ static int cmd_scaling(int argc, char **argv)
     force = a.given[S_FORCE];
     if (fit && strcmp(fit, "-") == 0 && strcmp(csv, "-") == 0)
         return fail("invalid_argument", "the grid and the fit cannot both go to stdout: give --csv FILE or --fit-json FILE");
-    if (fit && strcmp(fit, csv) == 0) return fail("invalid_argument", "--csv and --fit-json name the same file");
     if (fit && (nN < 2 || nV < 2)) return fail("invalid_argument", "the fit needs at least two N and two V* values");
+    memset(o, 0, sizeof o);
+    o[0].opt = "--csv";
+    o[0].path = csv;
+    o[0].write = scaling_csv_writer;
+    o[1].opt = "--fit-json";
+    o[1].path = fit;
+    o[1].write = text_writer;
+    o[0].ctx = o[1].ctx = &so;
+    if ((st = outputs_plan(o, 2, force)) != 0) return st; /* before the grid; checked again before the renames */
     if ((st = build_bed(&a, &b, 1)) != 0) return st;
     tty = isatty(STDERR_FILENO);
     for (i = 0; i < nN; ++i)
@@ -1819,12 +2066,13 @@ static int cmd_scaling(int argc, char **argv)
         fitline[J.n] = '\0';
         j_reset();
     }
-    /* files first, stdout last: when a file cannot be written, stdout stays empty */
-    if (strcmp(csv, "-") != 0 && (st = scaling_csv_file(csv, force, Ns, nN, Vs, nV, grid)) != 0) return st;
-    if (fit && strcmp(fit, "-") != 0 && (st = text_file(fit, force, fitline)) != 0) return st;
-    if (strcmp(csv, "-") == 0) scaling_csv(stdout, Ns, nN, Vs, nV, grid);
-    if (fit && strcmp(fit, "-") == 0) fputs(fitline, stdout);
-    return 0;
+    so.Ns = Ns;
+    so.nN = nN;
+    so.Vs = Vs;
+    so.nV = nV;
+    so.grid = grid;
+    so.fitline = fitline;
+    return outputs_write(o, 2, force); /* files first, stdout last: when a file cannot be written, stdout stays empty */
 }
 
 /* ================================================================================================
@@ -1878,9 +2126,11 @@ static const cli_command COMMANDS[] = {
     {"init", cmd_init, "--out FILE --d D --rho RHO [options]", "a LAMMPS data file of grains in the bed's steady state",
      "Solve one bed, place --M grains in its steady state (heights drawn from eta(z*), horizontal positions "
      "uniform, no overlaps, Maxwellian velocities at the local T*) and write a LAMMPS data file (atom_style "
-     "sphere, SI units, z from the base plane) to --out. The file is written under a temporary name in the same "
-     "directory and renamed into place: a failed write leaves an old file untouched. An existing FILE is "
-     "replaced only with --force; a symbolic link at FILE is replaced, never followed. Prints one JSON line: "
+     "sphere, SI units, z from the base plane) to --out, and with --lammps-in a LAMMPS input. The outputs are "
+     "written all or none: each under a temporary name in its directory, every destination checked again, then "
+     "renamed into place, so a failed write or refusal leaves every old file untouched and no new one. The "
+     "destinations are checked before the solve; two options naming the same file are refused. An existing "
+     "FILE is replaced only with --force (see there). Prints one JSON line: "
      "status, out, M, seed, d, rho, g, V, zm, Tm, the sample's own zm_sample and Tm_sample, R, ztop and the "
      "physical object. Physical base inputs (--Rdim --freq --amp) may replace --R and --V."},
     {"scaling", cmd_scaling, "[--N LIST] [--V LIST] [options]", "a grid of (N, V*) as CSV and its scaling exponents as JSON",
@@ -1889,7 +2139,7 @@ static const cli_command COMMANDS[] = {
      "without a solution has its status and empty fields), or to --csv FILE. The fit is one JSON line (status, "
      "zm_N, zm_V, Tm_N, Tm_V, their standard errors err_zm_N ..., the ranges of local slopes zm_N_range ... and "
      "n_points) written to --fit-json FILE, or to stdout when the grid goes to a file: the two never share a "
-     "stream. While it runs, a progress line goes to stderr when stderr is a terminal."},
+     "stream. Files are written all or none, as init's. While it runs, a progress line goes to stderr when stderr is a terminal."},
 };
 #define N_COMMANDS ((int)(sizeof COMMANDS / sizeof COMMANDS[0]))
 

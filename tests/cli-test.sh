@@ -12,8 +12,11 @@
 #      symbolic link or FIFO at the cache path, a forged table (valid checksum), a file others can write or
 #      another user owns, a directory others can write (unless sticky) or another user owns, a table of a
 #      -ffast-math build: each gives the numbers of a run without a cache
-#   7. init --lammps-in writes the LAMMPS input beside the data file
-#   7. the documented route from profile to a picture, examples/figures/profile.gp (skipped without gnuplot)
+#   7. the documented route from profile to a picture, examples/figures/profile.gp (skipped without gnuplot);
+#      init --lammps-in writes the LAMMPS input beside the data file
+#   8. outputs: all or none (a refusal of one leaves no other), two names of one file refused, --force never
+#      over a FIFO, device, socket, dangling link or descriptor link (/dev/stdout), - for stdout in each
+#      output, a rename failing half-way undone where it can be, a 250-byte name
 # Usage: tests/cli-test.sh [path/to/vibrobed]. Ends with "cli-test: N passed, M failed"; exits non-zero on a failure.
 set -u
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -23,6 +26,7 @@ pass=0
 fail=0
 work=$(mktemp -d "${TMPDIR:-/tmp}/vibrobed-cli-test.XXXXXX")
 trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1 # a stray relative output (an output named -, say) lands in the scratch directory
 
 ok() { pass=$((pass + 1)); echo "cli-test: ok   - $1"; }
 bad() { fail=$((fail + 1)); echo "cli-test: FAIL - $1"; }
@@ -299,6 +303,112 @@ check "init --lammps-in writes a LAMMPS input that reads the data file, with the
   'runv 0 init --out "$d/bed.data" --lammps-in "$d/bed.in" --d 0.005 --rho 2500 $fast && grep -q "^read_data *$d/bed.data" "$d/bed.in" && grep -q "^pair_style *granular" "$d/bed.in" && grep -q "wiggle z" "$d/bed.in" && grep -q "zcylinder" "$d/bed.in"'
 check "init --lammps-in refuses an existing input without --force (exit 2)" \
   'runv 2 init --out "$d/bed2.data" --lammps-in "$d/bed.in" --d 0.005 --rho 2500 $fast'
+
+# ---- 8. outputs: all or none, never the same file twice, --force only over files, - for stdout -------------------
+# Devices and descriptor links are made in the scratch directory (mknod, ln -s /proc/self/fd/1): a regression
+# run as root then replaces a scratch entry, never the system's /dev/null or /dev/stdout.
+o=$work/outputs
+mkdir -p "$o"
+ini="init --d 0.005 --rho 2500 $fast"
+grid="--N 350,700 --V 1,1.5 --rtol 1e-6"
+nonew() { [ -z "$(ls -A "$o" | grep -v -x -e keep.in -e keep.json -e x -e L -e H -e fifo -e dev -e fdlink -e stdlink -e dangling -e sock)" ]; }
+echo "keep" >"$o/keep.in"
+echo "keep" >"$o/keep.json"
+check "init --out new --lammps-in EXISTING: refused before the solve (exit 2), no new data file, the input untouched" \
+  'runv 2 $ini --out "$o/new.data" --lammps-in "$o/keep.in" && [ ! -e "$o/new.data" ] && [ "$(cat "$o/keep.in")" = keep ] && nonew'
+check "scaling --csv new --fit-json EXISTING: refused (exit 2), no CSV left behind" \
+  'runv 2 scaling $grid --csv "$o/new.csv" --fit-json "$o/keep.json" && [ ! -e "$o/new.csv" ] && nonew'
+check "scaling --csv a --fit-json ./a --force: the same file, refused (exit 2) before any work" \
+  'runv 2 scaling $grid --csv "$o/a" --fit-json "$o/./a" --force && grep -q "same file" "$work/err" && [ ! -e "$o/a" ]'
+check "init --out x --lammps-in x --force: the same file, refused" \
+  'runv 2 $ini --out "$o/x" --lammps-in "$o/x" --force && grep -q "same file" "$work/err" && [ ! -e "$o/x" ]'
+echo "x" >"$o/x"
+ln -s x "$o/L"
+ln "$o/x" "$o/H"
+check "... and by another name: a symbolic link to it, a hard link to it (the file untouched)" \
+  'runv 2 $ini --out "$o/x" --lammps-in "$o/L" --force && grep -q "same file" "$work/err" &&
+   runv 2 $ini --out "$o/H" --lammps-in "$o/x" --force && grep -q "same file" "$work/err" && [ "$(cat "$o/x")" = x ] && [ -L "$o/L" ]'
+
+mkfifo "$o/fifo"
+check "--force never replaces a FIFO (exit 2, no hang, the FIFO still there)" \
+  'timeout 20 "$cli" $ini --out "$o/fifo" --force >"$work/out" 2>"$work/err"; [ $? -eq 2 ] && grep -q "FIFO" "$work/err" && [ -p "$o/fifo" ]'
+if mknod "$o/dev" c 1 3 2>/dev/null; then devpath=$o/dev; else devpath=/dev/null; fi # a scratch /dev/null as root
+check "--force never replaces a device (exit 2, still a device)" \
+  'runv 2 scaling $grid --csv "$devpath" --force && grep -q "character device" "$work/err" && [ -c "$devpath" ]'
+ln -s /proc/self/fd/1 "$o/fdlink"
+ln -s /dev/stdout "$o/stdlink"
+check "--force never replaces a link to an open descriptor (/proc/self/fd/1, or a link to /dev/stdout): the links stay" \
+  'runv 2 scaling $grid --csv "$o/fdlink" --force >"$o/stdout.txt" && grep -q "open file descriptor" "$work/err" &&
+   runv 2 $ini --out "$o/stdlink" --force >"$o/stdout.txt" && grep -q "open file descriptor" "$work/err" &&
+   [ -L "$o/fdlink" ] && [ -L "$o/stdlink" ] && rm -f "$o/stdout.txt"'
+check "/dev/stdout by name, without --force: refused (it is not a regular file), the message suggests -" \
+  'runv 2 scaling $grid --csv /dev/stdout && grep -q "give - for stdout" "$work/err" && [ ! -s "$work/out" ]'
+ln -s nowhere "$o/dangling"
+check "--force does not replace a dangling symbolic link (it is not a link to a file)" \
+  'runv 2 $ini --out "$o/dangling" --force && [ -L "$o/dangling" ] && [ ! -e "$o/nowhere" ]'
+if command -v python3 >/dev/null 2>&1; then
+  python3 -c 'import socket, sys; socket.socket(socket.AF_UNIX).bind(sys.argv[1])' "$o/sock" 2>/dev/null
+  check "--force never replaces a socket" '[ -S "$o/sock" ] && runv 2 $ini --out "$o/sock" --force && [ -S "$o/sock" ]'
+fi
+
+check "init --out -: the data file on stdout, alone (no JSON line)" \
+  'runv 0 $ini --out - && head -1 "$work/out" | grep -q "^LAMMPS data file" && ! grep -q "\"status\"" "$work/out" && nonew'
+check "init --out FILE --lammps-in -: the input on stdout, reading FILE; FILE written" \
+  'runv 0 $ini --out "$o/s.data" --lammps-in - && grep -q "^read_data *$o/s.data" "$work/out" && ! grep -q "\"status\"" "$work/out" &&
+   head -1 "$o/s.data" | grep -q "^LAMMPS data file" && rm -f "$o/s.data"'
+check "init: two outputs on stdout, or --lammps-in with --out -, are refused" \
+  'runv 2 $ini --out - --lammps-in - && runv 2 $ini --out - --lammps-in "$o/n.in" && [ ! -e "$o/n.in" ]'
+check "scaling --csv - --fit-json FILE: the grid on stdout, the fit in FILE" \
+  'runv 0 scaling $grid --csv - --fit-json "$o/f.json" && head -1 "$work/out" | grep -qx "N,V,status,zm,Tm,eta0,T0,zc" &&
+   grep -q "^{\"status\":\"ok\"" "$o/f.json" && rm -f "$o/f.json"'
+check "scaling --csv FILE --fit-json -: the fit on stdout; both on stdout refused" \
+  'runv 0 scaling $grid --csv "$o/g.csv" --fit-json - && grep -q "^{\"status\":\"ok\"" "$work/out" && [ -s "$o/g.csv" ] &&
+   rm -f "$o/g.csv" && runv 2 scaling $grid --csv - --fit-json -'
+
+# a rename that fails half-way (an LD_PRELOAD shim fails link() and rename() onto one name): what was placed
+# new is removed again, what was replaced is said so; skipped where the shim cannot be built or preloaded
+cat >"$work/failmove.c" <<'C'
+#define _GNU_SOURCE
+#include <dlfcn.h>
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+typedef int (*two_paths)(const char *, const char *);
+static int hit(const char *p)
+{
+    const char *n = getenv("VB_FAIL_NAME"), *b = strrchr(p, '/');
+    return n && strcmp(b ? b + 1 : p, n) == 0;
+}
+int link(const char *a, const char *b)
+{
+    if (hit(b)) return errno = EIO, -1;
+    return ((two_paths)dlsym(RTLD_NEXT, "link"))(a, b);
+}
+int rename(const char *a, const char *b)
+{
+    if (hit(b)) return errno = EIO, -1;
+    return ((two_paths)dlsym(RTLD_NEXT, "rename"))(a, b);
+}
+C
+if "${CC:-cc}" -shared -fPIC -o "$work/failmove.so" "$work/failmove.c" -ldl 2>/dev/null &&
+   LD_PRELOAD=$work/failmove.so "$cli" --version >/dev/null 2>&1; then # (an ASan build refuses a preload)
+  m=$work/midway
+  mkdir -p "$m"
+  check "a rename failing half-way: exit 3, the new file placed before it removed again, no temporary left" \
+    'LD_PRELOAD=$work/failmove.so VB_FAIL_NAME=b.in runv 3 $ini --out "$m/a.data" --lammps-in "$m/b.in" &&
+     grep -q "a.data.* was removed again" "$work/err" && [ -z "$(ls -A "$m")" ]'
+  echo "old" >"$m/a.data"
+  check "... and with --force: a file already replaced is named as such" \
+    'LD_PRELOAD=$work/failmove.so VB_FAIL_NAME=b.in runv 3 $ini --out "$m/a.data" --lammps-in "$m/b.in" --force &&
+     grep -q "a.data.* was already replaced" "$work/err" && [ "$(ls -A "$m")" = a.data ]'
+else
+  echo "cli-test: skip - a rename failing half-way (no LD_PRELOAD shim)"
+fi
+
+long=$(printf 'n%.0s' $(seq 250)) # a legal name (NAME_MAX is 255): its temporary must fit too
+check "a 250-byte file name works (init --out, scaling --csv), no temporary left" \
+  'runv 0 $ini --out "$o/$long" && [ -s "$o/$long" ] && runv 0 scaling $grid --csv "$o/$long.csv" && [ -s "$o/$long.csv" ] &&
+   rm -f "$o/$long" "$o/$long.csv" && [ -z "$(ls -A "$o" | grep "^\.")" ]'
 
 echo "cli-test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
