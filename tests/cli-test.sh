@@ -8,10 +8,16 @@
 #   4. outputs parsed by python3's json module (skipped without python3)
 #   5. man/vibrobed.1 is `vibrobed help --man` (make man rewrites it), and man renders it without warnings
 #   6. --input sine's table cache ($VIBROBED_CACHE): written once, read back to the same numbers, a damaged
-#      file rebuilt, an empty VIBROBED_CACHE writes nothing
-#   7. init --lammps-in writes the LAMMPS input beside the data file
-#   7. the documented route from profile to a picture, examples/figures/profile.gp (skipped without gnuplot)
-#   8. results beyond what can be stated: a scaling fit without one axis's slope ranges (null), and inputs whose
+#      file rebuilt, an empty VIBROBED_CACHE writes nothing; never trusted when it could be another's: a
+#      symbolic link or FIFO at the cache path, a forged table (valid checksum), a file others can write or
+#      another user owns, a directory others can write (unless sticky) or another user owns, a table of a
+#      -ffast-math build: each gives the numbers of a run without a cache
+#   7. the documented route from profile to a picture, examples/figures/profile.gp (skipped without gnuplot);
+#      init --lammps-in writes the LAMMPS input beside the data file
+#   8. outputs: all or none (a refusal of one leaves no other), two names of one file refused, --force never
+#      over a FIFO, device, socket, dangling link or descriptor link (/dev/stdout), - for stdout in each
+#      output, a rename failing half-way undone where it can be, a 250-byte name
+#   9. results beyond what can be stated: a scaling fit without one axis's slope ranges (null), and inputs whose
 #      result overflows (invalid_argument, exit 2, as for every command)
 # Usage: tests/cli-test.sh [path/to/vibrobed]. Ends with "cli-test: N passed, M failed"; exits non-zero on a failure.
 set -u
@@ -22,6 +28,7 @@ pass=0
 fail=0
 work=$(mktemp -d "${TMPDIR:-/tmp}/vibrobed-cli-test.XXXXXX")
 trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1 # a stray relative output (an output named -, say) lands in the scratch directory
 
 ok() { pass=$((pass + 1)); echo "cli-test: ok   - $1"; }
 bad() { fail=$((fail + 1)); echo "cli-test: FAIL - $1"; }
@@ -140,6 +147,138 @@ check "a damaged cache file is rebuilt: the same numbers again" \
 check "VIBROBED_CACHE empty: no cache written (HOME elsewhere stays empty)" \
   'mkdir -p "$work/home" && HOME=$work/home XDG_CACHE_HOME= VIBROBED_CACHE= runv 0 $sine && [ -z "$(ls -A "$work/home")" ]'
 
+# The attacks on the cache, with e_b 1 (the cheapest table, ~0.5 s a build). ref: the numbers without a cache;
+# same: a run's stdout is those numbers; name: the cache file's name; fresh DIR: DIR holding a valid file.
+s1="$sine --eb 1"
+VIBROBED_CACHE= "$cli" $s1 >"$work/ref1.raw" 2>/dev/null
+strip "$work/ref1.raw" >"$work/ref1"
+same() { strip "$work/out" | cmp -s - "$work/ref1"; }
+c1=$work/cache1
+mkdir -p "$c1"
+check "e_b 1: a table built into an empty cache gives the numbers of a run without one, silently" \
+  'VIBROBED_CACHE=$c1 runv 0 $s1 && same && [ ! -s "$work/err" ] && [ "$(ls -A "$c1" | wc -l)" -eq 1 ]'
+name=$(ls "$c1" | head -1)
+cp "$c1/$name" "$work/valid.bin"
+fresh() { rm -rf "$1" && mkdir -p "$1" && cp "$work/valid.bin" "$1/$name"; }
+inode() { stat -c %i "$1"; }
+
+check "the cache file's header names the build (version, table size, floating-point model, compiler)" \
+  'head -c 176 "$work/valid.bin" | tr "\0" "\n" | grep -q "^vibrobed .*; table [0-9]* bytes; fast-math 0; FLT_EVAL_METHOD -\{0,1\}[0-9]; FP_FAST_FMA [01]; cc "'
+
+# a symbolic link planted at the cache path, and at the name the temporary had before (path.tmp)
+cs=$work/cache-link
+mkdir -p "$cs"
+echo "victim" >"$work/victim"
+ln -s "$work/victim" "$cs/$name"
+ln -s "$work/victim" "$cs/$name.tmp"
+check "a symbolic link at the cache path (and at path.tmp) is not followed: the victim untouched, the numbers right" \
+  'VIBROBED_CACHE=$cs runv 0 $s1 && same && [ "$(cat "$work/victim")" = victim ] && [ ! -L "$cs/$name" ] &&
+   [ -f "$cs/$name" ] && cmp -s "$cs/$name" "$work/valid.bin" && grep -q "symbolic link" "$work/err" &&
+   [ "$(ls -A "$cs" | grep -c "^\.vb")" -eq 0 ]'
+
+# a FIFO at the cache path: never opened for reading (it would block) and replaced by the table
+cf=$work/cache-fifo
+mkdir -p "$cf"
+mkfifo "$cf/$name"
+check "a FIFO at the cache path: the run finishes (timeout 20 s) with the right numbers" \
+  'VIBROBED_CACHE=$cf timeout 20 "$cli" $s1 >"$work/out" 2>"$work/err" && same && [ -f "$cf/$name" ] &&
+   grep -q "not a regular file" "$work/err"'
+
+# a forged table: a valid file with coefficients changed and the checksum recomputed, so that only the
+# table's own check (vb_ie_table_check) can tell
+if command -v python3 >/dev/null 2>&1; then
+  forge() {
+    python3 - "$1" <<'PY'
+import struct, sys
+p = sys.argv[1]
+b = bytearray(open(p, "rb").read())
+for i in range(20, 36):  # the pieces this bed reads (theta ~1e-3 to 1e3): without the check, other numbers
+    off = 16 + 160 + 4 + 56 + 8 * (i * 19)  # header, then the table: kind, six doubles, coef[i][0]
+    struct.pack_into("=d", b, off, struct.unpack_from("=d", b, off)[0] + 0.5)
+h = 14695981039346656037
+for x in b[:-8]:
+    h = ((h ^ x) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+struct.pack_into("=Q", b, len(b) - 8, h)
+open(p, "wb").write(b)
+PY
+  }
+  cg=$work/cache-forged
+  fresh "$cg"
+  forge "$cg/$name"
+  check "a forged table (coefficients changed, the checksum recomputed) is rebuilt: the numbers of a run without cache" \
+    '! cmp -s "$cg/$name" "$work/valid.bin" && VIBROBED_CACHE=$cg runv 0 $s1 && same && grep -q "vb_ie_table_check" "$work/err" &&
+     cmp -s "$cg/$name" "$work/valid.bin"'
+else
+  echo "cli-test: skip - a forged cache table (no python3 to recompute its checksum)"
+fi
+
+cm=$work/cache-mode
+fresh "$cm"
+chmod 666 "$cm/$name"
+check "a cache file others can write is not trusted: rebuilt and replaced by the user's own (mode 600)" \
+  'VIBROBED_CACHE=$cm runv 0 $s1 && same && grep -q "writable by other users" "$work/err" && [ "$(stat -c %a "$cm/$name")" = 600 ]'
+
+cw=$work/cache-open
+fresh "$cw"
+chmod 777 "$cw"
+ino=$(inode "$cw/$name")
+check "a cache directory others can write (not sticky) is not used at all: built in memory, nothing read or written" \
+  'VIBROBED_CACHE=$cw runv 0 $s1 && same && grep -q "not sticky" "$work/err" && [ "$(inode "$cw/$name")" = "$ino" ] &&
+   [ "$(ls -A "$cw" | wc -l)" -eq 1 ] && [ "$(wc -l <"$work/err")" -eq 1 ]'
+chmod 1777 "$cw"
+check "... a sticky one is: the user's own file is read (not rewritten, no note)" \
+  'VIBROBED_CACHE=$cw runv 0 $s1 && same && [ ! -s "$work/err" ] && [ "$(inode "$cw/$name")" = "$ino" ]'
+
+# a table from a -ffast-math build of the CLI: another build's identity, rebuilt by this one
+cc=${CC:-cc}
+if "$cc" -std=c99 -O1 -ffast-math -I"$root" -o "$work/vibrobed-fastmath" "$root/examples/vibrobed_cli.c" -lm 2>"$work/cc.err"; then
+  cx=$work/cache-fastmath
+  mkdir -p "$cx"
+  VIBROBED_CACHE=$cx "$work/vibrobed-fastmath" $s1 >/dev/null 2>&1
+  check "a table written by a -ffast-math build (its header says so) is not read by this build: rebuilt, rewritten" \
+    'head -c 176 "$cx/$name" | grep -q "fast-math 1" && VIBROBED_CACHE=$cx runv 0 $s1 && same &&
+     head -c 176 "$cx/$name" | grep -q "fast-math 0" && cmp -s "$cx/$name" "$work/valid.bin"'
+else
+  echo "cli-test: skip - a -ffast-math build's table ($cc -ffast-math failed: $(head -1 "$work/cc.err"))"
+fi
+
+# ownership: another user's file or directory (needs root to make them, and setpriv to run as another user)
+if [ "$(id -u)" = 0 ]; then
+  co=$work/cache-owner
+  fresh "$co"
+  chown nobody "$co/$name"
+  check "a cache file owned by another user is not trusted: rebuilt and replaced by the user's own" \
+    'VIBROBED_CACHE=$co runv 0 $s1 && same && grep -q "belongs to another user" "$work/err" && [ "$(stat -c %u "$co/$name")" = 0 ]'
+  cd2=$work/cache-theirs
+  fresh "$cd2"
+  chown -R nobody "$cd2"
+  ino=$(inode "$cd2/$name")
+  check "a cache directory owned by another user (not root) is not used: built in memory, nothing written" \
+    'VIBROBED_CACHE=$cd2 runv 0 $s1 && same && grep -q "directory .* belongs to another user" "$work/err" &&
+     [ "$(inode "$cd2/$name")" = "$ino" ]'
+  if command -v setpriv >/dev/null 2>&1 && setpriv --reuid=nobody --regid=nogroup --clear-groups true 2>/dev/null; then
+    pub=$(mktemp -d "${TMPDIR:-/tmp}/vibrobed-cli-pub.XXXXXX")
+    chmod 755 "$pub"
+    cp "$cli" "$pub/vibrobed"
+    mkdir "$pub/sticky"
+    chmod 1777 "$pub/sticky"
+    cp "$work/valid.bin" "$pub/sticky/$name" # root's file in a sticky directory
+    sum=$(cksum <"$pub/sticky/$name")
+    ino=$(inode "$pub/sticky/$name")
+    (cd "$pub" && VIBROBED_CACHE=$pub/sticky setpriv --reuid=nobody --regid=nogroup --clear-groups ./vibrobed $s1 \
+      >"$work/out" 2>"$work/err")
+    rc=$?
+    check "another user's file in a sticky directory: not trusted, left alone (no write), the numbers right" \
+      '[ $rc -eq 0 ] && same && grep -q "belongs to another user" "$work/err" && [ "$(cksum <"$pub/sticky/$name")" = "$sum" ] &&
+       [ "$(inode "$pub/sticky/$name")" = "$ino" ] && [ "$(ls -A "$pub/sticky" | wc -l)" -eq 1 ]'
+    rm -rf "$pub"
+  else
+    echo "cli-test: skip - another user's file in a sticky directory (setpriv cannot run as nobody)"
+  fi
+else
+  echo "cli-test: skip - cache files and directories of another user (needs root to chown them)"
+fi
+
 # ---- 7. profile -> gnuplot (the route docs/figures.md gives) ------------------------------------------------------
 # gnuplot is optional for the library: without it (or without its pngcairo terminal) the route is not testable here
 if command -v gnuplot >/dev/null 2>&1 && gnuplot -e 'set terminal pngcairo' >/dev/null 2>&1; then
@@ -167,7 +306,113 @@ check "init --lammps-in writes a LAMMPS input that reads the data file, with the
 check "init --lammps-in refuses an existing input without --force (exit 2)" \
   'runv 2 init --out "$d/bed2.data" --lammps-in "$d/bed.in" --d 0.005 --rho 2500 $fast'
 
-# ---- 8. absent and overflowing results -------------------------------------------------------------------------
+# ---- 8. outputs: all or none, never the same file twice, --force only over files, - for stdout -------------------
+# Devices and descriptor links are made in the scratch directory (mknod, ln -s /proc/self/fd/1): a regression
+# run as root then replaces a scratch entry, never the system's /dev/null or /dev/stdout.
+o=$work/outputs
+mkdir -p "$o"
+ini="init --d 0.005 --rho 2500 $fast"
+grid="--N 350,700 --V 1,1.5 --rtol 1e-6"
+nonew() { [ -z "$(ls -A "$o" | grep -v -x -e keep.in -e keep.json -e x -e L -e H -e fifo -e dev -e fdlink -e stdlink -e dangling -e sock)" ]; }
+echo "keep" >"$o/keep.in"
+echo "keep" >"$o/keep.json"
+check "init --out new --lammps-in EXISTING: refused before the solve (exit 2), no new data file, the input untouched" \
+  'runv 2 $ini --out "$o/new.data" --lammps-in "$o/keep.in" && [ ! -e "$o/new.data" ] && [ "$(cat "$o/keep.in")" = keep ] && nonew'
+check "scaling --csv new --fit-json EXISTING: refused (exit 2), no CSV left behind" \
+  'runv 2 scaling $grid --csv "$o/new.csv" --fit-json "$o/keep.json" && [ ! -e "$o/new.csv" ] && nonew'
+check "scaling --csv a --fit-json ./a --force: the same file, refused (exit 2) before any work" \
+  'runv 2 scaling $grid --csv "$o/a" --fit-json "$o/./a" --force && grep -q "same file" "$work/err" && [ ! -e "$o/a" ]'
+check "init --out x --lammps-in x --force: the same file, refused" \
+  'runv 2 $ini --out "$o/x" --lammps-in "$o/x" --force && grep -q "same file" "$work/err" && [ ! -e "$o/x" ]'
+echo "x" >"$o/x"
+ln -s x "$o/L"
+ln "$o/x" "$o/H"
+check "... and by another name: a symbolic link to it, a hard link to it (the file untouched)" \
+  'runv 2 $ini --out "$o/x" --lammps-in "$o/L" --force && grep -q "same file" "$work/err" &&
+   runv 2 $ini --out "$o/H" --lammps-in "$o/x" --force && grep -q "same file" "$work/err" && [ "$(cat "$o/x")" = x ] && [ -L "$o/L" ]'
+
+mkfifo "$o/fifo"
+check "--force never replaces a FIFO (exit 2, no hang, the FIFO still there)" \
+  'timeout 20 "$cli" $ini --out "$o/fifo" --force >"$work/out" 2>"$work/err"; [ $? -eq 2 ] && grep -q "FIFO" "$work/err" && [ -p "$o/fifo" ]'
+if mknod "$o/dev" c 1 3 2>/dev/null; then devpath=$o/dev; else devpath=/dev/null; fi # a scratch /dev/null as root
+check "--force never replaces a device (exit 2, still a device)" \
+  'runv 2 scaling $grid --csv "$devpath" --force && grep -q "character device" "$work/err" && [ -c "$devpath" ]'
+ln -s /proc/self/fd/1 "$o/fdlink"
+ln -s /dev/stdout "$o/stdlink"
+check "--force never replaces a link to an open descriptor (/proc/self/fd/1, or a link to /dev/stdout): the links stay" \
+  'runv 2 scaling $grid --csv "$o/fdlink" --force >"$o/stdout.txt" && grep -q "open file descriptor" "$work/err" &&
+   runv 2 $ini --out "$o/stdlink" --force >"$o/stdout.txt" && grep -q "open file descriptor" "$work/err" &&
+   [ -L "$o/fdlink" ] && [ -L "$o/stdlink" ] && rm -f "$o/stdout.txt"'
+check "/dev/stdout by name, without --force: refused (it is not a regular file), the message suggests -" \
+  'runv 2 scaling $grid --csv /dev/stdout && grep -q "give - for stdout" "$work/err" && [ ! -s "$work/out" ]'
+ln -s nowhere "$o/dangling"
+check "--force does not replace a dangling symbolic link (it is not a link to a file)" \
+  'runv 2 $ini --out "$o/dangling" --force && [ -L "$o/dangling" ] && [ ! -e "$o/nowhere" ]'
+if command -v python3 >/dev/null 2>&1; then
+  python3 -c 'import socket, sys; socket.socket(socket.AF_UNIX).bind(sys.argv[1])' "$o/sock" 2>/dev/null
+  check "--force never replaces a socket" '[ -S "$o/sock" ] && runv 2 $ini --out "$o/sock" --force && [ -S "$o/sock" ]'
+fi
+
+check "init --out -: the data file on stdout, alone (no JSON line)" \
+  'runv 0 $ini --out - && head -1 "$work/out" | grep -q "^LAMMPS data file" && ! grep -q "\"status\"" "$work/out" && nonew'
+check "init --out FILE --lammps-in -: the input on stdout, reading FILE; FILE written" \
+  'runv 0 $ini --out "$o/s.data" --lammps-in - && grep -q "^read_data *$o/s.data" "$work/out" && ! grep -q "\"status\"" "$work/out" &&
+   head -1 "$o/s.data" | grep -q "^LAMMPS data file" && rm -f "$o/s.data"'
+check "init: two outputs on stdout, or --lammps-in with --out -, are refused" \
+  'runv 2 $ini --out - --lammps-in - && runv 2 $ini --out - --lammps-in "$o/n.in" && [ ! -e "$o/n.in" ]'
+check "scaling --csv - --fit-json FILE: the grid on stdout, the fit in FILE" \
+  'runv 0 scaling $grid --csv - --fit-json "$o/f.json" && head -1 "$work/out" | grep -qx "N,V,status,zm,Tm,eta0,T0,zc" &&
+   grep -q "^{\"status\":\"ok\"" "$o/f.json" && rm -f "$o/f.json"'
+check "scaling --csv FILE --fit-json -: the fit on stdout; both on stdout refused" \
+  'runv 0 scaling $grid --csv "$o/g.csv" --fit-json - && grep -q "^{\"status\":\"ok\"" "$work/out" && [ -s "$o/g.csv" ] &&
+   rm -f "$o/g.csv" && runv 2 scaling $grid --csv - --fit-json -'
+
+# a rename that fails half-way (an LD_PRELOAD shim fails link() and rename() onto one name): what was placed
+# new is removed again, what was replaced is said so; skipped where the shim cannot be built or preloaded
+cat >"$work/failmove.c" <<'C'
+#define _GNU_SOURCE
+#include <dlfcn.h>
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+typedef int (*two_paths)(const char *, const char *);
+static int hit(const char *p)
+{
+    const char *n = getenv("VB_FAIL_NAME"), *b = strrchr(p, '/');
+    return n && strcmp(b ? b + 1 : p, n) == 0;
+}
+int link(const char *a, const char *b)
+{
+    if (hit(b)) return errno = EIO, -1;
+    return ((two_paths)dlsym(RTLD_NEXT, "link"))(a, b);
+}
+int rename(const char *a, const char *b)
+{
+    if (hit(b)) return errno = EIO, -1;
+    return ((two_paths)dlsym(RTLD_NEXT, "rename"))(a, b);
+}
+C
+if "${CC:-cc}" -shared -fPIC -o "$work/failmove.so" "$work/failmove.c" -ldl 2>/dev/null &&
+   LD_PRELOAD=$work/failmove.so "$cli" --version >/dev/null 2>&1; then # (an ASan build refuses a preload)
+  m=$work/midway
+  mkdir -p "$m"
+  check "a rename failing half-way: exit 3, the new file placed before it removed again, no temporary left" \
+    'LD_PRELOAD=$work/failmove.so VB_FAIL_NAME=b.in runv 3 $ini --out "$m/a.data" --lammps-in "$m/b.in" &&
+     grep -q "a.data.* was removed again" "$work/err" && [ -z "$(ls -A "$m")" ]'
+  echo "old" >"$m/a.data"
+  check "... and with --force: a file already replaced is named as such" \
+    'LD_PRELOAD=$work/failmove.so VB_FAIL_NAME=b.in runv 3 $ini --out "$m/a.data" --lammps-in "$m/b.in" --force &&
+     grep -q "a.data.* was already replaced" "$work/err" && [ "$(ls -A "$m")" = a.data ]'
+else
+  echo "cli-test: skip - a rename failing half-way (no LD_PRELOAD shim)"
+fi
+
+long=$(printf 'n%.0s' $(seq 250)) # a legal name (NAME_MAX is 255): its temporary must fit too
+check "a 250-byte file name works (init --out, scaling --csv), no temporary left" \
+  'runv 0 $ini --out "$o/$long" && [ -s "$o/$long" ] && runv 0 scaling $grid --csv "$o/$long.csv" && [ -s "$o/$long.csv" ] &&
+   rm -f "$o/$long" "$o/$long.csv" && [ -z "$(ls -A "$o" | grep "^\.")" ]'
+
+# ---- 9. absent and overflowing results -------------------------------------------------------------------------
 d=$work/absent
 mkdir -p "$d"
 # N = 3000 is too dense at V* = 1 and 1.5 in this cell: no two N neighbours (in the order given) both solve, the fit
