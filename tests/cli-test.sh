@@ -431,5 +431,14 @@ done
 check "ie --T -1: out of its domain, invalid_argument naming the ranges" \
   'runv 2 ie --T -1 --V 1 && grep -q "\"status\":\"invalid_argument\"" "$work/err" && grep -q -- "--T > 0" "$work/err"'
 
+# a Knudsen top under a lid: the collisionless tail stops at the lid (z_m* 2.45 below the lid at 5; it was 37.2),
+# and init places every centre at most half a grain below the lid (H = (5 + 1) d = 12 mm: centres <= 11 mm)
+check "solve --top knudsen-v --ztop 5 --lid: z_m* below the lid" \
+  'runv 0 solve --bulk --top knudsen-v --ztop 5 --lid --N 10 --V 3 &&
+   awk -F"\"zm\":" "{split(\$2, a, \",\"); exit !(a[1] > 0 && a[1] < 5)}" "$work/out"'
+check "init --top knudsen-v --ztop 5 --lid: no grain above the lid" \
+  'runv 0 init --out "$d/kl.data" --rho 2500 --d 0.002 --top knudsen-v --ztop 5 --lid --N 200 --V 3 &&
+   awk "/Atoms/{f=1; next} /Velocities/{f=0} f && NF >= 7 && \$7 > 0.011 + 1e-12 {bad=1} END{exit bad}" "$d/kl.data"'
+
 echo "cli-test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
