@@ -10,6 +10,10 @@
              state, top, lid, integrator, second-solution setting; N 1e-3..1e6, R* 0.51..1e6, V* 1e-4..1e4,
              restitutions anywhere in (0, 1], rtol 1e-13..0.1), each solved once and, one in four, as a target
              (vb_solve_target on z_m* or T_m*); prints the thread CPU time, status, shots and RHS of each
+   gate      the bit-for-bit gate of a restructuring: COUNT beds of every law, input, top and lid (a milder box
+             than time's, so most solve), each solved with a profile and, one in four, as a target; prints
+             every field of the result in %a and a checksum of the profile's nodes: two builds that agree
+             on this output compute the same numbers
 
    Beds are drawn by a fixed generator from SEED, so a run is reproducible. Build with
    cc -std=c99 -O2 -I. docs/campaigns/campaigns.c -lm (docs/campaigns/run.sh does it all). */
@@ -246,11 +250,91 @@ static void time_campaign(int n)
     }
 }
 
+static unsigned long long fnv(unsigned long long h, const void *p, size_t n)
+{
+    const unsigned char *b = (const unsigned char *)p;
+    size_t i;
+    for (i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ULL;
+    return h;
+}
+
+static void print_result_bits(const vb_result *r)
+{
+    const double v[] = {r->eta0, r->T0, r->dT0, r->zm, r->Tm, r->N, r->J0, r->ie, r->flux_residual, r->number_residual,
+                        r->zc, r->fail_z, r->err_zm, r->err_Tm, r->jac[0][0], r->jac[0][1], r->jac[1][0], r->jac[1][1],
+                        r->eta_max, r->second_eta0, r->second_T0, r->second_zm, r->second_Tm, r->second_eta_max,
+                        r->top_weight, r->z_tail, r->trunc_zm, r->trunc_Tm, r->N_max, r->err_N_max, r->fold_eta0,
+                        r->fold_T0, r->kn_v_base, r->kn_r_base, r->kn_v_zm, r->kn_r_zm, r->mfp_base, r->z_kn,
+                        r->collisionless_share, r->lid_loss};
+    size_t i;
+    printf(" st %d w %d br %d sec %d pos %d hz %d kind %d outer %d shots %ld rhs %ld steps %ld rej %ld last %ld %ld |",
+           r->status, r->warnings, r->branch, r->second_solution, r->second_possible, r->has_zc, r->N_max_kind, r->n_outer,
+           r->work.n_shots, r->work.n_rhs, r->work.n_steps, r->work.n_rejected, r->n_rhs_last, r->n_steps_last);
+    for (i = 0; i < sizeof v / sizeof v[0]; ++i) printf(" %a", v[i]);
+}
+
+static void gate(int n)
+{
+    static vb_ie_table tabs[2];
+    int b;
+    if (vb_ie_table_init(&tabs[0], VB_IE_WARR_HUNTLEY, 0.91) != VB_OK || vb_ie_table_init(&tabs[1], VB_IE_SINE, 0.91) != VB_OK)
+        return;
+    for (b = 0; b < n; ++b) {
+        vb_params p = vb_params_default(), q;
+        vb_result r;
+        vb_profile prof;
+        unsigned long long h = 14695981039346656037ULL;
+        double u = urand();
+        int k, st;
+        p.flux = (vb_flux_law)(int)(urand() * VB_FLUX_COUNT);
+        p.input = (vb_energy_input)(int)(urand() * VB_INPUT_COUNT);
+        p.eos = urand() < 0.8 ? VB_EOS_CARNAHAN_STARLING : VB_EOS_IDEAL;
+        p.top = urand() < 0.7 ? VB_TOP_HYDRO : (vb_top)(1 + (int)(urand() * 2));
+        p.R = log_uniform(2, 100);
+        p.N = p.R * p.R * log_uniform(0.05, 6);
+        p.V = log_uniform(0.4, 10);
+        p.e = 0.6 + 0.4 * urand();
+        p.e_w = 0.4 + 0.6 * urand();
+        p.e_b = 0.6 + 0.4 * urand();
+        if (p.input == VB_INPUT_WH_TABLE || p.input == VB_INPUT_SINE) {
+            p.e_b = 0.91;
+            p.ie_table = &tabs[p.input == VB_INPUT_SINE];
+        }
+        if (u < 0.4) p.z_top = VB_ZTOP_OPEN;
+        else if (u < 0.7) p.z_top = VB_ZTOP_PAPER;
+        else {
+            p.z_top = log_uniform(5, 200);
+            p.lid = 1;
+            if (urand() < 0.5) p.e_lid = 0.5 + 0.5 * urand();
+        }
+        p.rtol = log_uniform(1e-11, 1e-4);
+        p.integrator = (vb_integrator)(int)(urand() * VB_INTEGRATOR_COUNT);
+        p.second_check = (vb_second_check)((int)(urand() * 3) - 1);
+        vb_profile_init(&prof, nodes, VB_MAX_STEPS);
+        st = vb_solve(&p, &r, &prof);
+        printf("GATE %d", b);
+        print_result_bits(&r);
+        if (st == VB_OK) {
+            for (k = 0; k < prof.count; ++k) h = fnv(h, &prof.nodes[k], sizeof prof.nodes[k]);
+            printf(" prof %d %llx", prof.count, h);
+        }
+        printf("\n");
+        if (urand() < 0.25) {
+            double target = st == VB_OK ? r.zm * log_uniform(0.7, 1.4) : log_uniform(2, 20);
+            st = vb_solve_target(&p, VB_TARGET_ZM, target, 0.0, &q, &r);
+            printf("GATE-TARGET %d V %a", b, q.V);
+            print_result_bits(&r);
+            printf("\n");
+        }
+        fflush(stdout);
+    }
+}
+
 int main(int argc, char **argv)
 {
     int n;
     if (argc != 4) {
-        fprintf(stderr, "usage: campaigns cold|capacity|errors|time COUNT SEED\n");
+        fprintf(stderr, "usage: campaigns cold|capacity|errors|time|gate COUNT SEED\n");
         return 2;
     }
     n = atoi(argv[2]);
@@ -259,6 +343,7 @@ int main(int argc, char **argv)
     else if (!strcmp(argv[1], "capacity")) capacity_campaign(n);
     else if (!strcmp(argv[1], "errors")) errors(n);
     else if (!strcmp(argv[1], "time")) time_campaign(n);
+    else if (!strcmp(argv[1], "gate")) gate(n);
     else return 2;
     return 0;
 }
