@@ -235,34 +235,49 @@ VB_API const char *vb_version(void);             /* VB_VERSION_STRING of the imp
 /* ================================================================================================
    MODEL CHOICES
    ================================================================================================ */
+/* Each family of laws is one list, X(ENUM, value, "name", "what it is"), in the style of the status list:
+   the enum, its count and the names (vb_choice_name, vb_choice_parse: the CLI's words) all come from it,
+   and the implementation's dispatch from a second list of the same rows (VB__FLUX_IMPL, VB__INPUT_IMPL).
+   An unknown value is an error (vb_params_problem), never a fallback to another law. */
+#define VB_FLUX_LAW_LIST(X)                                                                                      \
+    X(VB_FLUX_BREY, 0, "brey", "(2.9)-(2.17): J = -kappa dT/dz - mu d eta/dz (the paper's choice)")               \
+    X(VB_FLUX_JENKINS, 1, "jenkins", "(2.18): Fourier with excluded-volume conductivity")                         \
+    X(VB_FLUX_FOURIER, 2, "fourier", "(2.8) Kay-Nedderman with the Enskog collision rate including g0")           \
+    X(VB_FLUX_FOURIER_NOG0, 3, "fourier-nog0", "(2.8) with the dilute collision rate (g0 = 1)")
+
+#define VB_ENERGY_INPUT_LIST(X)                                                                                  \
+    X(VB_INPUT_WARR_HUNTLEY, 0, "wh", "triangular base velocity +-V, exact (the paper's choice)")                 \
+    X(VB_INPUT_RICHMAN, 1, "richman", "flat frictionless Gaussian-velocity boundary")                             \
+    X(VB_INPUT_KUMARAN, 2, "kumaran", "16 T* V*^2: no base restitution, never extracts energy")                   \
+    X(VB_INPUT_WH_TABLE, 3, "wh-table", "Warr-Huntley from vb_params.ie_table (kind VB_IE_WARR_HUNTLEY, same e_b)") \
+    X(VB_INPUT_SINE, 4, "sine", "the sinusoidal base from vb_params.ie_table (kind VB_IE_SINE, same e_b)")
+
+#define VB_TOP_LIST(X)                                                                                           \
+    X(VB_TOP_HYDRO, 0, "hydro", "J = 0 imposed at z_top (the paper's basic model)")                               \
+    X(VB_TOP_KNUDSEN_V, 1, "knudsen-v", "section 5: Knudsen above eta < eta_v = sqrt(pi)/(24 T*) (5.1)")          \
+    X(VB_TOP_KNUDSEN_R, 2, "knudsen-r", "section 5: Knudsen above eta < eta_r = sqrt(pi)/(24 R*) (5.2)")
+
+#define VB_EOS_LIST(X)                                                                                           \
+    X(VB_EOS_CARNAHAN_STARLING, 0, "cs", "Carnahan-Starling (2.3)")                                               \
+    X(VB_EOS_IDEAL, 1, "ideal", "ideal gas (2.2)")
+
+#define VB__CHOICE_ENUM(name, value, word, what) name = value,
+#define VB__CHOICE_ONE(name, value, word, what) +1
 typedef enum vb_flux_law {
-    VB_FLUX_BREY = 0,     /* (2.9)-(2.17): J = -kappa dT/dz - mu d eta/dz (the paper's choice) */
-    VB_FLUX_JENKINS = 1,  /* (2.18): Fourier with excluded-volume conductivity */
-    VB_FLUX_FOURIER = 2,  /* (2.8) Kay-Nedderman with the Enskog collision rate including g0 */
-    VB_FLUX_FOURIER_NOG0 = 3, /* (2.8) with the dilute collision rate (g0 = 1) */
-    VB_FLUX_COUNT             /* the number of laws (not a law) */
+    VB_FLUX_LAW_LIST(VB__CHOICE_ENUM)
+    VB_FLUX_COUNT = 0 VB_FLUX_LAW_LIST(VB__CHOICE_ONE) /* the number of laws (not a law) */
 } vb_flux_law;
-
 typedef enum vb_energy_input {
-    VB_INPUT_WARR_HUNTLEY = 0, /* triangular base velocity +-V, exact (the paper's choice) */
-    VB_INPUT_RICHMAN = 1,      /* flat frictionless Gaussian-velocity boundary */
-    VB_INPUT_KUMARAN = 2,      /* 16 T* V*^2: no base restitution, never extracts energy */
-    VB_INPUT_WH_TABLE = 3,     /* Warr-Huntley from vb_params.ie_table (kind VB_IE_WARR_HUNTLEY, same e_b) */
-    VB_INPUT_SINE = 4,         /* the sinusoidal base from vb_params.ie_table (kind VB_IE_SINE, same e_b) */
-    VB_INPUT_COUNT             /* the number of inputs (not an input) */
+    VB_ENERGY_INPUT_LIST(VB__CHOICE_ENUM)
+    VB_INPUT_COUNT = 0 VB_ENERGY_INPUT_LIST(VB__CHOICE_ONE) /* the number of inputs (not an input) */
 } vb_energy_input;
-
 typedef enum vb_top {
-    VB_TOP_HYDRO = 0,     /* J = 0 imposed at z_top (the paper's basic model) */
-    VB_TOP_KNUDSEN_V = 1, /* section 5: Knudsen above eta < eta_v = sqrt(pi)/(24 T*) (5.1) */
-    VB_TOP_KNUDSEN_R = 2, /* section 5: Knudsen above eta < eta_r = sqrt(pi)/(24 R*) (5.2) */
-    VB_TOP_COUNT          /* the number of boundaries (not a boundary) */
+    VB_TOP_LIST(VB__CHOICE_ENUM)
+    VB_TOP_COUNT = 0 VB_TOP_LIST(VB__CHOICE_ONE) /* the number of boundaries (not a boundary) */
 } vb_top;
-
 typedef enum vb_eos {
-    VB_EOS_CARNAHAN_STARLING = 0, /* (2.3) */
-    VB_EOS_IDEAL = 1,             /* (2.2) */
-    VB_EOS_COUNT                  /* the number of equations of state (not one) */
+    VB_EOS_LIST(VB__CHOICE_ENUM)
+    VB_EOS_COUNT = 0 VB_EOS_LIST(VB__CHOICE_ONE) /* the number of equations of state (not one) */
 } vb_eos;
 
 /* ================================================================================================
@@ -517,20 +532,39 @@ typedef enum vb_second_check {
 
 /* Which of two solutions vb_solve returns (near its capacity a bed can have two, on either side of the fold
    of the curve of solutions; docs/model.md section 7). */
+#define VB_BRANCH_LIST(X)                                                                                        \
+    X(VB_BRANCH_LOOSE, 0, "loose", "the looser one (default): the state met first when grains are added to a dilute bed") \
+    X(VB_BRANCH_DENSE, 1, "dense", "the denser one past the fold, whose inverted layer nears eta = 1/4, where it exists")
 typedef enum vb_branch {
-    VB_BRANCH_LOOSE = 0, /* the looser one (default): the state met first when grains are added to a dilute bed */
-    VB_BRANCH_DENSE = 1, /* the denser one past the fold, whose inverted layer nears eta = 1/4, where it exists */
-    VB_BRANCH_COUNT      /* the number of branches (not a branch) */
+    VB_BRANCH_LIST(VB__CHOICE_ENUM)
+    VB_BRANCH_COUNT = 0 VB_BRANCH_LIST(VB__CHOICE_ONE) /* the number of branches (not a branch) */
 } vb_branch;
 
 /* The integrator of the shots. Both are Dormand-Prince pairs: 5(4) is the cheaper at coarse tolerances,
    8(5,3) at tight ones, held to the same accuracy (DOP853 runs at a quarter of rtol). */
+#define VB_INTEGRATOR_LIST(X)                                                                                    \
+    X(VB_INTEGRATOR_AUTO, 0, "auto", "DOP853 for shots at rtol <= 3e-7, DOPRI5 above (the default)")              \
+    X(VB_INTEGRATOR_DOPRI5, 1, "dopri5", "DOPRI5 for every shot")                                                 \
+    X(VB_INTEGRATOR_DOP853, 2, "dop853", "DOP853 for every shot")
 typedef enum vb_integrator {
-    VB_INTEGRATOR_AUTO = 0,   /* DOP853 for shots at rtol <= 3e-7, DOPRI5 above (the default) */
-    VB_INTEGRATOR_DOPRI5 = 1, /* DOPRI5 for every shot */
-    VB_INTEGRATOR_DOP853 = 2, /* DOP853 for every shot */
-    VB_INTEGRATOR_COUNT       /* the number of choices (not one) */
+    VB_INTEGRATOR_LIST(VB__CHOICE_ENUM)
+    VB_INTEGRATOR_COUNT = 0 VB_INTEGRATOR_LIST(VB__CHOICE_ONE) /* the number of choices (not one) */
 } vb_integrator;
+
+/* The families of choices above, for their names: vb_choice_name(VB_CHOICE_FLUX, VB_FLUX_BREY) is "brey". */
+typedef enum vb_choice {
+    VB_CHOICE_FLUX = 0,   /* vb_flux_law */
+    VB_CHOICE_INPUT,      /* vb_energy_input */
+    VB_CHOICE_EOS,        /* vb_eos */
+    VB_CHOICE_TOP,        /* vb_top */
+    VB_CHOICE_BRANCH,     /* vb_branch */
+    VB_CHOICE_INTEGRATOR, /* vb_integrator */
+    VB_CHOICE_COUNT       /* the number of families (not one) */
+} vb_choice;
+VB_API int vb_choice_count(vb_choice family);                   /* values in the family (0 if unknown) */
+VB_API const char *vb_choice_name(vb_choice family, int value); /* its word ("fourier-nog0"); NULL if unknown */
+VB_API const char *vb_choice_what(vb_choice family, int value); /* one line on what it is; NULL if unknown */
+VB_API int vb_choice_parse(vb_choice family, const char *word); /* the value of a word (exact match), -1 if none */
 
 typedef struct vb_params {
     double N;      /* number of grains (> 0) */
@@ -971,6 +1005,69 @@ VB_API const char *vb_warning_string(int bit)
     }
 }
 
+/* The words and descriptions of every choice, from the lists of the API (values are 0..count-1 in order). */
+#define VB__CHOICE_WORD(name, value, word, what) word,
+#define VB__CHOICE_WHAT(name, value, word, what) what,
+typedef struct vb__choice_family {
+    const char *const *word, *const *what;
+    int count;
+} vb__choice_family;
+static const char *const vb__flux_words[] = {VB_FLUX_LAW_LIST(VB__CHOICE_WORD) NULL};
+static const char *const vb__flux_whats[] = {VB_FLUX_LAW_LIST(VB__CHOICE_WHAT) NULL};
+static const char *const vb__input_words[] = {VB_ENERGY_INPUT_LIST(VB__CHOICE_WORD) NULL};
+static const char *const vb__input_whats[] = {VB_ENERGY_INPUT_LIST(VB__CHOICE_WHAT) NULL};
+static const char *const vb__eos_words[] = {VB_EOS_LIST(VB__CHOICE_WORD) NULL};
+static const char *const vb__eos_whats[] = {VB_EOS_LIST(VB__CHOICE_WHAT) NULL};
+static const char *const vb__top_words[] = {VB_TOP_LIST(VB__CHOICE_WORD) NULL};
+static const char *const vb__top_whats[] = {VB_TOP_LIST(VB__CHOICE_WHAT) NULL};
+static const char *const vb__branch_words[] = {VB_BRANCH_LIST(VB__CHOICE_WORD) NULL};
+static const char *const vb__branch_whats[] = {VB_BRANCH_LIST(VB__CHOICE_WHAT) NULL};
+static const char *const vb__integrator_words[] = {VB_INTEGRATOR_LIST(VB__CHOICE_WORD) NULL};
+static const char *const vb__integrator_whats[] = {VB_INTEGRATOR_LIST(VB__CHOICE_WHAT) NULL};
+#undef VB__CHOICE_WORD
+#undef VB__CHOICE_WHAT
+
+static vb__choice_family vb__choice_of(vb_choice family)
+{
+    vb__choice_family f = {NULL, NULL, 0};
+    switch (family) {
+    case VB_CHOICE_FLUX: f.word = vb__flux_words, f.what = vb__flux_whats, f.count = VB_FLUX_COUNT; break;
+    case VB_CHOICE_INPUT: f.word = vb__input_words, f.what = vb__input_whats, f.count = VB_INPUT_COUNT; break;
+    case VB_CHOICE_EOS: f.word = vb__eos_words, f.what = vb__eos_whats, f.count = VB_EOS_COUNT; break;
+    case VB_CHOICE_TOP: f.word = vb__top_words, f.what = vb__top_whats, f.count = VB_TOP_COUNT; break;
+    case VB_CHOICE_BRANCH: f.word = vb__branch_words, f.what = vb__branch_whats, f.count = VB_BRANCH_COUNT; break;
+    case VB_CHOICE_INTEGRATOR:
+        f.word = vb__integrator_words, f.what = vb__integrator_whats, f.count = VB_INTEGRATOR_COUNT;
+        break;
+    case VB_CHOICE_COUNT: break; /* not a family */
+    }
+    return f;
+}
+
+VB_API int vb_choice_count(vb_choice family) { return vb__choice_of(family).count; }
+
+VB_API const char *vb_choice_name(vb_choice family, int value)
+{
+    vb__choice_family f = vb__choice_of(family);
+    return value >= 0 && value < f.count ? f.word[value] : NULL;
+}
+
+VB_API const char *vb_choice_what(vb_choice family, int value)
+{
+    vb__choice_family f = vb__choice_of(family);
+    return value >= 0 && value < f.count ? f.what[value] : NULL;
+}
+
+VB_API int vb_choice_parse(vb_choice family, const char *word)
+{
+    vb__choice_family f = vb__choice_of(family);
+    int i;
+    if (!word) return -1;
+    for (i = 0; i < f.count; ++i)
+        if (strcmp(f.word[i], word) == 0) return i;
+    return -1;
+}
+
 static double vb__max(double a, double b) { return a > b ? a : b; }
 static double vb__min(double a, double b) { return a < b ? a : b; }
 /* False for NaN and +-inf, from the exponent bits: no floating-point exception (x - x would raise one for
@@ -988,28 +1085,59 @@ static int vb__finite(double x)
    ------------------------------------------------------------------------------------------------ */
 /* The force-balance terms, with one division (1/D) instead of four: they sit on the integrator's serial
    path, where each division's latency counts. */
+VB__INLINE vb_eos_terms vb__eos_terms_cs(double eta)
+{
+    /* d(eta Z(eta) T)/dz = -eta with Z the CS compressibility; d(eta Z)/d eta = D/(1-eta)^4 */
+    vb_eos_terms t;
+    double x = eta, om = 1.0 - x;
+    double D = 1.0 + x * (4.0 + x * (4.0 + x * (-4.0 + x)));
+    double dD = 4.0 + x * (8.0 + x * (-12.0 + 4.0 * x));
+    double iD = 1.0 / D, om3 = om * om * om, om4 = om3 * om;
+    double q = 1.0 + x * (1.0 + x * (1.0 - x)); /* 1 + eta + eta^2 - eta^3 */
+    double dq = 1.0 + x * (2.0 - 3.0 * x);
+    t.psi = om4 * iD;
+    t.phi = om * q * iD;
+    t.dpsi = (-4.0 * om3 - om4 * dD * iD) * iD;
+    t.dphi = ((-q + om * dq) - om * q * dD * iD) * iD;
+    return t;
+}
+
+VB__INLINE vb_eos_terms vb__eos_terms_ideal(double eta)
+{
+    /* d(eta T)/dz = -eta  =>  psi = phi = 1 */
+    vb_eos_terms t;
+    (void)eta;
+    t.psi = 1.0;
+    t.phi = 1.0;
+    t.dpsi = 0.0;
+    t.dphi = 0.0;
+    return t;
+}
+
+/* The compressibility Z = p* / (eta T*) of each equation of state. */
+static double vb__Z_cs(double eta)
+{
+    double om = 1.0 - eta;
+    return (1.0 + eta * (1.0 + eta * (1.0 - eta))) / (om * om * om);
+}
+static double vb__Z_ideal(double eta) { (void)eta; return 1.0; }
+
+/* The equations of state's implementation, one row per row of VB_EOS_LIST: force-balance terms, Z. */
+#define VB__EOS_IMPL(X)                                                \
+    X(VB_EOS_CARNAHAN_STARLING, vb__eos_terms_cs, vb__Z_cs)            \
+    X(VB_EOS_IDEAL, vb__eos_terms_ideal, vb__Z_ideal)
+
 VB__INLINE vb_eos_terms vb__eos_terms(vb_eos eos, double eta)
 {
     vb_eos_terms t;
-    if (eos == VB_EOS_IDEAL) {
-        /* d(eta T)/dz = -eta  =>  psi = phi = 1 */
-        t.psi = 1.0;
-        t.phi = 1.0;
-        t.dpsi = 0.0;
-        t.dphi = 0.0;
-    } else {
-        /* d(eta Z(eta) T)/dz = -eta with Z the CS compressibility; d(eta Z)/d eta = D/(1-eta)^4 */
-        double x = eta, om = 1.0 - x;
-        double D = 1.0 + x * (4.0 + x * (4.0 + x * (-4.0 + x)));
-        double dD = 4.0 + x * (8.0 + x * (-12.0 + 4.0 * x));
-        double iD = 1.0 / D, om3 = om * om * om, om4 = om3 * om;
-        double q = 1.0 + x * (1.0 + x * (1.0 - x)); /* 1 + eta + eta^2 - eta^3 */
-        double dq = 1.0 + x * (2.0 - 3.0 * x);
-        t.psi = om4 * iD;
-        t.phi = om * q * iD;
-        t.dpsi = (-4.0 * om3 - om4 * dD * iD) * iD;
-        t.dphi = ((-q + om * dq) - om * q * dD * iD) * iD;
+    switch (eos) {
+#define VB__EOS_TERMS(name, terms, Z) \
+    case name: return terms(eta);
+        VB__EOS_IMPL(VB__EOS_TERMS)
+#undef VB__EOS_TERMS
+    case VB_EOS_COUNT: break; /* not an equation of state */
     }
+    t.psi = t.phi = t.dpsi = t.dphi = VB__NAN;
     return t;
 }
 
@@ -1098,13 +1226,65 @@ VB_API double vb_gamma_gw(double eta, double T, double e_w)
      Brey     c = 75/(64 sqrt(pi)), k = kappa* - mu* phi(eta), mu = mu*   ((2.9)-(2.12) with (2.4) for eta')
      Jenkins  c = 45/(8 sqrt(pi)),  k = eta [bracket of (2.18)],  mu = 0
      Fourier  c = 1/(4 sqrt(pi)),   k = 1/g0 (or 1),              mu = 0      */
+/* k(eta) and dk/d eta of each law (kappa*, mu*: Brey's coefficients, 0 for the others). */
+VB__INLINE void vb__k_brey(double kappa_star, double mu_star, const vb_eos_terms *et, double eta, double *k, double *dk)
+{
+    (void)eta;
+    *k = kappa_star - mu_star * et->phi;
+    *dk = -mu_star * et->dphi;
+}
+
+VB__INLINE void vb__k_jenkins(double kappa_star, double mu_star, const vb_eos_terms *et, double eta, double *k, double *dk)
+{
+    (void)kappa_star, (void)mu_star, (void)et;
+    vb__jenkins_eta_bracket(eta, k, dk);
+}
+
+VB__INLINE void vb__k_fourier(double kappa_star, double mu_star, const vb_eos_terms *et, double eta, double *k, double *dk)
+{
+    double om = 1.0 - eta, tm = 2.0 - eta; /* 1/g0 = 2(1-eta)^3/(2-eta) */
+    (void)kappa_star, (void)mu_star, (void)et;
+    *k = 2.0 * om * om * om / tm;
+    *dk = 2.0 * om * om * (2.0 * eta - 5.0) / (tm * tm);
+}
+
+VB__INLINE void vb__k_dilute(double kappa_star, double mu_star, const vb_eos_terms *et, double eta, double *k, double *dk)
+{
+    (void)kappa_star, (void)mu_star, (void)et, (void)eta;
+    *k = 1.0;
+    *dk = 0.0;
+}
+
+/* The heat-flux laws' implementation, one row per row of VB_FLUX_LAW_LIST: c, k (above), and whether the law
+   uses Brey's coefficients kappa*(e), mu*(e) (its density-gradient term mu and the ill-posedness check). */
+#define VB__FLUX_IMPL(X)                                        \
+    X(VB_FLUX_BREY, 75.0 / (64.0 * VB__SQRTPI), vb__k_brey, 1)   \
+    X(VB_FLUX_JENKINS, 45.0 / (8.0 * VB__SQRTPI), vb__k_jenkins, 0) \
+    X(VB_FLUX_FOURIER, 1.0 / (4.0 * VB__SQRTPI), vb__k_fourier, 0) \
+    X(VB_FLUX_FOURIER_NOG0, 1.0 / (4.0 * VB__SQRTPI), vb__k_dilute, 0)
+
 static double vb__flux_coeff(vb_flux_law law)
 {
     switch (law) {
-    case VB_FLUX_BREY: return 75.0 / (64.0 * VB__SQRTPI);
-    case VB_FLUX_JENKINS: return 45.0 / (8.0 * VB__SQRTPI);
-    default: return 1.0 / (4.0 * VB__SQRTPI);
+#define VB__FLUX_COEFF(name, c, kfn, brey) \
+    case name: return c;
+        VB__FLUX_IMPL(VB__FLUX_COEFF)
+#undef VB__FLUX_COEFF
+    case VB_FLUX_COUNT: break; /* not a law */
     }
+    return VB__NAN;
+}
+
+static int vb__flux_uses_brey(vb_flux_law law)
+{
+    switch (law) {
+#define VB__FLUX_BREY(name, c, kfn, brey) \
+    case name: return brey;
+        VB__FLUX_IMPL(VB__FLUX_BREY)
+#undef VB__FLUX_BREY
+    case VB_FLUX_COUNT: break;
+    }
+    return 0;
 }
 
 /* k(eta) and dk/d eta of the unified flux form above. */
@@ -1112,31 +1292,21 @@ VB__INLINE void vb__conductivity(vb_flux_law law, double kappa_star, double mu_s
                              double eta, double *k, double *dk)
 {
     switch (law) {
-    case VB_FLUX_BREY:
-        *k = kappa_star - mu_star * et->phi;
-        *dk = -mu_star * et->dphi;
-        break;
-    case VB_FLUX_JENKINS:
-        vb__jenkins_eta_bracket(eta, k, dk);
-        break;
-    case VB_FLUX_FOURIER: {
-        double om = 1.0 - eta, tm = 2.0 - eta; /* 1/g0 = 2(1-eta)^3/(2-eta) */
-        *k = 2.0 * om * om * om / tm;
-        *dk = 2.0 * om * om * (2.0 * eta - 5.0) / (tm * tm);
-        break;
+#define VB__FLUX_K(name, c, kfn, brey)                   \
+    case name: kfn(kappa_star, mu_star, et, eta, k, dk); \
+        return;
+        VB__FLUX_IMPL(VB__FLUX_K)
+#undef VB__FLUX_K
+    case VB_FLUX_COUNT: break;
     }
-    default:
-        *k = 1.0;
-        *dk = 0.0;
-        break;
-    }
+    *k = *dk = VB__NAN; /* not a law: vb_params_problem refuses it before any shot */
 }
 
 VB_API double vb_energy_flux(vb_flux_law law, vb_eos eos, double e, double eta, double T, double dTdz)
 {
     double ks = 0.0, ms = 0.0, k, dk;
     vb_eos_terms et = vb__eos_terms(eos, eta);
-    if (law == VB_FLUX_BREY) {
+    if (vb__flux_uses_brey(law)) {
         ks = vb_brey_kappa_star(e);
         ms = vb_brey_mu_star(e);
     }
@@ -2070,22 +2240,52 @@ VB_API int vb_ie_table_check(const vb_ie_table *t)
 /* ------------------------------------------------------------------------------------------------
    Energy input: one dispatcher over the closed forms and the tables
    ------------------------------------------------------------------------------------------------ */
+/* Each input's I_e*(T*, V*) (tab: its table, for the tabulated ones). */
+static double vb__ie_eval_wh(const vb_ie_table *tab, double T, double V, double e_b) { (void)tab; return vb_ie_warr_huntley(T, V, e_b); }
+static double vb__ie_eval_richman(const vb_ie_table *tab, double T, double V, double e_b) { (void)tab; return vb_ie_richman(T, V, e_b); }
+static double vb__ie_eval_kumaran(const vb_ie_table *tab, double T, double V, double e_b) { (void)tab, (void)e_b; return vb_ie_kumaran(T, V); }
+static double vb__ie_eval_table(const vb_ie_table *tab, double T, double V, double e_b) { (void)e_b; return vb_ie_table_eval(tab, T, V); }
+
+/* The energy inputs' implementation, one row per row of VB_ENERGY_INPUT_LIST: I_e*, its critical temperature
+   T_crit (vb__tcrit_*, in the model section), and the table kind it reads (-1: a closed form, no table). */
+#define VB__INPUT_IMPL(X)                                                      \
+    X(VB_INPUT_WARR_HUNTLEY, vb__ie_eval_wh, vb__tcrit_wh, -1)                  \
+    X(VB_INPUT_RICHMAN, vb__ie_eval_richman, vb__tcrit_richman, -1)             \
+    X(VB_INPUT_KUMARAN, vb__ie_eval_kumaran, vb__tcrit_none, -1)                \
+    X(VB_INPUT_WH_TABLE, vb__ie_eval_table, vb__tcrit_table, VB_IE_WARR_HUNTLEY) \
+    X(VB_INPUT_SINE, vb__ie_eval_table, vb__tcrit_table, VB_IE_SINE)
+
 static double vb__energy_input(vb_energy_input input, const vb_ie_table *tab, double T, double V, double e_b)
 {
     switch (input) {
-    case VB_INPUT_WH_TABLE:
-    case VB_INPUT_SINE: return vb_ie_table_eval(tab, T, V);
-    case VB_INPUT_RICHMAN: return vb_ie_richman(T, V, e_b);
-    case VB_INPUT_KUMARAN: return vb_ie_kumaran(T, V);
-    default: return vb_ie_warr_huntley(T, V, e_b);
+#define VB__INPUT_EVAL(name, eval, tcrit, kind) \
+    case name: return eval(tab, T, V, e_b);
+        VB__INPUT_IMPL(VB__INPUT_EVAL)
+#undef VB__INPUT_EVAL
+    case VB_INPUT_COUNT: break; /* not an input: vb_params_problem refuses it before any shot */
     }
+    return VB__NAN;
+}
+
+/* The table kind an input reads, -1 for a closed form (and for a value that is not an input). */
+static int vb__input_table_kind(vb_energy_input input)
+{
+    switch (input) {
+#define VB__INPUT_KIND(name, eval, tcrit, kind) \
+    case name: return kind;
+        VB__INPUT_IMPL(VB__INPUT_KIND)
+#undef VB__INPUT_KIND
+    case VB_INPUT_COUNT: break;
+    }
+    return -1;
 }
 
 VB_API int vb_energy_input_eval(vb_energy_input input, double T, double V, double e_b, double *ie)
 {
     if (ie) *ie = 0.0;
     if (!ie || !vb__finite(T) || !vb__finite(V) || !vb__finite(e_b) || !(T > 0.0) || !(V >= 0.0) ||
-        !(e_b > 0.0) || !(e_b <= 1.0) || (int)input < 0 || (int)input > VB_INPUT_KUMARAN) /* the analytic laws */
+        !(e_b > 0.0) || !(e_b <= 1.0) || (int)input < 0 || (int)input >= VB_INPUT_COUNT ||
+        vb__input_table_kind(input) >= 0) /* the closed forms (a table comes with its own vb_ie_table_eval) */
         return VB_ERR_INVALID_ARGUMENT;
     *ie = vb__energy_input(input, NULL, T, V, e_b);
     if (vb__finite(*ie)) return VB_OK;
@@ -3221,9 +3421,8 @@ VB_API const char *vb_params_problem(const vb_params *p)
     if (!vb__finite(rt) || !(rt >= 1e-13) || !(rt < 0.1)) return "rtol must lie in [1e-13, 0.1)";
     if ((int)p->flux < 0 || (int)p->flux >= VB_FLUX_COUNT) return "unknown heat-flux law";
     if ((int)p->input < 0 || (int)p->input >= VB_INPUT_COUNT) return "unknown energy input";
-    if ((p->input == VB_INPUT_WH_TABLE || p->input == VB_INPUT_SINE) &&
-        (!p->ie_table || !vb__ie_table_grid_ok(p->ie_table) ||
-         p->ie_table->kind != (p->input == VB_INPUT_SINE ? VB_IE_SINE : VB_IE_WARR_HUNTLEY) ||
+    if (vb__input_table_kind(p->input) >= 0 &&
+        (!p->ie_table || !vb__ie_table_grid_ok(p->ie_table) || p->ie_table->kind != vb__input_table_kind(p->input) ||
          p->ie_table->e_b != p->e_b))
         return "input wh-table/sine needs ie_table built for that kind and the same e_b";
     if ((int)p->eos < 0 || (int)p->eos >= VB_EOS_COUNT) return "unknown equation of state";
@@ -3247,7 +3446,7 @@ VB_API int vb_model_init(vb_model *m, const vb_params *p)
     if (q.e_lid == 0.0) q.e_lid = q.e_w; /* a lid is usually of the side wall's material */
     m->p = q;
     m->lid_dissipates = q.lid && q.e_lid < 1.0;
-    if (q.flux == VB_FLUX_BREY) {
+    if (vb__flux_uses_brey(q.flux)) {
         m->kappa_star = vb_brey_kappa_star(q.e);
         m->mu_star = vb_brey_mu_star(q.e);
         /* k = kappa* - mu* phi(eta) is smallest at eta = 0 (phi <= 1 for both EOS): must stay positive */
@@ -3472,8 +3671,14 @@ VB_API int vb_profile_eval(const vb_profile *prof, double z, double *eta, double
 /* The compressibility factor Z = p/(eta T) of (2.3) (Carnahan-Starling), 1 for the ideal gas (2.2). */
 static double vb__compressibility(vb_eos eos, double eta)
 {
-    double om = 1.0 - eta;
-    return eos == VB_EOS_IDEAL ? 1.0 : (1.0 + eta * (1.0 + eta * (1.0 - eta))) / (om * om * om);
+    switch (eos) {
+#define VB__EOS_Z(name, terms, Z) \
+    case name: return Z(eta);
+        VB__EOS_IMPL(VB__EOS_Z)
+#undef VB__EOS_Z
+    case VB_EOS_COUNT: break;
+    }
+    return VB__NAN;
 }
 
 /* p* = eta T* Z(eta). (2.4) is d(p*)/dz = -eta, so p*(z) is the grains per unit area above z: the share of
@@ -3951,7 +4156,6 @@ typedef struct vb__solver {
     double z_watch;     /* z_m* of the last shot that reached the top: the next shot notes its state there */
 } vb__solver;
 
-/* T* at which the energy input changes sign (WH and Richman with e_b < 1), else HUGE_VAL. */
 /* G(theta) = I_e*(theta, 1) of Warr-Huntley, in ln theta, for Brent. */
 static double vb__wh_G_ln(void *user, double lt, int *fail)
 {
@@ -3959,18 +4163,16 @@ static double vb__wh_G_ln(void *user, double lt, int *fail)
     return vb_ie_warr_huntley(exp(lt), 1.0, *(const double *)user);
 }
 
-/* T* at which the energy input changes sign (WH and Richman with e_b < 1), else HUGE_VAL. I_e*(T, V) =
-   V^4 G(T/V^2) (docs/model.md), so T_crit = theta_crit V^2 with theta_crit the root of G at V = 1 (no
-   underflow for a weak base): Brent in ln theta between 1e-6 (slow arrivals always meet the rising base:
-   G > 0) and the first doubling of Richman's (1 + e_b)/(1 - e_b) where G < 0, to 1e-13. */
-static double vb__critical_temperature(const vb_model *m)
+/* The critical temperature T_crit, where the energy input changes sign (HUGE_VAL if it never does), of each
+   input with e_b < 1. Warr-Huntley: I_e*(T, V) = V^4 G(T/V^2) (docs/model.md), so T_crit = theta_crit V^2
+   with theta_crit the root of G at V = 1 (no underflow for a weak base): Brent in ln theta between 1e-6
+   (slow arrivals always meet the rising base: G > 0) and the first doubling of Richman's (1 + e_b)/(1 - e_b)
+   where G < 0, to 1e-13. */
+static double vb__tcrit_wh(const vb_model *m)
 {
     double V2 = m->p.V * m->p.V, e = m->p.e_b, lo = log(1e-6), hi, flo, fhi;
     vb_root rt;
     int i;
-    if (m->p.input == VB_INPUT_KUMARAN || e >= 1.0) return HUGE_VAL;
-    if (m->p.input == VB_INPUT_RICHMAN) return (1.0 + e) * V2 / (1.0 - e);
-    if (m->p.input == VB_INPUT_WH_TABLE || m->p.input == VB_INPUT_SINE) return vb_ie_table_critical_T(m->p.ie_table, m->p.V);
     hi = log((1.0 + e) / (1.0 - e));
     flo = vb_ie_warr_huntley(exp(lo), 1.0, e);
     fhi = vb_ie_warr_huntley(exp(hi), 1.0, e);
@@ -3984,6 +4186,27 @@ static double vb__critical_temperature(const vb_model *m)
     if (vb_brent(vb__wh_G_ln, &e, lo, hi, &flo, &fhi, 1e-13, 0.0, 100, &rt) != VB_OK) return HUGE_VAL;
     /* the side where I_e* is still positive */
     return exp(rt.fa > 0.0 ? rt.a : (rt.fb > 0.0 ? rt.b : rt.x)) * V2;
+}
+
+static double vb__tcrit_richman(const vb_model *m)
+{
+    double V2 = m->p.V * m->p.V;
+    return (1.0 + m->p.e_b) * V2 / (1.0 - m->p.e_b);
+}
+static double vb__tcrit_none(const vb_model *m) { (void)m; return HUGE_VAL; } /* Kumaran's never extracts energy */
+static double vb__tcrit_table(const vb_model *m) { return vb_ie_table_critical_T(m->p.ie_table, m->p.V); }
+
+static double vb__critical_temperature(const vb_model *m)
+{
+    if (m->p.e_b >= 1.0) return HUGE_VAL; /* an elastic base never extracts energy */
+    switch (m->p.input) {
+#define VB__INPUT_TCRIT(name, eval, tcrit, kind) \
+    case name: return tcrit(m);
+        VB__INPUT_IMPL(VB__INPUT_TCRIT)
+#undef VB__INPUT_TCRIT
+    case VB_INPUT_COUNT: break;
+    }
+    return VB__NAN;
 }
 
 /* Bounded work: every residual evaluation asks first (the final recorded shot may add one more). */

@@ -34,6 +34,8 @@
 #include <strings.h>
 #include <unistd.h>
 
+#include "vibrobed.h" /* declarations only: the laws' words */
+
 int vibrobed_cli_main(int argc, char **argv);
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
@@ -128,11 +130,15 @@ static const char *const REPEATS[] = {"1", "2", "3", "0", "-1", "1.5", "100001",
 static const char *const DZS[] = {"0.25", "1", "0.05", "0", "-1", "inf", "nan", "1e-300", "1e300", "abc", "5"};
 static const char *const LISTS[] = {"350,700", "0.74:1.544:2", "1,2,3", "1:2:65", "a,b", "", ",", "1:2", "700",
                                     "-1,2", "nan,1", "0.74,1.142", "500,700,1000", "1:2:0", "1:2:1.5", "1:inf:2"};
-static const char *const FLUXES[] = {"brey", "jenkins", "fourier", "fourier-nog0", "Brey", "", "fourier-"};
-static const char *const INPUTS[] = {"wh", "richman", "kumaran", "WH", "", "x"};
-static const char *const EOSES[] = {"cs", "ideal", "vdw", ""};
+/* every law's word from the header's lists, then near misses */
+#define VB_WORD(name, value, word, what) word,
+static const char *const FLUXES[] = {VB_FLUX_LAW_LIST(VB_WORD) "Brey", "", "fourier-"};
+/* the closed-form inputs only: wh-table is cheap but sine builds a table (seconds) for every new e_b */
+static const char *const INPUTS[] = {"wh", "richman", "kumaran", "wh-table", "WH", "", "x"};
+static const char *const EOSES[] = {VB_EOS_LIST(VB_WORD) "vdw", ""};
 static const char *const PRESETS[] = {"fast", "default", "precise", "paper", "slow", ""};
-static const char *const TOPS[] = {"hydro", "knudsen-v", "knudsen-r", "knudsen", ""};
+static const char *const TOPS[] = {VB_TOP_LIST(VB_WORD) "knudsen", ""};
+#undef VB_WORD
 static const char *const SECONDS[] = {"auto", "always", "never", "Never", "1", ""};
 static const char *const GUESSES[] = {"0.09,4.5",  "0.09,4.5,1,0,0,1", "0.3,4",   "0,1",        "nan,nan",
                                       "0.09",      "0.09,4.5,",        "abc",     "0.09,4.5,1,2,3", "1e-300,1e300",

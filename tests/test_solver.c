@@ -220,6 +220,61 @@ static void test_bulk_equals_profile_solve(void **state)
 #define VB_TEST_WARN_ROW(name, value, shortname, message) {name, value, shortname, message},
 typedef struct { int code, value; const char *name, *message; } status_row;
 
+/* The law lists: values 0..count-1 in order, words unique and made of [a-z0-9-] (they are CLI words),
+   parse and name inverse to each other, nothing outside; an unknown law is refused by vb_params_problem
+   (never solved as another law) and the dispatchers give NaN for it, not a fallback law's value. */
+typedef struct choice_row {
+    int value;
+    const char *word, *what;
+} choice_row;
+#define VB_TEST_CHOICE_ROW(name, value, word, what) {value, word, what},
+static void check_family(vb_choice fam, const choice_row *rows, int n)
+{
+    int i, j;
+    const char *c;
+    assert_int_equal(vb_choice_count(fam), n);
+    for (i = 0; i < n; ++i) {
+        assert_int_equal(rows[i].value, i);
+        assert_string_equal(vb_choice_name(fam, i), rows[i].word);
+        assert_string_equal(vb_choice_what(fam, i), rows[i].what);
+        assert_int_equal(vb_choice_parse(fam, rows[i].word), i);
+        for (c = rows[i].word; *c; ++c) assert_true((*c >= 'a' && *c <= 'z') || (*c >= '0' && *c <= '9') || *c == '-');
+        for (j = 0; j < i; ++j) assert_string_not_equal(rows[i].word, rows[j].word);
+    }
+    assert_null(vb_choice_name(fam, n));
+    assert_null(vb_choice_name(fam, -1));
+    assert_int_equal(vb_choice_parse(fam, "no-such-law"), -1);
+    assert_int_equal(vb_choice_parse(fam, NULL), -1);
+}
+
+static void test_choice_lists(void **state)
+{
+    static const choice_row flux[] = {VB_FLUX_LAW_LIST(VB_TEST_CHOICE_ROW)};
+    static const choice_row input[] = {VB_ENERGY_INPUT_LIST(VB_TEST_CHOICE_ROW)};
+    static const choice_row eos[] = {VB_EOS_LIST(VB_TEST_CHOICE_ROW)};
+    static const choice_row top[] = {VB_TOP_LIST(VB_TEST_CHOICE_ROW)};
+    static const choice_row branch[] = {VB_BRANCH_LIST(VB_TEST_CHOICE_ROW)};
+    static const choice_row integ[] = {VB_INTEGRATOR_LIST(VB_TEST_CHOICE_ROW)};
+    vb_params p = vb_params_default();
+    double ie = 1.0;
+    (void)state;
+    check_family(VB_CHOICE_FLUX, flux, (int)(sizeof flux / sizeof flux[0]));
+    check_family(VB_CHOICE_INPUT, input, (int)(sizeof input / sizeof input[0]));
+    check_family(VB_CHOICE_EOS, eos, (int)(sizeof eos / sizeof eos[0]));
+    check_family(VB_CHOICE_TOP, top, (int)(sizeof top / sizeof top[0]));
+    check_family(VB_CHOICE_BRANCH, branch, (int)(sizeof branch / sizeof branch[0]));
+    check_family(VB_CHOICE_INTEGRATOR, integ, (int)(sizeof integ / sizeof integ[0]));
+    assert_int_equal(vb_choice_count(VB_CHOICE_COUNT), 0);
+    assert_null(vb_choice_name(VB_CHOICE_COUNT, 0));
+    /* unknown values: refused, and NaN from the dispatchers rather than another law's number */
+    p.flux = VB_FLUX_COUNT;
+    assert_non_null(vb_params_problem(&p));
+    assert_true(isnan(vb_energy_flux(VB_FLUX_COUNT, VB_EOS_CARNAHAN_STARLING, 0.9, 0.1, 1.0, -0.5)));
+    assert_true(isnan(vb_deta_dz(VB_EOS_COUNT, 0.1, 1.0, -0.5)));
+    assert_int_equal(vb_energy_input_eval(VB_INPUT_COUNT, 1.0, 1.0, 0.9, &ie), VB_ERR_INVALID_ARGUMENT);
+    assert_int_equal(vb_energy_input_eval(VB_INPUT_SINE, 1.0, 1.0, 0.9, &ie), VB_ERR_INVALID_ARGUMENT); /* needs a table */
+}
+
 static void test_status_strings(void **state)
 {
     static const status_row status[] = {VB_STATUS_LIST(VB_TEST_STATUS_ROW)};
@@ -412,6 +467,7 @@ int main(void)
         cmocka_unit_test(test_profile_capacity),
         cmocka_unit_test(test_bulk_equals_profile_solve),
         cmocka_unit_test(test_status_strings),
+        cmocka_unit_test(test_choice_lists),
         cmocka_unit_test(test_warm_start),
         cmocka_unit_test(test_verify_first),
         cmocka_unit_test(test_cold_start_from_atmosphere),

@@ -28,9 +28,12 @@
 
 static vb_profile_node nodes[VB_MAX_STEPS];
 static unsigned long long rng = 1;
-static const char *const FLUX[] = {"brey", "jenkins", "fourier", "fourier-nog0"};
-static const char *const INPUT[] = {"wh", "richman", "kumaran", "wh-table", "sine"};
-static const char *const TOP[] = {"hydro", "knudsen-v", "knudsen-r"};
+/* the laws' words, from the header's lists */
+#define VB_WORD(name, value, word, what) word,
+static const char *const FLUX[] = {VB_FLUX_LAW_LIST(VB_WORD)};
+static const char *const INPUT[] = {VB_ENERGY_INPUT_LIST(VB_WORD)};
+static const char *const TOP[] = {VB_TOP_LIST(VB_WORD)};
+#undef VB_WORD
 
 static double urand(void)
 {
