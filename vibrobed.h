@@ -378,16 +378,17 @@ VB_API double vb_ie_sine(double T, double V, double e_b);
    every base temperature the solver tries: T0* in [1e-9 T_crit, T_crit] with T_crit/V*^2 between ~1
    (e_b -> 0) and 1e9 (e_b = 1 - 2e-9); for e_b = 1 (no T_crit) the solver's [1e-3, 1e6] max(V*^2, 1)
    is inside for V* >= 0.032. Outside the domain a lookup is never extrapolated: WH uses its closed form; the
-   sine its rule in closed form (above: the rule's moments, the integrand's Gaussian expanded; below: its
-   interpolant of D at slow arrivals, a 32-point quadrature), equal to vb_ie_sine to ~1e-15 and ~1e-5 s
-   each, so a lookup anywhere costs microseconds.
+   sine its rule in closed form (above: eight moments of the rule, the integrand's Gaussian expanded; below:
+   its interpolant of D at slow arrivals, a 32-point quadrature), equal to vb_ie_sine to ~1e-15 and ~1e-5 s
+   each, so a lookup anywhere costs microseconds (for e_b < 2.8e-4 the moments reach only from 20 x_tail^2
+   on, x_tail = (2 + e_b)/e_b, and the rule itself is evaluated between: no solve looks there).
    What is interpolated is G/sigma with sigma(theta) a smooth positive scale with G's asymptotes
    (WH: 2(1+e)^2 theta + 4(1-e^2) theta^2; sine: 4 pi^(3/2)(1+e)^2 theta^(3/2)/(1+sqrt theta) + 4(1-e^2) theta^2),
    so the error is relative: err = |table - exact| / max(|exact|, sigma/10), i.e. relative to I_e* itself
    except within the zero crossing near T_crit, where |I_e*| < sigma/10 and the error is bounded relative to
    sigma/10 instead. Measured at build (max_err) and in the test: WH <= 3e-12; sine 2e-12 against its rule
    (the sine's max_err also holds the measured deviation of the rule's interpolated D below x = 1/4, ~1e-12).
-   Fixed-size struct (VB_IE_TABLE_PIECES x VB_IE_TABLE_NCOEF doubles and 23 more, 7.6 KiB); built once, then read-only:
+   Fixed-size struct (VB_IE_TABLE_PIECES x VB_IE_TABLE_NCOEF doubles and 28 more, 7.6 KiB); built once, then read-only:
    any number of threads may share one table.
    ------------------------------------------------------------------------------------------------ */
 typedef enum vb_ie_kind {
@@ -400,6 +401,7 @@ typedef enum vb_ie_kind {
 #define VB_IE_TABLE_PIECES 48 /* equal pieces in ln theta, width ~1.01 */
 #define VB_IE_TABLE_NCOEF 19  /* Chebyshev coefficients per piece (degree 18) */
 #define VB_IE_TABLE_NEAR 20   /* the sine's interpolant of D(x)/x below x = 1/4 (for theta below the domain) */
+#define VB_IE_TABLE_FAR 8     /* the sine's moments of D (for theta above the domain) */
 
 typedef struct vb_ie_table {
     int kind;          /* vb_ie_kind */
@@ -410,7 +412,7 @@ typedef struct vb_ie_table {
     double build_s;    /* not set by the library (no clock): callers may store a build time here */
     double coef[VB_IE_TABLE_PIECES][VB_IE_TABLE_NCOEF];
     /* the sine beyond the domain, in closed form from its rule (zero for WH, whose exact form is cheap) */
-    double far_m[3];                  /* moments sum wx x^(2k+1) D(x) of the rule below x_tail, k = 0, 1, 2 */
+    double far_m[VB_IE_TABLE_FAR];    /* moments sum wx x^(2k+1) D(x) of the rule below x_tail, k = 0..7 */
     double near_c[VB_IE_TABLE_NEAR];  /* Chebyshev coefficients of the rule's D(x)/x in sqrt(x) below x = 1/4 */
     int near_ok;                      /* 1: near_c passed its check against the phase quadrature */
 } vb_ie_table;
@@ -426,10 +428,12 @@ VB_API double vb_ie_table_eval(const vb_ie_table *t, double T, double V);
 VB_API double vb_ie_table_G(const vb_ie_table *t, double theta);
 /* T* where the tabulated input changes sign at base velocity V: theta_crit V^2 (HUGE_VAL if none). */
 VB_API double vb_ie_table_critical_T(const vb_ie_table *t, double V);
-/* VB_OK when every field of t is one a build can produce (kind, e_b, grid, finite bounded coefficients and
-   moments, max_err, the sign change, and the pieces continuous with the closed forms at the domain's ends;
-   WH also against its closed form at every piece), else VB_ERR_INVALID_ARGUMENT. For a table read from a
-   file: a table that passes cannot make a lookup undefined or infinite. ~20 us. */
+/* VB_OK when t passes every check a table read from a file can get cheaply: kind, e_b, grid, finite bounded
+   coefficients and moments, max_err, the sign change, the pieces continuous with each other and with the
+   closed forms at the domain's ends, and WH against its closed form at every piece's ends and middle; else
+   VB_ERR_INVALID_ARGUMENT. A table that passes cannot make a lookup undefined or infinite, and damage is
+   caught; a sine table altered on purpose inside a piece can pass (only a rebuild would tell): trust a
+   file by who can write it. ~20 us. */
 VB_API int vb_ie_table_check(const vb_ie_table *t);
 
 /* ================================================================================================
@@ -1933,15 +1937,31 @@ static double vb__sine_Ghat(const vb__sine_rule *R, double th, const double *D)
     return 2.0 * s + 2.0 * th * exp(-xt * xt / (2.0 * th)) * (A * (xt * xt + 2.0 * th) + B);
 }
 
-/* I_e*(T, V) = V^4 4 Ghat(T/2V^2) far above the rule's scale (T/V^2 >= 1e9: x^2/2th <= 1e-7 over the
-   rule): e^{-x^2/2th} expanded to second order under the sum, from the moments m[k] = sum wx x^(2k+1) D(x)
-   (the next term is below 1e-16 of the first), plus the tail as in vb__sine_Ghat; written in T and V^2 so
-   that no power of V over- or underflows. It is the rule's value in closed form. */
+/* I_e*(T, V) = V^4 4 Ghat(T/2V^2) far above the rule's scale: with a = V^2/T = 1/(2 th), e^{-a x^2} expanded
+   under the sum, sum_k (-a)^k/k! m[k] with the moments m[k] = sum wx x^(2k+1) D(x), k < VB_IE_TABLE_FAR, plus
+   the tail as in vb__sine_Ghat; the rule's value in closed form where a x_tail^2 <= VB__SINE_FAR_AX2 (the
+   dropped terms are then below (a x_tail^2)^8/8! ~ 1e-15 of the sum). Written in T and V^2 so that theta^2
+   does not overflow where V^4 G is finite; where V^4 itself overflows, the sign of G decides. */
+#define VB__SINE_FAR_AX2 0.05
 static double vb__sine_far_ie(double e, const double *m, double T, double V2)
 {
-    double xt = (2.0 + e) / e, A = e * e - 1.0, B = 0.5 * (1.0 + e) * (1.0 + 3.0 * e), a = V2 / T;
+    double xt = (2.0 + e) / e, A = e * e - 1.0, B = 0.5 * (1.0 + e) * (1.0 + 3.0 * e), a = V2 / T, S;
     double loss = A != 0.0 ? A * (xt * xt * T * V2 + T * T) : 0.0; /* e_b = 1: none, even where T^2 overflows */
-    return 8.0 * (V2 * V2) * (m[0] - a * m[1] + 0.5 * a * a * m[2]) + 4.0 * exp(-xt * xt * a) * (loss + B * T * V2);
+    int k;
+    if (!(V2 * V2 <= DBL_MAX)) { /* V^4 overflows: +-infinity, as the exact evaluation gives */
+        double g = vb__sine_far_ie(e, m, T / V2, 1.0);
+        return g > 0.0 ? HUGE_VAL : g < 0.0 ? -HUGE_VAL : 0.0;
+    }
+    for (S = m[VB_IE_TABLE_FAR - 1], k = VB_IE_TABLE_FAR - 1; k >= 1; --k) S = m[k - 1] - a / k * S; /* Horner in -a */
+    return 8.0 * (V2 * V2) * S + 4.0 * exp(-xt * xt * a) * (loss + B * T * V2);
+}
+
+/* Above this theta the moments give the rule in closed form (vb__sine_far_ie): the domain's end, or later for
+   e_b below ~3e-4, whose one-impact threshold x_tail = (2 + e_b)/e_b lies beyond 7000. */
+static double vb__sine_far_theta(double e)
+{
+    double xt = (2.0 + e) / e;
+    return vb__max(VB_IE_TABLE_THETA_HI, xt * xt / VB__SINE_FAR_AX2);
 }
 
 /* I_e*(T, V) far below the rule's scale (T/V^2 <= 1e-12: only x below ~1e-5 counts), from the interpolant
@@ -2038,7 +2058,8 @@ static double vb__ie_table_outside(const vb_ie_table *t, double T, double V)
     if (t->kind == VB_IE_SINE) {
         double V2 = V * V, lo = VB_IE_TABLE_THETA_LO;
         if (!(V > 0.0)) return vb_ie_sine(T, V, t->e_b); /* a motionless base: closed form */
-        if (T / V2 > VB_IE_TABLE_THETA_HI) return vb__sine_far_ie(t->e_b, t->far_m, T, V2);
+        if (T / V2 > VB_IE_TABLE_THETA_HI) /* the rule itself between the domain and the moments' reach */
+            return T / V2 >= vb__sine_far_theta(t->e_b) ? vb__sine_far_ie(t->e_b, t->far_m, T, V2) : vb_ie_sine(T, V, t->e_b);
         if (t->near_ok) return vb__sine_near_ie(t->near_c, T, V);
         return V2 * V2 * vb__ie_table_inside(t, lo) * (vb__ie_sigma(t->kind, t->e_b, T / V2) / vb__ie_sigma(t->kind, t->e_b, lo));
     }
@@ -2132,12 +2153,10 @@ VB_API int vb_ie_table_init(vb_ie_table *t, vb_ie_kind kind, double e_b)
         }
         /* what the table needs outside its domain: the rule's moments above, its interpolant below */
         for (i = 0; i < R.n; ++i) {
-            double x, wx, x2;
+            double x, wx, w;
+            int k;
             vb__sine_rule_node(&R, i, &x, &wx);
-            x2 = x * x;
-            t->far_m[0] += wx * x * D[i];
-            t->far_m[1] += wx * x * x2 * D[i];
-            t->far_m[2] += wx * x * x2 * x2 * D[i];
+            for (w = wx * x * D[i], k = 0; k < VB_IE_TABLE_FAR; ++k, w *= x * x) t->far_m[k] += w;
         }
         memcpy(t->near_c, R.tc, sizeof t->near_c);
         t->near_ok = R.t_ok;
@@ -2193,7 +2212,7 @@ VB_API int vb_ie_table_check(const vb_ie_table *t)
     /* G/sigma lies within [-2, 2] for both kinds, so no Chebyshev coefficient of a build exceeds 4 in size */
     for (c = &t->coef[0][0], i = 0; i < n; ++i)
         if (!vb__finite(c[i]) || !(fabs(c[i]) <= 1e3)) return VB_ERR_INVALID_ARGUMENT;
-    for (i = 0; i < 3; ++i) { /* D ~ x^2 up to x_tail = (2 + e_b)/e_b: |m_k| stays below ~x_tail^(2k+4) */
+    for (i = 0; i < VB_IE_TABLE_FAR; ++i) { /* D ~ x^2 up to x_tail = (2 + e_b)/e_b: |m_k| stays below ~x_tail^(2k+4) */
         double xt = (2.0 + t->e_b) / t->e_b;
         if (!vb__finite(t->far_m[i]) || !(fabs(t->far_m[i]) <= 100.0 * pow(xt, 2.0 * i + 4.0))) return VB_ERR_INVALID_ARGUMENT;
     }
@@ -2215,10 +2234,13 @@ VB_API int vb_ie_table_check(const vb_ie_table *t)
         return VB_ERR_INVALID_ARGUMENT;
     }
     if (t->kind == VB_IE_WARR_HUNTLEY) {
-        if (t->far_m[0] != 0.0 || t->far_m[1] != 0.0 || t->far_m[2] != 0.0 || t->near_ok) return VB_ERR_INVALID_ARGUMENT;
-        for (i = 0; i <= VB_IE_TABLE_PIECES; ++i) { /* every piece's ends against the closed form */
-            double th = exp(t->u_lo + i / t->inv_du), g = vb_ie_warr_huntley(th, 1.0, t->e_b);
-            if (i == VB_IE_TABLE_PIECES) th = VB_IE_TABLE_THETA_HI;
+        for (i = 0; i < VB_IE_TABLE_FAR; ++i)
+            if (t->far_m[i] != 0.0) return VB_ERR_INVALID_ARGUMENT;
+        if (t->near_ok) return VB_ERR_INVALID_ARGUMENT;
+        for (i = 0; i <= 2 * VB_IE_TABLE_PIECES; ++i) { /* every piece's ends and middle against the closed form */
+            double th = exp(t->u_lo + 0.5 * i / t->inv_du), g;
+            if (i == 2 * VB_IE_TABLE_PIECES) th = VB_IE_TABLE_THETA_HI;
+            g = vb_ie_warr_huntley(th, 1.0, t->e_b);
             if (!(fabs(vb__ie_table_inside(t, th) - g) <= 1e-9 * vb__max(fabs(g), 0.1 * vb__ie_sigma(t->kind, t->e_b, th))))
                 return VB_ERR_INVALID_ARGUMENT;
         }
@@ -2226,7 +2248,8 @@ VB_API int vb_ie_table_check(const vb_ie_table *t)
 #ifndef VB_NO_SINE
     if (t->kind == VB_IE_SINE) { /* the pieces meet the closed forms outside at both ends of the domain */
         double hi = VB_IE_TABLE_THETA_HI, lo = VB_IE_TABLE_THETA_LO, ghi = vb__sine_far_ie(t->e_b, t->far_m, hi, 1.0);
-        if (!(fabs(vb__ie_table_inside(t, hi) - ghi) <= 1e-9 * fabs(ghi))) return VB_ERR_INVALID_ARGUMENT;
+        if (vb__sine_far_theta(t->e_b) == hi && !(fabs(vb__ie_table_inside(t, hi) - ghi) <= 1e-9 * fabs(ghi)))
+            return VB_ERR_INVALID_ARGUMENT; /* (beyond e_b ~3e-4 the moments reach only further out: not compared) */
         if (t->near_ok) {
             double glo = vb__sine_near_ie(t->near_c, lo, 1.0);
             if (!(fabs(vb__ie_table_inside(t, lo) - glo) <= 1e-9 * fabs(glo))) return VB_ERR_INVALID_ARGUMENT;
@@ -6149,16 +6172,19 @@ static int vb__public_status(int st)
 
 /* The analytic tail above a final shot's end (an open cell's dilute tail or a Knudsen tail): where it starts,
    its eta, T*, slope s and compressibility (the open tail's mass is p*(z_end) = eta T* Z; a Knudsen tail is an
-   ideal gas). 0 when the shot has none. */
+   ideal gas), and the weight p_end that lies above its end (a Knudsen tail under a lid stops there: the gas's
+   p* at the lid; else 0). 0 when the shot has none. */
 static int vb__shot_tail(const vb_model *m, const vb_shot *fin, double *z_c, double *eta_c, double *T_c, double *s,
-                         double *Z)
+                         double *Z, double *p_end)
 {
+    *p_end = 0.0;
     if (fin->has_zc) {
         *z_c = fin->zc;
         *eta_c = fin->eta_c;
         *T_c = fin->T_c;
         *s = 0.0;
         *Z = 1.0;
+        if (m->p.lid && m->p.z_top > 0.0) *p_end = fin->eta_c * fin->T_c * exp(-vb__max(0.0, m->p.z_top - fin->zc) / fin->T_c);
         return 1;
     }
     if (!fin->open_tail) return 0;
@@ -6182,9 +6208,9 @@ static void vb__regime(vb__drive *D, vb_result *r)
     const vb_model *m = &D->m;
     const vb_shot *fin = &D->sol.fin;
     const double K = VB__SQRTPI / 24.0, M0 = fin->y_end[VB_M0];
-    double z_c = 0.0, eta_c = 0.0, T_c = 1.0, s = 0.0, Z = 1.0, eta = 0.0, T = 0.0, above = 0.0;
+    double z_c = 0.0, eta_c = 0.0, T_c = 1.0, s = 0.0, Z = 1.0, eta = 0.0, T = 0.0, above = 0.0, p_end = 0.0;
     vb_shot again;
-    int tail = vb__shot_tail(m, fin, &z_c, &eta_c, &T_c, &s, &Z);
+    int tail = vb__shot_tail(m, fin, &z_c, &eta_c, &T_c, &s, &Z, &p_end);
     r->kn_v_base = vb_knudsen_v(r->eta0, r->T0);
     r->kn_r_base = vb_knudsen_r(r->eta0, m->p.R);
     r->mfp_base = vb_mean_free_path(r->eta0);
@@ -6199,10 +6225,10 @@ static void vb__regime(vb__drive *D, vb_result *r)
         double q = eta_c * T_c / K; /* eta T* / K at the tail's start */
         if (q <= 1.0) {
             r->z_kn = z_c;
-            above = eta_c * T_c * Z;
-        } else {
+            above = (eta_c * T_c - p_end) * Z;
+        } else if (K > p_end) { /* (a tail under a lid may end before Kn_v reaches 1: then none above) */
             r->z_kn = z_c + T_c * (s > 0.0 ? expm1(s * log(q)) / s : log(q));
-            above = K * Z;
+            above = (K - p_end) * Z;
         }
     }
     r->collisionless_share = vb__max(0.0, vb__min(1.0, above / M0));
@@ -6580,6 +6606,7 @@ static void vb__target_second(vb__target_ctx *c)
         c->last.second_zm = r.second_zm;
         c->last.second_Tm = r.second_Tm;
         c->last.second_eta_max = r.second_eta_max;
+        c->last.second_possible = r.second_possible; /* the search's own solves ran without the check */
     }
     vb__counts_add(&c->work, &r.work);
 }

@@ -319,6 +319,22 @@ static void test_sine_table_elastic_base(void **state)
     }
 }
 
+/* A nearly plastic base, e_b = 1e-4: its one-impact threshold x_tail = 2e4 puts the moments' reach at
+   theta = 20 x_tail^2 = 8e9, beyond the domain; the build passes its own check, and above the domain the
+   table gives the rule (vb_ie_sine) to 1e-13, at 2e9 (the rule itself) and 1e10 (the moments). A base
+   so fast that V^4 overflows gives -infinity (the loss dominates), as the rule does, not NaN. */
+static void test_sine_table_plastic_base(void **state)
+{
+    static vb_ie_table t;
+    double e = 1e-4;
+    (void)state;
+    assert_int_equal(vb_ie_table_init(&t, VB_IE_SINE, e), VB_OK);
+    assert_int_equal(vb_ie_table_check(&t), VB_OK);
+    VB_ASSERT_CLOSE(vb_ie_table_G(&t, 2e9), vb_ie_sine(2e9, 1.0, e), 1e-13, 0, "between the domain and the moments");
+    VB_ASSERT_CLOSE(vb_ie_table_G(&t, 1e10), vb_ie_sine(1e10, 1.0, e), 1e-13, 0, "the moments");
+    assert_true(vb_ie_table_eval(&t, 2e209, 1e100) == -HUGE_VAL);
+}
+
 /* vb_ie_table_check: the tables a build makes pass; each field a file could carry wrong fails it, and the
    solver refuses a table whose grid is wrong (the arithmetic a lookup rests on). */
 static void test_table_check(void **state)
@@ -435,6 +451,7 @@ int main(void)
         cmocka_unit_test(test_sine_small_interpolant),
         cmocka_unit_test(test_sine_table),
         cmocka_unit_test(test_sine_table_elastic_base),
+        cmocka_unit_test(test_sine_table_plastic_base),
         cmocka_unit_test(test_table_check),
         cmocka_unit_test(test_table1_with_tables),
         cmocka_unit_test(test_sine_vs_event_driven),

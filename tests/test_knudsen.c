@@ -378,6 +378,16 @@ static void test_knudsen_under_lid(void **state)
         vb_profile_init(&c.prof, nodes, VB_MAX_STEPS);
         assert_int_equal(vb_solve(&c.p, &c.r, &c.prof), VB_OK);
         assert_true(c.r.zm < 5.0);
+        /* the grains above z_c are the truncated tail's, eta_c T_c (1 - e^-L) of the N (to rtol: N's residual) */
+        {
+            double eta_c, T_c, L;
+            assert_true(c.r.has_zc && c.r.zc > 0.0 && c.r.zc < 5.0);
+            assert_int_equal(vb_profile_eval(&c.prof, c.r.zc, &eta_c, &T_c), VB_OK);
+            L = (5.0 - c.r.zc) / T_c;
+            VB_ASSERT_CLOSE(c.r.collisionless_share, 6.0 * c.p.R * c.p.R * eta_c * T_c * -expm1(-L) / c.p.N, 2.0 * c.p.rtol, 0,
+                            "collisionless share: the tail below the lid");
+            VB_ASSERT_CLOSE(c.r.z_kn, c.r.zc, 0, 1e-9, "the tail starts collisionless (the event to ~1e-10)");
+        }
     }
 }
 
