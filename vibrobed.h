@@ -19,7 +19,8 @@
    API GUIDE: the declarations below, and the implementation sections after them, come in this order
    ---------
        status codes, warnings   vb_status_string, vb_status_name, vb_warning_name, vb_warning_string
-       model choices            vb_flux_law, vb_energy_input, vb_top, vb_eos
+       model choices            vb_flux_law, vb_energy_input, vb_top, vb_eos (one X-macro list each),
+                                vb_choice_name, vb_choice_parse, vb_choice_what, vb_choice_count
        closures (section 2)     vb_eos_force_balance, vb_g0, vb_chi, vb_brey_*, vb_jenkins_bracket, vb_gamma_*
        energy input (3)         vb_ie_warr_huntley, vb_ie_richman, vb_ie_kumaran, vb_energy_input_eval
          sinusoidal base        vb_sine_exit_speed, vb_sine_delta_v2, vb_ie_sine             (VB_NO_SINE)
@@ -34,6 +35,37 @@
        inverse problem          vb_solve_target
        statistics (section 6)   vb_scaling_fit                                               (VB_NO_STATS)
        DEM initializer          vb_profile_sample_height, vb_dem_init                         (VB_NO_DEM)
+
+   IMPLEMENTATION GUIDE: the sections after the declarations, bottom-up (each uses only those above it)
+   --------------------
+       utilities, choices' words      vb__choice_of, vb__finite, vb__max
+       closures (section 2)           vb__eos_terms (VB__EOS_IMPL), vb__conductivity (VB__FLUX_IMPL), chi, g0
+       energy input (section 3)       closed forms; the sinusoidal base (one grain, the phase quadrature, the
+                                      c-rule); tables and their closed forms outside; vb__energy_input
+                                      (VB__INPUT_IMPL)
+       Brent, the integrators         vb_brent; vb_dopri5, vb_dop853 with dense output and events
+       the model, profiles            vb__rhs_flux, vb_base_gradient, vb__dissipation; vb_profile_*
+       shooting                       vb_shoot: events (collapse, Knudsen, the open cell's hand-over), the
+                                      dilute tail (vb__open_tail), the Knudsen tail (vb__knudsen_tail), a lid
+       the solver                     nested shooting (inner T0*, outer eta0), vb__polish (Newton with
+                                      Broyden), curve following and the capacity tracer (vb__follow, the fold),
+                                      the strategies (warm, guess, coarse, climb, nested, branch, isothermal),
+                                      the top's assessment and truncation (vb__assess_top), the error
+                                      estimate, the regime, vb_solve
+       sweeps, target, statistics     vb_sweep, vb_solve_target (one work budget), vb_scaling_fit
+       DEM initializer                the height CDF, placement on a hashed grid
+
+   ADDING A LAW (a heat flux, an energy input, an equation of state)
+   ------------
+   1. a row in its public list (VB_FLUX_LAW_LIST, VB_ENERGY_INPUT_LIST, VB_EOS_LIST): enum, value, the CLI's
+      word, one line on what it is; the enum, the count and the words follow, and so do the CLI's options,
+      help and outputs, the fuzzers and the campaigns, which take them from the list;
+   2. a row in its implementation list (VB__FLUX_IMPL, VB__INPUT_IMPL, VB__EOS_IMPL): the functions that are
+      the law (a flux's c and k(eta), an input's I_e* and T_crit, an equation of state's terms and Z);
+   3. those functions, in the closures or energy-input section, with the paper's or the source's equations;
+   4. tests: the law against an independent evaluation, and a solve with it (tests/test_closures.c,
+      tests/test_energy_input.c), plus a line in docs/model.md.
+   The dispatchers have no default: a value that is not in the list gives NaN, and vb_params_problem refuses it.
 
    HOW TO INCLUDE
    --------------
