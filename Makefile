@@ -6,6 +6,10 @@ BUILD   := build
 TEST_CFLAGS := $(WARN) -O1 -g -ffp-contract=off -I. -Itests
 SAN     := -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all # gcc leaves float-cast-overflow out of undefined
 
+# The command-line program: every unit in cli/ (cli/main.c holds main; one unit holds the library's implementation).
+CLI_SRCS  := $(sort $(wildcard cli/*.c))
+CLI_HDRS  := $(sort $(wildcard cli/*.h))
+
 TEST_SRCS := $(wildcard tests/test_*.c)
 TESTS     := $(patsubst tests/%.c,$(BUILD)/%,$(TEST_SRCS))
 
@@ -15,8 +19,8 @@ all: $(BUILD)/vibrobed $(BUILD)/table1
 $(BUILD):
 	mkdir -p $(BUILD)
 
-$(BUILD)/vibrobed: examples/vibrobed_cli.c examples/cli_lammps.inc vibrobed.h | $(BUILD)
-	$(CC) $(WARN) $(CFLAGS) -I. -o $@ examples/vibrobed_cli.c -lm
+$(BUILD)/vibrobed: $(CLI_SRCS) $(CLI_HDRS) vibrobed.h | $(BUILD)
+	$(CC) $(WARN) $(CFLAGS) -I. -o $@ $(CLI_SRCS) -lm
 
 $(BUILD)/table1: examples/table1.c vibrobed.h | $(BUILD)
 	$(CC) $(WARN) $(CFLAGS) -I. -o $@ examples/table1.c -lm
@@ -57,7 +61,7 @@ test check: $(BUILD)/vibrobed
 sanitize: $(BUILD)/vibrobed
 	@./tests/ensure-cmocka.sh
 	@mkdir -p $(BUILD)/san
-	@$(CC) $(TEST_CFLAGS) $(SAN) -o $(BUILD)/san/vibrobed examples/vibrobed_cli.c -lm
+	@$(CC) $(TEST_CFLAGS) $(SAN) -o $(BUILD)/san/vibrobed $(CLI_SRCS) -lm
 	@set -e; for s in $(TEST_SRCS); do n=$$(basename $$s .c); \
 	  $(CC) $(TEST_CFLAGS) $(SAN) -o $(BUILD)/san/$$n $$s -lcmocka -lm; \
 	  echo "== san $$n"; VB_CLI=./$(BUILD)/san/vibrobed ./$(BUILD)/san/$$n; done

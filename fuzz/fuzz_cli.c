@@ -1,4 +1,4 @@
-/* libFuzzer target over the CLI's argument parser. examples/vibrobed_cli.c is compiled separately
+/* libFuzzer target over the CLI's argument parser. The units of cli/ are compiled separately
    with -Dmain=vibrobed_cli_main and linked in (see mk/fuzz.mk); this file builds an argv from the input:
    a subcommand (solve, profile, ie, scaling, --version, junk) and up to 14 option tokens, each an option
    name (known, misspelt or junk) followed by a value from a per-option dictionary (numbers, NaN, inf,
@@ -165,7 +165,7 @@ static int is_cli_command(const char *s)
 
 static int is_help_flag(const char *s) { return strcmp(s, "-h") == 0 || strcmp(s, "--help") == 0; }
 
-/* What the CLI's dispatcher prints for argv before any command runs (examples/vibrobed_cli.c, dispatch). */
+/* What the CLI's dispatcher prints for argv before any command runs (cli/main.c, dispatch). */
 enum { H_NONE, H_SUMMARY, H_COMMAND, H_MAN, H_VERSION, H_ERROR };
 static int expected_help(int argc, char **argv)
 {

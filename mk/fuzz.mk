@@ -1,5 +1,5 @@
 # Fuzzing: libFuzzer targets over the solve API (fuzz/fuzz_solve.c) and the CLI's argument parser
-# (fuzz/fuzz_cli.c, linking examples/vibrobed_cli.c built with -Dmain=vibrobed_cli_main), under ASan and UBSan.
+# (fuzz/fuzz_cli.c, linking the units of cli/ built with -Dmain=vibrobed_cli_main), under ASan and UBSan.
 # Needs clang and its fuzzer runtime (Debian: apt-get install clang libclang-rt-14-dev).
 #
 #   make fuzz        FUZZ_SOLVE_RUNS (1e6) executions of fuzz_solve, then FUZZ_CLI_RUNS (1e5) of fuzz_cli,
@@ -39,11 +39,15 @@ $(FUZZ_DIR):
 $(FUZZ_DIR)/fuzz_solve: fuzz/fuzz_solve.c vibrobed.h | $(FUZZ_DIR)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer $(FUZZ_SAN) -o $@ fuzz/fuzz_solve.c -lm
 
-$(FUZZ_DIR)/vibrobed_cli.o: examples/vibrobed_cli.c vibrobed.h | $(FUZZ_DIR)
-	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link $(FUZZ_SAN) -Dmain=vibrobed_cli_main -c -o $@ examples/vibrobed_cli.c
+# every unit of the CLI with the same flags (only cli/main.c names main: it becomes vibrobed_cli_main)
+FUZZ_CLI_OBJS := $(patsubst cli/%.c,$(FUZZ_DIR)/cli/%.o,$(CLI_SRCS))
 
-$(FUZZ_DIR)/fuzz_cli: fuzz/fuzz_cli.c $(FUZZ_DIR)/vibrobed_cli.o | $(FUZZ_DIR)
-	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer $(FUZZ_SAN) -o $@ fuzz/fuzz_cli.c $(FUZZ_DIR)/vibrobed_cli.o -lm
+$(FUZZ_DIR)/cli/%.o: cli/%.c $(CLI_HDRS) vibrobed.h
+	@mkdir -p $(@D)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link $(FUZZ_SAN) -Dmain=vibrobed_cli_main -c -o $@ $<
+
+$(FUZZ_DIR)/fuzz_cli: fuzz/fuzz_cli.c $(FUZZ_CLI_OBJS) | $(FUZZ_DIR)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer $(FUZZ_SAN) -o $@ fuzz/fuzz_cli.c $(FUZZ_CLI_OBJS) -lm
 
 fuzz-build: $(FUZZ_DIR)/fuzz_solve $(FUZZ_DIR)/fuzz_cli
 

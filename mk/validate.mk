@@ -8,8 +8,8 @@
 # lengths (2 and 32); OVERLAP the largest overlap allowed at the design speeds (0.015 of d).
 .PHONY: validate validate-smoke validate-input
 
-$(BUILD)/lammps_input: validate/lammps_input_main.c examples/cli_lammps.inc | $(BUILD)
-	$(CC) $(WARN) $(CFLAGS) -I. -o $@ validate/lammps_input_main.c -lm
+$(BUILD)/lammps_input: validate/lammps_input_main.c cli/lammps.c cli/lammps.h | $(BUILD)
+	$(CC) $(WARN) $(CFLAGS) -I. -o $@ validate/lammps_input_main.c cli/lammps.c -lm
 
 validate-input: $(BUILD)/lammps_input
 

@@ -231,7 +231,7 @@ check "... a sticky one is: the user's own file is read (not rewritten, no note)
 
 # a table from a -ffast-math build of the CLI: another build's identity, rebuilt by this one
 cc=${CC:-cc}
-if "$cc" -std=c99 -O1 -ffast-math -I"$root" -o "$work/vibrobed-fastmath" "$root/examples/vibrobed_cli.c" -lm 2>"$work/cc.err"; then
+if "$cc" -std=c99 -O1 -ffast-math -I"$root" -o "$work/vibrobed-fastmath" "$root"/cli/*.c -lm 2>"$work/cc.err"; then
   cx=$work/cache-fastmath
   mkdir -p "$cx"
   VIBROBED_CACHE=$cx "$work/vibrobed-fastmath" $s1 >/dev/null 2>&1

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Analyse a LAMMPS dump of a vibrofluidized bed (the input from examples/cli_lammps.inc).
+"""Analyse a LAMMPS dump of a vibrofluidized bed (the input from cli/lammps.c).
 
     validate/analyse.py --input in.lmp --dump bed.dump [--log log.lmp] [--bin 0.5] [--json out.json]
                         [--profile out.csv] [--blocking out.csv] [--label NAME]
@@ -50,7 +50,7 @@ def read_settings(path):
                     s[k] = v
     for k in ("d", "g", "R", "dt", "freq"):
         if k not in s:
-            sys.exit("analyse.py: %s has no vibrobed-setting for %s (not an input from cli_lammps.inc?)" % (path, k))
+            sys.exit("analyse.py: %s has no vibrobed-setting for %s (not an input from cli/lammps.c?)" % (path, k))
     return s
 
 

@@ -1,4 +1,4 @@
-/* A tiny driver for examples/cli_lammps.inc (until the CLI has `vibrobed lammps`): writes the LAMMPS input of
+/* A tiny driver for the CLI's LAMMPS input writer (cli/lammps.c) (until the CLI has `vibrobed lammps`): writes the LAMMPS input of
    a bed given on the command line and prints the derived contact settings as one JSON line.
 
      build/lammps_input --out in.lmp --data bed.data [--dump bed.dump] [--d 0.005] [--rho 2500] [--N 700]
@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "examples/cli_lammps.inc"
+#include "cli/lammps.h"
 
 static int num(const char *opt, const char *text, double *out)
 {

@@ -8,7 +8,7 @@
 #   validate/run.sh smoke   one tiny, short bed (N 100, R 30 mm, V* = 1.142): every stage, plausibility checks
 #
 # For each bed: the model's solution (vibrobed solve, profile), its steady state as a LAMMPS data file
-# (vibrobed init), the LAMMPS input (build/lammps_input, i.e. examples/cli_lammps.inc), one LAMMPS run on one
+# (vibrobed init), the LAMMPS input (build/lammps_input, i.e. cli/lammps.c), one LAMMPS run on one
 # core at the lowest priority (nice -n 19 taskset -c 1; a lock keeps it to one LAMMPS process at a time), the
 # analysis (validate/analyse.py), then the report (validate/report.py). Environment: VB (the CLI),
 # LAMMPS_INPUT (the input writer), LMP_RUN (how to run LAMMPS), OUT (work directory), DOCS (where the results

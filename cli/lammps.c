@@ -1,71 +1,14 @@
-/* cli_lammps.inc: a complete LAMMPS input for a vibrofluidized bed, meant to be #included into
-   examples/vibrobed_cli.c (and into validate/lammps_input_main.c for testing). C99, no allocation.
+/* The LAMMPS input writer (cli/lammps.h): the contact model, the run's numbers and the input's text. */
+#define _XOPEN_SOURCE 700 /* the CLI's feature macro, the same in every unit */
+#include "lammps.h"
 
-   The bed is that of T. W. Martin, J. M. Huntley and R. D. Wildman, "Hydrodynamic model for a vibrofluidized
-   granular bed", J. Fluid Mech. 535, 325-345 (2005): N spheres in a cylinder of radius R on a base vibrating
-   sinusoidally. The input reads the LAMMPS data file `vibrobed init` writes (atom_style sphere, with
-   velocities, z measured from the mean base plane) and simulates it with frictionless soft spheres:
-
-     struct cli_lammps_bed b;
-     cli_lammps_bed_default(&b);           fill every field with its default ("0 means default" as well)
-     b.d = 0.005; b.rho = 2500; ...        the physical bed and the run
-     const char *why = cli_lammps_problem(&b);   NULL, or what is wrong (the writer checks it too)
-     struct cli_lammps_derived dv;
-     cli_lammps_derive(&b, &dv);           stiffness, damping, time step, step counts (for a JSON line)
-     cli_write_lammps_input(f, &b);        0 on success, 1 for a bad bed, 2 for a write error
-
-   Every modelling choice is explained in comments of the generated input and in validate/README.md; lines
-   "# vibrobed-setting: key value" in the input hold the numbers for validate/analyse.py. Checked against
-   Debian's LAMMPS 20220106 (every command is accepted by that version). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #define CLI_LAMMPS_PI 3.14159265358979323846
 
-struct cli_lammps_bed {
-    double d;             /* grain diameter [m] */
-    double rho;           /* grain density [kg/m^3] */
-    int N;                /* number of grains (in the data file; recorded and checked by the run) */
-    double R;             /* cell radius [m] */
-    double freq;          /* base frequency f [Hz] */
-    double amp;           /* base amplitude A0 [m]: base height -A0 cos(2 pi f t) about the mean base plane */
-    double g;             /* gravity [m/s^2]; 0 = 9.81 */
-    double e, e_w, e_b;   /* normal restitution: grain-grain, grain-side wall (and lid), grain-base */
-    double H;             /* lid height above the mean base plane [m] (the lid moves with the cell); 0 = none */
-    const char *data_file; /* the file read_data reads (from `vibrobed init`) */
-    const char *dump_file; /* sampling dump (id x y z vx vy vz); NULL or "" = "bed.dump" */
-    double t_settle;      /* transient discarded [s]; 0 = 2 s */
-    double t_sample;      /* sampling phase [s]; 0 = 20 s */
-    double sample_dt;     /* dump interval [s]; 0 = 0.381966/f (golden fraction of a period: phases spread) */
-    unsigned long seed;   /* the `vibrobed init --seed` that made the data file (recorded only: the run is
-                             deterministic given its data file) */
-    /* contact model (0 = default for each) */
-    double kn;            /* normal spring [N/m]; 0 = the softest meeting overlap_max at the design speeds */
-    double overlap_max;   /* largest overlap allowed at the design speeds, as a fraction of d; 0 = 0.01 */
-    double T_ref;         /* T* for the design speeds (the model's base temperature T0*); 0 = 4 V*^2 */
-    double speed_sigmas;  /* design speeds: this many thermal speeds (sqrt(T_ref g d)); 0 = 4 */
-    double steps_per_contact; /* time steps per grain-grain contact (walls get ~1.4x more); 0 = 50 */
-    double mu;            /* Coulomb friction (grains and walls); 0 = frictionless, as the model (default) */
-    double check_every;   /* overlap monitor interval [time steps]; 0 = 5 */
-};
-
-/* What the writer derives from a bed (SI units). */
-struct cli_lammps_derived {
-    double g, mass, V;            /* gravity used, grain mass, V* = A0 omega / (sqrt 2 sqrt(g d)) */
-    double T_ref, v_pp, v_base, v_wall; /* design temperature and speeds: relative normal speed grain-grain,
-                                           grain-base (with the base's peak speed A0 omega), grain-side wall */
-    double kn;                    /* normal spring constant */
-    double gamma_pp, gamma_w, gamma_b; /* mass_velocity damping eta_n0 [1/s]: eta_n = eta_n0 m_eff */
-    double tc_pp, tc_w, tc_b;     /* contact durations */
-    double ov_pp, ov_w, ov_b;     /* predicted largest overlaps at the design speeds, fractions of d */
-    double dt;                    /* time step */
-    double skin;                  /* neighbour skin [m] */
-    long settle_steps, sample_steps, dump_every, thermo_every, check_every;
-    double sample_interval;       /* dump_every dt */
-};
-
-static void cli_lammps_bed_default(struct cli_lammps_bed *b)
+void cli_lammps_bed_default(struct cli_lammps_bed *b)
 {
     memset(b, 0, sizeof *b);
     b->d = 0.005;
@@ -86,7 +29,7 @@ static int cli_lammps__pos(double x) { return x > 0.0 && x < 1e300; }
 static int cli_lammps__restitution(double e) { return e > 0.0 && e <= 1.0; }
 
 /* NULL if the bed can be written, else a message naming the field. */
-static const char *cli_lammps_problem(const struct cli_lammps_bed *b)
+const char *cli_lammps_problem(const struct cli_lammps_bed *b)
 {
     double g;
     if (!b) return "no bed";
@@ -155,7 +98,7 @@ static long cli_lammps__steps(double t, double dt)
 }
 
 /* Fill *dv from *b (which must pass cli_lammps_problem). */
-static void cli_lammps_derive(const struct cli_lammps_bed *b, struct cli_lammps_derived *dv)
+void cli_lammps_derive(const struct cli_lammps_bed *b, struct cli_lammps_derived *dv)
 {
     double g = b->g == 0.0 ? 9.81 : b->g, sgd = sqrt(g * b->d), omega = 2.0 * CLI_LAMMPS_PI * b->freq;
     double delta = (b->overlap_max == 0.0 ? 0.01 : b->overlap_max) * b->d;
@@ -213,7 +156,7 @@ static void cli_lammps_derive(const struct cli_lammps_bed *b, struct cli_lammps_
 }
 
 /* Write the input. 0: written; 1: a bad bed (nothing written; see cli_lammps_problem); 2: a write error. */
-static int cli_write_lammps_input(FILE *f, const struct cli_lammps_bed *b)
+int cli_write_lammps_input(FILE *f, const struct cli_lammps_bed *b)
 {
     struct cli_lammps_derived v;
     const char *dump = b && b->dump_file && b->dump_file[0] ? b->dump_file : "bed.dump";
@@ -228,7 +171,7 @@ static int cli_write_lammps_input(FILE *f, const struct cli_lammps_bed *b)
     else
         snprintf(tang, sizeof tang, "tangential linear_nohistory 0.0 0.0");
     fprintf(f,
-            "# LAMMPS input for a vibrofluidized granular bed, written by vibrobed (examples/cli_lammps.inc).\n"
+            "# LAMMPS input for a vibrofluidized granular bed, written by vibrobed (cli/lammps.c).\n"
             "# The bed of T. W. Martin, J. M. Huntley and R. D. Wildman, \"Hydrodynamic model for a vibrofluidized\n"
             "# granular bed\", J. Fluid Mech. 535, 325-345 (2005): N spheres in a cylinder on a vibrating base.\n"
             "# Run: lmp -in THIS_FILE -log LOG (one process is enough; the box holds a few hundred grains).\n"

@@ -22,7 +22,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "cli_lammps.inc" /* cli_write_lammps_input: the LAMMPS input of `init --lammps-in` */
+#include "lammps.h" /* cli_write_lammps_input: the LAMMPS input of `init --lammps-in` */
 
 #define CLI_MAX_REPEAT 100000 /* --repeat: the median of the times is taken from a fixed array */
 #define CLI_MAX_GRID 64       /* scaling: values per axis */
@@ -1827,7 +1827,7 @@ static int init_place(const cli_bed *b, const vb_profile *prof, int M, uint64_t 
     return 0;
 }
 
-/* init --lammps-in: the LAMMPS input for the data file (examples/cli_lammps.inc); r NULL before the solve
+/* init --lammps-in: the LAMMPS input for the data file (cli/lammps.h); r NULL before the solve
    (T_ref 0: the checks that do not need it). NULL, or what is wrong. */
 static const char *lammps_bed(struct cli_lammps_bed *lb, const cli_bed *b, double rho, int M, const vb_result *r,
                               const char *data, uint64_t seed)
