@@ -1,0 +1,257 @@
+/* The commands that print one bed's results (cli/commands.h): solve, profile, ie and target. */
+#define _XOPEN_SOURCE 700 /* POSIX.1-2008 with XSI (realpath, S_ISVTX, mkstemp): the same in every unit of cli/ */
+#include "commands.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "bed.h"
+#include "options.h"
+#include "output.h"
+#include "results.h"
+
+int cmd_solve(int argc, char **argv)
+{
+    cli_args a;
+    cli_bed b;
+    vb_result r;
+    vb_profile prof;
+    double t_us = 0.0;
+    int st;
+    if ((st = parse_args(argc, argv, &a)) != 0 || (st = build_bed(&a, &b, 0)) != 0) return st;
+    cli_profile_init(&prof);
+    if (solve_repeated(&b, &r, a.given[S_BULK] ? NULL : &prof, &t_us) != VB_OK) return fail_result(&r);
+    phys_assess(&b, &r);
+    j_reset();
+    j_open(NULL, '{');
+    j_str("status", "ok");
+    j_solution(&b.p, &r, t_us, a.given[S_BULK] ? 0 : prof.count);
+    j_inputs(&b.p, 1);
+    j_physical(&b.ph, &b.p, &r);
+    return emit_result();
+}
+
+/* profile: the rows run every dz from 0 to the profile's end: z_top; for an open cell where its analytic
+   tail starts; for a Knudsen tail up to z_top as well (it is defined above z_c without limit). */
+static double profile_end(const vb_params *p, const vb_profile *prof)
+{
+    if (!prof->has_tail) return prof->z_top;
+    return p->z_top == VB_ZTOP_OPEN ? prof->z_c : fmax(p->z_top, prof->z_c);
+}
+
+/* The '# ' lines before profile's CSV: the bed, the units and the bulk results. */
+static void profile_header(const cli_bed *b, const vb_result *r, double dz, double zend)
+{
+    const vb_params *p = &b->p;
+    char top[40];
+    int k, any = 0;
+    if (p->z_top == VB_ZTOP_OPEN) strcpy(top, "open");
+    else snprintf(top, sizeof top, "%.15g%s", p->z_top, p->lid ? " (lid)" : " (truncation)");
+    printf("# vibrobed %s profile: packing fraction eta and granular temperature T* against height z*\n", vb_version());
+    printf("# units: z* = z/d (z* = 0 is the centre of a grain resting on the base: (z* + 1/2) d above the base "
+           "plane), T* = T/(g d), eta dimensionless; kn_v = sqrt(pi)/(24 eta T*) and kn_r = sqrt(pi)/(24 eta R*) are "
+           "the local Knudsen numbers of the paper's section 5 (above 1: collisionless), mfp the mean free path "
+           "1/(6 sqrt(2) eta g0) in grain diameters\n");
+    printf("# bed: N %.15g, R* %.15g, V* %.15g, e %.15g, e_w %.15g, e_b %.15g\n", p->N, p->R, p->V, p->e, p->e_w, p->e_b);
+    printf("# model: flux %s, input %s, eos %s, top %s, ztop %s, rtol %.3g\n", FLUX_NAMES[p->flux], INPUT_NAMES[p->input],
+           EOS_NAMES[p->eos], TOP_NAMES[p->top], top, p->rtol == 0.0 ? 1e-8 : p->rtol);
+    if (b->ph.have) {
+        printf("# physical: d %.15g m, R %.15g m, g %.15g m/s^2", b->ph.d, b->ph.R, b->ph.g);
+        if (b->ph.have_base) printf(", freq %.15g Hz, amp %.15g m", b->ph.freq, b->ph.amp);
+        printf(", z_m %.15g m above the base plane, T_m %.15g m^2/s^2\n", (r->zm + 0.5) * b->ph.d, r->Tm * b->ph.g * b->ph.d);
+    }
+    printf("# result: eta0 %.15g, T0* %.15g, z_m* %.15g (+- %.3e), T_m* %.15g (+- %.3e), N %.15g, eta_max %.15g, "
+           "top_weight %.3e, warnings ", r->eta0, r->T0, r->zm, r->err_zm, r->Tm, r->err_Tm, r->N, r->eta_max, r->top_weight);
+    for (k = 0; k < 30; ++k)
+        if ((r->warnings & (1 << k)) && vb_warning_name(1 << k)) printf("%s%s", any++ ? "," : "", vb_warning_name(1 << k));
+    printf("%s\n", any ? "" : "none");
+    printf("# regime: kn_v %.4g at the base, %.4g at z_m*; mean free path at the base %.4g d (%.4g R); ", r->kn_v_base,
+           r->kn_v_zm, r->mfp_base, r->mfp_base / p->R);
+    if (r->z_kn >= 0.0) printf("collisionless (kn_v > 1) above z* = %.4g: %.4g of the grains\n", r->z_kn, r->collisionless_share);
+    else printf("kn_v stays below 1 up to the top\n");
+    if (cli_implausible()[0]) printf("# implausible: %s\n", cli_implausible());
+    printf("# rows: z* from 0 to %.15g every %.15g\n", zend, dz);
+}
+
+/* One pass over the rows: checks (print = 0) that every value is finite, or prints one column of the JSON
+   arrays (col 0 z, 1 eta, 2 T, 3 kn_v, 4 kn_r, 5 mfp) or (col < 0) the CSV rows. The local Knudsen numbers
+   and mean free path are section 5's (vb_knudsen_v, vb_knudsen_r, vb_mean_free_path). Returns 0, or 1 for a
+   non-finite value. */
+static int profile_rows(const vb_profile *prof, double R, double dz, double zend, long n, int col, int print)
+{
+    long i;
+    for (i = 0; i <= n; ++i) {
+        double z = i * dz, v[6];
+        if (z > zend) z = zend;
+        v[0] = z;
+        if (vb_profile_eval(prof, z, &v[1], &v[2]) != VB_OK || !isfinite(v[1]) || !isfinite(v[2])) return 1;
+        v[3] = vb_knudsen_v(v[1], v[2]);
+        v[4] = vb_knudsen_r(v[1], R);
+        v[5] = vb_mean_free_path(v[1]);
+        if (!isfinite(v[3]) || !isfinite(v[4]) || !isfinite(v[5])) return 1;
+        if (!print) continue;
+        if (col < 0) printf("%.6g,%.10g,%.10g,%.6g,%.6g,%.6g\n", v[0], v[1], v[2], v[3], v[4], v[5]);
+        else j_num(NULL, v[col], col < 3 ? "%.10g" : "%.6g");
+    }
+    return 0;
+}
+
+int cmd_profile(int argc, char **argv)
+{
+    static const char *const cols[] = {"z", "eta", "T", "kn_v", "kn_r", "mfp"};
+    cli_args a;
+    cli_bed b;
+    vb_result r;
+    vb_profile prof;
+    double t_us = 0.0, dz, zend;
+    long n;
+    int st, c;
+    if ((st = parse_args(argc, argv, &a)) != 0 || (st = build_bed(&a, &b, 0)) != 0) return st;
+    dz = a.given[S_DZ] ? a.num[S_DZ] : 0.25;
+    if (a.given[S_NOHEADER] && a.choice[S_FORMAT] == 1) return fail("invalid_argument", "--no-header is for --format csv");
+    cli_profile_init(&prof);
+    if (solve_repeated(&b, &r, &prof, &t_us) != VB_OK) return fail_result(&r);
+    phys_assess(&b, &r);
+    zend = profile_end(&b.p, &prof);
+    if (!(zend / dz <= CLI_MAX_ROWS)) return fail("invalid_argument", "--dz is too small for this z_top (over 10^7 rows)");
+    n = (long)floor(zend / dz + 1e-9);
+    if (profile_rows(&prof, b.p.R, dz, zend, n, 0, 0)) return fail("nonfinite", "the profile holds a non-finite value");
+    if (a.choice[S_FORMAT] == 0) {
+        if (!a.given[S_NOHEADER]) profile_header(&b, &r, dz, zend);
+        printf("z,eta,T,kn_v,kn_r,mfp\n");
+        profile_rows(&prof, b.p.R, dz, zend, n, -1, 1);
+        return 0;
+    }
+    j_reset();
+    j_open(NULL, '{');
+    j_str("status", "ok");
+    j_solution(&b.p, &r, t_us, prof.count);
+    j_inputs(&b.p, 1);
+    j_physical(&b.ph, &b.p, &r);
+    j_num("dz", dz, "%.15g");
+    j_long("n_rows", n + 1);
+    if ((st = j_check()) != 0) return st;
+    j_stream(stdout);                                    /* the arrays can be long: stream them */
+    for (c = 0; c < 6; ++c) {
+        j_open(cols[c], '[');
+        profile_rows(&prof, b.p.R, dz, zend, n, c, 1);
+        j_close(']');
+    }
+    j_close('}');
+    j_put("\n", 1);
+    j_flush();
+    j_reset();
+    return 0;
+}
+
+/* The energy input refused: its domain, or a value that overflows (invalid_argument too, as for every command
+   whose result cannot be stated). */
+static int ie_refused(int st, double T, double V, double e_b)
+{
+    if (st != VB_ERR_INVALID_ARGUMENT) return fail_status(st);
+    if (T > 0.0 && V >= 0.0 && e_b > 0.0 && e_b <= 1.0)
+        return fail("invalid_argument", "the inputs give a non-finite result (ie overflows): they are out of range");
+    return fail("invalid_argument", "ie needs --T > 0, --V >= 0 and --eb in (0, 1]");
+}
+
+int cmd_ie(int argc, char **argv)
+{
+    cli_args a;
+    vb_params p = vb_params_default();
+    double ie, T, V;
+    int st;
+    if ((st = parse_args(argc, argv, &a)) != 0) return st;
+    if (!a.given[S_T] || !a.given[S_V]) return fail("invalid_argument", "ie needs --T and --V");
+    T = a.num[S_T];
+    V = a.num[S_V];
+    if (a.given[S_EB]) p.e_b = a.num[S_EB];
+    p.input = (vb_energy_input)a.choice[S_INPUT];
+    if (p.input == VB_INPUT_WH_TABLE || p.input == VB_INPUT_SINE) {
+        /* the tables: the same domain checks as vb_energy_input_eval, then a lookup */
+        st = vb_energy_input_eval(VB_INPUT_WARR_HUNTLEY, T, V, p.e_b, &ie);
+        if (st != VB_OK) return ie_refused(st, T, V, p.e_b);
+        if ((st = attach_table(&p)) != 0) return st;
+        ie = vb_ie_table_eval(p.ie_table, T, V);
+    } else {
+        st = vb_energy_input_eval(p.input, T, V, p.e_b, &ie);
+        if (st != VB_OK) return ie_refused(st, T, V, p.e_b);
+    }
+    j_reset();
+    j_open(NULL, '{');
+    j_str("status", "ok");
+    j_str("input", INPUT_NAMES[p.input]);
+    j_num("T", T, "%.15g");
+    j_num("V", V, "%.15g");
+    j_num("eb", p.e_b, "%.15g");
+    j_num("ie", ie, "%.17g");
+    return emit_result();
+}
+
+/* target: the V* (and, with --freq and --d, the amplitude) that gives --zm or --Tm. --V is the start guess.
+   Counters (n_rhs, n_shots, n_steps) add up all solves made; time_us is the median over --repeat. */
+int cmd_target(int argc, char **argv)
+{
+    static double times[CLI_MAX_REPEAT];
+    cli_args a;
+    cli_bed b;
+    vb_params op;
+    vb_result r;
+    double value, omega;
+    long k;
+    int st, zm;
+    if ((st = parse_args(argc, argv, &a)) != 0) return st;
+    zm = a.given[S_ZM];
+    if (zm == a.given[S_TM]) return fail("invalid_argument", "target needs exactly one of --zm and --Tm");
+    if (a.given[S_AMP]) return fail("invalid_argument", "target finds the amplitude: give --freq and --d, not --amp");
+    if (a.given[S_FREQ] && !a.given[S_D]) return fail("invalid_argument", "the amplitude needs --freq and --d, both positive");
+    if ((st = build_bed(&a, &b, 1)) != 0) return st;
+    value = zm ? a.num[S_ZM] : a.num[S_TM];
+    omega = 2.0 * CLI_PI * a.num[S_FREQ];
+    if (zm && b.p.lid && !(value < b.p.z_top))
+        return failf("invalid_argument", "--zm %g is at or above the lid (z_top %g): a bed's centre of mass lies below "
+                     "its lid", value, b.p.z_top);
+    if (a.given[S_FREQ]) {
+        /* the answer lies in [VB_TARGET_V_MIN, VB_TARGET_V_MAX]: its amplitude and acceleration must be
+           printable for every V* there, so inputs that overflow are refused before the search */
+        double lo = vb_amplitude_from_V(VB_TARGET_V_MIN, a.num[S_FREQ], b.ph.d, b.ph.g);
+        double hi = vb_amplitude_from_V(VB_TARGET_V_MAX, a.num[S_FREQ], b.ph.d, b.ph.g);
+        if (!(lo > 0.0) || !isfinite(hi * omega * omega) || !isfinite(omega * hi))
+            return failf("invalid_argument", "--freq %g and --d %g: the base amplitude A0 (or A0 omega^2) for V* in "
+                         "[%g, %g] overflows or vanishes", a.num[S_FREQ], b.ph.d, VB_TARGET_V_MIN, VB_TARGET_V_MAX);
+    }
+    op = b.p;
+    for (k = 0; k < b.repeat; ++k) {
+        double t0 = now_us();
+        st = vb_solve_target(&b.p, zm ? VB_TARGET_ZM : VB_TARGET_TM, value, a.given[S_V] ? b.p.V : 0.0, &op, &r);
+        times[k] = now_us() - t0;
+        if (st != VB_OK) break;
+    }
+    if (st == VB_ERR_TARGET_OUT_OF_REACH)
+        return failf(vb_status_name(st), "%s (nearest reachable: V* = %.6g)", vb_status_string(st), op.V);
+    if (st != VB_OK) return fail_result(&r);
+    b.p = op; /* the bed at the answer, for the physical inputs' assessment */
+    if (a.given[S_FREQ]) {
+        b.ph.freq = a.num[S_FREQ];
+        b.ph.amp = vb_amplitude_from_V(op.V, b.ph.freq, b.ph.d, b.ph.g);
+        b.ph.have_base = 1;
+        /* as solve's physical inputs: a sinusoid whose peak acceleration is below g never lifts a grain */
+        if (!(b.ph.amp * omega * omega > b.ph.g))
+            return failf("not_fluidized", "V* = %.6g needs amplitude %.6g at %g Hz, whose peak acceleration A0 omega^2 "
+                         "= %.4g g does not exceed g: a sinusoidal base cannot fluidize the bed there",
+                         op.V, b.ph.amp, b.ph.freq, b.ph.amp * omega * omega / b.ph.g);
+    }
+    phys_assess(&b, &r); /* the shaking the answer needs, and the bed's height */
+    j_reset();
+    j_open(NULL, '{');
+    j_str("status", "ok");
+    j_str("target", zm ? "zm" : "Tm");
+    j_num("value", value, "%.15g");
+    j_num("V", op.V, "%.15g");
+    if (a.given[S_FREQ]) j_num("amp", b.ph.amp, "%.15g");
+    j_solution(&op, &r, median(times, b.repeat), 0);
+    j_inputs(&op, 0);
+    j_physical(&b.ph, &op, &r);
+    return emit_result();
+}
+

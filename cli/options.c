@@ -1,0 +1,295 @@
+/* The options (cli/options.h): one table drives the parser, `CMD --help` and the manual page; the parser
+   fills a cli_args from argv. */
+#define _XOPEN_SOURCE 700 /* POSIX.1-2008 with XSI (realpath, S_ISVTX, mkstemp): the same in every unit of cli/ */
+#include "options.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "output.h"
+
+/* ================================================================================================
+   THE OPTION TABLE (cli/options.h says how it is read)
+   ================================================================================================ */
+const char *const FLUX_NAMES[] = {"brey", "jenkins", "fourier", "fourier-nog0", NULL};
+const char *const INPUT_NAMES[] = {"wh", "richman", "kumaran", "wh-table", "sine", NULL};
+const char *const EOS_NAMES[] = {"cs", "ideal", NULL};
+const char *const TOP_NAMES[] = {"hydro", "knudsen-v", "knudsen-r", NULL};
+const char *const PRESET_NAMES[] = {"default", "fast", "precise", "paper", NULL};
+const char *const SECOND_NAMES[] = {"auto", "always", "never", NULL}; /* vb_second_check 0, 1, -1 */
+const char *const BRANCH_NAMES[] = {"loose", "dense", NULL};
+const char *const INTEGRATOR_NAMES[] = {"auto", "dopri5", "dop853", NULL};
+const char *const FORMAT_NAMES[] = {"csv", "json", NULL};
+
+#define O_NUM(n, c, s, f, m, d, h) {n, c, K_NUM, s, f, 0, 0, m, d, h, NULL}
+#define O_INT(n, c, s, lo, hi, m, d, h) {n, c, K_NUM, s, F_INT, lo, hi, m, d, h, NULL}
+#define O_FLAG(n, c, s, h) {n, c, K_FLAG, s, 0, 0, 0, NULL, NULL, h, NULL}
+#define O_CHOICE(n, c, s, names, m, d, h) {n, c, K_CHOICE, s, 0, 0, 0, m, d, h, names}
+#define O_TEXT(n, c, s, m, d, h) {n, c, K_TEXT, s, 0, 0, 0, m, d, h, NULL}
+
+#define MODEL "solve profile target init scaling" /* the commands that solve a bed */
+
+const cli_option OPTIONS[] = {
+    O_NUM("--N", "solve profile target init", S_N, 0, "N", "700", "number of grains in the cell"),
+    O_TEXT("--N", "scaling", S_NLIST, "LIST", "350,500,700,1000",
+           "the grid's numbers of grains: a list a,b,c or a range start:stop:count (at most 64 values)"),
+    O_NUM("--R", MODEL, S_R, 0, "R*", "14", "cell radius in grain diameters, R* = R/d, in (0.5, 1e9]"),
+    O_NUM("--V", "solve profile init", S_V, 0, "V*", "1.142",
+          "base velocity V* = V/sqrt(g d), V the base's rms velocity (a sinusoid A0 sin(2 pi f t) has "
+          "V = A0 omega/sqrt 2), in (0, 1e4]"),
+    O_NUM("--V", "target", S_V, F_POS, "V*", "1", "where the search for V* starts (e.g. the previous answer)"),
+    O_NUM("--V", "ie", S_V, 0, "V*", NULL, "base velocity V* = V/sqrt(g d), >= 0 (required)"),
+    O_TEXT("--V", "scaling", S_VLIST, "LIST", "0.74:1.544:6",
+           "the grid's base velocities V*: a list a,b,c or a range start:stop:count (at most 64 values)"),
+    O_NUM("--T", "ie", S_T, 0, "T*", NULL, "base temperature T* = T/(g d), > 0 (required)"),
+    O_NUM("--zm", "target", S_ZM, F_POS, "Z", NULL, "the target centre-of-mass height z_m* (one of --zm, --Tm)"),
+    O_NUM("--Tm", "target", S_TM, F_POS, "T", NULL, "the target mean temperature T_m* (one of --zm, --Tm)"),
+    O_NUM("--e", MODEL, S_E, 0, "E", "0.91", "grain-grain restitution coefficient, in (0, 1]"),
+    O_NUM("--ew", MODEL, S_EW, 0, "E", "0.68", "grain-wall restitution coefficient, in (0, 1]"),
+    O_NUM("--eb", MODEL " ie", S_EB, 0, "E", "0.91", "grain-base restitution coefficient, in (0, 1]"),
+    O_NUM("--elid", MODEL, S_ELID, 0, "E", "--ew",
+          "grain-lid restitution coefficient of a lid (--lid or --Hdim), in (0, 1]: the lid takes the energy its "
+          "impacts lose (lid_loss); 1 is an elastic lid, J = 0 there"),
+    O_CHOICE("--flux", MODEL, S_FLUX, FLUX_NAMES, "LAW", "brey",
+             "heat-flux law: Brey's (the paper's), Jenkins', Fourier with the Enskog collision rate, or "
+             "Fourier with the dilute rate"),
+    O_CHOICE("--input", MODEL " ie", S_INPUT, INPUT_NAMES, "LAW", "wh",
+             "energy input at the base: Warr-Huntley's triangular base (exact), Richman's, Kumaran's, "
+             "Warr-Huntley tabulated, or the exact sinusoidal base, tabulated (seconds to build, then cached: "
+             "see Environment)"),
+    O_CHOICE("--eos", MODEL, S_EOS, EOS_NAMES, "EOS", "cs", "equation of state: Carnahan-Starling or ideal gas"),
+    O_CHOICE("--top", MODEL, S_TOP, TOP_NAMES, "TOP", "hydro",
+             "upper boundary: hydrodynamic, or a Knudsen layer above eta_v = sqrt(pi)/(24 T*) or "
+             "eta_r = sqrt(pi)/(24 R*)"),
+    O_NUM("--ztop", MODEL, S_ZTOP, F_POS | F_AUTO, "Z", "auto",
+          "the top: auto (or open) for an open cell, or the height z* where J = 0 is imposed, in grain "
+          "diameters (a truncation of the open cell unless --lid)"),
+    O_FLAG("--lid", MODEL, S_LID, "the top at --ztop is a real lid: the weight resting on it is physics"),
+    O_NUM("--rtol", MODEL, S_RTOL, 0, "TOL", "1e-8", "relative tolerance of the solve, in [1e-13, 0.1)"),
+    O_CHOICE("--preset", MODEL, S_PRESET, PRESET_NAMES, "NAME", "default",
+             "accuracy: rtol 1e-8, 1e-5 or 1e-11; paper: rtol 1e-8 and J = 0 at z* = 50 (an explicit --rtol "
+             "or --ztop wins)"),
+    O_CHOICE("--second", MODEL, S_SECOND, SECOND_NAMES, "WHEN", "auto",
+             "when to look for a second, denser solution: auto (report one met on the way; second_possible "
+             "says when a search could find one), always, or never (the cheapest solve)"),
+    O_CHOICE("--branch", MODEL, S_BRANCH, BRANCH_NAMES, "WHICH", "loose",
+             "which of two solutions to return near the bed's capacity"),
+    O_CHOICE("--integrator", MODEL, S_INTEGRATOR, INTEGRATOR_NAMES, "ODE", "auto",
+             "the shots' integrator: auto (Dormand-Prince 8(5,3) for shots at rtol <= 3e-7, 5(4) above), "
+             "dopri5 or dop853 for every shot"),
+    O_TEXT("--guess", MODEL, S_GUESS, "ETA0,T0[,J00,J01,J10,J11]", NULL,
+           "warm start from a previous solve's eta0 and T0 (0 < ETA0 < 1/4, T0 > 0), optionally with its "
+           "four jac numbers"),
+    O_INT("--repeat", "solve profile target", S_REPEAT, 1, CLI_MAX_REPEAT, "K", "1",
+          "solve K times (1 to 100000); time_us is the median wall time"),
+    O_FLAG("--bulk", "solve", S_BULK, "bulk numbers only: do not record the profile (profile_nodes 0)"),
+    O_NUM("--d", "solve profile", S_D, F_POS, "D", NULL,
+          "grain diameter [m]: physical inputs, with --Rdim, --freq and --amp, instead of --R and --V"),
+    O_NUM("--d", "target scaling", S_D, F_POS, "D", NULL,
+          "grain diameter [m], for --Rdim, --Hdim and (target) --freq"),
+    O_NUM("--d", "init", S_D, F_POS, "D", NULL, "grain diameter [m] (required)"),
+    O_NUM("--Rdim", MODEL, S_RDIM, F_POS, "R", NULL, "cell radius [m] (R* = R/d)"),
+    O_NUM("--freq", "solve profile init", S_FREQ, F_POS, "F", NULL, "base frequency [Hz]"),
+    O_NUM("--freq", "target", S_FREQ, F_POS, "F", NULL,
+          "base frequency [Hz]: report the amplitude A0 of the answer (amp, with --d)"),
+    O_NUM("--amp", "solve profile init", S_AMP, F_POS, "A0", NULL, "base amplitude [m]: the base moves as A0 sin(2 pi f t)"),
+    O_NUM("--amp", "target", S_AMP, F_POS, NULL, NULL, NULL), /* refused with a message: target finds it */
+    O_NUM("--g", "solve profile target init", S_G, F_POS, "G", "9.81", "gravity [m/s^2] (physical inputs)"),
+    O_NUM("--Hdim", MODEL, S_HDIM, F_POS, "H", NULL,
+          "height of a lid above the base [m], > d: the same as --ztop H/d-1 --lid (not with --ztop)"),
+    O_NUM("--dz", "profile", S_DZ, F_POS, "DZ", "0.25", "height step of the rows, in grain diameters"),
+    O_CHOICE("--format", "profile", S_FORMAT, FORMAT_NAMES, "FMT", "csv",
+             "csv: '# ' comment lines (the bed, units, bulk results), then z,eta,T rows; json: one JSON object "
+             "with solve's keys and arrays z, eta, T"),
+    O_FLAG("--no-header", "profile", S_NOHEADER, "csv without the comment lines: the z,eta,T header and rows"),
+    O_TEXT("--out", "init", S_OUT, "FILE", NULL,
+           "the LAMMPS data file to write (required); - is stdout, which then carries the file alone (no JSON line)"),
+    O_NUM("--rho", "init", S_RHO, F_POS, "RHO", NULL, "grain density [kg/m^3] (required)"),
+    O_INT("--M", "init", S_M, 1, CLI_MAX_M, "M", "N", "grains to place (1 to 10^7; default: N rounded)"),
+    O_INT("--seed", "init", S_SEED, 0, 9007199254740992.0, "S", "1", "random seed (0 to 2^53)"),
+    O_TEXT("--lammps-in", "init", S_LAMMPS_IN, "FILE", NULL,
+           "also write a LAMMPS input that simulates the data file (validate/README.md); it reads the data file by "
+           "name, so --out must be a file; - is stdout, which then carries the input alone (no JSON line)"),
+    O_TEXT("--csv", "scaling", S_CSV, "FILE", NULL,
+           "write the grid CSV to FILE instead of stdout (- is stdout, the default); not the same file as --fit-json"),
+    O_TEXT("--fit-json", "scaling", S_FIT, "FILE", NULL,
+           "write the fit's JSON line to FILE (- is stdout); default: stdout when --csv names a file, "
+           "else not written"),
+    O_FLAG("--force", "init scaling", S_FORCE,
+           "replace an existing output: a regular file, or a symbolic link to one (the link itself is replaced, "
+           "never followed). Directories, devices, FIFOs, sockets and links to open descriptors (/dev/stdout, "
+           "/dev/fd/N, /proc/self/fd/N) are never replaced, with or without --force: give - for stdout"),
+    /* accepted where earlier versions took them, without effect */
+    O_NUM("--dz", "solve target init scaling", S_IGNORED, 0, NULL, NULL, NULL),
+    O_NUM("--repeat", "init scaling", S_IGNORED, 0, NULL, NULL, NULL),
+    O_FLAG("--bulk", "profile target init scaling", S_IGNORED, NULL),
+};
+const int N_OPTIONS = (int)(sizeof OPTIONS / sizeof OPTIONS[0]);
+
+/* Is word one of the space-separated words of list? */
+int has_word(const char *list, const char *word)
+{
+    size_t n = strlen(word);
+    const char *s = list;
+    while ((s = strstr(s, word)) != NULL) {
+        if ((s == list || s[-1] == ' ') && (s[n] == ' ' || s[n] == '\0')) return 1;
+        s += n;
+    }
+    return 0;
+}
+
+static const cli_option *find_option(const char *cmd, const char *name, size_t len)
+{
+    int i;
+    for (i = 0; i < N_OPTIONS; ++i)
+        if (strlen(OPTIONS[i].name) == len && strncmp(OPTIONS[i].name, name, len) == 0 && has_word(OPTIONS[i].cmds, cmd))
+            return &OPTIONS[i];
+    return NULL;
+}
+
+/* "a, b, c" from a NULL-terminated list */
+void join_names(const char *const *names, char *out, size_t size)
+{
+    size_t n = 0;
+    int i;
+    out[0] = '\0';
+    for (i = 0; names[i] && n < size; ++i) n += (size_t)snprintf(out + n, size - n, "%s%s", i ? ", " : "", names[i]);
+}
+
+/* ================================================================================================
+   THE PARSER: --opt value or --opt=value; every number finite and fully used; choices by name.
+   ================================================================================================ */
+static int parse_number(const cli_option *o, const char *text, double *out)
+{
+    char *end;
+    double x;
+    if (o->flags & F_AUTO && (strcmp(text, "auto") == 0 || strcmp(text, "open") == 0)) {
+        *out = VB_ZTOP_OPEN;
+        return 0;
+    }
+    errno = 0;
+    x = strtod(text, &end);
+    if (end == text || *end != '\0')
+        return failf("invalid_argument", "option %s: '%s' is not a number", o->name, shown(text));
+    if (!isfinite(x) || (errno == ERANGE && fabs(x) > 1.0))
+        return failf("invalid_argument", "option %s: '%s' is not a finite number", o->name, shown(text));
+    if ((o->flags & F_POS) && !(x > 0.0)) {
+        if (o->flags & F_AUTO)
+            return failf("invalid_argument", "option %s needs auto (the open cell) or a height > 0", o->name);
+        return failf("invalid_argument", "option %s: '%s' must be > 0", o->name, shown(text));
+    }
+    if ((o->flags & F_INT) && !(x >= o->lo && x <= o->hi && x == floor(x)))
+        return failf("invalid_argument", "option %s needs an integer from %.0f to %.0f", o->name, o->lo, o->hi);
+    *out = x;
+    return 0;
+}
+
+static int parse_choice(const cli_option *o, const char *text, int *out)
+{
+    char names[160];
+    int i;
+    for (i = 0; o->choices[i]; ++i)
+        if (strcmp(text, o->choices[i]) == 0) {
+            *out = i;
+            return 0;
+        }
+    join_names(o->choices, names, sizeof names);
+    return failf("invalid_argument", "%s %s: accepted values are %s", o->name, shown(text), names);
+}
+
+/* Parse argv[1..] of the command argv[0] into a; 0, or the exit code (the error line is printed). */
+int parse_args(int argc, char **argv, cli_args *a)
+{
+    int i;
+    memset(a, 0, sizeof *a);
+    a->cmd = argv[0];
+    for (i = 1; i < argc; ++i) {
+        const char *arg = argv[i], *eq = strchr(arg, '='), *val;
+        size_t len = eq ? (size_t)(eq - arg) : strlen(arg);
+        const cli_option *o = strncmp(arg, "--", 2) == 0 ? find_option(a->cmd, arg, len) : NULL;
+        int st = 0;
+        if (!o) {
+            if (strncmp(arg, "--", 2) != 0)
+                return failf("unknown_option", "unexpected argument '%s' for %s (options start with --; see vibrobed %s --help)",
+                             shown(arg), a->cmd, a->cmd);
+            return failf("unknown_option", "unknown option '%s' for %s (see vibrobed %s --help)", shown(arg), a->cmd, a->cmd);
+        }
+        if (o->kind == K_FLAG) {
+            if (eq) return failf("invalid_argument", "option %s takes no value", o->name);
+            a->given[o->slot] = 1;
+            continue;
+        }
+        if (eq) {
+            val = eq + 1;
+        } else if (i + 1 < argc && !(o->kind == K_TEXT && strncmp(argv[i + 1], "--", 2) == 0 && argv[i + 1][2])) {
+            val = argv[++i]; /* a file name or list that looks like an option is taken only after '=' */
+        } else if (o->kind == K_CHOICE) {
+            char names[160];
+            join_names(o->choices, names, sizeof names);
+            return failf("invalid_argument", "option %s needs a value: one of %s", o->name, names);
+        } else {
+            return failf("invalid_argument", "option %s needs a value", o->name);
+        }
+        if (o->kind == K_NUM) st = parse_number(o, val, &a->num[o->slot]);
+        else if (o->kind == K_CHOICE) st = parse_choice(o, val, &a->choice[o->slot]);
+        else a->text[o->slot] = val;
+        if (st) return st;
+        a->given[o->slot] = 1;
+    }
+    return 0;
+}
+
+/* --guess ETA0,T0 or ETA0,T0,J00,J01,J10,J11 (the "jac" of a previous solve's JSON) */
+int parse_guess(const char *text, vb_params *p)
+{
+    double v[6];
+    int n = 0, k;
+    const char *s = text;
+    char *end = NULL;
+    while (n < 6) {
+        v[n] = strtod(s, &end);
+        if (end == s || !isfinite(v[n])) return 0;
+        ++n;
+        if (*end == '\0') break;
+        if (*end != ',') return 0;
+        s = end + 1;
+    }
+    if (*end != '\0' || (n != 2 && n != 6) || !(v[0] > 0.0 && v[0] < 0.25) || !(v[1] > 0.0)) return 0;
+    p->guess_eta0 = v[0];
+    p->guess_T0 = v[1];
+    for (k = 0; n == 6 && k < 4; ++k) p->guess_jac[k / 2][k % 2] = v[2 + k];
+    return 1;
+}
+
+/* A list "a,b,c" or a range "start:stop:count" (evenly spaced) of positive finite numbers: the count, or 0. */
+int parse_list(const char *text, double *out)
+{
+    char *end;
+    int n = 0, i;
+    if (strchr(text, ':')) {
+        double a, b, k;
+        a = strtod(text, &end);
+        if (end == text || *end != ':') return 0;
+        b = strtod(end + 1, &end);
+        if (*end != ':') return 0;
+        k = strtod(end + 1, &end);
+        if (*end != '\0' || !(k >= 1 && k <= CLI_MAX_GRID) || k != floor(k)) return 0;
+        for (n = 0; n < (int)k; ++n) out[n] = k == 1 ? a : a + (b - a) * n / (k - 1);
+    } else {
+        for (;;) {
+            if (n >= CLI_MAX_GRID) return 0;
+            out[n++] = strtod(text, &end);
+            if (end == text) return 0;
+            if (*end == '\0') break;
+            if (*end != ',') return 0;
+            text = end + 1;
+        }
+    }
+    for (i = 0; i < n; ++i)
+        if (!isfinite(out[i]) || !(out[i] > 0.0)) return 0;
+    return n;
+}
+
