@@ -133,11 +133,37 @@ static int phys_base(const cli_args *a, cli_bed *b)
     return st == VB_OK ? 0 : fail_status(st);
 }
 
+/* A lid at H above the base (H > d), where vb_params_from_physical puts it: p->z_top (the highest centre
+   touches the lid) and p->lid. Not every command has the base as an input (target finds it, scaling grids
+   it), so a stand-in base that lifts the grains is passed, and only the top is taken. The library's status. */
+static int lid_top(double H, double d, vb_params *p)
+{
+    vb_physical ph = vb_physical_default();
+    vb_params q = *p;
+    int st;
+    ph.d = d;
+    ph.R = d; /* a cell the bead fits */
+    ph.H = H;
+    ph.g = 0.0; /* 9.81 */
+    ph.freq = 1.0;
+    ph.amp = 1.0; /* A0 omega^2 = 39.5 m/s^2 > g */
+    if ((st = vb_params_from_physical(&ph, &q)) != VB_OK) return st;
+    p->z_top = q.z_top;
+    p->lid = q.lid;
+    return VB_OK;
+}
+
+double lid_height(const cli_phys *ph, const vb_params *p)
+{
+    if (ph->H > 0.0) return ph->H;
+    return p->lid ? (p->z_top + 1.0) * ph->d : 0.0; /* z_top = H/d - 1, vb_params_from_physical's rule, inverted */
+}
+
 /* The SI options of every command: the grain diameter, gravity, a lid (--Hdim), the cell (--Rdim), the base
    (solve, profile, init). Target's base amplitude is its answer (see cmd_target). */
 static int phys_inputs(const cli_args *a, cli_bed *b)
 {
-    int full = has_word("solve profile init", a->cmd), init = strcmp(a->cmd, "init") == 0;
+    int full = has_word("solve profile init", a->cmd), init = strcmp(a->cmd, "init") == 0, st;
     cli_phys *ph = &b->ph;
     ph->have = a->given[S_D];
     ph->d = a->num[S_D];
@@ -153,8 +179,7 @@ static int phys_inputs(const cli_args *a, cli_bed *b)
         if (!(a->num[S_HDIM] > ph->d))
             return fail("invalid_argument", "--Hdim (the lid's height above the base) must exceed the grain diameter --d");
         ph->H = a->num[S_HDIM];
-        b->p.z_top = ph->H / ph->d - 1.0; /* as vb_params_from_physical: a centre touching the lid */
-        b->p.lid = 1;
+        if ((st = lid_top(ph->H, ph->d, &b->p)) != VB_OK) return fail_status(st);
     }
     /* solve and profile take the base in SI units or not at all (--d alone is a mistake); init may */
     if (full && (!init || a->given[S_RDIM] || a->given[S_FREQ] || a->given[S_AMP])) return phys_base(a, b);

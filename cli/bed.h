@@ -26,6 +26,8 @@ int build_bed(const cli_args *a, cli_bed *b, int V_free);
 /* Assess the physical inputs (r: a solved bed, whose height is judged too and whose warnings get
    implausible_input; or NULL): the bits, and the message in cli_implausible(). Nothing without --d. */
 int phys_assess(const cli_bed *b, vb_result *r);
+/* The lid's height above the base in metres: --Hdim, or a lid at --ztop with --d; 0 without a lid. */
+double lid_height(const cli_phys *ph, const vb_params *p);
 /* The last assessment's message ("implausible" in a result or an error line), or empty. */
 const char *cli_implausible(void);
 /* --input wh-table | sine: the table for p's e_b (built once, shared read-only) attached to p; 0, or the

@@ -95,7 +95,7 @@ static const char *lammps_bed(struct cli_lammps_bed *lb, const cli_bed *b, doubl
     lb->e = b->p.e;
     lb->e_w = b->p.e_w;
     lb->e_b = b->p.e_b;
-    lb->H = b->ph.H > 0.0 ? b->ph.H : (b->p.lid ? (b->p.z_top + 1.0) * b->ph.d : 0.0);
+    lb->H = lid_height(&b->ph, &b->p);
     lb->data_file = data;
     lb->T_ref = r ? r->T0 : 0.0; /* the model's base temperature sets the design speeds of the stiffness */
     lb->seed = (unsigned long)seed;

@@ -17,6 +17,13 @@ void cli_profile_init(vb_profile *prof)
     vb_profile_init(prof, g_nodes, (int)(sizeof g_nodes / sizeof g_nodes[0]));
 }
 
+vb_params params_in_force(const vb_params *p)
+{
+    vb_model m;
+    if (vb_model_init(&m, p) == VB_ERR_INVALID_ARGUMENT) return *p; /* not a bed that was solved */
+    return m.p;
+}
+
 double now_us(void)
 {
     struct timespec ts;
@@ -64,6 +71,7 @@ void j_warnings(int bits)
 /* The solve's keys, in their historical order, after "status" (and a command's own keys). */
 void j_solution(const vb_params *p, const vb_result *r, double t_us, int profile_nodes)
 {
+    const vb_params use = params_in_force(p);
     j_num("eta0", r->eta0, "%.15g");
     j_num("T0", r->T0, "%.15g");
     j_num("dT0", r->dT0, "%.15g");
@@ -81,7 +89,7 @@ void j_solution(const vb_params *p, const vb_result *r, double t_us, int profile
     j_long("n_steps", r->work.n_steps);
     j_long("n_outer", r->n_outer);
     j_bool("second_solution", r->second_solution);
-    j_num("rtol", p->rtol == 0.0 ? 1e-8 : p->rtol, "%.3g"); /* the tolerance in force: 0 means the default */
+    j_num("rtol", use.rtol, "%.3g"); /* the tolerance in force */
     j_long("profile_nodes", profile_nodes);
     j_open("jac", '[');
     j_num(NULL, r->jac[0][0], "%.10g");
@@ -132,7 +140,7 @@ void j_solution(const vb_params *p, const vb_result *r, double t_us, int profile
     else j_null("z_kn");
     j_num("collisionless_share", r->collisionless_share, "%.6g");
     if (p->lid) {
-        j_num("e_lid", p->e_lid == 0.0 ? p->e_w : p->e_lid, "%.15g");
+        j_num("e_lid", use.e_lid, "%.15g");
         j_num("lid_loss", r->lid_loss, "%.6g");
     }
     if (cli_implausible()[0]) j_str("implausible", cli_implausible());
@@ -149,7 +157,7 @@ void j_physical(const cli_phys *ph, const vb_params *p, const vb_result *r)
     j_num("d_m", ph->d, "%.15g");
     j_num("R_m", ph->R, "%.15g");
     j_num("g_m_s2", ph->g, "%.15g");
-    if (p->lid) j_num("H_m", ph->H > 0.0 ? ph->H : (p->z_top + 1.0) * ph->d, "%.15g");
+    if (p->lid) j_num("H_m", lid_height(ph, p), "%.15g");
     if (ph->have_base) {
         j_num("freq_Hz", ph->freq, "%.15g");
         j_num("amp_m", ph->amp, "%.15g");

@@ -7,6 +7,9 @@
 
 /* prof on the CLI's one profile buffer (VB_MAX_STEPS nodes: always enough for a solve). */
 void cli_profile_init(vb_profile *prof);
+/* p as the solve used it: the library's defaults filled in (vb_model_init's resolved copy: rtol 0 is the
+   default tolerance, e_lid 0 is e_w). */
+vb_params params_in_force(const vb_params *p);
 double now_us(void);               /* wall time in microseconds, CLOCK_MONOTONIC */
 double median(double *t, long n);  /* sorts t */
 /* Solve b->repeat times; the median wall time per solve goes to *time_us. The library's status. */
