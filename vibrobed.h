@@ -30,7 +30,8 @@
        the bed model            vb_params (_default, _preset, _from_physical, _warm_start, _problem),
                                 vb_model_init, vb_rhs, vb_model_flux, vb_base_gradient
        profiles                 vb_profile_init, vb_profile_eval
-       shooting and solving     vb_shoot, vb_solve (strategies: warm, coarse, climb, nested, branch), vb_sweep(_point)
+       shooting and solving     vb_shoot (vb_shoot_at: a test hook), vb_solve (strategies: warm, coarse, climb,
+                                nested, branch), vb_sweep(_point)
        inverse problem          vb_solve_target
        statistics (section 6)   vb_scaling_fit                                               (VB_NO_STATS)
        DEM initializer          vb_profile_sample_height, vb_dem_init                         (VB_NO_DEM)
@@ -705,6 +706,11 @@ typedef struct vb_shot {
    z_top (or an event). prof may be NULL. Too low a T0 collapses (T* -> 0 or eta -> 1/4); above that the top
    flux J*(z_top) falls through zero as T0 rises, towards -infinity where I_e* vanishes. */
 VB_API int vb_shoot(const vb_model *m, double eta0, double T0, vb_shot *out, vb_profile *prof);
+/* A test hook (benchmarks of the integrators): vb_shoot's shot, integrated by which (VB_INTEGRATOR_AUTO: as
+   vb_shoot chooses) at tolerance itol (0: vb_shoot's, m->p.rtol for DOPRI5 and a quarter of it for DOP853),
+   the model's own choices (an open cell's hand-over to its tail) still at m->p.rtol. */
+VB_API int vb_shoot_at(const vb_model *m, vb_integrator which, double itol, double eta0, double T0, vb_shot *out,
+                       vb_profile *prof);
 
 /* The work a solve (or a search of solves) did: right-hand-side evaluations, shots, accepted and rejected
    integrator steps. */
@@ -3911,6 +3917,22 @@ VB_API int vb_shoot(const vb_model *m, double eta0, double T0, vb_shot *out, vb_
 {
     if (!m || !out) return VB_ERR_INVALID_ARGUMENT;
     return vb__shoot(m, m->p.rtol, eta0, T0, out, prof);
+}
+
+VB_API int vb_shoot_at(const vb_model *m, vb_integrator which, double itol, double eta0, double T0, vb_shot *out,
+                       vb_profile *prof)
+{
+    int use853;
+    if (!m || !out) return VB_ERR_INVALID_ARGUMENT;
+    if (!vb__finite(itol) || !(itol >= 0.0) ||
+        (which != VB_INTEGRATOR_AUTO && which != VB_INTEGRATOR_DOPRI5 && which != VB_INTEGRATOR_DOP853)) {
+        memset(out, 0, sizeof *out);
+        out->status = VB_ERR_INVALID_ARGUMENT;
+        return out->status;
+    }
+    use853 = which == VB_INTEGRATOR_AUTO ? vb__uses_dop853(m, m->p.rtol) : which == VB_INTEGRATOR_DOP853;
+    if (itol == 0.0) itol = use853 ? VB__DOP853_TOL_FACTOR * m->p.rtol : m->p.rtol;
+    return vb__shoot_with(m, m->p.rtol, use853, itol, 0.0, eta0, T0, out, prof);
 }
 
 /* ------------------------------------------------------------------------------------------------

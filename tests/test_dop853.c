@@ -1011,6 +1011,56 @@ static void test_shot_switch(void **state)
     assert_int_equal(vb_model_init(&m, &p), VB_ERR_INVALID_ARGUMENT);
 }
 
+static int same_shot(const vb_shot *a, const vb_shot *b)
+{
+    return a->status == b->status && a->outcome == b->outcome && a->n_rhs == b->n_rhs &&
+           a->n_steps == b->n_steps && a->J_end == b->J_end && a->z_end == b->z_end &&
+           memcmp(a->y_end, b->y_end, sizeof a->y_end) == 0;
+}
+
+/* vb_shoot_at, the test hook: with (auto, 0) it is vb_shoot bit for bit, whatever m->p.integrator; with an
+   integrator and 0 that integrator at vb_shoot's tolerance (a quarter of rtol for DOP853); an explicit
+   tolerance is that integrator's at it; a bad integrator or tolerance is refused. */
+static void test_shoot_at(void **state)
+{
+    static const vb_integrator each[] = {VB_INTEGRATOR_AUTO, VB_INTEGRATOR_DOPRI5, VB_INTEGRATOR_DOP853};
+    static const double rtols[] = {1e-6, 1e-8};
+    vb_params p = vb_params_default();
+    vb_model m;
+    vb_shot a, b;
+    int i, k;
+    (void)state;
+    assert_int_equal(vb_model_init(&m, &p), VB_OK);
+    for (k = 0; k < 2; ++k)
+        for (i = 0; i < 3; ++i) {
+            m.p.rtol = rtols[k];
+            m.p.integrator = each[i];
+            assert_int_equal(vb_shoot(&m, 0.09, 4.4, &a, NULL), VB_OK);
+            assert_int_equal(vb_shoot_at(&m, VB_INTEGRATOR_AUTO, 0.0, 0.09, 4.4, &b, NULL), VB_OK);
+            assert_true(same_shot(&a, &b));
+            if (each[i] == VB_INTEGRATOR_AUTO) continue;
+            m.p.integrator = VB_INTEGRATOR_AUTO;
+            assert_int_equal(vb_shoot_at(&m, each[i], 0.0, 0.09, 4.4, &b, NULL), VB_OK);
+            assert_true(same_shot(&a, &b));
+        }
+    m.p.rtol = 1e-8;
+    m.p.integrator = VB_INTEGRATOR_DOP853;
+    assert_int_equal(vb_shoot(&m, 0.09, 4.4, &a, NULL), VB_OK);
+    m.p.integrator = VB_INTEGRATOR_AUTO;
+    assert_int_equal(vb_shoot_at(&m, VB_INTEGRATOR_DOP853, 0.25e-8, 0.09, 4.4, &b, NULL), VB_OK);
+    assert_true(same_shot(&a, &b));
+    assert_int_equal(vb_shoot_at(&m, VB_INTEGRATOR_DOP853, 1e-8, 0.09, 4.4, &b, NULL), VB_OK);
+    assert_true(b.n_rhs < a.n_rhs); /* a looser tolerance: fewer steps */
+    VB_ASSERT_CLOSE((double)b.n_rhs, 2.0 + 15.0 * b.n_steps + 11.0 * b.n_rejected, 0.0, 0.0, "DOP853 at rtol");
+    assert_int_equal(vb_shoot_at(&m, VB_INTEGRATOR_DOPRI5, 1e-8, 0.09, 4.4, &b, NULL), VB_OK);
+    VB_ASSERT_CLOSE((double)b.n_rhs, 2.0 + 6.0 * (b.n_steps + b.n_rejected), 0.0, 0.0, "DOPRI5 at 1e-8");
+    assert_int_equal(vb_shoot_at(&m, (vb_integrator)3, 0.0, 0.09, 4.4, &b, NULL), VB_ERR_INVALID_ARGUMENT);
+    assert_int_equal(b.status, VB_ERR_INVALID_ARGUMENT);
+    assert_int_equal(vb_shoot_at(&m, VB_INTEGRATOR_DOP853, -1e-8, 0.09, 4.4, &b, NULL), VB_ERR_INVALID_ARGUMENT);
+    assert_int_equal(vb_shoot_at(&m, VB_INTEGRATOR_DOP853, NAN, 0.09, 4.4, &b, NULL), VB_ERR_INVALID_ARGUMENT);
+    assert_int_equal(vb_shoot_at(NULL, VB_INTEGRATOR_AUTO, 0.0, 0.09, 4.4, &b, NULL), VB_ERR_INVALID_ARGUMENT);
+}
+
 typedef struct solver_bed {
     const char *name;
     double N, R, V;
@@ -1165,6 +1215,7 @@ int main(void)
         cmocka_unit_test(test_zero_atol),
         cmocka_unit_test(test_dopri5_shots_unchanged),
         cmocka_unit_test(test_shot_switch),
+        cmocka_unit_test(test_shoot_at),
         cmocka_unit_test(test_solve_with_and_without),
         cmocka_unit_test(test_profile_dop853),
     };
