@@ -29,10 +29,6 @@ double bench_time_solve(bench_solve_fn solve, void *ctx, bench_solve *out, doubl
                         int max_reps, int *reps);
 
 /* ---- DOPRI5 against DOP853 in shots and solves (bench/dop853.c) ---- */
-/* (bench/common.c) one shot at m->p.rtol's model choices, integrated by DOP853 (use853) or DOPRI5 at tolerance itol */
-int bench_shoot_with(const vb_model *m, int use853, double itol, double eta0, double T0, vb_shot *sh);
-double bench_d853_below(void);  /* auto: shots at rtol <= this run DOP853 */
-double bench_d853_factor(void); /* ... at this times rtol */
 void bench_dop853(int quick);
 
 /* ---- microbenchmarks (bench/micro.c) and the energy input (bench/energy.c) ---- */

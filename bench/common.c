@@ -1,6 +1,5 @@
 /* What the benchmark's parts (main.c, micro.c, energy.c, dop853.c) share: the library's implementation
-   (this is its one translation unit), a clock, medians, a repeat-until-enough loop around one solve, and
-   the shot with a chosen integrator that bench/dop853.c compares. */
+   (this is its one translation unit), a clock, medians and a repeat-until-enough loop around one solve. */
 #define _POSIX_C_SOURCE 199309L
 #define VIBROBED_IMPLEMENTATION
 #include "bench.h"
@@ -50,12 +49,3 @@ double bench_time_solve(bench_solve_fn solve, void *ctx, bench_solve *out, doubl
     *reps = n;
     return bench_median(t, n);
 }
-
-/* One shot at m's model choices, integrated by DOP853 (use853) or DOPRI5 at tolerance itol; and the
-   library's own switch and tolerance factor. */
-int bench_shoot_with(const vb_model *m, int use853, double itol, double eta0, double T0, vb_shot *sh)
-{
-    return vb__shoot_with(m, m->p.rtol, use853, itol, 0.0, eta0, T0, sh, NULL);
-}
-double bench_d853_below(void) { return VB__DOP853_BELOW; }
-double bench_d853_factor(void) { return VB__DOP853_TOL_FACTOR; }

@@ -1,8 +1,9 @@
 /* DOPRI5 against DOP853 in vibrobed's shots and solves (bench_dop853, called from main.c).
    1. Single shots at a converged solution (eta0*, T0* of a solve at 1e-12): DOPRI5 at rtol, DOP853 at the
-      shot tolerance rtol and at the mapped one (bench_d853_factor rtol), against a DOP853 shot at 1e-14 with the same
-      rtol for the model's own choices (the open cell's hand-over): the largest relative error of J_end (per
-      J0) and of M0, M1, M2, and the RHS of each. The mapping holds where "853 map / 5" stays <= 1.
+      shot tolerance rtol and at the library's mapped one (a quarter of rtol), against a DOP853 shot at 1e-14 with
+      the same rtol for the model's own choices (the open cell's hand-over): the largest relative error of J_end
+      (per J0) and of M0, M1, M2, and the RHS of each. The mapping holds where "853 map / 5" stays <= 1. Every
+      shot is vb_shoot_at's, the library's shot with the integrator and its tolerance chosen here.
    2. Whole solves at rtol 1e-6 ... 1e-10, DOPRI5 only ("before": vb_params.integrator = VB_INTEGRATOR_DOPRI5)
       and as shipped ("after", auto): RHS and median ms per solve, the true errors of z_m*, T_m* against a
       solve at 1e-12, the estimates err_zm, err_Tm and whether they bound the true error. */
@@ -10,6 +11,11 @@
 
 #include <math.h>
 #include <string.h>
+
+/* vb_integrator's documented switch (vibrobed.h): auto runs DOP853 for shots at rtol <= 3e-7, at a quarter
+   of rtol. The tables' headings state it; d853_switch_holds checks that the library still does so. */
+#define D853_BELOW 3e-7
+#define D853_FACTOR 0.25
 
 typedef struct d853_bed {
     const char *name;
@@ -51,11 +57,32 @@ static double shot_err(const vb_shot *a, const vb_shot *ref)
     return e;
 }
 
-/* one shot at model rtol rtol, by DOP853 (use853) or DOPRI5, at tolerance itol */
+/* one shot at model rtol rtol, by DOP853 (use853) or DOPRI5, at tolerance itol (0: the library's own) */
 static void d853_shot(vb_model *m, double rtol, int use853, double itol, double eta0, double T0, vb_shot *sh)
 {
     m->p.rtol = rtol;
-    bench_shoot_with(m, use853, itol, eta0, T0, sh);
+    vb_shoot_at(m, use853 ? VB_INTEGRATOR_DOP853 : VB_INTEGRATOR_DOPRI5, itol, eta0, T0, sh, NULL);
+}
+
+static int d853_same(const vb_shot *a, const vb_shot *b)
+{
+    return a->status == b->status && a->n_rhs == b->n_rhs && a->J_end == b->J_end;
+}
+
+/* Does m's auto integrator follow the documented switch? At D853_BELOW its shot is DOP853's at D853_FACTOR
+   of rtol, just above DOPRI5's at rtol. */
+static int d853_switch_holds(vb_model *m, double eta0, double T0)
+{
+    vb_shot a, b;
+    int ok;
+    m->p.rtol = D853_BELOW;
+    vb_shoot_at(m, VB_INTEGRATOR_AUTO, 0.0, eta0, T0, &a, NULL);
+    d853_shot(m, D853_BELOW, 1, D853_FACTOR * D853_BELOW, eta0, T0, &b);
+    ok = d853_same(&a, &b);
+    m->p.rtol = 1.01 * D853_BELOW;
+    vb_shoot_at(m, VB_INTEGRATOR_AUTO, 0.0, eta0, T0, &a, NULL);
+    d853_shot(m, 1.01 * D853_BELOW, 0, 1.01 * D853_BELOW, eta0, T0, &b);
+    return ok && d853_same(&a, &b);
 }
 
 typedef struct d853_ctx {
@@ -83,9 +110,9 @@ void bench_dop853(int quick)
 {
     static const double shot_tols[] = {1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11};
     static const double solve_tols[] = {1e-6, 3e-7, 1e-7, 1e-8, 1e-10};
-    const double shipped = bench_d853_below(), factor = bench_d853_factor();
+    const double shipped = D853_BELOW, factor = D853_FACTOR;
     d853_bed beds[8];
-    int nb = d853_beds(beds), b, k, w;
+    int nb = d853_beds(beds), b, k, w, switch_holds = 1;
     double worst_map = 0.0, lr = 0.0, lt = 0.0;
     int n_log = 0, bounded = 0, points = 0;
     printf("\nDOPRI5 / DOP853 (bench/dop853.c): shots at the solution, DOP853 from rtol <= %.0e at tol %.2g rtol\n",
@@ -99,6 +126,7 @@ void bench_dop853(int quick)
             printf("  %s: reference solve failed\n", beds[b].name);
             continue;
         }
+        switch_holds &= d853_switch_holds(&m, ref.eta0, ref.T0);
         printf("  %-15s eta0* %.6g T0* %.6g\n", beds[b].name, ref.eta0, ref.T0);
         printf("    rtol  | DOPRI5 err  RHS | DOP853 at rtol  RHS | DOP853 mapped  RHS | 853 map / 5\n");
         for (k = 0; k < (int)(sizeof shot_tols / sizeof shot_tols[0]); ++k) {
@@ -107,7 +135,7 @@ void bench_dop853(int quick)
             d853_shot(&m, r, 1, 1e-14, ref.eta0, ref.T0, &sr);
             d853_shot(&m, r, 0, r, ref.eta0, ref.T0, &s5);
             d853_shot(&m, r, 1, r, ref.eta0, ref.T0, &s1);
-            d853_shot(&m, r, 1, factor * r, ref.eta0, ref.T0, &sm);
+            d853_shot(&m, r, 1, 0.0, ref.eta0, ref.T0, &sm); /* the library's own mapping */
             e5 = shot_err(&s5, &sr);
             e1 = shot_err(&s1, &sr);
             em = shot_err(&sm, &sr);
@@ -117,6 +145,9 @@ void bench_dop853(int quick)
         }
     }
     printf("  worst (DOP853 mapped)/(DOPRI5) shot error for rtol <= 1e-6: %.2f\n", worst_map);
+    if (!switch_holds)
+        printf("  NOTE: the library's auto switch is no longer DOP853 from rtol <= %.0e at %.2g rtol: the headings "
+               "above are stale (bench/dop853.c, D853_BELOW and D853_FACTOR)\n", shipped, factor);
 
     printf("\n  solves: before = DOPRI5 only, after = as shipped; errors against a solve at 1e-12 (as shipped;"
            " |shipped - DOPRI5-only| at 1e-12 shown as ref diff)\n");
