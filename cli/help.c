@@ -33,7 +33,7 @@ static const char HELP_ENVIRONMENT[] =
     "seconds, read back in a millisecond); empty: no cache. Unset: $XDG_CACHE_HOME, else $HOME/.cache. The "
     "directory must belong to the user (or root) and be writable by no one else unless it is sticky; a file is "
     "read only if it is a regular file of the user's that no one else can write, written by this build, intact "
-    "and valid. Anything else is never trusted: the table is built again (the results are the same), the file "
+    "and passing the table's checks (which catch damage, not a deliberate change by the file's owner). Anything else is never trusted: the table is built again (the results are the same), the file "
     "replaced where the directory allows, and a note on stderr says why when the cache was refused.";
 static const char *const HELP_EXIT[][2] = {
     {"0", "success"},

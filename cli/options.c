@@ -14,14 +14,17 @@
 /* ================================================================================================
    THE OPTION TABLE (cli/options.h says how it is read)
    ================================================================================================ */
-const char *const FLUX_NAMES[] = {"brey", "jenkins", "fourier", "fourier-nog0", NULL};
-const char *const INPUT_NAMES[] = {"wh", "richman", "kumaran", "wh-table", "sine", NULL};
-const char *const EOS_NAMES[] = {"cs", "ideal", NULL};
-const char *const TOP_NAMES[] = {"hydro", "knudsen-v", "knudsen-r", NULL};
+/* the laws' words come from the header's lists (a new law's row there is its CLI word too) */
+#define CLI_WORD(name, value, word, what) word,
+const char *const FLUX_NAMES[] = {VB_FLUX_LAW_LIST(CLI_WORD) NULL};
+const char *const INPUT_NAMES[] = {VB_ENERGY_INPUT_LIST(CLI_WORD) NULL};
+const char *const EOS_NAMES[] = {VB_EOS_LIST(CLI_WORD) NULL};
+const char *const TOP_NAMES[] = {VB_TOP_LIST(CLI_WORD) NULL};
 const char *const PRESET_NAMES[] = {"default", "fast", "precise", "paper", NULL};
 const char *const SECOND_NAMES[] = {"auto", "always", "never", NULL}; /* vb_second_check 0, 1, -1 */
-const char *const BRANCH_NAMES[] = {"loose", "dense", NULL};
-const char *const INTEGRATOR_NAMES[] = {"auto", "dopri5", "dop853", NULL};
+const char *const BRANCH_NAMES[] = {VB_BRANCH_LIST(CLI_WORD) NULL};
+const char *const INTEGRATOR_NAMES[] = {VB_INTEGRATOR_LIST(CLI_WORD) NULL};
+#undef CLI_WORD
 const char *const FORMAT_NAMES[] = {"csv", "json", NULL};
 
 #define O_NUM(n, c, s, f, m, d, h) {n, c, K_NUM, s, f, 0, 0, m, d, h, NULL}
