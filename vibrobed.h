@@ -59,13 +59,13 @@
    ADDING A LAW (a heat flux, an energy input, an equation of state)
    ------------
    1. a row in its public list (VB_FLUX_LAW_LIST, VB_ENERGY_INPUT_LIST, VB_EOS_LIST): enum, value, the CLI's
-      word, one line on what it is; the enum, the count and the words follow, and so do the CLI's options,
-      help and outputs, the fuzzers and the campaigns, which take them from the list;
+      word, one line on what it is; the enum, the count and the words follow, and so do the CLI's option
+      values and outputs, the fuzzers and the campaigns, which take them from the list;
    2. a row in its implementation list (VB__FLUX_IMPL, VB__INPUT_IMPL, VB__EOS_IMPL): the functions that are
       the law (a flux's c and k(eta), an input's I_e* and T_crit, an equation of state's terms and Z);
    3. those functions, in the closures or energy-input section, with the paper's or the source's equations;
-   4. tests: the law against an independent evaluation, and a solve with it (tests/test_closures.c,
-      tests/test_energy_input.c), plus a line in docs/model.md.
+   4. tests and words: the law against an independent evaluation, and a solve with it (tests/test_closures.c,
+      tests/test_energy_input.c); a line in docs/model.md and in the option's prose (cli/options.c).
    The dispatchers have no default: a value that is not in the list gives NaN, and vb_params_problem refuses it.
 
    HOW TO INCLUDE
