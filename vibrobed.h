@@ -1,4 +1,4 @@
-/* vibrobed.h - v0.5.0 - steady state of a vibrofluidized granular bed - MIT licence (full text at the end)
+/* vibrobed.h - v0.6.0 - steady state of a vibrofluidized granular bed - MIT licence (full text at the end)
 
    WHAT IT DOES
    ------------
@@ -108,6 +108,11 @@
 
    VERSION HISTORY
    ---------------
+   0.6.0 (2026-12-23)  bounded time: a shot at the collapse threshold collapses at once, vb_solve_target's solves
+                       share one budget, the sine table evaluates anywhere in closed form, vb_ie_table_check; a
+                       Knudsen top under a lid; a lossless collisionless atmosphere; the laws from one list each
+                       (vb_choice_name, _parse, _what, _count); vb_shoot_at; bit-level input checks everywhere
+                       (an infinite hmax, h0, xtol or ftol is now invalid_argument); the CLI in cli/
    0.5.0 (2026-12-23)  where the model applies: Knudsen numbers, mean free path and the collisionless share on
                        every result, warnings knudsen, dense_layer, implausible_input (vb_physical_assess); a lid
                        that dissipates (e_lid); collapse only at the model's singular limits; one capacity
@@ -122,9 +127,9 @@
 #define VIBROBED_H_INCLUDED
 
 #define VB_VERSION_MAJOR 0
-#define VB_VERSION_MINOR 5
+#define VB_VERSION_MINOR 6
 #define VB_VERSION_PATCH 0
-#define VB_VERSION_STRING "0.5.0"
+#define VB_VERSION_STRING "0.6.0"
 
 /* ================================================================================================
    CONFIGURATION: each may be defined before the first include; the ranges are checked here.
