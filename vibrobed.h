@@ -2220,28 +2220,10 @@ VB_API int vb_brent(vb_scalar_fn f, void *user, double a, double b, const double
 }
 
 /* ------------------------------------------------------------------------------------------------
-   Integrators: Dormand-Prince 5(4) with PI step control, FSAL, 4th-order dense output, terminal events;
-   then Dormand-Prince 8(5,3) on the same helpers (dense output, events, first step, argument checks)
+   Integrators: the helpers of both pairs (error norm, the controller's power, dense output, events,
+   first step, argument checks), one driver, then Dormand-Prince 5(4) (PI step control, FSAL, 4th-order
+   dense output) and Dormand-Prince 8(5,3) as the methods it runs
    ------------------------------------------------------------------------------------------------ */
-/* Butcher tableau of Dormand & Prince (1980); b = last row of a (FSAL). */
-static const double vb__dp_c[7] = {0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0};
-static const double vb__dp_a[7][6] = {
-    {0, 0, 0, 0, 0, 0},
-    {0.2, 0, 0, 0, 0, 0},
-    {3.0 / 40.0, 9.0 / 40.0, 0, 0, 0, 0},
-    {44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0, 0, 0},
-    {19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0, 0},
-    {9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0},
-    {35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0}};
-/* difference between the 5th- and embedded 4th-order weights */
-static const double vb__dp_e[7] = {71.0 / 57600.0,      0.0, -71.0 / 16695.0, 71.0 / 1920.0,
-                                   -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0};
-/* Shampine's 4th-order continuous extension in Hairer's five-coefficient form */
-static const double vb__dp_d[7] = {-12715105075.0 / 11282082432.0, 0.0, 87487479700.0 / 32700410799.0,
-                                   -10690763975.0 / 1880347072.0,  701980252875.0 / 199316789632.0,
-                                   -1453857185.0 / 822651844.0,    69997945.0 / 29380423.0};
-
-
 static double vb__rms_norm(int n, const double *v, const double *sk)
 {
     double s = 0.0;
@@ -2438,7 +2420,7 @@ static int vb__locate_event(const vb_ode_problem *prob, const vb_dense_step *st,
 
 /* The end of an accepted step with dense output st: its events (the first to fire ends the integration at
    its root) and the caller's on_step (non-zero stops it). 1 when the integration ends here (y, rep and *ret
-   filled), 0 to go on. Shared by both integrators. */
+   filled), 0 to go on. */
 static int vb__step_end(const vb_ode_problem *prob, const vb_ode_options *opt, const vb_dense_step *st, int n,
                         double t, double h, const double *y1, const double *gstart, double *gend, double *y,
                         vb_ode_report *rep, int *ret)
@@ -2470,7 +2452,6 @@ static int vb__step_end(const vb_ode_problem *prob, const vb_ode_options *opt, c
     return 0;
 }
 
-
 static int vb__eval_rhs(const vb_ode_problem *prob, double t, const double *y, double *f, long *n_rhs)
 {
     int i, bad;
@@ -2481,6 +2462,190 @@ static int vb__eval_rhs(const vb_ode_problem *prob, double t, const double *y, d
         if (!vb__finite(f[i])) return 1;
     return 0;
 }
+
+/* The first step: an explicit Euler probe of the second derivative (the idea of Hairer's HINIT) sizes a step
+   whose local error is about the tolerance, for a method whose local error goes as h^(1/expo) (1/5 for
+   DOPRI5, 1/8 for DOP853). k0 = f(t, y); k1 is scratch. */
+static double vb__first_step(const vb_ode_problem *prob, const vb_ode_options *opt, double t, const double *y,
+                             const double *k0, double *k1, double hmax, double expo, long *n_rhs)
+{
+    double sk[VB_ODE_MAX_DIM], ys[VB_ODE_MAX_DIM], d[VB_ODE_MAX_DIM], dny, dnf, d2, h, h1;
+    int n = prob->dim, i;
+    memset(ys, 0, sizeof ys); /* the right-hand side sees a padded vector, as from the steps */
+    for (i = 0; i < n; ++i) sk[i] = opt->atol[i] + opt->rtol * fabs(y[i]);
+    dny = vb__rms_norm(n, y, sk);
+    dnf = vb__rms_norm(n, k0, sk);
+    h = (dny <= 1e-5 || dnf <= 1e-5) ? 1e-6 : 0.01 * dny / dnf;
+    h = vb__min(h, hmax);
+    for (i = 0; i < n; ++i) ys[i] = y[i] + h * k0[i];
+    if (vb__eval_rhs(prob, t + h, ys, k1, n_rhs)) return h * 0.01;
+    for (i = 0; i < n; ++i) d[i] = (k1[i] - k0[i]) / h;
+    d2 = vb__max(vb__rms_norm(n, d, sk), dnf);
+    h1 = d2 <= 1e-15 ? vb__max(1e-6, h * 1e-3) : pow(0.01 / d2, expo);
+    return vb__min(vb__min(100.0 * h, h1), hmax);
+}
+
+/* Arguments and the starting state: VB_OK, or the status to return (rep filled). */
+static int vb__ode_check(const vb_ode_problem *prob, double t0, double t1, const double *y, const vb_ode_options *opt,
+                         vb_ode_report *rep)
+{
+    int i;
+    memset(rep, 0, sizeof *rep);
+    rep->event = -1;
+    rep->t = t0;
+    rep->status = VB_ERR_INVALID_ARGUMENT;
+    if (!prob || !opt || !y || prob->dim < 1 || prob->dim > VB_ODE_MAX_DIM || prob->n_events < 0 ||
+        prob->n_events > VB_ODE_MAX_EVENTS || (prob->n_events > 0 && !prob->events) || !prob->rhs ||
+        !vb__finite(t0) || !vb__finite(t1) || !(t1 > t0) || !vb__finite(opt->rtol) || !(opt->rtol > 0.0) ||
+        !vb__finite(opt->h0) || !vb__finite(opt->hmax))
+        return rep->status; /* bit-level tests first: under -ffast-math a NaN may pass a comparison */
+    for (i = 0; i < prob->dim; ++i) {
+        if (!vb__finite(opt->atol[i]) || !(opt->atol[i] >= 0.0)) return rep->status;
+        if (!vb__finite(y[i])) return rep->status = VB_ERR_NONFINITE;
+    }
+    return rep->status = VB_OK;
+}
+
+/* ------------------------------------------------------------------------------------------------
+   The driver, shared by both pairs: a method (its stages, error estimate and end-of-step work, its
+   controller's constants) run under one step-size control, accept/reject, event and on_step handling
+   and report
+   ------------------------------------------------------------------------------------------------ */
+/* An embedded Runge-Kutta pair, as the driver sees it. k has n_stages rows; k[0] = f(t, y) on entry to
+   stages, and k[fsal] = f(t + h, y1) once finish has run: the next step's k[0]. */
+typedef struct vb__rk_method {
+    int n_stages, fsal;
+    /* the stages after the first and the solution y1; nonzero when a stage leaves the domain */
+    int (*stages)(const vb_ode_problem *prob, double t, double h, const double *y, double k[][VB_ODE_MAX_DIM],
+                  double *ys, double *y1, long *n_rhs);
+    /* the scaled error of the step (<= 1 passes), HUGE_VAL when anything is not finite */
+    double (*error)(int n, double h, const double *y, const double *y1, double k[][VB_ODE_MAX_DIM],
+                    const vb_ode_options *opt);
+    /* what a step that passes its error test still needs: f(t + h, y1) where the stages did not give it,
+       and the dense output into st when dense; nonzero fails the step as a failed stage would */
+    int (*finish)(const vb_ode_problem *prob, double t, double h, const double *y, const double *y1,
+                  double k[][VB_ODE_MAX_DIM], double *ys, int dense, vb_dense_step *st, long *n_rhs);
+    double first_step_expo; /* vb__first_step's expo: 1/(order of the local error) */
+    /* Hairer's controller: h_new = h / (err^expo1 / facold^beta / safe), the divisor clamped to
+       [facc2, facc1]; beta = 0 leaves out the PI term */
+    double safe, expo1, beta, facc1, facc2;
+} vb__rk_method;
+
+/* Integrate with method m (k: its n_stages rows of stage storage): vb_dopri5's contract. */
+static int vb__rk_integrate(const vb__rk_method *m, double k[][VB_ODE_MAX_DIM], const vb_ode_problem *prob,
+                            double t0, double t1, double *y, const vb_ode_options *opt, vb_ode_report *rep)
+{
+    /* the state lives in yc, padded with zeros to VB_ODE_MAX_DIM, and goes back to y at the end: copies of
+       a fixed size compile to a few vector moves, where copies of n elements became memcpy calls */
+    double ys[VB_ODE_MAX_DIM], y1[VB_ODE_MAX_DIM], yc[VB_ODE_MAX_DIM];
+    double gstart[VB_ODE_MAX_EVENTS], gend[VB_ODE_MAX_EVENTS], t = t0, h, hmax, facold = 1e-4;
+    long max_steps;
+    int n, reject = 0, n_shrink = 0, last = 0, dense;
+    vb_dense_step st;
+    vb_ode_report local;
+    if (!rep) rep = &local;
+    if (vb__ode_check(prob, t0, t1, y, opt, rep) != VB_OK) return rep->status;
+    n = prob->dim;
+    dense = prob->n_events > 0 || prob->on_step != NULL;
+    memset(k, 0, (size_t)m->n_stages * sizeof k[0]); /* the padding beyond dim stays zero */
+    memset(ys, 0, sizeof ys);
+    memset(y1, 0, sizeof y1);
+    memset(yc, 0, sizeof yc);
+    memset(gstart, 0, sizeof gstart);
+    memset(gend, 0, sizeof gend);
+    memset(&st, 0, sizeof st);
+    memcpy(yc, y, (size_t)n * sizeof *y);
+    hmax = opt->hmax > 0.0 ? opt->hmax : t1 - t0;
+    max_steps = opt->max_steps > 0 ? opt->max_steps : VB_MAX_STEPS;
+    if (vb__eval_rhs(prob, t, yc, k[0], &rep->n_rhs)) return rep->status = VB_ERR_NONFINITE;
+    if (prob->n_events > 0) prob->events(prob->user, t, yc, gstart);
+    h = opt->h0 > 0.0 ? opt->h0
+                      : vb__first_step(prob, opt, t, yc, k[0], k[1], hmax, m->first_step_expo, &rep->n_rhs);
+
+    for (;;) {
+        double err = HUGE_VAL, fac11, fac, hnew;
+        if (rep->n_steps + rep->n_rejected >= max_steps) {
+            rep->status = VB_ERR_TOO_MANY_STEPS;
+            break;
+        }
+        if (0.1 * h <= fabs(t) * DBL_EPSILON || h < 1e-300 || n_shrink > 50) {
+            rep->status = VB_ERR_STEP_TOO_SMALL;
+            break;
+        }
+        if (t + 1.01 * h >= t1) {
+            h = t1 - t;
+            last = 1;
+        }
+        if (!m->stages(prob, t, h, yc, k, ys, y1, &rep->n_rhs)) err = m->error(n, h, yc, y1, k, opt);
+        if (err <= 1.0 && m->finish(prob, t, h, yc, y1, k, ys, dense, &st, &rep->n_rhs)) err = HUGE_VAL;
+        rep->h = h;
+        rep->err = err;
+        if (!vb__finite(err)) {
+            /* NaN-safe: a stage left the domain; shrink hard, and give up after repeated shrinks */
+            ++rep->n_rejected;
+            ++n_shrink;
+            h *= 0.2;
+            reject = 1;
+            last = 0;
+            continue;
+        }
+        fac11 = vb__pow_rough(vb__max(err, 1e-300), m->expo1);
+        if (err > 1.0) { /* rejected: shorter, from the error alone */
+            ++rep->n_rejected;
+            reject = 1;
+            last = 0;
+            h = h / vb__min(m->facc1, fac11 / m->safe);
+            continue;
+        }
+        /* accepted: the next step from this error and, with the PI term, the last accepted one's */
+        fac = m->beta > 0.0 ? fac11 / vb__pow_rough(facold, m->beta) / m->safe : fac11 / m->safe;
+        hnew = h / vb__max(m->facc2, vb__min(m->facc1, fac));
+        facold = vb__max(err, 1e-4);
+        ++rep->n_steps;
+        n_shrink = 0;
+        if (dense) {
+            int ret;
+            if (vb__step_end(prob, opt, &st, n, t, h, y1, gstart, gend, y, rep, &ret)) return ret;
+        }
+        memcpy(yc, y1, sizeof yc);
+        memcpy(k[0], k[m->fsal], sizeof k[0]);
+        t = last ? t1 : t + h;
+        rep->t = t;
+        memcpy(gstart, gend, sizeof gstart);
+        if (last) {
+            memcpy(y, yc, (size_t)n * sizeof *y);
+            rep->status = VB_OK;
+            return VB_OK;
+        }
+        if (reject) hnew = vb__min(hnew, h); /* no growth right after a rejection */
+        reject = 0;
+        h = vb__min(hnew, hmax);
+    }
+    rep->t = t;
+    memcpy(y, yc, (size_t)n * sizeof *y); /* the last accepted state */
+    return rep->status;
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Dormand-Prince 5(4): the stages, the error estimate, the dense output
+   ------------------------------------------------------------------------------------------------ */
+/* Butcher tableau of Dormand & Prince (1980); b = last row of a (FSAL). */
+static const double vb__dp_c[7] = {0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0};
+static const double vb__dp_a[7][6] = {
+    {0, 0, 0, 0, 0, 0},
+    {0.2, 0, 0, 0, 0, 0},
+    {3.0 / 40.0, 9.0 / 40.0, 0, 0, 0, 0},
+    {44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0, 0, 0},
+    {19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0, 0},
+    {9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0},
+    {35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0}};
+/* difference between the 5th- and embedded 4th-order weights */
+static const double vb__dp_e[7] = {71.0 / 57600.0,      0.0, -71.0 / 16695.0, 71.0 / 1920.0,
+                                   -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0};
+/* Shampine's 4th-order continuous extension in Hairer's five-coefficient form */
+static const double vb__dp_d[7] = {-12715105075.0 / 11282082432.0, 0.0, 87487479700.0 / 32700410799.0,
+                                   -10690763975.0 / 1880347072.0,  701980252875.0 / 199316789632.0,
+                                   -1453857185.0 / 822651844.0,    69997945.0 / 29380423.0};
 
 /* The six stages after the first, written out so the compiler sees constant coefficients (a loop over a
    table costs about as much as the right-hand side itself here). Stage 7 at (t + h, y1) is the next step's
@@ -2524,34 +2689,13 @@ static int vb__dp_stages(const vb_ode_problem *prob, double t, double h, const d
 #undef VB__A
 }
 
-/* The first step: an explicit Euler probe of the second derivative (the idea of Hairer's HINIT) sizes a step
-   whose local error is about the tolerance, for a method whose local error goes as h^(1/expo) (1/5 for
-   DOPRI5, 1/8 for DOP853). k0 = f(t, y); k1 is scratch. */
-static double vb__first_step(const vb_ode_problem *prob, const vb_ode_options *opt, double t, const double *y,
-                             const double *k0, double *k1, double hmax, double expo, long *n_rhs)
-{
-    double sk[VB_ODE_MAX_DIM], ys[VB_ODE_MAX_DIM], d[VB_ODE_MAX_DIM], dny, dnf, d2, h, h1;
-    int n = prob->dim, i;
-    memset(ys, 0, sizeof ys); /* the right-hand side sees a padded vector, as from the steps */
-    for (i = 0; i < n; ++i) sk[i] = opt->atol[i] + opt->rtol * fabs(y[i]);
-    dny = vb__rms_norm(n, y, sk);
-    dnf = vb__rms_norm(n, k0, sk);
-    h = (dny <= 1e-5 || dnf <= 1e-5) ? 1e-6 : 0.01 * dny / dnf;
-    h = vb__min(h, hmax);
-    for (i = 0; i < n; ++i) ys[i] = y[i] + h * k0[i];
-    if (vb__eval_rhs(prob, t + h, ys, k1, n_rhs)) return h * 0.01;
-    for (i = 0; i < n; ++i) d[i] = (k1[i] - k0[i]) / h;
-    d2 = vb__max(vb__rms_norm(n, d, sk), dnf);
-    h1 = d2 <= 1e-15 ? vb__max(1e-6, h * 1e-3) : pow(0.01 / d2, expo);
-    return vb__min(vb__min(100.0 * h, h1), hmax);
-}
-
 /* The scaled RMS error of a step from its stages (vb__dp_e written out: its second weight is zero), or
    HUGE_VAL when y1 or the second stage (weight 0 in both y1 and the error) is not finite. */
-static double vb__dopri5_error(int n, double h, double k[7][VB_ODE_MAX_DIM], const double *yc, const double *y1,
+static double vb__dopri5_error(int n, double h, const double *yc, const double *y1, double k[7][VB_ODE_MAX_DIM],
                                const vb_ode_options *opt)
 {
-    double errv[VB_ODE_MAX_DIM], sk[VB_ODE_MAX_DIM], err;
+    /* zeroed, as gcc -O1 cannot see that n >= 1 fills what vb__rms_norm reads */
+    double errv[VB_ODE_MAX_DIM] = {0.0}, sk[VB_ODE_MAX_DIM] = {0.0}, err;
     int i;
     for (i = 0; i < n; ++i) {
         double acc = vb__dp_e[0] * k[0][i] + vb__dp_e[2] * k[2][i] + vb__dp_e[3] * k[3][i] + vb__dp_e[4] * k[4][i] +
@@ -2565,145 +2709,48 @@ static double vb__dopri5_error(int n, double h, double k[7][VB_ODE_MAX_DIM], con
     return err;
 }
 
-/* An accepted step's dense output into st: Hairer's five coefficients (the fifth only when events or an
-   on_step callback read it); c5..c7 stay zero from vb_dopri5's start. */
-static void vb__dopri5_dense(int n, double t, double h, const double *yc, const double *y1,
-                             double k[7][VB_ODE_MAX_DIM], int full, vb_dense_step *st)
+/* The end of a step that passes its error test: k[6] = f(t + h, y1) came with the stages (FSAL), so only
+   the dense output is left, when events or on_step read it: Hairer's five coefficients (c5..c7 stay zero
+   from the driver's start). Never fails. */
+static int vb__dopri5_finish(const vb_ode_problem *prob, double t, double h, const double *yc, const double *y1,
+                             double k[7][VB_ODE_MAX_DIM], double *ys, int dense, vb_dense_step *st, long *n_rhs)
 {
     int i, j;
+    (void)ys;
+    (void)n_rhs;
+    if (!dense) return 0;
     st->t = t;
     st->h = h;
     st->degree = 4;
     memcpy(st->c[0], yc, sizeof st->c[0]);
-    for (i = 0; i < n; ++i) {
-        double dy = y1[i] - yc[i], bspl = h * k[0][i] - dy;
+    for (i = 0; i < prob->dim; ++i) {
+        double dy = y1[i] - yc[i], bspl = h * k[0][i] - dy, acc = 0.0;
         st->c[1][i] = dy;
         st->c[2][i] = bspl;
         st->c[3][i] = dy - h * k[6][i] - bspl;
-        if (full) {
-            double acc = 0.0;
-            for (j = 0; j < 7; ++j) acc += vb__dp_d[j] * k[j][i];
-            st->c[4][i] = h * acc;
-        } else {
-            st->c[4][i] = 0.0;
-        }
+        for (j = 0; j < 7; ++j) acc += vb__dp_d[j] * k[j][i];
+        st->c[4][i] = h * acc;
     }
+    return 0;
 }
 
-/* Arguments and the starting state: VB_OK, or the status to return (rep filled). */
-static int vb__ode_check(const vb_ode_problem *prob, double t0, double t1, const double *y, const vb_ode_options *opt,
-                         vb_ode_report *rep)
-{
-    int i;
-    memset(rep, 0, sizeof *rep);
-    rep->event = -1;
-    rep->t = t0;
-    rep->status = VB_ERR_INVALID_ARGUMENT;
-    if (!prob || !opt || !y || prob->dim < 1 || prob->dim > VB_ODE_MAX_DIM || prob->n_events < 0 ||
-        prob->n_events > VB_ODE_MAX_EVENTS || (prob->n_events > 0 && !prob->events) || !prob->rhs ||
-        !vb__finite(t0) || !vb__finite(t1) || !(t1 > t0) || !vb__finite(opt->rtol) || !(opt->rtol > 0.0) ||
-        !vb__finite(opt->h0) || !vb__finite(opt->hmax))
-        return rep->status; /* bit-level tests first: under -ffast-math a NaN may pass a comparison */
-    for (i = 0; i < prob->dim; ++i) {
-        if (!vb__finite(opt->atol[i]) || !(opt->atol[i] >= 0.0)) return rep->status;
-        if (!vb__finite(y[i])) return rep->status = VB_ERR_NONFINITE;
-    }
-    return rep->status = VB_OK;
-}
+/* 7 stages, the last f(t + h, y1); the local error goes as h^5; Hairer's DOPRI5 controller: safety 0.9,
+   the PI term beta = 0.04, h_new/h in [1/5, 10] */
+static const vb__rk_method vb__dopri5_method = {
+    7, 6, vb__dp_stages, vb__dopri5_error, vb__dopri5_finish, /* n_stages, fsal, stages, error, finish */
+    0.2,                                                      /* first_step_expo */
+    0.9, 0.2 - 0.04 * 0.75, 0.04, 5.0, 0.1};                  /* safe, expo1, beta, facc1, facc2 */
 
 VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y, const vb_ode_options *opt,
                      vb_ode_report *rep)
 {
-    const double safe = 0.9, beta = 0.04, expo1 = 0.2 - 0.04 * 0.75, facc1 = 5.0, facc2 = 0.1;
-    /* the state lives in yc, padded with zeros to VB_ODE_MAX_DIM, and goes back to y at the end: copies of
-       a fixed size compile to a few vector moves, where copies of n elements became memcpy calls */
-    double k[7][VB_ODE_MAX_DIM], ys[VB_ODE_MAX_DIM], y1[VB_ODE_MAX_DIM], yc[VB_ODE_MAX_DIM];
-    double gstart[VB_ODE_MAX_EVENTS], gend[VB_ODE_MAX_EVENTS];
-    double t = t0, h, hmax, facold = 1e-4;
-    long max_steps;
-    int n, reject = 0, n_shrink = 0, last = 0;
-    vb_dense_step st;
-    vb_ode_report local;
-    if (!rep) rep = &local;
-    if (vb__ode_check(prob, t0, t1, y, opt, rep) != VB_OK) return rep->status;
-    n = prob->dim;
-    memset(k, 0, sizeof k);
-    memset(gstart, 0, sizeof gstart);
-    memset(gend, 0, sizeof gend);
-    memset(yc, 0, sizeof yc);
-    memset(y1, 0, sizeof y1);
-    memset(&st, 0, sizeof st);
-    memcpy(yc, y, (size_t)n * sizeof *y);
-    hmax = opt->hmax > 0.0 ? opt->hmax : t1 - t0;
-    max_steps = opt->max_steps > 0 ? opt->max_steps : VB_MAX_STEPS;
-    if (vb__eval_rhs(prob, t, yc, k[0], &rep->n_rhs)) return rep->status = VB_ERR_NONFINITE;
-    if (prob->n_events > 0) prob->events(prob->user, t, yc, gstart);
-    h = opt->h0 > 0.0 ? opt->h0 : vb__first_step(prob, opt, t, yc, k[0], k[1], hmax, 0.2, &rep->n_rhs);
-
-    for (;;) {
-        double err, fac11, fac, hnew;
-        if (rep->n_steps + rep->n_rejected >= max_steps) {
-            rep->status = VB_ERR_TOO_MANY_STEPS;
-            break;
-        }
-        if (0.1 * h <= fabs(t) * DBL_EPSILON || h < 1e-300 || n_shrink > 50) {
-            rep->status = VB_ERR_STEP_TOO_SMALL;
-            break;
-        }
-        if (t + 1.01 * h >= t1) {
-            h = t1 - t;
-            last = 1;
-        }
-        err = vb__dp_stages(prob, t, h, yc, k, ys, y1, &rep->n_rhs) ? HUGE_VAL : vb__dopri5_error(n, h, k, yc, y1, opt);
-        rep->h = h;
-        rep->err = err;
-        if (!vb__finite(err)) {
-            /* NaN-safe: a stage left the domain; shrink hard, and give up after repeated shrinks */
-            ++rep->n_rejected;
-            ++n_shrink;
-            h *= 0.2;
-            reject = 1;
-            last = 0;
-            continue;
-        }
-        /* Hairer's PI controller: h_new = h / (err^expo1 / facold^beta / safe), clamped */
-        fac11 = vb__pow_rough(vb__max(err, 1e-300), expo1);
-        fac = vb__max(facc2, vb__min(facc1, fac11 / vb__pow_rough(facold, beta) / safe));
-        hnew = h / fac;
-        if (err > 1.0) { /* rejected: shorter, from the error alone */
-            ++rep->n_rejected;
-            reject = 1;
-            last = 0;
-            h = h / vb__min(facc1, fac11 / safe);
-            continue;
-        }
-        {
-            int probe = prob->n_events > 0, ret;
-            facold = vb__max(err, 1e-4);
-            ++rep->n_steps;
-            n_shrink = 0;
-            vb__dopri5_dense(n, t, h, yc, y1, k, probe || prob->on_step, &st);
-            if (vb__step_end(prob, opt, &st, n, t, h, y1, gstart, gend, y, rep, &ret)) return ret;
-        }
-        memcpy(yc, y1, sizeof yc);
-        memcpy(k[0], k[6], sizeof k[0]);
-        t = last ? t1 : t + h;
-        rep->t = t;
-        memcpy(gstart, gend, sizeof gstart);
-        if (last) {
-            memcpy(y, yc, (size_t)n * sizeof *y);
-            rep->status = VB_OK;
-            return VB_OK;
-        }
-        if (reject) hnew = vb__min(hnew, h); /* no growth right after a rejection */
-        reject = 0;
-        h = vb__min(hnew, hmax);
-    }
-    rep->t = t;
-    memcpy(y, yc, (size_t)n * sizeof *y); /* the last accepted state */
-    return rep->status;
+    double k[7][VB_ODE_MAX_DIM];
+    return vb__rk_integrate(&vb__dopri5_method, k, prob, t0, t1, y, opt, rep);
 }
 
+/* ------------------------------------------------------------------------------------------------
+   Dormand-Prince 8(5,3): the stages, the error estimate, the dense output
+   ------------------------------------------------------------------------------------------------ */
 /* Dormand-Prince 8(5,3) (Hairer's DOP853): the tableau of Hairer, Norsett & Wanner's code. Stages 0..11,
    stage 12 = f(t + h, y1) (the next step's stage 0) and stages 13..15 of the dense output; c of each. */
 static const double vb__d8_c[16] = {
@@ -2862,13 +2909,15 @@ static double vb__d8_error(int n, double h, const double *y, const double *y1, d
     return fabs(h) * e5 / sqrt(den * n);
 }
 
-/* An accepted step's degree-7 dense output into st (k[12] = f(t + h, y1) known): the three extra stages,
-   then c0..c3 (the cubic Hermite part, as vb_dopri5's) and c4..c7. Nonzero when an extra stage leaves the
-   domain or is not finite. */
-static int vb__d8_dense(const vb_ode_problem *prob, double t, double h, const double *y, const double *y1,
-                        double k[16][VB_ODE_MAX_DIM], double *ys, vb_dense_step *st, long *n_rhs)
+/* The end of a step that passes its error test: f(t + h, y1) into k[12] and, when dense, the degree-7
+   dense output into st: the three extra stages, then c0..c3 (the cubic Hermite part, as vb_dopri5's) and
+   c4..c7. Nonzero when one of these stages leaves the domain or is not finite. */
+static int vb__d8_finish(const vb_ode_problem *prob, double t, double h, const double *y, const double *y1,
+                         double k[16][VB_ODE_MAX_DIM], double *ys, int dense, vb_dense_step *st, long *n_rhs)
 {
     int i, r;
+    if (vb__eval_rhs(prob, t + h, y1, k[12], n_rhs)) return 1;
+    if (!dense) return 0;
     VB__D8_FOR ys[i] = y[i] + h * (VB__A8(13, 0) + VB__A8(13, 6) + VB__A8(13, 7) + VB__A8(13, 8) + VB__A8(13, 9) +
                                    VB__A8(13, 10) + VB__A8(13, 11) + VB__A8(13, 12));
     if (vb__eval_rhs(prob, t + vb__d8_c[13] * h, ys, k[13], n_rhs)) return 1;
@@ -2900,98 +2949,18 @@ static int vb__d8_dense(const vb_ode_problem *prob, double t, double h, const do
 #undef VB__D8_FOR
 #undef VB__A8
 
+/* 16 stages, f(t + h, y1) the 13th; the local error goes as h^8; Hairer's DOP853 controller: safety 0.9,
+   no PI term (his default for this pair), h_new/h in [1/3, 6] */
+static const vb__rk_method vb__dop853_method = {
+    16, 12, vb__d8_stages, vb__d8_error, vb__d8_finish, /* n_stages, fsal, stages, error, finish */
+    1.0 / 8.0,                                          /* first_step_expo */
+    0.9, 1.0 / 8.0, 0.0, 1.0 / 0.333, 1.0 / 6.0};       /* safe, expo1, beta, facc1, facc2 */
+
 VB_API int vb_dop853(const vb_ode_problem *prob, double t0, double t1, double *y, const vb_ode_options *opt,
                      vb_ode_report *rep)
 {
-    /* Hairer's DOP853 controller: safety 0.9, no PI term (his default for this pair), h_new/h in [1/3, 6] */
-    const double safe = 0.9, expo1 = 1.0 / 8.0, facc1 = 1.0 / 0.333, facc2 = 1.0 / 6.0;
-    double k[16][VB_ODE_MAX_DIM], ys[VB_ODE_MAX_DIM], y1[VB_ODE_MAX_DIM], yc[VB_ODE_MAX_DIM];
-    double gstart[VB_ODE_MAX_EVENTS], gend[VB_ODE_MAX_EVENTS], t = t0, h, hmax;
-    long max_steps;
-    int n, reject = 0, n_shrink = 0, last = 0, dense;
-    vb_dense_step st;
-    vb_ode_report local;
-    if (!rep) rep = &local;
-    if (vb__ode_check(prob, t0, t1, y, opt, rep) != VB_OK) return rep->status;
-    n = prob->dim;
-    dense = prob->n_events > 0 || prob->on_step != NULL;
-    memset(k, 0, sizeof k); /* the padding beyond dim stays zero */
-    memset(ys, 0, sizeof ys);
-    memset(y1, 0, sizeof y1);
-    memset(yc, 0, sizeof yc);
-    memset(gstart, 0, sizeof gstart);
-    memset(gend, 0, sizeof gend);
-    memset(&st, 0, sizeof st);
-    memcpy(yc, y, (size_t)n * sizeof *y);
-    hmax = opt->hmax > 0.0 ? opt->hmax : t1 - t0;
-    max_steps = opt->max_steps > 0 ? opt->max_steps : VB_MAX_STEPS;
-    if (vb__eval_rhs(prob, t, yc, k[0], &rep->n_rhs)) return rep->status = VB_ERR_NONFINITE;
-    if (prob->n_events > 0) prob->events(prob->user, t, yc, gstart);
-    h = opt->h0 > 0.0 ? opt->h0 : vb__first_step(prob, opt, t, yc, k[0], k[1], hmax, 1.0 / 8.0, &rep->n_rhs);
-
-    for (;;) {
-        double err = HUGE_VAL, fac11, hnew;
-        if (rep->n_steps + rep->n_rejected >= max_steps) {
-            rep->status = VB_ERR_TOO_MANY_STEPS;
-            break;
-        }
-        if (0.1 * h <= fabs(t) * DBL_EPSILON || h < 1e-300 || n_shrink > 50) {
-            rep->status = VB_ERR_STEP_TOO_SMALL;
-            break;
-        }
-        if (t + 1.01 * h >= t1) {
-            h = t1 - t;
-            last = 1;
-        }
-        if (!vb__d8_stages(prob, t, h, yc, k, ys, y1, &rep->n_rhs)) err = vb__d8_error(n, h, yc, y1, k, opt);
-        /* an accepted step still needs f at its end (the next step's first stage) and, for dense output,
-           three more stages: one of them out of the domain fails the step like a failed stage */
-        if (err <= 1.0 && (vb__eval_rhs(prob, t + h, y1, k[12], &rep->n_rhs) ||
-                           (dense && vb__d8_dense(prob, t, h, yc, y1, k, ys, &st, &rep->n_rhs))))
-            err = HUGE_VAL;
-        rep->h = h;
-        rep->err = err;
-        if (!vb__finite(err)) {
-            /* NaN-safe: shrink hard, and give up after repeated shrinks */
-            ++rep->n_rejected;
-            ++n_shrink;
-            h *= 0.2;
-            reject = 1;
-            last = 0;
-            continue;
-        }
-        fac11 = vb__pow_rough(vb__max(err, 1e-300), expo1);
-        if (err > 1.0) { /* rejected: shorter */
-            ++rep->n_rejected;
-            reject = 1;
-            last = 0;
-            h /= vb__min(facc1, fac11 / safe);
-            continue;
-        }
-        hnew = h / vb__max(facc2, vb__min(facc1, fac11 / safe));
-        ++rep->n_steps;
-        n_shrink = 0;
-        if (dense) {
-            int ret;
-            if (vb__step_end(prob, opt, &st, n, t, h, y1, gstart, gend, y, rep, &ret)) return ret;
-        }
-        memcpy(yc, y1, sizeof yc);
-        memcpy(k[0], k[12], sizeof k[0]);
-        t = last ? t1 : t + h;
-        rep->t = t;
-        memcpy(gstart, gend, sizeof gstart);
-        if (last) {
-            memcpy(y, yc, (size_t)n * sizeof *y);
-            rep->status = VB_OK;
-            return VB_OK;
-        }
-        if (reject) hnew = vb__min(hnew, h); /* no growth right after a rejection */
-        reject = 0;
-        h = vb__min(hnew, hmax);
-    }
-    rep->t = t;
-    memcpy(y, yc, (size_t)n * sizeof *y); /* the last accepted state */
-    return rep->status;
+    double k[16][VB_ODE_MAX_DIM];
+    return vb__rk_integrate(&vb__dop853_method, k, prob, t0, t1, y, opt, rep);
 }
 
 /* ------------------------------------------------------------------------------------------------
