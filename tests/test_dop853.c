@@ -4,47 +4,28 @@
 
 #include <string.h>
 
-/* Unit tests of vb_dop853 (DOP853), its degree-7 dense output and its terminal events; the quartic a
-   profile node could hold instead (the one through the ends and the midpoint) is measured beside it. Expected values come from exact solutions; measured values are printed ("measured: ...") and the
+/* Unit tests of vb_dop853 (DOP853), its degree-7 dense output and its terminal events: the tests both
+   integrators share (tests/vb_ode_test.h) run with DOP853's expectations, then DOP853's own; the quartic a
+   profile node could hold instead (the one through the ends and the midpoint) is measured beside it.
+   Expected values come from exact solutions; measured values are printed ("measured: ...") and the
    tolerances state where they come from. */
 
 #include "vb_ode_test.h"
 
-static const ode_case cases[] = {
-    {"y' = -y", rhs_decay, exact_decay, 1, 4.0},
-    {"y' = cos t", rhs_cos, exact_cos, 1, 4.0},
-    {"y' = y cos t", rhs_ycos, exact_ycos, 1, 4.0},
-    {"harmonic oscillator", rhs_osc, exact_osc, 2, 4.0},
-};
-#define N_CASES ((int)(sizeof cases / sizeof cases[0]))
+#define DOP853 (&ode_methods[ODE_DOP853])
 
-/* Collects the dense output of each step handed to on_step. */
-#define MAX_COLLECT 512
-typedef struct collector {
-    vb_dense_step steps[MAX_COLLECT];
-    int n, overflow, mismatch;
-    int q; /* for rhs_power, which shares the user data */
-} collector;
-static collector g_coll;
+/* y' = (q + 1) t^q, y = t^(q+1); its user data, a collector followed by q */
+typedef struct power_collector {
+    collector coll; /* first, so that collect_step reads it through the same pointer */
+    int q;
+} power_collector;
+static power_collector g_power;
 
-/* y' = (q + 1) t^q, y = t^(q+1) */
 static int rhs_power(void *u, double t, const double *y, double *d)
 {
-    int q = ((const collector *)u)->q;
+    int q = ((const power_collector *)u)->q;
     (void)y;
     d[0] = (q + 1) * pow(t, q);
-    return 0;
-}
-
-static int collect_step(void *user, const vb_dense_step *step, int dim)
-{
-    collector *c = (collector *)user;
-    (void)dim;
-    if (step->degree != 7) c->mismatch = 1; /* vb_dop853 hands on its degree-7 output */
-    if (c->n < MAX_COLLECT)
-        c->steps[c->n++] = *step;
-    else
-        c->overflow = 1;
     return 0;
 }
 
@@ -60,30 +41,6 @@ static vb_dense_step quartic_of(const vb_dense_step *st)
     }
     q.degree = 4;
     return q;
-}
-
-static double run_fixed(const ode_case *c, double h, collector *coll)
-{
-    vb_ode_problem p = make_problem(c->dim, c->rhs, coll);
-    vb_ode_options o = fixed_options(h);
-    vb_ode_report rep;
-    double y[VB_ODE_MAX_DIM], ex[VB_ODE_MAX_DIM];
-    if (coll) {
-        coll->n = coll->overflow = coll->mismatch = 0;
-        p.on_step = collect_step;
-    }
-    c->exact(0.0, y);
-    assert_int_equal(vb_dop853(&p, 0.0, c->t1, y, &o, &rep), VB_OK);
-    assert_int_equal(rep.n_rejected, 0);
-    VB_ASSERT_CLOSE((double)rep.n_steps, c->t1 / h, 0.0, 0.0, "fixed step: t1/h steps, each of size h");
-    VB_ASSERT_CLOSE(rep.t, c->t1, 0.0, 0.0, "integration must end exactly at t1");
-    if (coll) {
-        assert_int_equal(coll->overflow, 0);
-        assert_int_equal(coll->mismatch, 0);
-        VB_ASSERT_CLOSE((double)coll->n, (double)rep.n_steps, 0.0, 0.0, "on_step called once per accepted step");
-    }
-    c->exact(c->t1, ex);
-    return max_abs_err(c->dim, y, ex);
 }
 
 /* ------------------------------------------------------------------------------------------------
@@ -121,27 +78,9 @@ static void test_coefficients(void **state)
 }
 
 /* ------------------------------------------------------------------------------------------------
-   (a) Order of convergence, fixed steps
+   (a) Order of convergence, fixed steps: shared (test_order_fixed_step in tests/vb_ode_test.h)
+   (b) Tolerance proportionality over rtol = atol = 1e-4 .. 1e-12: the largest error at step ends
    ------------------------------------------------------------------------------------------------ */
-static void test_order_fixed_step(void **state)
-{
-    int k;
-    (void)state;
-    for (k = 0; k < N_CASES; ++k) {
-        const double h = 1.0;
-        double e1 = run_fixed(&cases[k], h, NULL);
-        double e2 = run_fixed(&cases[k], h / 2, NULL);
-        double e4 = run_fixed(&cases[k], h / 4, NULL);
-        double p1 = log2(e1 / e2), p2 = log2(e2 / e4);
-        printf("measured: %-20s err(h=1,1/2,1/4) = %.2e %.2e %.2e, log2 ratios %.2f %.2f\n", cases[k].name, e1,
-               e2, e4, p1, p2);
-        /* errors 1e-6 .. 1e-14 on [0, 4], above round-off: the asymptotic order 8 shows (measured 7.9-8.3) */
-        VB_ASSERT_CLOSE(p1, 8.1, 0.0, 0.5, "DOP853 is 8th order: log2(err(h)/err(h/2)) in [7.6, 8.6]");
-        VB_ASSERT_CLOSE(p2, 8.1, 0.0, 0.5, "DOP853 is 8th order: log2(err(h/2)/err(h/4)) in [7.6, 8.6]");
-        VB_ASSERT_CLOSE(e1, 0.0, 0.0, 2e-6, "global error at h = 1 on [0, 4] (measured <= 1.1e-6)");
-    }
-}
-
 /* Tracks, over an adaptive run, the largest error at step ends, of the 7th-order output at 19 interior
    points per step, and of the quartic fit of each step (quartic_of) there. */
 typedef struct tracker {
@@ -193,9 +132,6 @@ static void run_adaptive(int k, double tol, tracker *tr, vb_ode_report *rep)
     VB_ASSERT_CLOSE(rep->t, g_adaptive[k].t1, 0.0, 0.0, "ends at t1");
 }
 
-/* ------------------------------------------------------------------------------------------------
-   (b) Tolerance proportionality over rtol = atol = 1e-4 .. 1e-12: the largest error at step ends
-   ------------------------------------------------------------------------------------------------ */
 static void test_tolerance_proportionality(void **state)
 {
     int k, i;
@@ -232,56 +168,25 @@ static void test_tolerance_proportionality(void **state)
 }
 
 /* ------------------------------------------------------------------------------------------------
-   (c) Dense output
+   (c) Dense output; its order is shared (test_dense_output_order in tests/vb_ode_test.h)
    ------------------------------------------------------------------------------------------------ */
-static const double g_thetas[4] = {0.1, 0.3, 0.5, 0.77};
-
-/* the largest error of the 7th-order output (which = 0) or of the quartic (which = 1) at interior points */
-static double dense_error(const ode_case *c, double h, int which)
-{
-    double emax = 0.0, ex[VB_ODE_MAX_DIM];
-    int s, j, i;
-    run_fixed(c, h, &g_coll);
-    for (s = 0; s < g_coll.n; ++s) {
-        const vb_dense_step *st = &g_coll.steps[s];
-        vb_dense_step q = quartic_of(st);
-        for (j = 0; j < 4; ++j) {
-            double t = st->t + g_thetas[j] * st->h;
-            c->exact(t, ex);
-            for (i = 0; i < c->dim; ++i) {
-                double v = vb_dense_eval(which == 0 ? st : &q, i, t);
-                if (fabs(v - ex[i]) > emax) emax = fabs(v - ex[i]);
-            }
-        }
-    }
-    return emax;
-}
-
-static void test_dense_output_order(void **state)
+/* The quartic fit of each fixed step (quartic_of) is 4th order (local O(h^5)): ratio ~2^5, far above the
+   degree-7 output's (test_dense_output_order). */
+static void test_dense_output_quartic(void **state)
 {
     int k;
     (void)state;
-    for (k = 0; k < N_CASES; ++k) {
-        const double h = 1.0;
-        double e1 = dense_error(&cases[k], h, 0), e2 = dense_error(&cases[k], h / 2, 0);
-        double e4 = dense_error(&cases[k], h / 4, 0);
-        double s1 = run_fixed(&cases[k], h, NULL), s2 = run_fixed(&cases[k], h / 2, NULL);
-        double q2 = dense_error(&cases[k], h / 2, 1), q4 = dense_error(&cases[k], h / 4, 1);
-        printf("measured: %-20s dense err(h=1,1/2,1/4) %.2e %.2e %.2e (log2 %.2f %.2f); end-point err %.2e %.2e;"
-               " quartic (h = 1/2, 1/4) %.2e %.2e (log2 %.2f)\n",
-               cases[k].name, e1, e2, e4, log2(e1 / e2), log2(e2 / e4), s1, s2, q2, q4, log2(q2 / q4));
-        /* the continuous extension is 7th order (local error O(h^8)), like the step: ratio ~2^8 */
-        /* measured 7.2 .. 8.1 (y cos t at h = 1 is not yet asymptotic) */
-        VB_ASSERT_CLOSE(log2(e1 / e2), 8.0, 0.0, 1.2, "dense output order: log2 ratio in [6.8, 9.2] (h -> h/2)");
-        VB_ASSERT_CLOSE(log2(e2 / e4), 8.0, 0.0, 1.0, "dense output order: log2 ratio in [7, 9] (h/2 -> h/4)");
-        /* the quartic fit is 4th order (local O(h^5)): ratio ~2^5, far above the degree-7 output's */
+    for (k = 0; k < DOP853->n_cases; ++k) {
+        const ode_case *c = &DOP853->cases[k];
+        const double h = DOP853->h;
+        double e4 = dense_error(DOP853, c, h / 4, NULL);
+        double q2 = dense_error(DOP853, c, h / 2, quartic_of), q4 = dense_error(DOP853, c, h / 4, quartic_of);
+        printf("measured: %-20s quartic (h = 1/2, 1/4) %.2e %.2e (log2 %.2f)\n", c->name, q2, q4, log2(q2 / q4));
         VB_ASSERT_CLOSE(log2(q2 / q4), 5.0, 0.0, 0.8, "quartic: log2 ratio in [4.2, 5.8] (h/2 -> h/4)");
         assert_true(q4 > 10.0 * e4);
     }
 }
 
-/* The 7th-order output integrates polynomial quadratures exactly up to t^7 (y' = 8 t^7 would need the
-   8th-order weights); the quartic reproduces the 7th-order output at s = 0, 1/2 and 1. One step of h = 1. */
 /* Adaptive runs: the 7th-order output between the step ends is about as accurate as the ends themselves
    (and the tolerance), where the quartic falls far behind at tight tolerances. */
 static void test_dense_output_adaptive(void **state)
@@ -304,20 +209,23 @@ static void test_dense_output_adaptive(void **state)
         }
 }
 
+/* The 7th-order output integrates polynomial quadratures exactly up to t^7 (y' = 8 t^7 would need the
+   8th-order weights); the quartic reproduces the 7th-order output at s = 0, 1/2 and 1. One step of h = 1. */
 static void test_dense_output_exactness(void **state)
 {
     int q;
     (void)state;
     for (q = 0; q <= 7; ++q) {
-        vb_ode_problem p = make_problem(1, rhs_power, &g_coll);
+        vb_ode_problem p = make_problem(1, rhs_power, &g_power);
         vb_ode_options o = fixed_options(1.0); /* one step: the embedded estimates are not exact for q > 4 */
         vb_ode_report rep;
         double y[1] = {0.0}, emax = 0.0, qmid;
-        const vb_dense_step *st = &g_coll.steps[0];
+        const vb_dense_step *st = &g_power.coll.steps[0];
         vb_dense_step qd;
         int j;
-        g_coll.n = 0;
-        g_coll.q = q;
+        g_power.coll.n = 0;
+        g_power.coll.degree = 7;
+        g_power.q = q;
         p.on_step = collect_step;
         assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), VB_OK);
         assert_int_equal(rep.n_steps, 1);
@@ -339,67 +247,8 @@ static void test_dense_output_exactness(void **state)
 }
 
 /* ------------------------------------------------------------------------------------------------
-   (d) Events
+   (d) Events, beyond the shared ones in tests/vb_ode_test.h
    ------------------------------------------------------------------------------------------------ */
-static void ev_y_minus_07(void *u, double t, const double *y, double *g)
-{
-    (void)u;
-    (void)t;
-    g[0] = y[0] - 0.7;
-}
-
-static void ev_cos_t(void *u, double t, const double *y, double *g)
-{
-    (void)u;
-    (void)y;
-    g[0] = cos(t);
-}
-
-static void ev_y(void *u, double t, const double *y, double *g)
-{
-    (void)u;
-    (void)t;
-    g[0] = y[0];
-}
-
-static void ev_minus_y(void *u, double t, const double *y, double *g)
-{
-    (void)u;
-    (void)t;
-    g[0] = -y[0];
-}
-
-typedef struct levels {
-    double level[VB_ODE_MAX_EVENTS];
-} levels;
-static void ev_levels(void *u, double t, const double *y, double *g)
-{
-    const levels *L = (const levels *)u;
-    int i;
-    (void)t;
-    for (i = 0; i < VB_ODE_MAX_EVENTS; ++i) g[i] = y[0] - L->level[i];
-}
-
-/* Brent stops once its bracket is below 4 eps |t| + 1e-2 rtol |h| (vb_dopri5's convention) */
-static double brent_tol(double rtol, double h, double t) { return 1e-2 * rtol * fabs(h) + 4.0 * DBL_EPSILON * fabs(t); }
-
-static void test_event_rising(void **state)
-{
-    vb_ode_problem p = make_problem(1, rhs_one, NULL);
-    vb_ode_options o = make_options(1e-10, 1e-10);
-    vb_ode_report rep;
-    double y[1] = {0.0};
-    (void)state;
-    p.n_events = 1;
-    p.events = ev_y_minus_07;
-    p.event_dir[0] = +1;
-    assert_int_equal(vb_dop853(&p, 0.0, 2.0, y, &o, &rep), VB_OK);
-    assert_int_equal(rep.event, 0);
-    /* y = t is integrated exactly: the location error is Brent's tolerance 1e-2 rtol h */
-    VB_ASSERT_CLOSE(rep.t, 0.7, 0.0, brent_tol(1e-10, rep.h, 0.7), "event y = 0.7 on y = t, to 1e-2 rtol h");
-    VB_ASSERT_CLOSE(y[0], 0.7, 0.0, brent_tol(1e-10, rep.h, 0.7), "state at the event is y(0.7)");
-}
-
 /* A smooth solution, y = exp(sin t), crossing y = 2.5 downwards at t = pi - asin(ln 2.5): the location
    carries the dense-output error over |y'| = 1.0 there, plus Brent's tolerance. */
 static void test_event_smooth(void **state)
@@ -430,311 +279,10 @@ static void test_event_smooth(void **state)
     }
 }
 
-static void test_event_falling(void **state)
-{
-    vb_ode_problem p = make_problem(1, rhs_msin, NULL);
-    vb_ode_options o = make_options(1e-10, 1e-10);
-    vb_ode_report rep;
-    double y[1] = {1.0};
-    (void)state;
-    p.n_events = 1;
-    p.events = ev_cos_t; /* g = cos t (time only): accuracy is Brent's tolerance */
-    p.event_dir[0] = -1;
-    assert_int_equal(vb_dop853(&p, 0.0, 3.0, y, &o, &rep), VB_OK);
-    assert_int_equal(rep.event, 0);
-    VB_ASSERT_CLOSE(rep.t, PI / 2, 0.0, brent_tol(1e-10, rep.h, PI), "falling zero of cos t at pi/2");
-    VB_ASSERT_CLOSE(y[0], 0.0, 0.0, 1e-9, "y = cos t at pi/2 (dense output error ~ a few rtol)");
-
-    y[0] = 1.0;
-    p.events = ev_y; /* g = y = cos t: the location also carries the dense-output error */
-    assert_int_equal(vb_dop853(&p, 0.0, 3.0, y, &o, &rep), VB_OK);
-    assert_int_equal(rep.event, 0);
-    VB_ASSERT_CLOSE(rep.t, PI / 2, 0.0, 1e-9, "falling zero of y = cos t; 10 x rtol for dense-output error");
-    VB_ASSERT_CLOSE(y[0], 0.0, 0.0, 1e-12, "g = y is zeroed by Brent on the dense output");
-}
-
-static void test_event_zero_at_t0(void **state)
-{
-    static const int dirs[3] = {-1, 0, +1};
-    int k;
-    (void)state;
-    for (k = 0; k < 3; ++k) {
-        vb_ode_problem p = make_problem(1, rhs_one, NULL);
-        vb_ode_options o = make_options(1e-10, 1e-10);
-        vb_ode_report rep;
-        double y[1] = {0.0};
-        p.n_events = 1;
-        p.events = ev_y;
-        p.event_dir[0] = dirs[k];
-        assert_int_equal(vb_dop853(&p, 0.0, 2.0, y, &o, &rep), VB_OK);
-        assert_int_equal(rep.event, -1);
-        VB_ASSERT_CLOSE(rep.t, 2.0, 0.0, 0.0, "no event: integration reaches t1 exactly");
-        VB_ASSERT_CLOSE(y[0], 2.0, 0.0, 1e-12, "y = t integrated exactly");
-    }
-    {
-        vb_ode_problem p = make_problem(1, rhs_cos, NULL);
-        vb_ode_options o = make_options(1e-10, 1e-10);
-        vb_ode_report rep;
-        double y[1] = {0.0};
-        p.n_events = 1;
-        p.events = ev_minus_y;
-        p.event_dir[0] = +1;
-        assert_int_equal(vb_dop853(&p, 0.0, 5.0, y, &o, &rep), VB_OK);
-        assert_int_equal(rep.event, 0);
-        VB_ASSERT_CLOSE(rep.t, PI, 0.0, 1e-9, "later upward crossing of -sin t at pi still fires");
-    }
-}
-
-static void test_event_direction_filter(void **state)
-{
-    vb_ode_problem p = make_problem(1, rhs_one, NULL);
-    vb_ode_options o = make_options(1e-10, 1e-10);
-    vb_ode_report rep;
-    double y[1] = {0.0};
-    (void)state;
-    p.n_events = 1;
-    p.events = ev_y_minus_07;
-    p.event_dir[0] = -1;
-    assert_int_equal(vb_dop853(&p, 0.0, 2.0, y, &o, &rep), VB_OK);
-    assert_int_equal(rep.event, -1);
-    VB_ASSERT_CLOSE(rep.t, 2.0, 0.0, 0.0, "upward crossing ignored by a dir = -1 event: reaches t1");
-    y[0] = 0.0;
-    p.event_dir[0] = 0;
-    assert_int_equal(vb_dop853(&p, 0.0, 2.0, y, &o, &rep), VB_OK);
-    assert_int_equal(rep.event, 0);
-    VB_ASSERT_CLOSE(rep.t, 0.7, 0.0, brent_tol(1e-10, rep.h, 0.7), "dir = 0 fires on the upward crossing");
-}
-
-static void test_event_earliest_wins(void **state)
-{
-    levels L;
-    vb_ode_problem p = make_problem(1, rhs_one, &L);
-    vb_ode_options o = make_options(1e-10, 1e-10);
-    vb_ode_report rep;
-    double y[1];
-    int k;
-    (void)state;
-    p.n_events = 2;
-    p.events = ev_levels;
-    p.event_dir[0] = p.event_dir[1] = +1;
-    for (k = 0; k < 2; ++k) {
-        /* one step of size 2: crossings 0.4 and 0.6 in the same probe interval [0, 2/3] */
-        L.level[k] = 0.6;
-        L.level[1 - k] = 0.4;
-        L.level[2] = L.level[3] = 100.0;
-        o.h0 = 2.0;
-        y[0] = 0.0;
-        assert_int_equal(vb_dop853(&p, 0.0, 2.0, y, &o, &rep), VB_OK);
-        VB_ASSERT_CLOSE((double)rep.n_steps, 1.0, 0.0, 0.0, "one step covers both crossings");
-        assert_int_equal(rep.event, 1 - k);
-        VB_ASSERT_CLOSE(rep.t, 0.4, 0.0, brent_tol(1e-10, 2.0, 0.4), "the earlier crossing y = 0.4 wins");
-        o.h0 = 0.0;
-        y[0] = 0.0;
-        L.level[k] = 1.2;
-        L.level[1 - k] = 0.5;
-        assert_int_equal(vb_dop853(&p, 0.0, 2.0, y, &o, &rep), VB_OK);
-        assert_int_equal(rep.event, 1 - k);
-        VB_ASSERT_CLOSE(rep.t, 0.5, 0.0, brent_tol(1e-10, rep.h, 0.5), "the earlier crossing y = 0.5 wins");
-    }
-    p.n_events = 3;
-    L.level[0] = -5.0;
-    L.level[1] = 0.3;
-    L.level[2] = 0.9;
-    p.event_dir[0] = 0;
-    p.event_dir[1] = -1;
-    p.event_dir[2] = +1;
-    y[0] = 0.0;
-    assert_int_equal(vb_dop853(&p, 0.0, 2.0, y, &o, &rep), VB_OK);
-    assert_int_equal(rep.event, 2);
-    VB_ASSERT_CLOSE(rep.t, 0.9, 0.0, 1e-11, "event 2 at y = 0.9");
-}
-
-/* g = (y - 0.5)^2 - 1e-6 on y = t in one step over [0, 1]: positive at both ends and at 1/3, 2/3, negative
-   only on (0.499, 0.501). The cubic screen sees the dip, the twelfths bracket it: falls at 0.499. */
-static void ev_narrow_dip(void *u, double t, const double *y, double *g)
-{
-    (void)u;
-    (void)t;
-    g[0] = (y[0] - 0.5) * (y[0] - 0.5) - 1e-6;
-}
-
-static void test_event_narrow_dip(void **state)
-{
-    vb_ode_problem p = make_problem(1, rhs_one, NULL);
-    vb_ode_options o = make_options(1e-8, 1e-8);
-    vb_ode_report rep;
-    double y[1] = {0.0};
-    (void)state;
-    o.h0 = 1.0;
-    p.n_events = 1;
-    p.events = ev_narrow_dip;
-    p.event_dir[0] = -1;
-    assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), VB_OK);
-    assert_int_equal(rep.event, 0);
-    assert_int_equal(rep.n_steps, 1);
-    VB_ASSERT_CLOSE(rep.t, 0.499, 0.0, brent_tol(1e-8, 1.0, 0.5), "dip inside one step: its falling edge");
-}
-
-/* y = 1 - 30 (t^3 - 1.5 t^2 + 0.5 t): 1 at t = 0, 1/2, 1, zero first at 0.0890384251383194; one step of
-   h = 1 (DOP853 and its dense output are exact for a cubic). The probes at 1/3, 2/3 see the sign change. */
-static int rhs_cubic(void *u, double t, const double *y, double *d)
-{
-    (void)u;
-    (void)y;
-    d[0] = -30.0 * (3.0 * t * t - 3.0 * t + 0.5);
-    return 0;
-}
-
-static void test_event_cubic_in_one_step(void **state)
-{
-    vb_ode_problem p = make_problem(1, rhs_cubic, NULL);
-    vb_ode_options o = make_options(1e-8, 1e-8);
-    vb_ode_report rep;
-    double y[1] = {1.0};
-    (void)state;
-    o.h0 = 1.0;
-    p.n_events = 1;
-    p.events = ev_y;
-    p.event_dir[0] = 0;
-    assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), VB_OK);
-    assert_int_equal(rep.event, 0);
-    assert_int_equal(rep.n_steps, 1);
-    VB_ASSERT_CLOSE(rep.t, 0.0890384251383194, 0.0, 1e-9, "first zero of the cubic (Brent tolerance 1e-10)");
-}
-
 /* ------------------------------------------------------------------------------------------------
-   (e) Failures: NaN safety, invalid arguments, step limits, callback status
+   (e) Failures, beyond the shared ones in tests/vb_ode_test.h (NaN safety, invalid arguments, step
+   limits, callback status, counters)
    ------------------------------------------------------------------------------------------------ */
-static int rhs_reject_beyond_half(void *u, double t, const double *y, double *d)
-{
-    (void)u;
-    (void)t;
-    d[0] = 1.0;
-    return y[0] > 0.5;
-}
-
-static int rhs_nan_after_half(void *u, double t, const double *y, double *d)
-{
-    (void)u;
-    (void)y;
-    d[0] = t > 0.5 ? NAN : 1.0;
-    return 0;
-}
-
-static int rhs_inf_after_half(void *u, double t, const double *y, double *d)
-{
-    (void)u;
-    (void)y;
-    d[0] = t > 0.5 ? INFINITY : cos(t);
-    return 0;
-}
-
-static int rhs_square(void *u, double t, const double *y, double *d) /* y = 1/(1 - t) */
-{
-    (void)u;
-    (void)t;
-    d[0] = y[0] * y[0];
-    return 0;
-}
-
-static int rhs_fail_after_t0(void *u, double t, const double *y, double *d)
-{
-    (void)u;
-    (void)y;
-    d[0] = 1.0;
-    return t > 0.0;
-}
-
-static int rhs_nan_always(void *u, double t, const double *y, double *d)
-{
-    (void)u;
-    (void)t;
-    (void)y;
-    d[0] = NAN;
-    return 0;
-}
-
-static void ev_never(void *u, double t, const double *y, double *g)
-{
-    (void)u;
-    (void)t;
-    (void)y;
-    g[0] = 1.0;
-}
-
-static int count_steps(void *user, const vb_dense_step *step, int dim)
-{
-    (void)step;
-    (void)dim;
-    ++*(long *)user;
-    return 0;
-}
-
-/* dense = 1 adds an event (never firing) and on_step: the dense-output stages take part */
-static void check_failure_near(vb_ode_rhs_fn rhs, double y0, double t_fail, double t_tol, int strict, int dense,
-                               const char *why)
-{
-    long calls = 0;
-    vb_ode_problem p = make_problem(1, rhs, &calls);
-    vb_ode_options o = make_options(1e-8, 1e-8);
-    vb_ode_report rep;
-    double y[1];
-    int st;
-    if (dense) {
-        p.n_events = 1;
-        p.events = ev_never;
-        p.on_step = count_steps;
-    }
-    y[0] = y0;
-    st = vb_dop853(&p, 0.0, 3.0, y, &o, &rep);
-    if (st != VB_ERR_STEP_TOO_SMALL && st != VB_ERR_NONFINITE) fail_msg("%s: status %d", why, st);
-    assert_int_equal(rep.status, st);
-    printf("measured: %s (dense %d): status %d at t = %.17g after %ld steps, %ld rejected\n", why, dense, st,
-           rep.t, rep.n_steps, rep.n_rejected);
-    VB_ASSERT_CLOSE(rep.t, t_fail, 0.0, t_tol, why);
-    if (strict) assert_true(rep.t <= t_fail);
-    VB_ASSERT_FINITE(y[0]);
-    VB_ASSERT_CLOSE((double)(rep.n_steps + rep.n_rejected), 0.0, 0.0, 2000.0, "gives up within 2000 attempts");
-    if (dense) VB_ASSERT_CLOSE((double)calls, (double)rep.n_steps, 0.0, 0.0, "on_step once per accepted step");
-}
-
-static void test_nan_safety(void **state)
-{
-    int dense;
-    (void)state;
-    for (dense = 0; dense <= 1; ++dense) {
-        check_failure_near(rhs_reject_beyond_half, 0.0, 0.5, 1e-9, 1, dense, "RHS rejecting y > 0.5 (y = t)");
-        check_failure_near(rhs_nan_after_half, 0.0, 0.5, 1e-9, 1, dense, "RHS NaN for t > 0.5");
-        check_failure_near(rhs_inf_after_half, 0.0, 0.5, 1e-9, 1, dense, "RHS +inf for t > 0.5");
-        /* blow-up: shifted by the global error at rtol 1e-8 */
-        check_failure_near(rhs_square, 1.0, 1.0, 1e-6, 0, dense, "y' = y^2, y(0) = 1 blows up at t = 1");
-    }
-    {
-        vb_ode_problem p = make_problem(1, rhs_fail_after_t0, NULL);
-        vb_ode_options o = make_options(1e-8, 1e-8);
-        vb_ode_report rep;
-        double y[1] = {0.25};
-        assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), VB_ERR_STEP_TOO_SMALL);
-        VB_ASSERT_CLOSE(rep.t, 0.0, 0.0, 0.0, "no accepted step: stops at t0");
-        VB_ASSERT_CLOSE((double)rep.n_steps, 0.0, 0.0, 0.0, "no accepted step");
-        VB_ASSERT_CLOSE(y[0], 0.25, 0.0, 0.0, "y untouched");
-    }
-    {
-        vb_ode_problem p = make_problem(1, rhs_nan_always, NULL);
-        vb_ode_options o = make_options(1e-8, 1e-8);
-        vb_ode_report rep;
-        double y[1] = {1.0};
-        assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), VB_ERR_NONFINITE);
-        VB_ASSERT_CLOSE(rep.t, 0.0, 0.0, 0.0, "fails at t0");
-        p.rhs = rhs_decay;
-        y[0] = NAN;
-        assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), VB_ERR_NONFINITE);
-        y[0] = INFINITY;
-        assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), VB_ERR_NONFINITE);
-        VB_ASSERT_CLOSE((double)rep.n_rhs, 0.0, 0.0, 0.0, "non-finite y0 is caught before any RHS call");
-    }
-}
-
 /* A one-off non-finite value on the n-th RHS call (counted from 1), y' = -y otherwise. With h0 = 1/8 and
    events on, the calls run: 1 at t0, then per step 11 stages, f at the end (13th call in all for the first
    step) and 3 dense-output stages (14th..16th). */
@@ -781,172 +329,6 @@ static void test_nan_in_end_and_dense_stages(void **state)
         VB_ASSERT_CLOSE((double)g.on_step_calls, (double)rep.n_steps, 0.0, 0.0, "on_step only for accepted steps");
         VB_ASSERT_CLOSE(y[0], exp(-2.0), 0.0, 1e-10, "the run recovers: y(2) to the tolerance");
     }
-}
-
-static void expect_invalid(const vb_ode_problem *p, double t0, double t1, double *y, const vb_ode_options *o,
-                           const char *why)
-{
-    vb_ode_report rep;
-    int st = vb_dop853(p, t0, t1, y, o, &rep);
-    if (st != VB_ERR_INVALID_ARGUMENT || rep.status != VB_ERR_INVALID_ARGUMENT)
-        fail_msg("%s: status %d / %d", why, st, rep.status);
-    VB_ASSERT_CLOSE((double)rep.n_rhs, 0.0, 0.0, 0.0, why);
-    assert_int_equal(rep.event, -1);
-    assert_int_equal(vb_dop853(p, t0, t1, y, o, NULL), VB_ERR_INVALID_ARGUMENT);
-}
-
-static void test_invalid_arguments(void **state)
-{
-    vb_ode_problem p = make_problem(1, rhs_decay, NULL);
-    vb_ode_options o = make_options(1e-8, 1e-8);
-    double y[VB_ODE_MAX_DIM + 1] = {1.0};
-    (void)state;
-    p.dim = 0;
-    expect_invalid(&p, 0.0, 1.0, y, &o, "dim 0");
-    p.dim = VB_ODE_MAX_DIM + 1;
-    expect_invalid(&p, 0.0, 1.0, y, &o, "dim > VB_ODE_MAX_DIM");
-    p.dim = 1;
-    expect_invalid(&p, 1.0, 1.0, y, &o, "t1 == t0");
-    expect_invalid(&p, 1.0, 0.0, y, &o, "t1 < t0");
-    expect_invalid(&p, NAN, 1.0, y, &o, "t0 NaN");
-    expect_invalid(&p, 0.0, INFINITY, y, &o, "t1 infinite");
-    expect_invalid(NULL, 0.0, 1.0, y, &o, "NULL problem");
-    expect_invalid(&p, 0.0, 1.0, NULL, &o, "NULL y");
-    expect_invalid(&p, 0.0, 1.0, y, NULL, "NULL options");
-    p.rhs = NULL;
-    expect_invalid(&p, 0.0, 1.0, y, &o, "NULL rhs");
-    p.rhs = rhs_decay;
-    o.rtol = 0.0;
-    expect_invalid(&p, 0.0, 1.0, y, &o, "rtol 0");
-    o.rtol = NAN;
-    expect_invalid(&p, 0.0, 1.0, y, &o, "rtol NaN");
-    o.rtol = 1e-8;
-    o.atol[0] = -1e-9;
-    expect_invalid(&p, 0.0, 1.0, y, &o, "negative atol");
-    o.atol[0] = 1e-8;
-    p.n_events = VB_ODE_MAX_EVENTS + 1;
-    p.events = ev_y;
-    expect_invalid(&p, 0.0, 1.0, y, &o, "too many events");
-    p.n_events = -1;
-    expect_invalid(&p, 0.0, 1.0, y, &o, "negative event count");
-    p.n_events = 1;
-    p.events = NULL;
-    expect_invalid(&p, 0.0, 1.0, y, &o, "events without an event function");
-    VB_ASSERT_CLOSE(y[0], 1.0, 0.0, 0.0, "y untouched by rejected calls");
-}
-
-static void test_max_steps(void **state)
-{
-    vb_ode_problem p = make_problem(1, rhs_decay, NULL);
-    vb_ode_options o = fixed_options(0.125);
-    vb_ode_report rep;
-    double y[1] = {1.0};
-    (void)state;
-    o.max_steps = 3;
-    assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), VB_ERR_TOO_MANY_STEPS);
-    VB_ASSERT_CLOSE((double)rep.n_steps, 3.0, 0.0, 0.0, "3 steps allowed");
-    VB_ASSERT_CLOSE(rep.t, 0.375, 0.0, 0.0, "stops after 3 steps of 1/8");
-    VB_ASSERT_CLOSE(y[0], exp(-0.375), 0.0, 1e-12, "y holds the last accepted state y(0.375)");
-    p.rhs = rhs_ycos;
-    o = make_options(1e-12, 1e-12);
-    o.max_steps = 10;
-    y[0] = 1.0;
-    assert_int_equal(vb_dop853(&p, 0.0, 10.0, y, &o, &rep), VB_ERR_TOO_MANY_STEPS);
-    VB_ASSERT_CLOSE((double)(rep.n_steps + rep.n_rejected), 10.0, 0.0, 0.0, "10 attempts allowed");
-    VB_ASSERT_CLOSE(y[0], exp(sin(rep.t)), 0.0, 1e-11, "state is the solution at rep.t");
-}
-
-typedef struct stopper {
-    int calls, stop_at, status;
-} stopper;
-static int stop_callback(void *user, const vb_dense_step *step, int dim)
-{
-    stopper *s = (stopper *)user;
-    (void)step;
-    (void)dim;
-    return ++s->calls == s->stop_at ? s->status : 0;
-}
-
-static void test_on_step_stop(void **state)
-{
-    stopper s;
-    vb_ode_problem p = make_problem(1, rhs_decay, &s);
-    vb_ode_options o = fixed_options(0.125);
-    vb_ode_report rep;
-    double y[1] = {1.0};
-    (void)state;
-    s.calls = 0;
-    s.stop_at = 3;
-    s.status = 12345;
-    p.on_step = stop_callback;
-    assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &rep), 12345);
-    assert_int_equal(rep.status, 12345);
-    VB_ASSERT_CLOSE((double)s.calls, 3.0, 0.0, 0.0, "no call after the stopping one");
-    VB_ASSERT_CLOSE(rep.t, 0.375, 0.0, 0.0, "rep.t = end of the 3rd step");
-    VB_ASSERT_CLOSE(y[0], exp(-0.375), 0.0, 1e-12, "y = y(0.375)");
-}
-
-/* Counters, from the implementation: 1 RHS call at t0, 1 for the Euler probe of the automatic initial step
-   (none with h0 > 0), 11 per attempt (stages 2..12), 1 per accepted step (f at its end, the next first
-   stage), and 3 more per accepted step when there are events or on_step (dense output). */
-static void test_counters(void **state)
-{
-    vb_ode_problem p = make_problem(1, rhs_ycos, NULL);
-    vb_ode_options o = make_options(1e-9, 1e-9);
-    vb_ode_report rep;
-    double y[1] = {1.0};
-    levels L;
-    (void)state;
-    assert_int_equal(vb_dop853(&p, 0.0, 10.0, y, &o, &rep), VB_OK);
-    assert_true(rep.n_rejected > 0);
-    VB_ASSERT_CLOSE((double)rep.n_rhs, 11.0 * (rep.n_steps + rep.n_rejected) + rep.n_steps + 2.0, 0.0, 0.0,
-                    "automatic h0: n_rhs = 11 attempts + accepted + 2");
-    o.h0 = 0.01;
-    y[0] = 1.0;
-    assert_int_equal(vb_dop853(&p, 0.0, 10.0, y, &o, &rep), VB_OK);
-    VB_ASSERT_CLOSE((double)rep.n_rhs, 11.0 * (rep.n_steps + rep.n_rejected) + rep.n_steps + 1.0, 0.0, 0.0,
-                    "given h0: n_rhs = 11 attempts + accepted + 1");
-    {
-        vb_ode_problem q = make_problem(1, rhs_decay, NULL);
-        vb_ode_options f = fixed_options(0.0625);
-        y[0] = 1.0;
-        assert_int_equal(vb_dop853(&q, 0.0, 1.0, y, &f, &rep), VB_OK);
-        VB_ASSERT_CLOSE((double)rep.n_rhs, 12.0 * 16.0 + 1.0, 0.0, 0.0, "16 fixed steps: 193 RHS calls");
-    }
-    L.level[0] = 100.0;
-    p.user = &L;
-    p.n_events = 1;
-    p.events = ev_levels;
-    p.event_dir[0] = +1;
-    o.h0 = 0.0;
-    y[0] = 1.0;
-    assert_int_equal(vb_dop853(&p, 0.0, 10.0, y, &o, &rep), VB_OK);
-    VB_ASSERT_CLOSE((double)rep.n_rhs, 11.0 * (rep.n_steps + rep.n_rejected) + 4.0 * rep.n_steps + 2.0, 0.0,
-                    0.0, "with events: 3 more per accepted step for the dense output");
-}
-
-/* atol = 0 on a component that stays exactly 0 must not turn the error norm into 0/0 */
-static int rhs_decay_and_zero(void *u, double t, const double *y, double *d)
-{
-    (void)u;
-    (void)t;
-    d[0] = -y[0];
-    d[1] = 0.0;
-    return 0;
-}
-
-static void test_zero_atol(void **state)
-{
-    vb_ode_problem p = make_problem(2, rhs_decay_and_zero, NULL);
-    vb_ode_options o;
-    vb_ode_report r;
-    double y[2] = {1.0, 0.0};
-    (void)state;
-    memset(&o, 0, sizeof o);
-    o.rtol = 1e-10;
-    assert_int_equal(vb_dop853(&p, 0.0, 1.0, y, &o, &r), VB_OK);
-    VB_ASSERT_CLOSE(y[0], exp(-1.0), 1e-9, 0, "rtol 1e-10 global error within 10x");
-    VB_ASSERT_CLOSE(y[1], 0.0, 0, 0, "a zero component stays zero");
 }
 
 /* ------------------------------------------------------------------------------------------------
@@ -1143,26 +525,27 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_coefficients),
-        cmocka_unit_test(test_order_fixed_step),
+        ODE_SHARED_TEST(test_order_fixed_step, DOP853),
         cmocka_unit_test(test_tolerance_proportionality),
-        cmocka_unit_test(test_dense_output_order),
+        ODE_SHARED_TEST(test_dense_output_order, DOP853),
+        cmocka_unit_test(test_dense_output_quartic),
         cmocka_unit_test(test_dense_output_adaptive),
         cmocka_unit_test(test_dense_output_exactness),
-        cmocka_unit_test(test_event_rising),
+        ODE_SHARED_TEST(test_event_rising, DOP853),
         cmocka_unit_test(test_event_smooth),
-        cmocka_unit_test(test_event_falling),
-        cmocka_unit_test(test_event_zero_at_t0),
-        cmocka_unit_test(test_event_direction_filter),
-        cmocka_unit_test(test_event_earliest_wins),
-        cmocka_unit_test(test_event_narrow_dip),
-        cmocka_unit_test(test_event_cubic_in_one_step),
-        cmocka_unit_test(test_nan_safety),
+        ODE_SHARED_TEST(test_event_falling, DOP853),
+        ODE_SHARED_TEST(test_event_zero_at_t0, DOP853),
+        ODE_SHARED_TEST(test_event_direction_filter, DOP853),
+        ODE_SHARED_TEST(test_event_earliest_wins, DOP853),
+        ODE_SHARED_TEST(test_event_narrow_dip, DOP853),
+        ODE_SHARED_TEST(test_event_cubic_in_one_step, DOP853),
+        ODE_SHARED_TEST(test_nan_safety, DOP853),
         cmocka_unit_test(test_nan_in_end_and_dense_stages),
-        cmocka_unit_test(test_invalid_arguments),
-        cmocka_unit_test(test_max_steps),
-        cmocka_unit_test(test_on_step_stop),
-        cmocka_unit_test(test_counters),
-        cmocka_unit_test(test_zero_atol),
+        ODE_SHARED_TEST(test_invalid_arguments, DOP853),
+        ODE_SHARED_TEST(test_max_steps, DOP853),
+        ODE_SHARED_TEST(test_on_step_stop, DOP853),
+        ODE_SHARED_TEST(test_counters, DOP853),
+        ODE_SHARED_TEST(test_zero_atol, DOP853),
         cmocka_unit_test(test_dopri5_shots_unchanged),
         cmocka_unit_test(test_shot_switch),
         cmocka_unit_test(test_solve_with_and_without),
