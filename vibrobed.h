@@ -6721,57 +6721,35 @@ static int vb__target_first(vb__target_ctx *c, double x0, double x_max, vb__targ
     return VB_OK;
 }
 
-/* value(a) < target: walk up (vb__target_step) until it is exceeded. */
-static int vb__target_walk_up(vb__target_ctx *c, double x_max, vb__target_walk *w)
+/* Walk from the bracket's known end towards the target, each step vb__target_step: up from a (value below
+   the target) towards x_end = x_max until the value exceeds it; down from b towards x_end = x_min until it
+   falls below, or the bed stops fluidizing there (EDGE). */
+static int vb__target_walk_to(vb__target_ctx *c, int up, double x_end, vb__target_walk *w)
 {
-    while (w->phase == VB__WALK_UP) {
-        double x, f = 0.0;
+    const int phase = up ? VB__WALK_UP : VB__WALK_DOWN;
+    while (w->phase == phase) {
+        double *x0 = up ? &w->a : &w->b, *f0 = up ? &w->fa : &w->fb, x, f = 0.0;
         int st;
-        if (w->a >= x_max) {
+        if (up ? *x0 >= x_end : *x0 <= x_end) {
             w->phase = VB__WALK_OUT_OF_REACH;
             break;
         }
-        x = w->a + w->step > x_max ? x_max : w->a + w->step;
+        if (up) x = *x0 + w->step > x_end ? x_end : *x0 + w->step;
+        else x = *x0 - w->step < x_end ? x_end : *x0 - w->step;
         st = vb__target_eval(c, x, &f);
-        if (st != VB_OK) return st;
-        if (f >= 0.0) {
-            w->b = x;
-            w->fb = f;
-            w->phase = f > 0.0 ? VB__WALK_BRACKETED : VB__WALK_EXACT;
-        } else {
-            w->step = vb__target_step(w->step, 1, w->a, w->fa, x, f);
-            w->a = x;
-            w->fa = f;
-        }
-    }
-    return VB_OK;
-}
-
-/* value(b) > target: walk down until it falls below, or the bed stops fluidizing (EDGE). */
-static int vb__target_walk_down(vb__target_ctx *c, double x_min, vb__target_walk *w)
-{
-    while (w->phase == VB__WALK_DOWN) {
-        double x, f = 0.0;
-        int st;
-        if (w->b <= x_min) {
-            w->phase = VB__WALK_OUT_OF_REACH;
-            break;
-        }
-        x = w->b - w->step < x_min ? x_min : w->b - w->step;
-        st = vb__target_eval(c, x, &f);
-        if (vb__target_below_edge(c, st)) {
+        if (!up && vb__target_below_edge(c, st)) {
             w->a = x;
             w->phase = VB__WALK_EDGE;
         } else if (st != VB_OK) {
             return st;
-        } else if (f <= 0.0) {
-            w->a = x;
-            w->fa = f;
-            w->phase = f < 0.0 ? VB__WALK_BRACKETED : VB__WALK_EXACT;
+        } else if (up ? f >= 0.0 : f <= 0.0) { /* past the target: the bracket's other end */
+            *(up ? &w->b : &w->a) = x;
+            *(up ? &w->fb : &w->fa) = f;
+            w->phase = f != 0.0 ? VB__WALK_BRACKETED : VB__WALK_EXACT;
         } else {
-            w->step = vb__target_step(w->step, 1, w->b, w->fb, x, f);
-            w->b = x;
-            w->fb = f;
+            w->step = vb__target_step(w->step, 1, *x0, *f0, x, f);
+            *x0 = x;
+            *f0 = f;
         }
     }
     return VB_OK;
@@ -6861,8 +6839,8 @@ VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double targe
         w.step = log(2.0);
     }
     st = vb__target_first(&c, x0, x_max, &w);
-    if (st == VB_OK) st = vb__target_walk_up(&c, x_max, &w);
-    if (st == VB_OK) st = vb__target_walk_down(&c, x_min, &w);
+    if (st == VB_OK) st = vb__target_walk_to(&c, 1, x_max, &w);
+    if (st == VB_OK) st = vb__target_walk_to(&c, 0, x_min, &w);
     if (st == VB_OK) st = vb__target_walk_edge(&c, &w);
     if (st != VB_OK) goto fail;
     if (w.phase == VB__WALK_OUT_OF_REACH) {
