@@ -4186,11 +4186,7 @@ typedef struct vb__solver {
     int inner_status;
     int inner_overheats; /* the last inner failure: no sign change, the hottest shot still over-supplied */
     double fail_z;
-    double inner_ftol;  /* Brent's |residual| target, inner loop */
-    double inner_xtol;  /* Brent's bracket width in ln T0, inner loop (a jump shows as |residual| > ftol there) */
-    double outer_ftol;  /* Brent's |ln(N/N_target)| target, outer loop */
-    double accept_flux; /* an inner root needs |J_top/J0| below this (else it is a collapse jump) */
-    int retry_cold;     /* retry a failed warm inner solve from cold (the cheap coarse phase only) */
+    const struct vb__phase *ph; /* the running phase's settings (vb__phase_enter), NULL between phases */
     double N_max_seen;  /* the most grains of any bed the outer loop solved (to classify too_dense) */
     double outer_a, outer_b; /* the outer root's final bracket in eta0 (a jump in N shows as a tight one) */
     /* the latest outer evaluation with N below the target [0] and above it [1] (Brent's final bracket ends
@@ -4201,11 +4197,70 @@ typedef struct vb__solver {
        search fails (eta0 = 0: none yet) */
     double best_eta0, best_T0, best_N;
     double first_eta0, first_T0, first_N; /* and the one with the fewest grains */
-    long shot_budget;   /* a phase's own cap on n_shots (0: none): the coarse search hands over to curve following */
+    long shot_budget;   /* the running phase's cap on n_shots (0: none), from its allowance */
     long max_shots, max_rhs; /* this solve's caps: VB_MAX_SHOTS and VB_MAX_RHS, or what a target search has left */
-    int polish_strict;  /* the polish gives up at the first sign of a poor start (a guess with a fallback) */
     double z_watch;     /* z_m* of the last shot that reached the top: the next shot notes its state there */
 } vb__solver;
+
+/* What a phase of the solver may set, as one value: the nested searches' tolerances and the polish's
+   temper. A strategy describes its phase and runs it (vb__phase_enter / _leave); nothing else changes the
+   solver's settings, and the model is never copied to change a tolerance. */
+typedef struct vb__phase {
+    double rtol;        /* the inner search's shots' tolerance (the bed's rtol, or a coarse 1e-3) */
+    double inner_ftol;  /* Brent's |residual| target, inner loop */
+    double inner_xtol;  /* Brent's bracket width in ln T0, inner loop (a jump shows as |residual| > ftol there) */
+    double outer_ftol;  /* Brent's |ln(N/N_target)| target, outer loop */
+    double accept_flux; /* an inner root needs |J_top/J0| below this (else it is a collapse jump) */
+    int retry_cold;     /* retry a failed warm inner solve from cold */
+    int strict;         /* the polish gives up at the first sign of a poor start (a guess with a fallback) */
+    long shots;         /* shots the phase may take (0: no cap of its own) */
+} vb__phase;
+
+/* The nested search at the bed's own tolerance (the safety net's settings). */
+static vb__phase vb__phase_full(double rtol)
+{
+    vb__phase ph;
+    ph.rtol = rtol;
+    ph.inner_ftol = 1e-3 * rtol;
+    ph.inner_xtol = 1e-14 > 1e-2 * rtol ? 1e-14 : 1e-2 * rtol; /* ends a jump sooner; a continuous root stops on ftol */
+    ph.outer_ftol = 1e-2 * rtol;
+    ph.accept_flux = rtol > 1e-10 ? rtol : 1e-10;
+    ph.retry_cold = 0;
+    ph.strict = 0;
+    ph.shots = 0;
+    return ph;
+}
+
+/* The cheap nested search that puts Newton in its basin: shots at 1e-3 (or the bed's looser rtol), loose
+   root tolerances, a failed warm inner bracket retried cold; `shots` its allowance. */
+static vb__phase vb__phase_coarse(double rtol, long shots)
+{
+    vb__phase ph;
+    ph.rtol = rtol > 1e-3 ? rtol : 1e-3;
+    ph.inner_ftol = 1e-2;
+    ph.inner_xtol = 1e-4;
+    ph.outer_ftol = 3e-3;
+    ph.accept_flux = 5e-2;
+    ph.retry_cold = 1;
+    ph.strict = 0;
+    ph.shots = shots;
+    return ph;
+}
+
+/* Run phase ph from here on (its allowance counted from now); returns the phase it replaces. */
+static const vb__phase *vb__phase_enter(vb__solver *S, const vb__phase *ph)
+{
+    const vb__phase *prev = S->ph;
+    S->ph = ph;
+    S->shot_budget = ph->shots > 0 ? S->work.n_shots + ph->shots : 0;
+    return prev;
+}
+
+static void vb__phase_leave(vb__solver *S, const vb__phase *prev)
+{
+    S->ph = prev;
+    S->shot_budget = 0;
+}
 
 /* G(theta) = I_e*(theta, 1) of Warr-Huntley, in ln theta, for Brent. */
 static double vb__wh_G_ln(void *user, double lt, int *fail)
@@ -4307,7 +4362,7 @@ static double vb__inner_residual(void *user, double x, int *fail)
         *fail = VB_ERR_WORK_LIMIT;
         return 0.0;
     }
-    vb__solver_shot(S, S->m->p.rtol, S->eta0, exp(x), &S->shot, NULL);
+    vb__solver_shot(S, S->ph->rtol, S->eta0, exp(x), &S->shot, NULL);
     if (S->shot.outcome == VB_SHOT_REACHED_TOP) return S->shot.J_end / (2.0 * S->shot.J0 - S->shot.J_end);
     if (!vb__finite(S->shot.residual)) *fail = S->shot.status != VB_OK ? S->shot.status : VB_ERR_NONFINITE;
     return S->shot.residual;
@@ -4374,7 +4429,7 @@ static int vb__solve_inner_from(vb__solver *S)
         x0 = log(T);
     }
     x0 = vb__max(vb__min(x0, xmax), xmin);
-    st = vb__bracket(vb__inner_residual, S, x0, S->T_guess > 0.0 ? 0.05 : 0.2, xmin, xmax, 0, S->inner_ftol, &a, &fa,
+    st = vb__bracket(vb__inner_residual, S, x0, S->T_guess > 0.0 ? 0.05 : 0.2, xmin, xmax, 0, S->ph->inner_ftol, &a, &fa,
                      &b, &fb);
     /* no sign change up to the hottest T0* the input allows (no T_crit): the base gives more than the bed
        can lose at any temperature */
@@ -4384,14 +4439,14 @@ static int vb__solve_inner_from(vb__solver *S)
     if (a == b) {
         rt.x = a;
     } else {
-        st = vb_brent(vb__inner_residual, S, a, b, &fa, &fb, S->inner_xtol, S->inner_ftol, 200, &rt);
+        st = vb_brent(vb__inner_residual, S, a, b, &fa, &fb, S->ph->inner_xtol, S->ph->inner_ftol, 200, &rt);
         if (st != VB_OK) return st;
     }
     if (S->shot.T0 != exp(rt.x)) {
-        vb__solver_shot(S, m->p.rtol, S->eta0, exp(rt.x), &S->shot, NULL);
+        vb__solver_shot(S, S->ph->rtol, S->eta0, exp(rt.x), &S->shot, NULL);
     }
     /* accept only a continuous root: the shot reached the top and its flux residual is small */
-    if (S->shot.outcome != VB_SHOT_REACHED_TOP || !(fabs(S->shot.J_end / S->shot.J0) <= S->accept_flux)) {
+    if (S->shot.outcome != VB_SHOT_REACHED_TOP || !(fabs(S->shot.J_end / S->shot.J0) <= S->ph->accept_flux)) {
         S->fail_z = S->shot.z_end;
         return VB_ERR_NO_CONVERGENCE;
     }
@@ -4406,7 +4461,7 @@ static int vb__solve_inner_from(vb__solver *S)
 static int vb__solve_inner(vb__solver *S)
 {
     int st = vb__solve_inner_from(S);
-    if (st != VB_OK && S->T_guess > 0.0 && S->retry_cold) {
+    if (st != VB_OK && S->T_guess > 0.0 && S->ph->retry_cold) {
         double keep = S->T_guess;
         S->T_guess = 0.0;
         st = vb__solve_inner_from(S);
@@ -4476,7 +4531,7 @@ static int vb__outer_bracket(vb__solver *S, double x, double xmax, double *a, do
         }
         x *= 0.5;
     }
-    if (fabs(fx) <= S->outer_ftol) {
+    if (fabs(fx) <= S->ph->outer_ftol) {
         *a = *b = x;
         *fa = *fb = fx;
         return VB_OK;
@@ -4487,7 +4542,7 @@ static int vb__outer_bracket(vb__solver *S, double x, double xmax, double *a, do
             fail = 0;
             fn = vb__outer_residual(S, xn, &fail);
             if (fail) return fail;
-            if (fabs(fn) <= S->outer_ftol) {
+            if (fabs(fn) <= S->ph->outer_ftol) {
                 *a = *b = xn;
                 *fa = *fb = fn;
                 return VB_OK;
@@ -4512,7 +4567,7 @@ static int vb__outer_bracket(vb__solver *S, double x, double xmax, double *a, do
             /* no inner root at xn: bisect for the edge of the region that has one */
             double good = x, fgood = fx, bad = xn;
             /* to a tenth of the outer tolerance: the coarse phase only needs to know the edge is there */
-            for (k = 0; k < 60 && bad - good > vb__max(1e-9, 0.1 * S->outer_ftol) * bad; ++k) {
+            for (k = 0; k < 60 && bad - good > vb__max(1e-9, 0.1 * S->ph->outer_ftol) * bad; ++k) {
                 double mid = 0.5 * (good + bad), fm;
                 fail = 0;
                 fm = vb__outer_residual(S, mid, &fail);
@@ -4531,7 +4586,7 @@ static int vb__outer_bracket(vb__solver *S, double x, double xmax, double *a, do
             return VB_ERR_TOO_DENSE;
         }
         if (fail) return fail;
-        if (fabs(fn) <= S->outer_ftol) {
+        if (fabs(fn) <= S->ph->outer_ftol) {
             *a = *b = xn;
             *fa = *fb = fn;
             return VB_OK;
@@ -4547,7 +4602,7 @@ static int vb__outer_bracket(vb__solver *S, double x, double xmax, double *a, do
             fail = 0;
             f1 = vb__outer_residual(S, c1, &fail);
             if (!fail) f2 = vb__outer_residual(S, c2, &fail); else f2 = 0.0;
-            for (k = 0; k < 60 && !fail && hi - lo > vb__max(1e-7, 0.1 * S->outer_ftol) * hi; ++k) {
+            for (k = 0; k < 60 && !fail && hi - lo > vb__max(1e-7, 0.1 * S->ph->outer_ftol) * hi; ++k) {
                 if (f1 >= 0.0 || f2 >= 0.0) break;
                 if (f1 > f2) { hi = c2; c2 = c1; f2 = f1; c1 = hi - gr * (hi - lo); f1 = vb__outer_residual(S, c1, &fail); }
                 else { lo = c1; c1 = c2; f1 = f2; c2 = lo + gr * (hi - lo); f2 = vb__outer_residual(S, c2, &fail); }
@@ -4589,7 +4644,7 @@ static int vb__nested(vb__solver *S, int *second)
     S->T_guess = 0.0;
     st = vb__outer_bracket(S, eta_guess, eta_hi, &a, &fa, &b, &fb, second);
     if (st == VB_OK && a == b) rt.x = rt.a = rt.b = a;
-    else if (st == VB_OK) st = vb_brent(vb__outer_residual, S, a, b, &fa, &fb, 1e-15, S->outer_ftol, 200, &rt);
+    else if (st == VB_OK) st = vb_brent(vb__outer_residual, S, a, b, &fa, &fb, 1e-15, S->ph->outer_ftol, 200, &rt);
     if (st == VB_OK) {
         S->outer_a = vb__min(rt.a, rt.b);
         S->outer_b = vb__max(rt.a, rt.b);
@@ -4671,14 +4726,14 @@ static int vb__polish_start(vb__solver *S, double eta0, double T0, const vb_shot
     /* a guess in a narrow band of T0* (a dense solution near eta = 1/4) can collapse at a coarse tolerance
        and reach the top at a finer one: then the whole polish runs finer */
     if (st != VB_OK && sh->outcome != VB_SHOT_REACHED_TOP && sh->outcome != VB_SHOT_FAILED && *tol0 > 1e-6 &&
-        !S->polish_strict) {
+        !(S->ph && S->ph->strict)) {
         double keep = *tol0;
         *tol0 = vb__max(S->m->p.rtol, 1e-6);
         st = vb__polish_eval(S, x, *tol0, F, sh, NULL);
         if (st != VB_OK) *tol0 = keep; /* just too cold: warmed up below at the cheap tolerance */
     }
     for (k = 0; st != VB_OK && sh->outcome != VB_SHOT_REACHED_TOP && sh->outcome != VB_SHOT_FAILED &&
-                k < (S->polish_strict ? 3 : 6);
+                k < (S->ph && S->ph->strict ? 3 : 6);
          ++k) {
         /* a guess from a weaker-driven neighbour is too cold and collapses: warm it up (growing steps) */
         x[1] += 0.05 * (1 << k);
@@ -4851,13 +4906,13 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
             xn[1] = x[1] + dx[1];
             st = vb__polish_eval(S, xn, tol, Fn, &sh, tol == rtol ? prof : NULL);
             if (st == VB_OK) break;
-            if (tries >= (S->polish_strict ? 1 : 6)) return st;
+            if (tries >= (S->ph && S->ph->strict ? 1 : 6)) return st;
             dx[0] *= 0.5; /* collapsed or out of range: a shorter step */
             dx[1] *= 0.5;
         }
         out->iterations = k + 1;
         grew = vb__maxabs2(Fn) < f ? 0 : grew + 1;
-        if (S->polish_strict && grew >= 2) return VB_ERR_NO_CONVERGENCE; /* twice no progress: a poor start */
+        if (S->ph && S->ph->strict && grew >= 2) return VB_ERR_NO_CONVERGENCE; /* twice no progress: a poor start */
         if (tol == rtol && fabs(sh.J_end / sh.J0) <= rtol && fabs(Fn[1]) <= rtol) {
             double rem[2], last = vb__maxabs2(dx);
             rem[0] = (-Fn[0] * Jm[1][1] + Fn[1] * Jm[0][1]) / det;
@@ -5081,7 +5136,9 @@ static int vb__knudsen_gap(vb__solver *S, double lo, double hi, double margin)
     const vb_model *m = S->m;
     double Nside[2];
     int regime[2];
-    int side, keep_retry = S->retry_cold, k, found = 0;
+    vb__phase retry = *S->ph; /* the search's phase, a failed warm inner solve retried cold */
+    const vb__phase *prev;
+    int side, k, found = 0;
     if (m->p.top == VB_TOP_HYDRO || !(lo > 0.0) || !(hi >= lo) || hi > 1.01 * lo) return 0; /* not a jump */
     /* first what the outer search itself saw at the bracket's ends (two inner branches can overlap in eta0,
        and a new inner solve there may pick either); then, failing that, fresh inner solves beside them */
@@ -5095,17 +5152,20 @@ static int vb__knudsen_gap(vb__solver *S, double lo, double hi, double margin)
     if (found == 3 && regime[0] != regime[1])
         return vb__min(Nside[0], Nside[1]) * (1.0 + margin) < m->p.N &&
                m->p.N * (1.0 + margin) < vb__max(Nside[0], Nside[1]);
+    retry.retry_cold = 1;
+    retry.shots = 0;
+    prev = S->ph;
+    S->ph = &retry; /* (within the running phase: its shot allowance stands) */
     for (side = 0; side < 2; ++side) {
         S->eta0 = side == 0 ? lo * (1.0 - 1e-6) : hi * (1.0 + 1e-6);
-        S->retry_cold = 1;
         if (vb__solve_inner(S) != VB_OK) {
-            S->retry_cold = keep_retry;
+            S->ph = prev;
             return 0;
         }
         Nside[side] = vb__shot_N(m, &S->root_shot);
         regime[side] = vb__knudsen_regime(&S->root_shot);
     }
-    S->retry_cold = keep_retry;
+    S->ph = prev;
     if (regime[0] == regime[1]) return 0; /* a jump of another kind (a collapse) */
     return vb__min(Nside[0], Nside[1]) * (1.0 + margin) < m->p.N && m->p.N * (1.0 + margin) < vb__max(Nside[0], Nside[1]);
 }
@@ -5793,12 +5853,14 @@ static int vb__strategy_guess(vb__drive *D)
     vb__solver *S = &D->S;
     double eta0, T0;
     int st;
+    vb__phase ph = vb__phase_full(D->m.p.rtol);
+    const vb__phase *prev;
     if (D->m.p.top != VB_TOP_HYDRO || !vb__atmosphere_guess(S, &eta0, &T0)) return VB_ERR_NO_CONVERGENCE;
-    S->shot_budget = S->work.n_shots + VB__GUESS_SHOTS;
-    S->polish_strict = 1;
+    ph.strict = 1;
+    ph.shots = VB__GUESS_SHOTS;
+    prev = vb__phase_enter(S, &ph);
     st = vb__polish(S, eta0, T0, NULL, NULL, 0.0, 0, D->prof, &D->sol);
-    S->polish_strict = 0;
-    S->shot_budget = 0;
+    vb__phase_leave(S, prev);
     if (st == VB_ERR_WORK_LIMIT && !vb__out_of_work(S)) st = VB_ERR_NO_CONVERGENCE; /* its own budget */
     if (st == VB_OK && !vb__holds_N(&D->m, &D->sol.fin)) st = VB_ERR_NO_CONVERGENCE;
     D->polished = st == VB_OK;
@@ -5813,22 +5875,15 @@ static int vb__strategy_guess(vb__drive *D)
 static int vb__strategy_coarse(vb__drive *D, double *jump_eta0, double *jump_T0)
 {
     vb__solver *S = &D->S;
-    vb_model mc = D->m;
+    const vb__phase ph = vb__phase_coarse(D->m.p.rtol, VB__COARSE_SHOTS); /* ordinary beds take 10-50 shots:
+                                                                           beyond, following is cheaper */
+    const vb__phase *prev;
     int st, second = 0;
     *jump_eta0 = *jump_T0 = 0.0;
     if (!(D->m.p.rtol < 1e-3)) return VB_ERR_NO_CONVERGENCE; /* already that coarse: the full search does it */
-    mc.p.rtol = 1e-3;
-    S->m = &mc;
-    S->inner_ftol = 1e-2;
-    S->inner_xtol = 1e-4;
-    S->retry_cold = 1;
-    S->outer_ftol = 3e-3;
-    S->accept_flux = 5e-2;
-    S->shot_budget = S->work.n_shots + VB__COARSE_SHOTS; /* ordinary beds take 10-50: beyond, following is cheaper */
+    prev = vb__phase_enter(S, &ph);
     st = vb__nested(S, &second);
-    S->shot_budget = 0;
-    S->m = &D->m;
-    S->retry_cold = 0;
+    vb__phase_leave(S, prev);
     if (st == VB_ERR_WORK_LIMIT && !vb__out_of_work(S)) st = VB_ERR_NO_CONVERGENCE; /* its own budget */
     if (st == VB_OK && fabs(log(vb__shot_N(&D->m, &S->root_shot) / D->m.p.N)) > 1e-2) {
         *jump_eta0 = S->root_shot.eta0;
@@ -5874,19 +5929,13 @@ static int vb__strategy_other(vb__drive *D, vb_profile *prof, vb__polish_out *ou
 static int vb__inner_point(vb__drive *D, double eta0, double *T0)
 {
     vb__solver *S = &D->S;
-    vb_model mc = D->m;
+    const vb__phase ph = vb__phase_coarse(D->m.p.rtol, 0);
+    const vb__phase *prev = vb__phase_enter(S, &ph);
     int st;
-    mc.p.rtol = vb__max(D->m.p.rtol, 1e-3);
-    S->m = &mc;
-    S->inner_ftol = 1e-2;
-    S->inner_xtol = 1e-4;
-    S->accept_flux = 5e-2;
-    S->retry_cold = 1;
     S->eta0 = eta0;
     S->T_guess = 0.0;
     st = vb__solve_inner(S);
-    S->m = &D->m;
-    S->retry_cold = 0;
+    vb__phase_leave(S, prev);
     *T0 = S->root_shot.T0;
     return st;
 }
@@ -6123,12 +6172,9 @@ static int vb__strategy_nested(vb__drive *D, double jump_eta0, double jump_T0)
 {
     vb__solver *S = &D->S;
     const vb_model *m = &D->m;
+    const vb__phase ph = vb__phase_full(m->p.rtol);
+    const vb__phase *prev = vb__phase_enter(S, &ph);
     int st, second = 0;
-    S->m = m;
-    S->inner_ftol = 1e-3 * m->p.rtol;
-    S->inner_xtol = vb__max(1e-14, 1e-2 * m->p.rtol); /* ends a jump sooner; a continuous root stops on ftol */
-    S->outer_ftol = 1e-2 * m->p.rtol;
-    S->accept_flux = vb__max(m->p.rtol, 1e-10);
     st = vb__nested(S, &second);
     D->polished = 0;
     if (st == VB_OK) {
@@ -6144,6 +6190,7 @@ static int vb__strategy_nested(vb__drive *D, double jump_eta0, double jump_T0)
         if (vb__polish(S, jump_eta0, jump_T0, NULL, NULL, 0.0, 0, D->prof, &pj) == VB_OK) {
             D->sol = pj;
             D->polished = 1;
+            vb__phase_leave(S, prev);
             return VB_OK;
         }
     }
@@ -6151,6 +6198,7 @@ static int vb__strategy_nested(vb__drive *D, double jump_eta0, double jump_T0)
         st = VB_ERR_NO_CONVERGENCE; /* the outer root must be a root, not a jump in N(eta0) */
         if (vb__knudsen_gap(S, S->outer_a, S->outer_b, 0.0)) st = VB_ERR_KNUDSEN_GAP;
     }
+    vb__phase_leave(S, prev);
     return st;
 }
 
