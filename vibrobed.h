@@ -46,8 +46,9 @@
                                       (VB__INPUT_IMPL)
        Brent, the integrators         vb_brent; vb_dopri5, vb_dop853 with dense output and events
        the model, profiles            vb__rhs_flux, vb_base_gradient, vb__dissipation; vb_profile_*
-       shooting                       vb_shoot: events (collapse, Knudsen, the open cell's hand-over), the
-                                      dilute tail (vb__open_tail), the Knudsen tail (vb__knudsen_tail), a lid
+       the top                        what lies above a shot: the open cell's dilute tail (vb__open_tail),
+                                      the Knudsen tail (vb__knudsen_tail, under a lid too), the atmosphere
+       shooting                       vb_shoot: events (collapse, Knudsen, the open cell's hand-over), a lid
        the solver                     nested shooting (inner T0*, outer eta0), vb__polish (Newton with
                                       Broyden), curve following and the capacity tracer (vb__follow, the fold),
                                       the strategies (warm, guess, coarse, climb, nested, branch, isothermal),
@@ -3723,17 +3724,28 @@ static double vb__pressure(const vb_model *m, double eta, double T)
     return eta * T * vb__compressibility(m->p.eos, eta);
 }
 
+/* ------------------------------------------------------------------------------------------------
+   The top: what lies above a shot's integration. An open cell's dilute tail (vb__open_tail: the share of
+   the weight where it takes over, its slope, mass, moments and loss), a Knudsen top's collisionless tail
+   (vb__knudsen_tail, also under a lid), the whole bed as an atmosphere. A lid's own loss is vb_lid_loss;
+   what the solver makes of the top (the truncation estimate, the open cell's limit) is vb__assess_top,
+   after the solver's core, since it shoots.
+   ------------------------------------------------------------------------------------------------ */
 /* The share of the weight above an open cell's shot where the analytic tail takes over. The tail's own
    error in z_m*, T_m* is about w^2/2 relative (measured on Brey and Jenkins beds), so this keeps it below
    a tenth of the tolerance; 1e-3 at most, since a coarse shot must still see the bed's shape. */
 static double vb__tail_weight(double rtol) { return vb__min(1e-3, sqrt(0.2 * rtol)); }
 
-/* The slope T*' that the dilute, zero-flux top of an open cell tends to: J* = 0 with eta -> 0 gives
-   (kappa* - mu*) T*' = mu* for Brey (3.5), 0 for the laws without a density-gradient term (whose kappa*, mu*
-   are 0 in vb_model: the quotient would be 0/0). */
+/* The slope T*' that the dilute, zero-flux top of an open cell tends to: J* = 0 with eta -> 0 in the
+   unified flux form gives k(0) T*' = mu psi(0), i.e. (kappa* - mu*) T*' = mu* for Brey (3.5); 0 for a law
+   without a density-gradient term (mu = 0; its k(0) may vanish too: Jenkins'). */
 static double vb__tail_slope_limit(const vb_model *m)
 {
-    return m->mu_star > 0.0 ? m->mu_star / (m->kappa_star - m->mu_star) : 0.0;
+    vb_eos_terms et = vb__eos_terms(m->p.eos, 0.0);
+    double k, dk;
+    if (!(m->mu_star > 0.0)) return 0.0;
+    vb__conductivity(m->p.flux, m->kappa_star, m->mu_star, &et, 0.0, &k, &dk);
+    return m->mu_star * et.psi / k;
 }
 
 typedef struct vb__dilute_tail {
@@ -3771,17 +3783,6 @@ static double vb__tail_sigma(const vb_model *m, const double *y)
     return vb__compressibility(m->p.eos, y[VB_ETA]) * y[VB_DT];
 }
 
-typedef struct vb__shot_ctx {
-    const vb_model *m;
-    double T_floor;
-    double p_floor;   /* open cell: p* where the analytic tail takes over */
-    int ev_knudsen;   /* index of the Knudsen event, -1 without */
-    int ev_tail;      /* index of the open cell's tail event, -1 without */
-    vb_profile *prof;
-    double eta_max;   /* the events see every accepted step: they keep the densest eta met */
-    vb_shot *out;     /* where the step callback notes what the shot passes (kn_z, watch_z) */
-} vb__shot_ctx;
-
 /* The Knudsen criterion of section 5: eta_v = sqrt(pi)/(24 T*) (5.1) or eta_r = sqrt(pi)/(24 R*) (5.2). */
 static double vb__knudsen_eta(const vb_model *m, double T)
 {
@@ -3797,6 +3798,83 @@ static double vb__tail_wall_loss(const vb_model *m, double eta_c, double T_c, do
     double chi_int = T_c * (0.5 * (eta_c - eta_end) - 0.125 * (log1p(-4.0 * eta_c) - log1p(-4.0 * eta_end)));
     return 2.0 / m->p.R * 3.0 * (1.0 - m->p.e_w * m->p.e_w) * T_c * sqrt(T_c) / (2.0 * VB__PI * sqrt(2.0 * VB__PI)) * chi_int;
 }
+
+/* Record an analytic tail above z_c, up to tail_end, in the profile. */
+static void vb__profile_set_tail(vb_profile *prof, double z_c, double eta_c, double T_c, double slope, double tail_end)
+{
+    if (!prof) return;
+    prof->has_tail = 1;
+    prof->z_c = z_c;
+    prof->eta_c = eta_c;
+    prof->T_c = T_c;
+    prof->tail_slope = slope;
+    prof->tail_end = tail_end;
+}
+
+/* The Knudsen top's isothermal tail from (z_c, eta_c, T_c): its moments added to y_end, its wall loss taken
+   from J_end, recorded in the profile. Under a lid at z_top the collisionless gas stops there (a Maxwellian
+   atmosphere truncated: specular reflection leaves it unchanged, and a dissipating lid takes vb_lid_loss of
+   the gas at the lid, as the hydrodynamic top does); without one it runs to infinity. With L = (H - z_c)/T_c:
+   integral eta dz = eta_c T_c (1 - e^-L), integral eta z dz = eta_c T_c [z_c (1 - e^-L) + T_c (1 - (1 + L) e^-L)]. */
+static void vb__knudsen_tail(const vb_model *m, double z_c, double eta_c, double T_c, vb_shot *out, vb_profile *prof)
+{
+    int lid = m->p.lid && m->p.z_top > 0.0;
+    double L = lid ? vb__max(0.0, (m->p.z_top - z_c) / T_c) : HUGE_VAL, eL = lid ? exp(-L) : 0.0;
+    double in = lid ? -expm1(-L) : 1.0, first = lid ? 1.0 - (1.0 + L) * eL : 1.0, mass = eta_c * T_c * in;
+    double eta_end = eta_c * eL;
+    out->has_zc = 1;
+    out->zc = z_c;
+    out->eta_c = eta_c;
+    out->T_c = T_c;
+    out->y_end[VB_M0] += mass;
+    out->y_end[VB_M1] += eta_c * T_c * (z_c * in + T_c * first);
+    out->y_end[VB_M2] += mass * T_c;
+    out->J_end -= vb__tail_wall_loss(m, eta_c, T_c, eta_end);
+    if (lid) {
+        out->top_weight = vb__pressure(m, eta_end, T_c) / vb__pressure(m, out->eta0, out->T0);
+        if (m->lid_dissipates) {
+            out->lid_loss = vb_lid_loss(eta_end, T_c, m->p.e_lid);
+            out->J_end -= out->lid_loss;
+        }
+    }
+    vb__profile_set_tail(prof, z_c, eta_c, T_c, 0.0, lid ? m->p.z_top : HUGE_VAL);
+}
+
+/* The whole bed in the Knudsen regime (eta0 below the criterion): an isothermal atmosphere fed by the base. */
+static int vb__shoot_all_knudsen(const vb_model *m, const double *y, vb_shot *out, vb_profile *prof)
+{
+    double eta0 = y[VB_ETA], T0 = y[VB_T];
+    out->eta_max = eta0;
+    out->z_end = 0.0;
+    out->dT0 = 0.0; /* isothermal from the base up */
+    memcpy(out->y_end, y, sizeof out->y_end);
+    out->y_end[VB_M0] = out->y_end[VB_M1] = out->y_end[VB_M2] = 0.0;
+    out->J_end = out->J0;
+    if (prof) {
+        prof->count = prof->needed = 0;
+        prof->z_top = 0.0;
+    }
+    vb__knudsen_tail(m, 0.0, eta0, T0, out, prof);
+    if (prof) prof->valid = 1;
+    out->outcome = VB_SHOT_REACHED_TOP;
+    out->residual = out->J0 != 0.0 ? out->J_end / out->J0 : out->J_end; /* J0 = 0 only for the isothermal bed */
+    out->status = VB_OK;
+    return VB_OK;
+}
+
+/* ------------------------------------------------------------------------------------------------
+   Shooting, continued: the integration itself
+   ------------------------------------------------------------------------------------------------ */
+typedef struct vb__shot_ctx {
+    const vb_model *m;
+    double T_floor;
+    double p_floor;   /* open cell: p* where the analytic tail takes over */
+    int ev_knudsen;   /* index of the Knudsen event, -1 without */
+    int ev_tail;      /* index of the open cell's tail event, -1 without */
+    vb_profile *prof;
+    double eta_max;   /* the events see every accepted step: they keep the densest eta met */
+    vb_shot *out;     /* where the step callback notes what the shot passes (kn_z, watch_z) */
+} vb__shot_ctx;
 
 static int vb__shot_rhs(void *user, double z, const double *y, double *f)
 {
@@ -3865,69 +3943,6 @@ static int vb__shot_step(void *user, const vb_dense_step *s, int dim)
     return 0;
 }
 
-
-/* Record an analytic tail above z_c, up to tail_end, in the profile. */
-static void vb__profile_set_tail(vb_profile *prof, double z_c, double eta_c, double T_c, double slope, double tail_end)
-{
-    if (!prof) return;
-    prof->has_tail = 1;
-    prof->z_c = z_c;
-    prof->eta_c = eta_c;
-    prof->T_c = T_c;
-    prof->tail_slope = slope;
-    prof->tail_end = tail_end;
-}
-
-/* The Knudsen top's isothermal tail from (z_c, eta_c, T_c): its moments added to y_end, its wall loss taken
-   from J_end, recorded in the profile. Under a lid at z_top the collisionless gas stops there (a Maxwellian
-   atmosphere truncated: specular reflection leaves it unchanged, and a dissipating lid takes vb_lid_loss of
-   the gas at the lid, as the hydrodynamic top does); without one it runs to infinity. With L = (H - z_c)/T_c:
-   integral eta dz = eta_c T_c (1 - e^-L), integral eta z dz = eta_c T_c [z_c (1 - e^-L) + T_c (1 - (1 + L) e^-L)]. */
-static void vb__knudsen_tail(const vb_model *m, double z_c, double eta_c, double T_c, vb_shot *out, vb_profile *prof)
-{
-    int lid = m->p.lid && m->p.z_top > 0.0;
-    double L = lid ? vb__max(0.0, (m->p.z_top - z_c) / T_c) : HUGE_VAL, eL = lid ? exp(-L) : 0.0;
-    double in = lid ? -expm1(-L) : 1.0, first = lid ? 1.0 - (1.0 + L) * eL : 1.0, mass = eta_c * T_c * in;
-    double eta_end = eta_c * eL;
-    out->has_zc = 1;
-    out->zc = z_c;
-    out->eta_c = eta_c;
-    out->T_c = T_c;
-    out->y_end[VB_M0] += mass;
-    out->y_end[VB_M1] += eta_c * T_c * (z_c * in + T_c * first);
-    out->y_end[VB_M2] += mass * T_c;
-    out->J_end -= vb__tail_wall_loss(m, eta_c, T_c, eta_end);
-    if (lid) {
-        out->top_weight = vb__pressure(m, eta_end, T_c) / vb__pressure(m, out->eta0, out->T0);
-        if (m->lid_dissipates) {
-            out->lid_loss = vb_lid_loss(eta_end, T_c, m->p.e_lid);
-            out->J_end -= out->lid_loss;
-        }
-    }
-    vb__profile_set_tail(prof, z_c, eta_c, T_c, 0.0, lid ? m->p.z_top : HUGE_VAL);
-}
-
-/* The whole bed in the Knudsen regime (eta0 below the criterion): an isothermal atmosphere fed by the base. */
-static int vb__shoot_all_knudsen(const vb_model *m, const double *y, vb_shot *out, vb_profile *prof)
-{
-    double eta0 = y[VB_ETA], T0 = y[VB_T];
-    out->eta_max = eta0;
-    out->z_end = 0.0;
-    out->dT0 = 0.0; /* isothermal from the base up */
-    memcpy(out->y_end, y, sizeof out->y_end);
-    out->y_end[VB_M0] = out->y_end[VB_M1] = out->y_end[VB_M2] = 0.0;
-    out->J_end = out->J0;
-    if (prof) {
-        prof->count = prof->needed = 0;
-        prof->z_top = 0.0;
-    }
-    vb__knudsen_tail(m, 0.0, eta0, T0, out, prof);
-    if (prof) prof->valid = 1;
-    out->outcome = VB_SHOT_REACHED_TOP;
-    out->residual = out->J0 != 0.0 ? out->J_end / out->J0 : out->J_end; /* J0 = 0 only for the isothermal bed */
-    out->status = VB_OK;
-    return VB_OK;
-}
 
 /* What a completed integration's end means: a collapse, a Knudsen transition, an open cell's tail or the top. */
 static void vb__shot_finish(const vb_model *m, const vb__shot_ctx *ctx, int event, vb_shot *out, vb_profile *prof)
