@@ -228,7 +228,10 @@ static void fuzz_solve_params(reader *rd)
         double tol = fmax(p.rtol == 0.0 ? 1e-8 : p.rtol, 1e-10);
         CHECK(r.eta0 > 0.0 && r.eta0 < 0.25 && r.T0 > 0.0 && r.zm > 0.0 && r.Tm > 0.0, "eta0 %g T0 %g zm %g Tm %g",
               r.eta0, r.T0, r.zm, r.Tm);
-        if (!(p.e == 1.0 && p.e_w == 1.0)) /* the isothermal bed: J_top/J0 = 0/0 */
+        /* the isothermal beds, where nothing dissipates (e = e_w = 1, or a bed lighter than one hydrodynamic
+           layer under the vertical Knudsen top with elastic walls: an atmosphere at T_crit): J_top/J0 = 0/0 */
+        if (!(p.e == 1.0 && p.e_w == 1.0) &&
+            !(p.top == VB_TOP_KNUDSEN_V && !p.lid && p.e_w == 1.0 && p.N / (6.0 * p.R * p.R) < 1.7724538509055160 / 24.0)) /* sqrt(pi)/24 */
             CHECK(fabs(r.flux_residual) <= tol, "flux residual %g > %g", r.flux_residual, tol);
         CHECK(fabs(r.number_residual) <= tol, "number residual %g > %g", r.number_residual, tol);
         CHECK(fabs(r.N / p.N - 1.0) <= tol, "N %g vs %g", r.N, p.N);
