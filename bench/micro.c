@@ -16,7 +16,7 @@
 #define MICRO_PROFILE_NODES 20000 /* VB_MAX_STEPS, which the header defines only in its implementation part */
 
 typedef struct micro_data {
-    vb_model model[4];                       /* one per heat-flux law, default bed otherwise */
+    vb_model model[VB_FLUX_COUNT];           /* one per heat-flux law, default bed otherwise */
     double y[MICRO_NSTATE][VB_NSTATE];       /* states along the solution */
     double z[MICRO_NSTATE];
     vb_dense_step steps[MICRO_NSTATE];       /* dense-output steps along the solution */
@@ -160,7 +160,6 @@ void bench_micro(FILE *csv, int quick)
 {
     static micro_data d;
     static vb_profile_node nodes[MICRO_PROFILE_NODES];
-    static const char *const law_name[4] = {"rhs_brey", "rhs_jenkins", "rhs_fourier", "rhs_fourier_nog0"};
     static const char *const ie_name[3] = {"ie_warr_huntley", "ie_richman", "ie_kumaran"};
     int batches = quick ? 7 : 21, law, i, k;
     long ops, n_rhs = 0, n_steps;
@@ -181,7 +180,7 @@ void bench_micro(FILE *csv, int quick)
     d.eta0 = r.eta0;
     d.T0 = r.T0;
     d.dT0 = r.dT0;
-    for (law = 0; law < 4; ++law) {
+    for (law = 0; law < VB_FLUX_COUNT; ++law) {
         vb_params q = d.p;
         q.flux = (vb_flux_law)law;
         vb_model_init(&d.model[law], &q);
@@ -203,9 +202,13 @@ void bench_micro(FILE *csv, int quick)
     printf("\nMicrobenchmarks (default bed V* = 1.142, rtol 1e-8; median of %d batches of >= %.0f ms)\n", batches,
            MICRO_BATCH_S * 1e3);
     fprintf(csv, "name,unit,value,ops_per_batch,batches\n");
-    for (law = 0; law < 4; ++law) {
+    for (law = 0; law < VB_FLUX_COUNT; ++law) { /* rows rhs_<law>, the header's word with '-' as '_' */
+        char name[64], *c;
+        snprintf(name, sizeof name, "rhs_%s", vb_choice_name(VB_CHOICE_FLUX, law));
+        for (c = name; *c; ++c)
+            if (*c == '-') *c = '_';
         ns = micro_time(k_rhs, &d, law, batches, &ops);
-        micro_row(csv, law_name[law], "ns/eval", ns, ops, batches, "vb_rhs, 64 states along the profile");
+        micro_row(csv, name, "ns/eval", ns, ops, batches, "vb_rhs, 64 states along the profile");
     }
 
     /* Dormand-Prince steps: whole integrations, ns per accepted step */
