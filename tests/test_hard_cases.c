@@ -929,7 +929,7 @@ static void test_slow_newton_band(void **state)
    The edges of the domain: beds where 0.3.0 missed a solution, returned the denser one, or took long to
    refuse; capacities against bisection; extreme inputs get documented statuses.
    ------------------------------------------------------------------------------------------------ */
-/* The small Fourier cell of the audit: R* 10, e 0.9, e_w 0.7, e_b 0.95, V* 1.2 (capacity ~437.3). */
+/* The small Fourier cell: R* 10, e 0.9, e_w 0.7, e_b 0.95, V* 1.2 (capacity ~437.3). */
 static vb_params fourier_cell(double N)
 {
     vb_params p = vb_params_default();
