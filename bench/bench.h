@@ -46,5 +46,14 @@ void peer_solve(peer *P, double tol, bench_solve *out);
 /* One shot from (eta0, T0) at tolerance tol: returns 1 if it reached z_top; adds its accepted steps and RHS
    calls to *n_steps and *n_rhs. */
 int peer_shoot_once(peer *P, double tol, double eta0, double T0, long *n_steps, long *n_rhs);
+/* The same shot as residuals F = (J_top/(2 J0 - J_top), ln(N_model/N)) and its z_m*, T_m*; adds its RHS calls
+   to *n_rhs; returns 1 if it reached z_top (F[1], zm, Tm are NAN otherwise). */
+int peer_shot_F(peer *P, double tol, double eta0, double T0, double F[2], double *zm, double *Tm, long *n_rhs);
+const vb_model *peer_model(const peer *P);
+double peer_T_hi(const peer *P); /* just below the Warr-Huntley input's critical temperature */
+
+/* ---- the fair peer (bench/fair_peer.c): GSL on vibrobed's own shot system, Newton or hybridsj, timed
+   side by side with vb_solve at equal error ---- */
+void bench_fair(int quick);
 
 #endif

@@ -403,3 +403,20 @@ void peer_solve(peer *P, double tol, bench_solve *out)
     out->n_shots = P->n_shots;
     out->n_outer = P->n_outer;
 }
+
+/* ---- for the fair peer (bench/fair_peer.c): the same shot, as residuals of the two-unknown system ---- */
+int peer_shot_F(peer *P, double tol, double eta0, double T0, double F[2], double *zm, double *Tm, long *n_rhs)
+{
+    peer_shot sh;
+    P->tol = tol;
+    peer_shoot(P, eta0, T0, &sh);
+    *n_rhs += sh.n_rhs;
+    F[0] = sh.residual;
+    F[1] = sh.reached ? log(6.0 * P->m.p.R * P->m.p.R * sh.y[VB_M0] / P->m.p.N) : NAN;
+    *zm = sh.reached ? sh.y[VB_M1] / sh.y[VB_M0] : NAN;
+    *Tm = sh.reached ? sh.y[VB_M2] / sh.y[VB_M0] : NAN;
+    return sh.reached && sh.residual == sh.residual && F[1] == F[1];
+}
+
+const vb_model *peer_model(const peer *P) { return &P->m; }
+double peer_T_hi(const peer *P) { return P->T_hi; }

@@ -713,12 +713,13 @@ static void print_top(double min_total)
 int main(int argc, char **argv)
 {
     const char *dir = "build/bench";
-    int quick = 0, only_dop853 = 0, i;
+    int quick = 0, only_dop853 = 0, only_fair = 0, i;
     double t_start = bench_now(), min_total;
     FILE *f;
     for (i = 1; i < argc; ++i) {
         if (strcmp(argv[i], "--quick") == 0) quick = 1;
         else if (strcmp(argv[i], "--dop853") == 0) only_dop853 = 1; /* that section alone */
+        else if (strcmp(argv[i], "--fair") == 0) only_fair = 1;     /* the fair peer alone */
         else dir = argv[i];
     }
     min_total = quick ? 0.01 : 0.05;
@@ -727,6 +728,10 @@ int main(int argc, char **argv)
     machine_header();
     if (only_dop853) {
         bench_dop853(quick);
+        return 0;
+    }
+    if (only_fair) {
+        bench_fair(quick);
         return 0;
     }
 
@@ -746,6 +751,7 @@ int main(int argc, char **argv)
     f = open_csv(dir, "speedratio.csv");
     print_ratio(f);
     fclose(f);
+    bench_fair(quick);
     print_checks();
     print_sweep(quick);
     print_second(min_total);

@@ -4,7 +4,7 @@ BENCH_DIR  := $(BUILD)/bench
 BENCH_SRCS := $(wildcard bench/*.c)
 BENCH_LIBS := -lgsl -lgslcblas -lm
 
-.PHONY: bench bench-quick bench-figure
+.PHONY: bench bench-quick bench-figure bench-fair
 
 $(BENCH_DIR):
 	mkdir -p $(BENCH_DIR)
@@ -32,3 +32,9 @@ bench-quick:
 	@$(MAKE) --no-print-directory $(BENCH_DIR)/bench
 	./$(BENCH_DIR)/bench $(BENCH_DIR) --quick
 	@$(MAKE) --no-print-directory bench-figure
+
+# the fair peer alone (bench/fair_peer.c: GSL on vibrobed's own shot system, at equal error; a few seconds)
+bench-fair:
+	@sh bench/ensure-deps.sh "$(CC)"
+	@$(MAKE) --no-print-directory $(BENCH_DIR)/bench
+	./$(BENCH_DIR)/bench $(BENCH_DIR) --fair
