@@ -5806,7 +5806,7 @@ static int vb__strategy_warm(vb__drive *D)
    with bracket the loss bracket of (2.25) (vb__loss_bracket; d(eta Z)/d eta = 1/psi). The base must feed
    it: J0*(eta0, T) = D gives I_e*(T)/T^3 = 2 sqrt(2) I(eta0)/(eta0 chi(eta0)), one root in T. The mass above
    the base is p*(0) = eta0 T Z(eta0) exactly (any profile, open cell), so N = 6 R*^2 eta0 T Z(eta0) fixes
-   eta0. On the Table 1 beds this lands within 10-40 % of the solution, on its hot side (cheap shots). */
+   eta0. On the Table 1 beds this lands 5-7 % denser and 8 % colder than the solution (docs/solving.md). */
 static double vb__atmosphere_integral(const vb_model *m, double eta0)
 {
     /* Simpson on 16 panels: the guess needs a few per cent */
