@@ -41,7 +41,7 @@
 
 static double fmax2(const double F[2]) { return fabs(F[0]) > fabs(F[1]) ? fabs(F[0]) : fabs(F[1]); }
 
-/* ---- the atmosphere's guess, from the public API (vibrobed's vb__atmosphere_guess, mirrored) ---- */
+/* ---- the atmosphere's guess, from the public API (the isothermal-atmosphere start of docs/solving.md, rebuilt) ---- */
 static double fair_Z(vb_eos eos, double eta)
 {
     double om = 1.0 - eta;

@@ -15,16 +15,6 @@
 
 static const double PI = 3.14159265358979323846;
 
-/* ---- a small deterministic RNG (splitmix64), state owned by the caller ---- */
-static double rng_uniform(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    z ^= z >> 31;
-    return (double)(z >> 11) * (1.0 / 9007199254740992.0);
-}
-
 /* ==================================================================================================
    Event-driven simulation in units U = A0 omega = 1, omega = 1, A0 = 1. The grain starts level with the
    crest (x = 1) moving at -kappa when the base phase is phi0, uniform: uniform arrival times, so the
@@ -72,7 +62,7 @@ static double sim_mean(double kappa, double e, long n, uint64_t *seed, double *s
     long i;
     for (i = 0; i < n; ++i) {
         double vf = 0.0, d;
-        assert_int_equal(sim_one(kappa, e, 2.0 * PI * rng_uniform(seed), &vf), 0);
+        assert_int_equal(sim_one(kappa, e, 2.0 * PI * vb_test_splitmix(seed), &vf), 0);
         d = vf * vf - kappa * kappa;
         s += d;
         s2 += d * d;
@@ -155,8 +145,8 @@ static void test_scaling_wh(void **state)
     int i;
     (void)state;
     for (i = 0; i < 20000; ++i) {
-        double V = 0.05 * pow(400.0, rng_uniform(&seed)), th = 1e-8 * pow(1e12, rng_uniform(&seed)),
-               e = 0.05 + 0.95 * rng_uniform(&seed);
+        double V = 0.05 * pow(400.0, vb_test_splitmix(&seed)), th = 1e-8 * pow(1e12, vb_test_splitmix(&seed)),
+               e = 0.05 + 0.95 * vb_test_splitmix(&seed);
         double a = vb_ie_warr_huntley(th * V * V, V, e), b = V * V * V * V * vb_ie_warr_huntley(th, 1.0, e);
         double scale = 2.0 * (1.0 + e) * (1.0 + e) * th + 4.0 * (1.0 - e * e) * th * th;
         double r = fabs(a - b) / (V * V * V * V * fmax(fabs(b / (V * V * V * V)), 0.1 * scale));
@@ -190,13 +180,13 @@ static void test_wh_table(void **state)
         assert_int_equal(vb_ie_table_init(&t, VB_IE_WARR_HUNTLEY, e), VB_OK);
         assert_true(t.max_err <= 1e-9);
         for (i = 0; i < 100000; ++i) {
-            double th = VB_IE_TABLE_THETA_LO * pow(VB_IE_TABLE_THETA_HI / VB_IE_TABLE_THETA_LO, rng_uniform(&seed));
+            double th = VB_IE_TABLE_THETA_LO * pow(VB_IE_TABLE_THETA_HI / VB_IE_TABLE_THETA_LO, vb_test_splitmix(&seed));
             double r = err_metric(&t, th, vb_ie_warr_huntley(th, 1.0, e));
             if (!(r <= worst)) worst = r;
         }
         Tc = e < 1.0 ? vb_ie_table_critical_T(&t, 1.0) : 1e6;
         for (i = 0; i < 20000; ++i) {
-            double V = 0.05 * pow(400.0, rng_uniform(&seed)), T = Tc * V * V * pow(1e-9, rng_uniform(&seed));
+            double V = 0.05 * pow(400.0, vb_test_splitmix(&seed)), T = Tc * V * V * pow(1e-9, vb_test_splitmix(&seed));
             double ex = vb_ie_warr_huntley(T, V, e), tb = vb_ie_table_eval(&t, T, V);
             double sc = V * V * V * V * (2.0 * (1.0 + e) * (1.0 + e) * T / (V * V) + 4.0 * (1.0 - e * e) * T * T / (V * V * V * V));
             double r = fabs(tb - ex) / fmax(fabs(ex), 0.1 * sc);
@@ -243,7 +233,7 @@ static void test_sine_table(void **state)
         D[i] = vb__sine_D(x, e);
     }
     for (i = 0; i < 20000; ++i) {
-        double th = VB_IE_TABLE_THETA_LO * pow(VB_IE_TABLE_THETA_HI / VB_IE_TABLE_THETA_LO, rng_uniform(&seed));
+        double th = VB_IE_TABLE_THETA_LO * pow(VB_IE_TABLE_THETA_HI / VB_IE_TABLE_THETA_LO, vb_test_splitmix(&seed));
         double r = err_metric(&t, th, 4.0 * vb__sine_Ghat(&R, 0.5 * th, D));
         if (!(r <= worst)) worst = r;
     }

@@ -34,15 +34,6 @@ static void solve_case(kcase *c, vb_top top, double V, double N)
     if (st != VB_OK) fail_msg("%s V* = %g N = %g: %s", KNAME[top], V, N, vb_status_name(st));
 }
 
-static double splitmix_uniform(void *user) /* [0, 1) from splitmix64 */
-{
-    unsigned long long *st = (unsigned long long *)user, z = (*st += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    z ^= z >> 31;
-    return (double)(z >> 11) * (1.0 / 9007199254740992.0);
-}
-
 static double criterion(const vb_params *p, double T)
 {
     return SQRTPI / (24.0 * (p->top == VB_TOP_KNUDSEN_V ? T : p->R));
@@ -361,8 +352,8 @@ static void test_knudsen_under_lid(void **state)
         VB_ASSERT_CLOSE(med, -c.r.T0 * log1p(0.5 * expm1(-L)), 1e-12, 0, "median height of the truncated tail");
 #ifndef VB_NO_DEM
         {
-            unsigned long long seed = 7;
-            assert_int_equal(vb_dem_init(&c.prof, &c.p, 0.002, 9.81, 400, splitmix_uniform, &seed, xyz, vel, NULL), VB_OK);
+            uint64_t seed = 7;
+            assert_int_equal(vb_dem_init(&c.prof, &c.p, 0.002, 9.81, 400, vb_test_uniform01, &seed, xyz, vel, NULL), VB_OK);
             for (i = 0; i < 400; ++i) assert_true(xyz[3 * i + 2] <= (H + 0.5) * 0.002 + 1e-12); /* centres below the lid */
         }
 #endif

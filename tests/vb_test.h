@@ -9,6 +9,18 @@
 #include <math.h>
 #include <stdio.h>
 
+/* A small deterministic RNG (splitmix64, Steele, Lea & Flood 2014): uniform on [0, 1) from the caller's state
+   *s; vb_test_uniform01 is the same with the void * of vb_dem_init's callback. */
+static inline double vb_test_splitmix(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    z ^= z >> 31;
+    return (double)(z >> 11) * (1.0 / 9007199254740992.0);
+}
+static inline double vb_test_uniform01(void *s) { return vb_test_splitmix((uint64_t *)s); }
+
 /* |actual - expected| <= atol + rtol |expected|, actual finite; `why` states where the tolerance comes from. */
 #define VB_ASSERT_CLOSE(actual, expected, rtol, atol, why)                                                     \
     do {                                                                                                        \
