@@ -6506,15 +6506,40 @@ static int vb__fold_resolve(vb__drive *D, vb__curve *c, vb__follow_out *fo)
     return 0;
 }
 
+/* A fold can top a side branch rather than the bed's own: solutions whose densest layer hugs the singular
+   eta = 1/4 of chi (2.23), colder than the main branch at the same eta0 and reached from a start on them
+   (seen on a dense Fourier bed in a wide cell: a side branch folding at N 515.7 beside a main branch that
+   holds 563.3 grains). The inner root warmer than the fold's T0* at its eta0, if any: 1 when it holds more
+   grains than the fold (*T_other its T0*), so that the climb goes on from there. */
+static int vb__warmer_root(vb__drive *D, double eta0, double T0, double N_fold, double *T_other)
+{
+    vb__solver *S = &D->S;
+    const vb__phase ph = vb__phase_coarse(D->m.p.rtol, 0);
+    const vb__phase *prev = vb__phase_enter(S, &ph);
+    double N_other;
+    int st;
+    S->eta0 = eta0;
+    S->T_guess = 1.02 * T0; /* just above the fold: the main branch's fold root is found again below */
+    S->eta_guess_T = eta0;
+    st = vb__solve_inner_from(S);
+    vb__phase_leave(S, prev);
+    if (st != VB_OK) return 0;
+    *T_other = S->root_shot.T0;
+    N_other = vb__shot_N(&D->m, &S->root_shot);
+    return *T_other > 1.01 * T0 && N_other > N_fold * (1.0 + 1e-3);
+}
+
 /* The looser solution by construction: follow the curve from a point on its looser branch (det > 0) with
    fewer grains than the target up to the first crossing; or, if N turns first, the fold: too_dense, with
    the capacity. Starts tried in turn: the nested search's inner root nearest the target from below, its
-   one with the fewest grains, then ever more dilute inner roots (eta0 / 8 each). */
+   one with the fewest grains, then ever more dilute inner roots (eta0 / 8 each). A fold with a warmer inner
+   root holding more grains beside it (vb__warmer_root) tops a side branch: the climb goes on from that root,
+   and the refusal, if it comes, names the most any fold held. */
 static int vb__strategy_climb(vb__drive *D)
 {
     vb__solver *S = &D->S;
-    double starts[8][2];
-    int n = 0, k, st = VB_ERR_NO_CONVERGENCE;
+    double starts[8][2], side_N_max = 0.0, side_err = 0.0, side_eta0 = 0.0, side_T0 = 0.0;
+    int n = 0, k, st = VB_ERR_NO_CONVERGENCE, side = 0;
     if (D->m.p.top != VB_TOP_HYDRO || D->iso) return VB_ERR_NO_CONVERGENCE;
     if (S->best_eta0 > 0.0) { starts[n][0] = S->best_eta0; starts[n++][1] = S->best_T0; }
     if (S->first_eta0 > 0.0 && S->first_N < D->m.p.N && S->first_eta0 != S->best_eta0) {
@@ -6567,7 +6592,7 @@ static int vb__strategy_climb(vb__drive *D)
                 D->fold_T0 = exp(fo.x_max[1]);
                 D->have_fold = 1;
                 D->N_max_kind = VB_CAPACITY_FOLD;
-                return VB_ERR_TOO_DENSE;
+                goto refuse;
             }
             c.fine = 0;
         }
@@ -6596,7 +6621,7 @@ static int vb__strategy_climb(vb__drive *D)
             }
             D->have_fold = D->N_max > 0.0;
             D->N_max_kind = VB_CAPACITY_FOLD;
-            if (D->N_max + (how ? 0.0 : D->err_N_max) < D->m.p.N) return VB_ERR_TOO_DENSE;
+            if (D->N_max + (how ? 0.0 : D->err_N_max) < D->m.p.N) goto refuse;
             /* the fold holds N grains (or, only estimated, may): the target lies on the looser branch below it,
                between the path's last point under the target and the fold (within the path's 1e-5 of the top) */
             if (how && fo.fold_g[0] < 0.0) {
@@ -6619,6 +6644,32 @@ static int vb__strategy_climb(vb__drive *D)
                 break;
             }
         }
+        continue;
+    refuse:
+        if (side && side_N_max > D->N_max) { /* the side branch's fold held more: it is the most found */
+            D->N_max = side_N_max;
+            D->err_N_max = side_err;
+            D->fold_eta0 = side_eta0;
+            D->fold_T0 = side_T0;
+        }
+        {
+            double T_other;
+            if (k + 1 < 8 && vb__warmer_root(D, D->fold_eta0, D->fold_T0, D->N_max, &T_other)) {
+                side = 1;
+                side_N_max = D->N_max;
+                side_err = D->err_N_max;
+                side_eta0 = D->fold_eta0;
+                side_T0 = D->fold_T0;
+                D->have_fold = 0; /* the bed holds more than this fold: its capacity is not known yet */
+                starts[k + 1][0] = side_eta0;
+                starts[k + 1][1] = T_other;
+                n = k + 2;
+                st = VB_ERR_NO_CONVERGENCE;
+                continue;
+            }
+        }
+        if (vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
+        return VB_ERR_TOO_DENSE;
     }
     return st == VB_OK ? VB_ERR_NO_CONVERGENCE : st;
 }

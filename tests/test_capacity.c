@@ -219,6 +219,28 @@ static void test_no_refusal_next_to_dense_folds(void **state)
     if (st != VB_OK) assert_true(st == VB_ERR_NO_CONVERGENCE && r.N_max_kind == VB_CAPACITY_FOLD && r.N_max + r.err_N_max >= p.N);
 }
 
+/* A fold that tops a side branch is not the bed's capacity: a dense Fourier bed (Kumaran's input, a wide cell)
+   has, beside the main branch, colder solutions whose densest layer hugs eta = 1/4; they fold at N 515.73,
+   while the main branch holds up to 563.3065 (traced along it: solutions at 540, 560 and 563.2, checked by
+   the other formulation). A refusal from a start on the side branch used to name 515.73. The capacity's
+   tolerance: its own error bar (2.5e-4 here) and the 1e-6 of the traced value's last digit. */
+static void test_side_branch_fold_is_no_capacity(void **state)
+{
+    const bed b = {VB_FLUX_FOURIER, VB_INPUT_KUMARAN, 9.6152531048263299, 0.31357345148296034, 0.99333970816636585,
+                   0.64091539657435836, 0.43086791352805098, VB_ZTOP_OPEN, 563.2};
+    vb_params p = params_of(&b);
+    vb_result r;
+    (void)state;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+    assert_true(r.eta_max < 0.2499); /* the main branch, not the side one that hugs 1/4 */
+    check_other_formulation(&p, &r, "the main branch at N 563.2");
+    p.N = 563.36;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_ERR_TOO_DENSE);
+    assert_int_equal(r.N_max_kind, VB_CAPACITY_FOLD);
+    VB_ASSERT_CLOSE(r.N_max, 563.3065, 0, r.err_N_max + 1e-4, "the main branch's capacity");
+    assert_true(r.err_N_max < 0.01);
+}
+
 static void test_ripple_is_no_fold(void **state)
 {
     static const double asked[] = {412.19, 414.208962943, 420.0};
@@ -373,6 +395,7 @@ int main(void)
         cmocka_unit_test(test_cold_tops_solved),
         cmocka_unit_test(test_coherent_refusals),
         cmocka_unit_test(test_no_refusal_next_to_dense_folds),
+        cmocka_unit_test(test_side_branch_fold_is_no_capacity),
         cmocka_unit_test(test_ripple_is_no_fold),
         cmocka_unit_test(test_error_estimate_sensitive_root),
         cmocka_unit_test(test_error_estimate_near_capacity),
