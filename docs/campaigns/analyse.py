@@ -95,6 +95,8 @@ def errors(out):
         ib = t.index('branch')
         if len(set(t[ib + 1:ib + 5])) != 1:
             continue  # a different solution of the same bed: not an error
+        if int(d.get('refwarn', 0)) & 2:
+            continue  # the reference's open cell has no limit either (top_unconverged): it measures no true error
         for k, tag in enumerate(('1e-06', '1e-08', '1e-10')):
             if warn[k] & 2:
                 continue  # top_unconverged: the open cell has no limit

@@ -5,6 +5,8 @@
              solution's base state, z_m* and min T* / T0* on its profile (cold tops go to the independent check)
    capacity  dense beds of every law and input: the capacity from a refusal, then solves at 0.95 ... 1.05 of
              it (statuses, N_max, its kind and error, shots and milliseconds)
+   sides     capacity's test on dense Fourier beds (with and without g0) at low V*, high e and wide cells,
+             where colder solutions hugging eta = 1/4 fold on side branches below the main branch's capacity
    errors    open cells of every law: rtol 1e-6, 1e-8 and 1e-10 against a 1e-12 reference (true errors, estimates)
    time      the worst case in time: beds drawn over the whole accepted domain (every law, input, equation of
              state, top, lid, integrator, second-solution setting; N 1e-3..1e6, R* 0.51..1e6, V* 1e-4..1e4,
@@ -131,22 +133,27 @@ static void cold(int n)
     }
 }
 
-static void capacity_campaign(int n)
+/* capacity, or (sides) the dense Fourier beds whose colder side branches fold below the main branch's
+   capacity: V* 0.2-0.6, e 0.9-1, R* 4-20, e_b 0.4-1, solved from 0.9 to 1.2 of the capacity */
+static void capacity_campaign(int n, int sides)
 {
-    static const double f[] = {0.95, 0.98, 0.99, 0.995, 0.999, 0.9999, 1.0001, 1.001, 1.005, 1.01, 1.02, 1.05};
+    static const double f_all[] = {0.95, 0.98, 0.99, 0.995, 0.999, 0.9999, 1.0001, 1.001, 1.005, 1.01, 1.02, 1.05};
+    static const double f_sides[] = {0.9, 0.97, 0.99, 0.999, 1.001, 1.01, 1.05, 1.1, 1.2};
+    const double *f = sides ? f_sides : f_all;
+    const int nf = sides ? 9 : 12;
     int b, k;
     for (b = 0; b < n; ++b) {
         vb_params p = vb_params_default();
         double cap;
         int kind;
-        p.flux = (vb_flux_law)(int)(urand() * VB_FLUX_COUNT);
+        p.flux = sides ? (urand() < 0.5 ? VB_FLUX_FOURIER : VB_FLUX_FOURIER_NOG0) : (vb_flux_law)(int)(urand() * VB_FLUX_COUNT);
         p.input = (vb_energy_input)(int)(urand() * VB_INPUT_WH_TABLE); /* the closed forms */
         p.eos = urand() < 0.8 ? VB_EOS_CARNAHAN_STARLING : VB_EOS_IDEAL;
-        p.R = log_uniform(2, 30);
-        p.V = log_uniform(0.5, 4);
-        p.e = 0.6 + 0.39 * urand();
+        p.R = sides ? log_uniform(4, 20) : log_uniform(2, 30);
+        p.V = sides ? log_uniform(0.2, 0.6) : log_uniform(0.5, 4);
+        p.e = sides ? 0.9 + 0.0999 * urand() : 0.6 + 0.39 * urand();
         p.e_w = 0.4 + 0.6 * urand();
-        p.e_b = 0.6 + 0.4 * urand();
+        p.e_b = sides ? 0.4 + 0.6 * urand() : 0.6 + 0.4 * urand();
         p.z_top = urand() < 0.5 ? VB_ZTOP_PAPER : VB_ZTOP_OPEN;
         p.second_check = VB_SECOND_NEVER;
         if ((p.flux == VB_FLUX_BREY || p.flux == VB_FLUX_GARZO_DUFTY) && p.e < 0.7) /* Brey's dilute tail: */
@@ -157,7 +164,7 @@ static void capacity_campaign(int n)
         print_bed(&p);
         printf(" cap %.12g\n", cap);
         if (!(cap > 0.0)) continue;
-        for (k = 0; k < 12; ++k) {
+        for (k = 0; k < nf; ++k) {
             vb_result r;
             double t0 = ms_now();
             int st;
@@ -199,8 +206,9 @@ static void errors(int n)
         }
         if (!ok) continue;
         print_bed(&p);
-        printf(" N %.9g zm %.12g Tm %.12g warn %d %d %d branch %d %d %d %d", p.N, ref.zm, ref.Tm, r[0].warnings, r[1].warnings,
-               r[2].warnings, r[0].branch, r[1].branch, r[2].branch, ref.branch);
+        printf(" N %.9g zm %.12g Tm %.12g refwarn %d referr %.4e %.4e warn %d %d %d branch %d %d %d %d", p.N, ref.zm, ref.Tm,
+               ref.warnings, ref.err_zm, ref.err_Tm, r[0].warnings, r[1].warnings, r[2].warnings, r[0].branch, r[1].branch,
+               r[2].branch, ref.branch);
         for (k = 0; k < 3; ++k)
             printf(" | %g %.4e %.4e %.4e %.4e", rtols[k], fabs(r[k].zm - ref.zm), r[k].err_zm, fabs(r[k].Tm - ref.Tm), r[k].err_Tm);
         printf("\n");
@@ -371,7 +379,7 @@ int main(int argc, char **argv)
 {
     int n;
     if (argc != 4 && !(argc == 5 && !strcmp(argv[4], "paper-walls"))) {
-        fprintf(stderr, "usage: campaigns cold|capacity|errors|time|gate COUNT SEED [paper-walls]\n");
+        fprintf(stderr, "usage: campaigns cold|capacity|sides|errors|time|gate COUNT SEED [paper-walls]\n");
         return 2;
     }
     n = atoi(argv[2]);
@@ -379,7 +387,8 @@ int main(int argc, char **argv)
     rng_wall = rng ^ 0x9E3779B97F4A7C15ULL;
     paper_walls = argc == 5;
     if (!strcmp(argv[1], "cold")) cold(n);
-    else if (!strcmp(argv[1], "capacity")) capacity_campaign(n);
+    else if (!strcmp(argv[1], "capacity")) capacity_campaign(n, 0);
+    else if (!strcmp(argv[1], "sides")) capacity_campaign(n, 1);
     else if (!strcmp(argv[1], "errors")) errors(n);
     else if (!strcmp(argv[1], "time")) time_campaign(n);
     else if (!strcmp(argv[1], "gate")) gate(n);

@@ -11,6 +11,7 @@ mkdir -p $D
 ${CC:-cc} -std=c99 -O2 -I. -o $D/campaigns docs/campaigns/campaigns.c -lm
 $D/campaigns cold "$NC" 7 > $D/cold.txt &
 $D/campaigns errors "$NE" 4242 > $D/errors.txt &
+$D/campaigns sides 300 5 > $D/sides.txt &
 $D/campaigns capacity "$NK" 300 > $D/capacity.txt
 wait
 # one process per core, so that CPU times are not shared
@@ -32,5 +33,6 @@ python3 validate/independent_shot.py < $D/cold.jsonl > $D/cold_check.jsonl
 echo "# $(date -u), $(nproc) cores, $(${CC:-cc} --version | head -1)"
 python3 docs/campaigns/analyse.py cold $D/cold.txt $D/cold_check.jsonl
 python3 docs/campaigns/analyse.py capacity $D/capacity.txt
+python3 docs/campaigns/analyse.py capacity $D/sides.txt
 python3 docs/campaigns/analyse.py errors $D/errors.txt
 python3 docs/campaigns/analyse.py time $D/time1.txt $D/time2.txt
