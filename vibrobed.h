@@ -6065,12 +6065,12 @@ static void vb__fold_estimate(const vb__curve *c, const vb__follow_out *fo, doub
    corrected to |F| <= tol lies off the curve by up to tol / |dF/dn|, and at a fold g changes across the curve
    (grad g is parallel to grad F there), by |dg/dn| / |dF/dn| times that; one shot along the normal measures
    the ratio. Plus the shots' own error in g, and the spread of tight folds next to the top. */
-#define VB__FOLD_PASSES 3 /* the chord searched, and up to twice its length beyond an end where the top lies */
+#define VB__FOLD_PASSES 5 /* the chord searched, then beyond an end where the top lies: 1, 2, 4, 8 chords more */
 static int vb__fold_refine(vb__curve *c, const vb__follow_out *fo, double tol, double *N_max, double *err,
                            double *eta0, double *T0)
 {
     const double gr = 0.3819660112501051;
-    double d[2], n[2], len, a, b, xv, wv, vv, fx, fw, fv, e = 0.0, step = 0.0, xbest[2], gbest, lo, hi;
+    double d[2], n[2], len, a, b, xv, wv, vv, fx, fw, fv, e = 0.0, step = 0.0, xbest[2], gbest, lo, hi, slo, shi;
     int it, pass = 0;
     d[0] = fo->fold_pts[2][0] - fo->fold_pts[0][0];
     d[1] = fo->fold_pts[2][1] - fo->fold_pts[0][1];
@@ -6094,8 +6094,8 @@ static int vb__fold_refine(vb__curve *c, const vb__follow_out *fo, double tol, d
         (out_x)[0] = xq_[0];                                                                              \
         (out_x)[1] = xq_[1];                                                                              \
     } while (0)
-    a = lo = 0.0;
-    b = hi = len;
+    a = lo = slo = 0.0; /* [lo, hi] this pass's interval, [slo, shi] all that the passes searched */
+    b = hi = shi = len;
     xv = wv = vv = (fo->fold_pts[1][0] - fo->fold_pts[0][0]) * d[0] + (fo->fold_pts[1][1] - fo->fold_pts[0][1]) * d[1];
     VB__FOLD_AT(xv, fx, xbest);
     gbest = fx;
@@ -6105,9 +6105,12 @@ static int vb__fold_refine(vb__curve *c, const vb__follow_out *fo, double tol, d
         if (fabs(xv - m) <= 2.0 * tl - 0.5 * (b - a)) {
             /* the top at an end of the chord: the fold lies beyond the three points that bracketed it (a
                sharp turn, next to eta = 1/4); the search goes on over the next chord's length that way */
-            if (++pass >= VB__FOLD_PASSES || (xv - lo > 1e-3 * len && hi - xv > 1e-3 * len)) break;
-            if (xv - lo <= 1e-3 * len) lo -= len, hi = xv + tl;
-            else hi += len, lo = xv - tl;
+            if (xv - slo > 1e-3 * len && shi - xv > 1e-3 * len) break; /* inside all searched: bracketed */
+            /* still at an end after the last pass: not bracketed, a lower bound only (the top lies further
+               on; seen on a Fourier bed at 2.5 chords: 1.6e-5 of N below the fold other N found) */
+            if (++pass >= VB__FOLD_PASSES) return 0;
+            if (xv - slo <= 1e-3 * len) slo -= len * (double)(1 << (pass - 1)), lo = slo, hi = xv + tl;
+            else shi += len * (double)(1 << (pass - 1)), hi = shi, lo = xv - tl;
             a = lo;
             b = hi;
             wv = vv = xv;
@@ -6146,8 +6149,9 @@ static int vb__fold_refine(vb__curve *c, const vb__follow_out *fo, double tol, d
     }
     if (0) {
     failed: /* a correction off the curve: on the chord itself the refinement fails; beyond its end (a pass
-               past the three points) the top found so far stands */
-        if (pass == 0) return 0;
+               past the three points) the top found so far stands if it lies inside what was searched, not
+               at the end being extended (there the top may lie further on) */
+        if (pass == 0 || xv - slo <= 1e-3 * len || shi - xv <= 1e-3 * len) return 0;
     }
 #undef VB__FOLD_AT
     *N_max = c->S->m->p.N * exp(-gbest);

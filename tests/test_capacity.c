@@ -241,6 +241,40 @@ static void test_side_branch_fold_is_no_capacity(void **state)
     assert_true(r.err_N_max < 0.01);
 }
 
+/* A fold whose top lies beyond the chord its refinement searches (2.5 chords past an end, on this Fourier bed
+   with the ideal-gas equation of state and the kinetic wall loss): a refinement that stops with the top
+   still at the end of what it searched has found a lower bound, not the fold. Refused at 1.01 of the
+   capacity it used to name 182.95630 +- 8e-5, 1.6e-5 of N below the 182.95927 that refusals at 1.001, 1.05
+   and 1.2 name. Both refusals must agree within their error bars. */
+static void test_fold_beyond_the_chord(void **state)
+{
+    static const double N[] = {183.142234597, 184.788868075, 219.551130386};
+    vb_params p = vb_params_default();
+    vb_result r[3];
+    int k;
+    (void)state;
+    p.flux = VB_FLUX_FOURIER;
+    p.input = VB_INPUT_KUMARAN;
+    p.eos = VB_EOS_IDEAL;
+    p.wall_loss = VB_WALL_KINETIC;
+    p.R = 8.13681993;
+    p.V = 0.390735906;
+    p.e = 0.959534395;
+    p.e_w = 0.939745453;
+    p.e_b = 0.564189718;
+    p.z_top = VB_ZTOP_OPEN;
+    p.second_check = VB_SECOND_NEVER;
+    for (k = 0; k < 3; ++k) {
+        p.N = N[k];
+        assert_int_equal(vb_solve(&p, &r[k], NULL), VB_ERR_TOO_DENSE);
+        assert_int_equal(r[k].N_max_kind, VB_CAPACITY_FOLD);
+    }
+    for (k = 1; k < 3; ++k)
+        VB_ASSERT_CLOSE(r[k].N_max, r[0].N_max, 0, r[k].err_N_max + r[0].err_N_max, "one capacity whatever N is refused");
+    p.N = 0.999 * r[0].N_max; /* and below it the bed solves */
+    assert_int_equal(vb_solve(&p, &r[1], NULL), VB_OK);
+}
+
 static void test_ripple_is_no_fold(void **state)
 {
     static const double asked[] = {412.19, 414.208962943, 420.0};
@@ -396,6 +430,7 @@ int main(void)
         cmocka_unit_test(test_coherent_refusals),
         cmocka_unit_test(test_no_refusal_next_to_dense_folds),
         cmocka_unit_test(test_side_branch_fold_is_no_capacity),
+        cmocka_unit_test(test_fold_beyond_the_chord),
         cmocka_unit_test(test_ripple_is_no_fold),
         cmocka_unit_test(test_error_estimate_sensitive_root),
         cmocka_unit_test(test_error_estimate_near_capacity),

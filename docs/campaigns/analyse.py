@@ -64,6 +64,10 @@ def capacity(out):
         if ok and ref:
             if min(r['N'] for r in ref) < max(r['N'] for r in ok):
                 bad['a refusal below a solved N'] += 1
+        folds = [(r['Nmax'], r['err']) for r in ref if r['kind'] == 1]
+        if any(abs(a[0] - b[0]) > a[1] + b[1] for i, a in enumerate(folds) for b in folds[i + 1:]):
+            bad['capacities differ by more than their error bars'] += 1
+            print('  beyond error bars: %s' % b['head'])
         caps = [r['Nmax'] for r in ref if r['kind'] == 1]
         if len(caps) > 1:
             s = (max(caps) - min(caps)) / sorted(caps)[len(caps) // 2]
