@@ -5156,6 +5156,7 @@ typedef struct vb__polish_out {
     int have_bulk_jac;
     int iterations;
     int verified;            /* the guess itself met the tolerance: jac is the one given with it, or all 0 */
+    double err_base;         /* > 0: the integration error in rtol without a lever, when the default's is short */
 } vb__polish_out;
 
 /* F of a shot that reached the top. */
@@ -5330,6 +5331,7 @@ static int vb__polish_verify(vb__solver *S, const double x[2], const double (*ja
     else memset(out->jac, 0, sizeof out->jac);
     out->iterations = 0;
     out->verified = 1;
+    out->err_base = 0.0;
     return VB_OK;
 }
 
@@ -5350,6 +5352,7 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
     int k, j, st, stalls = 0, refreshed = 0, have_full = 0, grew = 0;
     x[0] = log(eta0);
     x[1] = log(T0);
+    out->err_base = 0.0;
     out->verified = 0;
     out->have_bulk_jac = 0;
     st = vb__polish_start(S, eta0, T0, first, x, &tol0, F, &sh);
@@ -6359,6 +6362,123 @@ static int vb__atmosphere_guess(const vb__solver *S, double *eta0, double *T0)
 
 #define VB__GUESS_SHOTS 12 /* the atmosphere start's budget: beyond, the coarse search is surer */
 
+/* The open cell's number condition is algebraic: the force balance d(eta Z T*)/dz = -eta integrated from the
+   base up gives p*(0) = eta0 T0* Z(eta0) = integral eta dz = N/(6 R*^2), whatever the profile. On that curve
+   only the top flux is left to meet: one unknown. eta0 from T0* there (Newton on eta Z(eta), whose slope is
+   1/psi); 0 where the curve leaves eta < 1/4. */
+static double vb__mass_curve_eta0(vb_eos eos, double mass, double T0)
+{
+    double target = mass / T0, eta = target, f = 0.0;
+    int k;
+    if (!(target > 0.0) || !(target < VB__ETA_MAX * vb__compressibility(eos, VB__ETA_MAX))) return 0.0;
+    for (k = 0; k < 60; ++k) {
+        f = eta * vb__compressibility(eos, eta) - target;
+        eta -= f * vb__eos_terms(eos, eta).psi;
+        if (!(eta > 0.0)) eta = 0.5 * target / vb__compressibility(eos, VB__ETA_MAX);
+        if (!(eta < VB__ETA_MAX)) eta = 0.5 * (VB__ETA_MAX + target / vb__compressibility(eos, VB__ETA_MAX));
+        if (fabs(f) <= 1e-14 * target) break;
+    }
+    return eta;
+}
+
+typedef struct vb__mass_curve {
+    vb__solver *S;
+    double mass; /* N/(6 R*^2) */
+} vb__mass_curve;
+
+/* The inner residual (vb__inner_residual) along the open cell's mass curve, in x = ln T0*. */
+static double vb__mass_curve_residual(void *user, double x, int *fail)
+{
+    const vb__mass_curve *mc = (const vb__mass_curve *)user;
+    double eta0 = vb__mass_curve_eta0(mc->S->m->p.eos, mc->mass, exp(x));
+    if (!(eta0 > 0.0)) return 2.0; /* denser than the model allows: as a collapse, the cold side's sign */
+    mc->S->eta0 = eta0;
+    return vb__inner_residual(mc->S, x, fail);
+}
+
+/* Hot, dilute open cells are far from isothermal (T* rises towards the collisionless top): the atmosphere
+   lands too cold, by 25 % at V* 8 and 2-5 times at V* 30-500, beyond Newton's reach. Along the mass curve
+   from it, a bracket and Brent with cheap shots find the top-flux root, where the number condition holds
+   already: Newton's start. 1 with (eta0, T0*). */
+static int vb__mass_curve_start(vb__drive *D, double T_guess, double *eta0, double *T0)
+{
+    vb__solver *S = &D->S;
+    const vb__phase ph = vb__phase_coarse(D->m.p.rtol, 3 * VB__GUESS_SHOTS);
+    const vb__phase *prev = vb__phase_enter(S, &ph);
+    vb__mass_curve mc;
+    double xmax, a, b, fa, fb;
+    vb_root rt;
+    int st;
+    mc.S = S;
+    mc.mass = D->m.p.N / (6.0 * D->m.p.R * D->m.p.R);
+    xmax = vb__finite(S->T_crit) ? log(S->T_crit) + log1p(-1e-9) : log(1e6 * vb__max(D->m.p.V * D->m.p.V, 1.0));
+    st = vb__bracket(vb__mass_curve_residual, &mc, vb__min(log(T_guess), xmax), 0.2, xmax - log(1e9), xmax, 0, ph.inner_ftol,
+                     &a, &fa, &b, &fb);
+    if (st == VB_OK && a != b) st = vb_brent(vb__mass_curve_residual, &mc, a, b, &fa, &fb, ph.inner_xtol, ph.inner_ftol, 60, &rt);
+    else rt.x = a;
+    vb__phase_leave(S, prev);
+    if (st != VB_OK) return 0;
+    *T0 = exp(rt.x);
+    *eta0 = vb__mass_curve_eta0(D->m.p.eos, mc.mass, *T0);
+    return *eta0 > 0.0;
+}
+
+
+/* The hottest open cells (V* 100 and more for the paper's bed: far into the Knudsen regime) have their root
+   within 1e-4 of T0* from a collapse, closer than Newton's cheap differences can step: there the open cell's
+   one unknown is solved outright, Brent along the mass curve with shots at the bed's tolerance, from the
+   cheap root T0. The answer has no Jacobian (D->polished 0): its error estimate takes the last bracket's
+   change, as the nested search's does. */
+#define VB__ERR_MASS_CURVE 12.0 /* its integration error in rtol: T_m* was seen 7 rtol off at rtol 1e-6 (V* 1e4),
+                                     a shot integrating over ten thousand diameters */
+static int vb__mass_curve_solve(vb__drive *D, double T0)
+{
+    vb__solver *S = &D->S;
+    const vb__phase ph = vb__phase_full(D->m.p.rtol);
+    const vb__phase *prev;
+    vb__mass_curve mc;
+    double a, b, fa, fb, eta0, x = log(T0);
+    vb_root rt;
+    vb_shot other;
+    int st = VB_ERR_NO_CONVERGENCE, pass;
+    mc.S = S;
+    mc.mass = D->m.p.N / (6.0 * D->m.p.R * D->m.p.R);
+    /* the mass condition holds to the moments' integration error (a few rtol over thousands of diameters):
+       a pass that misses N by more than rtol moves the mass by the miss, and solves again from its root */
+    for (pass = 0; pass < 3; ++pass) {
+        prev = vb__phase_enter(S, &ph);
+        st = vb__bracket(vb__mass_curve_residual, &mc, x, pass ? 1e-6 : 1e-4, x - log(1e3), x + log(1e3), 0,
+                         ph.inner_ftol, &a, &fa, &b, &fb);
+        /* the root can lie within 1e-9 of T0* from a collapse: x converged, then only |F| ends Brent */
+        if (st == VB_OK && a != b) st = vb_brent(vb__mass_curve_residual, &mc, a, b, &fa, &fb, 1e-15, 0.1 * ph.accept_flux, 100, &rt);
+        else rt.x = a;
+        vb__phase_leave(S, prev);
+        if (st != VB_OK) return st == VB_ERR_WORK_LIMIT ? st : VB_ERR_NO_CONVERGENCE;
+        other = S->shot; /* the last iterate: the change to the answer is the root's error bar */
+        x = rt.x;
+        eta0 = vb__mass_curve_eta0(D->m.p.eos, mc.mass, exp(x));
+        vb__solver_shot(S, D->m.p.rtol, eta0, exp(x), &D->sol.fin, D->prof);
+        if (D->sol.fin.outcome != VB_SHOT_REACHED_TOP || !(fabs(D->sol.fin.J_end / D->sol.fin.J0) <= ph.accept_flux))
+            return VB_ERR_NO_CONVERGENCE;
+        if (vb__holds_N(&D->m, &D->sol.fin)) break;
+        mc.mass *= D->m.p.N / vb__shot_N(&D->m, &D->sol.fin);
+    }
+    if (pass == 3) return VB_ERR_NO_CONVERGENCE;
+    if (other.outcome == VB_SHOT_REACHED_TOP && other.y_end[VB_M0] > 0.0) {
+        D->sol.prev_zm = other.y_end[VB_M1] / other.y_end[VB_M0];
+        D->sol.prev_Tm = other.y_end[VB_M2] / other.y_end[VB_M0];
+    } else {
+        D->sol.prev_zm = D->sol.fin.y_end[VB_M1] / D->sol.fin.y_end[VB_M0];
+        D->sol.prev_Tm = D->sol.fin.y_end[VB_M2] / D->sol.fin.y_end[VB_M0];
+    }
+    D->sol.root_scale = 1.0;
+    D->sol.have_bulk_jac = 0;
+    D->sol.verified = 0;
+    D->sol.err_base = VB__ERR_MASS_CURVE;
+    D->polished = 0;
+    return VB_OK;
+}
+
 /* Cold start, first try: Newton from the atmosphere's guess (ordinary beds: 5-9 shots, no collapsed ones).
    Hydrodynamic tops only (a Knudsen cap changes the mass above the base). */
 static int vb__strategy_guess(vb__drive *D)
@@ -6376,6 +6496,16 @@ static int vb__strategy_guess(vb__drive *D)
     vb__phase_leave(S, prev);
     if (st == VB_ERR_WORK_LIMIT && !vb__out_of_work(S)) st = VB_ERR_NO_CONVERGENCE; /* its own budget */
     if (st == VB_OK && !vb__holds_N(&D->m, &D->sol.fin)) st = VB_ERR_NO_CONVERGENCE;
+    if (st == VB_ERR_NO_CONVERGENCE && D->m.p.z_top == VB_ZTOP_OPEN && !D->m.p.lid &&
+        vb__mass_curve_start(D, T0, &eta0, &T0)) {
+        prev = vb__phase_enter(S, &ph);
+        st = vb__polish(S, eta0, T0, NULL, NULL, 0.0, 0, D->prof, &D->sol);
+        vb__phase_leave(S, prev);
+        if (st == VB_ERR_WORK_LIMIT && !vb__out_of_work(S)) st = VB_ERR_NO_CONVERGENCE;
+        if (st == VB_OK && !vb__holds_N(&D->m, &D->sol.fin)) st = VB_ERR_NO_CONVERGENCE;
+        if (st == VB_ERR_NO_CONVERGENCE) st = vb__mass_curve_solve(D, T0);
+        if (st == VB_OK) return st; /* D->polished says whether a Jacobian came with it */
+    }
     D->polished = st == VB_OK;
     return st;
 }
@@ -6963,7 +7093,9 @@ static void vb__error_estimate(const vb__drive *D, vb_result *r)
                     VB__ERR_LEVER_SAFETY * fabs(G[1][0] * step[0] + G[1][1] * step[1]);
     } else {
         base = vb__max(base * VB__ERR_NO_LEVER_GROWN,
-                       (vb__uses_dop853(m, m->p.rtol) ? VB__ERR_NO_LEVER_DOP853 : VB__ERR_NO_LEVER_DOPRI5) * m->p.rtol);
+                       (sol->err_base > 0.0 ? sol->err_base
+                                            : vb__uses_dop853(m, m->p.rtol) ? VB__ERR_NO_LEVER_DOP853 : VB__ERR_NO_LEVER_DOPRI5) *
+                           m->p.rtol);
         r->err_zm = base * fabs(r->zm) + sol->root_scale * fabs(r->zm - sol->prev_zm);
         r->err_Tm = base * fabs(r->Tm) + sol->root_scale * fabs(r->Tm - sol->prev_Tm);
     }
@@ -7573,6 +7705,8 @@ static int vb__target_first(vb__target_ctx *c, double x0, double x_max, vb__targ
     return VB_OK;
 }
 
+#define VB__TARGET_FAIL_STEP 1e-2 /* in ln V*: the reach ends where a step this short up from a solved bed fails */
+
 /* Walk from the bracket's known end towards the target, each step vb__target_step: up from a (value below
    the target) towards x_end = x_max until the value exceeds it; down from b towards x_end = x_min until it
    falls below, or the bed stops fluidizing there (EDGE). */
@@ -7592,6 +7726,12 @@ static int vb__target_walk_to(vb__target_ctx *c, int up, double x_end, vb__targe
         if (!up && vb__target_below_edge(c, st)) {
             w->a = x;
             w->phase = VB__WALK_EDGE;
+        } else if (up && !c->exhausted && (st == VB_ERR_NO_CONVERGENCE || st == VB_ERR_WORK_LIMIT || st == VB_ERR_NONFINITE)) {
+            /* a hot bed the model cannot settle (far into the Knudsen regime, e.g. V* 1e3 for the default
+               bed): shorter steps towards it; where even a 1 % step fails, the reach ends at the last bed
+               solved, which is the nearest reachable one */
+            w->step *= 0.25;
+            if (w->step < VB__TARGET_FAIL_STEP) w->phase = VB__WALK_OUT_OF_REACH;
         } else if (st != VB_OK) {
             return st;
         } else if (up ? f >= 0.0 : f <= 0.0) { /* past the target: the bracket's other end */
