@@ -37,7 +37,7 @@
        profiles                 vb_profile_init, vb_profile_eval
        shooting and solving     vb_shoot (vb_shoot_at: a test hook), vb_solve (strategies: warm, coarse, climb,
                                 nested, branch), vb_sweep(_point); sensitivities (vb_params.sensitivity)
-       inverse problems         vb_solve_target, vb_fit (inputs from measured z_m*, T_m*)
+       inverse problems         vb_solve_target, vb_target_range, vb_fit (inputs from measured z_m*, T_m*)
        statistics (section 6)   vb_scaling_fit                                               (VB_NO_STATS)
        DEM initializer          vb_profile_sample_height, vb_dem_init                         (VB_NO_DEM)
 
@@ -58,7 +58,8 @@
        shooting                       vb_shoot: events (collapse, Knudsen, the open cell's hand-over), a lid
        the solver                     nested shooting (inner T0*, outer eta0), vb__polish (Newton with
                                       Broyden), curve following and the capacity tracer (vb__follow, the fold),
-                                      the strategies (warm, guess, coarse, climb, nested, branch, isothermal),
+                                      the strategies (warm, guess with the open cell's mass curve, coarse, climb,
+                                      nested, branch, isothermal),
                                       the top's assessment and truncation (vb__assess_top), the error
                                       estimate, the regime, vb_solve
        sweeps, target, statistics     vb_sweep, vb_solve_target (one work budget), vb_scaling_fit
@@ -998,6 +999,11 @@ typedef enum vb_target_kind {
    right-hand sides); when they are spent the search stops with VB_ERR_WORK_LIMIT (about 0.5 s here). */
 VB_API int vb_solve_target(const vb_params *p, vb_target_kind what, double target, double V_guess,
                            vb_params *out_params, vb_result *out);
+/* The values of z_m* (or T_m*) the bed reaches for V* in [VB_TARGET_V_MIN, VB_TARGET_V_MAX]: the lowest
+   (*lo, at *V_lo: the fluidization edge or the range's end) and the highest (*hi at *V_hi: the range's end,
+   or the hottest bed the model solves). Two target searches towards the extremes; VB_OK, or the status of
+   the search that found no bed. */
+VB_API int vb_target_range(const vb_params *p, vb_target_kind what, double *V_lo, double *lo, double *V_hi, double *hi);
 
 /* Fit the bed's inputs to measurements: the least-squares values of the parameters in fit_mask (bits 1 <<
    vb_param; at most as many as measurements, so one or two) that bring z_m* and T_m* to the measured ones,
@@ -7861,6 +7867,28 @@ fail:
     out->work = c.work;
     out->status = st;
     return st;
+}
+
+VB_API int vb_target_range(const vb_params *p, vb_target_kind what, double *V_lo, double *lo, double *V_hi, double *hi)
+{
+    double *V_end[2], *val_end[2];
+    int k;
+    V_end[0] = V_lo;
+    V_end[1] = V_hi;
+    val_end[0] = lo;
+    val_end[1] = hi;
+    if (!p || !V_lo || !lo || !V_hi || !hi) return VB_ERR_INVALID_ARGUMENT;
+    for (k = 0; k < 2; ++k) {
+        vb_params q;
+        vb_result r;
+        /* a target no bed reaches: the search ends at the reachable bed nearest it */
+        int st = vb_solve_target(p, what, k ? 1e300 : 1e-300, 0.0, &q, &r);
+        if (st == VB_ERR_TARGET_OUT_OF_REACH) st = vb_solve(&q, &r, NULL);
+        if (st != VB_OK) return st;
+        *V_end[k] = q.V;
+        *val_end[k] = what == VB_TARGET_TM ? r.Tm : r.zm;
+    }
+    return VB_OK;
 }
 
 /* ------------------------------------------------------------------------------------------------

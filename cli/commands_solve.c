@@ -263,13 +263,18 @@ int cmd_target(int argc, char **argv)
     }
     if (st == VB_ERR_TARGET_OUT_OF_REACH) { /* the nearest reachable bed, as keys: its V*, amplitude, z_m*, T_m* */
         vb_result rn;
-        char msg[320];
+        char msg[480];
+        double V_lo = 0.0, lo = 0.0, V_hi = 0.0, hi = 0.0;
         int have_near = vb_solve(&op, &rn, NULL) == VB_OK;
+        /* and the whole range reachable, both ends (two more searches) */
+        int have_range = vb_target_range(&b.p, zm ? VB_TARGET_ZM : VB_TARGET_TM, &V_lo, &lo, &V_hi, &hi) == VB_OK;
         if (have_near) {
             double got = zm ? rn.zm : rn.Tm;
-            snprintf(msg, sizeof msg, "the target %s %.6g is %s than any this bed reaches for V* in [1e-3, 1e3]: the "
-                     "nearest reachable is %.6g, at V* = %.6g (z_m* = %.6g, T_m* = %.6g)", zm ? "z_m*" : "T_m*", value,
-                     value < got ? "lower" : "higher", got, op.V, rn.zm, rn.Tm);
+            int n = snprintf(msg, sizeof msg, "the target %s %.6g is %s than any this bed reaches for V* in [1e-3, 1e3]: "
+                             "the nearest reachable is %.6g, at V* = %.6g (z_m* = %.6g, T_m* = %.6g)", zm ? "z_m*" : "T_m*",
+                             value, value < got ? "lower" : "higher", got, op.V, rn.zm, rn.Tm);
+            if (have_range && n > 0 && (size_t)n < sizeof msg)
+                snprintf(msg + n, sizeof msg - (size_t)n, "; reachable: %.6g (V* %.6g) to %.6g (V* %.6g)", lo, V_lo, hi, V_hi);
         }
         else
             snprintf(msg, sizeof msg, "%s (nearest reachable: V* = %.6g)", vb_status_string(st), op.V);
@@ -284,6 +289,20 @@ int cmd_target(int argc, char **argv)
             j_num("zm_nearest", rn.zm, "%.10g");
             j_num("Tm_nearest", rn.Tm, "%.10g");
             if (b.ph.have) j_num("zm_nearest_m", rn.zm * b.ph.d, "%.10g");
+        }
+        if (have_range) { /* the reachable range: the quantity's least and most, and the V* of each */
+            j_num(zm ? "zm_min" : "Tm_min", lo, "%.10g");
+            j_num(zm ? "zm_max" : "Tm_max", hi, "%.10g");
+            j_num("V_min", V_lo, "%.10g");
+            j_num("V_max", V_hi, "%.10g");
+            if (a.given[S_FREQ]) {
+                j_num("amp_min", vb_amplitude_from_V(V_lo, a.num[S_FREQ], b.ph.d, b.ph.g), "%.10g");
+                j_num("amp_max", vb_amplitude_from_V(V_hi, a.num[S_FREQ], b.ph.d, b.ph.g), "%.10g");
+            }
+            if (zm && b.ph.have) {
+                j_num("zm_min_m", lo * b.ph.d, "%.10g");
+                j_num("zm_max_m", hi * b.ph.d, "%.10g");
+            }
         }
         return emit_error(vb_status_name(st));
     }

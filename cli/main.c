@@ -71,7 +71,11 @@ const cli_command COMMANDS[] = {
      "Find the base velocity V* that gives a target z_m* (--zm) or T_m* (--Tm), the other inputs fixed, and "
      "print one JSON line: status, target (zm or Tm), value, V (the answer), amp (with --freq and --d: the base "
      "amplitude A0 in m), then solve's keys at that V* (the counters add up all the solves made) and, with --d, "
-     "the physical object. A target out of reach exits 1 with target_out_of_reach and the nearest reachable V*."},
+     "the physical object. A target out of reach exits 1 with target_out_of_reach and, as keys, the nearest "
+     "reachable bed (V_nearest, zm_nearest, Tm_nearest, side: below or above what the bed reaches; amp_nearest "
+     "with --freq) and the whole reachable range (zm_min, zm_max or Tm_min, Tm_max, at V_min, V_max; amp_min, "
+     "amp_max with --freq; zm_min_m, zm_max_m with --d): the least at the fluidization edge, the most at V* 1e3 "
+     "or at the hottest bed the model solves."},
     {"fit", cmd_fit, "--fit LIST (--zm Z --zm-err E | --Tm T --Tm-err E | both) [options]",
      "the inputs (e_w, e, V*, ...) that reproduce measured z_m* and T_m*, with their uncertainty",
      "Fit one or two of the bed's inputs (--fit, e.g. ew, or e,ew, or V) to a measured z_m* and/or T_m* (each "

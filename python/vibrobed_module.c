@@ -1080,15 +1080,19 @@ static PyObject *py_target(PyObject *self, PyObject *pos, PyObject *kwargs)
         char msg[400];
         PyObject *exc, *type, *tb, *near;
         vb_result rn;
-        int have_near;
+        int have_near, have_range;
+        double V_lo = 0.0, lo = 0.0, V_hi = 0.0, hi = 0.0;
         Py_BEGIN_ALLOW_THREADS
         have_near = vb_solve(&op, &rn, NULL) == VB_OK;
+        have_range = vb_target_range(&b.p, zm ? VB_TARGET_ZM : VB_TARGET_TM, &V_lo, &lo, &V_hi, &hi) == VB_OK;
         Py_END_ALLOW_THREADS
-        if (have_near)
-            snprintf(msg, sizeof msg, "the target %s %.6g is %s than any this bed reaches for V* in [1e-3, 1e3]: the "
-                     "nearest reachable is %.6g, at V* = %.6g (z_m* = %.6g, T_m* = %.6g)", zm ? "z_m*" : "T_m*", value,
-                     value < (zm ? rn.zm : rn.Tm) ? "lower" : "higher", zm ? rn.zm : rn.Tm, op.V, rn.zm, rn.Tm);
-        else
+        if (have_near) {
+            int n = snprintf(msg, sizeof msg, "the target %s %.6g is %s than any this bed reaches for V* in [1e-3, 1e3]: "
+                             "the nearest reachable is %.6g, at V* = %.6g (z_m* = %.6g, T_m* = %.6g)", zm ? "z_m*" : "T_m*",
+                             value, value < (zm ? rn.zm : rn.Tm) ? "lower" : "higher", zm ? rn.zm : rn.Tm, op.V, rn.zm, rn.Tm);
+            if (have_range && n > 0 && (size_t)n < sizeof msg)
+                snprintf(msg + n, sizeof msg - (size_t)n, "; reachable: %.6g (V* %.6g) to %.6g (V* %.6g)", lo, V_lo, hi, V_hi);
+        } else
             snprintf(msg, sizeof msg, "%s (nearest reachable: V* = %.6g)", vb_status_string(st), op.V);
         raise_error(vb_status_name(st), msg, NULL);
         PyErr_Fetch(&type, &exc, &tb); /* the nearest reachable bed as attributes too, as the CLI's keys */
@@ -1108,6 +1112,26 @@ static PyObject *py_target(PyObject *self, PyObject *pos, PyObject *kwargs)
             if (a.given[S_FREQ] && (o = PyFloat_FromDouble(vb_amplitude_from_V(op.V, a.num[S_FREQ], b.ph.d, b.ph.g)))) {
                 PyObject_SetAttrString(exc, "amp_nearest", o);
                 Py_DECREF(o);
+            }
+        }
+        if (exc && have_range) { /* the reachable range, as the CLI's keys */
+            const char *names[4];
+            double vals[4];
+            int i;
+            names[0] = zm ? "zm_min" : "Tm_min";
+            names[1] = zm ? "zm_max" : "Tm_max";
+            names[2] = "V_min";
+            names[3] = "V_max";
+            vals[0] = lo;
+            vals[1] = hi;
+            vals[2] = V_lo;
+            vals[3] = V_hi;
+            for (i = 0; i < 4; ++i) {
+                PyObject *o = PyFloat_FromDouble(vals[i]);
+                if (o) {
+                    PyObject_SetAttrString(exc, names[i], o);
+                    Py_DECREF(o);
+                }
             }
         }
         PyErr_Restore(type, exc, tb);

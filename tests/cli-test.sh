@@ -532,6 +532,10 @@ check "target --zm-m H: the height in metres from zm_m's origin, answered with t
 check "target out of reach: the nearest reachable bed as keys (V_nearest, amp_nearest, zm_nearest), which side in words" \
   'runv 1 target --zm 1 --freq 50 --d 0.005 && grep -q "\"zm_nearest\":" "$work/err" && grep -q "\"amp_nearest\":" "$work/err" &&
    grep -q "is lower than any" "$work/err" && grep -q "\"side\":\"below\"" "$work/err"'
+check "target out of reach: the reachable range, both ends (zm_min at the nearest end, zm_max above it), also far above" \
+  'runv 1 target --zm 1e5 && grep -q "\"side\":\"above\"" "$work/err" &&
+   awk -F"\"zm_min\":" "{split(\$2, a, \",\"); lo = a[1]} END {exit !(lo > 1 && lo < 2)}" "$work/err" &&
+   awk -F"\"zm_max\":" "{split(\$2, a, \",\"); hi = a[1]} END {exit !(hi > 3000)}" "$work/err" && grep -q "reachable: " "$work/err"'
 
 check "scaling --freq F --amp LIST --d D: the grid's V* = A0 omega / sqrt(2 g d)" \
   'runv 0 scaling --N 350,700 --d 0.005 --Rdim 0.07 --freq 50 --amp 0.0008,0.0015 &&

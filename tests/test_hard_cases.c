@@ -828,6 +828,29 @@ static void test_very_hot(void **state)
     assert_true(r10.Tm > r5.Tm && r10.zm > r5.zm);
 }
 
+/* Far hotter: the paper's bed in the open cell at V* 128, 1000 and 3000, deep in the Knudsen regime (warned),
+   with atmospheres thousands of diameters tall whose root lies within 1e-9 of T0* from a collapse. Each once
+   cost 150-390 shots or did not converge. The reference z_m* are validate/independent_shot.py's shots from the
+   library's base states at rtol 1e-10 (its own formulation, N held to 1e-10, |J_top/J0| <= 2.3e-9): the
+   library's z_m* must lie within its own err_zm of them (plus the reference's 1e-9 relative). The work stays
+   within 100 shots (a bound on the count, not a time: 40-50 shots are measured). */
+static void test_hotter_open_cells(void **state)
+{
+    static const double V[] = {128.0, 1000.0, 3000.0}, zm_ref[] = {878.30451008, 3777.5555921, 7976.6851121};
+    vb_params p = vb_paper_params();
+    vb_result r;
+    int k;
+    (void)state;
+    p.z_top = VB_ZTOP_OPEN;
+    for (k = 0; k < 3; ++k) {
+        p.V = V[k];
+        assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+        VB_ASSERT_CLOSE(r.zm, zm_ref[k], 1e-9, r.err_zm, "z_m* against the independent shot");
+        assert_true(r.work.n_shots <= 100);
+        assert_true(r.warnings & VB_WARN_KNUDSEN);
+    }
+}
+
 /* README: too_dense is "no solution with eta0 < 1/4: the cell holds fewer grains than N"; not_fluidized is
    a base whose energy input is not positive where the bed needs it, or a sinusoidal base whose peak
    acceleration does not exceed g (vb_params_from_physical). A weak triangular base (V* = 0.05, 0.2) still
@@ -1149,6 +1172,7 @@ int main(void)
         cmocka_unit_test(test_dense_no_false_second),
         cmocka_unit_test(test_slow_newton_band),
         cmocka_unit_test(test_narrow_cell),
+        cmocka_unit_test(test_hotter_open_cells),
         cmocka_unit_test(test_nearly_elastic),
         cmocka_unit_test(test_isothermal_elastic),
         cmocka_unit_test(test_isothermal_elastic_richman),

@@ -150,6 +150,13 @@ class AgainstCLI(Compare):
         self.assertEqual(c.exception.side, "below")
         self.assertGreater(c.exception.zm_nearest, 1.0)
         self.assertGreater(c.exception.amp_nearest, 0.0)
+        # the reachable range, both ends, as the CLI's keys: the nearest end is the least z_m*, the same edge
+        # found by a search of its own (the edge is resolved to 1e-3 in ln V*, z_m* there to a few 1e-4)
+        e = c.exception
+        self.same(e.zm_min, e.zm_nearest, "zm_min", 1e-3)
+        self.same(e.V_min, e.V_nearest, "V_min", 2e-3)
+        self.assertGreater(e.zm_max, e.zm_min)
+        self.assertGreater(e.V_max, e.V_min)
 
     def test_profile_at_heights(self):
         p = vibrobed.profile(V=1.544, z=[0.0, 1.5, 3.0])
