@@ -6435,6 +6435,9 @@ static int vb__mass_curve_start(vb__drive *D, double T_guess, double *eta0, doub
    one unknown is solved outright, Brent along the mass curve with shots at the bed's tolerance, from the
    cheap root T0. The answer has no Jacobian (D->polished 0): its error estimate takes the last bracket's
    change, as the nested search's does. */
+#define VB__MASS_CURVE_ETA 0.05 /* the atmosphere's eta0 below which a failed start goes along the mass curve: the
+                                    hot, dilute beds; a dense bed near or past its capacity fails there for other
+                                    reasons, which the coarse search and the climb tell apart */
 #define VB__ERR_MASS_CURVE 12.0 /* its integration error in rtol: T_m* was seen 7 rtol off at rtol 1e-6 (V* 1e4),
                                      a shot integrating over ten thousand diameters */
 static int vb__mass_curve_solve(vb__drive *D, double T0)
@@ -6502,7 +6505,7 @@ static int vb__strategy_guess(vb__drive *D)
     vb__phase_leave(S, prev);
     if (st == VB_ERR_WORK_LIMIT && !vb__out_of_work(S)) st = VB_ERR_NO_CONVERGENCE; /* its own budget */
     if (st == VB_OK && !vb__holds_N(&D->m, &D->sol.fin)) st = VB_ERR_NO_CONVERGENCE;
-    if (st == VB_ERR_NO_CONVERGENCE && D->m.p.z_top == VB_ZTOP_OPEN && !D->m.p.lid &&
+    if (st == VB_ERR_NO_CONVERGENCE && D->m.p.z_top == VB_ZTOP_OPEN && !D->m.p.lid && eta0 < VB__MASS_CURVE_ETA &&
         vb__mass_curve_start(D, T0, &eta0, &T0)) {
         prev = vb__phase_enter(S, &ph);
         st = vb__polish(S, eta0, T0, NULL, NULL, 0.0, 0, D->prof, &D->sol);
@@ -6654,19 +6657,30 @@ static int vb__fold_resolve(vb__drive *D, vb__curve *c, vb__follow_out *fo)
 static int vb__warmer_root(vb__drive *D, double eta0, double T0, double N_fold, double *T_other)
 {
     vb__solver *S = &D->S;
-    const vb__phase ph = vb__phase_coarse(D->m.p.rtol, 0);
+    /* shots at the bed's tolerance, and steps from 1e-4 of T0* up: next to eta = 1/4 the other root can lie
+       within 0.1 % of the fold's (a Garzo-Dufty bed whose base layer nears 1/4: roots at T0* 0.34681 and
+       0.34710, N 176.85 and 177.0) */
+    const vb__phase ph = vb__phase_full(D->m.p.rtol);
     const vb__phase *prev = vb__phase_enter(S, &ph);
-    double N_other;
+    double x0 = log(T0), a, b, fa, fb, N_other;
+    vb_root rt;
     int st;
     S->eta0 = eta0;
-    S->T_guess = 1.02 * T0; /* just above the fold: the main branch's fold root is found again below */
-    S->eta_guess_T = eta0;
-    st = vb__solve_inner_from(S);
+    /* the residual falls through zero at a main-branch root: just above the fold's own it is then negative
+       and the search, kept above it, finds no sign change; above a side branch's it is positive (or
+       collapsed) up to the warmer root */
+    st = vb__bracket(vb__inner_residual, S, x0 + 1e-4, 2e-4, x0 + 1e-5, x0 + log(1.5), 0, ph.inner_ftol, &a, &fa, &b, &fb);
+    if (st == VB_OK && a != b) st = vb_brent(vb__inner_residual, S, a, b, &fa, &fb, ph.inner_xtol, ph.inner_ftol, 100, &rt);
+    else rt.x = a;
+    if (st == VB_OK && S->shot.T0 != exp(rt.x)) vb__solver_shot(S, ph.rtol, eta0, exp(rt.x), &S->shot, NULL);
     vb__phase_leave(S, prev);
-    if (st != VB_OK) return 0;
-    *T_other = S->root_shot.T0;
-    N_other = vb__shot_N(&D->m, &S->root_shot);
-    return *T_other > 1.01 * T0 && N_other > N_fold * (1.0 + 1e-3);
+    if (st != VB_OK || S->shot.outcome != VB_SHOT_REACHED_TOP || !(fabs(S->shot.J_end / S->shot.J0) <= ph.accept_flux))
+        return 0;
+    *T_other = S->shot.T0;
+    N_other = vb__shot_N(&D->m, &S->shot);
+    /* another root that holds more grains than the fold (beyond its shots' own error; the fold's error bar
+       is no measure here: the other branch may go further): the fold is not the capacity */
+    return *T_other > (1.0 + 1e-5) * T0 && N_other > N_fold * (1.0 + 10.0 * vb__max(D->m.p.rtol, 1e-10));
 }
 
 /* The looser solution by construction: follow the curve from a point on its looser branch (det > 0) with

@@ -241,6 +241,38 @@ static void test_side_branch_fold_is_no_capacity(void **state)
     assert_true(r.err_N_max < 0.01);
 }
 
+/* The same next to eta = 1/4 at the base itself: a Garzo-Dufty bed (Richman's input, the kinetic wall loss,
+   z_top 50) whose base layer nears 1/4 has two roots 0.08 % apart in T0* at one eta0 (0.34681 and 0.34710,
+   holding 176.85 and 177.0 grains); a climb that followed the colder one named 176.85 +- 0.16 while N 177.16
+   solves (an independent shot holds the top flux to 1.9e-9 of J0 and N to 2e-10 there). No refusal may name
+   a capacity whose error bar ends below a solved N. */
+static void test_fold_beside_a_warmer_root(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    int st;
+    (void)state;
+    p.flux = VB_FLUX_GARZO_DUFTY;
+    p.input = VB_INPUT_RICHMAN;
+    p.wall_loss = VB_WALL_KINETIC;
+    p.R = 10.518572915210409;
+    p.V = 0.41516589795042103;
+    p.e = 0.66092073313794319;
+    p.e_w = 0.35607031547762624;
+    p.e_b = 0.33680558865443511;
+    p.z_top = VB_ZTOP_PAPER;
+    p.second_check = VB_SECOND_NEVER;
+    p.N = 177.16;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+    p.N = 177.2;
+    st = vb_solve(&p, &r, NULL);
+    if (st == VB_ERR_TOO_DENSE || st == VB_ERR_NO_CONVERGENCE) {
+        if (r.N_max_kind == VB_CAPACITY_FOLD) assert_true(r.N_max + r.err_N_max >= 177.16);
+    } else {
+        assert_int_equal(st, VB_OK);
+    }
+}
+
 /* A fold whose top lies beyond the chord its refinement searches (2.5 chords past an end, on this Fourier bed
    with the ideal-gas equation of state and the kinetic wall loss): a refinement that stops with the top
    still at the end of what it searched has found a lower bound, not the fold. Refused at 1.01 of the
@@ -431,6 +463,7 @@ int main(void)
         cmocka_unit_test(test_no_refusal_next_to_dense_folds),
         cmocka_unit_test(test_side_branch_fold_is_no_capacity),
         cmocka_unit_test(test_fold_beyond_the_chord),
+        cmocka_unit_test(test_fold_beside_a_warmer_root),
         cmocka_unit_test(test_ripple_is_no_fold),
         cmocka_unit_test(test_error_estimate_sensitive_root),
         cmocka_unit_test(test_error_estimate_near_capacity),
