@@ -6176,9 +6176,10 @@ static int vb__fold_refine(vb__curve *c, const vb__follow_out *fo, double tol, d
             xq[1] += h * n[1];
             if (vb__curve_eval(c, xq, &F1, &g1) == VB_OK && F1 != F0) ratio = fabs((g1 - g0) / (F1 - F0));
         }
-        /* 4: the corrector's |F| and the shots' noise, both sides; 3e-7: the tight folds a curve can make
-           within that of its top, of which the path meets the first (docs/robustness.md) */
-        *err = *N_max * (4.0 * ratio * tol + 10.0 * tol + 3e-7);
+        /* 4: the corrector's |F| and the shots' noise, both sides; 1e-6: the tight folds a curve can make
+           within that of its top, of which the path meets the first (on random dense beds two refusals of one
+           bed named folds up to 1.2e-6 apart; docs/robustness.md) */
+        *err = *N_max * (4.0 * ratio * tol + 10.0 * tol + 1e-6);
     }
     return vb__finite(*N_max) && vb__finite(*err);
 }
