@@ -5,6 +5,7 @@
 #ifndef VIBROBED_CLI_OPTIONS_H
 #define VIBROBED_CLI_OPTIONS_H
 
+#include "suggest.h" /* closest_word: the suggestion for a mistyped command or option */
 #include <stddef.h>
 
 #include "vibrobed.h"
@@ -63,11 +64,6 @@ typedef struct cli_args {
 
 /* Is word one of the space-separated words of list? */
 int has_word(const char *list, const char *word);
-/* The candidate nearest to a mistyped word, or NULL: the same word in other letter case, else the one at
-   the least edit distance (insertions, deletions, substitutions and swaps of neighbours; at most 1 for a
-   name of 3 or 4 letters, 2 for longer, none for shorter), else one whose name begins the word or the word
-   begins (3 letters at least). Leading dashes do not count. */
-const char *closest_word(const char *typed, const char *const *cands, int n);
 /* "a, b, c" from a NULL-terminated list */
 void join_names(const char *const *names, char *out, size_t size);
 /* Parse argv[1..] of the command argv[0] into a; 0, or the exit code (the error line is printed).

@@ -42,12 +42,16 @@ def _metadata():
             "License: MIT\nRequires-Python: >=3.8\n" % (NAME, _version()))
 
 
+CLI_UNITS = ("lammps.c", "suggest.c")  # the CLI's units the module shares: init's LAMMPS input, "did you mean"
+
+
 def _lammps_dir():
-    """cli/lammps.c (the LAMMPS input of init): in the repository's cli/, or beside this file in an sdist"""
+    """cli/lammps.c and cli/suggest.c (the LAMMPS input of init, the suggestions for a mistyped keyword): in
+    the repository's cli/, or beside this file in an sdist"""
     for d in (HERE, os.path.join(os.path.dirname(HERE), "cli")):
-        if os.path.exists(os.path.join(d, "lammps.c")):
+        if all(os.path.exists(os.path.join(d, u)) for u in CLI_UNITS):
             return d
-    raise RuntimeError("cli/lammps.c not found: build from the repository")
+    raise RuntimeError("cli/lammps.c, cli/suggest.c not found: build from the repository")
 
 
 def _compile(out_dir):
@@ -58,7 +62,7 @@ def _compile(out_dir):
     so = os.path.join(out_dir, NAME + (sysconfig.get_config_var("EXT_SUFFIX") or ".so"))
     cmd = cc + ["-std=c99", "-O2", "-Wall", "-Wextra", "-fPIC", "-fvisibility=hidden", "-shared",
                 "-I" + _header_dir(), "-I" + _lammps_dir(), "-isystem", include, "-o", so,
-                os.path.join(HERE, "vibrobed_module.c"), os.path.join(_lammps_dir(), "lammps.c"), "-lm"]
+                os.path.join(HERE, "vibrobed_module.c")] + [os.path.join(_lammps_dir(), u) for u in CLI_UNITS] + ["-lm"]
     print(" ".join(cmd), file=sys.stderr)
     subprocess.check_call(cmd)
     return so
@@ -122,7 +126,7 @@ def build_sdist(sdist_directory, config_settings=None):
         for name in ("pyproject.toml", "build_backend.py", "vibrobed_module.c"):
             t.add(os.path.join(HERE, name), base + "/" + name)
         t.add(os.path.join(_header_dir(), "vibrobed.h"), base + "/vibrobed.h")
-        for name in ("lammps.c", "lammps.h"):
+        for name in ("lammps.c", "lammps.h", "suggest.c", "suggest.h"):
             t.add(os.path.join(_lammps_dir(), name), base + "/" + name)
         info = tarfile.TarInfo(base + "/PKG-INFO")
         data = _metadata().encode()

@@ -17,6 +17,7 @@
 #include <sys/stat.h>
 
 #include "lammps.h" /* cli/lammps.h: the LAMMPS input of init(lammps_in=...) */
+#include "suggest.h" /* cli/suggest.h: "did you mean", as the CLI says it */
 
 #define PYVB_PI 3.14159265358979323846
 #define PYVB_MAX_ROWS 1e7 /* profile: rows, as the CLI's */
@@ -231,27 +232,6 @@ static int parse_choice(const kw *k, const char *word)
     return -1;
 }
 
-/* Levenshtein distance of two short words (for "did you mean"). */
-static int edit_distance(const char *s, const char *t)
-{
-    int row[64], i, j, ls = (int)strlen(s), lt = (int)strlen(t);
-    if (ls > 62 || lt > 62) return 99;
-    for (j = 0; j <= lt; ++j) row[j] = j;
-    for (i = 1; i <= ls; ++i) {
-        int prev = row[0], cur;
-        row[0] = i;
-        for (j = 1; j <= lt; ++j) {
-            int best = prev + (s[i - 1] != t[j - 1]);
-            if (row[j] + 1 < best) best = row[j] + 1;
-            if (row[j - 1] + 1 < best) best = row[j - 1] + 1;
-            cur = row[j];
-            row[j] = best;
-            prev = cur;
-        }
-    }
-    return row[lt];
-}
-
 static const char *cmd_name(int cmd)
 {
     return cmd == C_SOLVE ? "solve" : cmd == C_PROFILE ? "profile" : cmd == C_TARGET ? "target" : cmd == C_FIT ? "fit"
@@ -277,13 +257,24 @@ static int parse_kwargs(PyObject *kwargs, int cmd, args *a, const char *const *s
         for (i = 0; i < N_KEYWORDS; ++i)
             if (strcmp(KEYWORDS[i].name, name) == 0) k = &KEYWORDS[i];
         if (!k || !(k->cmds & cmd)) {
-            const char *best = NULL;
-            int bestd = 3;
-            for (i = 0; i < N_KEYWORDS; ++i) {
-                int dd = edit_distance(name, KEYWORDS[i].name);
-                if ((KEYWORDS[i].cmds & cmd) && dd < bestd) bestd = dd, best = KEYWORDS[i].name;
+            const char *cands[N_KEYWORDS], *best;
+            int nc = 0;
+            for (i = 0; i < N_KEYWORDS; ++i)
+                if (KEYWORDS[i].cmds & cmd) cands[nc++] = KEYWORDS[i].name;
+            best = closest_word(name, cands, nc); /* the CLI's rule (cli/suggest.c) */
+            if (k) {
+                /* the functions it belongs to, as the CLI names the commands an option belongs to */
+                char owners[96] = "";
+                int c;
+                for (c = 1; c <= C_INIT; c <<= 1)
+                    if (k->cmds & c) {
+                        size_t l = strlen(owners);
+                        snprintf(owners + l, sizeof owners - l, "%s%s()", l ? ", " : "", cmd_name(c));
+                    }
+                PyErr_Format(PyExc_TypeError, "%s() takes no keyword '%s': it is an argument of %s%s", cmd_name(cmd), name,
+                             owners, strcmp(name, "rho") == 0 ? " (the grains' density matters only for the LAMMPS files; "
+                                                                "the model does not depend on it)" : "");
             }
-            if (k) PyErr_Format(PyExc_TypeError, "%s() takes no keyword '%s' (it is for another function)", cmd_name(cmd), name);
             else if (best) PyErr_Format(PyExc_TypeError, "%s() got an unknown keyword '%s' (did you mean '%s'?)", cmd_name(cmd), name, best);
             else PyErr_Format(PyExc_TypeError, "%s() got an unknown keyword '%s'", cmd_name(cmd), name);
             return -1;

@@ -245,6 +245,16 @@ class Module(Compare):
         with self.assertRaises(TypeError):
             vibrobed.solve(dz=0.5)  # profile's
         self.assertEqual(vibrobed.solve(N=None).N_max, None)  # None: not given
+        # the CLI's suggestions (one rule, cli/suggest.c): a word two edits off, a longer spelling, the case
+        for typed, meant in (("freqency", "'freq'"), ("frequency", "'freq'"), ("n", "'N'")):
+            with self.assertRaises(TypeError) as c:
+                vibrobed.solve(**{typed: 50})
+            self.assertIn("did you mean " + meant, str(c.exception))
+        # a keyword of another function says whose, and the density why it does not enter the model
+        with self.assertRaises(TypeError) as c:
+            vibrobed.solve(rho=2500)
+        self.assertIn("argument of init()", str(c.exception))
+        self.assertIn("does not depend on it", str(c.exception))
 
     def test_result(self):
         r = vibrobed.solve(V=1.5, sensitivity=["V", "e"])
