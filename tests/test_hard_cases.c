@@ -349,7 +349,7 @@ static void test_dense_capacity_bisection(void **state)
     if (i < 40 && !(hi - lo <= 1e-6 * hi)) {
         double band = r.N_max + r.err_N_max;
         assert_true(r.err_N_max < 2e-6 * r.N_max); /* a tight band: 2.2e-3 of 1531 grains */
-        hi = band * (1.0 + 1e-9);
+        hi = band * (1.0 + 1e-6); /* beyond the band, and beyond the spread of the bands other refusals name */
         lo = fmin(lo, r.N_max - r.err_N_max);
     }
     print_message("  library capacity at V* = 1.142, R* = 14: N in [%.7f, %.7f]\n", lo, hi);
