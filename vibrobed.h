@@ -929,7 +929,7 @@ typedef struct vb_result {
     double z_tail;            /* open cell: the height above which the dilute tail is analytic (0 otherwise) */
     double trunc_zm, trunc_Tm; /* a truncating top (z_top > 0, lid = 0): estimated change of zm, Tm if the top
                                   moved to infinity (included in err_zm, err_Tm); 0 for a lid or an open cell */
-    int warnings;             /* VB_WARN_* bits (0: none) */
+    int warnings;             /* VB_WARN_* bits (0: none); on a refusal top_unconverged where its capacity moves with rtol */
     /* the bed's capacity: the most grains any solution of this cell holds, at the fold of the curve of
        solutions, where a search passed it (always on too_dense, which keeps these; 0 when unknown) */
     int branch;               /* vb_branch of the solution returned */
@@ -7350,6 +7350,21 @@ static void vb__fold_probe(vb__drive *D)
 /* The one place that writes the result: the solution validated (N held, the profile complete), its error
    estimate, the top's assessment, the other solution if asked for; on failure the status, the counters and
    a capacity if one was found, nothing else, and a profile that does not evaluate. */
+/* A capacity is the fold's N in the model with its top: where an open cell's dilute tail has no limit at the
+   fold (Brey's and Garzo-Dufty's tails at e below about 0.7), the capacity moves with the tolerance by more than
+   its error (seen: 6063, 6050 and 6034 grains at rtol 1e-8, 1e-10, 1e-12); one shot at the fold says so, as
+   top_unconverged, on the refusal too. */
+static void vb__fold_top(vb__drive *D, vb_result *r)
+{
+    const vb_model *m = &D->m;
+    vb_shot sh;
+    if (m->p.z_top != VB_ZTOP_OPEN || m->p.lid || m->p.top != VB_TOP_HYDRO || !(D->fold_eta0 > 0.0)) return;
+    vb__solver_shot(&D->S, m->p.rtol, D->fold_eta0, D->fold_T0, &sh, NULL);
+    if (sh.outcome == VB_SHOT_REACHED_TOP && sh.open_tail &&
+        !vb__open_tail(m, sh.z_end, sh.y_end, vb__tail_sigma(m, sh.y_end)).converged)
+        r->warnings |= VB_WARN_TOP_UNCONVERGED;
+}
+
 static int vb__finish(vb__drive *D, int st, vb_result *r)
 {
     const vb_model *m = &D->m;
@@ -7413,6 +7428,7 @@ static int vb__finish(vb__drive *D, int st, vb_result *r)
         r->fold_eta0 = D->fold_eta0;
         r->fold_T0 = D->fold_T0;
         r->N_max_kind = D->N_max_kind;
+        if (st != VB_OK && D->N_max_kind == VB_CAPACITY_FOLD) vb__fold_top(D, r);
     }
     r->work = S->work;
     r->n_outer = S->n_outer;

@@ -273,6 +273,7 @@ int fail_result(const vb_result *r)
             j_close('}');
         }
     }
+    if (r->warnings) j_warnings(r->warnings); /* a refusal's capacity that a numerical choice moves says so */
     if (cli_implausible()[0]) j_str("implausible", cli_implausible());
     return emit_error(status);
 }

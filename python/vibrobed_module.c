@@ -143,6 +143,18 @@ static PyObject *raise_error(const char *status, const char *message, const vb_r
     } else {
         PyObject_SetAttrString(exc, "N_max", Py_None);
     }
+    { /* a refusal's warnings (top_unconverged: its capacity moves with the tolerance), as the CLI's key */
+        PyObject *w = PyList_New(0);
+        int k;
+        for (k = 0; w && r && k < 30; ++k)
+            if ((r->warnings & (1 << k)) && vb_warning_name(1 << k)) {
+                PyObject *s = PyUnicode_FromString(vb_warning_name(1 << k));
+                if (s) PyList_Append(w, s);
+                Py_XDECREF(s);
+            }
+        if (w) PyObject_SetAttrString(exc, "warnings", w);
+        Py_XDECREF(w);
+    }
     PyErr_Clear();
     PyErr_SetObject(g_error, exc);
     Py_DECREF(exc);

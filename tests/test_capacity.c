@@ -307,6 +307,33 @@ static void test_fold_beyond_the_chord(void **state)
     assert_int_equal(vb_solve(&p, &r[1], NULL), VB_OK);
 }
 
+/* A capacity the open cell's tail cannot settle says so: a Garzo-Dufty bed at e 0.64 (Richman's input, the
+   kinetic wall loss, R* 40.9) whose tail has no limit at its fold names capacities that move with the
+   tolerance (6063, 6050, 6034 grains along the curve at rtol 1e-8, 1e-10, 1e-12), by more than their error:
+   its refusal carries top_unconverged. The default bed's refusal, whose tail converges, does not. */
+static void test_refusal_with_an_unsettled_top(void **state)
+{
+    vb_params p = vb_params_default();
+    vb_result r;
+    (void)state;
+    p.flux = VB_FLUX_GARZO_DUFTY;
+    p.input = VB_INPUT_RICHMAN;
+    p.wall_loss = VB_WALL_KINETIC;
+    p.R = 40.908474103677662;
+    p.V = 0.68653479229466574;
+    p.e = 0.64295404126474576;
+    p.e_w = 0.383478776831296;
+    p.e_b = 0.57491877628051435;
+    p.second_check = VB_SECOND_NEVER;
+    p.N = 7000.0;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_ERR_TOO_DENSE);
+    assert_true(r.warnings & VB_WARN_TOP_UNCONVERGED);
+    p = vb_params_default();
+    p.N = 2000.0;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_ERR_TOO_DENSE);
+    assert_int_equal(r.warnings & VB_WARN_TOP_UNCONVERGED, 0);
+}
+
 static void test_ripple_is_no_fold(void **state)
 {
     static const double asked[] = {412.19, 414.208962943, 420.0};
@@ -464,6 +491,7 @@ int main(void)
         cmocka_unit_test(test_side_branch_fold_is_no_capacity),
         cmocka_unit_test(test_fold_beyond_the_chord),
         cmocka_unit_test(test_fold_beside_a_warmer_root),
+        cmocka_unit_test(test_refusal_with_an_unsettled_top),
         cmocka_unit_test(test_ripple_is_no_fold),
         cmocka_unit_test(test_error_estimate_sensitive_root),
         cmocka_unit_test(test_error_estimate_near_capacity),
