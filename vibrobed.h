@@ -708,6 +708,11 @@ typedef struct vb_params {
     double rtol;   /* relative tolerance of the whole solve; 0 = default 1e-8 */
     double guess_eta0, guess_T0; /* warm start: a previous solution's eta0 and T0* (both > 0), or 0 = cold */
     double guess_jac[2][2];      /* optional: that solution's jac (vb_result.jac); all 0 = unknown */
+    double guess_V;              /* optional: the V* that solution was for (vb_result.V), 0 = unknown, and the */
+    double guess_tangent[2];     /* solutions' tangent d ln eta0 / d ln V*, d ln T0 / d ln V* there (vb_result
+                                    .tangent_V; 0, 0 = unknown): the start moves along it to this V* */
+    double guess_zm;             /* optional: that solution's z_m*, where the shots note the state the regime
+                                    diagnostics need (0: the solve finds it, a shot more when only one is made) */
     vb_top top;                  /* upper boundary: hydrodynamic (default) or a Knudsen cap (section 5) */
     vb_second_check second_check; /* look for a second, denser solution: auto (default), always or never */
     int lid;       /* 1: z_top is a real lid (the weight on it is physics); 0: z_top truncates an open cell,
@@ -778,8 +783,10 @@ typedef enum vb_implausible {
 } vb_implausible;
 VB_API int vb_physical_assess(const vb_physical *ph, struct vb_result *r, char *msg, int cap);
 
-/* Warm-start p from a previous solution of a nearby bed: copies its eta0, T0* and Jacobian. A solve from
-   such a start costs about 2-3 shots (see README); guess_eta0/guess_T0 alone work too, a little dearer. */
+/* Warm-start p from a previous solution of a nearby bed: copies its eta0, T0*, Jacobian, V* and tangent. A
+   solve from such a start costs about 2-3 shots (see README); with a tangent (a solve that was itself warm, or
+   had V* among its sensitivities) a small change of V* costs little more than the verifying shot.
+   guess_eta0/guess_T0 alone work too, a little dearer. */
 VB_API void vb_params_warm_start(vb_params *p, const struct vb_result *prev);
 /* The field of p that parameter k is (&p->V for VB_PARAM_V, ...); NULL if k is not a vb_param. */
 VB_API double *vb_param_field(vb_params *p, int k);
@@ -919,6 +926,10 @@ typedef struct vb_result {
     double fail_z;            /* on integrator failure: where the failing shot stopped */
     double err_zm, err_Tm;    /* estimated absolute errors of zm and Tm (integration, root, top) */
     double jac[2][2];         /* d(flux residual, ln N)/d(ln eta0, ln T0*) at the solution (0 if unknown) */
+    double V;                 /* the V* solved for */
+    double tangent_V[2];      /* d ln eta0 / d ln V*, d ln T0 / d ln V* along the solutions (0, 0: unknown): the
+                                 sensitivities' when V* is among them, else the secant from a warm start at a
+                                 nearby V* (vb_params_warm_start copies it: a controller's next start) */
     double eta_max;           /* the densest layer's packing fraction (> eta0: a density inversion) */
     /* if second_solution: the other solution (to the tolerance, else to ~1e-6), e.g. for a warm start;
        second_eta_max near 1/4 marks the denser one. All 0 otherwise. */
@@ -3645,9 +3656,25 @@ VB_API vb_physical vb_physical_default(void)
 VB_API void vb_params_warm_start(vb_params *p, const vb_result *prev)
 {
     if (!p || !prev || prev->status != VB_OK) return;
+    double det = prev->jac[0][0] * prev->jac[1][1] - prev->jac[0][1] * prev->jac[1][0];
     p->guess_eta0 = prev->eta0;
     p->guess_T0 = prev->T0;
+    if (det != 0.0 && vb__finite(det) && vb__finite(prev->flux_residual) && vb__finite(prev->number_residual) &&
+        prev->flux_residual < 1.0 && prev->number_residual > -1.0) {
+        /* the solution's own remaining Newton step: it met the tolerance with |F| up to rtol, and a start that
+           keeps that residual passes it on (seen growing by rtol per step along a controller's path) */
+        double F0 = prev->flux_residual / (2.0 - prev->flux_residual), F1 = log1p(prev->number_residual);
+        double d0 = (-F0 * prev->jac[1][1] + F1 * prev->jac[0][1]) / det;
+        double d1 = (-F1 * prev->jac[0][0] + F0 * prev->jac[1][0]) / det;
+        if (fabs(d0) <= 1e-3 && fabs(d1) <= 1e-3) { /* a step of its residual's size, as it must be */
+            p->guess_eta0 = prev->eta0 * exp(d0);
+            p->guess_T0 = prev->T0 * exp(d1);
+        }
+    }
     memcpy(p->guess_jac, prev->jac, sizeof p->guess_jac);
+    p->guess_V = prev->V;
+    memcpy(p->guess_tangent, prev->tangent_V, sizeof p->guess_tangent);
+    p->guess_zm = prev->zm;
 }
 
 VB_API int vb_params_preset(vb_params *p, vb_preset preset)
@@ -5361,10 +5388,26 @@ static int vb__polish(vb__solver *S, double eta0, double T0, const double (*jac)
     out->err_base = 0.0;
     out->verified = 0;
     out->have_bulk_jac = 0;
-    st = vb__polish_start(S, eta0, T0, first, x, &tol0, F, &sh);
-    if (st != VB_OK) return st;
-    vb__polish_prev(&sh, out);
-    if (verify && tol0 > rtol && vb__maxabs2(F) <= VB__VERIFY_NOISE * tol0) {
+    if (verify == 2 && jac && vb__finite(jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0]) &&
+        jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0] != 0.0) {
+        /* a start predicted along the solutions' tangent, with their Jacobian: likely within rtol already, so
+           the verifying shot comes first, no cheap one before it; if it misses, its F starts Newton */
+        st = vb__polish_verify(S, x, jac, prof, Fv, &v, out);
+        if (st == VB_OK) return VB_OK;
+        if (vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
+        have_full = v.outcome == VB_SHOT_REACHED_TOP && vb__finite(Fv[0]) && vb__finite(Fv[1]);
+        out->verified = 0;
+    }
+    if (have_full) {
+        F[0] = Fv[0];
+        F[1] = Fv[1];
+        tol0 = vb__max(rtol, 1e-3);
+    } else {
+        st = vb__polish_start(S, eta0, T0, first, x, &tol0, F, &sh);
+        if (st != VB_OK) return st;
+        vb__polish_prev(&sh, out);
+    }
+    if (verify == 1 && tol0 > rtol && vb__maxabs2(F) <= VB__VERIFY_NOISE * tol0) {
         st = vb__polish_verify(S, x, jac, prof, Fv, &v, out);
         if (st == VB_OK) return VB_OK;
         if (vb__out_of_work(S)) return VB_ERR_WORK_LIMIT;
@@ -6292,16 +6335,41 @@ static int vb__polish_crossing(vb__drive *D, vb__curve *c, vb_profile *prof, vb_
 }
 
 /* Warm start: Newton from the caller's guess (with its Jacobian if given). */
+#define VB__TANGENT_SPAN 0.2 /* in ln V*: the tangent is followed this far at most (beyond, the guess alone) */
+#define VB__TANGENT_MAX 20.0 /* |d ln x / d ln V*| above this is no tangent (seen: -1.3 to 1.8 on ordinary beds) */
+#define VB__SECANT_MIN 1e-7  /* in ln V*: a warm start's change below this gives no secant (the shots' noise) */
+
+/* The warm start's base state: the guess, moved along its tangent to this V* (first order: the error is the
+   tangent's curvature times the change squared, 1e-8 for a change of 1e-4). */
+static int vb__warm_predict(const vb_params *p, double *eta0, double *T0)
+{
+    double dl = p->guess_V > 0.0 && vb__finite(p->guess_V) ? log(p->V / p->guess_V) : 0.0;
+    *eta0 = p->guess_eta0;
+    *T0 = p->guess_T0;
+    if (dl != 0.0 && fabs(dl) <= VB__TANGENT_SPAN && vb__finite(p->guess_tangent[0]) && vb__finite(p->guess_tangent[1]) &&
+        fabs(p->guess_tangent[0]) <= VB__TANGENT_MAX && fabs(p->guess_tangent[1]) <= VB__TANGENT_MAX &&
+        (p->guess_tangent[0] != 0.0 || p->guess_tangent[1] != 0.0)) {
+        double e = *eta0 * exp(p->guess_tangent[0] * dl);
+        if (!(e < VB__ETA_MAX)) return 0;
+        *eta0 = e;
+        *T0 *= exp(p->guess_tangent[1] * dl);
+        return 1;
+    }
+    return 0;
+}
+
 static int vb__strategy_warm(vb__drive *D)
 {
     const vb_params *p = &D->m.p;
+    double eta0, T0;
     int st;
     if (!(p->guess_eta0 > 0.0 && p->guess_T0 > 0.0 && vb__finite(p->guess_eta0) && vb__finite(p->guess_T0)))
         return VB_ERR_NO_CONVERGENCE;
     {
         const double(*jac)[2] = (const double(*)[2])p->guess_jac;
         int have_jac = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0] != 0.0 && vb__finite(jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0]);
-        st = vb__polish(&D->S, p->guess_eta0, p->guess_T0, have_jac ? jac : NULL, NULL, 0.0, 1, D->prof, &D->sol);
+        int predicted = vb__warm_predict(p, &eta0, &T0);
+        st = vb__polish(&D->S, eta0, T0, have_jac ? jac : NULL, NULL, 0.0, predicted && have_jac ? 2 : 1, D->prof, &D->sol);
         /* a verified guess has the Jacobian given with it, if any */
         D->polished = st == VB_OK && (!D->sol.verified || have_jac);
     }
@@ -7365,6 +7433,33 @@ static void vb__fold_top(vb__drive *D, vb_result *r)
         r->warnings |= VB_WARN_TOP_UNCONVERGED;
 }
 
+/* The solutions' tangent in V* at r (vb_result.tangent_V): the sensitivities' d(eta0, T0*)/dV* when V* is among
+   them; else the secant from a warm start's guess at another V* (a controller's last answer: the secant over
+   its last change, good to that change times the curvature); else the guess's own tangent when V* did not
+   change. A secant steeper than VB__TANGENT_MAX is a jump to another solution, not a tangent. */
+static void vb__tangent(const vb__drive *D, vb_result *r)
+{
+    const vb_params *p = &D->m.p;
+    double t[2] = {0.0, 0.0}, dl;
+    if (r->sens_mask & (1 << VB_PARAM_V)) {
+        t[0] = r->sens_eta0[VB_PARAM_V] * p->V / r->eta0;
+        t[1] = r->sens_T0[VB_PARAM_V] * p->V / r->T0;
+    } else if (p->guess_eta0 > 0.0 && p->guess_T0 > 0.0 && p->guess_V > 0.0 && vb__finite(p->guess_V)) {
+        dl = log(p->V / p->guess_V);
+        if (fabs(dl) >= VB__SECANT_MIN && fabs(dl) <= VB__TANGENT_SPAN) {
+            t[0] = log(r->eta0 / p->guess_eta0) / dl;
+            t[1] = log(r->T0 / p->guess_T0) / dl;
+        } else if (fabs(dl) < VB__SECANT_MIN) {
+            t[0] = p->guess_tangent[0];
+            t[1] = p->guess_tangent[1];
+        }
+    }
+    if (!(vb__finite(t[0]) && vb__finite(t[1]) && fabs(t[0]) <= VB__TANGENT_MAX && fabs(t[1]) <= VB__TANGENT_MAX))
+        t[0] = t[1] = 0.0;
+    r->tangent_V[0] = t[0];
+    r->tangent_V[1] = t[1];
+}
+
 static int vb__finish(vb__drive *D, int st, vb_result *r)
 {
     const vb_model *m = &D->m;
@@ -7385,6 +7480,8 @@ static int vb__finish(vb__drive *D, int st, vb_result *r)
         vb__assess_top(S, fin, D->iso, r);
         vb__regime(D, r);
         vb__sensitivities(D, r);
+        r->V = m->p.V;
+        vb__tangent(D, r);
         if (!D->have_second && !D->searched_other && !D->iso &&
             (m->p.second_check == VB_SECOND_ALWAYS || m->p.branch == VB_BRANCH_DENSE)) {
             vb__polish_out other;
@@ -7464,6 +7561,8 @@ static int vb__solve_capped(const vb_params *p, vb_result *r, vb_profile *prof, 
     D.S.m = &D.m;
     D.S.max_shots = max_shots;
     D.S.max_rhs = max_rhs;
+    /* a warm start's z_m*: its first shot notes the state there for the regime diagnostics */
+    if (D.m.p.guess_zm > 0.0 && vb__finite(D.m.p.guess_zm) && D.m.p.guess_eta0 > 0.0) D.S.z_watch = D.m.p.guess_zm;
     D.S.T_crit = vb__critical_temperature(&D.m);
     D.iso = D.m.gg_coeff == 0.0 && vb__wall_lossless(&D.m) && !D.m.lid_dissipates; /* nothing dissipates anywhere */
     if (D.iso || vb__atmosphere_without_loss(&D)) {
@@ -7510,6 +7609,7 @@ static void vb__warm_from(vb_params *p, const vb_result *nb, double sc_eta, doub
     vb_params_warm_start(p, nb);
     p->guess_T0 *= sc_T;
     p->guess_eta0 = vb__min(p->guess_eta0 * sc_eta, 0.24);
+    p->guess_V = 0.0; /* already carried to the new bed: its tangent is not followed a second time */
 }
 
 VB_API int vb_sweep_point(const vb_params *base, const double *N, const double *V, int nV, int i, int j,

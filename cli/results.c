@@ -107,6 +107,10 @@ void j_solution(const vb_params *p, const vb_result *r, double t_us, int profile
     j_num(NULL, r->jac[1][0], "%.10g");
     j_num(NULL, r->jac[1][1], "%.10g");
     j_close(']');
+    j_open("tangent_V", '['); /* d ln eta0 / d ln V*, d ln T0 / d ln V* (0, 0: unknown): a warm start's predictor */
+    j_num(NULL, r->tangent_V[0], "%.15g");
+    j_num(NULL, r->tangent_V[1], "%.15g");
+    j_close(']');
     if (r->has_zc) j_num("zc", r->zc, "%.15g");
     else j_null("zc");
     j_num("eta_max", r->eta_max, "%.15g");

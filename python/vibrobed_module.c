@@ -720,6 +720,7 @@ static int put_solution(PyObject *d, const vb_params *p, const vb_result *r, dou
     NUM(d, "rtol", use.rtol);
     INT(d, "profile_nodes", profile_nodes);
     PUT(d, "jac", Py_BuildValue("[dddd]", r->jac[0][0], r->jac[0][1], r->jac[1][0], r->jac[1][1]));
+    PUT(d, "tangent_V", Py_BuildValue("[dd]", r->tangent_V[0], r->tangent_V[1]));
     if (r->has_zc) NUM(d, "zc", r->zc);
     else NONE(d, "zc");
     NUM(d, "eta_max", r->eta_max);

@@ -314,6 +314,40 @@ static void test_status_strings(void **state)
     assert_string_equal(vb_version(), VB_VERSION_STRING);
 }
 
+/* A controller's path: V* drifting by 1e-4 a step, each solve warm-started from the last (vb_params_warm_start
+   copies its V* and its tangent, the secant of its own warm step, and moves the start by the solution's own
+   remaining Newton step). Each step lands on the cold solve's bed within the rtol-1e-8 solve error (2e-7, as
+   above) and, once the path has a tangent, takes at most two shots (one or two full-tolerance shots: measured
+   1.0-2.0 final-shot units on the Table 1 beds, docs/performance.md); tangent_V is the secant, near the
+   paper's table 2 scaling (d ln eta0 / d ln V* about -1.3, d ln T0 / d ln V* about 1.75). */
+static void test_warm_path_along_the_tangent(void **state)
+{
+    int i, k;
+    (void)state;
+    for (i = 0; i < 3; ++i) {
+        vb_params p = vb_paper_params();
+        vb_result r, cold;
+        p.V = TABLE1_V[i];
+        p.z_top = VB_ZTOP_OPEN; /* (a cut at 50 adds its truncation estimate's two shots to every solve) */
+        assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+        for (k = 0; k < 6; ++k) {
+            vb_params q = p, c;
+            q.V = p.V * (1.0 + 1e-4);
+            vb_params_warm_start(&q, &r);
+            assert_int_equal(vb_solve(&q, &r, NULL), VB_OK);
+            c = q;
+            c.guess_eta0 = c.guess_T0 = 0.0;
+            assert_int_equal(vb_solve(&c, &cold, NULL), VB_OK);
+            VB_ASSERT_CLOSE(r.zm, cold.zm, 2e-7, 0, "a warm step of the path: the cold solve's bed");
+            VB_ASSERT_CLOSE(r.Tm, cold.Tm, 2e-7, 0, "a warm step of the path: the cold solve's bed");
+            if (k >= 2) assert_true(r.work.n_shots <= 2);
+            p = q;
+        }
+        assert_true(r.tangent_V[0] < -0.3 && r.tangent_V[0] > -3.0);
+        assert_true(r.tangent_V[1] > 0.5 && r.tangent_V[1] < 3.0);
+    }
+}
+
 /* Warm starts land on the same bed as a cold solve (to the tolerance) for less work; a bad guess falls back
    to the cold path and still finds the right bed. */
 static void test_warm_start(void **state)
@@ -472,6 +506,7 @@ int main(void)
         cmocka_unit_test(test_status_strings),
         cmocka_unit_test(test_choice_lists),
         cmocka_unit_test(test_warm_start),
+        cmocka_unit_test(test_warm_path_along_the_tangent),
         cmocka_unit_test(test_verify_first),
         cmocka_unit_test(test_cold_start_from_atmosphere),
         cmocka_unit_test(test_error_estimate),
