@@ -636,6 +636,79 @@ static void print_sweep(int quick)
            (double)rw / rc);
 }
 
+/* A controller's path: V* drifting by a fixed share per step, each solve warm-started from the last one
+   (vb_params_warm_start: its base state, Jacobian, V* and tangent), on the Table 1 beds in the open cell at
+   rtol 1e-8. Per drift: the mean cost of steps 3-10 in final-shot units (n_rhs / n_rhs_last) and shots, the
+   median time per solve, and the largest deviation of z_m* from a cold solve of the same bed (the solve error,
+   to set beside err_zm). */
+static void print_warm_path(void)
+{
+    static const double Vs[] = {0.740, 1.142, 1.544}, drift[] = {1e-6, 1e-4, 1e-3, 1e-2};
+    int b, k, s;
+    printf("\nWarm path (a controller): V* grows by a share per step, each solve warm from the last; open cell, rtol 1e-8\n");
+    printf("  %6s %8s %12s %8s %10s %12s %10s\n", "V*", "drift", "units", "shots", "t us", "max |dz_m*|", "err_zm");
+    for (b = 0; b < 3; ++b)
+        for (k = 0; k < 4; ++k) {
+            vb_params p = vb_params_default();
+            vb_result r;
+            double units = 0.0, shots = 0.0, t[8], dev = 0.0, err = 0.0;
+            int n = 0;
+            p.V = Vs[b];
+            vb_solve(&p, &r, NULL);
+            for (s = 0; s < 10; ++s) {
+                vb_params q = p, c;
+                vb_result cold;
+                double t0;
+                q.V = p.V * (1.0 + drift[k]);
+                vb_params_warm_start(&q, &r);
+                t0 = bench_now();
+                if (vb_solve(&q, &r, NULL) != VB_OK) break;
+                if (s >= 2) {
+                    t[n] = bench_now() - t0;
+                    units += (double)r.work.n_rhs / (double)r.n_rhs_last;
+                    shots += (double)r.work.n_shots;
+                    ++n;
+                }
+                c = q;
+                c.guess_eta0 = c.guess_T0 = 0.0;
+                vb_solve(&c, &cold, NULL);
+                if (fabs(r.zm - cold.zm) > dev) dev = fabs(r.zm - cold.zm);
+                if (r.err_zm > err) err = r.err_zm;
+                p = q;
+            }
+            if (n == 0) {
+                printf("  %6.3f %8.0e   (a solve failed)\n", Vs[b], drift[k]);
+                continue;
+            }
+            printf("  %6.3f %8.0e %12.2f %8.1f %10.1f %12.2e %10.2e\n", Vs[b], drift[k], units / n, shots / n,
+                   bench_median(t, n) * 1e6, dev, err);
+        }
+}
+
+/* The hot open cells, the worst case of the accepted domain that the atmosphere's start once met: the paper's
+   bed at V* 8 ... 3000, cold, rtol 1e-8; work against the default bed's. */
+static void print_hot(void)
+{
+    static const double Vs[] = {1.142, 8.0, 30.0, 128.0, 500.0, 1000.0, 3000.0};
+    double rhs0 = 0.0;
+    int i;
+    printf("\nHot open cells: the paper's bed (N 700, R* 14) at high V*, cold, rtol 1e-8 (knudsen-warned above V* ~ 5)\n");
+    printf("  %8s %8s %8s %10s %10s %12s\n", "V*", "status", "shots", "RHS", "x default", "t us");
+    for (i = 0; i < (int)(sizeof Vs / sizeof Vs[0]); ++i) {
+        vb_params p = vb_params_default();
+        vb_result r;
+        double t0, t;
+        int st;
+        p.V = Vs[i];
+        t0 = bench_now();
+        st = vb_solve(&p, &r, NULL);
+        t = bench_now() - t0;
+        if (i == 0) rhs0 = (double)r.work.n_rhs;
+        printf("  %8g %8s %8ld %10ld %10.1f %12.1f\n", Vs[i], vb_status_name(st), r.work.n_shots, r.work.n_rhs,
+               r.work.n_rhs / rhs0, t * 1e6);
+    }
+}
+
 /* The second-solution search on the default bed near its capacity: time and shots of a cold solve with
    the search (second_check always) and without (never), and the reported second solution's error against
    a solve at rtol 1e-12 warm-started from it. */
@@ -763,6 +836,7 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--dop853") == 0) only_dop853 = 1; /* that section alone */
         else if (strcmp(argv[i], "--fair") == 0) only_fair = 1;     /* the fair peer alone */
         else if (strcmp(argv[i], "--refusals") == 0) only_fair = 2; /* the refusals alone */
+        else if (strcmp(argv[i], "--warm") == 0) only_fair = 3;     /* the warm path and the hot beds alone */
         else dir = argv[i];
     }
     min_total = quick ? 0.01 : 0.05;
@@ -775,6 +849,11 @@ int main(int argc, char **argv)
     }
     if (only_fair == 2) {
         print_refusals(min_total);
+        return 0;
+    }
+    if (only_fair == 3) {
+        print_warm_path();
+        print_hot();
         return 0;
     }
     if (only_fair) {
@@ -801,6 +880,8 @@ int main(int argc, char **argv)
     bench_fair(quick);
     print_checks();
     print_sweep(quick);
+    print_warm_path();
+    print_hot();
     print_second(min_total);
     print_top(min_total);
     print_refusals(min_total);

@@ -4,7 +4,7 @@ BENCH_DIR  := $(BUILD)/bench
 BENCH_SRCS := $(wildcard bench/*.c)
 BENCH_LIBS := -lgsl -lgslcblas -lm
 
-.PHONY: bench bench-quick bench-figure bench-fair bench-refusals
+.PHONY: bench bench-quick bench-figure bench-fair bench-refusals bench-warm
 
 $(BENCH_DIR):
 	mkdir -p $(BENCH_DIR)
@@ -44,3 +44,9 @@ bench-refusals:
 	@sh bench/ensure-deps.sh "$(CC)"
 	@$(MAKE) --no-print-directory $(BENCH_DIR)/bench
 	./$(BENCH_DIR)/bench $(BENCH_DIR) --refusals
+
+# the warm path (a controller drifting in V*) and the hot open cells alone (a few seconds)
+bench-warm:
+	@sh bench/ensure-deps.sh "$(CC)"
+	@$(MAKE) --no-print-directory $(BENCH_DIR)/bench
+	./$(BENCH_DIR)/bench $(BENCH_DIR) --warm
