@@ -591,6 +591,10 @@ typedef struct vb_ode_problem {
     vb_ode_event_fn events;
     int event_dir[VB_ODE_MAX_EVENTS];
     vb_ode_step_fn on_step;             /* may be NULL */
+    /* may be NULL (then on_step always gets the full dense output): asked before on_step with the step's
+       cubic Hermite part only (c[0..3]; c[4..7] zero), nonzero when on_step needs the full output this step;
+       where it and the events do not, vb_dop853 saves the three stages that output costs */
+    int (*on_step_needs)(void *user, const vb_dense_step *step);
 } vb_ode_problem;
 
 typedef struct vb_ode_options {
@@ -609,14 +613,17 @@ typedef struct vb_ode_report {
     double h;          /* last step size tried */
     double err;        /* last error estimate (scaled RMS) */
     long n_rhs, n_steps, n_rejected;
+    long n_dense;      /* accepted steps whose dense output took stages of its own (vb_dop853's degree 7) */
 } vb_ode_report;
 
 /* Integrate y' = f(t, y) from t0 to t1 (> t0); y holds y(t0) on entry and y(t) on exit. */
 VB_API int vb_dopri5(const vb_ode_problem *prob, double t0, double t1, double *y, const vb_ode_options *opt,
                      vb_ode_report *rep);
 /* The same with the 8th-order pair: vb_dopri5's contract (statuses, events, on_step, report). 12 RHS per
-   accepted step, 11 per rejected one, and 3 more per accepted step for its degree-7 dense output when there
-   are events or an on_step callback. Cheaper than vb_dopri5 at tight tolerances. */
+   accepted step, 11 per rejected one, and 3 more per step whose degree-7 dense output is computed (n_dense):
+   every accepted step with an on_step callback and no on_step_needs; with events only, or on_step_needs, the
+   steps the events or the callback need it on (the others get its cubic Hermite part, results unchanged).
+   Cheaper than vb_dopri5 at tight tolerances. */
 VB_API int vb_dop853(const vb_ode_problem *prob, double t0, double t1, double *y, const vb_ode_options *opt,
                      vb_ode_report *rep);
 /* Evaluate a dense-output step at t (any t, meaningful within [step->t, step->t + step->h]). */
@@ -870,6 +877,7 @@ typedef struct vb_shot {
     double J_end;               /* J* at z_end */
     double residual;            /* J*(z_top)/J0* if it reached z_top; 1 + (z_top - z_end)/z_top if it collapsed */
     long n_rhs, n_steps, n_rejected;
+    long n_dense;               /* DOP853 steps with the full dense output (3 RHS each; vb_ode_report.n_dense) */
     int has_zc;                 /* Knudsen top: the transition was found (z_end = z_c; J_end = J(z_c) - tail loss) */
     double zc, eta_c, T_c;      /* transition height and the isothermal tail's eta, T* there */
     double eta_max;             /* the largest eta met (at step ends and event probes) */
@@ -3066,15 +3074,46 @@ static int vb__locate_event(const vb_ode_problem *prob, const vb_dense_step *st,
 /* The end of an accepted step with dense output st: its events (the first to fire ends the integration at
    its root) and the caller's on_step (non-zero stops it). 1 when the integration ends here (y, rep and *ret
    filled), 0 to go on. */
-static int vb__step_end(const vb_ode_problem *prob, const vb_ode_options *opt, const vb_dense_step *st, int n,
-                        double t, double h, const double *y1, const double *gstart, double *gend, double *y,
+/* A method's completion of a dense output left at its cubic Hermite part (vb__rk_method.complete). */
+typedef int (*vb__dense_complete_fn)(const vb_ode_problem *prob, double t, double h, const double *y,
+                                     double k[][VB_ODE_MAX_DIM], double *ys, vb_dense_step *st, long *n_rhs);
+
+/* Can a step's events be passed over on its cubic Hermite output alone? Each event's values at the start, at
+   the Hermite probes at 1/3 and 2/3, and at the end keep one sign and lie further from zero than 0.6 times
+   their spread. The degree-7 probes differ from the Hermite ones by the cubic's interpolation error, a small
+   share of the spread on a step the controller accepted; within 1.5 % of it, they too keep the sign, and
+   the cubic through them (within 0.32 of the spread of its values, the Lebesgue constant of four equispaced
+   nodes) stays beyond vb__locate_event's margin of a quarter of the spread: it would find nothing there.
+   The three stages the full output costs are then saved, and the results are the full output's. */
+
+static int vb__events_clear(const vb_ode_problem *prob, const vb_dense_step *st, const double *g_start,
+                            const double *g_end)
+{
+    double ga[VB_ODE_MAX_EVENTS], gb[VB_ODE_MAX_EVENTS], y[VB_ODE_MAX_DIM];
+    int k;
+    vb__dense_all(st, prob->dim, st->t + st->h / 3.0, y);
+    prob->events(prob->user, st->t + st->h / 3.0, y, ga);
+    vb__dense_all(st, prob->dim, st->t + 2.0 * st->h / 3.0, y);
+    prob->events(prob->user, st->t + 2.0 * st->h / 3.0, y, gb);
+    for (k = 0; k < prob->n_events; ++k) {
+        double lo = vb__min(vb__min(g_start[k], ga[k]), vb__min(gb[k], g_end[k]));
+        double hi = vb__max(vb__max(g_start[k], ga[k]), vb__max(gb[k], g_end[k]));
+        if (!vb__finite(lo) || !vb__finite(hi)) return 0;
+        if (!(lo > 0.0 ? lo > 0.6 * (hi - lo) : hi < -0.6 * (hi - lo))) return 0;
+    }
+    return 1;
+}
+
+static int vb__step_end(const vb_ode_problem *prob, const vb_ode_options *opt, int cleared, const vb_dense_step *st,
+                        int n, double t, double h, const double *y1, const double *gstart, double *gend, double *y,
                         vb_ode_report *rep, int *ret)
 {
     int ev = -1;
     double te = t + h;
     if (prob->n_events > 0) {
         prob->events(prob->user, t + h, y1, gend);
-        ev = vb__locate_event(prob, st, gstart, gend, opt->rtol * 1e-2, &te);
+        /* cleared: the step's events were passed over on its cubic part (vb__events_clear) */
+        if (!cleared) ev = vb__locate_event(prob, st, gstart, gend, opt->rtol * 1e-2, &te);
     }
     if (prob->on_step) {
         int cb = prob->on_step(prob->user, st, n);
@@ -3170,6 +3209,9 @@ typedef struct vb__rk_method {
        and the dense output into st when dense; nonzero fails the step as a failed stage would */
     int (*finish)(const vb_ode_problem *prob, double t, double h, const double *y, const double *y1,
                   double k[][VB_ODE_MAX_DIM], double *ys, int dense, vb_dense_step *st, long *n_rhs);
+    /* a dense output that finish left at its cubic Hermite part (dense == 1, only events to serve) completed,
+       when a step's events need it; NULL for a method whose full dense output costs no stage */
+    vb__dense_complete_fn complete;
     double first_step_expo; /* vb__first_step's expo: 1/(order of the local error) */
     /* Hairer's controller: h_new = h / (err^expo1 / facold^beta / safe), the divisor clamped to
        [facc2, facc1]; beta = 0 leaves out the PI term */
@@ -3185,13 +3227,16 @@ static int vb__rk_integrate(const vb__rk_method *m, double k[][VB_ODE_MAX_DIM], 
     double ys[VB_ODE_MAX_DIM], y1[VB_ODE_MAX_DIM], yc[VB_ODE_MAX_DIM];
     double gstart[VB_ODE_MAX_EVENTS], gend[VB_ODE_MAX_EVENTS], t = t0, h, hmax, facold = 1e-4;
     long max_steps;
-    int n, reject = 0, n_shrink = 0, last = 0, dense;
+    int n, reject = 0, n_shrink = 0, last = 0, dense, cleared;
     vb_dense_step st;
     vb_ode_report local;
     if (!rep) rep = &local;
     if (vb__ode_check(prob, t0, t1, y, opt, rep) != VB_OK) return rep->status;
     n = prob->dim;
-    dense = prob->n_events > 0 || prob->on_step != NULL;
+    /* 2: the full dense output every step (a profile's nodes need it); 1: events only, and a method whose dense
+       output costs stages leaves it at its cubic part until a step's events need more (vb__step_end) */
+    dense = !m->complete ? (prob->on_step || prob->n_events > 0 ? 2 : 0)
+            : prob->on_step && !prob->on_step_needs ? 2 : prob->on_step || prob->n_events > 0 ? 1 : 0;
     memset(k, 0, (size_t)m->n_stages * sizeof k[0]); /* the padding beyond dim stays zero */
     memset(ys, 0, sizeof ys);
     memset(y1, 0, sizeof y1);
@@ -3223,6 +3268,20 @@ static int vb__rk_integrate(const vb__rk_method *m, double k[][VB_ODE_MAX_DIM], 
         }
         if (!m->stages(prob, t, h, yc, k, ys, y1, &rep->n_rhs)) err = m->error(n, h, yc, y1, k, opt);
         if (err <= 1.0 && m->finish(prob, t, h, yc, y1, k, ys, dense, &st, &rep->n_rhs)) err = HUGE_VAL;
+        if (err <= 1.0 && dense == 2 && m->complete) ++rep->n_dense;
+        cleared = 0;
+        if (err <= 1.0 && dense == 1) {
+            /* the full dense output only where on_step asks for it or the cubic part cannot clear the step's
+               events; an extra stage that fails rejects the step, as it does when the output is always full */
+            if (prob->n_events > 0) prob->events(prob->user, t + h, y1, gend);
+            if ((prob->on_step && prob->on_step_needs(prob->user, &st)) ||
+                (prob->n_events > 0 && !vb__events_clear(prob, &st, gstart, gend))) {
+                if (m->complete(prob, t, h, yc, k, ys, &st, &rep->n_rhs)) err = HUGE_VAL;
+                else ++rep->n_dense;
+            } else {
+                cleared = 1;
+            }
+        }
         rep->h = h;
         rep->err = err;
         if (!vb__finite(err)) {
@@ -3250,7 +3309,7 @@ static int vb__rk_integrate(const vb__rk_method *m, double k[][VB_ODE_MAX_DIM], 
         n_shrink = 0;
         if (dense) {
             int ret;
-            if (vb__step_end(prob, opt, &st, n, t, h, y1, gstart, gend, y, rep, &ret)) return ret;
+            if (vb__step_end(prob, opt, cleared, &st, n, t, h, y1, gstart, gend, y, rep, &ret)) return ret;
         }
         memcpy(yc, y1, sizeof yc);
         memcpy(k[0], k[m->fsal], sizeof k[0]);
@@ -3382,7 +3441,8 @@ static int vb__dopri5_finish(const vb_ode_problem *prob, double t, double h, con
 /* 7 stages, the last f(t + h, y1); the local error goes as h^5; Hairer's DOPRI5 controller: safety 0.9,
    the PI term beta = 0.04, h_new/h in [1/5, 10] */
 static const vb__rk_method vb__dopri5_method = {
-    7, 6, vb__dp_stages, vb__dopri5_error, vb__dopri5_finish, /* n_stages, fsal, stages, error, finish */
+    7, 6, vb__dp_stages, vb__dopri5_error, vb__dopri5_finish, NULL, /* n_stages, fsal, stages, error, finish,
+                                                                       complete (its dense output is free) */
     0.2,                                                      /* first_step_expo */
     0.9, 0.2 - 0.04 * 0.75, 0.04, 5.0, 0.1};                  /* safe, expo1, beta, facc1, facc2 */
 
@@ -3557,21 +3617,14 @@ static double vb__d8_error(int n, double h, const double *y, const double *y1, d
 /* The end of a step that passes its error test: f(t + h, y1) into k[12] and, when dense, the degree-7
    dense output into st: the three extra stages, then c0..c3 (the cubic Hermite part, as vb_dopri5's) and
    c4..c7. Nonzero when one of these stages leaves the domain or is not finite. */
+static int vb__d8_complete(const vb_ode_problem *prob, double t, double h, const double *y, double k[16][VB_ODE_MAX_DIM],
+                           double *ys, vb_dense_step *st, long *n_rhs);
 static int vb__d8_finish(const vb_ode_problem *prob, double t, double h, const double *y, const double *y1,
                          double k[16][VB_ODE_MAX_DIM], double *ys, int dense, vb_dense_step *st, long *n_rhs)
 {
-    int i, r;
+    int i;
     if (vb__eval_rhs(prob, t + h, y1, k[12], n_rhs)) return 1;
     if (!dense) return 0;
-    VB__D8_FOR ys[i] = y[i] + h * (VB__A8(13, 0) + VB__A8(13, 6) + VB__A8(13, 7) + VB__A8(13, 8) + VB__A8(13, 9) +
-                                   VB__A8(13, 10) + VB__A8(13, 11) + VB__A8(13, 12));
-    if (vb__eval_rhs(prob, t + vb__d8_c[13] * h, ys, k[13], n_rhs)) return 1;
-    VB__D8_FOR ys[i] = y[i] + h * (VB__A8(14, 0) + VB__A8(14, 5) + VB__A8(14, 6) + VB__A8(14, 7) + VB__A8(14, 10) +
-                                   VB__A8(14, 11) + VB__A8(14, 12) + VB__A8(14, 13));
-    if (vb__eval_rhs(prob, t + vb__d8_c[14] * h, ys, k[14], n_rhs)) return 1;
-    VB__D8_FOR ys[i] = y[i] + h * (VB__A8(15, 0) + VB__A8(15, 5) + VB__A8(15, 6) + VB__A8(15, 7) + VB__A8(15, 8) +
-                                   VB__A8(15, 12) + VB__A8(15, 13) + VB__A8(15, 14));
-    if (vb__eval_rhs(prob, t + vb__d8_c[15] * h, ys, k[15], n_rhs)) return 1;
     st->t = t;
     st->h = h;
     st->degree = 7;
@@ -3581,7 +3634,25 @@ static int vb__d8_finish(const vb_ode_problem *prob, double t, double h, const d
         st->c[1][i] = dy;
         st->c[2][i] = bspl;
         st->c[3][i] = dy - h * k[12][i] - bspl;
+        st->c[4][i] = st->c[5][i] = st->c[6][i] = st->c[7][i] = 0.0; /* the cubic Hermite part alone, so far */
     }
+    return dense == 1 ? 0 : vb__d8_complete(prob, t, h, y, k, ys, st, n_rhs);
+}
+
+/* The three extra stages and c4..c7 of the degree-7 dense output (Hairer's contd8), onto st's cubic part. */
+static int vb__d8_complete(const vb_ode_problem *prob, double t, double h, const double *y, double k[16][VB_ODE_MAX_DIM],
+                           double *ys, vb_dense_step *st, long *n_rhs)
+{
+    int i, r;
+    VB__D8_FOR ys[i] = y[i] + h * (VB__A8(13, 0) + VB__A8(13, 6) + VB__A8(13, 7) + VB__A8(13, 8) + VB__A8(13, 9) +
+                                   VB__A8(13, 10) + VB__A8(13, 11) + VB__A8(13, 12));
+    if (vb__eval_rhs(prob, t + vb__d8_c[13] * h, ys, k[13], n_rhs)) return 1;
+    VB__D8_FOR ys[i] = y[i] + h * (VB__A8(14, 0) + VB__A8(14, 5) + VB__A8(14, 6) + VB__A8(14, 7) + VB__A8(14, 10) +
+                                   VB__A8(14, 11) + VB__A8(14, 12) + VB__A8(14, 13));
+    if (vb__eval_rhs(prob, t + vb__d8_c[14] * h, ys, k[14], n_rhs)) return 1;
+    VB__D8_FOR ys[i] = y[i] + h * (VB__A8(15, 0) + VB__A8(15, 5) + VB__A8(15, 6) + VB__A8(15, 7) + VB__A8(15, 8) +
+                                   VB__A8(15, 12) + VB__A8(15, 13) + VB__A8(15, 14));
+    if (vb__eval_rhs(prob, t + vb__d8_c[15] * h, ys, k[15], n_rhs)) return 1;
     for (r = 0; r < 4; ++r) {
         const double *d = vb__d8_d[r];
         VB__D8_FOR st->c[4 + r][i] =
@@ -3597,7 +3668,8 @@ static int vb__d8_finish(const vb_ode_problem *prob, double t, double h, const d
 /* 16 stages, f(t + h, y1) the 13th; the local error goes as h^8; Hairer's DOP853 controller: safety 0.9,
    no PI term (his default for this pair), h_new/h in [1/3, 6] */
 static const vb__rk_method vb__dop853_method = {
-    16, 12, vb__d8_stages, vb__d8_error, vb__d8_finish, /* n_stages, fsal, stages, error, finish */
+    16, 12, vb__d8_stages, vb__d8_error, vb__d8_finish, vb__d8_complete, /* n_stages, fsal, stages, error,
+                                                                             finish, complete */
     1.0 / 8.0,                                          /* first_step_expo */
     0.9, 1.0 / 8.0, 0.0, 1.0 / 0.333, 1.0 / 6.0};       /* safe, expo1, beta, facc1, facc2 */
 
@@ -4407,6 +4479,30 @@ static double vb__step_etaT(void *user, double t, int *fail)
    event cuts short may pass them beyond the event: vb__shoot_with discards those). eta T* = p* / Z falls with
    height: by (2.4), d ln(eta T*)/dz = [-1/Z + (d ln Z/d ln eta)(psi + phi T*')] / T*, and d ln Z/d ln eta is
    about 4 eta, so it stays negative unless T*' exceeds about 1/(4 eta): the first crossing is the only one. */
+/* Does this step need the full dense output (vb_ode_problem.on_step_needs)? A profile records every step;
+   the watched height and the Knudsen crossing are read off the output only in the step that holds them
+   (the crossing is seen from the step's ends, c[0] and c[0] + c[1], which the cubic part has exactly). */
+static int vb__shot_step_needs(void *user, const vb_dense_step *s)
+{
+    const vb__shot_ctx *ctx = (const vb__shot_ctx *)user;
+    const vb_shot *out = ctx->out;
+    if (ctx->prof) return 1;
+    if (out->watch_z > s->t && out->watch_z <= s->t + s->h && out->watch_y[1] == 0.0) return 1;
+    if (out->kn_z < 0.0) {
+        double g0 = s->c[0][VB_ETA] * s->c[0][VB_T] - VB__SQRTPI / 24.0;
+        double g1 = (s->c[0][VB_ETA] + s->c[1][VB_ETA]) * (s->c[0][VB_T] + s->c[1][VB_T]) - VB__SQRTPI / 24.0;
+        if (g0 > 0.0 && g1 <= 0.0) return 1;
+    }
+    {
+        /* eta_max is also taken at the event probes: where eta may peak inside the step (a probe of the cubic
+           within a quarter of the step's change of the larger end), the probes must be the full output's */
+        double e0 = s->c[0][VB_ETA], e1 = e0 + s->c[1][VB_ETA], top = vb__max(e0, e1) - 0.25 * fabs(e1 - e0);
+        if (vb_dense_eval(s, VB_ETA, s->t + s->h / 3.0) > top || vb_dense_eval(s, VB_ETA, s->t + 2.0 * s->h / 3.0) > top)
+            return 1;
+    }
+    return 0;
+}
+
 static int vb__shot_step(void *user, const vb_dense_step *s, int dim)
 {
     vb__shot_ctx *ctx = (vb__shot_ctx *)user;
@@ -4577,6 +4673,7 @@ static int vb__shoot_with(const vb_model *m, double rtol, int use853, double ito
     if (ctx.ev_knudsen >= 0) prob.event_dir[ctx.ev_knudsen] = +1;
     if (ctx.ev_tail >= 0) prob.event_dir[ctx.ev_tail] = -1;
     prob.on_step = vb__shot_step;
+    prob.on_step_needs = vb__shot_step_needs;
 
     /* eta falls by many decades: relative control only (tiny atol). The other scales come from the base.
        The model's own choices above (the tail's hand-over) follow rtol; the integrator's tolerance itol. */
@@ -4598,6 +4695,7 @@ static int vb__shoot_with(const vb_model *m, double rtol, int use853, double ito
         out->n_rhs += rep.n_rhs;
         out->n_steps += rep.n_steps;
         out->n_rejected += rep.n_rejected;
+        out->n_dense += rep.n_dense;
         /* cold, and the flux spent: not a collapse (a genuine bed that cools that far high up); on, with
            T*'s true zero as the floor */
         if (st == VB_OK && rep.event == 0 && ctx.T_floor > T_zero &&

@@ -241,9 +241,14 @@ static void test_solve_json(void **state)
     vb_result r;
     int i;
     (void)state;
+    static vb_profile_node nodes[VB_MAX_STEPS];
+    vb_profile prof;
     expect_json("solve");
     for (i = 0; i < 10; ++i) VB_ASSERT_FINITE(json_number(keys[i]));
-    assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+    /* the CLI's solve keeps the profile (its final shot computes the full dense output at every step, which a
+       bulk solve saves where no event needs it): the same call, the same counters */
+    vb_profile_init(&prof, nodes, VB_MAX_STEPS);
+    assert_int_equal(vb_solve(&p, &r, &prof), VB_OK);
     VB_ASSERT_CLOSE(json_number("zm"), r.zm, 1e-14, 0, "CLI prints the library's z_m* with 15 digits");
     VB_ASSERT_CLOSE(json_number("Tm"), r.Tm, 1e-14, 0, "CLI prints the library's T_m* with 15 digits");
     VB_ASSERT_CLOSE(json_number("n_rhs"), (double)r.work.n_rhs, 0, 0, "same counters");

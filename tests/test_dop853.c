@@ -368,7 +368,8 @@ static void test_dopri5_shots_unchanged(void **state)
 }
 
 /* Which integrator a shot ran shows in its RHS count: DOPRI5 6 per attempt, DOP853 (with the shot's events)
-   15 per accepted step and 11 per rejected one, each after 2 at the start (f at z = 0, the first-step probe). */
+   12 per accepted step, 3 more per step with the full dense output (n_dense: where the shot's events or its
+   watch need it) and 11 per rejected one, each after 2 at the start (f at z = 0, the first-step probe). */
 static void test_shot_switch(void **state)
 {
     vb_params p = vb_params_default();
@@ -378,13 +379,16 @@ static void test_shot_switch(void **state)
     p.rtol = 1e-8;
     assert_int_equal(vb_model_init(&m, &p), VB_OK);
     assert_int_equal(vb_shoot(&m, 0.09, 4.4, &sh, NULL), VB_OK);
-    VB_ASSERT_CLOSE((double)sh.n_rhs, 2.0 + 15.0 * sh.n_steps + 11.0 * sh.n_rejected, 0.0, 0.0, "DOP853 at 1e-8");
+    VB_ASSERT_CLOSE((double)sh.n_rhs, 2.0 + 12.0 * sh.n_steps + 3.0 * sh.n_dense + 11.0 * sh.n_rejected, 0.0, 0.0,
+                    "DOP853 at 1e-8");
+    assert_true(sh.n_dense > 0 && sh.n_dense < sh.n_steps); /* the events need it on few steps */
     m.p.rtol = 1e-6;
     assert_int_equal(vb_shoot(&m, 0.09, 4.4, &sh, NULL), VB_OK);
     VB_ASSERT_CLOSE((double)sh.n_rhs, 2.0 + 6.0 * (sh.n_steps + sh.n_rejected), 0.0, 0.0, "DOPRI5 at 1e-6");
     m.p.integrator = VB_INTEGRATOR_DOP853; /* forced either way */
     assert_int_equal(vb_shoot(&m, 0.09, 4.4, &sh, NULL), VB_OK);
-    VB_ASSERT_CLOSE((double)sh.n_rhs, 2.0 + 15.0 * sh.n_steps + 11.0 * sh.n_rejected, 0.0, 0.0, "DOP853 forced");
+    VB_ASSERT_CLOSE((double)sh.n_rhs, 2.0 + 12.0 * sh.n_steps + 3.0 * sh.n_dense + 11.0 * sh.n_rejected, 0.0, 0.0,
+                    "DOP853 forced");
     m.p.integrator = VB_INTEGRATOR_DOPRI5;
     m.p.rtol = 1e-8;
     assert_int_equal(vb_shoot(&m, 0.09, 4.4, &sh, NULL), VB_OK);
@@ -433,7 +437,8 @@ static void test_shoot_at(void **state)
     assert_true(same_shot(&a, &b));
     assert_int_equal(vb_shoot_at(&m, VB_INTEGRATOR_DOP853, 1e-8, 0.09, 4.4, &b, NULL), VB_OK);
     assert_true(b.n_rhs < a.n_rhs); /* a looser tolerance: fewer steps */
-    VB_ASSERT_CLOSE((double)b.n_rhs, 2.0 + 15.0 * b.n_steps + 11.0 * b.n_rejected, 0.0, 0.0, "DOP853 at rtol");
+    VB_ASSERT_CLOSE((double)b.n_rhs, 2.0 + 12.0 * b.n_steps + 3.0 * b.n_dense + 11.0 * b.n_rejected, 0.0, 0.0,
+                    "DOP853 at rtol");
     assert_int_equal(vb_shoot_at(&m, VB_INTEGRATOR_DOPRI5, 1e-8, 0.09, 4.4, &b, NULL), VB_OK);
     VB_ASSERT_CLOSE((double)b.n_rhs, 2.0 + 6.0 * (b.n_steps + b.n_rejected), 0.0, 0.0, "DOPRI5 at 1e-8");
     assert_int_equal(vb_shoot_at(&m, (vb_integrator)3, 0.0, 0.09, 4.4, &b, NULL), VB_ERR_INVALID_ARGUMENT);

@@ -801,8 +801,10 @@ static void test_on_step_stop(void **state)
    ------------------------------------------------------------------------------------------------ */
 static double expected_rhs(const ode_method *M, const vb_ode_report *rep, int dense, double c)
 {
-    double b = M->rhs_per_accepted + (dense ? M->rhs_per_dense_step : 0.0);
-    return M->rhs_per_attempt * (double)(rep->n_steps + rep->n_rejected) + b * (double)rep->n_steps + c;
+    /* the dense output's own stages on the steps that computed it (n_dense: every accepted step with an
+       on_step callback, those an event needs it on when there are only events) */
+    double b = M->rhs_per_accepted * (double)rep->n_steps + (dense ? M->rhs_per_dense_step * (double)rep->n_dense : 0.0);
+    return M->rhs_per_attempt * (double)(rep->n_steps + rep->n_rejected) + b + c;
 }
 
 static void test_counters(void **state)
@@ -857,6 +859,20 @@ static void test_counters(void **state)
     assert_int_equal(M->integrate(&p, 0.0, 10.0, y, &o, &rep), VB_OK);
     assert_true(rep.n_rejected > 0);
     VB_ASSERT_CLOSE((double)rep.n_rhs, expected_rhs(M, &rep, 1, 2.0), 0.0, 0.0, "with an event that never fires");
+    /* an event far from firing needs no dense output of its own; an on_step callback (without on_step_needs)
+       gets the full output on every accepted step */
+    if (M->rhs_per_dense_step > 0.0) assert_true(rep.n_dense < rep.n_steps);
+    else assert_int_equal(rep.n_dense, 0);
+    {
+        long steps = 0;
+        vb_ode_problem q = make_problem(1, rhs_decay, NULL);
+        q.on_step = count_steps;
+        q.user = &steps;
+        y[0] = 1.0;
+        assert_int_equal(M->integrate(&q, 0.0, 10.0, y, &o, &rep), VB_OK);
+        assert_int_equal(rep.n_dense, M->rhs_per_dense_step > 0.0 ? rep.n_steps : 0);
+        VB_ASSERT_CLOSE((double)rep.n_rhs, expected_rhs(M, &rep, 1, 2.0), 0.0, 0.0, "with on_step");
+    }
 }
 
 /* atol = 0 is allowed: a component that stays exactly 0 must not turn the error norm into 0/0. A negative
