@@ -64,13 +64,6 @@ static void print_wall(const vb_params *p)
 {
     if (p->wall_loss != VB_WALL_PAPER) printf(" wall %s", WALL[p->wall_loss]);
 }
-static double ms_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return 1e3 * t.tv_sec + 1e-6 * t.tv_nsec;
-}
-
 static double cpu_ms(void)
 {
     struct timespec t;
@@ -166,12 +159,12 @@ static void capacity_campaign(int n, int sides)
         if (!(cap > 0.0)) continue;
         for (k = 0; k < nf; ++k) {
             vb_result r;
-            double t0 = ms_now();
+            double t0 = cpu_ms(); /* thread CPU time: the campaigns run side by side on the cores */
             int st;
             p.N = cap * f[k];
             st = vb_solve(&p, &r, NULL);
             printf("  f %.4f N %.12g status %s N_max %.12g err %.4g kind %d shots %ld ms %.3f\n", f[k], p.N, vb_status_name(st),
-                   r.N_max, r.err_N_max, r.N_max_kind, r.work.n_shots, ms_now() - t0);
+                   r.N_max, r.err_N_max, r.N_max_kind, r.work.n_shots, cpu_ms() - t0);
         }
         fflush(stdout);
     }
