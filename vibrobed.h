@@ -1,4 +1,4 @@
-/* vibrobed.h - v0.7.0 - steady state of a vibrofluidized granular bed - MIT licence (full text at the end)
+/* vibrobed.h - v0.8.0 - steady state of a vibrofluidized granular bed - MIT licence (full text at the end)
 
    WHAT IT DOES
    ------------
@@ -136,6 +136,12 @@
 
    VERSION HISTORY
    ---------------
+   0.8.0 (2026-12-24)  capacities that are the bed's: a fold that tops a side branch, or that a refinement only
+                       bounded, is not named; a refusal whose open tail has no limit says top_unconverged; hot open
+                       cells along the mass curve; warm starts along the solutions' tangent (vb_result.V,
+                       tangent_V; vb_params.guess_V, guess_tangent, guess_zm); vb_target_range; DOP853's full
+                       dense output only where a step needs it (vb_ode_problem.on_step_needs,
+                       vb_ode_report.n_dense); one suggestion rule for the CLI and the Python module
    0.7.0 (2026-12-23)  closures beyond the paper: Garzo & Dufty's dense heat flux (VB_FLUX_GARZO_DUFTY) and a
                        choice of side-wall loss (vb_params.wall_loss: paper, kinetic, Jenkins-Louge,
                        Johnson-Jackson); sensitivities (vb_params.sensitivity, vb_result.sens_*, VB_PARAM_LIST,
@@ -161,9 +167,9 @@
 #define VIBROBED_H_INCLUDED
 
 #define VB_VERSION_MAJOR 0
-#define VB_VERSION_MINOR 7
+#define VB_VERSION_MINOR 8
 #define VB_VERSION_PATCH 0
-#define VB_VERSION_STRING "0.7.0"
+#define VB_VERSION_STRING "0.8.0"
 
 /* ================================================================================================
    CONFIGURATION: each may be defined before the first include; the ranges are checked here.
