@@ -195,7 +195,9 @@ double lid_height(const cli_phys *ph, const vb_params *p)
    (solve, profile, init). Target's base amplitude is its answer (see cmd_target). */
 static int phys_inputs(const cli_args *a, cli_bed *b)
 {
-    int full = has_word("solve profile init", a->cmd), init = strcmp(a->cmd, "init") == 0, st;
+    /* fit takes the base in SI as solve does when it is given (a start for a fitted V*, else the bed's) */
+    int full = has_word("solve profile init", a->cmd) || (strcmp(a->cmd, "fit") == 0 && (a->given[S_FREQ] || a->given[S_AMP]));
+    int init = strcmp(a->cmd, "init") == 0, st;
     cli_phys *ph = &b->ph;
     ph->have = a->given[S_D];
     ph->d = a->num[S_D];

@@ -1109,6 +1109,10 @@ static PyObject *py_target(PyObject *self, PyObject *pos, PyObject *kwargs)
             PyObject *o;
             if ((o = PyFloat_FromDouble(rn.zm))) { PyObject_SetAttrString(exc, "zm_nearest", o); Py_DECREF(o); }
             if ((o = PyFloat_FromDouble(rn.Tm))) { PyObject_SetAttrString(exc, "Tm_nearest", o); Py_DECREF(o); }
+            if (b.ph.have && (o = PyFloat_FromDouble(rn.zm * b.ph.d))) {
+                PyObject_SetAttrString(exc, "zm_nearest_m", o);
+                Py_DECREF(o);
+            }
             if ((o = PyUnicode_FromString(value < (zm ? rn.zm : rn.Tm) ? "below" : "above"))) {
                 PyObject_SetAttrString(exc, "side", o);
                 Py_DECREF(o);
@@ -1118,10 +1122,10 @@ static PyObject *py_target(PyObject *self, PyObject *pos, PyObject *kwargs)
                 Py_DECREF(o);
             }
         }
-        if (exc && have_range) { /* the reachable range, as the CLI's keys */
-            const char *names[4];
-            double vals[4];
-            int i;
+        if (exc && have_range) { /* the reachable range, as the CLI's keys (amp_ with freq, zm_ in m with d) */
+            const char *names[8];
+            double vals[8];
+            int i, nv = 4;
             names[0] = zm ? "zm_min" : "Tm_min";
             names[1] = zm ? "zm_max" : "Tm_max";
             names[2] = "V_min";
@@ -1130,7 +1134,19 @@ static PyObject *py_target(PyObject *self, PyObject *pos, PyObject *kwargs)
             vals[1] = hi;
             vals[2] = V_lo;
             vals[3] = V_hi;
-            for (i = 0; i < 4; ++i) {
+            if (a.given[S_FREQ]) {
+                names[nv] = "amp_min";
+                vals[nv++] = vb_amplitude_from_V(V_lo, a.num[S_FREQ], b.ph.d, b.ph.g);
+                names[nv] = "amp_max";
+                vals[nv++] = vb_amplitude_from_V(V_hi, a.num[S_FREQ], b.ph.d, b.ph.g);
+            }
+            if (zm && b.ph.have) {
+                names[nv] = "zm_min_m";
+                vals[nv++] = lo * b.ph.d;
+                names[nv] = "zm_max_m";
+                vals[nv++] = hi * b.ph.d;
+            }
+            for (i = 0; i < nv; ++i) {
                 PyObject *o = PyFloat_FromDouble(vals[i]);
                 if (o) {
                     PyObject_SetAttrString(exc, names[i], o);

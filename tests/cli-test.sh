@@ -537,6 +537,13 @@ check "target out of reach: the reachable range, both ends (zm_min at the neares
    awk -F"\"zm_min\":" "{split(\$2, a, \",\"); lo = a[1]} END {exit !(lo > 1 && lo < 2)}" "$work/err" &&
    awk -F"\"zm_max\":" "{split(\$2, a, \",\"); hi = a[1]} END {exit !(hi > 3000)}" "$work/err" && grep -q "reachable: " "$work/err"'
 
+check "fit with physical inputs: the base from --freq and --amp, as the same bed in dimensionless inputs" \
+  'runv 0 fit --fit ew --zm 6 --zm-err 0.05 --d 0.005 --Rdim 0.05 --freq 30 --amp 0.003 && cp "$work/out" "$work/fit_si" &&
+   runv 0 fit --fit ew --zm 6 --zm-err 0.05 --R 10 --V 1.8054600126395828 &&
+   a=$(sed "s/.*\"value\":{\"ew\":\([0-9.e-]*\).*/\1/" "$work/fit_si") &&
+   b=$(sed "s/.*\"value\":{\"ew\":\([0-9.e-]*\).*/\1/" "$work/out") &&
+   awk -v a="$a" -v b="$b" "BEGIN {exit !(a > 0.9 && a < 1 && (a / b - 1)^2 < 1e-14)}"'
+
 check "scaling --freq F --amp LIST --d D: the grid's V* = A0 omega / sqrt(2 g d)" \
   'runv 0 scaling --N 350,700 --d 0.005 --Rdim 0.07 --freq 50 --amp 0.0008,0.0015 &&
    awk -F, "NR == 2 {exit !((\$2 / (0.0008 * 2 * 3.141592653589793 * 50 / sqrt(2 * 9.81 * 0.005)) - 1)^2 < 1e-16)}" "$work/out"'

@@ -9,7 +9,9 @@ import tempfile
 
 import vibrobed
 
-OUT = sys.argv[1] if len(sys.argv) > 1 else os.path.join("docs", "figures", "python_profiles.png")
+# the figure beside the docs that show it (python/examples/ -> docs/figures/), wherever the script is run from
+OUT = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "docs",
+                                                          "figures", "python_profiles.png")
 
 # --- 1. one bed
 r = vibrobed.solve(N=700, V=1.142)

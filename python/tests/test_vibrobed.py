@@ -157,6 +157,10 @@ class AgainstCLI(Compare):
         self.same(e.V_min, e.V_nearest, "V_min", 2e-3)
         self.assertGreater(e.zm_max, e.zm_min)
         self.assertGreater(e.V_max, e.V_min)
+        # in SI with d and freq, as the CLI's keys: heights in m from zm_m's origin, amplitudes in m
+        self.same(e.zm_min_m, e.zm_min * 0.005, "zm_min_m", 1e-12)
+        self.same(e.zm_nearest_m, e.zm_nearest * 0.005, "zm_nearest_m", 1e-12)
+        self.assertGreater(e.amp_max, e.amp_min)
 
     def test_profile_at_heights(self):
         p = vibrobed.profile(V=1.544, z=[0.0, 1.5, 3.0])
