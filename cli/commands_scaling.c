@@ -14,19 +14,25 @@
 #include "output.h"
 #include "results.h"
 
-static void scaling_csv(FILE *f, const double *Ns, int nN, const double *Vs, int nV, const vb_result *grid)
+/* The grid; with a sinusoidal base (--freq, --amp, --d) each row's frequency and amplitude and z_m* in metres
+   (zm_m: from a resting grain's centre, as solve's) follow. */
+static void scaling_csv(FILE *f, const double *Ns, int nN, const double *Vs, int nV, const vb_result *grid,
+                        const double *freqs, const double *amps, double d)
 {
     int i, j;
-    fprintf(f, "N,V,status,zm,Tm,eta0,T0,zc\n");
+    fprintf(f, "N,V,status,zm,Tm,eta0,T0,zc%s\n", freqs ? ",freq_Hz,amp_m,zm_m" : "");
     for (i = 0; i < nN; ++i)
         for (j = 0; j < nV; ++j) {
             const vb_result *r = &grid[i * nV + j];
             if (r->status != VB_OK) {
-                fprintf(f, "%.10g,%.10g,%s,,,,,\n", Ns[i], Vs[j], vb_status_name(r->status));
+                fprintf(f, "%.10g,%.10g,%s,,,,,", Ns[i], Vs[j], vb_status_name(r->status));
+                if (freqs) fprintf(f, ",%.10g,%.10g,", freqs[j], amps[j]);
+                fprintf(f, "\n");
                 continue;
             }
             fprintf(f, "%.10g,%.10g,ok,%.10g,%.10g,%.10g,%.10g,", Ns[i], Vs[j], r->zm, r->Tm, r->eta0, r->T0);
             if (r->has_zc) fprintf(f, "%.10g", r->zc);
+            if (freqs) fprintf(f, ",%.10g,%.10g,%.10g", freqs[j], amps[j], r->zm * d);
             fprintf(f, "\n");
         }
 }
@@ -68,12 +74,14 @@ typedef struct scaling_out {
     int nN, nV;
     const vb_result *grid;
     const char *fitline;
+    const double *freqs, *amps; /* a sinusoidal base's, per V* (NULL: the grid was given in V*) */
+    double d;
 } scaling_out;
 
 static void scaling_csv_writer(FILE *f, const void *ctx)
 {
     const scaling_out *so = (const scaling_out *)ctx;
-    scaling_csv(f, so->Ns, so->nN, so->Vs, so->nV, so->grid);
+    scaling_csv(f, so->Ns, so->nN, so->Vs, so->nV, so->grid, so->freqs, so->amps, so->d);
 }
 
 static void text_writer(FILE *f, const void *ctx)
@@ -85,8 +93,8 @@ int cmd_scaling(int argc, char **argv)
 {
     static vb_result grid[CLI_MAX_GRID * CLI_MAX_GRID];
     static char fitline[CLI_JSON_CAP + 1];
-    double Ns[CLI_MAX_GRID], Vs[CLI_MAX_GRID], t0 = now_us();
-    int nN, nV, i, j, st, tty, ok = 0, force;
+    double Ns[CLI_MAX_GRID], Vs[CLI_MAX_GRID], grid_f[CLI_MAX_GRID], grid_A[CLI_MAX_GRID], t0 = now_us();
+    int nN, nV, i, j, st, tty, ok = 0, force, sine = 0;
     const char *csv, *fit, *line;
     size_t n;
     cli_args a;
@@ -113,6 +121,9 @@ int cmd_scaling(int argc, char **argv)
         for (j = 0; j < nV; ++j) {
             double f = fs[nf > 1 ? j : 0], A0 = as[na > 1 ? j : 0], w = 2.0 * CLI_PI * f;
             Vs[j] = A0 * w / sqrt(2.0 * g * a.num[S_D]);
+            grid_f[j] = f;
+            grid_A[j] = A0;
+            sine = 1;
             if (!(A0 * w * w > g))
                 return failf("not_fluidized", "--freq %g --amp %g: the peak acceleration A0 omega^2 = %.3g g does not exceed "
                              "g, so the base never lifts a grain", f, A0, A0 * w * w / g);
@@ -162,6 +173,9 @@ int cmd_scaling(int argc, char **argv)
     so.nV = nV;
     so.grid = grid;
     so.fitline = fitline;
+    so.freqs = sine ? grid_f : NULL;
+    so.amps = sine ? grid_A : NULL;
+    so.d = a.num[S_D];
     return outputs_write(o, 2, force); /* files first, stdout last: when a file cannot be written, stdout stays empty */
 }
 

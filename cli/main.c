@@ -102,7 +102,8 @@ const cli_command COMMANDS[] = {
      "physical object. Physical base inputs (--Rdim --freq --amp) may replace --R and --V."},
     {"scaling", cmd_scaling, "[--N LIST] [--V LIST] [options]", "a grid of (N, V*) as CSV and its scaling exponents as JSON",
      "Solve every bed of the grid --N x --V (each warm-started from solved neighbours) and fit ln y = a + "
-     "b ln N + c ln V* to z_m* and T_m*. The grid goes to stdout as CSV (N,V,status,zm,Tm,eta0,T0,zc; a bed "
+     "b ln N + c ln V* to z_m* and T_m*. The grid goes to stdout as CSV (N,V,status,zm,Tm,eta0,T0,zc; with "
+     "--freq, --amp and --d also freq_Hz, amp_m and zm_m, z_m* in m from a resting grain's centre as solve's; a bed "
      "without a solution has its status and empty fields), or to --csv FILE. The fit is one JSON line (status, "
      "zm_N, zm_V, Tm_N, Tm_V, their standard errors err_zm_N ..., the ranges [lo, hi] of local slopes between "
      "neighbours in the order given, zm_N_range ... (null where no two neighbours along that axis solved), and "

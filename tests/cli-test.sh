@@ -544,8 +544,10 @@ check "fit with physical inputs: the base from --freq and --amp, as the same bed
    b=$(sed "s/.*\"value\":{\"ew\":\([0-9.e-]*\).*/\1/" "$work/out") &&
    awk -v a="$a" -v b="$b" "BEGIN {exit !(a > 0.9 && a < 1 && (a / b - 1)^2 < 1e-14)}"'
 
-check "scaling --freq F --amp LIST --d D: the grid's V* = A0 omega / sqrt(2 g d)" \
+check "scaling --freq F --amp LIST --d D: the grid's V* = A0 omega / sqrt(2 g d), and its SI columns (zm_m = z_m* d)" \
   'runv 0 scaling --N 350,700 --d 0.005 --Rdim 0.07 --freq 50 --amp 0.0008,0.0015 &&
+   head -1 "$work/out" | grep -q "^N,V,status,zm,Tm,eta0,T0,zc,freq_Hz,amp_m,zm_m$" &&
+   awk -F, "NR == 2 {exit !(\$9 == 50 && \$10 == 0.0008 && (\$11 / (\$4 * 0.005) - 1)^2 < 1e-16)}" "$work/out" &&
    awk -F, "NR == 2 {exit !((\$2 / (0.0008 * 2 * 3.141592653589793 * 50 / sqrt(2 * 9.81 * 0.005)) - 1)^2 < 1e-16)}" "$work/out"'
 check "a refusal names the capacity in close-packed layers too (N_max_layers = N_max / (2 pi / sqrt 3 R*^2))" \
   'runv 1 solve --N 2000 && awk -F"\"N_max_layers\":" "{split(\$2, a, \",\"); exit !(a[1] > 2.14 && a[1] < 2.16)}" "$work/err"'
