@@ -139,6 +139,10 @@ static int unknown_command(const char *prefix, const char *word)
     names[i] = "help";
     near = closest_word(word, names, i + 1);
     if (strncmp(word, "--", 2) == 0 && !*prefix) {
+        static const char *const global[] = {"--help", "--version"};
+        const char *g = closest_word(word, global, 2);
+        if (g) return failf("unknown_option", "unknown option '%s': did you mean %s? (or a command first: %shelp)", shown(word),
+                            g, list);
         for (k = 0; k < N_OPTIONS; ++k)
             if (strcmp(OPTIONS[k].name, word) == 0 && OPTIONS[k].help)
                 return failf("unknown_option", "'%s' is an option: the command comes first, as in vibrobed %.*s %s ... "

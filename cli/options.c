@@ -240,7 +240,7 @@ static int listed_for(const char *name, const char *c)
 /* An option cmd does not take: the commands that take it, or the name meant. The exit code. */
 static int unknown_option(const char *cmd, const char *arg, size_t len)
 {
-    const char *cands[sizeof OPTIONS / sizeof OPTIONS[0]], *near, *why, *first = NULL;
+    const char *cands[sizeof OPTIONS / sizeof OPTIONS[0] + 1], *near, *why, *first = NULL;
     char name[64], list[160];
     size_t n = 0;
     int i;
@@ -256,7 +256,9 @@ static int unknown_option(const char *cmd, const char *arg, size_t len)
         return failf("unknown_option", "%s is an option of %s, not of %s%s%s (see vibrobed %s --help)", name, list, cmd,
                      why ? ": " : "", why ? why : "", first);
     }
-    near = closest_word(name, cands, option_names(cmd, cands));
+    i = option_names(cmd, cands);
+    cands[i++] = "--help"; /* every command takes it */
+    near = closest_word(name, cands, i);
     if (near) return failf("unknown_option", "unknown option '%s' for %s: did you mean %s? (see vibrobed %s --help)", name, cmd, near, cmd);
     return failf("unknown_option", "unknown option '%s' for %s (see vibrobed %s --help)", shown(arg), cmd, cmd);
 }

@@ -537,6 +537,10 @@ check "target out of reach: the reachable range, both ends (zm_min at the neares
    awk -F"\"zm_min\":" "{split(\$2, a, \",\"); lo = a[1]} END {exit !(lo > 1 && lo < 2)}" "$work/err" &&
    awk -F"\"zm_max\":" "{split(\$2, a, \",\"); hi = a[1]} END {exit !(hi > 3000)}" "$work/err" && grep -q "reachable: " "$work/err"'
 
+check "a mistyped --help or --version, before a command or after one, is suggested" \
+  'runv 2 --hlep && grep -q "did you mean --help" "$work/err" && runv 2 --verison && grep -q "did you mean --version" "$work/err" &&
+   runv 2 solve --hlep && grep -q "did you mean --help" "$work/err"'
+
 check "fit with physical inputs: the base from --freq and --amp, as the same bed in dimensionless inputs" \
   'runv 0 fit --fit ew --zm 6 --zm-err 0.05 --d 0.005 --Rdim 0.05 --freq 30 --amp 0.003 && cp "$work/out" "$work/fit_si" &&
    runv 0 fit --fit ew --zm 6 --zm-err 0.05 --R 10 --V 1.8054600126395828 &&
