@@ -274,7 +274,10 @@ int cmd_target(int argc, char **argv)
                              "the nearest reachable is %.6g, at V* = %.6g (z_m* = %.6g, T_m* = %.6g)", zm ? "z_m*" : "T_m*",
                              value, value < got ? "lower" : "higher", got, op.V, rn.zm, rn.Tm);
             if (have_range && n > 0 && (size_t)n < sizeof msg)
-                snprintf(msg + n, sizeof msg - (size_t)n, "; reachable: %.6g (V* %.6g) to %.6g (V* %.6g)", lo, V_lo, hi, V_hi);
+                n += snprintf(msg + n, sizeof msg - (size_t)n, "; reachable: %.6g (V* %.6g) to %.6g (V* %.6g)", lo, V_lo, hi, V_hi);
+            /* --zm is in grain diameters: below one, with --d given, a height in metres is the likely slip */
+            if (zm && value < 1.0 && a.given[S_D] && !a.given[S_ZM_M] && n > 0 && (size_t)n < sizeof msg)
+                snprintf(msg + n, sizeof msg - (size_t)n, " (--zm is in grain diameters: for a height in metres, --zm-m)");
         }
         else
             snprintf(msg, sizeof msg, "%s (nearest reachable: V* = %.6g)", vb_status_string(st), op.V);

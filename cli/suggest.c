@@ -59,7 +59,8 @@ const char *closest_word(const char *typed, const char *const *cands, int n)
     for (i = 0; i < n; ++i) { /* --frequency for --freq, --lammps for --lammps-in: the longest such name */
         const char *c = undashed(cands[i]);
         size_t cl = strlen(c);
-        if (((cl >= 3 && begins(t, c)) || (tl >= 3 && begins(c, t))) && cl > bestl) {
+        if (((cl >= 2 && tl == cl + 1 && begins(t, c)) || (cl >= 3 && begins(t, c)) || (tl >= 3 && begins(c, t))) &&
+            cl > bestl) {
             best = cands[i];
             bestl = cl;
         }
