@@ -1324,14 +1324,15 @@ done:
     return out;
 }
 
-/* sweep(N=[...], V=[...], **bed): vb_sweep over the grid, the GIL released while it solves. */
+/* sweep(N=[...], V=[...], **bed), or with a sinusoidal base sweep(N=[...], freq=F, amp=[...], d=D, ...) (one of
+   freq and amp a list, as the CLI's scaling): vb_sweep over the grid, the GIL released while it solves. */
 static PyObject *py_sweep(PyObject *self, PyObject *pos, PyObject *kwargs)
 {
-    static const char *const own[] = {"N", "V", NULL};
+    static const char *const own[] = {"N", "V", "freq", "amp", NULL};
     args a;
     bed b;
-    double *N = NULL, *V = NULL, t0 = 0.0, t_us = 0.0;
-    Py_ssize_t nN = 0, nV = 0, i, j;
+    double *N = NULL, *V = NULL, *F = NULL, *A = NULL, t0 = 0.0, t_us = 0.0;
+    Py_ssize_t nN = 0, nV = 0, nF = 0, nA = 0, i, j;
     vb_result *grid = NULL;
     PyObject *d = NULL, *out = NULL, *points = NULL, *tables[8] = {0};
     static const char *const table_names[] = {"zm", "Tm", "eta0", "T0", "err_zm", "err_Tm", "eta_max", "status"};
@@ -1341,11 +1342,51 @@ static PyObject *py_sweep(PyObject *self, PyObject *pos, PyObject *kwargs)
     if (parse_kwargs(kwargs, C_SWEEP, &a, own) != 0) goto done;
     {
         PyObject *oN = kwargs ? PyDict_GetItemString(kwargs, "N") : NULL, *oV = kwargs ? PyDict_GetItemString(kwargs, "V") : NULL;
-        if (!oN || !oV || oN == Py_None || oV == Py_None) {
-            raise_invalid("sweep needs N (a list of grain numbers) and V (a list of base velocities V*)");
+        PyObject *oF = kwargs ? PyDict_GetItemString(kwargs, "freq") : NULL, *oA = kwargs ? PyDict_GetItemString(kwargs, "amp") : NULL;
+        int sine = (oF && oF != Py_None) || (oA && oA != Py_None);
+        if (!oN || oN == Py_None || (!sine && (!oV || oV == Py_None))) {
+            raise_invalid("sweep needs N (a list of grain numbers) and V (a list of base velocities V*), or freq and amp "
+                          "with d (a sinusoidal base, one of them a list)");
             goto done;
         }
-        if (to_doubles(oN, "N", &N, &nN) != 0 || to_doubles(oV, "V", &V, &nV) != 0) goto done;
+        if (to_doubles(oN, "N", &N, &nN) != 0) goto done;
+        if (sine) {
+            /* the grid's V* from the sinusoid: A0 omega / sqrt(2 g d), as the CLI's scaling --freq --amp */
+            double g = a.given[S_G] ? a.num[S_G] : 9.81;
+            if (oV && oV != Py_None) {
+                raise_invalid("give the base as V, or as freq and amp (with d), not both");
+                goto done;
+            }
+            if (!oF || oF == Py_None || !oA || oA == Py_None || !a.given[S_D]) {
+                raise_invalid("a sinusoidal base needs freq, amp and d (the grain diameter): one is missing");
+                goto done;
+            }
+            if (to_doubles(oF, "freq", &F, &nF) != 0 || to_doubles(oA, "amp", &A, &nA) != 0) goto done;
+            if (nF < 1 || nA < 1 || (nF > 1 && nA > 1)) {
+                raise_invalid("one of freq and amp may be a list, not both (the grid is N by V*)");
+                goto done;
+            }
+            nV = nF > nA ? nF : nA;
+            if (!(V = PyMem_Malloc(sizeof(double) * (size_t)nV))) {
+                PyErr_NoMemory();
+                goto done;
+            }
+            for (j = 0; j < nV; ++j) {
+                double f = F[nF > 1 ? j : 0], A0 = A[nA > 1 ? j : 0], w = 2.0 * 3.14159265358979323846 * f;
+                if (!(f > 0.0 && A0 > 0.0 && isfinite(f) && isfinite(A0))) {
+                    raise_invalidf("freq %g, amp %g: a frequency and an amplitude must be positive", f, A0);
+                    goto done;
+                }
+                if (!(A0 * w * w > g)) {
+                    raise_error("not_fluidized", "the peak acceleration A0 omega^2 does not exceed g: a sinusoidal base "
+                                "never lifts a grain", NULL);
+                    goto done;
+                }
+                V[j] = A0 * w / sqrt(2.0 * g * a.num[S_D]);
+            }
+        } else if (to_doubles(oV, "V", &V, &nV) != 0) {
+            goto done;
+        }
     }
     if (nN < 1 || nV < 1 || nN * nV > 1000000) {
         raise_invalid("sweep needs at least one N and one V, at most 10^6 points");
@@ -1455,6 +1496,18 @@ static PyObject *py_sweep(PyObject *self, PyObject *pos, PyObject *kwargs)
         }
     }
     if (put(d, "N", array_of(N, nN)) || put(d, "V", array_of(V, nV)) || put(d, "R", PyFloat_FromDouble(b.p.R))) goto done;
+    if (F) { /* the sinusoid per V*, and z_m* in m (from a resting grain's centre, as zm_m) */
+        double *fv = PyMem_Malloc(sizeof(double) * (size_t)nV), *av = PyMem_Malloc(sizeof(double) * (size_t)nV);
+        int bad = !fv || !av;
+        for (j = 0; !bad && j < nV; ++j) {
+            fv[j] = F[nF > 1 ? j : 0];
+            av[j] = A[nA > 1 ? j : 0];
+        }
+        bad = bad || put(d, "freq_Hz", array_of(fv, nV)) || put(d, "amp_m", array_of(av, nV));
+        PyMem_Free(fv);
+        PyMem_Free(av);
+        if (bad) goto done;
+    }
     if (put(d, "time_us", PyFloat_FromDouble(t_us))) goto done;
     for (t = 0; t < 8; ++t) {
         PyObject *v = tables[t];
@@ -1482,6 +1535,8 @@ done:
     PyMem_RawFree(grid);
     PyMem_Free(N);
     PyMem_Free(V);
+    PyMem_Free(F);
+    PyMem_Free(A);
     args_free(&a);
     return out;
 }

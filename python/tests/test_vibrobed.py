@@ -290,6 +290,21 @@ class Module(Compare):
                 self.assertEqual(s.zm[i][j], p.zm)
         self.assertLess(s.points[1][2].n_shots, vibrobed.solve(N=700, V=1.544, e=0.9).n_shots + 1)
 
+    def test_sweep_si(self):
+        # a sinusoidal base, one of freq and amp a list, as the CLI's scaling: the grid's V* from the sinusoid and
+        # each point the bed solve gives for the same physical inputs
+        s = vibrobed.sweep(N=[350, 700], d=0.005, Rdim=0.07, freq=50, amp=[0.0008, 0.0015])
+        self.same(list(s.amp_m), [0.0008, 0.0015], "amp_m", 1e-15)
+        for i, n in enumerate((350, 700)):
+            for j, amp in enumerate((0.0008, 0.0015)):
+                r = vibrobed.solve(N=n, d=0.005, Rdim=0.07, freq=50, amp=amp)
+                self.same(s.zm[i][j], r.zm, "zm", 1e-7)  # warm start against cold: the solve error
+        with self.assertRaises(vibrobed.Error):
+            vibrobed.sweep(N=[350], d=0.005, freq=[40, 50], amp=[0.001, 0.002])  # two lists
+        with self.assertRaises(vibrobed.Error) as c:
+            vibrobed.sweep(N=[350], d=0.005, freq=5, amp=0.0001)
+        self.assertEqual(c.exception.status, "not_fluidized")
+
     def test_sweep_sensitivity(self):
         s = vibrobed.sweep(N=[700], V=[1.142], sensitivity="V")
         one = vibrobed.solve(V=1.142, sensitivity="V")
