@@ -138,6 +138,9 @@ static int phys_base(const cli_args *a, cli_bed *b)
 {
     vb_physical ph = vb_physical_default();
     int st;
+    if (a->given[S_R] && !a->given[S_RDIM] && !a->given[S_V])
+        return failf("invalid_argument", "--R is the cell radius in grain diameters (R* = R/d); with --d the radius in metres "
+                     "is --Rdim (did you mean --Rdim %g?)", a->num[S_R]);
     if (a->given[S_R] || a->given[S_V])
         return fail("invalid_argument", "give either --R/--V or the physical --d --Rdim --freq --amp [--g], not both");
     if (!a->given[S_D] || !a->given[S_RDIM] || !a->given[S_FREQ] || !a->given[S_AMP]) return phys_missing(a);

@@ -537,6 +537,9 @@ check "target out of reach: the reachable range, both ends (zm_min at the neares
    awk -F"\"zm_min\":" "{split(\$2, a, \",\"); lo = a[1]} END {exit !(lo > 1 && lo < 2)}" "$work/err" &&
    awk -F"\"zm_max\":" "{split(\$2, a, \",\"); hi = a[1]} END {exit !(hi > 3000)}" "$work/err" && grep -q "reachable: " "$work/err"'
 
+check "--R with physical inputs points to --Rdim" \
+  'runv 2 solve --d 0.005 --R 0.07 --freq 50 --amp 0.001 && grep -q "did you mean --Rdim 0.07" "$work/err"'
+
 check "a mistyped --help or --version, before a command or after one, is suggested" \
   'runv 2 --hlep && grep -q "did you mean --help" "$work/err" && runv 2 --verison && grep -q "did you mean --version" "$work/err" &&
    runv 2 solve --hlep && grep -q "did you mean --help" "$work/err"'
