@@ -25,6 +25,9 @@ Python 3, standard library only. What it computes (z* = z/d - 1/2, see below):
   short. A drift check compares the means of the first and second halves of the sample.
 * dem_Tm_horizontal: <v_x^2 + v_y^2>/(2 g d), number-weighted (the model's temperature is isotropic; in the
   bed energy enters vertically, so the horizontal temperature is lower: a diagnostic of anisotropy).
+* dem_T3: the isotropic temperature (T_x + T_y + T_z)/3 = (T_m* + 2 dem_Tm_horizontal)/3, per frame, then block
+  averaged like the others (dem_T3_err); dem_anisotropy = T_m*/dem_Tm_horizontal, i.e. T_z/T_x (its error from
+  the two errors, added in quadrature).
 * Profiles: eta(z*) = <count in bin>/(6 R*^2 dz*) (the model's N = 6 R*^2 integral eta dz*) and T*(z*), with
   errors from 16 contiguous blocks of frames.
 """
@@ -256,10 +259,15 @@ def main():
     tab_T, Tm, var_T = blocking(Ts)
     tab_Tp, Tmp, _ = blocking(Tps)
     tab_Th, Tmh, _ = blocking(Ths)
+    T3s = [(Ts[k] + 2.0 * Ths[k]) / 3.0 for k in range(nf)]
+    tab_T3, T3m, _ = blocking(T3s)
     ez, bz, okz = plateau(tab_z)
     eT, bT, okT = plateau(tab_T)
     eTp, _, _ = plateau(tab_Tp)
     eTh, _, _ = plateau(tab_Th)
+    eT3, bT3, okT3 = plateau(tab_T3)
+    aniso = Tm / Tmh if Tmh > 0 else float("nan")
+    aniso_err = aniso * math.hypot(eT / Tm, eTh / Tmh) if Tmh > 0 and Tm > 0 else float("nan")
     fdt = (times[-1] - times[0]) / (nf - 1) if nf > 1 else 0.0
     # integrated correlation times: err^2 = 2 tau var / (n frames dt) in the long-run limit
     tau_z = 0.5 * ez * ez * nf / var_z * fdt if var_z > 0 else 0.0
@@ -311,7 +319,12 @@ def main():
         "dem_Tm_phase_err": eTp,
         "dem_Tm_horizontal": Tmh,
         "dem_Tm_horizontal_err": eTh,
-        "plateau": {"zm": okz, "Tm": okT, "zm_block_frames": bz, "Tm_block_frames": bT},
+        "dem_T3": T3m,
+        "dem_T3_err": eT3,
+        "dem_anisotropy": aniso,
+        "dem_anisotropy_err": aniso_err,
+        "plateau": {"zm": okz, "Tm": okT, "T3": okT3, "zm_block_frames": bz, "Tm_block_frames": bT,
+                    "T3_block_frames": bT3},
         "tau_int_s": {"zm": tau_z, "Tm": tau_T},
         "frames": nf,
         "frame_interval_s": fdt,
@@ -321,6 +334,7 @@ def main():
         "blocking": {
             "zm": [{"block_s": b * fdt, "block_frames": b, "n_blocks": n, "err": e, "err_err": se} for b, n, e, se in tab_z],
             "Tm": [{"block_s": b * fdt, "block_frames": b, "n_blocks": n, "err": e, "err_err": se} for b, n, e, se in tab_T],
+            "T3": [{"block_s": b * fdt, "block_frames": b, "n_blocks": n, "err": e, "err_err": se} for b, n, e, se in tab_T3],
         },
         "drift": drift,
         "overlaps": checks["overlaps"],
@@ -333,6 +347,7 @@ def main():
     print("  z_m,centre = %.4f +- %.4f d  ->  z_m* (model's z*, centre - 1/2) = %.4f" % (zm_c, ez, zm_c - 0.5))
     print("  T_m*       = %.4f +- %.4f   (mean per height and base phase removed: %.4f +- %.4f)" % (Tm, eT, Tmp, eTp))
     print("  horizontal T_m* = <v_x^2 + v_y^2>/(2 g d) = %.4f +- %.4f (the model's T is isotropic)" % (Tmh, eTh))
+    print("  isotropic T* = (T_x + T_y + T_z)/3 = %.4f +- %.4f; T_z/T_x = %.4f +- %.4f" % (T3m, eT3, aniso, aniso_err))
     print("  block averaging (block length [s], blocks, error of z_m, error of T_m):")
     for i in range(min(len(tab_z), len(tab_T))):
         b, n, e1, s1_ = tab_z[i]

@@ -3,26 +3,32 @@
 #
 #   validate/run.sh full    the three Table 1 beds (N 700, d 5 mm, R 70 mm, f 50 Hz, e = e_b 0.91, e_w 0.68) and
 #                           the V* = 1.142 bed with e_w = 0.91, each 2 s settling and 32 s sampled (about an
-#                           hour on one core in all); writes docs/validation/table1_dem.json,
+#                           hour of one core in all); writes docs/validation/table1_dem.json,
 #                           table1_profiles.csv, table1_blocking.csv, table1_profiles.png, table1_blocking.png
+#   validate/run.sh matrix  the validation matrix: the beds of validate/matrix_beds.txt (small beads, a dense
+#                           bed, a lid, strong shaking, other restitutions, a narrow and a collisionless bed,
+#                           and two stiffer-spring checks); writes docs/validation/matrix.json,
+#                           matrix_profiles.csv, matrix_profiles.png (validate/matrix.py)
 #   validate/run.sh smoke   one tiny, short bed (N 100, R 30 mm, V* = 1.142): every stage, plausibility checks;
 #                           then a few thousand steps each of a small-bead bed (0.5 mm, A0 = d), a lidded bed
 #                           and, where mpirun is installed, a bed on 2 MPI processes: no atom may be lost
 #
 # For each bed: the model's solution (vibrobed solve, profile), its steady state as a LAMMPS data file
-# with its LAMMPS input (vibrobed init --lammps-in, i.e. cli/lammps.c), one LAMMPS run on one
-# core at the lowest priority (nice -n 19 taskset -c 1; a lock keeps it to one LAMMPS process at a time), the
-# analysis (validate/analyse.py), then the report (validate/report.py). Environment: VB (the CLI),
-# LMP_RUN (how to run LAMMPS), MPIRUN (how to start the MPI case), OUT (work directory), DOCS (where the results
-# go), PYTHON, OVERLAP (default 0.015), SETTLE and SAMPLE (full run, seconds). Run times: validate/README.md.
+# with its LAMMPS input (vibrobed init --lammps-in, i.e. cli/lammps.c), one LAMMPS run (one process, at the
+# lowest priority), the analysis (validate/analyse.py), then the report (validate/report.py or
+# validate/matrix.py). The beds of `full` and `matrix` run in parallel, at most JOBS LAMMPS processes at a time
+# (default: the number of cores, nproc); a bed whose input is unchanged since a completed run (its
+# lammps.ok) is not run again (FORCE=1 runs it anyway). Environment: VB (the CLI), LMP_RUN (how to run
+# LAMMPS), MPIRUN (how to start the MPI case), JOBS, OUT (work directory), DOCS (where the results go), PYTHON,
+# OVERLAP (default 0.015), SETTLE and SAMPLE (full run, seconds), FORCE. Run times: validate/README.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:-smoke}
 VB=${VB:-./build/vibrobed}
 case $VB in /*) ;; *) VB=$PWD/$VB ;; esac # init runs in each bed's directory (the input reads bed.data by name)
 LMP=${LMP:-lmp}
-core=1; [ "$(nproc)" -gt 1 ] || core=0
-LMP_RUN=${LMP_RUN:-nice -n 19 taskset -c $core $LMP}
+LMP_RUN=${LMP_RUN:-nice -n 19 $LMP}
+JOBS=${JOBS:-$(nproc)}
 PYTHON=${PYTHON:-python3}
 OUT=${OUT:-build/validation/$mode}
 DOCS=${DOCS:-docs/validation}
@@ -34,18 +40,70 @@ if ! command -v "$LMP" >/dev/null 2>&1; then
 fi
 [ -x "$VB" ] || { echo "validate: $VB is missing (make build/vibrobed)" >&2; exit 1; }
 mkdir -p "$OUT"
-# one LAMMPS process at a time on this machine, whichever make started it
-exec 9>"$OUT/../.lammps.lock"
-if ! flock -n 9; then
-    echo "validate: another validation run holds $OUT/../.lammps.lock; waiting for it" >&2
-    flock 9
-fi
+
+# at most JOBS beds at a time: `job NAME CMD...` runs CMD in the background, its output in $OUT/NAME.out,
+# printed when it ends; `jobs_done` waits for all and fails if one failed
+job_fail=0
+job_reap() { # wait for one job; print the oldest finished ones' output
+    wait -n || job_fail=1
+}
+job() {
+    local name=$1
+    shift
+    while [ "$(jobs -rp | wc -l)" -ge "$JOBS" ]; do job_reap; done
+    echo "-- started $name ($(date -u +%H:%M:%S) UTC; output in $OUT/$name.out)"
+    ( "$@" > "$OUT/$name.out" 2>&1; rc=$?; cat "$OUT/$name.out"; exit $rc ) < /dev/null &
+}
+jobs_done() {
+    while [ "$(jobs -rp | wc -l)" -gt 0 ]; do job_reap; done
+    wait || job_fail=1
+    [ "$job_fail" = 0 ] || { echo "validate: a bed failed (see its output above)" >&2; exit 1; }
+}
 
 D=0.005 RHO=2500 FREQ=50 G=9.81
 # the largest overlap allowed at the design speeds (4 thermal speeds plus the base's peak speed), fraction of d
 OVERLAP=${OVERLAP:-0.015}
 amp_of() { "$PYTHON" -c "import math,sys; V=float(sys.argv[1]); print(repr(math.sqrt(2)*V*math.sqrt($G*$D)/(2*math.pi*$FREQ)))" "$1"; }
 jget() { "$PYTHON" -c "import json,sys; print(json.loads(open(sys.argv[1]).readline())[sys.argv[2]])" "$1" "$2"; }
+
+# run_lammps DIR NAME: LAMMPS on DIR/in.lmp, unless DIR/lammps.ok records a completed run of the same input
+# and data file (then reused; FORCE=1 runs it again); the wall time in DIR/wall_seconds
+run_lammps() {
+    local dir=$1 name=$2 t0 t1 sum
+    sum=$(cat "$dir/in.lmp" "$dir/bed.data" | cksum)
+    if [ "${FORCE:-0}" != 1 ] && [ -f "$dir/lammps.ok" ] && [ "$(cat "$dir/lammps.ok")" = "$sum" ] && [ -f "$dir/bed.dump" ]; then
+        echo "   LAMMPS: reused the completed run of this input ($(cat "$dir/wall_seconds") s wall when run; FORCE=1 reruns)"
+        return 0
+    fi
+    rm -f "$dir/lammps.ok"
+    t0=$(date +%s)
+    (cd "$dir" && $LMP_RUN -in in.lmp -log log.lmp > screen.txt 2>&1) || {
+        echo "validate: LAMMPS failed for $name (see $dir/log.lmp):" >&2; tail -20 "$dir/log.lmp" >&2; exit 1; }
+    t1=$(date +%s)
+    echo "$((t1 - t0))" > "$dir/wall_seconds"
+    echo "$sum" > "$dir/lammps.ok"
+    echo "   LAMMPS: $((t1 - t0)) s wall"
+}
+
+# matrix_bed LINE...: one bed of validate/matrix_beds.txt (the fields of its line): the input from
+# vibrobed init --lammps-in (with the model's default top: the open cell, or the lid), LAMMPS, the analysis.
+# The model's numbers (every closure) are solved by validate/matrix.py.
+matrix_bed() {
+    local name=$1 tags=$2 N=$3 d=$4 Rdim=$5 freq=$6 amp=$7 e=$8 ew=$9 eb=${10} H=${11} settle=${12} \
+        sample=${13} overlap=${14} dir="$OUT/$1"
+    local model=(--N "$N" --d "$d" --Rdim "$Rdim" --freq "$freq" --amp "$amp" --e "$e" --ew "$ew" --eb "$eb")
+    [ "$H" = - ] || model+=(--Hdim "$H")
+    mkdir -p "$dir"
+    echo "== $name ($tags): ${model[*]}; settle $settle s, sample $sample s, overlap $overlap"
+    "$VB" --version > "$dir/version.json"
+    (cd "$dir" && "$VB" init "${model[@]}" --out bed.data --lammps-in in.lmp --force --rho $RHO --seed 1 \
+        --settle "$settle" --sample "$sample" --overlap "$overlap" > init.json)
+    echo "   input: $(sed -n 's/.*"lammps":\({[^}]*}\).*/\1/p' "$dir/init.json" | cut -c1-200)"
+    run_lammps "$dir" "$name"
+    "$PYTHON" validate/analyse.py --input "$dir/in.lmp" --dump "$dir/bed.dump" --log "$dir/log.lmp" \
+        --json "$dir/dem.json" --profile "$dir/dem_profile.csv" --blocking "$dir/blocking.csv" --label "$name" \
+        | sed 's/^/   /'
+}
 
 # run_bed NAME N RDIM V EW SETTLE SAMPLE [extra init options...]
 run_bed() {
@@ -76,12 +134,7 @@ run_bed() {
     "$PYTHON" -c "import json,sys; print(json.dumps(json.loads(open(sys.argv[1]).readline())['lammps']))" \
         "$dir/init.json" > "$dir/input.json"
     echo "   model: z_m* $(jget "$dir/solve.json" zm), T_m* $(jget "$dir/solve.json" Tm); input: $(cut -c1-160 "$dir/input.json")"
-    t0=$(date +%s)
-    (cd "$dir" && $LMP_RUN -in in.lmp -log log.lmp > screen.txt 2>&1) || {
-        echo "validate: LAMMPS failed for $name (see $dir/log.lmp):" >&2; tail -20 "$dir/log.lmp" >&2; exit 1; }
-    t1=$(date +%s)
-    echo "$((t1 - t0))" > "$dir/wall_seconds"
-    echo "   LAMMPS: $((t1 - t0)) s wall"
+    run_lammps "$dir" "$name"
     "$PYTHON" validate/analyse.py --input "$dir/in.lmp" --dump "$dir/bed.dump" --log "$dir/log.lmp" \
         --json "$dir/dem.json" --profile "$dir/dem_profile.csv" --blocking "$dir/blocking.csv" --label "$name" \
         | sed 's/^/   /'
@@ -139,18 +192,33 @@ smoke)
 full)
     start=$(date +%s)
     SETTLE=${SETTLE:-2} SAMPLE=${SAMPLE:-32}
-    run_bed V0.740 700 0.07 0.740 0.68 "$SETTLE" "$SAMPLE"
+    job V1.544 run_bed V1.544 700 0.07 1.544 0.68 "$SETTLE" "$SAMPLE"
+    job V1.142_ew0.91 run_bed V1.142_ew0.91 700 0.07 1.142 0.91 "$SETTLE" "$SAMPLE"
+    job V1.142 run_bed V1.142 700 0.07 1.142 0.68 "$SETTLE" "$SAMPLE"
+    job V0.740 run_bed V0.740 700 0.07 0.740 0.68 "$SETTLE" "$SAMPLE"
+    jobs_done
     echo "== contact model of the V* = 0.740 input"
     "$PYTHON" validate/check_contacts.py --input "$OUT/V0.740/in.lmp" --json "$OUT/V0.740/contacts.json" | sed 's/^/   /'
-    run_bed V1.142 700 0.07 1.142 0.68 "$SETTLE" "$SAMPLE"
-    run_bed V1.544 700 0.07 1.544 0.68 "$SETTLE" "$SAMPLE"
-    run_bed V1.142_ew0.91 700 0.07 1.142 0.91 "$SETTLE" "$SAMPLE"
     mkdir -p "$DOCS"
     "$PYTHON" validate/report.py --full "$OUT" --docs "$DOCS" --wall-total $(( $(date +%s) - start ))
     echo "validate: done in $(( $(date +%s) - start )) s; results in $DOCS/table1_dem.json"
     ;;
+matrix)
+    start=$(date +%s)
+    BEDS=${BEDS:-validate/matrix_beds.txt}
+    echo "validate matrix: the beds of $BEDS, at most $JOBS at a time"
+    while read -r -a f; do
+        case ${f[0]:-#} in \#*) continue ;; esac
+        job "${f[0]}" matrix_bed "${f[@]}"
+    done < "$BEDS"
+    jobs_done
+    mkdir -p "$DOCS"
+    "$PYTHON" validate/matrix.py --beds "$BEDS" --runs "$OUT" --vb "$VB" --docs "$DOCS" \
+        --wall-total $(( $(date +%s) - start )) --jobs "$JOBS"
+    echo "validate: done in $(( $(date +%s) - start )) s; results in $DOCS/matrix.json"
+    ;;
 *)
-    echo "usage: validate/run.sh smoke|full" >&2
+    echo "usage: validate/run.sh smoke|full|matrix" >&2
     exit 2
     ;;
 esac
