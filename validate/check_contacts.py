@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Check the contact model of a generated LAMMPS input: restitution and largest overlap against impact speed.
 
-    validate/check_contacts.py --input in.lmp [--lmp "nice -n 19 taskset -c 1 lmp"] [--json out.json]
+    validate/check_contacts.py --input in.lmp [--lmp "nice -n 19 lmp"] [--json out.json]
 
 Reads the stiffness, damping and time step from the input's vibrobed-setting lines, and runs LAMMPS on single
 collisions with exactly those coefficients: grain-grain head on, grain-base (a flat wall, e_b) and grain-side
@@ -125,7 +125,7 @@ def predicted(s, kind, v):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--input", required=True)
-    ap.add_argument("--lmp", default=os.environ.get("LMP_RUN", "nice -n 19 taskset -c 1 lmp"))
+    ap.add_argument("--lmp", default=os.environ.get("LMP_RUN", "nice -n 19 lmp"))
     ap.add_argument("--json")
     a = ap.parse_args()
     s = read_settings(a.input)
