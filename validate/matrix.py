@@ -275,6 +275,26 @@ def main():
             prof_rows.append((bi, b["name"], "model", float(r["z"]), float(r["eta"]), float("nan"), float(r["T"]),
                               float("nan"), float(r["T"])))
 
+    # the response to the side wall: pairs of beds that differ only in e_w
+    pairs = []
+    same = ("N", "d", "Rdim", "freq", "amp", "e", "eb", "Hdim")
+    for i, b1 in enumerate(out_beds):
+        for b2 in out_beds[i + 1:]:
+            if all(b1[k] == b2[k] for k in same) and b1["ew"] != b2["ew"]:
+                lo, hi = (b1, b2) if b1["ew"] < b2["ew"] else (b2, b1)
+                p = {"beds": [lo["name"], hi["name"]], "ew": [lo["ew"], hi["ew"]], "dem": {}, "model": {}}
+                for k in ("zm", "Tz", "T3"):
+                    p["dem"][k] = hi["dem"][k] - lo["dem"][k]
+                    p["dem"][k + "_err"] = quad(hi["dem"][k + "_err_stat"], lo["dem"][k + "_err_stat"])
+                for n in lo["model"]["options"]:
+                    ol, oh = lo["model"]["options"][n], hi["model"]["options"][n]
+                    if ol.get("status") == "ok" and oh.get("status") == "ok":
+                        p["model"][n] = {"zm": oh["zm"] - ol["zm"], "Tm": oh["Tm"] - ol["Tm"],
+                                         "zm_over_dem": (oh["zm"] - ol["zm"]) / p["dem"]["zm"],
+                                         "Tm_over_dem_Tz": (oh["Tm"] - ol["Tm"]) / p["dem"]["Tz"],
+                                         "Tm_over_dem_T3": (oh["Tm"] - ol["Tm"]) / p["dem"]["T3"]}
+                pairs.append(p)
+
     res = {
         "what": "vibrobed against soft-sphere DEM (LAMMPS) of beds beyond the paper's Table 1 (validate/run.sh matrix); "
                 "z* from a centre touching the mean base plane, T* = T/(g d); Tz the vertical temperature, T3 the "
@@ -289,6 +309,7 @@ def main():
         "systematic": {"rel": srel, "how": "s_q = max(|q_check - q|, sigma)/q over the numerical checks, applied "
                        "to every bed as sqrt(stat^2 + (s_q q)^2)"},
         "numerical_checks": checks,
+        "ew_response": pairs,
         "flux_laws": fluxes, "wall_loss_laws": walls,
         "beds": out_beds,
     }
@@ -365,6 +386,10 @@ def print_tables(res):
         print("check %s of %s (overlap %g vs %g; k %g vs %g N/m; dt %.3g vs %.3g s): %s" % (
             c["name"], c["check_of"], c["overlap"], c["overlap_base"], c["kn"], c["kn_base"], c["dt"], c["dt_base"],
             ", ".join("%s %+.4f ± %.4f" % (k, v["diff"], v["diff_err"]) for k, v in c["values"].items())))
+    for p in res.get("ew_response", []):
+        print("e_w response %s -> %s: DEM z_m* %+.3f ± %.3f, T_z* %+.3f ± %.3f; model/DEM for z_m*: %s" % (
+            p["beds"][0], p["beds"][1], p["dem"]["zm"], p["dem"]["zm_err"], p["dem"]["Tz"], p["dem"]["Tz_err"],
+            ", ".join("%s %.2f" % (n, v["zm_over_dem"]) for n, v in p["model"].items())))
     # overall: each option's largest deviation over the hydrodynamic beds
     hyd = [b for b in res["beds"] if "knudsen" not in (b["model"]["default"].get("warnings") or [])]
     print()
