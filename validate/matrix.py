@@ -161,9 +161,14 @@ def main():
     fluxes, walls = choices(vb, "flux"), choices(vb, "wall-loss")
     version = run_json([vb, "--version"]).get("version")
 
-    dem = {}
-    for b in beds:
+    dem, not_run = {}, []
+    for b in list(beds):
         d = os.path.join(a.runs, b["name"])
+        if not os.path.exists(os.path.join(d, "dem.json")):
+            print("matrix: %s has no analysed run (%s/dem.json): left out" % (b["name"], d))
+            not_run.append(b["name"])
+            beds.remove(b)
+            continue
         j = json.load(open(os.path.join(d, "dem.json")))
         init = json.loads(open(os.path.join(d, "init.json")).readline())
         try:
@@ -180,7 +185,7 @@ def main():
     # the systematic part, from the numerical checks
     checks, srel = [], {k: 0.0 for k in ("zm", "Tz", "T3", "Tx", "anisotropy")}
     for b in beds:
-        if not b["check_of"]:
+        if not b["check_of"] or b["check_of"] in not_run:
             continue
         base = next(x for x in beds if x["name"] == b["check_of"])
         jb, ib, _ = dem[base["name"]]
@@ -310,6 +315,7 @@ def main():
                        "to every bed as sqrt(stat^2 + (s_q q)^2)"},
         "numerical_checks": checks,
         "ew_response": pairs,
+        "not_run": not_run,
         "flux_laws": fluxes, "wall_loss_laws": walls,
         "beds": out_beds,
     }
