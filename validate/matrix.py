@@ -337,6 +337,16 @@ def main():
             f.write("array TT[%d] = [%s]\n" % (len(out_beds), ", ".join(
                 "'%s: %s, V* %.2f, N %d%s'" % (b["name"], ", ".join(b["tags"]), b["V"], b["N"],
                                                "" if b["Hdim"] is None else ", lid") for b in out_beds)))
+            # each panel up to 3.5 z_m* (the DEM's) or the lid; its ranges from the data shown
+            xm = [b["Hdim"] / b["d"] - 0.5 if b["Hdim"] else 3.5 * b["dem"]["zm"] + 3 for b in out_beds]
+            ym = [0.0] * len(out_beds)
+            tm = [0.0] * len(out_beds)
+            for r in prof_rows:
+                if r[3] <= xm[r[0]]:
+                    ym[r[0]] = max(ym[r[0]], r[4] + (r[5] if r[5] == r[5] else 0.0))
+                    tm[r[0]] = max(tm[r[0]], r[6])
+            for name, arr in (("XM", xm), ("YM", [1.1 * y for y in ym]), ("TM", [1.1 * t for t in tm])):
+                f.write("array %s[%d] = [%s]\n" % (name, len(out_beds), ", ".join("%.4g" % x for x in arr)))
         gp = os.path.join(os.path.dirname(os.path.abspath(__file__)), "matrix.gp")
         r = subprocess.run(["gnuplot", "-e", "prof='%s'; outfile='%s'; nb=%d; tfile='%s'" % (cpath, png, len(out_beds),
                                                                                            tfile), gp],
