@@ -244,6 +244,18 @@ def main():
                     best = (name, dev)
             if best:
                 closest[k] = {"option": best[0], "rel_diff": best[1]}
+        # both at once, by the yardsticks of 3 % in z_m* and 5 % in the (isotropic) temperature
+        best = None
+        for name, o in options.items():
+            if o.get("status") != "ok":
+                continue
+            dz, dt = o["zm"] / demo["zm"] - 1.0, o["Tm"] / demo["T3"] - 1.0
+            score = max(abs(dz) / 0.03, abs(dt) / 0.05)
+            if best is None or score < best[0]:
+                best = (score, name, dz, dt)
+        if best:
+            closest["zm_and_T3"] = {"option": best[1], "zm_rel_diff": best[2], "T3_rel_diff": best[3],
+                                    "score": best[0]}
         dflt = {}
         if default.get("status") == "ok":
             dflt = {"zm": default["zm"] / demo["zm"] - 1.0, "Tz": default["Tm"] / demo["Tz"] - 1.0,
@@ -390,12 +402,15 @@ def print_tables(res):
             dm["Tz"], dm["Tz_err"], dm["T3"], dm["T3_err"], m.get("Tm", float("nan")),
             pct(b["default_vs_dem"].get("T3", float("nan"))), "; " + ",".join(w) if w else "", dm["anisotropy"]))
     print()
-    print("| bed | closest z_m* | closest T_z* | closest T* (iso) |")
-    print("|---|---|---|---|")
+    print("| bed | closest z_m* | closest T_z* | closest T* (iso) | closest in both z_m* and T* (iso) |")
+    print("|---|---|---|---|---|")
     for b in res["beds"]:
         c = b["closest"]
-        print("| %s | %s |" % (b["name"], " | ".join("%s (%s)" % (c[k]["option"], pct(c[k]["rel_diff"])) if k in c else "-"
-                                                     for k in ("zm", "Tz", "T3"))))
+        both = c.get("zm_and_T3")
+        print("| %s | %s | %s |" % (b["name"], " | ".join("%s (%s)" % (c[k]["option"], pct(c[k]["rel_diff"])) if k in c else "-"
+                                                          for k in ("zm", "Tz", "T3")),
+                                    "%s (%s, %s)" % (both["option"], pct(both["zm_rel_diff"]), pct(both["T3_rel_diff"]))
+                                    if both else "-"))
     print()
     print("systematic (relative): " + ", ".join("%s %.2f %%" % (k, 100 * v) for k, v in res["systematic"]["rel"].items()))
     for c in res["numerical_checks"]:
