@@ -424,8 +424,8 @@ def print_tables(res):
     # overall: each option's largest deviation over the hydrodynamic beds
     hyd = [b for b in res["beds"] if "knudsen" not in (b["model"]["default"].get("warnings") or [])]
     print()
-    print("| option | max z_m* | max T_z* | max T* (iso) | beds solved |")
-    print("|---|---|---|---|---|")
+    print("| option | worst z_m* | worst T_z* | worst T* (iso) | z_m* within 3 % | T* (iso) within 5 % | beds solved |")
+    print("|---|---|---|---|---|---|---|")
     names = list(res["beds"][0]["model"]["options"]) if res["beds"] else []
     for n in names:
         dz, dtz, dt3, ok = [], [], [], 0
@@ -438,7 +438,9 @@ def print_tables(res):
             dtz.append(abs(o["Tm"] / b["dem"]["Tz"] - 1))
             dt3.append(abs(o["Tm"] / b["dem"]["T3"] - 1))
         if ok:
-            print("| %s | %.1f %% | %.1f %% | %.1f %% | %d of %d |" % (n, 100 * max(dz), 100 * max(dtz), 100 * max(dt3), ok, len(hyd)))
+            print("| %s | %.1f %% | %.1f %% | %.1f %% | %d | %d | %d of %d |" % (
+                n, 100 * max(dz), 100 * max(dtz), 100 * max(dt3), sum(x <= 0.03 for x in dz),
+                sum(x <= 0.05 for x in dt3), ok, len(hyd)))
 
 
 if __name__ == "__main__":
