@@ -46,9 +46,11 @@ def read_beds(path):
         w = line.split()
         if not w or w[0].startswith("#"):
             continue
-        if len(w) != len(FIELDS):
-            sys.exit("matrix: %s: %d fields, expected %d: %s" % (path, len(w), len(FIELDS), line.strip()))
+        if len(w) not in (len(FIELDS), len(FIELDS) + 1):
+            sys.exit("matrix: %s: %d fields, expected %d or %d: %s" % (path, len(w), len(FIELDS), len(FIELDS) + 1,
+                                                                     line.strip()))
         b = dict(zip(FIELDS, w))
+        b["seed"] = int(w[len(FIELDS)]) if len(w) > len(FIELDS) else 1
         b["tags"] = b["tags"].split(",")
         for k in ("d", "Rdim", "freq", "amp", "e", "ew", "eb", "settle", "sample", "overlap"):
             b[k] = float(b[k])
@@ -182,22 +184,59 @@ def main():
                 "T3": (j["dem_T3"], j["dem_T3_err"]), "Tx": (j["dem_Tm_horizontal"], j["dem_Tm_horizontal_err"]),
                 "anisotropy": (j["dem_anisotropy"], j["dem_anisotropy_err"])}
 
-    # the systematic part, from the numerical checks
-    checks, srel = [], {k: 0.0 for k in ("zm", "Tz", "T3", "Tx", "anisotropy")}
-    for b in beds:
-        if not b["check_of"] or b["check_of"] in not_run:
+    # repeats (another seed, the same spring) and spring checks (a stiffer spring) of a bed: its runs in groups
+    QS = ("zm", "Tz", "T3", "Tx", "anisotropy")
+
+    def group(names):
+        """Mean of the runs' values; error: the quoted errors combined, or the runs' scatter if larger."""
+        out = {}
+        for k in QS:
+            vals = [q(dem[n][0])[k] for n in names]
+            n = len(vals)
+            mean = sum(v for v, _ in vals) / n
+            err = quad(*[e for _, e in vals]) / n
+            scatter = None
+            if n > 1:
+                sd = math.sqrt(sum((v - mean) ** 2 for v, _ in vals) / (n - 1))
+                scatter = sd / math.sqrt(n)
+                err = max(err, scatter)
+            out[k] = (mean, err, scatter)
+        return out
+
+    checks, repeats, srel, groups = [], [], {k: 0.0 for k in QS}, {}
+    for base in beds:
+        if base["check_of"]:
             continue
-        base = next(x for x in beds if x["name"] == b["check_of"])
-        jb, ib, _ = dem[base["name"]]
-        jc, ic, wc = dem[b["name"]]
-        qb, qc = q(jb), q(jc)
-        c = {"name": b["name"], "check_of": base["name"], "overlap": b["overlap"], "overlap_base": base["overlap"],
+        kids = [b for b in beds if b["check_of"] == base["name"]]
+        if not kids:
+            continue
+        soft = [base["name"]] + [b["name"] for b in kids if b["overlap"] == base["overlap"]]
+        stiff = [b["name"] for b in kids if b["overlap"] < base["overlap"]]
+        gs = group(soft)
+        if len(soft) > 1:
+            groups[base["name"]] = (gs, soft)
+            r = {"bed": base["name"], "runs": soft, "seeds": [next(b["seed"] for b in beds if b["name"] == n) for n in soft],
+                 "values": {}}
+            for k in QS:
+                v = [q(dem[n][0])[k] for n in soft]
+                r["values"][k] = {"runs": [x for x, _ in v], "errs": [e for _, e in v], "mean": gs[k][0],
+                                  "err": gs[k][1], "scatter_err": gs[k][2]}
+                if len(v) == 2:
+                    r["values"][k]["diff_in_errors"] = abs(v[1][0] - v[0][0]) / quad(v[0][1], v[1][1])
+            repeats.append(r)
+        if not stiff:
+            continue
+        gk = group(stiff)
+        ib, ic = dem[base["name"]][1], dem[stiff[0]][1]
+        c = {"name": ",".join(stiff), "check_of": base["name"], "runs_base": soft, "runs_check": stiff,
+             "overlap": next(b["overlap"] for b in kids if b["name"] == stiff[0]), "overlap_base": base["overlap"],
              "kn": ic["lammps"]["kn"], "kn_base": ib["lammps"]["kn"], "dt": ic["lammps"]["dt"],
-             "dt_base": ib["lammps"]["dt"], "wall_s": wc, "largest_overlaps": jc.get("overlaps", {}).get("sample"),
-             "largest_overlaps_base": jb.get("overlaps", {}).get("sample"), "values": {}}
-        for k in srel:
-            vb_, eb_ = qb[k]
-            vc, ec = qc[k]
+             "dt_base": ib["lammps"]["dt"], "wall_s": [dem[n][2] for n in stiff],
+             "largest_overlaps": dem[stiff[0]][0].get("overlaps", {}).get("sample"),
+             "largest_overlaps_base": dem[base["name"]][0].get("overlaps", {}).get("sample"), "values": {}}
+        for k in QS:
+            vb_, eb_, _ = gs[k]
+            vc, ec, _ = gk[k]
             diff, sig = vc - vb_, quad(eb_, ec)
             rel = max(abs(diff), sig) / abs(vb_)
             c["values"][k] = {"check": vc, "check_err": ec, "base": vb_, "base_err": eb_, "diff": diff,
@@ -220,6 +259,8 @@ def main():
         nmax, kind = capacity(vb, b)
         ph = init.get("physical", {})
         qd = q(j)
+        if b["name"] in groups:  # repeated with other seeds: the mean of the runs
+            qd = {k: (v[0], v[1]) for k, v in groups[b["name"]][0].items()}
         demo = {}
         for k in ("zm", "Tz", "T3", "Tx", "anisotropy"):
             v, e = qd[k]
@@ -230,6 +271,7 @@ def main():
             demo[k + "_err_sys"] = sysv
         demo["plateau"] = j.get("plateau")
         demo["frames"] = j.get("frames")
+        demo["runs"] = groups[b["name"]][1] if b["name"] in groups else [b["name"]]
         demo["drift"] = j.get("drift")
         demo["largest_overlaps"] = j.get("overlaps")
         # closest option per quantity (the model's T* is isotropic; Tz is the paper's comparison)
@@ -326,6 +368,7 @@ def main():
         "systematic": {"rel": srel, "how": "s_q = max(|q_check - q|, sigma)/q over the numerical checks, applied "
                        "to every bed as sqrt(stat^2 + (s_q q)^2)"},
         "numerical_checks": checks,
+        "repeats": repeats,
         "ew_response": pairs,
         "not_run": not_run,
         "flux_laws": fluxes, "wall_loss_laws": walls,
@@ -413,6 +456,9 @@ def print_tables(res):
                                     if both else "-"))
     print()
     print("systematic (relative): " + ", ".join("%s %.2f %%" % (k, 100 * v) for k, v in res["systematic"]["rel"].items()))
+    for r in res.get("repeats", []):
+        print("repeats of %s (%s): %s" % (r["bed"], ", ".join(r["runs"]), ", ".join(
+            "%s %s" % (k, " / ".join("%.4f ± %.4f" % (x, e) for x, e in zip(v["runs"], v["errs"]))) for k, v in r["values"].items())))
     for c in res["numerical_checks"]:
         print("check %s of %s (overlap %g vs %g; k %g vs %g N/m; dt %.3g vs %.3g s): %s" % (
             c["name"], c["check_of"], c["overlap"], c["overlap_base"], c["kn"], c["kn_base"], c["dt"], c["dt_base"],

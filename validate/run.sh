@@ -90,13 +90,13 @@ run_lammps() {
 # The model's numbers (every closure) are solved by validate/matrix.py.
 matrix_bed() {
     local name=$1 tags=$2 N=$3 d=$4 Rdim=$5 freq=$6 amp=$7 e=$8 ew=$9 eb=${10} H=${11} settle=${12} \
-        sample=${13} overlap=${14} dir="$OUT/$1"
+        sample=${13} overlap=${14} seed=${16:-1} dir="$OUT/$1"
     local model=(--N "$N" --d "$d" --Rdim "$Rdim" --freq "$freq" --amp "$amp" --e "$e" --ew "$ew" --eb "$eb")
     [ "$H" = - ] || model+=(--Hdim "$H")
     mkdir -p "$dir"
-    echo "== $name ($tags): ${model[*]}; settle $settle s, sample $sample s, overlap $overlap"
+    echo "== $name ($tags): ${model[*]}; settle $settle s, sample $sample s, overlap $overlap, seed $seed"
     "$VB" --version > "$dir/version.json"
-    (cd "$dir" && "$VB" init "${model[@]}" --out bed.data --lammps-in in.lmp --force --rho $RHO --seed 1 \
+    (cd "$dir" && "$VB" init "${model[@]}" --out bed.data --lammps-in in.lmp --force --rho $RHO --seed "$seed" \
         --settle "$settle" --sample "$sample" --overlap "$overlap" > init.json)
     echo "   input: $(sed -n 's/.*"lammps":\({[^}]*}\).*/\1/p' "$dir/init.json" | cut -c1-200)"
     run_lammps "$dir" "$name"
