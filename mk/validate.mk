@@ -1,6 +1,7 @@
 # Validation against particle simulations (LAMMPS, Debian's `lammps`, binary lmp): validate/README.md.
-#   make validate-smoke   one tiny, short bed through every stage, with plausibility checks, and three short
-#                         runs that must keep every atom (~30 s)
+#   make validate-smoke   one tiny, short bed through every stage, with plausibility checks, three short
+#                         runs that must keep every atom, and the matrix's machinery on two tiny beds
+#                         (validate/matrix_smoke.txt) (~20 s)
 #   make validate         the three Table 1 beds and an e_w = 0.91 variant, 2 s settling + 32 s sampled each,
 #                         statistics 0.2-0.3 % (58 min measured on one core); writes docs/validation/
 #                         table1_dem.json, table1_profiles.csv, table1_blocking.csv, table1_profiles.png;

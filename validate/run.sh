@@ -11,7 +11,8 @@
 #                           matrix_profiles.csv, matrix_profiles.png (validate/matrix.py)
 #   validate/run.sh smoke   one tiny, short bed (N 100, R 30 mm, V* = 1.142): every stage, plausibility checks;
 #                           then a few thousand steps each of a small-bead bed (0.5 mm, A0 = d), a lidded bed
-#                           and, where mpirun is installed, a bed on 2 MPI processes: no atom may be lost
+#                           and, where mpirun is installed, a bed on 2 MPI processes: no atom may be lost;
+#                           then the matrix's machinery on the two tiny beds of validate/matrix_smoke.txt
 #
 # For each bed: the model's solution (vibrobed solve, profile), its steady state as a LAMMPS data file
 # with its LAMMPS input (vibrobed init --lammps-in, i.e. cli/lammps.c), one LAMMPS run (one process, at the
@@ -169,6 +170,21 @@ run_short() {
     echo "   ok: $kept atoms at the end, $(grep "^vibrobed-check: sample" "$dir/log.lmp" | cut -c1-120) ($(( $(date +%s) - t0 )) s)"
 }
 
+# run_matrix BEDS DOCS START: every bed of BEDS (validate/matrix_beds.txt's format), at most JOBS at a time,
+# then validate/matrix.py writes DOCS/matrix.json and its tables and picture
+run_matrix() {
+    local beds=$1 docs=$2 start=$3 f
+    echo "validate matrix: the beds of $beds, at most $JOBS at a time"
+    while read -r -a f; do
+        case ${f[0]:-#} in \#*) continue ;; esac
+        job "${f[0]}" matrix_bed "${f[@]}"
+    done < "$beds"
+    jobs_done
+    mkdir -p "$docs"
+    "$PYTHON" validate/matrix.py --beds "$beds" --runs "$OUT" --vb "$VB" --docs "$docs" \
+        --wall-total $(( $(date +%s) - start )) --jobs "$JOBS"
+}
+
 case "$mode" in
 smoke)
     start=$(date +%s)
@@ -187,6 +203,21 @@ smoke)
     else
         echo "== mpi2: skipped (no mpirun: apt-get install -y openmpi-bin)"
     fi
+    # the matrix's machinery (parallel jobs, every closure, a spring check, a repeat, the JSON) on tiny beds
+    run_matrix validate/matrix_smoke.txt "$OUT/matrix_docs" "$(date +%s)" > "$OUT/matrix.log" 2>&1 || {
+        tail -30 "$OUT/matrix.log" >&2; echo "validate: the smoke matrix failed (see $OUT/matrix.log)" >&2; exit 1; }
+    "$PYTHON" - "$OUT/matrix_docs/matrix.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert len(j["beds"]) == 2 and j["numerical_checks"] and j["repeats"], "smoke matrix: beds, checks or repeats missing"
+for b in j["beds"]:
+    for k in ("zm", "zm_err", "Tz", "Tz_err", "T3", "T3_err", "anisotropy"):
+        assert b["dem"][k] > 0, (b["name"], k)
+    assert len(b["model"]["options"]) == len(j["flux_laws"]) * len(j["wall_loss_laws"]), b["name"]
+    assert b["model"]["default"]["status"] == "ok", b["name"]
+print("== smoke matrix: %d beds, %d options each, a spring check and a repeat: ok" % (
+    len(j["beds"]), len(j["beds"][0]["model"]["options"])))
+PY
     echo "validate-smoke: ok in $(( $(date +%s) - start )) s"
     ;;
 full)
@@ -205,16 +236,7 @@ full)
     ;;
 matrix)
     start=$(date +%s)
-    BEDS=${BEDS:-validate/matrix_beds.txt}
-    echo "validate matrix: the beds of $BEDS, at most $JOBS at a time"
-    while read -r -a f; do
-        case ${f[0]:-#} in \#*) continue ;; esac
-        job "${f[0]}" matrix_bed "${f[@]}"
-    done < "$BEDS"
-    jobs_done
-    mkdir -p "$DOCS"
-    "$PYTHON" validate/matrix.py --beds "$BEDS" --runs "$OUT" --vb "$VB" --docs "$DOCS" \
-        --wall-total $(( $(date +%s) - start )) --jobs "$JOBS"
+    run_matrix "${BEDS:-validate/matrix_beds.txt}" "$DOCS" "$start"
     echo "validate: done in $(( $(date +%s) - start )) s; results in $DOCS/matrix.json"
     ;;
 *)
