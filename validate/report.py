@@ -185,9 +185,10 @@ def smoke(d):
 
 
 def read_csv(path):
+    """Header and rows of a CSV; '#' lines (the comments vibrobed profile writes above its header) skipped."""
     with open(path) as f:
-        hdr = f.readline().strip().split(",")
-        return hdr, [ln.strip().split(",") for ln in f if ln.strip()]
+        lines = [ln.strip() for ln in f if ln.strip() and not ln.startswith("#")]
+    return lines[0].split(","), [ln.split(",") for ln in lines[1:]]
 
 
 def ensure_gnuplot():
@@ -263,7 +264,8 @@ def full(out, docs, wall_total, stiffness=None):
         for k, name in enumerate(allb):
             r = recs[k] if k < len(recs) else sens
             hdr, rows = read_csv(os.path.join(out, name, "model_profile.csv"))
-            for z, eta, T in rows:
+            for row in rows:
+                z, eta, T = row[:3]  # vibrobed profile's further columns (kn_v, kn_r, mfp, SI) are not used here
                 f.write("%d,%s,%.4g,%.4g,model,%s,%s,,%s,,\n" % (k, name, r["V"], r["e_w"], z, eta, T))
             hdr, rows = read_csv(os.path.join(out, name, "dem_profile.csv"))
             for row in rows:
