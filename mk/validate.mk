@@ -8,7 +8,7 @@
 #                         then the validation matrix (make validate-matrix)
 #   make validate-matrix  the matrix of validate/matrix_beds.txt (9 beds beyond Table 1 and 2 stiffer-spring
 #                         checks); writes docs/validation/matrix.json, matrix_profiles.csv, matrix_profiles.png
-#                         (validate/README.md says how long it takes)
+#                         (60 min measured on 2 cores; make validate in all 85 min)
 # Each LAMMPS run is one process at the lowest priority (LMP_RUN, default nice -n 19 lmp); the beds run in
 # parallel, at most JOBS at a time (default nproc). A bed whose input is unchanged since a completed run is not
 # run again (FORCE=1 reruns). SETTLE and SAMPLE (seconds of simulated time) override the full run's
