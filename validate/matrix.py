@@ -127,17 +127,8 @@ def quad(*xs):
 
 
 def read_csv(path):
-    rows = []
     with open(path) as f:
-        hdr = None
-        for line in f:
-            if line.startswith("#") or not line.strip():
-                continue
-            if hdr is None:
-                hdr = line.strip().split(",")
-                continue
-            rows.append(dict(zip(hdr, line.strip().split(","))))
-    return rows
+        return read_csv_text(f.read())
 
 
 def ensure_gnuplot():
