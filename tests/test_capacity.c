@@ -248,21 +248,13 @@ static void test_side_branch_fold_is_no_capacity(void **state)
    a capacity whose error bar ends below a solved N. */
 static void test_fold_beside_a_warmer_root(void **state)
 {
-    vb_params p = vb_params_default();
+    const bed b = {VB_FLUX_GARZO_DUFTY, VB_INPUT_RICHMAN, 10.518572915210409, 0.41516589795042103, 0.66092073313794319,
+                   0.35607031547762624, 0.33680558865443511, VB_ZTOP_PAPER, 177.16};
+    vb_params p = params_of(&b);
     vb_result r;
     int st;
     (void)state;
-    p.flux = VB_FLUX_GARZO_DUFTY;
-    p.input = VB_INPUT_RICHMAN;
     p.wall_loss = VB_WALL_KINETIC;
-    p.R = 10.518572915210409;
-    p.V = 0.41516589795042103;
-    p.e = 0.66092073313794319;
-    p.e_w = 0.35607031547762624;
-    p.e_b = 0.33680558865443511;
-    p.z_top = VB_ZTOP_PAPER;
-    p.second_check = VB_SECOND_NEVER;
-    p.N = 177.16;
     assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
     p.N = 177.2;
     st = vb_solve(&p, &r, NULL);
@@ -281,21 +273,14 @@ static void test_fold_beside_a_warmer_root(void **state)
 static void test_fold_beyond_the_chord(void **state)
 {
     static const double N[] = {183.142234597, 184.788868075, 219.551130386};
-    vb_params p = vb_params_default();
+    const bed b = {VB_FLUX_FOURIER, VB_INPUT_KUMARAN, 8.13681993, 0.390735906, 0.959534395, 0.939745453, 0.564189718,
+                   VB_ZTOP_OPEN, 183.142234597};
+    vb_params p = params_of(&b);
     vb_result r[3];
     int k;
     (void)state;
-    p.flux = VB_FLUX_FOURIER;
-    p.input = VB_INPUT_KUMARAN;
-    p.eos = VB_EOS_IDEAL;
     p.wall_loss = VB_WALL_KINETIC;
-    p.R = 8.13681993;
-    p.V = 0.390735906;
-    p.e = 0.959534395;
-    p.e_w = 0.939745453;
-    p.e_b = 0.564189718;
-    p.z_top = VB_ZTOP_OPEN;
-    p.second_check = VB_SECOND_NEVER;
+    p.eos = VB_EOS_IDEAL;
     for (k = 0; k < 3; ++k) {
         p.N = N[k];
         assert_int_equal(vb_solve(&p, &r[k], NULL), VB_ERR_TOO_DENSE);
@@ -313,19 +298,12 @@ static void test_fold_beyond_the_chord(void **state)
    its refusal carries top_unconverged. The default bed's refusal, whose tail converges, does not. */
 static void test_refusal_with_an_unsettled_top(void **state)
 {
-    vb_params p = vb_params_default();
+    const bed b = {VB_FLUX_GARZO_DUFTY, VB_INPUT_RICHMAN, 40.908474103677662, 0.68653479229466574, 0.64295404126474576,
+                   0.383478776831296, 0.57491877628051435, VB_ZTOP_OPEN, 7000.0};
+    vb_params p = params_of(&b);
     vb_result r;
     (void)state;
-    p.flux = VB_FLUX_GARZO_DUFTY;
-    p.input = VB_INPUT_RICHMAN;
     p.wall_loss = VB_WALL_KINETIC;
-    p.R = 40.908474103677662;
-    p.V = 0.68653479229466574;
-    p.e = 0.64295404126474576;
-    p.e_w = 0.383478776831296;
-    p.e_b = 0.57491877628051435;
-    p.second_check = VB_SECOND_NEVER;
-    p.N = 7000.0;
     assert_int_equal(vb_solve(&p, &r, NULL), VB_ERR_TOO_DENSE);
     assert_true(r.warnings & VB_WARN_TOP_UNCONVERGED);
     p = vb_params_default();
