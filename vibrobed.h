@@ -7241,6 +7241,7 @@ static void vb__regime(vb__drive *D, vb_result *r)
    as the last Newton change scaled by the step still remaining, and a base no lower than the largest
    error measured that way. */
 #define VB__ERR_BASE 1.5            /* the integration error at rtol <= 1e-6, either integrator */
+#define VB__ERR_BASE_DOP853 1.2     /* ... DOP853's shots (rtol <= 3e-7, run at rtol / 4) */
 #define VB__ERR_F_NOISE 0.3         /* ... and the residuals' own, carried by |G J^-1| to the bulk numbers */
 #define VB__ERR_LEVER_SAFETY 1.5    /* the lever G J^-1 F from a cheap difference and a Broyden Jacobian */
 #define VB__ERR_NO_LEVER_DOPRI5 4.0 /* no lever: integration and root error, DOPRI5 shots at rtol */
@@ -7270,7 +7271,7 @@ static void vb__error_estimate(const vb__drive *D, vb_result *r)
     if (D->polished && sol->have_bulk_jac && fabs(det) > 0.0 && vb__finite(det) &&
         vb__polish_F(m, &sol->fin, F) == VB_OK) {
         const double (*G)[2] = (const double(*)[2])sol->bulk_jac;
-        double step[2], lever[2][2];
+        double step[2], lever[2][2], eb = vb__uses_dop853(m, m->p.rtol) ? VB__ERR_BASE_DOP853 : VB__ERR_BASE;
         int i;
         step[0] = (-F[0] * J[1][1] + F[1] * J[0][1]) / det; /* the remaining Newton step, -J^-1 F */
         step[1] = (-F[1] * J[0][0] + F[0] * J[1][0]) / det;
@@ -7280,9 +7281,9 @@ static void vb__error_estimate(const vb__drive *D, vb_result *r)
         }
         /* the shots' own error in F moves the root as a residual does: near a capacity (|G J^-1| of 50 and
            more) it is the largest term */
-        r->err_zm = base * (VB__ERR_BASE * fabs(r->zm) + VB__ERR_F_NOISE * (fabs(lever[0][0]) + fabs(lever[0][1]))) +
+        r->err_zm = base * (eb * fabs(r->zm) + VB__ERR_F_NOISE * (fabs(lever[0][0]) + fabs(lever[0][1]))) +
                     VB__ERR_LEVER_SAFETY * fabs(G[0][0] * step[0] + G[0][1] * step[1]);
-        r->err_Tm = base * (VB__ERR_BASE * fabs(r->Tm) + VB__ERR_F_NOISE * (fabs(lever[1][0]) + fabs(lever[1][1]))) +
+        r->err_Tm = base * (eb * fabs(r->Tm) + VB__ERR_F_NOISE * (fabs(lever[1][0]) + fabs(lever[1][1]))) +
                     VB__ERR_LEVER_SAFETY * fabs(G[1][0] * step[0] + G[1][1] * step[1]);
     } else {
         base = vb__max(base * VB__ERR_NO_LEVER_GROWN,
