@@ -345,7 +345,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     } else if (argc >= 2 && strcmp(argv[1], "profile") == 0) {
         const char *line = g_out;
         while (line[0] == '#' && strchr(line, '\n')) line = strchr(line, '\n') + 1; /* the "# " comment lines */
-        CHECK(strncmp(line, "z,eta,T,kn_v,kn_r,mfp\n", 22) == 0 || strncmp(g_out, "{\"status\":\"ok\"", 14) == 0,
+        /* with physical inputs the SI columns follow the dimensionless ones */
+        CHECK(strncmp(line, "z,eta,T,kn_v,kn_r,mfp\n", 22) == 0 ||
+                  strncmp(line, "z,eta,T,kn_v,kn_r,mfp,height_m,T_m2_s2,mfp_m\n", 45) == 0 ||
+                  strncmp(g_out, "{\"status\":\"ok\"", 14) == 0,
               "profile: CSV header (or --format json)");
     } else if (argc >= 2 && strcmp(argv[1], "ie") == 0) {
         CHECK(strstr(g_out, "\"status\":\"ok\"") != NULL && isfinite(json_number("ie")), "ie: status ok and finite");
