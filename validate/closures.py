@@ -17,13 +17,14 @@ DEM = "docs/validation/table1_dem.json"
 OUT = "docs/validation/closures.json"
 
 
-def choices(option):
-    """The values an option accepts, from the CLI's own help (a new law is compared without editing this)."""
-    text = subprocess.run([CLI, "solve", "--help"], capture_output=True, text=True, check=True).stdout
+def choices(option, vb=None):
+    """The values an option accepts, from the CLI's own help (a new law is compared without editing this); vb: the
+    CLI (default CLI). validate/matrix.py uses it too."""
+    text = subprocess.run([vb or CLI, "solve", "--help"], capture_output=True, text=True, check=True).stdout
     flat = " ".join(text.split())
     m = re.search(r"--%s \S+ .*?\(accepted values: ([^;)]*)" % re.escape(option), flat)
     if not m:
-        sys.exit("closures: no accepted values for --%s in solve --help" % option)
+        sys.exit("validate: no accepted values for --%s in solve --help" % option)
     return [w.strip() for w in m.group(1).split(",")]
 
 

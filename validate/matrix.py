@@ -35,6 +35,8 @@ import shutil
 import subprocess
 import sys
 
+from closures import choices  # validate/closures.py: the laws from solve --help
+
 FIELDS = ["name", "tags", "N", "d", "Rdim", "freq", "amp", "e", "ew", "eb", "Hdim", "settle", "sample",
           "overlap", "check_of"]
 RHO = 2500.0
@@ -83,16 +85,6 @@ def run_json(cmd):
             except ValueError:
                 pass
     return {"status": "unparsable", "error": (r.stdout + r.stderr)[:300]}
-
-
-def choices(vb, option):
-    """The values an option accepts, from the CLI's own help (a new law joins the matrix without editing this)."""
-    text = subprocess.run([vb, "solve", "--help"], capture_output=True, text=True, check=True).stdout
-    flat = " ".join(text.split())
-    m = re.search(r"--%s \S+ .*?\(accepted values: ([^;)]*)" % re.escape(option), flat)
-    if not m:
-        sys.exit("matrix: no accepted values for --%s in solve --help" % option)
-    return [w.strip() for w in m.group(1).split(",")]
 
 
 def capacity(vb, b):
@@ -151,7 +143,7 @@ def main():
     a = ap.parse_args()
     vb = a.vb
     beds = read_beds(a.beds)
-    fluxes, walls = choices(vb, "flux"), choices(vb, "wall-loss")
+    fluxes, walls = choices("flux", vb), choices("wall-loss", vb)
     version = run_json([vb, "--version"]).get("version")
 
     dem, not_run = {}, []
