@@ -37,7 +37,8 @@
        profiles                 vb_profile_init, vb_profile_eval
        shooting and solving     vb_shoot (vb_shoot_at: a test hook), vb_solve (strategies: warm, coarse, climb,
                                 nested, branch), vb_sweep(_point); sensitivities (vb_params.sensitivity)
-       inverse problems         vb_solve_target, vb_target_range, vb_fit (inputs from measured z_m*, T_m*)
+       inverse problems         vb_solve_target, vb_target_range, vb_fit (inputs from measured z_m*, T_m*),
+                                vb_fit_profile (from a measured profile)
        statistics (section 6)   vb_scaling_fit                                               (VB_NO_STATS)
        DEM initializer          vb_profile_sample_height, vb_dem_init                         (VB_NO_DEM)
 
@@ -1052,10 +1053,15 @@ typedef struct vb_fit_result {
     int dof;                         /* its degrees of freedom: measurements - fitted inputs (0: an exact fit) */
     double zm, Tm;                   /* the model's at the fit */
     int warnings;                    /* VB_FIT_WARN_* */
-    vb_result solve;                 /* the solve at the fit (with its sensitivities) */
+    int collisionless;               /* vb_fit_profile: measurements above the fitted bed's z_kn */
+    vb_result solve;                 /* the solve at the fit (with its sensitivities; vb_fit_profile: without) */
 } vb_fit_result;
 #define VB_FIT_ILL_CONDITIONED 100.0
 #define VB_FIT_WARN_ILL_CONDITIONED 1 /* condition above VB_FIT_ILL_CONDITIONED: see sigma and correlation */
+#define VB_FIT_WARN_POOR_FIT 2        /* more measurements than inputs and chi2 beyond its 0.1 % tail for dof: the
+                                         model does not describe them within their errors (sigma understates) */
+#define VB_FIT_WARN_COLLISIONLESS 4   /* vb_fit_profile: measured heights above the fitted bed's z_kn, where Kn_v > 1
+                                         and the hydrodynamic profile is not physics (the fit leans on them) */
 /* VB_OK with *fitted = *p at the fitted values (warm-start fields set); VB_ERR_INVALID_ARGUMENT for no
    measurement, no parameter, more parameters than measurements, e_b of a tabulated input, or a bad bed;
    VB_ERR_TARGET_OUT_OF_REACH when as many inputs as measurements miss them by more than one standard error
@@ -1064,6 +1070,24 @@ typedef struct vb_fit_result {
    start's own solve error passed on (out->solve holds it, with its capacity). */
 VB_API int vb_fit(const vb_params *p, int fit_mask, double zm, double err_zm, double Tm, double err_Tm,
                   vb_params *fitted, vb_fit_result *out);
+
+/* A measured profile: n points at heights z* (the profile's origin: a resting grain's centre), with eta and/or
+   T* there and their standard errors. A value whose array or error array is NULL, or whose error is <= 0 or not
+   finite, is not used; each used value is one measurement. */
+typedef struct vb_profile_data {
+    int n;
+    const double *z;
+    const double *eta, *err_eta; /* packing fractions (>= 0) and their errors, or NULL */
+    const double *T, *err_T;     /* granular temperatures T* (> 0) and their errors, or NULL */
+} vb_profile_data;
+/* Fit the bed's inputs to a measured profile: as vb_fit, with the error-weighted residuals of eta and T* at
+   every measured height against the solved profile, up to three parameters (as many as measurements at most).
+   The slopes are one-sided differences of warm-started solves (1e-4 of each parameter's scale), so a step
+   costs 1 + fitted solves. nodes (capacity of them) hold 1 + fitted profiles: (1 + fitted) * VB_MAX_STEPS
+   always suffice, a few hundred per profile usually. VB_ERR_INVALID_ARGUMENT also for a used height below 0 or
+   above a lid or cut (z_top); VB_ERR_PROFILE_CAPACITY when a profile needs more nodes than its share. */
+VB_API int vb_fit_profile(const vb_params *p, int fit_mask, const vb_profile_data *data, vb_profile_node *nodes,
+                          int capacity, vb_params *fitted, vb_fit_result *out);
 
 /* ================================================================================================
    STATISTICS OVER SOLVED GRIDS (section 6). Cut out by VB_NO_STATS.
@@ -8138,89 +8162,148 @@ static double vb__param_scale(const vb_params *p, int k)
     return k <= VB_PARAM_R ? v : vb__max(1.0 - v, 0.01);
 }
 
+#define VB__FIT_MAX 3      /* parameters one fit adjusts at most */
 #define VB__FIT_E_MIN 1e-3 /* the least restitution a fit tries */
-#define VB__FIT_STEPS 100 /* Levenberg-Marquardt steps (solves) at most */
+#define VB__FIT_STEPS 100  /* Levenberg-Marquardt steps (solves) at most */
 
-VB_API int vb_fit(const vb_params *p, int fit_mask, double zm, double err_zm, double Tm, double err_Tm,
-                  vb_params *fitted, vb_fit_result *out)
+/* The inverse of a small matrix (n <= 3) by Gauss-Jordan elimination with partial pivoting; refused as
+   singular where a pivot falls below 1e-12 of the trace's scale. */
+static int vb__invert_small(int n, const double A[VB__FIT_MAX][VB__FIT_MAX], double inv[VB__FIT_MAX][VB__FIT_MAX])
+{
+    double M[VB__FIT_MAX][2 * VB__FIT_MAX], scale = 0.0;
+    int i, j, k;
+    for (i = 0; i < n; ++i) {
+        scale += fabs(A[i][i]);
+        for (j = 0; j < n; ++j) {
+            M[i][j] = A[i][j];
+            M[i][n + j] = i == j;
+        }
+    }
+    for (k = 0; k < n; ++k) {
+        int piv = k;
+        for (i = k + 1; i < n; ++i)
+            if (fabs(M[i][k]) > fabs(M[piv][k])) piv = i;
+        if (!(fabs(M[piv][k]) > 1e-12 * scale)) return VB_ERR_INVALID_ARGUMENT;
+        if (piv != k)
+            for (j = 0; j < 2 * n; ++j) { double t = M[k][j]; M[k][j] = M[piv][j]; M[piv][j] = t; }
+        for (i = 0; i < n; ++i) {
+            double f;
+            if (i == k) continue;
+            f = M[i][k] / M[k][k];
+            for (j = 0; j < 2 * n; ++j) M[i][j] -= f * M[k][j];
+        }
+    }
+    for (i = 0; i < n; ++i)
+        for (j = 0; j < n; ++j) inv[i][j] = M[i][n + j] / M[i][i];
+    return VB_OK;
+}
+
+/* The least and largest eigenvalues of a symmetric matrix (n <= 3) by cyclic Jacobi rotations: the squared
+   singular values of the weighted sensitivities whose normal matrix it is. */
+static void vb__sym_eigen_range(int n, const double A[VB__FIT_MAX][VB__FIT_MAX], double *lmin, double *lmax)
+{
+    double M[VB__FIT_MAX][VB__FIT_MAX];
+    int i, j, k, sweep;
+    memcpy(M, A, sizeof M);
+    for (sweep = 0; sweep < 50; ++sweep) {
+        double off = 0.0, diag = 0.0;
+        for (i = 0; i < n; ++i) {
+            diag += M[i][i] * M[i][i];
+            for (j = i + 1; j < n; ++j) off += M[i][j] * M[i][j];
+        }
+        if (!(off > 1e-30 * diag)) break;
+        for (i = 0; i < n; ++i)
+            for (j = i + 1; j < n; ++j) {
+                double theta, t, c, s;
+                if (M[i][j] == 0.0) continue;
+                /* the rotation that zeroes M[i][j]: t = tan of its angle, the smaller root */
+                theta = (M[j][j] - M[i][i]) / (2.0 * M[i][j]);
+                t = (theta >= 0.0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1.0));
+                c = 1.0 / sqrt(t * t + 1.0);
+                s = t * c;
+                for (k = 0; k < n; ++k) { /* columns i, j */
+                    double a = M[k][i], b = M[k][j];
+                    M[k][i] = c * a - s * b;
+                    M[k][j] = s * a + c * b;
+                }
+                for (k = 0; k < n; ++k) { /* rows i, j */
+                    double a = M[i][k], b = M[j][k];
+                    M[i][k] = c * a - s * b;
+                    M[j][k] = s * a + c * b;
+                }
+            }
+    }
+    *lmin = *lmax = M[0][0];
+    for (i = 1; i < n; ++i) {
+        *lmin = vb__min(*lmin, M[i][i]);
+        *lmax = vb__max(*lmax, M[i][i]);
+    }
+}
+
+/* One trial bed of a fit, as the measurements see it: chi^2 of the error-weighted residuals (model -
+   measured)/err; where chi^2 does not exceed chi2_limit (the step is taken), the normal equations M = A^T A,
+   g = A^T r of their sensitivities A (each parameter in its own scale: per vb__param_scale) and noise, the
+   chi^2 the solves' own errors make (three times their estimates). res: the trial's solve. */
+typedef struct vb__fit_trial {
+    double chi2, noise, M[VB__FIT_MAX][VB__FIT_MAX], g[VB__FIT_MAX];
+    int has_normal; /* M, g, noise filled */
+    vb_result res;
+} vb__fit_trial;
+typedef int (*vb__fit_measure)(void *ctx, const vb_params *q, int n, const int *idx, const double *sc,
+                               double chi2_limit, vb__fit_trial *tr);
+
+/* Levenberg-Marquardt in each parameter's scale, shared by the fits to bulk numbers and to profiles: a
+   Gauss-Newton step where it lowers chi^2, a shorter one along the gradient (lambda up tenfold) where it does
+   not or where the step leaves the beds that have a solution (too dense, not fluidized); ill-conditioned pairs
+   need that. A restitution at a bound of [VB__FIT_E_MIN, 1] whose descent points outward is held there and
+   the others fitted alone (projected steps), and let go when the descent turns back inward. m: the
+   measurements, for the degrees of freedom. The caller has checked the request. */
+static int vb__fit_lm(const vb_params *p, int fit_mask, int m, vb__fit_measure measure, void *ctx,
+                      vb_params *fitted, vb_fit_result *out)
 {
     vb_params q, good;
-    double meas[2], err[2], A[2][2], r[2], sc[2], chi2_good = 1e300, lambda = 1e-3, noise = 0.0;
-    int use[2], idx[2], m = 0, n = 0, i, j, k, it, st = VB_OK, have_good = 0, rows = 0, slow = 0;
-    int frozen[2] = {0, 0}; /* a restitution held at its bound while the descent pushes it outward */
-    if (!p || !fitted || !out) return VB_ERR_INVALID_ARGUMENT;
-    memset(out, 0, sizeof *out);
-    *fitted = *p;
-    meas[0] = zm;
-    meas[1] = Tm;
-    err[0] = err_zm;
-    err[1] = err_Tm;
-    for (i = 0; i < 2; ++i) {
-        use[i] = vb__finite(meas[i]) && vb__finite(err[i]) && err[i] > 0.0 && meas[i] > 0.0;
-        m += use[i];
-    }
-    for (k = 0; k < VB_PARAM_COUNT; ++k)
-        if (fit_mask & (1 << k)) {
-            if (n >= 2) n = 3; /* more than two: refused below */
-            else idx[n++] = k;
-        }
-    out->fit_mask = fit_mask;
-    if (m == 0 || n == 0 || n > m || (fit_mask & ~VB_SENS_ALL) || vb_params_problem(p) ||
-        ((fit_mask & (1 << VB_PARAM_EB)) && vb__input_table_kind(p->input) >= 0)) { /* a table is for one e_b */
-        out->status = VB_ERR_INVALID_ARGUMENT;
-        return VB_ERR_INVALID_ARGUMENT;
-    }
+    double M[VB__FIT_MAX][VB__FIT_MAX], g[VB__FIT_MAX], sc[VB__FIT_MAX], chi2_good = 1e300, lambda = 1e-3, noise = 0.0;
+    int idx[VB__FIT_MAX], n = 0, j, k, it, st = VB_OK, have_good = 0, slow = 0;
+    static vb__fit_trial blank; /* zero: the trial's fields before each measurement */
+    for (k = 0; k < VB_PARAM_COUNT && n < VB__FIT_MAX; ++k)
+        if (fit_mask & (1 << k)) idx[n++] = k;
     q = *p;
     q.rtol = vb__min(q.rtol > 0.0 ? q.rtol : VB__DEFAULT_RTOL, 1e-10); /* sensitivities good to ~1e-6 */
     q.sensitivity = fit_mask;
     good = q;
-    /* Levenberg-Marquardt in each parameter's scale: a Gauss-Newton step where it lowers chi^2, a shorter one
-       along the gradient (lambda up tenfold) where it does not or where the step leaves the beds that have a
-       solution (too dense, not fluidized); ill-conditioned pairs need that. A restitution at a bound of
-       [VB__FIT_E_MIN, 1] whose descent points outward is held there and the other parameter fitted alone
-       (projected steps), and let go when the descent turns back inward. */
+    memset(M, 0, sizeof M);
+    memset(g, 0, sizeof g);
+    memset(sc, 0, sizeof sc);
     for (it = 0; it < VB__FIT_STEPS; ++it) {
-        vb_result res;
-        double chi2 = 0.0, Ai[2][2] = {{0.0, 0.0}, {0.0, 0.0}}, ri[2] = {0.0, 0.0}, sci[2];
-        int ri_n = 0, accept;
-        st = vb_solve(&q, &res, NULL);
+        vb__fit_trial tr = blank;
+        double sci[VB__FIT_MAX];
+        int accept;
+        for (j = 0; j < n; ++j) sci[j] = vb__param_scale(&q, idx[j]);
+        st = measure(ctx, &q, n, idx, sci, have_good ? chi2_good : 1e300, &tr);
         out->iterations = it + 1;
-        for (j = 0; j < n && st == VB_OK; ++j)
-            if (!(res.sens_mask & (1 << idx[j]))) st = VB_ERR_NO_CONVERGENCE; /* no direction to go */
-        if (st == VB_OK) {
-            for (j = 0; j < n; ++j) sci[j] = vb__param_scale(&q, idx[j]);
-            for (i = 0; i < 2; ++i) {
-                if (!use[i]) continue;
-                ri[ri_n] = ((i ? res.Tm : res.zm) - meas[i]) / err[i];
-                for (j = 0; j < n; ++j) Ai[ri_n][j] = (i ? res.sens_Tm : res.sens_zm)[idx[j]] * sci[j] / err[i];
-                chi2 += ri[ri_n] * ri[ri_n];
-                ++ri_n;
-            }
+        if (st == VB_ERR_PROFILE_CAPACITY) { /* no shorter step needs fewer nodes */
+            out->solve = tr.res;
+            break;
         }
-        accept = st == VB_OK && (!have_good || chi2 <= chi2_good);
+        accept = st == VB_OK && tr.has_normal && (!have_good || tr.chi2 <= chi2_good);
         if (!accept && !have_good) { /* the start itself has no solution: its error, with its capacity */
-            out->solve = res;
+            out->solve = tr.res;
+            if (st == VB_OK) st = VB_ERR_NO_CONVERGENCE;
             break;
         }
         if (accept) {
             /* five accepted steps in a row that gain less than 1e-3 of chi^2: a flat valley (an ill-conditioned
                pair whose measurements no inputs meet exactly); the fit stops there, its condition says why */
-            slow = have_good && chi2_good - chi2 < 1e-3 * chi2 ? slow + 1 : 0;
+            slow = have_good && chi2_good - tr.chi2 < 1e-3 * tr.chi2 ? slow + 1 : 0;
             good = q;
-            out->solve = res;
-            memcpy(A, Ai, sizeof A);
-            memcpy(r, ri, sizeof r);
+            out->solve = tr.res;
+            memcpy(M, tr.M, sizeof M);
+            memcpy(g, tr.g, sizeof g);
             memcpy(sc, sci, sizeof sc);
-            rows = ri_n;
-            chi2_good = chi2;
+            chi2_good = tr.chi2;
+            noise = tr.noise;
             have_good = 1;
             lambda = vb__max(lambda * 0.1, 1e-12);
-            noise = 0.0; /* chi^2 of the solves' own error (three times their estimates) */
-            for (i = 0; i < 2; ++i)
-                if (use[i]) {
-                    double e = 3.0 * (i ? res.err_Tm : res.err_zm) / err[i];
-                    noise += e * e;
-                }
         } else {
             /* no step, however short, lowers chi^2 any more: the minimum, to the solves' own noise (a fit
                whose measurements no inputs reach exactly ends here, at its least squares) */
@@ -8233,51 +8316,49 @@ VB_API int vb_fit(const vb_params *p, int fit_mask, double zm, double err_zm, do
         }
         st = VB_OK;
         {
-            double M[2][2] = {{0.0, 0.0}, {0.0, 0.0}}, g[2] = {0.0, 0.0}, step[2] = {0.0, 0.0}, worst = 0.0, big = 0.0;
-            int act[2], na = 0, a;
-            for (j = 0; j < n; ++j) {
-                for (i = 0; i < rows; ++i) g[j] += A[i][j] * r[i];
-                for (k = 0; k < n; ++k)
-                    for (i = 0; i < rows; ++i) M[j][k] += A[i][j] * A[i][k];
-            }
-            if (!(M[0][0] > 0.0) || (n == 2 && !(M[1][1] > 0.0))) { st = VB_ERR_NO_CONVERGENCE; break; }
+            double L[VB__FIT_MAX][VB__FIT_MAX], Linv[VB__FIT_MAX][VB__FIT_MAX], step[VB__FIT_MAX], worst = 0.0, big = 0.0;
+            int act[VB__FIT_MAX], na = 0, a, b;
+            for (j = 0; j < n; ++j)
+                if (!(M[j][j] > 0.0)) st = VB_ERR_NO_CONVERGENCE; /* a parameter that moves nothing measured */
+            if (st != VB_OK) break;
             if (accept) { /* the answer's statistics: at the last good point, undamped, every fitted parameter */
-                double dM = n == 2 ? M[0][0] * M[1][1] - M[0][1] * M[1][0] : M[0][0];
+                double inv[VB__FIT_MAX][VB__FIT_MAX], lmin, lmax;
                 out->chi2 = chi2_good;
-                for (j = 0; j < n; ++j)
-                    for (k = 0; k < n; ++k) {
-                        double inv = n == 1 ? 1.0 / M[0][0] : (j == k ? M[1 - j][1 - k] : -M[j][k]) / dM;
-                        out->cov[idx[j]][idx[k]] = inv * sc[j] * sc[k];
-                    }
-                if (n == 2) { /* singular values of the weighted, scaled sensitivities: eigenvalues of M */
-                    double tr = M[0][0] + M[1][1], d2 = sqrt(vb__max(0.0, 0.25 * tr * tr - dM));
-                    double l1 = 0.5 * tr + d2, l2 = 0.5 * tr - d2;
-                    out->condition = l2 > 0.0 ? sqrt(l1 / l2) : 1e300; /* singular */
-                    out->correlation = out->cov[idx[0]][idx[1]] /
-                                       sqrt(out->cov[idx[0]][idx[0]] * out->cov[idx[1]][idx[1]]);
+                memset(out->cov, 0, sizeof out->cov);
+                out->correlation = 0.0;
+                if (vb__invert_small(n, (const double(*)[VB__FIT_MAX])M, inv) == VB_OK) {
+                    for (j = 0; j < n; ++j)
+                        for (k = 0; k < n; ++k) out->cov[idx[j]][idx[k]] = inv[j][k] * sc[j] * sc[k];
+                    /* with three, the pair most alike */
+                    for (j = 0; j < n; ++j)
+                        for (k = j + 1; k < n; ++k) {
+                            double c = inv[j][k] / sqrt(inv[j][j] * inv[k][k]);
+                            if (fabs(c) > fabs(out->correlation)) out->correlation = c;
+                        }
                 } else {
-                    out->condition = 1.0;
+                    out->correlation = 1.0; /* singular: the parameters move the measurements exactly alike */
                 }
+                vb__sym_eigen_range(n, (const double(*)[VB__FIT_MAX])M, &lmin, &lmax);
+                out->condition = lmin > 0.0 ? sqrt(lmax / lmin) : 1e300;
             }
             /* which parameters move: a restitution at a bound stays while the descent -g points outward */
             for (j = 0; j < n; ++j) {
                 double v = *vb_param_field(&good, idx[j]);
-                frozen[j] = idx[j] >= VB_PARAM_E && ((v >= 1.0 && g[j] < 0.0) || (v <= VB__FIT_E_MIN && g[j] > 0.0));
-                if (!frozen[j]) act[na++] = j;
+                int frozen = idx[j] >= VB_PARAM_E && ((v >= 1.0 && g[j] < 0.0) || (v <= VB__FIT_E_MIN && g[j] > 0.0));
+                step[j] = 0.0;
+                if (!frozen) act[na++] = j;
             }
             if (na == 0) break; /* every parameter at a bound it is pushed against: the nearest bed */
-            if (na == 1) {
-                a = act[0];
-                step[a] = -g[a] / (M[a][a] * (1.0 + lambda));
-            } else {
-                double L00 = M[0][0] * (1.0 + lambda), L11 = M[1][1] * (1.0 + lambda), det = L00 * L11 - M[0][1] * M[1][0];
-                if (!(fabs(det) > 0.0) || !vb__finite(det)) { st = VB_ERR_NO_CONVERGENCE; break; }
-                step[0] = -(g[0] * L11 - g[1] * M[0][1]) / det;
-                step[1] = -(g[1] * L00 - g[0] * M[1][0]) / det;
-            }
+            /* (M + lambda diag M) step = -g over the free parameters */
+            for (a = 0; a < na; ++a)
+                for (b = 0; b < na; ++b) L[a][b] = M[act[a]][act[b]] * (a == b ? 1.0 + lambda : 1.0);
+            if (vb__invert_small(na, (const double(*)[VB__FIT_MAX])L, Linv) != VB_OK) { st = VB_ERR_NO_CONVERGENCE; break; }
+            for (a = 0; a < na; ++a)
+                for (b = 0; b < na; ++b) step[act[a]] -= Linv[a][b] * g[act[b]];
             /* held to half a scale as a whole (its direction kept: an ill-conditioned pair's valley is narrow),
                restitutions to [VB__FIT_E_MIN, 1], V*, N, R* to halving at most */
             for (j = 0; j < n; ++j) big = vb__max(big, fabs(step[j]));
+            if (!vb__finite(big)) { st = VB_ERR_NO_CONVERGENCE; break; }
             if (big > 0.5)
                 for (j = 0; j < n; ++j) step[j] *= 0.5 / big;
             q = good;
@@ -8306,6 +8387,12 @@ VB_API int vb_fit(const vb_params *p, int fit_mask, double zm, double err_zm, do
         out->Tm = out->solve.Tm;
         out->dof = m - n;
         if (!(out->condition <= VB_FIT_ILL_CONDITIONED)) out->warnings |= VB_FIT_WARN_ILL_CONDITIONED;
+        /* more measurements than inputs: chi^2 above its 0.1 % tail (Wilson-Hilferty's cube-root normal
+           approximation at 3.09 standard deviations) says the model does not describe them within their errors */
+        if (out->dof > 0) {
+            double k9 = 2.0 / (9.0 * out->dof), tail = out->dof * pow(1.0 - k9 + 3.09 * sqrt(k9), 3.0);
+            if (out->chi2 > vb__max(tail, noise)) out->warnings |= VB_FIT_WARN_POOR_FIT;
+        }
         /* as many inputs as measurements meet them exactly if any can: a miss by more than one standard
            error (and the solves' noise) is a measurement the inputs cannot reach (a restitution at its
            bound, V* or N too small for the height asked) */
@@ -8322,37 +8409,222 @@ VB_API int vb_fit(const vb_params *p, int fit_mask, double zm, double err_zm, do
     return st;
 }
 
+/* the parameters in fit_mask, or -1 when it names one outside the list */
+static int vb__fit_count(int fit_mask)
+{
+    int k, n = 0;
+    if (fit_mask & ~VB_SENS_ALL) return -1;
+    for (k = 0; k < VB_PARAM_COUNT; ++k) n += (fit_mask >> k) & 1;
+    return n;
+}
+
+/* a fit's request the bed's model refuses: a bad bed, or e_b of a tabulated input (its table is for one e_b) */
+static int vb__fit_bed_refused(const vb_params *p, int fit_mask)
+{
+    return vb_params_problem(p) != NULL || ((fit_mask & (1 << VB_PARAM_EB)) && vb__input_table_kind(p->input) >= 0);
+}
+
+/* the bulk numbers as the measurements: z_m*, T_m* and their sensitivities from the solve itself */
+typedef struct vb__bulk_fit {
+    double meas[2], err[2];
+    int use[2];
+} vb__bulk_fit;
+
+static int vb__fit_bulk_measure(void *ctx, const vb_params *q, int n, const int *idx, const double *sc,
+                                double chi2_limit, vb__fit_trial *tr)
+{
+    const vb__bulk_fit *bf = (const vb__bulk_fit *)ctx;
+    double r[2], A[2][VB__FIT_MAX];
+    int i, j, k, rows = 0, st = vb_solve(q, &tr->res, NULL);
+    (void)chi2_limit; /* the sensitivities come with the solve */
+    for (j = 0; j < n && st == VB_OK; ++j)
+        if (!(tr->res.sens_mask & (1 << idx[j]))) st = VB_ERR_NO_CONVERGENCE; /* no direction to go */
+    if (st != VB_OK) return st;
+    for (i = 0; i < 2; ++i) {
+        double e;
+        if (!bf->use[i]) continue;
+        r[rows] = ((i ? tr->res.Tm : tr->res.zm) - bf->meas[i]) / bf->err[i];
+        for (j = 0; j < n; ++j) A[rows][j] = (i ? tr->res.sens_Tm : tr->res.sens_zm)[idx[j]] * sc[j] / bf->err[i];
+        tr->chi2 += r[rows] * r[rows];
+        e = 3.0 * (i ? tr->res.err_Tm : tr->res.err_zm) / bf->err[i];
+        tr->noise += e * e;
+        ++rows;
+    }
+    for (j = 0; j < n; ++j)
+        for (i = 0; i < rows; ++i) {
+            tr->g[j] += A[i][j] * r[i];
+            for (k = 0; k < n; ++k) tr->M[j][k] += A[i][j] * A[i][k];
+        }
+    tr->has_normal = 1;
+    return VB_OK;
+}
+
+VB_API int vb_fit(const vb_params *p, int fit_mask, double zm, double err_zm, double Tm, double err_Tm,
+                  vb_params *fitted, vb_fit_result *out)
+{
+    vb__bulk_fit bf;
+    int i, m = 0, n;
+    if (!p || !fitted || !out) return VB_ERR_INVALID_ARGUMENT;
+    memset(out, 0, sizeof *out);
+    *fitted = *p;
+    bf.meas[0] = zm;
+    bf.meas[1] = Tm;
+    bf.err[0] = err_zm;
+    bf.err[1] = err_Tm;
+    for (i = 0; i < 2; ++i) {
+        bf.use[i] = vb__finite(bf.meas[i]) && vb__finite(bf.err[i]) && bf.err[i] > 0.0 && bf.meas[i] > 0.0;
+        m += bf.use[i];
+    }
+    n = vb__fit_count(fit_mask);
+    out->fit_mask = fit_mask;
+    if (m == 0 || n <= 0 || n > m || vb__fit_bed_refused(p, fit_mask)) {
+        out->status = VB_ERR_INVALID_ARGUMENT;
+        return VB_ERR_INVALID_ARGUMENT;
+    }
+    return vb__fit_lm(p, fit_mask, m, vb__fit_bulk_measure, &bf, fitted, out);
+}
+
+/* A profile as the measurements: eta and T* at the data's heights, each against the solved profile; their
+   sensitivities by one-sided differences of warm-started solves (the solve's own sensitivities are of the bulk
+   numbers), a step of VB__FIT_PROFILE_STEP of each parameter's scale, restitutions stepped down (so that
+   e = 1 can be fitted). */
+#define VB__FIT_PROFILE_STEP 1e-4 /* differences' truncation ~1e-4 of the slope, their noise rtol/1e-4 = 1e-6 */
+typedef struct vb__profile_fit {
+    const vb_profile_data *data;
+    vb_profile prof[VB__FIT_MAX + 1]; /* the trial's and one per fitted parameter's stepped solve */
+} vb__profile_fit;
+
+/* the model's value at data point i: eta (what 0) or T* (what 1); 0 when the point is not used */
+static int vb__profile_point(const vb_profile *prof, const vb_profile_data *d, int i, int what, double *value)
+{
+    double eta, T;
+    int st = vb_profile_eval(prof, d->z[i], &eta, &T);
+    *value = what ? T : eta;
+    return st == VB_OK ? VB_OK : VB_ERR_INVALID_ARGUMENT; /* a height the model's cell does not reach */
+}
+
+/* a point's measurement of eta (what 0) or T* (what 1) enters the fit: given, finite, with a positive error */
+static int vb__profile_used(const vb_profile_data *d, int i, int what, double *meas, double *err)
+{
+    const double *v = what ? d->T : d->eta, *e = what ? d->err_T : d->err_eta;
+    if (!v || !e) return 0;
+    *meas = v[i];
+    *err = e[i];
+    return vb__finite(*meas) && vb__finite(*err) && *err > 0.0 && (what ? *meas > 0.0 : *meas >= 0.0);
+}
+
+static int vb__fit_profile_measure(void *ctx, const vb_params *q, int n, const int *idx, const double *sc,
+                                   double chi2_limit, vb__fit_trial *tr)
+{
+    vb__profile_fit *pf = (vb__profile_fit *)ctx;
+    const vb_profile_data *d = pf->data;
+    vb_params base = *q;
+    double rel, dir[VB__FIT_MAX];
+    int i, j, k, what, st;
+    base.sensitivity = 0;
+    if ((st = vb_solve(&base, &tr->res, &pf->prof[0])) != VB_OK) return st;
+    rel = vb__max(tr->res.err_zm / vb__max(tr->res.zm, 1e-300), 1e-15); /* the profile's relative error */
+    for (i = 0; i < d->n; ++i)
+        for (what = 0; what < 2; ++what) {
+            double meas, err, v, r, e;
+            if (!vb__profile_used(d, i, what, &meas, &err)) continue;
+            if ((st = vb__profile_point(&pf->prof[0], d, i, what, &v)) != VB_OK) return st;
+            r = (v - meas) / err;
+            e = 3.0 * rel * fabs(v) / err;
+            tr->chi2 += r * r;
+            tr->noise += e * e;
+        }
+    if (tr->chi2 > chi2_limit) return VB_OK; /* a step not taken needs no slopes */
+    for (j = 0; j < n; ++j) {
+        int attempt;
+        st = VB_ERR_NO_CONVERGENCE;
+        for (attempt = 0; attempt < 2 && st != VB_OK; ++attempt) { /* the other side where one has no solution */
+            vb_params qj = base;
+            vb_result rj;
+            double *v = vb_param_field(&qj, idx[j]);
+            dir[j] = (idx[j] >= VB_PARAM_E) == (attempt == 0) ? -1.0 : 1.0;
+            vb_params_warm_start(&qj, &tr->res);
+            *v += dir[j] * VB__FIT_PROFILE_STEP * sc[j];
+            if (idx[j] >= VB_PARAM_E && *v > 1.0) continue;
+            st = vb_solve(&qj, &rj, &pf->prof[1 + j]);
+        }
+        if (st != VB_OK) return st;
+    }
+    for (i = 0; i < d->n; ++i)
+        for (what = 0; what < 2; ++what) {
+            double meas, err, v, vj, r, A[VB__FIT_MAX];
+            if (!vb__profile_used(d, i, what, &meas, &err)) continue;
+            vb__profile_point(&pf->prof[0], d, i, what, &v);
+            r = (v - meas) / err;
+            for (j = 0; j < n; ++j) {
+                if ((st = vb__profile_point(&pf->prof[1 + j], d, i, what, &vj)) != VB_OK) return st;
+                A[j] = dir[j] * (vj - v) / (VB__FIT_PROFILE_STEP * err);
+            }
+            for (j = 0; j < n; ++j) {
+                tr->g[j] += A[j] * r;
+                for (k = 0; k < n; ++k) tr->M[j][k] += A[j] * A[k];
+            }
+        }
+    tr->has_normal = 1;
+    return VB_OK;
+}
+
+VB_API int vb_fit_profile(const vb_params *p, int fit_mask, const vb_profile_data *data, vb_profile_node *nodes,
+                          int capacity, vb_params *fitted, vb_fit_result *out)
+{
+    vb__profile_fit pf;
+    int i, j, what, m = 0, n, per, st;
+    if (!p || !fitted || !out) return VB_ERR_INVALID_ARGUMENT;
+    memset(out, 0, sizeof *out);
+    *fitted = *p;
+    n = vb__fit_count(fit_mask);
+    out->fit_mask = fit_mask;
+    out->status = VB_ERR_INVALID_ARGUMENT;
+    if (!data || !data->z || data->n <= 0 || !nodes || n <= 0 || n > VB__FIT_MAX || vb__fit_bed_refused(p, fit_mask))
+        return VB_ERR_INVALID_ARGUMENT;
+    for (i = 0; i < data->n; ++i) {
+        int any = 0;
+        double meas, err;
+        for (what = 0; what < 2; ++what) any += vb__profile_used(data, i, what, &meas, &err);
+        if (!any) continue;
+        /* a height below the base's grain or above a lid or cut the cell does not have */
+        if (!vb__finite(data->z[i]) || data->z[i] < 0.0 || (p->z_top > 0.0 && data->z[i] > p->z_top)) return VB_ERR_INVALID_ARGUMENT;
+        m += any;
+    }
+    if (n > m) return VB_ERR_INVALID_ARGUMENT;
+    per = capacity / (n + 1);
+    if (per < 1) {
+        out->status = VB_ERR_PROFILE_CAPACITY;
+        return VB_ERR_PROFILE_CAPACITY;
+    }
+    pf.data = data;
+    for (j = 0; j <= n; ++j) vb_profile_init(&pf.prof[j], nodes + (long)j * per, per);
+    st = vb__fit_lm(p, fit_mask, m, vb__fit_profile_measure, &pf, fitted, out);
+    if (st == VB_OK && out->solve.z_kn >= 0.0) {
+        for (i = 0; i < data->n; ++i)
+            if (data->z[i] > out->solve.z_kn)
+                for (what = 0; what < 2; ++what) {
+                    double meas, err;
+                    out->collisionless += vb__profile_used(data, i, what, &meas, &err);
+                }
+        if (out->collisionless) out->warnings |= VB_FIT_WARN_COLLISIONLESS;
+    }
+    return st;
+}
+
 /* ------------------------------------------------------------------------------------------------
    Statistics over solved grids: the scaling laws of section 6 (log-log fits of z_m*, T_m* against N, V*)
    ------------------------------------------------------------------------------------------------ */
 #ifndef VB_NO_STATS
-/* Solve the 3x3 normal equations A x = b by Gaussian elimination with partial pivoting; inverse diag too. */
+/* Solve the 3x3 normal equations A x = b (the fit's small inverse); the inverse's diagonal too. */
 static int vb__solve3(double A[3][3], double b[3], double x[3], double inv_diag[3])
 {
-    double M[3][7];
-    int i, j, k;
+    double inv[3][3];
+    int i;
+    if (vb__invert_small(3, (const double(*)[VB__FIT_MAX])A, inv) != VB_OK) return VB_ERR_INVALID_ARGUMENT;
     for (i = 0; i < 3; ++i) {
-        for (j = 0; j < 3; ++j) M[i][j] = A[i][j];
-        for (j = 0; j < 3; ++j) M[i][3 + j] = (i == j);
-        M[i][6] = b[i];
-    }
-    for (k = 0; k < 3; ++k) {
-        int piv = k;
-        for (i = k + 1; i < 3; ++i)
-            if (fabs(M[i][k]) > fabs(M[piv][k])) piv = i;
-        if (!(fabs(M[piv][k]) > 1e-12 * (fabs(A[0][0]) + fabs(A[1][1]) + fabs(A[2][2])))) return VB_ERR_INVALID_ARGUMENT;
-        if (piv != k)
-            for (j = 0; j < 7; ++j) { double t = M[k][j]; M[k][j] = M[piv][j]; M[piv][j] = t; }
-        for (i = 0; i < 3; ++i) {
-            double f;
-            if (i == k) continue;
-            f = M[i][k] / M[k][k];
-            for (j = 0; j < 7; ++j) M[i][j] -= f * M[k][j];
-        }
-    }
-    for (i = 0; i < 3; ++i) {
-        x[i] = M[i][6] / M[i][i];
-        inv_diag[i] = M[i][3 + i] / M[i][i];
+        x[i] = inv[i][0] * b[0] + inv[i][1] * b[1] + inv[i][2] * b[2];
+        inv_diag[i] = inv[i][i];
     }
     return VB_OK;
 }

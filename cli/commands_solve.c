@@ -4,10 +4,13 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "bed.h"
 #include "options.h"
+#include "fitnote.h"
+#include "measured.h"
 #include "output.h"
 #include "results.h"
 
@@ -336,19 +339,68 @@ int cmd_target(int argc, char **argv)
 }
 
 
-/* fit: the inputs named by --fit that bring the model's z_m*, T_m* to the measured ones (vb_fit). */
+/* the fit's report beside the solve: values and sigmas (in SI too when the bed was: the amplitude at the given
+   frequency for V*, the radius in metres for R*), correlation, condition, chi^2 and why it is not sharp */
+static void j_fit(const cli_bed *b, int mask, const vb_fit_result *fr, int measurements, const char *what)
+{
+    int k;
+    j_open("fit", '[');
+    for (k = 0; k < VB_PARAM_COUNT; ++k)
+        if (mask & (1 << k)) j_str(NULL, vb_choice_name(VB_CHOICE_PARAM, k));
+    j_close(']');
+    j_open("value", '{');
+    for (k = 0; k < VB_PARAM_COUNT; ++k)
+        if (mask & (1 << k)) j_num(vb_choice_name(VB_CHOICE_PARAM, k), fr->value[k], "%.10g");
+    j_close('}');
+    j_open("sigma", '{');
+    for (k = 0; k < VB_PARAM_COUNT; ++k)
+        if (mask & (1 << k)) j_num(vb_choice_name(VB_CHOICE_PARAM, k), fr->sigma[k], "%.3e");
+    j_close('}');
+    if (b->ph.have && (((mask & (1 << VB_PARAM_V)) && b->ph.have_base) || (mask & (1 << VB_PARAM_R)))) {
+        /* A0 = sqrt(2) V* sqrt(g d)/omega and R = R* d are linear in the fitted ones: sigma scales alike */
+        double amp = vb_amplitude_from_V(fr->value[VB_PARAM_V], b->ph.freq, b->ph.d, b->ph.g);
+        j_open("value_physical", '{');
+        if ((mask & (1 << VB_PARAM_V)) && b->ph.have_base) j_num("amp_m", amp, "%.10g");
+        if (mask & (1 << VB_PARAM_R)) j_num("R_m", fr->value[VB_PARAM_R] * b->ph.d, "%.10g");
+        j_close('}');
+        j_open("sigma_physical", '{');
+        if ((mask & (1 << VB_PARAM_V)) && b->ph.have_base) j_num("amp_m", amp * fr->sigma[VB_PARAM_V] / fr->value[VB_PARAM_V], "%.3e");
+        if (mask & (1 << VB_PARAM_R)) j_num("R_m", fr->sigma[VB_PARAM_R] * b->ph.d, "%.3e");
+        j_close('}');
+    }
+    j_num("correlation", fr->correlation, "%.6f");
+    j_num("condition", fr->condition, "%.4g");
+    j_num("chi2", fr->chi2, "%.3e");
+    j_long("measurements", measurements);
+    j_long("dof", fr->dof);
+    j_long("iterations", fr->iterations);
+    j_open("fit_warnings", '[');
+    for (k = 0; k < FIT_WARNING_BITS; ++k)
+        if (fr->warnings & (1 << k)) j_str(NULL, fit_warning_word(k));
+    j_close(']');
+    if (fr->warnings & VB_FIT_WARN_COLLISIONLESS) j_long("collisionless_measurements", fr->collisionless);
+    if (fr->warnings) {
+        char msg[1024];
+        fit_warning_message(fr, what, msg, sizeof msg);
+        j_str("fit_warning_message", msg);
+    }
+}
+
+/* fit: the inputs named by --fit that bring the model's z_m*, T_m* (vb_fit) or profile (vb_fit_profile,
+   --profile-data) to the measured ones. */
 int cmd_fit(int argc, char **argv)
 {
     cli_args a;
     cli_bed b;
+    cli_measured data;
     vb_params fitted;
     vb_fit_result fr;
     double zm = 0.0, ezm = 0.0, Tm = 0.0, eTm = 0.0;
-    int st, mask, k;
+    int st, mask, k, nfit = 0, nmeas, profile;
     if ((st = parse_args(argc, argv, &a)) != 0) return st;
     if (!a.given[S_FITP]) return fail("invalid_argument", "fit needs --fit with a comma list of V, N, R, e, ew, eb (the inputs to fit)");
     if ((mask = vb_param_mask_parse(a.text[S_FITP])) < 0 || strcmp(a.text[S_FITP], "all") == 0)
-        return failf("invalid_argument", "--fit '%s': give one or two of V, N, R, e, ew, eb, comma separated", a.text[S_FITP]);
+        return failf("invalid_argument", "--fit '%s': give one to three of V, N, R, e, ew, eb, comma separated", a.text[S_FITP]);
     {
         int words = 1;
         const char *c;
@@ -356,29 +408,64 @@ int cmd_fit(int argc, char **argv)
         for (k = 0; k < VB_PARAM_COUNT; ++k) words -= (mask >> k) & 1;
         if (words != 0) return failf("invalid_argument", "--fit '%s' names an input twice", a.text[S_FITP]);
     }
+    for (k = 0; k < VB_PARAM_COUNT; ++k) nfit += (mask >> k) & 1;
+    profile = a.given[S_PROFILE_DATA];
+    if (profile && (a.given[S_ZM] || a.given[S_ZM_M] || a.given[S_TM] || a.given[S_ZM_ERR] || a.given[S_ZM_M_ERR] || a.given[S_TM_ERR]))
+        return fail("invalid_argument", "give the measurements once: a profile (--profile-data) or the bulk numbers (--zm, --Tm)");
+    if (!profile && (a.given[S_ETA_ERR] || a.given[S_T_ERR]))
+        return failf("invalid_argument", "--%s is the error of a measured profile's values: it needs --profile-data",
+                     a.given[S_ETA_ERR] ? "eta-err" : "T-err");
     if ((st = build_bed(&a, &b, 0)) != 0) return st;
-    if (a.given[S_ZM] && a.given[S_ZM_M]) return fail("invalid_argument", "give the height once: --zm (in d) or --zm-m (in m)");
-    if (a.given[S_ZM_M] && !b.ph.have) return fail("invalid_argument", "--zm-m (a height in metres) needs --d");
-    if (a.given[S_ZM] != a.given[S_ZM_ERR] && !a.given[S_ZM_M])
-        return fail("invalid_argument", "--zm needs its standard error --zm-err (and --zm-err a --zm)");
-    if (a.given[S_ZM_M] != a.given[S_ZM_M_ERR]) return fail("invalid_argument", "--zm-m needs its standard error --zm-m-err");
-    if (a.given[S_TM] != a.given[S_TM_ERR]) return fail("invalid_argument", "--Tm needs its standard error --Tm-err");
-    if (a.given[S_ZM]) zm = a.num[S_ZM], ezm = a.num[S_ZM_ERR];
-    if (a.given[S_ZM_M]) zm = a.num[S_ZM_M] / b.ph.d, ezm = a.num[S_ZM_M_ERR] / b.ph.d;
-    if (a.given[S_TM]) Tm = a.num[S_TM], eTm = a.num[S_TM_ERR];
-    if (!(ezm > 0.0) && !(eTm > 0.0)) return fail("invalid_argument", "fit needs a measurement: --zm (or --zm-m) and/or --Tm, each with its error");
-    {
-        int nfit = 0, nmeas = (ezm > 0.0) + (eTm > 0.0);
-        for (k = 0; k < VB_PARAM_COUNT; ++k) nfit += (mask >> k) & 1;
+    if ((mask & (1 << VB_PARAM_EB)) && (b.p.input == VB_INPUT_WH_TABLE || b.p.input == VB_INPUT_SINE))
+        return fail("invalid_argument", "--fit eb needs a closed-form input (--input wh, richman or kumaran): a "
+                    "tabulated input's table is for one e_b");
+    if (profile) {
+        vb_profile_node *nodes;
+        if (nfit > 3) return failf("invalid_argument", "--fit %s names %d inputs: a profile fits at most three", a.text[S_FITP], nfit);
+        if ((st = measured_read(a.text[S_PROFILE_DATA], &b.ph, a.given[S_ETA_ERR] ? a.num[S_ETA_ERR] : 0.0,
+                                a.given[S_T_ERR] ? a.num[S_T_ERR] : 0.0, &data)) != 0)
+            return st;
+        nmeas = data.n_eta + data.n_T;
+        for (k = 0; k < data.rows; ++k)
+            if (data.z[k] < 0.0 || (b.p.z_top > 0.0 && data.z[k] > b.p.z_top)) {
+                double zk = data.z[k], top = b.p.z_top;
+                measured_free(&data);
+                return failf("invalid_argument", "--profile-data: row %d is at z* = %.6g, outside the cell's [0, %.6g] "
+                             "(z* = 0 is a resting grain's centre)", k + 1, zk, top > 0.0 ? top : HUGE_VAL);
+            }
+        if (nfit > nmeas) {
+            measured_free(&data);
+            return failf("invalid_argument", "--fit %s names %d inputs but the profile holds %d measurement%s",
+                         a.text[S_FITP], nfit, nmeas, nmeas == 1 ? "" : "s");
+        }
+        /* 1 + fitted profiles, each of a shot's steps at most: always enough (calloc: pages touched as used) */
+        if (!(nodes = (vb_profile_node *)calloc((size_t)(nfit + 1) * VB_MAX_STEPS, sizeof *nodes))) {
+            measured_free(&data);
+            return fail("out_of_memory", "no memory for the fit's profiles");
+        }
+        st = vb_fit_profile(&b.p, mask, &data.d, nodes, (int)((nfit + 1) * VB_MAX_STEPS), &fitted, &fr);
+        free(nodes);
+        measured_free(&data);
+    } else {
+        if (a.given[S_ZM] && a.given[S_ZM_M]) return fail("invalid_argument", "give the height once: --zm (in d) or --zm-m (in m)");
+        if (a.given[S_ZM_M] && !b.ph.have) return fail("invalid_argument", "--zm-m (a height in metres) needs --d");
+        if (a.given[S_ZM] != a.given[S_ZM_ERR] && !a.given[S_ZM_M])
+            return fail("invalid_argument", "--zm needs its standard error --zm-err (and --zm-err a --zm)");
+        if (a.given[S_ZM_M] != a.given[S_ZM_M_ERR]) return fail("invalid_argument", "--zm-m needs its standard error --zm-m-err");
+        if (a.given[S_TM] != a.given[S_TM_ERR]) return fail("invalid_argument", "--Tm needs its standard error --Tm-err");
+        if (a.given[S_ZM]) zm = a.num[S_ZM], ezm = a.num[S_ZM_ERR];
+        if (a.given[S_ZM_M]) zm = a.num[S_ZM_M] / b.ph.d, ezm = a.num[S_ZM_M_ERR] / b.ph.d;
+        if (a.given[S_TM]) Tm = a.num[S_TM], eTm = a.num[S_TM_ERR];
+        if (!(ezm > 0.0) && !(eTm > 0.0))
+            return fail("invalid_argument", "fit needs a measurement: --zm (or --zm-m) and/or --Tm, each with its error, "
+                        "or a profile (--profile-data)");
+        nmeas = (ezm > 0.0) + (eTm > 0.0);
         if (nfit > nmeas)
             return failf("invalid_argument", "--fit %s names %d inputs but there %s %d measurement%s: at most as many "
                          "inputs as measurements can be fitted", a.text[S_FITP], nfit, nmeas == 1 ? "is" : "are", nmeas,
                          nmeas == 1 ? "" : "s");
+        st = vb_fit(&b.p, mask, zm, ezm, Tm, eTm, &fitted, &fr);
     }
-    if ((mask & (1 << VB_PARAM_EB)) && (b.p.input == VB_INPUT_WH_TABLE || b.p.input == VB_INPUT_SINE))
-        return fail("invalid_argument", "--fit eb needs a closed-form input (--input wh, richman or kumaran): a "
-                    "tabulated input's table is for one e_b");
-    st = vb_fit(&b.p, mask, zm, ezm, Tm, eTm, &fitted, &fr);
     if (st == VB_ERR_TARGET_OUT_OF_REACH) {
         char near[256];
         int len = 0;
@@ -391,37 +478,15 @@ int cmd_fit(int argc, char **argv)
     }
     if (st != VB_OK) return fr.solve.status != VB_OK ? fail_result(&fr.solve) : fail_status(st);
     b.p = fitted;
+    /* the fitted bed in SI: the amplitude that gives the fitted V* at the given frequency, the fitted radius */
+    if (b.ph.have && b.ph.have_base && (mask & (1 << VB_PARAM_V)))
+        b.ph.amp = vb_amplitude_from_V(fitted.V, b.ph.freq, b.ph.d, b.ph.g);
+    if (b.ph.have && (mask & (1 << VB_PARAM_R))) b.ph.R = fitted.R * b.ph.d;
     phys_assess(&b, &fr.solve);
     j_reset();
     j_open(NULL, '{');
     j_str("status", "ok");
-    j_open("fit", '[');
-    for (k = 0; k < VB_PARAM_COUNT; ++k)
-        if (mask & (1 << k)) j_str(NULL, vb_choice_name(VB_CHOICE_PARAM, k));
-    j_close(']');
-    j_open("value", '{');
-    for (k = 0; k < VB_PARAM_COUNT; ++k)
-        if (mask & (1 << k)) j_num(vb_choice_name(VB_CHOICE_PARAM, k), fr.value[k], "%.10g");
-    j_close('}');
-    j_open("sigma", '{');
-    for (k = 0; k < VB_PARAM_COUNT; ++k)
-        if (mask & (1 << k)) j_num(vb_choice_name(VB_CHOICE_PARAM, k), fr.sigma[k], "%.3e");
-    j_close('}');
-    j_num("correlation", fr.correlation, "%.6f");
-    j_num("condition", fr.condition, "%.4g");
-    j_num("chi2", fr.chi2, "%.3e");
-    j_long("dof", fr.dof);
-    j_long("iterations", fr.iterations);
-    j_open("fit_warnings", '[');
-    if (fr.warnings & VB_FIT_WARN_ILL_CONDITIONED) j_str(NULL, "ill_conditioned");
-    j_close(']');
-    if (fr.warnings & VB_FIT_WARN_ILL_CONDITIONED) {
-        char msg[400];
-        snprintf(msg, sizeof msg, "condition number %.3g (above %g): the fitted inputs move z_m* and T_m* almost "
-                 "alike (correlation %.6f), so the measurements fix a combination of them, not each; sigma says "
-                 "how loosely each is known", fr.condition, VB_FIT_ILL_CONDITIONED, fr.correlation);
-        j_str("fit_warning_message", msg);
-    }
+    j_fit(&b, mask, &fr, nmeas, profile ? "the profile" : "z_m* and T_m*");
     j_solution(&fitted, &fr.solve, 0.0, 0);
     j_inputs(&fitted, 1);
     j_physical(&b.ph, &fitted, &fr.solve);

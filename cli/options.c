@@ -67,9 +67,17 @@ const cli_option OPTIONS[] = {
     O_NUM("--zm-m-err", "fit", S_ZM_M_ERR, F_POS, "E", NULL, "its standard error [m]"),
     O_NUM("--Tm", "fit", S_TM, F_POS, "T", NULL, "a measured mean temperature T_m* (with --Tm-err)"),
     O_NUM("--Tm-err", "fit", S_TM_ERR, F_POS, "E", NULL, "its standard error"),
+    O_TEXT("--profile-data", "fit", S_PROFILE_DATA, "FILE", NULL,
+           "a measured profile instead of --zm, --Tm: a CSV in profile's format (- for stdin; '#' lines skipped), "
+           "its header naming z (or height_m), eta and/or T (or T_m2_s2), and optionally eta_err, T_err (or "
+           "T_m2_s2_err); every value with an error is a measurement"),
+    O_NUM("--eta-err", "fit", S_ETA_ERR, F_POS, "E", NULL,
+          "the standard error of every eta in --profile-data without an eta_err column"),
+    O_NUM("--T-err", "fit", S_T_ERR, F_POS, "E", NULL,
+          "the standard error of every T* in --profile-data without a T_err column (in T* = T/(g d))"),
     O_TEXT("--fit", "fit", S_FITP, "LIST", NULL,
-           "the inputs to fit, a comma list of V, N, R, e, ew, eb (required; at most as many as measurements); "
-           "their given values (or defaults) are the start"),
+           "the inputs to fit, a comma list of V, N, R, e, ew, eb (required; at most as many as measurements, "
+           "and at most three from a profile); their given values (or defaults) are the start"),
     O_NUM("--e", MODEL, S_E, 0, "E", "0.91", "grain-grain restitution coefficient, in (0, 1]"),
     O_NUM("--ew", MODEL, S_EW, 0, "E", "0.68", "grain-wall restitution coefficient, in (0, 1]"),
     O_NUM("--eb", MODEL " ie", S_EB, 0, "E", "0.91", "grain-base restitution coefficient, in (0, 1]"),

@@ -11,10 +11,10 @@ PY_CFLAGS  := -std=c99 -Wall -Wextra -Werror -O2 -fPIC -fvisibility=hidden -I. -
 .PHONY: python python-test python-test-if-possible python-install-test
 python: $(PY_MODULE)
 
-$(PY_MODULE): python/vibrobed_module.c cli/lammps.c cli/lammps.h cli/suggest.c cli/suggest.h vibrobed.h mk/python.mk
+$(PY_MODULE): python/vibrobed_module.c cli/lammps.c cli/lammps.h cli/suggest.c cli/suggest.h cli/fitnote.c cli/fitnote.h vibrobed.h mk/python.mk
 	@test -f "$(PY_INCLUDE)/Python.h" || { echo "make python: no Python.h for $(PYTHON) (Debian: apt-get install python3-dev)"; exit 1; }
 	@mkdir -p $(BUILD)/python
-	$(CC) $(PY_CFLAGS) $(CFLAGS) -Icli -shared -o $@ python/vibrobed_module.c cli/lammps.c cli/suggest.c -lm
+	$(CC) $(PY_CFLAGS) $(CFLAGS) -Icli -shared -o $@ python/vibrobed_module.c cli/lammps.c cli/suggest.c cli/fitnote.c -lm
 
 python-test: $(PY_MODULE) $(BUILD)/vibrobed
 	VB_CLI=$(abspath $(BUILD))/vibrobed PYTHONPATH=$(abspath $(BUILD))/python $(PYTHON) -m unittest discover -s python/tests -t python/tests

@@ -42,16 +42,17 @@ def _metadata():
             "License: MIT\nRequires-Python: >=3.8\n" % (NAME, _version()))
 
 
-CLI_UNITS = ("lammps.c", "suggest.c")  # the CLI's units the module shares: init's LAMMPS input, "did you mean"
+CLI_UNITS = ("lammps.c", "suggest.c", "fitnote.c")  # the CLI's units the module shares: init's LAMMPS input,
+# "did you mean", what a fit's warnings say
 
 
 def _lammps_dir():
-    """cli/lammps.c and cli/suggest.c (the LAMMPS input of init, the suggestions for a mistyped keyword): in
-    the repository's cli/, or beside this file in an sdist"""
+    """cli/lammps.c, cli/suggest.c and cli/fitnote.c (the LAMMPS input of init, the suggestions for a mistyped
+    keyword, the fit's warnings): in the repository's cli/, or beside this file in an sdist"""
     for d in (HERE, os.path.join(os.path.dirname(HERE), "cli")):
         if all(os.path.exists(os.path.join(d, u)) for u in CLI_UNITS):
             return d
-    raise RuntimeError("cli/lammps.c, cli/suggest.c not found: build from the repository")
+    raise RuntimeError("cli/lammps.c, cli/suggest.c, cli/fitnote.c not found: build from the repository")
 
 
 def _compile(out_dir):
@@ -126,7 +127,7 @@ def build_sdist(sdist_directory, config_settings=None):
         for name in ("pyproject.toml", "build_backend.py", "vibrobed_module.c"):
             t.add(os.path.join(HERE, name), base + "/" + name)
         t.add(os.path.join(_header_dir(), "vibrobed.h"), base + "/vibrobed.h")
-        for name in ("lammps.c", "lammps.h", "suggest.c", "suggest.h"):
+        for name in ("lammps.c", "lammps.h", "suggest.c", "suggest.h", "fitnote.c", "fitnote.h"):
             t.add(os.path.join(_lammps_dir(), name), base + "/" + name)
         info = tarfile.TarInfo(base + "/PKG-INFO")
         data = _metadata().encode()

@@ -18,6 +18,7 @@
 
 #include "lammps.h" /* cli/lammps.h: the LAMMPS input of init(lammps_in=...) */
 #include "suggest.h" /* cli/suggest.h: "did you mean", as the CLI says it */
+#include "fitnote.h" /* cli/fitnote.h: what a fit's warnings say, as the CLI says it */
 
 #define PYVB_PI 3.14159265358979323846
 #define PYVB_MAX_ROWS 1e7 /* profile: rows, as the CLI's */
@@ -38,7 +39,7 @@ enum {
     S_N, S_R, S_V, S_E, S_EW, S_EB, S_ELID, S_FLUX, S_INPUT, S_EOS, S_WALL, S_TOP, S_ZTOP, S_LID, S_RTOL, S_PRESET,
     S_SECOND, S_BRANCH, S_INTEGRATOR, S_GUESS, S_D, S_RDIM, S_FREQ, S_AMP, S_G, S_HDIM, S_DZ, S_ZM, S_TM, S_SENS,
     S_FITP, S_ZM_ERR, S_TM_ERR, S_ZM_M, S_ZM_M_ERR, S_DZ_M, S_ZLIST, S_RHO, S_M, S_SEED, S_OUT, S_LAMMPS_IN, S_FORCE,
-    S_SETTLE, S_SAMPLE, S_DUMP_EVERY, S_OVERLAP, S_COUNT
+    S_SETTLE, S_SAMPLE, S_DUMP_EVERY, S_OVERLAP, S_ETALIST, S_TLIST, S_ETA_ERR, S_T_ERR, S_COUNT
 };
 
 static const char *const PRESET_NAMES[] = {"default", "fast", "precise", "paper", NULL};
@@ -91,7 +92,7 @@ static const kw KEYWORDS[] = {
     {"Hdim", C_MODEL, K_NUM, S_HDIM, 0},
     {"dz", C_PROFILE, K_NUM, S_DZ, 0},
     {"dz_m", C_PROFILE, K_NUM, S_DZ_M, 0},
-    {"z", C_PROFILE, K_LIST, S_ZLIST, 0},
+    {"z", C_PROFILE | C_FIT, K_LIST, S_ZLIST, 0}, /* fit: a measured profile's heights */
     {"zm", C_TARGET | C_FIT, K_NUM, S_ZM, 0},
     {"Tm", C_TARGET | C_FIT, K_NUM, S_TM, 0},
     {"sensitivity", C_SOLVE | C_SWEEP, K_TEXT, S_SENS, 0},
@@ -100,6 +101,10 @@ static const kw KEYWORDS[] = {
     {"Tm_err", C_FIT, K_NUM, S_TM_ERR, 0},
     {"zm_m", C_FIT | C_TARGET, K_NUM, S_ZM_M, 0},
     {"zm_m_err", C_FIT, K_NUM, S_ZM_M_ERR, 0},
+    {"eta", C_FIT, K_LIST, S_ETALIST, 0},
+    {"T", C_FIT, K_LIST, S_TLIST, 0},
+    {"eta_err", C_FIT, K_LIST, S_ETA_ERR, 0}, /* one number for every point, or one per point */
+    {"T_err", C_FIT, K_LIST, S_T_ERR, 0},
 };
 #define N_KEYWORDS ((int)(sizeof KEYWORDS / sizeof KEYWORDS[0]))
 
@@ -1191,6 +1196,9 @@ done:
     return out;
 }
 
+/* fit(fit='ew', zm=..., zm_err=..., Tm=..., Tm_err=...) to the bulk numbers (vb_fit), or fit(fit='e,ew', z=[...],
+   eta=[...], eta_err=..., T=[...], T_err=...) to a measured profile (vb_fit_profile; an error is one number for
+   every point or one per point), as `vibrobed fit`. */
 static PyObject *py_fit(PyObject *self, PyObject *pos, PyObject *kwargs)
 {
     args a;
@@ -1198,53 +1206,118 @@ static PyObject *py_fit(PyObject *self, PyObject *pos, PyObject *kwargs)
     vb_params fitted;
     vb_fit_result fr;
     PyObject *d = NULL, *out = NULL, *o;
-    double zm = 0.0, ezm = 0.0, Tm = 0.0, eTm = 0.0, t0 = 0.0, t_us = 0.0;
-    int st, mask, k, nfit = 0, nmeas;
+    double zm = 0.0, ezm = 0.0, Tm = 0.0, eTm = 0.0, t0 = 0.0, t_us = 0.0, *perr[2] = {NULL, NULL};
+    vb_profile_node *nodes = NULL;
+    vb_profile_data pd;
+    int st, mask, k, nfit = 0, nmeas = 0, profile;
     (void)self;
+    memset(&pd, 0, sizeof pd);
     if (PyTuple_GET_SIZE(pos)) return PyErr_Format(PyExc_TypeError, "fit() takes keywords only (fit='ew', zm=..., ...)");
     if (parse_kwargs(kwargs, C_FIT, &a, NULL) != 0) goto done;
     if (!a.given[S_FITP] || (mask = vb_param_mask_parse(a.text[S_FITP])) < 0) {
         raise_invalid("fit needs fit= with a comma list of V, N, R, e, ew, eb (the inputs to fit)");
         goto done;
     }
-    if (build_bed(&a, &b, 0) != 0) goto done;
-    if (a.given[S_ZM] && a.given[S_ZM_M]) {
-        raise_invalid("give the height once: zm (in d) or zm_m (in m)");
-        goto done;
-    }
-    if (a.given[S_ZM_M] && !b.ph.have) {
-        raise_invalid("zm_m (a height in metres) needs d");
-        goto done;
-    }
-    if (a.given[S_ZM] != a.given[S_ZM_ERR] && !a.given[S_ZM_M]) {
-        raise_invalid("zm needs its standard error zm_err (and zm_err a zm)");
-        goto done;
-    }
-    if (a.given[S_ZM_M] != a.given[S_ZM_M_ERR]) {
-        raise_invalid("zm_m needs its standard error zm_m_err");
-        goto done;
-    }
-    if (a.given[S_TM] != a.given[S_TM_ERR]) {
-        raise_invalid("Tm needs its standard error Tm_err");
-        goto done;
-    }
-    if (a.given[S_ZM]) zm = a.num[S_ZM], ezm = a.num[S_ZM_ERR];
-    if (a.given[S_ZM_M]) zm = a.num[S_ZM_M] / b.ph.d, ezm = a.num[S_ZM_M_ERR] / b.ph.d;
-    if (a.given[S_TM]) Tm = a.num[S_TM], eTm = a.num[S_TM_ERR];
-    if (!(ezm > 0.0) && !(eTm > 0.0)) {
-        raise_invalid("fit needs a measurement: zm (or zm_m) and/or Tm, each with its error");
-        goto done;
-    }
-    nmeas = (ezm > 0.0) + (eTm > 0.0);
     for (k = 0; k < VB_PARAM_COUNT; ++k) nfit += (mask >> k) & 1;
+    profile = a.given[S_ZLIST] || a.given[S_ETALIST] || a.given[S_TLIST] || a.given[S_ETA_ERR] || a.given[S_T_ERR];
+    if (profile && (a.given[S_ZM] || a.given[S_ZM_M] || a.given[S_TM] || a.given[S_ZM_ERR] || a.given[S_ZM_M_ERR] || a.given[S_TM_ERR])) {
+        raise_invalid("give the measurements once: a profile (z, eta, T) or the bulk numbers (zm, Tm)");
+        goto done;
+    }
+    if (build_bed(&a, &b, 0) != 0) goto done;
+    if (profile) {
+        Py_ssize_t n = a.nlist[S_ZLIST], i;
+        static const int val[2] = {S_ETALIST, S_TLIST}, err[2] = {S_ETA_ERR, S_T_ERR};
+        static const char *const names[2] = {"eta", "T"};
+        if (!a.given[S_ZLIST] || n == 0) {
+            raise_invalid("a measured profile needs z= (its heights z*, from a resting grain's centre)");
+            goto done;
+        }
+        if (nfit > 3) {
+            raise_invalidf("fit=%s names %d inputs: a profile fits at most three", a.text[S_FITP], nfit);
+            goto done;
+        }
+        for (k = 0; k < 2; ++k) {
+            if (a.given[val[k]] != a.given[err[k]]) {
+                raise_invalidf("%s needs its standard error %s_err (one number, or one per point), and %s_err needs %s",
+                               names[k], names[k], names[k], names[k]);
+                goto done;
+            }
+            if (!a.given[val[k]]) continue;
+            if (a.nlist[val[k]] != n || (a.nlist[err[k]] != 1 && a.nlist[err[k]] != n)) {
+                raise_invalidf("%s has %zd values and %s_err %zd for %zd heights: give one per height (the error may "
+                               "be one number)", names[k], a.nlist[val[k]], names[k], a.nlist[err[k]], n);
+                goto done;
+            }
+            if (!(perr[k] = PyMem_Malloc(sizeof(double) * (size_t)n))) {
+                PyErr_NoMemory();
+                goto done;
+            }
+            for (i = 0; i < n; ++i) {
+                perr[k][i] = a.list[err[k]][a.nlist[err[k]] == 1 ? 0 : i];
+                if (isfinite(a.list[val[k]][i]) && perr[k][i] > 0.0) ++nmeas;
+            }
+        }
+        for (i = 0; i < n; ++i)
+            if (!isfinite(a.list[S_ZLIST][i]) || a.list[S_ZLIST][i] < 0.0 || (b.p.z_top > 0.0 && a.list[S_ZLIST][i] > b.p.z_top)) {
+                raise_invalidf("z[%zd] = %g is outside the cell's [0, %g] (z* = 0 is a resting grain's centre)", i,
+                               a.list[S_ZLIST][i], b.p.z_top > 0.0 ? b.p.z_top : HUGE_VAL);
+                goto done;
+            }
+        if (nmeas == 0) {
+            raise_invalid("a measured profile needs eta= and/or T= with their errors (eta_err, T_err > 0)");
+            goto done;
+        }
+        pd.n = (int)n;
+        pd.z = a.list[S_ZLIST];
+        pd.eta = a.list[S_ETALIST];
+        pd.err_eta = perr[0];
+        pd.T = a.list[S_TLIST];
+        pd.err_T = perr[1];
+        /* 1 + fitted profiles, each of a shot's steps at most: always enough (calloc: pages touched as used) */
+        if (!(nodes = (vb_profile_node *)PyMem_Calloc((size_t)(nfit + 1) * VB_MAX_STEPS, sizeof *nodes))) {
+            PyErr_NoMemory();
+            goto done;
+        }
+    } else {
+        if (a.given[S_ZM] && a.given[S_ZM_M]) {
+            raise_invalid("give the height once: zm (in d) or zm_m (in m)");
+            goto done;
+        }
+        if (a.given[S_ZM_M] && !b.ph.have) {
+            raise_invalid("zm_m (a height in metres) needs d");
+            goto done;
+        }
+        if (a.given[S_ZM] != a.given[S_ZM_ERR] && !a.given[S_ZM_M]) {
+            raise_invalid("zm needs its standard error zm_err (and zm_err a zm)");
+            goto done;
+        }
+        if (a.given[S_ZM_M] != a.given[S_ZM_M_ERR]) {
+            raise_invalid("zm_m needs its standard error zm_m_err");
+            goto done;
+        }
+        if (a.given[S_TM] != a.given[S_TM_ERR]) {
+            raise_invalid("Tm needs its standard error Tm_err");
+            goto done;
+        }
+        if (a.given[S_ZM]) zm = a.num[S_ZM], ezm = a.num[S_ZM_ERR];
+        if (a.given[S_ZM_M]) zm = a.num[S_ZM_M] / b.ph.d, ezm = a.num[S_ZM_M_ERR] / b.ph.d;
+        if (a.given[S_TM]) Tm = a.num[S_TM], eTm = a.num[S_TM_ERR];
+        if (!(ezm > 0.0) && !(eTm > 0.0)) {
+            raise_invalid("fit needs a measurement: zm (or zm_m) and/or Tm, each with its error, or a profile (z, eta, T)");
+            goto done;
+        }
+        nmeas = (ezm > 0.0) + (eTm > 0.0);
+    }
     if (nfit > nmeas) {
-        raise_invalidf("fit=%s names %d inputs but there are %d measurements: at most as many inputs as measurements "
-                       "can be fitted", a.text[S_FITP], nfit, nmeas);
+        raise_invalidf("fit=%s names %d inputs but there %s %d measurement%s: at most as many inputs as measurements "
+                       "can be fitted", a.text[S_FITP], nfit, nmeas == 1 ? "is" : "are", nmeas, nmeas == 1 ? "" : "s");
         goto done;
     }
     Py_BEGIN_ALLOW_THREADS
     t0 = now_us();
-    st = vb_fit(&b.p, mask, zm, ezm, Tm, eTm, &fitted, &fr);
+    st = profile ? vb_fit_profile(&b.p, mask, &pd, nodes, (int)((nfit + 1) * VB_MAX_STEPS), &fitted, &fr)
+                 : vb_fit(&b.p, mask, zm, ezm, Tm, eTm, &fitted, &fr);
     t_us = now_us() - t0;
     Py_END_ALLOW_THREADS
     if (st == VB_ERR_TARGET_OUT_OF_REACH) {
@@ -1266,6 +1339,9 @@ static PyObject *py_fit(PyObject *self, PyObject *pos, PyObject *kwargs)
         goto done;
     }
     b.p = fitted;
+    /* the fitted bed in SI: the amplitude that gives the fitted V* at the given frequency, the fitted radius */
+    if (b.ph.have && b.ph.have_base && (mask & (1 << VB_PARAM_V))) b.ph.amp = vb_amplitude_from_V(fitted.V, b.ph.freq, b.ph.d, b.ph.g);
+    if (b.ph.have && (mask & (1 << VB_PARAM_R))) b.ph.R = fitted.R * b.ph.d;
     phys_assess(&b, &fr.solve);
     if (!(d = PyDict_New())) goto done;
     if (!(o = PyList_New(0)) || put(d, "fit", o)) goto done;
@@ -1292,25 +1368,39 @@ static PyObject *py_fit(PyObject *self, PyObject *pos, PyObject *kwargs)
                     goto done;
                 }
             }
-        if (fr.warnings & VB_FIT_WARN_ILL_CONDITIONED) {
-            PyObject *s = PyUnicode_FromString("ill_conditioned");
-            if (!s || PyList_Append(fw, s)) {
-                Py_XDECREF(s);
-                Py_DECREF(fw);
-                goto done;
+        for (k = 0; k < FIT_WARNING_BITS; ++k)
+            if (fr.warnings & (1 << k)) {
+                PyObject *s = PyUnicode_FromString(fit_warning_word(k));
+                if (!s || PyList_Append(fw, s)) {
+                    Py_XDECREF(s);
+                    Py_DECREF(fw);
+                    goto done;
+                }
+                Py_DECREF(s);
             }
-            Py_DECREF(s);
-        }
         if (put(d, "fit_warnings", fw)) goto done;
     }
+    if (b.ph.have && (((mask & (1 << VB_PARAM_V)) && b.ph.have_base) || (mask & (1 << VB_PARAM_R)))) {
+        /* A0 and R in metres are linear in V*, R*: sigma scales alike (the CLI's value_physical) */
+        PyObject *val = PyDict_New(), *sig = PyDict_New();
+        if (put(d, "value_physical", val) || put(d, "sigma_physical", sig)) goto done;
+        if ((mask & (1 << VB_PARAM_V)) && b.ph.have_base &&
+            (put(val, "amp_m", PyFloat_FromDouble(b.ph.amp)) ||
+             put(sig, "amp_m", PyFloat_FromDouble(b.ph.amp * fr.sigma[VB_PARAM_V] / fr.value[VB_PARAM_V]))))
+            goto done;
+        if ((mask & (1 << VB_PARAM_R)) && (put(val, "R_m", PyFloat_FromDouble(b.ph.R)) ||
+                                          put(sig, "R_m", PyFloat_FromDouble(fr.sigma[VB_PARAM_R] * b.ph.d))))
+            goto done;
+    }
     if (put(d, "correlation", PyFloat_FromDouble(fr.correlation)) || put(d, "condition", PyFloat_FromDouble(fr.condition)) ||
-        put(d, "chi2", PyFloat_FromDouble(fr.chi2)) || put(d, "dof", PyLong_FromLong(fr.dof)) || put(d, "iterations", PyLong_FromLong(fr.iterations)))
+        put(d, "chi2", PyFloat_FromDouble(fr.chi2)) || put(d, "measurements", PyLong_FromLong(nmeas)) ||
+        put(d, "dof", PyLong_FromLong(fr.dof)) || put(d, "iterations", PyLong_FromLong(fr.iterations)))
         goto done;
-    if (fr.warnings & VB_FIT_WARN_ILL_CONDITIONED) {
-        char msg[400];
-        snprintf(msg, sizeof msg, "condition number %.3g (above %g): the fitted inputs move z_m* and T_m* almost alike "
-                 "(correlation %.6f), so the measurements fix a combination of them, not each; sigma says how loosely "
-                 "each is known", fr.condition, VB_FIT_ILL_CONDITIONED, fr.correlation);
+    if ((fr.warnings & VB_FIT_WARN_COLLISIONLESS) && put(d, "collisionless_measurements", PyLong_FromLong(fr.collisionless)))
+        goto done;
+    if (fr.warnings) {
+        char msg[1024];
+        fit_warning_message(&fr, profile ? "the profile" : "z_m* and T_m*", msg, sizeof msg);
         if (put(d, "fit_warning_message", PyUnicode_FromString(msg))) goto done;
     }
     if (put_solution(d, &fitted, &fr.solve, t_us, 0, b.implausible) != 0) goto done;
@@ -1320,6 +1410,9 @@ static PyObject *py_fit(PyObject *self, PyObject *pos, PyObject *kwargs)
     d = NULL;
 done:
     Py_XDECREF(d);
+    PyMem_Free(nodes);
+    PyMem_Free(perr[0]);
+    PyMem_Free(perr[1]);
     args_free(&a);
     return out;
 }

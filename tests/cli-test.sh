@@ -518,6 +518,25 @@ check "fit --fit e,ew from z_m* and T_m*: flagged ill_conditioned" \
   'runv 0 fit --fit e,ew --zm 4.9 --zm-err 0.05 --Tm 3.8 --Tm-err 0.05 && grep -q "\"fit_warnings\":\[\"ill_conditioned\"\]" "$work/out"'
 check "fit with more inputs than measurements: invalid_argument (exit 2)" \
   'runv 2 fit --fit e,ew --zm 4.9 --zm-err 0.05 && grep -q "at most as many" "$work/err"'
+check "fit --profile-data: the profile command's own CSV as the measurement gives e_w back (to 1e-6: its rows carry 10 digits)" \
+  'runv 0 profile --ew 0.75 --rtol 1e-12 --dz 0.5 && awk -F, "/^#/ || \$1 == \"z\" || \$1 <= 8" "$work/out" >"$work/measured.csv" &&
+   runv 0 fit --fit ew --profile-data "$work/measured.csv" --eta-err 0.002 --T-err 0.05 &&
+   awk -F"\"ew\":" "{split(\$2, a, \"}\"); exit !((a[1] - 0.75)^2 < 1e-12)}" "$work/out" &&
+   grep -q "\"measurements\":34," "$work/out" && grep -q "\"fit_warnings\":\[\]" "$work/out"'
+check "fit --profile-data in SI (height_m, T_m2_s2): the fitted V* as an amplitude; heights above z_kn flagged" \
+  'runv 0 profile --d 0.005 --Rdim 0.07 --freq 50 --amp 0.00102 --rtol 1e-12 --dz 0.5 --no-header &&
+   awk -F, "{print \$7 \",\" \$2 \",\" \$8}" "$work/out" | head -41 >"$work/si.csv" &&
+   runv 0 fit --fit V --profile-data "$work/si.csv" --eta-err 0.002 --T-err 0.05 --d 0.005 --Rdim 0.07 --freq 50 --amp 0.001 &&
+   awk -F"\"amp_m\":" "{split(\$2, a, \"}\"); exit !((a[1] / 0.00102 - 1)^2 < 1e-12)}" "$work/out" &&
+   grep -q "collisionless_data" "$work/out" && runv 2 fit --fit V --profile-data "$work/si.csv" --eta-err 0.002 &&
+   grep -q "is in SI: give --d" "$work/err"'
+check "fit --profile-data refusals: no error for the values, a row outside a lid, a bad number, both kinds of measurement" \
+  'printf "z,eta\n0,0.1\n1,x\n" >"$work/bad.csv" && printf "z,eta\n0,0.1\n30,0.01\n" >"$work/high.csv" &&
+   runv 2 fit --fit ew --profile-data "$work/high.csv" && grep -q "no value with an error" "$work/err" &&
+   runv 2 fit --fit ew --profile-data "$work/high.csv" --eta-err 0.01 --ztop 20 --lid && grep -q "outside the cell" "$work/err" &&
+   runv 2 fit --fit ew --profile-data "$work/bad.csv" --eta-err 0.01 && grep -q "is not a finite number" "$work/err" &&
+   runv 2 fit --fit ew --profile-data "$work/high.csv" --zm 4 --zm-err 0.1 && grep -q "give the measurements once" "$work/err" &&
+   runv 2 fit --fit V,N,e,ew --profile-data "$work/high.csv" --eta-err 0.01 && grep -q "at most three" "$work/err"'
 
 # SI everywhere, one origin for heights (z* = 0, a resting grain's centre: zm_m = z_m* d)
 check "profile with physical inputs: SI columns height_m = z* d, T_m2_s2 = T* g d beside the dimensionless ones" \

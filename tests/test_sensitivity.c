@@ -163,6 +163,161 @@ static void test_fit(void **state)
     assert_int_equal(vb_fit(&p, 1 << VB_PARAM_EW, zm, 0.0, 0.0, 0.0, &f, &fr), VB_ERR_INVALID_ARGUMENT);
 }
 
+/* A profile as the measurement (vb_fit_profile): 30 heights z* 0-14.5 of eta (error 0.002) and T* (0.05), from
+   a solve at rtol 1e-12. Exact data give back the inputs to 1e-6 (as the bulk fit: the fit's solves run at
+   1e-10); the profile tells e from e_w where z_m* and T_m* cannot (its condition far below the bulk pair's).
+   sigma of one input is 1 / sqrt(sum of its squared weighted slopes): against central differences of solves
+   at rtol 1e-11 (the fit's own one-sided slopes carry 1e-4 of truncation: 2e-3). Noisy data (a fixed
+   pseudo-random draw of the stated errors) give chi^2 near its degrees of freedom, and errors stated ten times
+   too small a poor_fit warning; measurements above the fitted bed's z_kn are counted and flagged. */
+static vb_profile_node g_fit_nodes[4 * 2000];
+
+typedef struct synth_profile {
+    double z[30], eta[30], T[30], err_eta[30], err_T[30];
+    vb_profile_data d;
+} synth_profile;
+
+static void synth_profile_of(const vb_params *truth, synth_profile *s)
+{
+    vb_params t = *truth;
+    vb_profile prof;
+    vb_result r;
+    int i;
+    t.rtol = 1e-12;
+    vb_profile_init(&prof, g_fit_nodes, 2000);
+    assert_int_equal(vb_solve(&t, &r, &prof), VB_OK);
+    for (i = 0; i < 30; ++i) {
+        s->z[i] = 0.5 * i;
+        assert_int_equal(vb_profile_eval(&prof, s->z[i], &s->eta[i], &s->T[i]), VB_OK);
+        s->err_eta[i] = 0.002;
+        s->err_T[i] = 0.05;
+    }
+    memset(&s->d, 0, sizeof s->d);
+    s->d.n = 30;
+    s->d.z = s->z;
+    s->d.eta = s->eta;
+    s->d.err_eta = s->err_eta;
+    s->d.T = s->T;
+    s->d.err_T = s->err_T;
+}
+
+/* the sum over the data of (d value / d e_w / err)^2 by central differences of solves at rtol 1e-11 */
+static double profile_information_ew(const vb_params *bed, const synth_profile *s)
+{
+    vb_params q = *bed;
+    vb_profile pa, pb;
+    vb_result ra, rb;
+    double h = 1e-4 * (1.0 - bed->e_w), sum = 0.0;
+    int i;
+    q.rtol = 1e-11;
+    vb_profile_init(&pa, g_fit_nodes, 2000);
+    vb_profile_init(&pb, g_fit_nodes + 2000, 2000);
+    q.e_w = bed->e_w + h;
+    assert_int_equal(vb_solve(&q, &ra, &pa), VB_OK);
+    q.e_w = bed->e_w - h;
+    assert_int_equal(vb_solve(&q, &rb, &pb), VB_OK);
+    for (i = 0; i < s->d.n; ++i) {
+        double ea, Ta, eb, Tb, de, dT;
+        assert_int_equal(vb_profile_eval(&pa, s->z[i], &ea, &Ta), VB_OK);
+        assert_int_equal(vb_profile_eval(&pb, s->z[i], &eb, &Tb), VB_OK);
+        de = (ea - eb) / (2.0 * h * s->err_eta[i]);
+        dT = (Ta - Tb) / (2.0 * h * s->err_T[i]);
+        sum += de * de + dT * dT;
+    }
+    return sum;
+}
+
+static void test_fit_profile(void **state)
+{
+    vb_params p = vb_params_default(), t = vb_params_default(), f;
+    vb_fit_result fr, bulk;
+    static synth_profile s;
+    unsigned long seed = 12345;
+    double info;
+    int i;
+    (void)state;
+    /* e_w from exact data */
+    t.e_w = 0.75;
+    synth_profile_of(&t, &s);
+    assert_int_equal(vb_fit_profile(&p, 1 << VB_PARAM_EW, &s.d, g_fit_nodes, 4 * 2000, &f, &fr), VB_OK);
+    VB_ASSERT_CLOSE(fr.value[VB_PARAM_EW], 0.75, 1e-6, 0, "e_w from the profile");
+    VB_ASSERT_CLOSE(f.e_w, 0.75, 1e-6, 0, "the fitted bed");
+    assert_int_equal(fr.dof, 59);
+    /* the fitted bed is collisionless above z_kn 9.09: the 11 heights 9.5-14.5, both values at each */
+    assert_true(fr.solve.z_kn > 9.0 && fr.solve.z_kn < 9.5);
+    assert_int_equal(fr.warnings, VB_FIT_WARN_COLLISIONLESS);
+    assert_int_equal(fr.collisionless, 22);
+    info = profile_information_ew(&f, &s);
+    VB_ASSERT_CLOSE(fr.sigma[VB_PARAM_EW], 1.0 / sqrt(info), 2e-3, 0, "sigma from the profile's slopes");
+    /* e and e_w: the pair z_m*, T_m* flag as ill-conditioned is sharp from the profile */
+    t.e = 0.95;
+    t.e_w = 0.8;
+    synth_profile_of(&t, &s);
+    assert_int_equal(vb_fit_profile(&p, (1 << VB_PARAM_E) | (1 << VB_PARAM_EW), &s.d, g_fit_nodes, 4 * 2000, &f, &fr), VB_OK);
+    VB_ASSERT_CLOSE(fr.value[VB_PARAM_E], 0.95, 1e-6, 0, "e from the profile");
+    VB_ASSERT_CLOSE(fr.value[VB_PARAM_EW], 0.8, 1e-6, 0, "e_w beside it");
+    {
+        vb_result rt;
+        t.rtol = 1e-12;
+        assert_int_equal(vb_solve(&t, &rt, NULL), VB_OK);
+        assert_int_equal(vb_fit(&p, (1 << VB_PARAM_E) | (1 << VB_PARAM_EW), rt.zm, 0.01, rt.Tm, 0.01, &f, &bulk), VB_OK);
+        assert_true(bulk.condition > VB_FIT_ILL_CONDITIONED && fr.condition < VB_FIT_ILL_CONDITIONED);
+    }
+    /* three at once (V*, e, e_w) */
+    t.V = 1.25;
+    t.e = 0.93;
+    t.e_w = 0.72;
+    synth_profile_of(&t, &s);
+    assert_int_equal(vb_fit_profile(&p, (1 << VB_PARAM_V) | (1 << VB_PARAM_E) | (1 << VB_PARAM_EW), &s.d, g_fit_nodes,
+                                    4 * 2000, &f, &fr), VB_OK);
+    VB_ASSERT_CLOSE(fr.value[VB_PARAM_V], 1.25, 1e-6, 0, "V* of three");
+    VB_ASSERT_CLOSE(fr.value[VB_PARAM_E], 0.93, 1e-6, 0, "e of three");
+    VB_ASSERT_CLOSE(fr.value[VB_PARAM_EW], 0.72, 1e-6, 0, "e_w of three");
+    /* noisy data: chi^2 within 4 standard deviations (sqrt(2 dof) = 10.9) of dof 59, no warning; errors stated
+       ten times too small: a poor fit */
+    t = vb_params_default();
+    t.e_w = 0.75;
+    synth_profile_of(&t, &s);
+    for (i = 0; i < 30; ++i) {
+        double u[4];
+        int k;
+        for (k = 0; k < 4; ++k) { /* a 64-bit LCG's top bits, uniform in (0, 1) */
+            seed = seed * 6364136223846793005UL + 1442695040888963407UL;
+            u[k] = ((seed >> 11) & ((1UL << 40) - 1)) / 1099511627776.0 + 1e-13;
+        }
+        s.eta[i] += s.err_eta[i] * sqrt(-2.0 * log(u[0])) * cos(2.0 * 3.14159265358979 * u[1]);
+        s.T[i] += s.err_T[i] * sqrt(-2.0 * log(u[2])) * cos(2.0 * 3.14159265358979 * u[3]);
+    }
+    assert_int_equal(vb_fit_profile(&p, 1 << VB_PARAM_EW, &s.d, g_fit_nodes, 4 * 2000, &f, &fr), VB_OK);
+    assert_true(fabs(fr.chi2 - 59.0) < 4.0 * sqrt(2.0 * 59.0));
+    assert_int_equal(fr.warnings & VB_FIT_WARN_POOR_FIT, 0);
+    assert_true(fabs(fr.value[VB_PARAM_EW] - 0.75) < 4.0 * fr.sigma[VB_PARAM_EW]);
+    for (i = 0; i < 30; ++i) {
+        s.err_eta[i] *= 0.1;
+        s.err_T[i] *= 0.1;
+    }
+    assert_int_equal(vb_fit_profile(&p, 1 << VB_PARAM_EW, &s.d, g_fit_nodes, 4 * 2000, &f, &fr), VB_OK);
+    assert_true(fr.warnings & VB_FIT_WARN_POOR_FIT);
+    /* refused: a height below the resting grain's centre or above a lid, no measurement, four inputs, too few
+       nodes for the profiles */
+    s.z[3] = -1.0;
+    assert_int_equal(vb_fit_profile(&p, 1 << VB_PARAM_EW, &s.d, g_fit_nodes, 4 * 2000, &f, &fr), VB_ERR_INVALID_ARGUMENT);
+    s.z[3] = 1.5;
+    {
+        vb_params lid = p;
+        lid.z_top = 10.0;
+        lid.lid = 1;
+        assert_int_equal(vb_fit_profile(&lid, 1 << VB_PARAM_EW, &s.d, g_fit_nodes, 4 * 2000, &f, &fr), VB_ERR_INVALID_ARGUMENT);
+    }
+    s.d.err_T = NULL;
+    s.d.eta = NULL;
+    assert_int_equal(vb_fit_profile(&p, 1 << VB_PARAM_EW, &s.d, g_fit_nodes, 4 * 2000, &f, &fr), VB_ERR_INVALID_ARGUMENT);
+    s.d.err_T = s.err_T;
+    assert_int_equal(vb_fit_profile(&p, (1 << VB_PARAM_V) | (1 << VB_PARAM_N) | (1 << VB_PARAM_E) | (1 << VB_PARAM_EW),
+                                    &s.d, g_fit_nodes, 4 * 2000, &f, &fr), VB_ERR_INVALID_ARGUMENT);
+    assert_int_equal(vb_fit_profile(&p, 1 << VB_PARAM_EW, &s.d, g_fit_nodes, 20, &f, &fr), VB_ERR_PROFILE_CAPACITY);
+}
+
 /* Under a lid of the wall's material (e_lid left 0), d/d e_w moves the lid's restitution with the wall's, as a
    solve at e_w + h does: against central differences of full solves, within the stated error. */
 static void test_lid_follows_wall(void **state)
@@ -209,6 +364,7 @@ int main(void)
         cmocka_unit_test(test_sharp_beds),
         cmocka_unit_test(test_asked_for),
         cmocka_unit_test(test_fit),
+        cmocka_unit_test(test_fit_profile),
         cmocka_unit_test(test_lid_follows_wall),
         cmocka_unit_test(test_param_mask_parse),
     };

@@ -40,6 +40,12 @@ for n, row, st in zip(s.N, s.zm, s.status):
 # --- 6. a fit: the grain-wall restitution a measured height means
 f = vibrobed.fit(fit="ew", zm=4.9, zm_err=0.05)
 print("e_w = %.4f +- %.4f (chi2 %.1e, %d iterations)" % (f.value["ew"], f.sigma["ew"], f.chi2, f.iterations))
+# a measured profile (here a model's, at e 0.95, e_w 0.8) tells e from e_w, which z_m* and T_m* cannot
+z = [0.5 * i for i in range(17)]
+m = vibrobed.profile(e=0.95, ew=0.8, z=z)
+f = vibrobed.fit(fit="e,ew", z=z, eta=list(m.eta), eta_err=0.002, T=list(m.T), T_err=0.05)
+print("e = %.4f +- %.4f, e_w = %.4f +- %.4f (condition %.0f, %d measurements)" %
+      (f.value["e"], f.sigma["e"], f.value["ew"], f.sigma["ew"], f.condition, f.measurements))
 
 # --- 7. grains in the steady state, for a particle simulation
 with tempfile.TemporaryDirectory() as tmp:

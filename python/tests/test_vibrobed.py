@@ -22,7 +22,7 @@ LOOSE = {
     "kn_v_zm": 1e-5, "kn_r_zm": 1e-5, "mfp_base": 1e-5, "mfp_base_R": 1e-5, "z_kn": 1e-5, "collisionless_share": 1e-5,
     "lid_loss": 1e-5, "jac": 1e-9, "err_zm_m": 1e-3, "err_Tm_m2_s2": 1e-3, "err_sens": 1e-3, "sens": 1e-9,
     "est_wall_s_one_core": 1e-3, "dump_bytes": 1e-3, "tc_pp": 1e-5,
-    "value": 1e-9, "sigma": 1e-3, "correlation": 1e-5, "condition": 1e-3, "chi2": 1e-3,
+    "value": 1e-9, "sigma": 1e-3, "value_physical": 1e-9, "sigma_physical": 1e-3, "correlation": 1e-5, "condition": 1e-3, "chi2": 1e-3,
     "kn_v": 1e-5, "kn_r": 1e-5, "mfp": 1e-5, "eta": 1e-9, "T": 1e-9, "z": 1e-5,
 }
 SKIP = {"time_us", "n_rhs", "n_rhs_last", "n_shots", "n_steps", "profile_nodes", "n_outer"}  # work, not results
@@ -176,6 +176,40 @@ class AgainstCLI(Compare):
     def test_fit(self):
         self.against_cli(vibrobed.fit, "fit", fit="ew", zm=4.9, zm_err=0.05)
         self.against_cli(vibrobed.fit, "fit", fit="V,ew", zm=4.9, zm_err=0.05, Tm=3.8, Tm_err=0.05)
+        # in SI: the fitted V* as the amplitude at the given frequency, the physical block at the fitted bed
+        py = self.against_cli(vibrobed.fit, "fit", fit="V", d=0.005, Rdim=0.07, freq=50, amp=0.001, zm_m=0.02,
+                              zm_m_err=0.0005)
+        self.same(py["value_physical"]["amp_m"], py["physical"]["amp_m"], "amp_m", 1e-15)
+        self.same(py["value_physical"]["amp_m"], py["value"]["V"] * 2 ** 0.5 * (9.81 * 0.005) ** 0.5 / (100 * math.pi),
+                  "A0 = sqrt(2) V* sqrt(g d) / omega", 1e-12)
+
+    def test_fit_profile(self):
+        """a profile's arrays in Python, the same profile as a CSV for the CLI: the same fit"""
+        import tempfile
+        z = [0.5 * i for i in range(18)]
+        p = vibrobed.profile(e=0.95, ew=0.8, rtol=1e-12, z=z)
+        py = vars(vibrobed.fit(fit="e,ew", z=z, eta=list(p.eta), eta_err=0.002, T=list(p.T), T_err=[0.05] * len(z)))
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "measured.csv")
+            with open(path, "w") as f:
+                f.write("# a measured profile\nz,eta,T,eta_err,T_err\n")
+                for row in zip(z, p.eta, p.T):
+                    f.write("%r,%r,%r,0.002,0.05\n" % row)
+            ref, code = cli("fit", "--fit", "e,ew", "--profile-data", path)
+        self.assertEqual(code, 0, ref)
+        for k in SKIP:
+            ref.pop(k, None)
+            py.pop(k, None)
+        self.assertEqual(set(py), set(ref), "keys")
+        self.same(py["value"]["e"], 0.95, "e", 1e-6)
+        self.same(py["value"]["ew"], 0.8, "ew", 1e-6)
+        self.assertEqual(py["measurements"], 36)
+        for k in ref:  # the CLI prints value %.10g, sigma %.3e, condition %.4g: their tolerances
+            self.same(py[k], ref[k], k, self.tol_of(k, 1e-9))
+        with self.assertRaises(vibrobed.Error):  # a profile and bulk numbers at once
+            vibrobed.fit(fit="ew", z=z, eta=list(p.eta), eta_err=0.002, zm=4.0, zm_err=0.1)
+        with self.assertRaises(vibrobed.Error):  # values without their errors
+            vibrobed.fit(fit="ew", z=z, eta=list(p.eta))
 
     def test_init(self):
         import tempfile
