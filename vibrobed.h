@@ -137,6 +137,12 @@
 
    VERSION HISTORY
    ---------------
+   0.9.0 (2026-12-24)  a fit to a measured profile (vb_fit_profile, vb_profile_data: eta and T* at their
+                       heights, up to three inputs) with the bulk fit's Levenberg-Marquardt; fit warnings poor_fit,
+                       collisionless_data and at_bound (VB_FIT_WARN_*), vb_fit_result.measurements; warm starts to
+                       second order along a controller's path (vb_result.curvature_V, V_before;
+                       vb_params.guess_curvature, guess_V_before); Newton aims its shot at the answer from a
+                       predicted residual of 2 rtol
    0.8.0 (2026-12-24)  capacities that are the bed's: a fold that tops a side branch, or that a refinement only
                        bounded, is not named; a refusal whose open tail has no limit says top_unconverged; hot open
                        cells along the mass curve; warm starts along the solutions' tangent (vb_result.V,
@@ -168,9 +174,9 @@
 #define VIBROBED_H_INCLUDED
 
 #define VB_VERSION_MAJOR 0
-#define VB_VERSION_MINOR 8
+#define VB_VERSION_MINOR 9
 #define VB_VERSION_PATCH 0
-#define VB_VERSION_STRING "0.8.0"
+#define VB_VERSION_STRING "0.9.0"
 
 /* ================================================================================================
    CONFIGURATION: each may be defined before the first include; the ranges are checked here.
@@ -725,6 +731,9 @@ typedef struct vb_params {
     double guess_V;              /* optional: the V* that solution was for (vb_result.V), 0 = unknown, and the */
     double guess_tangent[2];     /* solutions' tangent d ln eta0 / d ln V*, d ln T0 / d ln V* there (vb_result
                                     .tangent_V; 0, 0 = unknown): the start moves along it to this V* */
+    double guess_curvature[2];   /* optional: that solution's curvature_V (0, 0 = unknown): the start moves along
+                                    the quadratic through it and the solutions before it */
+    double guess_V_before;       /* optional: that solution's V_before (0 = none) */
     double guess_zm;             /* optional: that solution's z_m*, where the shots note the state the regime
                                     diagnostics need (0: the solve finds it, a shot more when only one is made) */
     vb_top top;                  /* upper boundary: hydrodynamic (default) or a Knudsen cap (section 5) */
@@ -943,8 +952,13 @@ typedef struct vb_result {
     double jac[2][2];         /* d(flux residual, ln N)/d(ln eta0, ln T0*) at the solution (0 if unknown) */
     double V;                 /* the V* solved for */
     double tangent_V[2];      /* d ln eta0 / d ln V*, d ln T0 / d ln V* along the solutions (0, 0: unknown): the
-                                 sensitivities' when V* is among them, else the secant from a warm start at a
-                                 nearby V* (vb_params_warm_start copies it: a controller's next start) */
+                                 sensitivities' when V* is among them, else from a warm start at a nearby V*: the
+                                 slope at V* of the quadratic through this solution and the two before it along a
+                                 controller's path, or the secant from the one before (vb_params_warm_start copies
+                                 it: a controller's next start) */
+    double curvature_V[2];    /* that quadratic's second divided difference in ln V* (about half of d^2 ln x /
+                                 d ln V*^2, x = eta0, T0*), 0, 0 if unknown: the next start's second-order term */
+    double V_before;          /* the V* of the solution before this one on that path (0: none) */
     double eta_max;           /* the densest layer's packing fraction (> eta0: a density inversion) */
     /* if second_solution: the other solution (to the tolerance, else to ~1e-6), e.g. for a warm start;
        second_eta_max near 1/4 marks the denser one. All 0 otherwise. */
@@ -1041,7 +1055,8 @@ VB_API int vb_target_range(const vb_params *p, vb_target_kind what, double *V_lo
 typedef struct vb_fit_result {
     int status;                      /* VB_OK or the error (also returned) */
     int fit_mask;                    /* the parameters fitted */
-    int iterations;                  /* steps (solves with sensitivities) */
+    int iterations;                  /* trial beds (vb_fit: one solve with sensitivities each; vb_fit_profile:
+                                        one solve, and one per fitted parameter where the step was taken) */
     double value[VB_PARAM_COUNT];    /* every parameter's value at the fit (the fitted ones fitted) */
     double sigma[VB_PARAM_COUNT];    /* one standard deviation of each fitted one, from the measurements' errors */
     double cov[VB_PARAM_COUNT][VB_PARAM_COUNT]; /* their covariance (0 outside fit_mask) */
@@ -1050,6 +1065,8 @@ typedef struct vb_fit_result {
                                         its own scale (V*, N, R*, 1 - e): above VB_FIT_ILL_CONDITIONED the two
                                         move z_m*, T_m* almost alike and the fit is not sharp */
     double chi2;                     /* the weighted residual sum of squares at the fit */
+    int measurements;                /* the measurements used (vb_fit: 1 or 2; vb_fit_profile: the values with
+                                        a positive error) */
     int dof;                         /* its degrees of freedom: measurements - fitted inputs (0: an exact fit) */
     double zm, Tm;                   /* the model's at the fit */
     int warnings;                    /* VB_FIT_WARN_* */
@@ -1062,6 +1079,8 @@ typedef struct vb_fit_result {
                                          model does not describe them within their errors (sigma understates) */
 #define VB_FIT_WARN_COLLISIONLESS 4   /* vb_fit_profile: measured heights above the fitted bed's z_kn, where Kn_v > 1
                                          and the hydrodynamic profile is not physics (the fit leans on them) */
+#define VB_FIT_WARN_AT_BOUND 8        /* a fitted restitution ended at a bound of [0.001, 1] that the descent pushes
+                                         against: the measurements ask for more, and sigma is that of a free fit */
 /* VB_OK with *fitted = *p at the fitted values (warm-start fields set); VB_ERR_INVALID_ARGUMENT for no
    measurement, no parameter, more parameters than measurements, e_b of a tabulated input, or a bad bed;
    VB_ERR_TARGET_OUT_OF_REACH when as many inputs as measurements miss them by more than one standard error
@@ -3755,27 +3774,37 @@ VB_API vb_physical vb_physical_default(void)
     return ph;
 }
 
-VB_API void vb_params_warm_start(vb_params *p, const vb_result *prev)
+/* A solution's own remaining Newton step d (in ln eta0, ln T0*): it met the tolerance with |F| up to rtol, and a
+   start (or a secant) that keeps that residual passes it on (seen growing by rtol per step along a
+   controller's path). 0, 0 without a Jacobian, or where the step is not of a residual's size. */
+static void vb__remaining_step(const vb_result *r, double d[2])
 {
-    if (!p || !prev || prev->status != VB_OK) return;
-    double det = prev->jac[0][0] * prev->jac[1][1] - prev->jac[0][1] * prev->jac[1][0];
-    p->guess_eta0 = prev->eta0;
-    p->guess_T0 = prev->T0;
-    if (det != 0.0 && vb__finite(det) && vb__finite(prev->flux_residual) && vb__finite(prev->number_residual) &&
-        prev->flux_residual < 1.0 && prev->number_residual > -1.0) {
-        /* the solution's own remaining Newton step: it met the tolerance with |F| up to rtol, and a start that
-           keeps that residual passes it on (seen growing by rtol per step along a controller's path) */
-        double F0 = prev->flux_residual / (2.0 - prev->flux_residual), F1 = log1p(prev->number_residual);
-        double d0 = (-F0 * prev->jac[1][1] + F1 * prev->jac[0][1]) / det;
-        double d1 = (-F1 * prev->jac[0][0] + F0 * prev->jac[1][0]) / det;
+    double det = r->jac[0][0] * r->jac[1][1] - r->jac[0][1] * r->jac[1][0];
+    d[0] = d[1] = 0.0;
+    if (det != 0.0 && vb__finite(det) && vb__finite(r->flux_residual) && vb__finite(r->number_residual) &&
+        r->flux_residual < 1.0 && r->number_residual > -1.0) {
+        double F0 = r->flux_residual / (2.0 - r->flux_residual), F1 = log1p(r->number_residual);
+        double d0 = (-F0 * r->jac[1][1] + F1 * r->jac[0][1]) / det;
+        double d1 = (-F1 * r->jac[0][0] + F0 * r->jac[1][0]) / det;
         if (fabs(d0) <= 1e-3 && fabs(d1) <= 1e-3) { /* a step of its residual's size, as it must be */
-            p->guess_eta0 = prev->eta0 * exp(d0);
-            p->guess_T0 = prev->T0 * exp(d1);
+            d[0] = d0;
+            d[1] = d1;
         }
     }
+}
+
+VB_API void vb_params_warm_start(vb_params *p, const vb_result *prev)
+{
+    double d[2];
+    if (!p || !prev || prev->status != VB_OK) return;
+    vb__remaining_step(prev, d);
+    p->guess_eta0 = prev->eta0 * exp(d[0]);
+    p->guess_T0 = prev->T0 * exp(d[1]);
     memcpy(p->guess_jac, prev->jac, sizeof p->guess_jac);
     p->guess_V = prev->V;
     memcpy(p->guess_tangent, prev->tangent_V, sizeof p->guess_tangent);
+    memcpy(p->guess_curvature, prev->curvature_V, sizeof p->guess_curvature);
+    p->guess_V_before = prev->V_before;
     p->guess_zm = prev->zm;
 }
 
@@ -5427,14 +5456,18 @@ static int vb__polish_jacobian(vb__solver *S, const double x[2], double F[2], do
 /* The tolerance the next Newton shot needs, from the residual f = |F|, the Jacobian's relative error lin
    and the last shot's tolerance. Its residual will be about pred = max(f^2, lin f) (Newton's quadratic
    term, and the linear one of an approximate Jacobian), and no better than the last shot's noise (a
-   shot's F is good to 0.03-0.1 of its tolerance). If pred is within rtol, this shot is the answer and runs
-   at rtol. If only the next step should land within rtol, this shot need only resolve F to about rtol:
-   3 rtol does, and is cheaper. Otherwise a shot ten times finer than the residual it must resolve. */
+   shot's F is good to 0.03-0.1 of its tolerance). If pred is within 2 rtol, this shot may be the answer and
+   runs at rtol: the answer needs |J_top/J0| ~ 2 F[0] within rtol, and lin is an upper bound (a warm
+   start's Jacobian is often ten times better), but a miss costs only the difference between a shot at rtol
+   and one at 3 rtol (an eighth of a shot) where a hit saves a whole one, so aiming pays from a one-in-seven
+   chance (a controller's steps of 1e-3 and 1 % in V*: 1.25 and 2.5 final-shot units, not 2.9 and 3.7; cold
+   solves alike). If only the next step should land within rtol, this shot need only resolve F to about
+   rtol: 3 rtol does, and is cheaper. Otherwise a shot ten times finer than the residual it must resolve. */
 static double vb__polish_tol(double f, double lin, double tol_prev, double tol0, double rtol)
 {
     double pred = vb__max(vb__max(f * f, lin * f), 0.1 * tol_prev); /* F itself is only this good */
     double pred2 = vb__max(pred * pred, lin * pred), tol;
-    if (pred <= 0.5 * rtol) tol = rtol;                      /* this shot should be the answer */
+    if (pred <= 2.0 * rtol) tol = rtol;                      /* this shot may be the answer */
     else if (pred2 <= rtol) tol = vb__min(tol0, 3.0 * rtol); /* the next one should be */
     else tol = vb__min(tol0, vb__max(rtol, 0.1 * pred));
     return tol < 2.0 * rtol ? rtol : tol;
@@ -6467,20 +6500,29 @@ static int vb__polish_crossing(vb__drive *D, vb__curve *c, vb_profile *prof, vb_
 #define VB__TANGENT_MAX 20.0 /* |d ln x / d ln V*| above this is no tangent (seen: -1.3 to 1.8 on ordinary beds) */
 #define VB__SECANT_MIN 1e-7  /* in ln V*: a warm start's change below this gives no secant (the shots' noise) */
 
-/* The warm start's base state: the guess, moved along its tangent to this V* (first order: the error is the
-   tangent's curvature times the change squared, 1e-8 for a change of 1e-4). */
+/* a pair of slopes (or curvatures) that can be followed: finite, not both 0, none steeper than
+   VB__TANGENT_MAX (beyond it a change is a jump to another solution, not a slope) */
+static int vb__slope_pair(const double v[2])
+{
+    return vb__finite(v[0]) && vb__finite(v[1]) && fabs(v[0]) <= VB__TANGENT_MAX && fabs(v[1]) <= VB__TANGENT_MAX &&
+           (v[0] != 0.0 || v[1] != 0.0);
+}
+
+/* The warm start's base state: the guess, moved along its tangent to this V*, and with its curvature along the
+   quadratic through the last three solutions (ln x + t dl + c dl^2). First order leaves the curvature times
+   the change squared (1e-8 for a change of 1e-4 on the paper's beds), second order the third derivative times
+   its cube. */
 static int vb__warm_predict(const vb_params *p, double *eta0, double *T0)
 {
     double dl = p->guess_V > 0.0 && vb__finite(p->guess_V) ? log(p->V / p->guess_V) : 0.0;
     *eta0 = p->guess_eta0;
     *T0 = p->guess_T0;
-    if (dl != 0.0 && fabs(dl) <= VB__TANGENT_SPAN && vb__finite(p->guess_tangent[0]) && vb__finite(p->guess_tangent[1]) &&
-        fabs(p->guess_tangent[0]) <= VB__TANGENT_MAX && fabs(p->guess_tangent[1]) <= VB__TANGENT_MAX &&
-        (p->guess_tangent[0] != 0.0 || p->guess_tangent[1] != 0.0)) {
-        double e = *eta0 * exp(p->guess_tangent[0] * dl);
+    if (dl != 0.0 && fabs(dl) <= VB__TANGENT_SPAN && vb__slope_pair(p->guess_tangent)) {
+        int curved = vb__slope_pair(p->guess_curvature);
+        double e = *eta0 * exp(dl * (p->guess_tangent[0] + (curved ? p->guess_curvature[0] * dl : 0.0)));
         if (!(e < VB__ETA_MAX)) return 0;
         *eta0 = e;
-        *T0 *= exp(p->guess_tangent[1] * dl);
+        *T0 *= exp(dl * (p->guess_tangent[1] + (curved ? p->guess_curvature[1] * dl : 0.0)));
         return 1;
     }
     return 0;
@@ -7562,31 +7604,58 @@ static void vb__fold_top(vb__drive *D, vb_result *r)
         r->warnings |= VB_WARN_TOP_UNCONVERGED;
 }
 
-/* The solutions' tangent in V* at r (vb_result.tangent_V): the sensitivities' d(eta0, T0*)/dV* when V* is among
-   them; else the secant from a warm start's guess at another V* (a controller's last answer: the secant over
-   its last change, good to that change times the curvature); else the guess's own tangent when V* did not
-   change. A secant steeper than VB__TANGENT_MAX is a jump to another solution, not a tangent. */
+/* The solutions' tangent in V* at r (vb_result.tangent_V, curvature_V, V_before), from the polynomial in ln V*
+   through this solution and those before it on a controller's path, in Newton's divided differences: with
+   s the secant from the warm start's guess (at l0 = ln guess_V) to this solution (at l), and s0 the guess's own
+   secant over [a0, l0] (a0 = ln guess_V_before; recovered from its tangent t0 and curvature c0 as
+   s0 = t0 - c0 (l0 - a0)), the quadratic through the three has c = (s - s0)/(l - a0) and slope s + c (l - l0)
+   at l. With V* among the sensitivities the slope there is exact, and c = (t - s)/(l - l0) joins it to the
+   guess. Without a guess's tangent: the secant alone (good to its change times the curvature); a change
+   below VB__SECANT_MIN (the shots' noise): the guess's own. */
 static void vb__tangent(const vb__drive *D, vb_result *r)
 {
     const vb_params *p = &D->m.p;
-    double t[2] = {0.0, 0.0}, dl;
+    double t[2] = {0.0, 0.0}, c[2] = {0.0, 0.0}, before = 0.0, dl = 0.0, s[2];
+    int k, warm = p->guess_eta0 > 0.0 && p->guess_T0 > 0.0 && p->guess_V > 0.0 && vb__finite(p->guess_V);
+    if (warm) {
+        double d[2]; /* both ends with their remaining Newton steps, as vb_params_warm_start moved the guess */
+        vb__remaining_step(r, d);
+        dl = log(p->V / p->guess_V);
+        s[0] = (log(r->eta0 / p->guess_eta0) + d[0]) / dl;
+        s[1] = (log(r->T0 / p->guess_T0) + d[1]) / dl;
+    }
     if (r->sens_mask & (1 << VB_PARAM_V)) {
         t[0] = r->sens_eta0[VB_PARAM_V] * p->V / r->eta0;
         t[1] = r->sens_T0[VB_PARAM_V] * p->V / r->T0;
-    } else if (p->guess_eta0 > 0.0 && p->guess_T0 > 0.0 && p->guess_V > 0.0 && vb__finite(p->guess_V)) {
-        dl = log(p->V / p->guess_V);
-        if (fabs(dl) >= VB__SECANT_MIN && fabs(dl) <= VB__TANGENT_SPAN) {
-            t[0] = log(r->eta0 / p->guess_eta0) / dl;
-            t[1] = log(r->T0 / p->guess_T0) / dl;
-        } else if (fabs(dl) < VB__SECANT_MIN) {
-            t[0] = p->guess_tangent[0];
-            t[1] = p->guess_tangent[1];
+        before = p->V; /* a slope at V* itself */
+        if (warm && fabs(dl) >= VB__SECANT_MIN && fabs(dl) <= VB__TANGENT_SPAN)
+            for (k = 0; k < 2; ++k) c[k] = (t[k] - s[k]) / dl;
+    } else if (warm && fabs(dl) >= VB__SECANT_MIN && fabs(dl) <= VB__TANGENT_SPAN) {
+        double l0 = log(p->guess_V);
+        before = p->guess_V;
+        for (k = 0; k < 2; ++k) t[k] = s[k];
+        if (vb__slope_pair(p->guess_tangent) && p->guess_V_before > 0.0 && vb__finite(p->guess_V_before)) {
+            double a0 = log(p->guess_V_before), span = log(p->V) - a0;
+            int curved = vb__slope_pair(p->guess_curvature);
+            if (fabs(span) >= VB__SECANT_MIN && fabs(span) <= 2.0 * VB__TANGENT_SPAN)
+                for (k = 0; k < 2; ++k) {
+                    double s0 = p->guess_tangent[k] - (curved ? p->guess_curvature[k] * (l0 - a0) : 0.0);
+                    c[k] = (s[k] - s0) / span;
+                    t[k] = s[k] + c[k] * dl;
+                }
         }
+    } else if (warm && fabs(dl) < VB__SECANT_MIN) {
+        memcpy(t, p->guess_tangent, sizeof t);
+        memcpy(c, p->guess_curvature, sizeof c);
+        before = p->guess_V_before;
     }
     if (!(vb__finite(t[0]) && vb__finite(t[1]) && fabs(t[0]) <= VB__TANGENT_MAX && fabs(t[1]) <= VB__TANGENT_MAX))
-        t[0] = t[1] = 0.0;
-    r->tangent_V[0] = t[0];
-    r->tangent_V[1] = t[1];
+        t[0] = t[1] = c[0] = c[1] = before = 0.0;
+    if (!(vb__finite(c[0]) && vb__finite(c[1]) && fabs(c[0]) <= VB__TANGENT_MAX && fabs(c[1]) <= VB__TANGENT_MAX))
+        c[0] = c[1] = 0.0;
+    memcpy(r->tangent_V, t, sizeof t);
+    memcpy(r->curvature_V, c, sizeof c);
+    r->V_before = t[0] != 0.0 || t[1] != 0.0 ? before : 0.0;
 }
 
 static int vb__finish(vb__drive *D, int st, vb_result *r)
@@ -8274,6 +8343,7 @@ static int vb__fit_lm(const vb_params *p, int fit_mask, int m, vb__fit_measure m
     memset(M, 0, sizeof M);
     memset(g, 0, sizeof g);
     memset(sc, 0, sizeof sc);
+    out->measurements = m;
     for (it = 0; it < VB__FIT_STEPS; ++it) {
         vb__fit_trial tr = blank;
         double sci[VB__FIT_MAX];
@@ -8292,9 +8362,11 @@ static int vb__fit_lm(const vb_params *p, int fit_mask, int m, vb__fit_measure m
             break;
         }
         if (accept) {
-            /* five accepted steps in a row that gain less than 1e-3 of chi^2: a flat valley (an ill-conditioned
-               pair whose measurements no inputs meet exactly); the fit stops there, its condition says why */
-            slow = have_good && chi2_good - tr.chi2 < 1e-3 * tr.chi2 ? slow + 1 : 0;
+            /* five accepted steps in a row that gain less than 1e-3 of chi^2, or less than 1e-10 of it outright
+               (a ten-thousandth of a standard error on each measurement): a flat valley (an ill-conditioned pair,
+               whose valley the slopes' own noise keeps the steps from following to the end); the fit stops
+               there, its condition says why */
+            slow = have_good && chi2_good - tr.chi2 < vb__max(1e-3 * tr.chi2, 1e-10) ? slow + 1 : 0;
             good = q;
             out->solve = tr.res;
             memcpy(M, tr.M, sizeof M);
@@ -8320,7 +8392,11 @@ static int vb__fit_lm(const vb_params *p, int fit_mask, int m, vb__fit_measure m
             int act[VB__FIT_MAX], na = 0, a, b;
             for (j = 0; j < n; ++j)
                 if (!(M[j][j] > 0.0)) st = VB_ERR_NO_CONVERGENCE; /* a parameter that moves nothing measured */
-            if (st != VB_OK) break;
+            if (st != VB_OK) {
+                out->chi2 = chi2_good;
+                out->condition = HUGE_VAL; /* singular: what the caller's message says */
+                break;
+            }
             if (accept) { /* the answer's statistics: at the last good point, undamped, every fitted parameter */
                 double inv[VB__FIT_MAX][VB__FIT_MAX], lmin, lmax;
                 out->chi2 = chi2_good;
@@ -8387,6 +8463,11 @@ static int vb__fit_lm(const vb_params *p, int fit_mask, int m, vb__fit_measure m
         out->Tm = out->solve.Tm;
         out->dof = m - n;
         if (!(out->condition <= VB_FIT_ILL_CONDITIONED)) out->warnings |= VB_FIT_WARN_ILL_CONDITIONED;
+        for (j = 0; j < n; ++j) {
+            double v = out->value[idx[j]];
+            if (idx[j] >= VB_PARAM_E && ((v >= 1.0 && g[j] < 0.0) || (v <= VB__FIT_E_MIN && g[j] > 0.0)))
+                out->warnings |= VB_FIT_WARN_AT_BOUND;
+        }
         /* more measurements than inputs: chi^2 above its 0.1 % tail (Wilson-Hilferty's cube-root normal
            approximation at 3.09 standard deviations) says the model does not describe them within their errors */
         if (out->dof > 0) {
@@ -8503,14 +8584,15 @@ static int vb__profile_point(const vb_profile *prof, const vb_profile_data *d, i
     return st == VB_OK ? VB_OK : VB_ERR_INVALID_ARGUMENT; /* a height the model's cell does not reach */
 }
 
-/* a point's measurement of eta (what 0) or T* (what 1) enters the fit: given, finite, with a positive error */
+/* a point's measurement of eta (what 0) or T* (what 1) enters the fit: given, finite (of either sign: noise),
+   with a positive finite error */
 static int vb__profile_used(const vb_profile_data *d, int i, int what, double *meas, double *err)
 {
     const double *v = what ? d->T : d->eta, *e = what ? d->err_T : d->err_eta;
     if (!v || !e) return 0;
     *meas = v[i];
     *err = e[i];
-    return vb__finite(*meas) && vb__finite(*err) && *err > 0.0 && (what ? *meas > 0.0 : *meas >= 0.0);
+    return vb__finite(*meas) && vb__finite(*err) && *err > 0.0; /* a noisy eta below 0 is a measurement too */
 }
 
 static int vb__fit_profile_measure(void *ctx, const vb_params *q, int n, const int *idx, const double *sc,
@@ -8534,6 +8616,7 @@ static int vb__fit_profile_measure(void *ctx, const vb_params *q, int n, const i
             tr->chi2 += r * r;
             tr->noise += e * e;
         }
+    if (!vb__finite(tr->chi2)) return VB_ERR_NONFINITE; /* a measurement far beyond the model's values */
     if (tr->chi2 > chi2_limit) return VB_OK; /* a step not taken needs no slopes */
     for (j = 0; j < n; ++j) {
         int attempt;

@@ -341,7 +341,7 @@ int cmd_target(int argc, char **argv)
 
 /* the fit's report beside the solve: values and sigmas (in SI too when the bed was: the amplitude at the given
    frequency for V*, the radius in metres for R*), correlation, condition, chi^2 and why it is not sharp */
-static void j_fit(const cli_bed *b, int mask, const vb_fit_result *fr, int measurements, const char *what)
+static void j_fit(const cli_bed *b, int mask, const vb_fit_result *fr, const char *what)
 {
     int k;
     j_open("fit", '[');
@@ -371,7 +371,7 @@ static void j_fit(const cli_bed *b, int mask, const vb_fit_result *fr, int measu
     j_num("correlation", fr->correlation, "%.6f");
     j_num("condition", fr->condition, "%.4g");
     j_num("chi2", fr->chi2, "%.3e");
-    j_long("measurements", measurements);
+    j_long("measurements", fr->measurements);
     j_long("dof", fr->dof);
     j_long("iterations", fr->iterations);
     j_open("fit_warnings", '[');
@@ -395,7 +395,7 @@ int cmd_fit(int argc, char **argv)
     cli_measured data;
     vb_params fitted;
     vb_fit_result fr;
-    double zm = 0.0, ezm = 0.0, Tm = 0.0, eTm = 0.0;
+    double zm = 0.0, ezm = 0.0, Tm = 0.0, eTm = 0.0, t0, t_us = 0.0;
     int st, mask, k, nfit = 0, nmeas, profile;
     if ((st = parse_args(argc, argv, &a)) != 0) return st;
     if (!a.given[S_FITP]) return fail("invalid_argument", "fit needs --fit with a comma list of V, N, R, e, ew, eb (the inputs to fit)");
@@ -426,13 +426,15 @@ int cmd_fit(int argc, char **argv)
                                 a.given[S_T_ERR] ? a.num[S_T_ERR] : 0.0, &data)) != 0)
             return st;
         nmeas = data.n_eta + data.n_T;
-        for (k = 0; k < data.rows; ++k)
-            if (data.z[k] < 0.0 || (b.p.z_top > 0.0 && data.z[k] > b.p.z_top)) {
+        for (k = 0; k < data.rows; ++k) {
+            int used = (isfinite(data.eta[k]) && data.err_eta[k] > 0.0) || (isfinite(data.T[k]) && data.err_T[k] > 0.0);
+            if (used && (data.z[k] < 0.0 || (b.p.z_top > 0.0 && data.z[k] > b.p.z_top))) {
                 double zk = data.z[k], top = b.p.z_top;
                 measured_free(&data);
-                return failf("invalid_argument", "--profile-data: row %d is at z* = %.6g, outside the cell's [0, %.6g] "
-                             "(z* = 0 is a resting grain's centre)", k + 1, zk, top > 0.0 ? top : HUGE_VAL);
+                return failf("invalid_argument", "--profile-data: data row %d is at z* = %.6g, outside the cell's [0, "
+                             "%.6g] (z* = 0 is a resting grain's centre)", k + 1, zk, top > 0.0 ? top : HUGE_VAL);
             }
+        }
         if (nfit > nmeas) {
             measured_free(&data);
             return failf("invalid_argument", "--fit %s names %d inputs but the profile holds %d measurement%s",
@@ -443,7 +445,9 @@ int cmd_fit(int argc, char **argv)
             measured_free(&data);
             return fail("out_of_memory", "no memory for the fit's profiles");
         }
+        t0 = now_us();
         st = vb_fit_profile(&b.p, mask, &data.d, nodes, (int)((nfit + 1) * VB_MAX_STEPS), &fitted, &fr);
+        t_us = now_us() - t0;
         free(nodes);
         measured_free(&data);
     } else {
@@ -464,17 +468,15 @@ int cmd_fit(int argc, char **argv)
             return failf("invalid_argument", "--fit %s names %d inputs but there %s %d measurement%s: at most as many "
                          "inputs as measurements can be fitted", a.text[S_FITP], nfit, nmeas == 1 ? "is" : "are", nmeas,
                          nmeas == 1 ? "" : "s");
+        t0 = now_us();
         st = vb_fit(&b.p, mask, zm, ezm, Tm, eTm, &fitted, &fr);
+        t_us = now_us() - t0;
     }
-    if (st == VB_ERR_TARGET_OUT_OF_REACH) {
-        char near[256];
-        int len = 0;
-        near[0] = 0;
-        for (k = 0; k < VB_PARAM_COUNT && len < 200; ++k)
-            if (mask & (1 << k)) len += snprintf(near + len, sizeof near - len, "%s%s = %.6g", len ? ", " : "", vb_choice_name(VB_CHOICE_PARAM, k), fr.value[k]);
-        return failf(vb_status_name(st), "no value of the fitted inputs reproduces the measurements (restitutions "
-                     "in [0.001, 1]): the nearest bed, %s, gives z_m* = %.6g, T_m* = %.6g, chi2 = %.4g", near, fr.zm,
-                     fr.Tm, fr.chi2);
+    if (st == VB_ERR_TARGET_OUT_OF_REACH || (st != VB_OK && fr.solve.status == VB_OK && st != VB_ERR_INVALID_ARGUMENT)) {
+        char msg[1024];
+        if (st == VB_ERR_TARGET_OUT_OF_REACH) fit_out_of_reach_message(&fr, profile, msg, sizeof msg);
+        else fit_failure_message(st, &fr, msg, sizeof msg);
+        return fail(vb_status_name(st), msg);
     }
     if (st != VB_OK) return fr.solve.status != VB_OK ? fail_result(&fr.solve) : fail_status(st);
     b.p = fitted;
@@ -486,8 +488,12 @@ int cmd_fit(int argc, char **argv)
     j_reset();
     j_open(NULL, '{');
     j_str("status", "ok");
-    j_fit(&b, mask, &fr, nmeas, profile ? "the profile" : "z_m* and T_m*");
-    j_solution(&fitted, &fr.solve, 0.0, 0);
+    j_fit(&b, mask, &fr, profile ? "the profile" : "z_m* and T_m*");
+    {
+        vb_params solved = fitted; /* the fit's solves ran at rtol min(rtol, 1e-10): the solution's rtol */
+        solved.rtol = fmin(fitted.rtol > 0.0 ? fitted.rtol : 1e-8, 1e-10);
+        j_solution(&solved, &fr.solve, t_us, 0);
+    }
     j_inputs(&fitted, 1);
     j_physical(&b.ph, &fitted, &fr.solve);
     return emit_result();

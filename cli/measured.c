@@ -70,6 +70,8 @@ int measured_read(const char *path, const cli_phys *ph, double eta_err_all, doub
             st = failf("invalid_argument", "--profile-data %s: line %d is longer than %d bytes", shown(path), lineno, CLI_LINE - 1);
             break;
         }
+        if (ncol == 0 && (unsigned char)line[0] == 0xef && (unsigned char)line[1] == 0xbb && (unsigned char)line[2] == 0xbf)
+            memmove(line, line + 3, strlen(line + 3) + 1); /* a UTF-8 byte-order mark before the header */
         if (line[0] == '#' || line[strspn(line, " \t\r\n")] == 0) continue;
         n = split_fields(line, field);
         if (n < 0) {
@@ -86,8 +88,9 @@ int measured_read(const char *path, const cli_phys *ph, double eta_err_all, doub
             Tc = col[C_T] >= 0 ? C_T : C_T_SI;
             m->si = (col[C_Z] < 0 && col[C_HEIGHT_M] >= 0) || (col[C_T] < 0 && col[C_T_SI] >= 0);
             if (col[zc] < 0) {
-                st = failf("invalid_argument", "--profile-data %s: its header (line %d) names no height column: z (z*) "
-                           "or height_m (metres)", shown(path), lineno);
+                st = failf("invalid_argument", "--profile-data %s: its header (line %d, '%s') names no height column: z "
+                           "(z*) or height_m (metres); names are lower case as profile writes them, separated by commas",
+                           shown(path), lineno, shown(field[0]));
                 break;
             }
             if (col[C_ETA] < 0 && col[Tc] < 0) {
@@ -95,9 +98,11 @@ int measured_read(const char *path, const cli_phys *ph, double eta_err_all, doub
                            "T_m2_s2): nothing measured", shown(path), lineno);
                 break;
             }
+            m->si = m->si || (col[C_ERR_T] < 0 && col[C_ERR_T_SI] >= 0);
             if (m->si && !ph->have) {
                 st = failf("invalid_argument", "--profile-data %s: the column %s is in SI: give --d (and --g if not "
-                           "9.81)", shown(path), col[C_Z] < 0 ? "height_m" : "T_m2_s2");
+                           "9.81)", shown(path), col[C_Z] < 0 && col[C_HEIGHT_M] >= 0 ? "height_m" :
+                           col[C_T] < 0 && col[C_T_SI] >= 0 ? "T_m2_s2" : "T_m2_s2_err");
                 break;
             }
             continue;
@@ -117,8 +122,8 @@ int measured_read(const char *path, const cli_phys *ph, double eta_err_all, doub
         if (st) break;
         if (m->rows == cap) {
             double *block;
-            int ncap = cap ? 2 * cap : 256, j;
-            if (ncap > CLI_MAX_DATA_ROWS) {
+            int ncap = cap ? (cap > CLI_MAX_DATA_ROWS / 2 ? CLI_MAX_DATA_ROWS : 2 * cap) : 256, j;
+            if (cap >= CLI_MAX_DATA_ROWS) {
                 st = failf("invalid_argument", "--profile-data %s: more than %d rows", shown(path), CLI_MAX_DATA_ROWS);
                 break;
             }
@@ -148,10 +153,11 @@ int measured_read(const char *path, const cli_phys *ph, double eta_err_all, doub
             break;
         }
         m->eta[k] = v[C_ETA];
-        m->err_eta[k] = col[C_ERR_ETA] >= 0 ? v[C_ERR_ETA] : eta_err_all;
+        /* a row's own error, else (no column, or an empty field) the one for every row */
+        m->err_eta[k] = isfinite(v[C_ERR_ETA]) ? v[C_ERR_ETA] : eta_err_all;
         m->T[k] = Tc == C_T ? v[C_T] : v[C_T_SI] / gd;
         eTc = col[C_ERR_T] >= 0 ? C_ERR_T : C_ERR_T_SI;
-        m->err_T[k] = col[eTc] >= 0 ? (eTc == C_ERR_T ? v[C_ERR_T] : v[C_ERR_T_SI] / gd) : T_err_all;
+        m->err_T[k] = isfinite(v[eTc]) ? (eTc == C_ERR_T ? v[C_ERR_T] : v[C_ERR_T_SI] / gd) : T_err_all;
         m->n_eta += isfinite(m->eta[k]) && m->err_eta[k] > 0.0;
         m->n_T += isfinite(m->T[k]) && m->err_T[k] > 0.0;
     }

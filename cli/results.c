@@ -111,6 +111,11 @@ void j_solution(const vb_params *p, const vb_result *r, double t_us, int profile
     j_num(NULL, r->tangent_V[0], "%.15g");
     j_num(NULL, r->tangent_V[1], "%.15g");
     j_close(']');
+    j_open("curvature_V", '['); /* its second-order term along a controller's path (0, 0: unknown) */
+    j_num(NULL, r->curvature_V[0], "%.15g");
+    j_num(NULL, r->curvature_V[1], "%.15g");
+    j_close(']');
+    j_num("V_before", r->V_before, "%.15g");
     if (r->has_zc) j_num("zc", r->zc, "%.15g");
     else j_null("zc");
     j_num("eta_max", r->eta_max, "%.15g");

@@ -726,6 +726,8 @@ static int put_solution(PyObject *d, const vb_params *p, const vb_result *r, dou
     INT(d, "profile_nodes", profile_nodes);
     PUT(d, "jac", Py_BuildValue("[dddd]", r->jac[0][0], r->jac[0][1], r->jac[1][0], r->jac[1][1]));
     PUT(d, "tangent_V", Py_BuildValue("[dd]", r->tangent_V[0], r->tangent_V[1]));
+    PUT(d, "curvature_V", Py_BuildValue("[dd]", r->curvature_V[0], r->curvature_V[1]));
+    NUM(d, "V_before", r->V_before);
     if (r->has_zc) NUM(d, "zc", r->zc);
     else NONE(d, "zc");
     NUM(d, "eta_max", r->eta_max);
@@ -1255,15 +1257,19 @@ static PyObject *py_fit(PyObject *self, PyObject *pos, PyObject *kwargs)
             }
             for (i = 0; i < n; ++i) {
                 perr[k][i] = a.list[err[k]][a.nlist[err[k]] == 1 ? 0 : i];
-                if (isfinite(a.list[val[k]][i]) && perr[k][i] > 0.0) ++nmeas;
+                if (isfinite(a.list[val[k]][i]) && isfinite(perr[k][i]) && perr[k][i] > 0.0) ++nmeas; /* as the library */
             }
         }
-        for (i = 0; i < n; ++i)
-            if (!isfinite(a.list[S_ZLIST][i]) || a.list[S_ZLIST][i] < 0.0 || (b.p.z_top > 0.0 && a.list[S_ZLIST][i] > b.p.z_top)) {
+        for (i = 0; i < n; ++i) {
+            int used = 0;
+            for (k = 0; k < 2; ++k)
+                used |= perr[k] && isfinite(a.list[val[k]][i]) && isfinite(perr[k][i]) && perr[k][i] > 0.0;
+            if (used && (!isfinite(a.list[S_ZLIST][i]) || a.list[S_ZLIST][i] < 0.0 || (b.p.z_top > 0.0 && a.list[S_ZLIST][i] > b.p.z_top))) {
                 raise_invalidf("z[%zd] = %g is outside the cell's [0, %g] (z* = 0 is a resting grain's centre)", i,
                                a.list[S_ZLIST][i], b.p.z_top > 0.0 ? b.p.z_top : HUGE_VAL);
                 goto done;
             }
+        }
         if (nmeas == 0) {
             raise_invalid("a measured profile needs eta= and/or T= with their errors (eta_err, T_err > 0)");
             goto done;
@@ -1320,16 +1326,10 @@ static PyObject *py_fit(PyObject *self, PyObject *pos, PyObject *kwargs)
                  : vb_fit(&b.p, mask, zm, ezm, Tm, eTm, &fitted, &fr);
     t_us = now_us() - t0;
     Py_END_ALLOW_THREADS
-    if (st == VB_ERR_TARGET_OUT_OF_REACH) {
-        char near[256], msg[600];
-        int len = 0;
-        near[0] = 0;
-        for (k = 0; k < VB_PARAM_COUNT && len < 200; ++k)
-            if (mask & (1 << k))
-                len += snprintf(near + len, sizeof near - (size_t)len, "%s%s = %.6g", len ? ", " : "",
-                                vb_choice_name(VB_CHOICE_PARAM, k), fr.value[k]);
-        snprintf(msg, sizeof msg, "no value of the fitted inputs reproduces the measurements: they ask for a restitution "
-                 "beyond (0, 1] (nearest: %s, where z_m* = %.6g, T_m* = %.6g)", near, fr.zm, fr.Tm);
+    if (st == VB_ERR_TARGET_OUT_OF_REACH || (st != VB_OK && fr.solve.status == VB_OK && st != VB_ERR_INVALID_ARGUMENT)) {
+        char msg[1024]; /* the CLI's messages (cli/fitnote.c) */
+        if (st == VB_ERR_TARGET_OUT_OF_REACH) fit_out_of_reach_message(&fr, profile, msg, sizeof msg);
+        else fit_failure_message(st, &fr, msg, sizeof msg);
         raise_error(vb_status_name(st), msg, NULL);
         goto done;
     }
@@ -1393,7 +1393,7 @@ static PyObject *py_fit(PyObject *self, PyObject *pos, PyObject *kwargs)
             goto done;
     }
     if (put(d, "correlation", PyFloat_FromDouble(fr.correlation)) || put(d, "condition", PyFloat_FromDouble(fr.condition)) ||
-        put(d, "chi2", PyFloat_FromDouble(fr.chi2)) || put(d, "measurements", PyLong_FromLong(nmeas)) ||
+        put(d, "chi2", PyFloat_FromDouble(fr.chi2)) || put(d, "measurements", PyLong_FromLong(fr.measurements)) ||
         put(d, "dof", PyLong_FromLong(fr.dof)) || put(d, "iterations", PyLong_FromLong(fr.iterations)))
         goto done;
     if ((fr.warnings & VB_FIT_WARN_COLLISIONLESS) && put(d, "collisionless_measurements", PyLong_FromLong(fr.collisionless)))
@@ -1403,7 +1403,11 @@ static PyObject *py_fit(PyObject *self, PyObject *pos, PyObject *kwargs)
         fit_warning_message(&fr, profile ? "the profile" : "z_m* and T_m*", msg, sizeof msg);
         if (put(d, "fit_warning_message", PyUnicode_FromString(msg))) goto done;
     }
-    if (put_solution(d, &fitted, &fr.solve, t_us, 0, b.implausible) != 0) goto done;
+    {
+        vb_params solved = fitted; /* the fit's solves ran at rtol min(rtol, 1e-10): the solution's rtol */
+        solved.rtol = fmin(fitted.rtol > 0.0 ? fitted.rtol : 1e-8, 1e-10);
+        if (put_solution(d, &solved, &fr.solve, t_us, 0, b.implausible) != 0) goto done;
+    }
     if (put(d, "V", PyFloat_FromDouble(fitted.V)) || put(d, "R", PyFloat_FromDouble(fitted.R))) goto done;
     if (put_physical(d, &b.ph, &fitted, &fr.solve) != 0) goto done;
     out = make_result(d);
@@ -1910,10 +1914,13 @@ PyDoc_STRVAR(sweep_doc,
              "error), and zm, Tm, eta0, T0, err_zm, err_Tm, eta_max as rows (NaN where a point failed; one 2-D numpy\n"
              "array each when numpy imports), status as rows of names.");
 PyDoc_STRVAR(fit_doc,
-             "fit(fit='ew', zm=..., zm_err=... [, Tm=..., Tm_err=...] | zm_m=..., zm_m_err=..., **bed) -> Result\n\n"
-             "The inputs named by fit (a comma list of V, N, R, e, ew, eb) that bring the model's z_m*, T_m* to the\n"
-             "measured ones (vb_fit): value, sigma, correlation, condition, chi2, iterations, fit_warnings, and the\n"
-             "solve at the fit (solve()'s keys).");
+             "fit(fit='ew', zm=..., zm_err=... [, Tm=..., Tm_err=...] | zm_m=..., zm_m_err=..., **bed) -> Result\n"
+             "fit(fit='e,ew', z=[...], eta=[...], eta_err=E, T=[...], T_err=E, **bed) -> Result\n\n"
+             "The inputs named by fit (a comma list of V, N, R, e, ew, eb) that bring the model's z_m*, T_m* (vb_fit)\n"
+             "or its profile (vb_fit_profile: eta and/or T* at the heights z*, from a resting grain's centre; each\n"
+             "error one number for every point or one per point; up to three inputs) to the measured ones: value,\n"
+             "sigma (value_physical, sigma_physical: amp_m, R_m with SI inputs), correlation, condition, chi2,\n"
+             "measurements, dof, iterations, fit_warnings, and the solve at the fit (solve()'s keys).");
 
 PyDoc_STRVAR(init_doc,
              "init(d=..., rho=..., M=N, seed=1, out=None, lammps_in=None, force=False, settle=, sample=, dump_every=,\n"

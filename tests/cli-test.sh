@@ -530,6 +530,13 @@ check "fit --profile-data in SI (height_m, T_m2_s2): the fitted V* as an amplitu
    awk -F"\"amp_m\":" "{split(\$2, a, \"}\"); exit !((a[1] / 0.00102 - 1)^2 < 1e-12)}" "$work/out" &&
    grep -q "collisionless_data" "$work/out" && runv 2 fit --fit V --profile-data "$work/si.csv" --eta-err 0.002 &&
    grep -q "is in SI: give --d" "$work/err"'
+check "fit --profile-data reads what users write: a byte-order mark, CRLF, an empty error falling back to --eta-err, 70000 rows" \
+  'printf "\357\273\277z,eta,eta_err\r\n0,0.0902,\r\n0.5,0.0885,0.002\r\n1,0.0866,0.002\r\n" >"$work/bom.csv" &&
+   runv 0 fit --fit ew --profile-data "$work/bom.csv" --eta-err 0.002 && grep -q "\"measurements\":3," "$work/out" &&
+   awk "BEGIN {print \"z,eta\"; for (i = 0; i < 70000; ++i) printf \"%.6f,0.05\\n\", i * 1e-4}" >"$work/many.csv" &&
+   runv 0 fit --fit V --profile-data "$work/many.csv" --eta-err 0.05 && grep -q "\"measurements\":70000," "$work/out" &&
+   printf "z,eta,T,T_m2_s2_err\n0,0.09,4.5,0.01\n" >"$work/sierr.csv" &&
+   runv 2 fit --fit ew --profile-data "$work/sierr.csv" --eta-err 0.002 && grep -q "T_m2_s2_err is in SI" "$work/err"'
 check "fit --profile-data refusals: no error for the values, a row outside a lid, a bad number, both kinds of measurement" \
   'printf "z,eta\n0,0.1\n1,x\n" >"$work/bad.csv" && printf "z,eta\n0,0.1\n30,0.01\n" >"$work/high.csv" &&
    runv 2 fit --fit ew --profile-data "$work/high.csv" && grep -q "no value with an error" "$work/err" &&

@@ -214,9 +214,11 @@ static void test_radial_knudsen_warning(void **state)
     assert_true(sqrt(PI) / (24.0 * r.eta_max * p.R) < 0.1 && !(r.warnings & VB_WARN_KNUDSEN));
 }
 
-/* An elastic lid (e_lid = 1) gives 0.4.0's numbers bit for bit: these are 0.4.0's results for four lidded beds
-   (Brey, Jenkins, Fourier; lids at 15-60), printed with %a from 0.4.0 built with this file's flags (-O1
-   -ffp-contract=off, glibc's libm). Exact equality: the lid's dissipation must add nothing at e_lid = 1. */
+/* An elastic lid (e_lid = 1) adds nothing: its loss is exactly 0 for every state, and the solves give 0.4.0's
+   numbers (from before the lid could dissipate) for four lidded beds (Brey, Jenkins, Fourier; lids at 15-60),
+   printed with %a from 0.4.0 built with this file's flags (-O1 -ffp-contract=off, glibc's libm). Bit for bit
+   up to 0.8.0; since 0.9.0's Newton aims its shots at the answer sooner, two of the beds end on another shot
+   of the same root: within the solve's own error estimate (err_zm, err_Tm; measured 0.03-0.35 of it). */
 static void test_elastic_lid_is_0_4_0(void **state)
 {
     static const struct {
@@ -241,7 +243,12 @@ static void test_elastic_lid_is_0_4_0(void **state)
         p.flux = (vb_flux_law)beds[i].flux;
         p.e_lid = 1.0;
         assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
-        assert_true(r.eta0 == beds[i].eta0 && r.T0 == beds[i].T0 && r.zm == beds[i].zm && r.Tm == beds[i].Tm);
+        VB_ASSERT_CLOSE(r.zm, beds[i].zm, 0, r.err_zm, "0.4.0's z_m* within the solve's error");
+        VB_ASSERT_CLOSE(r.Tm, beds[i].Tm, 0, r.err_Tm, "0.4.0's T_m* within the solve's error");
+    }
+    for (i = 0; i < 20; ++i) { /* eta 0 .. 0.2375 (chi has its pole at 1/4), T* 1e-3 .. 1e3 */
+        int j;
+        for (j = 0; j <= 12; ++j) assert_true(vb_lid_loss(0.0125 * i, pow(10.0, -3.0 + 0.5 * j), 1.0) == 0.0);
     }
 }
 

@@ -156,6 +156,12 @@ static void test_fit(void **state)
     /* a height no e_w reaches: out of reach, at the bound */
     assert_int_equal(vb_fit(&p, 1 << VB_PARAM_EW, 9.0, 0.05, 0.0, 0.0, &f, &fr), VB_ERR_TARGET_OUT_OF_REACH);
     VB_ASSERT_CLOSE(fr.value[VB_PARAM_EW], 1.0, 0, 0, "stopped at e_w = 1");
+    /* with a second measurement (a least-squares fit, not an exact one) the same height is an answer at the
+       bound, flagged: at_bound, and poor_fit (chi^2 far beyond its one degree of freedom) */
+    assert_int_equal(vb_fit(&p, 1 << VB_PARAM_EW, 9.0, 0.05, Tm, 0.05, &f, &fr), VB_OK);
+    VB_ASSERT_CLOSE(fr.value[VB_PARAM_EW], 1.0, 0, 0, "held at e_w = 1");
+    assert_int_equal(fr.warnings & (VB_FIT_WARN_AT_BOUND | VB_FIT_WARN_POOR_FIT), VB_FIT_WARN_AT_BOUND | VB_FIT_WARN_POOR_FIT);
+    assert_int_equal(fr.measurements, 2);
     /* more inputs than measurements, none at all, or no measurement: refused */
     assert_int_equal(vb_fit(&p, (1 << VB_PARAM_E) | (1 << VB_PARAM_EW), zm, 0.05, 0.0, 0.0, &f, &fr), VB_ERR_INVALID_ARGUMENT);
     assert_int_equal(vb_fit(&p, 0, zm, 0.05, 0.0, 0.0, &f, &fr), VB_ERR_INVALID_ARGUMENT);
@@ -298,6 +304,25 @@ static void test_fit_profile(void **state)
     }
     assert_int_equal(vb_fit_profile(&p, 1 << VB_PARAM_EW, &s.d, g_fit_nodes, 4 * 2000, &f, &fr), VB_OK);
     assert_true(fr.warnings & VB_FIT_WARN_POOR_FIT);
+    /* a noisy eta below 0 is a measurement (60 of them), and a height where the model holds no grains moves
+       nothing: no direction to fit, refused as no_convergence */
+    {
+        double keep = s.eta[29];
+        s.eta[29] = -0.001;
+        assert_int_equal(vb_fit_profile(&p, 1 << VB_PARAM_EW, &s.d, g_fit_nodes, 4 * 2000, &f, &fr), VB_OK);
+        assert_int_equal(fr.measurements, 60);
+        s.eta[29] = keep;
+    }
+    {
+        vb_profile_data far = s.d;
+        double z = 1e300, eta = 0.0, err = 0.01;
+        far.n = 1;
+        far.z = &z;
+        far.eta = &eta;
+        far.err_eta = &err;
+        far.T = NULL;
+        assert_int_equal(vb_fit_profile(&p, 1 << VB_PARAM_EW, &far, g_fit_nodes, 4 * 2000, &f, &fr), VB_ERR_NO_CONVERGENCE);
+    }
     /* refused: a height below the resting grain's centre or above a lid, no measurement, four inputs, too few
        nodes for the profiles */
     s.z[3] = -1.0;

@@ -348,6 +348,61 @@ static void test_warm_path_along_the_tangent(void **state)
     }
 }
 
+/* Along a controller's path of 1 % steps in V* the result carries the quadratic through its last three
+   solutions (tangent_V at V*, curvature_V, V_before the previous V*), the next start's second-order
+   predictor. Against central differences (h = 0.01 in ln V*) of cold solves at rtol 1e-12: the slope to 2e-4
+   (the quadratic's and the reference's own errors are both about x''' h^2 / 6 ~ 1e-4; measured at most 8e-5)
+   and ten times closer than the bare secant of the last step (whose error is the curvature times half the
+   step, 2e-3 to 5e-3 here); the curvature (half the second derivative) to 1.5e-2 (the divided difference is
+   centred a step back: x''' h ~ 1e-2; measured at most 7e-3). */
+static void log_base_state(double V, double *l_eta0, double *l_T0)
+{
+    vb_params p = vb_paper_params();
+    vb_result r;
+    p.V = V;
+    p.z_top = VB_ZTOP_OPEN;
+    p.rtol = 1e-12;
+    assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+    *l_eta0 = log(r.eta0);
+    *l_T0 = log(r.T0);
+}
+
+static void test_warm_path_curvature(void **state)
+{
+    int i, k, j;
+    (void)state;
+    for (i = 0; i < 3; ++i) {
+        vb_params p = vb_paper_params();
+        vb_result r;
+        const double h = 0.01;
+        double x0[2], xp[2], xm[2], prev_V = 0.0, secant[2] = {0.0, 0.0};
+        p.V = TABLE1_V[i];
+        p.z_top = VB_ZTOP_OPEN;
+        assert_int_equal(vb_solve(&p, &r, NULL), VB_OK);
+        for (k = 0; k < 4; ++k) {
+            vb_params q = p;
+            vb_result before = r;
+            q.V = p.V * exp(h);
+            vb_params_warm_start(&q, &r);
+            assert_int_equal(vb_solve(&q, &r, NULL), VB_OK);
+            secant[0] = log(r.eta0 / before.eta0) / h;
+            secant[1] = log(r.T0 / before.T0) / h;
+            prev_V = p.V;
+            p = q;
+        }
+        VB_ASSERT_CLOSE(r.V_before, prev_V, 1e-15, 0, "the node before this one");
+        log_base_state(p.V, &x0[0], &x0[1]);
+        log_base_state(p.V * exp(h), &xp[0], &xp[1]);
+        log_base_state(p.V * exp(-h), &xm[0], &xm[1]);
+        for (j = 0; j < 2; ++j) {
+            double t = (xp[j] - xm[j]) / (2.0 * h), c = (xp[j] - 2.0 * x0[j] + xm[j]) / (2.0 * h * h);
+            VB_ASSERT_CLOSE(r.tangent_V[j], t, 0, 2e-4, "the slope of the quadratic at V*");
+            assert_true(fabs(r.tangent_V[j] - t) < 0.1 * fabs(secant[j] - t));
+            VB_ASSERT_CLOSE(r.curvature_V[j], c, 0, 1.5e-2, "its second divided difference");
+        }
+    }
+}
+
 /* Warm starts land on the same bed as a cold solve (to the tolerance) for less work; a bad guess falls back
    to the cold path and still finds the right bed. */
 static void test_warm_start(void **state)
@@ -507,6 +562,7 @@ int main(void)
         cmocka_unit_test(test_choice_lists),
         cmocka_unit_test(test_warm_start),
         cmocka_unit_test(test_warm_path_along_the_tangent),
+        cmocka_unit_test(test_warm_path_curvature),
         cmocka_unit_test(test_verify_first),
         cmocka_unit_test(test_cold_start_from_atmosphere),
         cmocka_unit_test(test_error_estimate),
