@@ -140,8 +140,8 @@
    0.9.0 (2026-12-24)  a fit to a measured profile (vb_fit_profile, vb_profile_data: eta and T* at their
                        heights, up to three inputs) with the bulk fit's Levenberg-Marquardt; fit warnings poor_fit,
                        collisionless_data and at_bound (VB_FIT_WARN_*), vb_fit_result.measurements; warm starts to
-                       second order along a controller's path (vb_result.curvature_V, V_before;
-                       vb_params.guess_curvature, guess_V_before); Newton aims its shot at the answer from a
+                       third order along a controller's path (vb_result.curvature_V, cubic_V, V_before;
+                       vb_params.guess_curvature, guess_cubic, guess_V_before); Newton aims its shot at the answer from a
                        predicted residual of 2 rtol
    0.8.0 (2026-12-24)  capacities that are the bed's: a fold that tops a side branch, or that a refinement only
                        bounded, is not named; a refusal whose open tail has no limit says top_unconverged; hot open
@@ -731,9 +731,9 @@ typedef struct vb_params {
     double guess_V;              /* optional: the V* that solution was for (vb_result.V), 0 = unknown, and the */
     double guess_tangent[2];     /* solutions' tangent d ln eta0 / d ln V*, d ln T0 / d ln V* there (vb_result
                                     .tangent_V; 0, 0 = unknown): the start moves along it to this V* */
-    double guess_curvature[2];   /* optional: that solution's curvature_V (0, 0 = unknown): the start moves along
-                                    the quadratic through it and the solutions before it */
-    double guess_V_before;       /* optional: that solution's V_before (0 = none) */
+    double guess_curvature[2];   /* optional: that solution's curvature_V and cubic_V (0, 0 = unknown) and */
+    double guess_cubic[2];       /* V_before (0 = none): the start moves along the polynomial through it and the */
+    double guess_V_before[2];    /* solutions before it */
     double guess_zm;             /* optional: that solution's z_m*, where the shots note the state the regime
                                     diagnostics need (0: the solve finds it, a shot more when only one is made) */
     vb_top top;                  /* upper boundary: hydrodynamic (default) or a Knudsen cap (section 5) */
@@ -953,12 +953,12 @@ typedef struct vb_result {
     double V;                 /* the V* solved for */
     double tangent_V[2];      /* d ln eta0 / d ln V*, d ln T0 / d ln V* along the solutions (0, 0: unknown): the
                                  sensitivities' when V* is among them, else from a warm start at a nearby V*: the
-                                 slope at V* of the quadratic through this solution and the two before it along a
-                                 controller's path, or the secant from the one before (vb_params_warm_start copies
-                                 it: a controller's next start) */
-    double curvature_V[2];    /* that quadratic's second divided difference in ln V* (about half of d^2 ln x /
-                                 d ln V*^2, x = eta0, T0*), 0, 0 if unknown: the next start's second-order term */
-    double V_before;          /* the V* of the solution before this one on that path (0: none) */
+                                 slope at V* of the polynomial in ln V* through this solution and up to three
+                                 before it on a controller's path, or the secant from the one before
+                                 (vb_params_warm_start copies it: a controller's next start) */
+    double curvature_V[2];    /* that polynomial's second and third divided differences in ln V* (Newton's form on */
+    double cubic_V[2];        /* the nodes V*, V_before[0], V_before[1]; x = eta0, T0*; the second about half of */
+    double V_before[2];       /* d^2 ln x / d ln V*^2), 0 if unknown; V_before: the path's two previous V* (0: none) */
     double eta_max;           /* the densest layer's packing fraction (> eta0: a density inversion) */
     /* if second_solution: the other solution (to the tolerance, else to ~1e-6), e.g. for a warm start;
        second_eta_max near 1/4 marks the denser one. All 0 otherwise. */
@@ -3804,7 +3804,8 @@ VB_API void vb_params_warm_start(vb_params *p, const vb_result *prev)
     p->guess_V = prev->V;
     memcpy(p->guess_tangent, prev->tangent_V, sizeof p->guess_tangent);
     memcpy(p->guess_curvature, prev->curvature_V, sizeof p->guess_curvature);
-    p->guess_V_before = prev->V_before;
+    memcpy(p->guess_cubic, prev->cubic_V, sizeof p->guess_cubic);
+    memcpy(p->guess_V_before, prev->V_before, sizeof p->guess_V_before);
     p->guess_zm = prev->zm;
 }
 
@@ -6508,21 +6509,47 @@ static int vb__slope_pair(const double v[2])
            (v[0] != 0.0 || v[1] != 0.0);
 }
 
-/* The warm start's base state: the guess, moved along its tangent to this V*, and with its curvature along the
-   quadratic through the last three solutions (ln x + t dl + c dl^2). First order leaves the curvature times
-   the change squared (1e-8 for a change of 1e-4 on the paper's beds), second order the third derivative times
-   its cube. */
+/* ln of a path node's V*, or 0 when it is unknown */
+static int vb__path_node(double V, double *l)
+{
+    *l = V > 0.0 && vb__finite(V) ? log(V) : 0.0;
+    return V > 0.0 && vb__finite(V);
+}
+
+/* The path polynomial's terms beyond the tangent at a step h in ln V* from its first node l (Newton's form on
+   the nodes l, l1, l2: c2 h^2 + c3 h^2 (h + (l - l1) + (l - l2))), where they may be used: known, and h
+   within three times the nodes' spread (beyond, a polynomial extrapolates too far to be trusted). */
+static void vb__path_terms(const double c2[2], const double c3[2], const double Vb[2], double l, double h, double out[2])
+{
+    double l1, l2, spread = 0.0;
+    int have1 = vb__path_node(Vb[0], &l1), have2 = vb__path_node(Vb[1], &l2), k;
+    out[0] = out[1] = 0.0;
+    if (!have1 || !vb__slope_pair(c2)) return;
+    spread = fabs(l - l1);
+    if (have2) spread = vb__max(spread, fabs(l - l2));
+    if (!(fabs(h) <= 3.0 * spread)) return;
+    for (k = 0; k < 2; ++k) {
+        out[k] = c2[k] * h * h;
+        if (have2 && vb__slope_pair(c3)) out[k] += c3[k] * h * h * (h + (l - l1) + (l - l2));
+    }
+}
+
+/* The warm start's base state: the guess, moved to this V* along the polynomial in ln V* through the last
+   solutions of the path (ln x + t h and its terms beyond). First order misses by the curvature times the
+   change squared (1e-8 for a change of 1e-4 on the paper's beds), the cubic by the fourth derivative times
+   the fourth power (1e-8 at 1 %). */
 static int vb__warm_predict(const vb_params *p, double *eta0, double *T0)
 {
     double dl = p->guess_V > 0.0 && vb__finite(p->guess_V) ? log(p->V / p->guess_V) : 0.0;
     *eta0 = p->guess_eta0;
     *T0 = p->guess_T0;
     if (dl != 0.0 && fabs(dl) <= VB__TANGENT_SPAN && vb__slope_pair(p->guess_tangent)) {
-        int curved = vb__slope_pair(p->guess_curvature);
-        double e = *eta0 * exp(dl * (p->guess_tangent[0] + (curved ? p->guess_curvature[0] * dl : 0.0)));
+        double more[2], e;
+        vb__path_terms(p->guess_curvature, p->guess_cubic, p->guess_V_before, log(p->guess_V), dl, more);
+        e = *eta0 * exp(p->guess_tangent[0] * dl + more[0]);
         if (!(e < VB__ETA_MAX)) return 0;
         *eta0 = e;
-        *T0 *= exp(dl * (p->guess_tangent[1] + (curved ? p->guess_curvature[1] * dl : 0.0)));
+        *T0 *= exp(p->guess_tangent[1] * dl + more[1]);
         return 1;
     }
     return 0;
@@ -7604,18 +7631,20 @@ static void vb__fold_top(vb__drive *D, vb_result *r)
         r->warnings |= VB_WARN_TOP_UNCONVERGED;
 }
 
-/* The solutions' tangent in V* at r (vb_result.tangent_V, curvature_V, V_before), from the polynomial in ln V*
-   through this solution and those before it on a controller's path, in Newton's divided differences: with
-   s the secant from the warm start's guess (at l0 = ln guess_V) to this solution (at l), and s0 the guess's own
-   secant over [a0, l0] (a0 = ln guess_V_before; recovered from its tangent t0 and curvature c0 as
-   s0 = t0 - c0 (l0 - a0)), the quadratic through the three has c = (s - s0)/(l - a0) and slope s + c (l - l0)
-   at l. With V* among the sensitivities the slope there is exact, and c = (t - s)/(l - l0) joins it to the
-   guess. Without a guess's tangent: the secant alone (good to its change times the curvature); a change
-   below VB__SECANT_MIN (the shots' noise): the guess's own. */
+/* The solutions' tangent in V* at r (vb_result.tangent_V, curvature_V, cubic_V, V_before): the polynomial in
+   ln V* through this solution (at l) and the path's nodes before it, in Newton's divided differences. The
+   guess carries its own: nodes l0 = ln guess_V, l1, l2 (guess_V_before), slope t0 and differences c2, c3,
+   from which its first divided difference s0 = f[l0, l1] = t0 - c2 (l0 - l1) - c3 (l0 - l1)(l0 - l2). With s =
+   f[l, l0] the secant from the guess to this solution (both ends moved by their remaining Newton steps, so
+   that the solutions' residuals do not enter it): f[l, l0, l1] = (s - s0)/(l - l1), f[l, l0, l1, l2] =
+   (f[l, l0, l1] - c2)/(l - l2), and the slope at l = s + f[l, l0, l1] (l - l0) + f[l, l0, l1, l2] (l - l0)
+   (l - l1); the nodes move on to l0, l1. With V* among the sensitivities the slope at l is exact (a double
+   node: f[l, l] = t, f[l, l, l0] = (t - s)/(l - l0)). Without a guess's tangent: the secant alone (good to its
+   change times the curvature); a change below VB__SECANT_MIN (the shots' noise): the guess's own. */
 static void vb__tangent(const vb__drive *D, vb_result *r)
 {
     const vb_params *p = &D->m.p;
-    double t[2] = {0.0, 0.0}, c[2] = {0.0, 0.0}, before = 0.0, dl = 0.0, s[2];
+    double t[2] = {0.0, 0.0}, c2[2] = {0.0, 0.0}, c3[2] = {0.0, 0.0}, Vb[2] = {0.0, 0.0}, dl = 0.0, s[2], l = log(p->V);
     int k, warm = p->guess_eta0 > 0.0 && p->guess_T0 > 0.0 && p->guess_V > 0.0 && vb__finite(p->guess_V);
     if (warm) {
         double d[2]; /* both ends with their remaining Newton steps, as vb_params_warm_start moved the guess */
@@ -7627,35 +7656,51 @@ static void vb__tangent(const vb__drive *D, vb_result *r)
     if (r->sens_mask & (1 << VB_PARAM_V)) {
         t[0] = r->sens_eta0[VB_PARAM_V] * p->V / r->eta0;
         t[1] = r->sens_T0[VB_PARAM_V] * p->V / r->T0;
-        before = p->V; /* a slope at V* itself */
-        if (warm && fabs(dl) >= VB__SECANT_MIN && fabs(dl) <= VB__TANGENT_SPAN)
-            for (k = 0; k < 2; ++k) c[k] = (t[k] - s[k]) / dl;
+        Vb[0] = p->V; /* a double node at V*: the slope there is exact */
+        if (warm && fabs(dl) >= VB__SECANT_MIN && fabs(dl) <= VB__TANGENT_SPAN) {
+            for (k = 0; k < 2; ++k) c2[k] = (t[k] - s[k]) / dl;
+            Vb[1] = p->guess_V;
+        }
     } else if (warm && fabs(dl) >= VB__SECANT_MIN && fabs(dl) <= VB__TANGENT_SPAN) {
-        double l0 = log(p->guess_V);
-        before = p->guess_V;
+        double l0 = log(p->guess_V), l1 = 0.0, l2 = 0.0;
+        int have1 = vb__slope_pair(p->guess_tangent) && vb__path_node(p->guess_V_before[0], &l1);
+        int have2 = have1 && vb__slope_pair(p->guess_curvature) && vb__path_node(p->guess_V_before[1], &l2);
+        int cubic0 = have2 && vb__slope_pair(p->guess_cubic);
+        Vb[0] = p->guess_V;
         for (k = 0; k < 2; ++k) t[k] = s[k];
-        if (vb__slope_pair(p->guess_tangent) && p->guess_V_before > 0.0 && vb__finite(p->guess_V_before)) {
-            double a0 = log(p->guess_V_before), span = log(p->V) - a0;
-            int curved = vb__slope_pair(p->guess_curvature);
-            if (fabs(span) >= VB__SECANT_MIN && fabs(span) <= 2.0 * VB__TANGENT_SPAN)
-                for (k = 0; k < 2; ++k) {
-                    double s0 = p->guess_tangent[k] - (curved ? p->guess_curvature[k] * (l0 - a0) : 0.0);
-                    c[k] = (s[k] - s0) / span;
-                    t[k] = s[k] + c[k] * dl;
-                }
+        if (have1 && fabs(l - l1) >= VB__SECANT_MIN && fabs(l - l1) <= 2.0 * VB__TANGENT_SPAN) {
+            Vb[1] = p->guess_V_before[0];
+            for (k = 0; k < 2; ++k) {
+                double s0 = p->guess_tangent[k] - (have2 ? p->guess_curvature[k] * (l0 - l1) : 0.0) -
+                            (cubic0 ? p->guess_cubic[k] * (l0 - l1) * (l0 - l2) : 0.0);
+                c2[k] = (s[k] - s0) / (l - l1);
+                if (have2 && fabs(l - l2) >= VB__SECANT_MIN && fabs(l - l2) <= 3.0 * VB__TANGENT_SPAN)
+                    c3[k] = (c2[k] - p->guess_curvature[k]) / (l - l2);
+                t[k] = s[k] + c2[k] * dl + c3[k] * dl * (l - l1);
+            }
         }
     } else if (warm && fabs(dl) < VB__SECANT_MIN) {
         memcpy(t, p->guess_tangent, sizeof t);
-        memcpy(c, p->guess_curvature, sizeof c);
-        before = p->guess_V_before;
+        memcpy(c2, p->guess_curvature, sizeof c2);
+        memcpy(c3, p->guess_cubic, sizeof c3);
+        memcpy(Vb, p->guess_V_before, sizeof Vb);
     }
-    if (!(vb__finite(t[0]) && vb__finite(t[1]) && fabs(t[0]) <= VB__TANGENT_MAX && fabs(t[1]) <= VB__TANGENT_MAX))
-        t[0] = t[1] = c[0] = c[1] = before = 0.0;
-    if (!(vb__finite(c[0]) && vb__finite(c[1]) && fabs(c[0]) <= VB__TANGENT_MAX && fabs(c[1]) <= VB__TANGENT_MAX))
-        c[0] = c[1] = 0.0;
+    if (!(vb__finite(t[0]) && vb__finite(t[1]) && fabs(t[0]) <= VB__TANGENT_MAX && fabs(t[1]) <= VB__TANGENT_MAX)) {
+        memset(t, 0, sizeof t);
+        memset(c2, 0, sizeof c2);
+        memset(Vb, 0, sizeof Vb);
+    }
+    if (!(vb__finite(c2[0]) && vb__finite(c2[1]) && fabs(c2[0]) <= VB__TANGENT_MAX && fabs(c2[1]) <= VB__TANGENT_MAX)) {
+        memset(c2, 0, sizeof c2);
+        Vb[1] = 0.0;
+    }
+    if (!(c2[0] != 0.0 || c2[1] != 0.0) ||
+        !(vb__finite(c3[0]) && vb__finite(c3[1]) && fabs(c3[0]) <= VB__TANGENT_MAX && fabs(c3[1]) <= VB__TANGENT_MAX))
+        memset(c3, 0, sizeof c3);
     memcpy(r->tangent_V, t, sizeof t);
-    memcpy(r->curvature_V, c, sizeof c);
-    r->V_before = t[0] != 0.0 || t[1] != 0.0 ? before : 0.0;
+    memcpy(r->curvature_V, c2, sizeof c2);
+    memcpy(r->cubic_V, c3, sizeof c3);
+    memcpy(r->V_before, Vb, sizeof Vb);
 }
 
 static int vb__finish(vb__drive *D, int st, vb_result *r)

@@ -111,11 +111,18 @@ void j_solution(const vb_params *p, const vb_result *r, double t_us, int profile
     j_num(NULL, r->tangent_V[0], "%.15g");
     j_num(NULL, r->tangent_V[1], "%.15g");
     j_close(']');
-    j_open("curvature_V", '['); /* its second-order term along a controller's path (0, 0: unknown) */
+    j_open("curvature_V", '['); /* the path polynomial's higher divided differences (0, 0: unknown) */
     j_num(NULL, r->curvature_V[0], "%.15g");
     j_num(NULL, r->curvature_V[1], "%.15g");
     j_close(']');
-    j_num("V_before", r->V_before, "%.15g");
+    j_open("cubic_V", '[');
+    j_num(NULL, r->cubic_V[0], "%.15g");
+    j_num(NULL, r->cubic_V[1], "%.15g");
+    j_close(']');
+    j_open("V_before", '['); /* its nodes before V* (0: none) */
+    j_num(NULL, r->V_before[0], "%.15g");
+    j_num(NULL, r->V_before[1], "%.15g");
+    j_close(']');
     if (r->has_zc) j_num("zc", r->zc, "%.15g");
     else j_null("zc");
     j_num("eta_max", r->eta_max, "%.15g");

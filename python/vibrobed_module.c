@@ -727,7 +727,8 @@ static int put_solution(PyObject *d, const vb_params *p, const vb_result *r, dou
     PUT(d, "jac", Py_BuildValue("[dddd]", r->jac[0][0], r->jac[0][1], r->jac[1][0], r->jac[1][1]));
     PUT(d, "tangent_V", Py_BuildValue("[dd]", r->tangent_V[0], r->tangent_V[1]));
     PUT(d, "curvature_V", Py_BuildValue("[dd]", r->curvature_V[0], r->curvature_V[1]));
-    NUM(d, "V_before", r->V_before);
+    PUT(d, "cubic_V", Py_BuildValue("[dd]", r->cubic_V[0], r->cubic_V[1]));
+    PUT(d, "V_before", Py_BuildValue("[dd]", r->V_before[0], r->V_before[1]));
     if (r->has_zc) NUM(d, "zc", r->zc);
     else NONE(d, "zc");
     NUM(d, "eta_max", r->eta_max);

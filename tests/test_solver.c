@@ -348,10 +348,10 @@ static void test_warm_path_along_the_tangent(void **state)
     }
 }
 
-/* Along a controller's path of 1 % steps in V* the result carries the quadratic through its last three
-   solutions (tangent_V at V*, curvature_V, V_before the previous V*), the next start's second-order
+/* Along a controller's path of 1 % steps in V* the result carries the cubic through its last four
+   solutions (tangent_V at V*, curvature_V and cubic_V, V_before the two previous V*), the next start's
    predictor. Against central differences (h = 0.01 in ln V*) of cold solves at rtol 1e-12: the slope to 2e-4
-   (the quadratic's and the reference's own errors are both about x''' h^2 / 6 ~ 1e-4; measured at most 8e-5)
+   (the reference's own error, and the cubic's smaller one, are about x''' h^2 / 6 ~ 1e-4; measured at most 8e-5)
    and ten times closer than the bare secant of the last step (whose error is the curvature times half the
    step, 2e-3 to 5e-3 here); the curvature (half the second derivative) to 1.5e-2 (the divided difference is
    centred a step back: x''' h ~ 1e-2; measured at most 7e-3). */
@@ -390,13 +390,14 @@ static void test_warm_path_curvature(void **state)
             prev_V = p.V;
             p = q;
         }
-        VB_ASSERT_CLOSE(r.V_before, prev_V, 1e-15, 0, "the node before this one");
+        VB_ASSERT_CLOSE(r.V_before[0], prev_V, 1e-15, 0, "the node before this one");
+        VB_ASSERT_CLOSE(r.V_before[1], prev_V / exp(h), 1e-14, 0, "and the one before it");
         log_base_state(p.V, &x0[0], &x0[1]);
         log_base_state(p.V * exp(h), &xp[0], &xp[1]);
         log_base_state(p.V * exp(-h), &xm[0], &xm[1]);
         for (j = 0; j < 2; ++j) {
             double t = (xp[j] - xm[j]) / (2.0 * h), c = (xp[j] - 2.0 * x0[j] + xm[j]) / (2.0 * h * h);
-            VB_ASSERT_CLOSE(r.tangent_V[j], t, 0, 2e-4, "the slope of the quadratic at V*");
+            VB_ASSERT_CLOSE(r.tangent_V[j], t, 0, 2e-4, "the slope of the path's cubic at V*");
             assert_true(fabs(r.tangent_V[j] - t) < 0.1 * fabs(secant[j] - t));
             VB_ASSERT_CLOSE(r.curvature_V[j], c, 0, 1.5e-2, "its second divided difference");
         }
