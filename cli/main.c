@@ -80,17 +80,22 @@ const cli_command COMMANDS[] = {
      "with --freq) and the whole reachable range (zm_min, zm_max or Tm_min, Tm_max, at V_min, V_max; amp_min, "
      "amp_max with --freq; zm_min_m, zm_max_m with --d): the least at the fluidization edge, the most at V* 1e3 "
      "or at the hottest bed the model solves."},
-    {"fit", cmd_fit, "--fit LIST (--zm Z --zm-err E | --Tm T --Tm-err E | both) [options]",
-     "the inputs (e_w, e, V*, ...) that reproduce measured z_m* and T_m*, with their uncertainty",
-     "Fit one or two of the bed's inputs (--fit, e.g. ew, or e,ew, or V) to a measured z_m* and/or T_m* (each "
-     "with its standard error; with --d the height may be given in metres, --zm-m), the other inputs fixed, "
-     "by least squares on the model's sensitivities (Levenberg-Marquardt, a solve with sensitivities per step), "
-     "and print one JSON line: status, fit (the names), value and sigma per fitted input (one standard "
-     "deviation from the measurements' errors), correlation, condition (of the error-weighted sensitivities, "
-     "each input in its own scale), chi2, iterations, fit_warnings (ill_conditioned above 100: the inputs move "
-     "z_m* and T_m* almost alike, so the fit is not sharp; fit_warning_message then names the condition "
-     "number), then solve's keys at the fit. Measurements no input value can reach (a restitution above 1) exit 1 with "
-     "target_out_of_reach and the nearest bed's values."},
+    {"fit", cmd_fit, "--fit LIST (--zm Z --zm-err E | --Tm T --Tm-err E | both | --profile-data FILE) [options]",
+     "the inputs (e_w, e, V*, ...) that reproduce measured z_m*, T_m* or a profile, with their uncertainty",
+     "Fit the bed's inputs (--fit, e.g. ew, or e,ew, or V) to a measured z_m* and/or T_m* (each with its "
+     "standard error; with --d the height may be given in metres, --zm-m; one or two inputs), or to a measured "
+     "profile (--profile-data: eta and/or T* at heights z*, each value with its error; up to three inputs), the "
+     "other inputs fixed, by least squares on the model's sensitivities (Levenberg-Marquardt; a profile's "
+     "slopes by differences of warm-started solves), and print one JSON line: status, fit (the names), value "
+     "and sigma per fitted input (one standard deviation from the measurements' errors; with SI inputs "
+     "value_physical and sigma_physical: amp_m for V*, R_m for R*), correlation, condition (of the "
+     "error-weighted sensitivities, each input in its own scale), chi2, measurements, dof, iterations, "
+     "fit_warnings (ill_conditioned: condition above 100, the inputs move the measurements almost alike, so "
+     "the fit is not sharp; poor_fit: chi2 beyond its 0.1 % tail, the model does not describe the "
+     "measurements within their errors; collisionless_data: measurements above the fitted bed's z_kn; "
+     "at_bound: a restitution held at 0.001 or 1) with fit_warning_message, then solve's keys at the fit (the "
+     "physical block at the fitted bed). Measurements no input value can reach exit 1 with target_out_of_reach "
+     "and the nearest bed's values."},
     {"init", cmd_init, "--out FILE --d D --rho RHO [options]", "a LAMMPS data file of grains in the bed's steady state",
      "Solve one bed, place --M grains in its steady state (heights drawn from eta(z*), horizontal positions "
      "uniform, no overlaps, Maxwellian velocities at the local T*) and write a LAMMPS data file (atom_style "
