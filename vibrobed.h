@@ -6669,9 +6669,10 @@ static double vb__mass_curve_residual(void *user, double x, int *fail)
 }
 
 /* Hot, dilute open cells are far from isothermal (T* rises towards the collisionless top): the atmosphere
-   lands too cold, by 25 % at V* 8 and 2-5 times at V* 30-500, beyond Newton's reach. Along the mass curve
-   from it, a bracket and Brent with cheap shots find the top-flux root, where the number condition holds
-   already: Newton's start. 1 with (eta0, T0*). */
+   lands too cold, by 25 % at V* 8 and 2-5 times at V* 30-500, beyond Newton's reach; dense beds near a
+   capacity and the Fourier laws' beds are not isothermal either. Along the mass curve from it, a bracket and
+   Brent with cheap shots find the top-flux root, where the number condition holds already: Newton's start.
+   1 with (eta0, T0*). */
 static int vb__mass_curve_start(vb__drive *D, double T_guess, double *eta0, double *T0)
 {
     vb__solver *S = &D->S;
@@ -6701,9 +6702,11 @@ static int vb__mass_curve_start(vb__drive *D, double T_guess, double *eta0, doub
    one unknown is solved outright, Brent along the mass curve with shots at the bed's tolerance, from the
    cheap root T0. The answer has no Jacobian (D->polished 0): its error estimate takes the last bracket's
    change, as the nested search's does. */
-#define VB__MASS_CURVE_ETA 0.05 /* the atmosphere's eta0 below which a failed start goes along the mass curve: the
-                                    hot, dilute beds; a dense bed near or past its capacity fails there for other
-                                    reasons, which the coarse search and the climb tell apart */
+#define VB__MASS_CURVE_ETA 0.05 /* the atmosphere's eta0 below which a start that fails from the mass curve too is
+                                    solved along it outright: the hot, dilute beds; a dense bed near or past its
+                                    capacity fails there for other reasons, which the coarse search and the climb
+                                    tell apart (a Brent along the curve at full tolerance cost a bed at 0.99 of
+                                    its capacity 60 shots before the climb solved it) */
 #define VB__ERR_MASS_CURVE 12.0 /* its integration error in rtol: T_m* was seen 7 rtol off at rtol 1e-6 (V* 1e4),
                                      a shot integrating over ten thousand diameters */
 static int vb__mass_curve_solve(vb__drive *D, double T0)
@@ -6763,23 +6766,41 @@ static int vb__strategy_guess(vb__drive *D)
     int st;
     vb__phase ph = vb__phase_full(D->m.p.rtol);
     const vb__phase *prev;
-    if (D->m.p.top != VB_TOP_HYDRO || !vb__atmosphere_guess(S, &eta0, &T0)) return VB_ERR_NO_CONVERGENCE;
+    if (D->m.p.top != VB_TOP_HYDRO) return VB_ERR_NO_CONVERGENCE;
     ph.strict = 1;
     ph.shots = VB__GUESS_SHOTS;
-    prev = vb__phase_enter(S, &ph);
-    st = vb__polish(S, eta0, T0, NULL, NULL, 0.0, 0, D->prof, &D->sol);
-    vb__phase_leave(S, prev);
-    if (st == VB_ERR_WORK_LIMIT && !vb__out_of_work(S)) st = VB_ERR_NO_CONVERGENCE; /* its own budget */
-    if (st == VB_OK && !vb__holds_N(&D->m, &D->sol.fin)) st = VB_ERR_NO_CONVERGENCE;
-    if (st == VB_ERR_NO_CONVERGENCE && D->m.p.z_top == VB_ZTOP_OPEN && !D->m.p.lid && eta0 < VB__MASS_CURVE_ETA &&
-        vb__mass_curve_start(D, T0, &eta0, &T0)) {
+    if (!vb__atmosphere_guess(S, &eta0, &T0)) {
+        /* no atmosphere below eta = 0.24 (the dense end, V* 0.25 for the paper's bed): an open cell starts on
+           the mass curve where its eta0 is 0.24, and the curve's root takes it from there (a nested search
+           used to: 243 shots against 15 at V* 0.25) */
+        double mass = D->m.p.N / (6.0 * D->m.p.R * D->m.p.R);
+        if (!(D->m.p.z_top == VB_ZTOP_OPEN && !D->m.p.lid)) return VB_ERR_NO_CONVERGENCE;
+        eta0 = 0.24;
+        T0 = mass / (eta0 * vb__compressibility(D->m.p.eos, eta0));
+        if (!(vb__finite(T0) && T0 > 0.0 && T0 < S->T_crit)) return VB_ERR_NO_CONVERGENCE;
+        st = VB_ERR_NO_CONVERGENCE;
+    } else {
         prev = vb__phase_enter(S, &ph);
         st = vb__polish(S, eta0, T0, NULL, NULL, 0.0, 0, D->prof, &D->sol);
         vb__phase_leave(S, prev);
-        if (st == VB_ERR_WORK_LIMIT && !vb__out_of_work(S)) st = VB_ERR_NO_CONVERGENCE;
-        if (st == VB_OK && !vb__holds_N(&D->m, &D->sol.fin)) st = VB_ERR_NO_CONVERGENCE;
-        if (st == VB_ERR_NO_CONVERGENCE) st = vb__mass_curve_solve(D, T0);
-        if (st == VB_OK) return st; /* D->polished says whether a Jacobian came with it */
+    }
+    if (st == VB_ERR_WORK_LIMIT && !vb__out_of_work(S)) st = VB_ERR_NO_CONVERGENCE; /* its own budget */
+    if (st == VB_OK && !vb__holds_N(&D->m, &D->sol.fin)) st = VB_ERR_NO_CONVERGENCE;
+    /* an open cell whose start failed: Newton again from the mass curve's top-flux root (dense beds too: near a
+       capacity or on Fourier's laws the isothermal start lands off by tens of per cent, and the mass curve
+       puts Newton in its basin for a few cheap shots where the coarse search takes some eighty); the hottest,
+       dilute beds then go along it outright */
+    if (st == VB_ERR_NO_CONVERGENCE && D->m.p.z_top == VB_ZTOP_OPEN && !D->m.p.lid) {
+        int dilute = eta0 < VB__MASS_CURVE_ETA;
+        if (vb__mass_curve_start(D, T0, &eta0, &T0)) {
+            prev = vb__phase_enter(S, &ph);
+            st = vb__polish(S, eta0, T0, NULL, NULL, 0.0, 0, D->prof, &D->sol);
+            vb__phase_leave(S, prev);
+            if (st == VB_ERR_WORK_LIMIT && !vb__out_of_work(S)) st = VB_ERR_NO_CONVERGENCE;
+            if (st == VB_OK && !vb__holds_N(&D->m, &D->sol.fin)) st = VB_ERR_NO_CONVERGENCE;
+            if (st == VB_ERR_NO_CONVERGENCE && dilute) st = vb__mass_curve_solve(D, T0);
+            if (st == VB_OK) return st; /* D->polished says whether a Jacobian came with it */
+        }
     }
     D->polished = st == VB_OK;
     return st;
