@@ -6770,11 +6770,10 @@ static int vb__strategy_guess(vb__drive *D)
     ph.strict = 1;
     ph.shots = VB__GUESS_SHOTS;
     if (!vb__atmosphere_guess(S, &eta0, &T0)) {
-        /* no atmosphere below eta = 0.24 (the dense end, V* 0.25 for the paper's bed): an open cell starts on
-           the mass curve where its eta0 is 0.24, and the curve's root takes it from there (a nested search
-           used to: 243 shots against 15 at V* 0.25) */
+        /* no atmosphere below eta = 0.24 (the dense end, V* 0.25 for the paper's bed): the start is the mass
+           curve where its eta0 is 0.24, and the curve's root takes it from there (a nested search used to: 243
+           shots against 15 at V* 0.25) */
         double mass = D->m.p.N / (6.0 * D->m.p.R * D->m.p.R);
-        if (!(D->m.p.z_top == VB_ZTOP_OPEN && !D->m.p.lid)) return VB_ERR_NO_CONVERGENCE;
         eta0 = 0.24;
         T0 = mass / (eta0 * vb__compressibility(D->m.p.eos, eta0));
         if (!(vb__finite(T0) && T0 > 0.0 && T0 < S->T_crit)) return VB_ERR_NO_CONVERGENCE;
@@ -6786,12 +6785,13 @@ static int vb__strategy_guess(vb__drive *D)
     }
     if (st == VB_ERR_WORK_LIMIT && !vb__out_of_work(S)) st = VB_ERR_NO_CONVERGENCE; /* its own budget */
     if (st == VB_OK && !vb__holds_N(&D->m, &D->sol.fin)) st = VB_ERR_NO_CONVERGENCE;
-    /* an open cell whose start failed: Newton again from the mass curve's top-flux root (dense beds too: near a
-       capacity or on Fourier's laws the isothermal start lands off by tens of per cent, and the mass curve
-       puts Newton in its basin for a few cheap shots where the coarse search takes some eighty); the hottest,
-       dilute beds then go along it outright */
-    if (st == VB_ERR_NO_CONVERGENCE && D->m.p.z_top == VB_ZTOP_OPEN && !D->m.p.lid) {
-        int dilute = eta0 < VB__MASS_CURVE_ETA;
+    /* a start that failed: Newton again from the mass curve's top-flux root (dense beds too: near a capacity or
+       on Fourier's laws the isothermal start lands off by tens of per cent, and the mass curve puts Newton in
+       its basin for a few cheap shots where the coarse search takes some eighty). The curve is the open
+       cell's number condition; under a lid or a cut it leaves out the weight on the top, which a dense bed
+       hardly puts there, so it is still a start. The hottest, dilute open cells then go along it outright */
+    if (st == VB_ERR_NO_CONVERGENCE) {
+        int dilute = eta0 < VB__MASS_CURVE_ETA && D->m.p.z_top == VB_ZTOP_OPEN && !D->m.p.lid;
         if (vb__mass_curve_start(D, T0, &eta0, &T0)) {
             prev = vb__phase_enter(S, &ph);
             st = vb__polish(S, eta0, T0, NULL, NULL, 0.0, 0, D->prof, &D->sol);
