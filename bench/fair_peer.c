@@ -524,7 +524,7 @@ static void print_low_V(int quick)
         if (g.status == VB_OK)
             printf("%ld, %.3f ms, %.6f (rel. diff %.1e)\n", g.n_rhs, 1e3 * tg[n / 2], g.zm, fabs(g.zm / s.zm - 1.0));
         else if (!b.have_guess)
-            printf("no atmosphere guess (vibrobed: nested search)\n");
+            printf("no atmosphere guess (vibrobed: the mass curve from eta0 0.24)\n");
         else
             printf("failed after %ld RHS\n", g.n_rhs);
         free_bed(&b);
