@@ -4627,6 +4627,15 @@ static void vb__shot_finish(const vb_model *m, const vb__shot_ctx *ctx, int even
         out->y_end[VB_M1] += t.mass * t.z_mean;
         out->y_end[VB_M2] += t.mass * t.T_mean;
         out->J_end -= t.loss;
+        if (m->p.lid && m->p.z_top > 0.0) { /* the all but empty gas at the lid: its weight and its loss there */
+            double s = vb__max(0.0, vb__min(y[VB_DT], VB__TAIL_SLOPE_MAX)), eta_l, T_l;
+            vb__tail_at(y[VB_ETA], y[VB_T], s, (m->p.z_top - out->z_end) / y[VB_T], &eta_l, &T_l);
+            out->top_weight = vb__pressure(m, eta_l, T_l) / p0;
+            if (m->lid_dissipates) {
+                out->lid_loss = vb_lid_loss(eta_l, T_l, m->p.e_lid);
+                out->J_end -= out->lid_loss;
+            }
+        }
         vb__profile_set_tail(prof, out->z_end, y[VB_ETA], y[VB_T], vb__max(0.0, vb__min(y[VB_DT], VB__TAIL_SLOPE_MAX)),
                              m->p.z_top > 0.0 ? m->p.z_top : HUGE_VAL);
     } else {
@@ -4713,10 +4722,11 @@ static int vb__shoot_with(const vb_model *m, double rtol, int use853, double ito
         out->kn_M0 = 0.0;
     }
     /* an open cell hands over to its analytic tail where the weight above is a tolerance-sized share; a
-       truncating top (the paper's z_top = 50) does where it is a thousandth of rtol: above, the bed is all
-       but empty (a cold bed's eta can fall by 1e-100 below z_top, at two steps per scale height), and the tail
-       changes nothing the tolerance can see. A lid's shot runs to the lid: its state there is physics. */
-    trunc = !open && !m->p.lid && m->p.top == VB_TOP_HYDRO;
+       truncating top (the paper's z_top = 50) and a lid do where it is a thousandth of rtol: above, the bed is
+       all but empty (a cold bed's eta can fall by 1e-100 below z_top, at two steps per scale height: a dense
+       Fourier bed under a lid at 50 spent 300 of its 316 steps there), and the tail changes nothing the
+       tolerance can see; the lid's weight and loss come from the tail's state at the lid. */
+    trunc = !open && m->p.top == VB_TOP_HYDRO;
     ctx.p_floor = open ? vb__tail_weight(rtol) * vb__pressure(m, eta0, T0)
                        : trunc ? VB__EMPTY_WEIGHT * rtol * vb__pressure(m, eta0, T0) : 0.0;
     memset(&prob, 0, sizeof prob);
@@ -5780,7 +5790,7 @@ static void vb__assess_top(vb__solver *S, const vb_shot *fin, int iso, vb_result
            1/2) converge so slowly that the first-order change falls short by up to 1.5 times (measured) */
         r->err_zm += 3.0 * (t.mass * fabs(t.z_mean - t8.z_mean) / M0 + dloss * fabs(r->zm)) + 0.5 * w * w * fabs(r->zm);
         r->err_Tm += 3.0 * (t.mass * fabs(t.T_mean - t8.T_mean) / M0 + dloss * fabs(r->Tm)) + 0.5 * w * w * fabs(r->Tm);
-        if (!t.converged) {
+        if (!t.converged && !m->p.lid) { /* a lid closes the tail: it has a limit there */
             r->warnings |= VB_WARN_TOP_UNCONVERGED;
             r->err_zm += t.mass * fabs(t.z_mean - r->zm) / M0;
             r->err_Tm += t.mass * fabs(t.T_mean - r->Tm) / M0;
