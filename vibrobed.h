@@ -6808,6 +6808,19 @@ static int vb__strategy_guess(vb__drive *D)
             vb__phase_leave(S, prev);
             if (st == VB_ERR_WORK_LIMIT && !vb__out_of_work(S)) st = VB_ERR_NO_CONVERGENCE;
             if (st == VB_OK && !vb__holds_N(&D->m, &D->sol.fin)) st = VB_ERR_NO_CONVERGENCE;
+            if (st == VB_OK && !dilute) {
+                /* next to a fold the curve holds both branches' roots close together: a root of the other
+                   branch than asked is left to the searches that tell them apart (the coarse search, the
+                   climb), as before the curve was tried here (seen: 33 of 1106 beds at 0.99-0.9999 of their
+                   capacity returned the denser one) */
+                double J[2][2];
+                int br = -1;
+                D->polished = 1;
+                if (D->sol.fin.eta_max < VB__BRANCH_CHECK_ETA || vb__clear_branch(D)) br = vb__branch_of((const double(*)[2])D->sol.jac);
+                else if (vb__central_jacobian(D, J)) br = vb__branch_of((const double(*)[2])J);
+                if (br != (int)D->m.p.branch) st = VB_ERR_NO_CONVERGENCE;
+                D->polished = 0;
+            }
             if (st == VB_ERR_NO_CONVERGENCE && dilute) st = vb__mass_curve_solve(D, T0);
             if (st == VB_OK) return st; /* D->polished says whether a Jacobian came with it */
         }

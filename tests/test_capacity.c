@@ -460,6 +460,43 @@ static void test_error_estimates_tight(void **state)
     }
 }
 
+/* Next to a fold the mass curve's start can hold both branches' roots close together: the branch asked for is
+   the one returned. Two beds an independent campaign found returning the denser solution when a failed
+   start went to the curve (an open cell at 0.998 of its capacity, a lidded one at 0.996): the looser one by
+   default (branch loose, the taller bed), the denser one when asked, each on its own branch. */
+static void test_mass_curve_keeps_the_branch(void **state)
+{
+    static const struct {
+        double R, V, e, e_w, e_b, z_top;
+        int lid;
+        double N;
+    } beds[] = {
+        {18.6216, 0.361036, 0.928937, 0.586771, 0.894054, 0.0, 0, 1631.864238},
+        {16.0999, 0.240265, 0.879977, 0.845498, 0.90657, 62.0909, 1, 884.2838934},
+    };
+    int i;
+    (void)state;
+    for (i = 0; i < 2; ++i) {
+        vb_params p = vb_params_default();
+        vb_result loose, dense;
+        p.R = beds[i].R;
+        p.V = beds[i].V;
+        p.e = beds[i].e;
+        p.e_w = beds[i].e_w;
+        p.e_b = beds[i].e_b;
+        p.z_top = beds[i].z_top;
+        p.lid = beds[i].lid;
+        p.e_lid = beds[i].lid ? 1.0 : 0.0;
+        p.N = beds[i].N;
+        assert_int_equal(vb_solve(&p, &loose, NULL), VB_OK);
+        assert_int_equal(loose.branch, VB_BRANCH_LOOSE);
+        p.branch = VB_BRANCH_DENSE;
+        assert_int_equal(vb_solve(&p, &dense, NULL), VB_OK);
+        assert_int_equal(dense.branch, VB_BRANCH_DENSE);
+        assert_true(loose.zm > dense.zm + 100.0 * (loose.err_zm + dense.err_zm)); /* two solutions, apart */
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -476,6 +513,7 @@ int main(void)
         cmocka_unit_test(test_too_dense_has_a_capacity),
         cmocka_unit_test(test_profile_keeps_the_crossing),
         cmocka_unit_test(test_error_estimates_tight),
+        cmocka_unit_test(test_mass_curve_keeps_the_branch),
     };
     return cmocka_run_group_tests_name("capacity, collapse and error estimates", tests, NULL, NULL);
 }
