@@ -966,7 +966,8 @@ typedef struct vb_result {
     /* the top of the bed */
     double top_weight;        /* share of the bed's weight resting on the top at z_top: p*(z_top)/p*(0) (0 for an
                                  open cell, and for a Knudsen top whose transition is below z_top) */
-    double z_tail;            /* open cell: the height above which the dilute tail is analytic (0 otherwise) */
+    double z_tail;            /* the height above which the dilute tail is analytic: an open cell's, or a cut's
+                                 or a lid's where the bed empties below it (0 otherwise) */
     double trunc_zm, trunc_Tm; /* a truncating top (z_top > 0, lid = 0): estimated change of zm, Tm if the top
                                   moved to infinity (included in err_zm, err_Tm); 0 for a lid or an open cell */
     int warnings;             /* VB_WARN_* bits (0: none); on a refusal top_unconverged where its capacity moves with rtol */
