@@ -6580,6 +6580,19 @@ static int vb__strategy_warm(vb__drive *D)
         st = vb__polish(&D->S, eta0, T0, have_jac ? jac : NULL, NULL, 0.0, predicted && have_jac ? 2 : 1, D->prof, &D->sol);
         /* a verified guess has the Jacobian given with it, if any */
         D->polished = st == VB_OK && (!D->sol.verified || have_jac);
+        if (st == VB_OK && D->polished && D->sol.fin.eta_max >= VB__BRANCH_CHECK_ETA && p->top == VB_TOP_HYDRO) {
+            /* next to a fold a warm start can cross to the other branch than asked (the paper's bed from V* 0.25
+               to 0.2625 under a lid: the dense one, then 370 shots of curve following back): the cold start
+               finds the branch asked for directly */
+            double J[2][2];
+            int br = -1;
+            if (vb__clear_branch(D)) br = vb__branch_of((const double(*)[2])D->sol.jac);
+            else if (vb__central_jacobian(D, J)) br = vb__branch_of((const double(*)[2])J);
+            if (br >= 0 && br != (int)p->branch) {
+                D->polished = 0;
+                st = VB_ERR_NO_CONVERGENCE;
+            }
+        }
     }
     return st;
 }
