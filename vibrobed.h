@@ -6411,6 +6411,7 @@ typedef struct vb__drive {
     vb_profile *prof;
     vb__polish_out sol;   /* the solution: its final shot, the previous iterate's bulk numbers, its Jacobian */
     int polished;         /* sol.jac is the solution's Jacobian */
+    int branch_settled;   /* branch was read off sol (vb__settle_branch): not again */
     int iso;              /* e = e_w = 1: nothing dissipates inside the bed */
     int have_second, searched_other;
     vb_shot second;       /* the other solution's shot */
@@ -6471,6 +6472,23 @@ static int vb__central_jacobian(vb__drive *D, double J[2][2])
         for (i = 0; i < 2; ++i) J[i][j] = (Fp[i] - Fm[i]) / (2.0 * h);
     }
     return 1;
+}
+
+/* The branch of the polished solution into D->branch: from the polish's Jacobian where its determinant settles
+   it, else from a central one (kept as the solution's, with D->polished), as a layer of VB__BRANCH_CHECK_ETA or
+   an unpolished solution asks; read once per solution (D->branch_settled). */
+static void vb__settle_branch(vb__drive *D)
+{
+    D->branch = D->polished ? vb__branch_of((const double(*)[2])D->sol.jac) : VB_BRANCH_LOOSE;
+    if ((D->sol.fin.eta_max >= VB__BRANCH_CHECK_ETA && !vb__clear_branch(D)) || (!D->polished && !D->sol.verified)) {
+        double J[2][2];
+        if (vb__central_jacobian(D, J)) {
+            memcpy(D->sol.jac, J, sizeof J);
+            D->polished = 1;
+            D->branch = vb__branch_of((const double(*)[2])J);
+        }
+    }
+    D->branch_settled = 1;
 }
 
 /* Polish a crossing shot (c->sh, at VB__CURVE_RTOL) at full tolerance, with its own Jacobian (the usual
@@ -6584,12 +6602,9 @@ static int vb__strategy_warm(vb__drive *D)
             /* next to a fold a warm start can cross to the other branch than asked (the paper's bed from V* 0.25
                to 0.2625 under a lid: the dense one, then 370 shots of curve following back): the cold start
                finds the branch asked for directly */
-            double J[2][2];
-            int br = -1;
-            if (vb__clear_branch(D)) br = vb__branch_of((const double(*)[2])D->sol.jac);
-            else if (vb__central_jacobian(D, J)) br = vb__branch_of((const double(*)[2])J);
-            if (br >= 0 && br != (int)p->branch) {
-                D->polished = 0;
+            vb__settle_branch(D);
+            if (D->branch != (int)p->branch) {
+                D->polished = D->branch_settled = 0;
                 st = VB_ERR_NO_CONVERGENCE;
             }
         }
@@ -6822,18 +6837,17 @@ static int vb__strategy_guess(vb__drive *D)
             vb__phase_leave(S, prev);
             if (st == VB_ERR_WORK_LIMIT && !vb__out_of_work(S)) st = VB_ERR_NO_CONVERGENCE;
             if (st == VB_OK && !vb__holds_N(&D->m, &D->sol.fin)) st = VB_ERR_NO_CONVERGENCE;
-            if (st == VB_OK && !dilute) {
+            D->polished = st == VB_OK; /* the polish's Jacobian came with it */
+            if (st == VB_OK && !dilute && D->m.p.top == VB_TOP_HYDRO) {
                 /* next to a fold the curve holds both branches' roots close together: a root of the other
                    branch than asked is left to the searches that tell them apart (the coarse search, the
                    climb), as before the curve was tried here (seen: 33 of 1106 beds at 0.99-0.9999 of their
                    capacity returned the denser one) */
-                double J[2][2];
-                int br = -1;
-                D->polished = 1;
-                if (D->sol.fin.eta_max < VB__BRANCH_CHECK_ETA || vb__clear_branch(D)) br = vb__branch_of((const double(*)[2])D->sol.jac);
-                else if (vb__central_jacobian(D, J)) br = vb__branch_of((const double(*)[2])J);
-                if (br != (int)D->m.p.branch) st = VB_ERR_NO_CONVERGENCE;
-                D->polished = 0;
+                vb__settle_branch(D);
+                if (D->branch != (int)D->m.p.branch) {
+                    D->polished = D->branch_settled = 0;
+                    st = VB_ERR_NO_CONVERGENCE;
+                }
             }
             if (st == VB_ERR_NO_CONVERGENCE && dilute) st = vb__mass_curve_solve(D, T0);
             if (st == VB_OK) return st; /* D->polished says whether a Jacobian came with it */
@@ -7158,16 +7172,11 @@ static int vb__strategy_branch(vb__drive *D)
 {
     vb__polish_out other;
     int have;
-    D->branch = D->polished ? vb__branch_of((const double(*)[2])D->sol.jac) : VB_BRANCH_LOOSE;
-    if (D->iso || D->m.p.top != VB_TOP_HYDRO) return VB_OK;
-    if ((D->sol.fin.eta_max >= VB__BRANCH_CHECK_ETA && !vb__clear_branch(D)) || (!D->polished && !D->sol.verified)) {
-        double J[2][2];
-        if (vb__central_jacobian(D, J)) {
-            memcpy(D->sol.jac, J, sizeof J);
-            D->polished = 1;
-            D->branch = vb__branch_of((const double(*)[2])J);
-        }
+    if (D->iso || D->m.p.top != VB_TOP_HYDRO) {
+        D->branch = D->polished ? vb__branch_of((const double(*)[2])D->sol.jac) : VB_BRANCH_LOOSE;
+        return VB_OK;
     }
+    if (!D->branch_settled) vb__settle_branch(D);
     if (D->branch == (int)D->m.p.branch) return VB_OK;
     if (D->branch == VB_BRANCH_DENSE) { /* the looser one: climbed to from a dilute bed, not round the fold */
         vb__drive keep = *D;
